@@ -1,0 +1,184 @@
+/*
+ * cipher.h - EncDyn's cipher-independent C ABI.
+ *
+ * One interface for every homomorphic scheme: a context is created from a
+ * backend name ("dyer", "plain", "paillier") or from a path to a backend
+ * shared library, so a user swaps ciphers without rebuilding the FMU that
+ * calls this library (the paper's "exchange cypher.dll").
+ *
+ * Conventions (libsodium style):
+ *   - functions return CIPHER_OK (0) on success and a negative CIPHER_E_* code
+ *     on failure; the context keeps a message for the last failure
+ *     (cipher_last_error). The library never aborts, exits or prints.
+ *   - sizes exist both as macros and as functions.
+ *   - a context is never shared: two contexts, in one thread or in two, have
+ *     no mutable state in common. One context must not be used from two
+ *     threads at once.
+ *
+ * Ciphertext layout (every ciphertext at every boundary: C, Modelica, FMU,
+ * Python) is an array of n signed 32-bit limbs, n >= cipher_ct_limbs(ctx):
+ *
+ *   ct[0]  magic and scheme: (CIPHER_MAGIC << 16) | scheme tag (16 bits)
+ *   ct[1]  scale exponent k: the ciphertext encodes x = m * resolution^k
+ *   ct[2]  used value limbs L (0 <= L <= V)
+ *   ct[3]  flags (low 8 bits, CIPHER_CT_*) | key fingerprint << 8 (24 bits)
+ *   ct[4 .. 4+V)         ciphertext value, unsigned, least significant limb
+ *                        first, each limb a uint32 stored as int32; the value
+ *                        is below the scheme's ciphertext modulus
+ *   ct[4+V]              shadow: signed count of shadow limbs (sign of m)
+ *   ct[5+V .. 5+2V)      shadow: |m|, least significant limb first
+ *
+ * V = cipher_value_limbs(ctx). The shadow is the exact plaintext integer m
+ * the ciphertext should decrypt to; it exists only in test-bed mode
+ * (CIPHER_DIAGNOSE) and lets every decryption be classified exactly
+ * (DESIGN decision 3). If |m| outgrows V limbs, CIPHER_CT_SHADOW_SATURATED is
+ * set: |m| is then certainly beyond any plaintext bound, so the
+ * classification stays exact. Limbs past 5+2V are left untouched.
+ */
+#ifndef ENCDYN_CIPHER_H
+#define ENCDYN_CIPHER_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(_WIN32)
+#define CIPHER_API __declspec(dllexport)
+#else
+#define CIPHER_API __attribute__((visibility("default")))
+#endif
+
+/* ---- return codes ------------------------------------------------------ */
+#define CIPHER_OK 0
+#define CIPHER_E_PARAM (-1)       /* a parameter is out of its documented range */
+#define CIPHER_E_BACKEND (-2)     /* backend not found, not loadable, or wrong ABI */
+#define CIPHER_E_BUFFER (-3)      /* n is smaller than cipher_ct_limbs() */
+#define CIPHER_E_HEADER (-4)      /* bad magic, foreign scheme or key, bad length */
+#define CIPHER_E_RANGE (-5)       /* value >= modulus, or not encodable */
+#define CIPHER_E_SCALE (-6)       /* operands of add/sub carry different scales */
+#define CIPHER_E_UNSUPPORTED (-7) /* the scheme cannot do this operation */
+#define CIPHER_E_NOMEM (-8)
+#define CIPHER_E_RANDOM (-9)      /* the random source failed */
+#define CIPHER_E_STATE (-10)      /* key material not exportable from this context */
+
+CIPHER_API const char *cipher_strerror(int code);
+
+/* ---- sizes --------------------------------------------------------------- */
+#define CIPHER_MAGIC 0x4544 /* "ED" */
+#define CIPHER_HEADER_LIMBS 4
+#define CIPHER_ERROR_BYTES 256
+CIPHER_API int cipher_header_limbs(void);
+CIPHER_API int cipher_error_bytes(void);
+
+/* flags in ct[3] */
+#define CIPHER_CT_SHADOW 0x01           /* the shadow plaintext is present */
+#define CIPHER_CT_SHADOW_SATURATED 0x02 /* |m| exceeded the shadow capacity */
+#define CIPHER_CT_NEGATIVE 0x04         /* value is negative (schemes without modulus) */
+
+/* ---- context ------------------------------------------------------------ */
+typedef struct cipher_ctx cipher_ctx;
+
+/* Flags of cipher_params.flags. */
+#define CIPHER_DIAGNOSE 0x01   /* test-bed mode: carry shadow plaintexts, classify decryptions */
+#define CIPHER_EXPOSE_KEY 0x02 /* allow cipher_secret_export (tests only; never in an FMU) */
+
+typedef struct cipher_params {
+    int lambda;        /* dyer: bits of p; paillier: bits of N; plain: unused */
+    int rho;           /* dyer: rho of Gen */
+    int rho_prime;     /* dyer: rho' of Gen; nu = rho' - rho */
+    double resolution; /* encoder resolution Delta > 0: m = round(x / Delta^k) */
+    int has_seed;      /* 0: keys and noise from OS entropy; 1: from seed */
+    uint64_t seed;     /* seed of the deterministic CSPRNG (ChaCha20) */
+    unsigned flags;    /* CIPHER_DIAGNOSE | CIPHER_EXPOSE_KEY */
+} cipher_params;
+
+/* Create a context. `backend` is a name ("dyer", "plain", "paillier"),
+ * looked up as libcipher_<name>.so next to libcipher.so and then in each
+ * directory of ENCDYN_CIPHER_PATH (colon-separated), or a path containing
+ * '/'. On failure *ctx is NULL and, when err is not NULL, a message naming
+ * the parameter and the bound is written there (errlen bytes at most). */
+CIPHER_API int cipher_create(cipher_ctx **ctx, const char *backend, const cipher_params *params,
+                             char *err, size_t errlen);
+CIPHER_API void cipher_free(cipher_ctx *ctx);
+
+CIPHER_API const char *cipher_last_error(const cipher_ctx *ctx);
+CIPHER_API const char *cipher_scheme_name(const cipher_ctx *ctx);
+CIPHER_API int cipher_scheme_tag(const cipher_ctx *ctx);
+
+/* Capabilities: bit set of CIPHER_CAP_*. */
+#define CIPHER_CAP_ENCRYPTED 0x01 /* the scheme hides plaintexts (plain does not) */
+#define CIPHER_CAP_ADD 0x02
+#define CIPHER_CAP_SUB 0x04
+#define CIPHER_CAP_MUL 0x08     /* ciphertext x ciphertext */
+#define CIPHER_CAP_MUL_INT 0x10 /* ciphertext x plaintext integer */
+#define CIPHER_CAP_DIAGNOSE 0x20
+CIPHER_API unsigned cipher_capabilities(const cipher_ctx *ctx);
+
+/* Key sizes in bits by name: dyer "p" "kappa" "q" "N"; paillier "N" "N2";
+ * every scheme "modulus" (the ciphertext modulus). -1 for an unknown name. */
+CIPHER_API int cipher_key_bits(const cipher_ctx *ctx, const char *which);
+/* V: limbs of one ciphertext value; and n needed for a whole ciphertext. */
+CIPHER_API int cipher_value_limbs(const cipher_ctx *ctx);
+CIPHER_API int cipher_ct_limbs(const cipher_ctx *ctx);
+CIPHER_API double cipher_resolution(const cipher_ctx *ctx);
+
+/* ---- encryption --------------------------------------------------------- */
+/* Encode x at scale k (m = round(x / Delta^k), ties away from zero) and
+ * encrypt. Any scale k >= 0 may be used: constants are encoded at the scale
+ * of the term they are added to. */
+CIPHER_API int cipher_encrypt(cipher_ctx *ctx, double x, int scale, int32_t *ct, int n);
+/* Encrypt the integer m given in decimal (optionally signed) at scale k. */
+CIPHER_API int cipher_encrypt_integer(cipher_ctx *ctx, const char *m, int scale, int32_t *ct, int n);
+
+/* Verdicts of a decryption (DESIGN decision 3). */
+#define CIPHER_VERDICT_EXACT 0
+#define CIPHER_VERDICT_PLAINTEXT_OVERFLOW 1 /* |m| >= kappa/2: the L side of eq. (1) */
+#define CIPHER_VERDICT_NOISE_OVERFLOW 2     /* m fits, noisy integer left (-p/2, p/2): the R side */
+#define CIPHER_VERDICT_UNKNOWN 3            /* no shadow: diagnosis off */
+
+/* Decrypt and decode with the ciphertext's own scale: *x = m * Delta^k.
+ * verdict may be NULL. */
+CIPHER_API int cipher_decrypt(cipher_ctx *ctx, const int32_t *ct, int n, double *x, int *verdict);
+/* Decrypt to the exact integer m in decimal; buflen >= cipher_key_bits(ctx,
+ * "modulus") / 3 + 3 always suffices. scale and verdict may be NULL. */
+CIPHER_API int cipher_decrypt_integer(cipher_ctx *ctx, const int32_t *ct, int n, char *buf,
+                                      size_t buflen, int *scale, int *verdict);
+
+/* ---- homomorphic operations (out may alias a or b; all buffers n limbs) --- */
+CIPHER_API int cipher_add(cipher_ctx *ctx, const int32_t *a, const int32_t *b, int32_t *out, int n);
+CIPHER_API int cipher_sub(cipher_ctx *ctx, const int32_t *a, const int32_t *b, int32_t *out, int n);
+/* ciphertext x ciphertext: scales add. */
+CIPHER_API int cipher_mul(cipher_ctx *ctx, const int32_t *a, const int32_t *b, int32_t *out, int n);
+/* ciphertext x plaintext integer v: the scale is unchanged. */
+CIPHER_API int cipher_mul_int(cipher_ctx *ctx, const int32_t *a, int64_t v, int32_t *out, int n);
+
+/* ---- statistics (per context) ------------------------------------------- */
+#define CIPHER_STAT_ENCRYPTIONS 0
+#define CIPHER_STAT_DECRYPTIONS 1
+#define CIPHER_STAT_ADDITIONS 2 /* add and sub */
+#define CIPHER_STAT_MULTIPLICATIONS 3
+#define CIPHER_STAT_INT_MULTIPLICATIONS 4
+#define CIPHER_STAT_EXACT 5 /* decryptions classified exact */
+#define CIPHER_STAT_PLAINTEXT_OVERFLOWS 6
+#define CIPHER_STAT_NOISE_OVERFLOWS 7
+#define CIPHER_STAT_MAX_PLAINTEXT_BITS 8 /* largest |m| seen, in bits */
+#define CIPHER_STAT_MAX_NOISE_BITS 9     /* largest |c mod p| (centred) seen at decryption, in bits */
+#define CIPHER_STAT_COUNT 10
+CIPHER_API int64_t cipher_stat(const cipher_ctx *ctx, int which);
+CIPHER_API void cipher_stats_reset(cipher_ctx *ctx);
+
+/* ---- key material ------------------------------------------------------- */
+/* Public values by name in decimal ("N", and "N2" for paillier). */
+CIPHER_API int cipher_public_export(cipher_ctx *ctx, const char *which, char *buf, size_t buflen);
+/* Secret values ("p", "kappa", "q", "lambda", "mu"): only for a context
+ * created with CIPHER_EXPOSE_KEY, else CIPHER_E_STATE. For tests of the
+ * key generator; never call it from an FMU or write its result anywhere. */
+CIPHER_API int cipher_secret_export(cipher_ctx *ctx, const char *which, char *buf, size_t buflen);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

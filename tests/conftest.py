@@ -1,0 +1,31 @@
+"""Shared fixtures: where the built library and FMUs are. The test command builds them first;
+a missing artifact is a failure of that build, so the fixtures fail rather than skip."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from orchestrator.paths import REPO_ROOT, fmu_dir, lib_dir
+
+
+@pytest.fixture(scope="session")
+def repo_root() -> Path:
+    return REPO_ROOT
+
+
+@pytest.fixture(scope="session")
+def built_lib_dir() -> Path:
+    d = lib_dir()
+    if not (d / "libcipher.so").exists():
+        pytest.fail(f"{d}/libcipher.so is missing: run ./build_fmus.sh (scripts/test.sh does)")
+    return d
+
+
+@pytest.fixture(scope="session")
+def built_fmu_dir() -> Path:
+    d = fmu_dir()
+    if not any(d.glob("*.fmu")):
+        pytest.fail(f"no FMUs in {d}: run ./build_fmus.sh (scripts/test.sh does)")
+    return d
