@@ -103,6 +103,11 @@ typedef struct cipher_params {
 CIPHER_API int cipher_create(cipher_ctx **ctx, const char *backend, const cipher_params *params,
                              char *err, size_t errlen);
 CIPHER_API void cipher_free(cipher_ctx *ctx);
+/* Reuse a context (and so its key) for a new run: restart the noise stream
+ * and clear the statistics so that the context then behaves exactly like a
+ * fresh one created with the same parameters and the given resolution.
+ * Lets a sweep generate one key per distinct (lambda, rho, rho', seed). */
+CIPHER_API int cipher_restart(cipher_ctx *ctx, double resolution);
 
 CIPHER_API const char *cipher_last_error(const cipher_ctx *ctx);
 CIPHER_API const char *cipher_scheme_name(const cipher_ctx *ctx);
