@@ -18,4 +18,6 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 enable_testing()
 add_subdirectory(cipher_c)
-add_subdirectory(native_fmus)
+if(EXISTS ${CMAKE_SOURCE_DIR}/native_fmus/CMakeLists.txt)
+  add_subdirectory(native_fmus)
+endif()
