@@ -1,0 +1,52 @@
+"""`encdyn bound`: the limiting equation (1) for given security parameters."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from orchestrator.bound import Bound, bound
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "bound",
+        help="evaluate the limiting equation (1): M, L, R and the side that is the minimum",
+        description="Eq. (1) of the paper as written, with kappa = 2^(nu-1) and p = 2^(lambda-1) "
+        "(the smallest nu-bit and lambda-bit numbers: the worst case).",
+    )
+    p.add_argument("--lambda", dest="lam", type=int, required=True, help="bits of the prime p")
+    p.add_argument("--nu", type=int, required=True, help="bits of the prime kappa (nu = rho' - rho)")
+    p.add_argument("--degree", type=int, required=True, help="multiplicative degree d of the polynomial")
+    p.add_argument("--terms", type=int, required=True, help="number of terms n of the polynomial")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.set_defaults(func=_run)
+
+
+def _fmt(log2_x: float | None, signed: int = 1) -> str:
+    if log2_x is None or log2_x == float("-inf"):
+        return "0"
+    sign = "-" if signed < 0 else ""
+    if log2_x < 60:
+        return f"{sign}{2.0**log2_x:.6g} (2^{log2_x:.3f})"
+    return f"{sign}2^{log2_x:.3f}"
+
+
+def render(b: Bound) -> str:
+    lines = [
+        f"eq. (1) with lambda={b.lam}, nu={b.nu}, d={b.degree}, n={b.terms}",
+        f"  kappa = 2^{b.log2_kappa:g}, p = 2^{b.log2_p:g} (smallest nu- and lambda-bit values)",
+        f"  L = kappa^(1/d)/(n+1)         = {_fmt(b.log2_L)}",
+        f"  R = p^(1/d)/(n+1) - kappa^2   = {_fmt(b.log2_abs_R, b.R_sign)}",
+        f"  minimum: {b.minimum}",
+        f"  M = |min(L, R)|               = {_fmt(b.log2_M)}",
+    ]
+    if b.R_negative:
+        lines.append("  WARNING: " + b.note())
+    return "\n".join(lines)
+
+
+def _run(args: argparse.Namespace) -> int:
+    b = bound(args.lam, args.nu, args.degree, args.terms)
+    print(json.dumps(b.as_dict(), indent=2) if args.json else render(b))
+    return 0
