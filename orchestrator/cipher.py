@@ -1,0 +1,418 @@
+"""Python binding of the cipher library (cipher_c/include/cipher.h) through ctypes.
+
+A `Context` owns one library context (keys, noise stream, statistics); `Ciphertext` objects
+hold a limb array in the layout of cipher.h and the context they belong to, and support
+`+`, `-`, `*`. Every negative return of the library raises `CipherError` with the library's
+own message. Key material is reachable only through `Context.secret_export`, which the library
+allows only for contexts created with `expose_key=True` (tests of the key generator).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import threading
+from collections.abc import Sequence
+from dataclasses import dataclass
+from enum import IntEnum, IntFlag
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from orchestrator.paths import lib_dir
+
+_I32P = ctypes.POINTER(ctypes.c_int32)
+_CTX = ctypes.c_void_p
+
+HEADER_LIMBS = 4
+ERROR_BYTES = 256
+_DIAGNOSE = 0x01
+_EXPOSE_KEY = 0x02
+_INT64 = (-(1 << 63), (1 << 63) - 1)
+
+
+class Code(IntEnum):
+    """Return codes of cipher.h (CIPHER_OK and CIPHER_E_*)."""
+
+    OK = 0
+    PARAM = -1
+    BACKEND = -2
+    BUFFER = -3
+    HEADER = -4
+    RANGE = -5
+    SCALE = -6
+    UNSUPPORTED = -7
+    NOMEM = -8
+    RANDOM = -9
+    STATE = -10
+
+    @property
+    def c_name(self) -> str:
+        return "CIPHER_OK" if self is Code.OK else f"CIPHER_E_{self.name}"
+
+
+class Verdict(IntEnum):
+    """How a decryption relates to the exact plaintext (DESIGN decision 3)."""
+
+    EXACT = 0
+    PLAINTEXT_OVERFLOW = 1
+    NOISE_OVERFLOW = 2
+    UNKNOWN = 3
+
+
+class Capability(IntFlag):
+    ENCRYPTED = 0x01
+    ADD = 0x02
+    SUB = 0x04
+    MUL = 0x08
+    MUL_INT = 0x10
+    DIAGNOSE = 0x20
+
+
+class CipherError(Exception):
+    """A failed library call: `code` (negative CIPHER_E_*), its `code_name`, the library's
+    `message` and the C `function` that failed."""
+
+    def __init__(self, code: int, message: str, function: str) -> None:
+        self.code = code
+        self.code_name = Code(code).c_name if code in Code._value2member_map_ else f"code {code}"
+        self.message = message
+        self.function = function
+        super().__init__(f"{function}: {self.code_name}: {message}")
+
+
+class _Params(ctypes.Structure):
+    _fields_ = (
+        ("lambda_", ctypes.c_int),
+        ("rho", ctypes.c_int),
+        ("rho_prime", ctypes.c_int),
+        ("resolution", ctypes.c_double),
+        ("has_seed", ctypes.c_int),
+        ("seed", ctypes.c_uint64),
+        ("flags", ctypes.c_uint),
+    )
+
+
+# name: (restype, argtypes) for every function of cipher.h.
+_SIGNATURES: dict[str, tuple[Any, tuple[Any, ...]]] = {
+    "cipher_strerror": (ctypes.c_char_p, (ctypes.c_int,)),
+    "cipher_header_limbs": (ctypes.c_int, ()),
+    "cipher_error_bytes": (ctypes.c_int, ()),
+    "cipher_create": (
+        ctypes.c_int,
+        (ctypes.POINTER(_CTX), ctypes.c_char_p, ctypes.POINTER(_Params), ctypes.c_char_p, ctypes.c_size_t),
+    ),
+    "cipher_free": (None, (_CTX,)),
+    "cipher_restart": (ctypes.c_int, (_CTX, ctypes.c_double)),
+    "cipher_last_error": (ctypes.c_char_p, (_CTX,)),
+    "cipher_scheme_name": (ctypes.c_char_p, (_CTX,)),
+    "cipher_scheme_tag": (ctypes.c_int, (_CTX,)),
+    "cipher_capabilities": (ctypes.c_uint, (_CTX,)),
+    "cipher_key_bits": (ctypes.c_int, (_CTX, ctypes.c_char_p)),
+    "cipher_value_limbs": (ctypes.c_int, (_CTX,)),
+    "cipher_ct_limbs": (ctypes.c_int, (_CTX,)),
+    "cipher_resolution": (ctypes.c_double, (_CTX,)),
+    "cipher_encrypt": (ctypes.c_int, (_CTX, ctypes.c_double, ctypes.c_int, _I32P, ctypes.c_int)),
+    "cipher_encrypt_integer": (ctypes.c_int, (_CTX, ctypes.c_char_p, ctypes.c_int, _I32P, ctypes.c_int)),
+    "cipher_decrypt": (
+        ctypes.c_int,
+        (_CTX, _I32P, ctypes.c_int, ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_int)),
+    ),
+    "cipher_decrypt_integer": (
+        ctypes.c_int,
+        (
+            _CTX,
+            _I32P,
+            ctypes.c_int,
+            ctypes.c_char_p,
+            ctypes.c_size_t,
+            ctypes.POINTER(ctypes.c_int),
+            ctypes.POINTER(ctypes.c_int),
+        ),
+    ),
+    "cipher_add": (ctypes.c_int, (_CTX, _I32P, _I32P, _I32P, ctypes.c_int)),
+    "cipher_sub": (ctypes.c_int, (_CTX, _I32P, _I32P, _I32P, ctypes.c_int)),
+    "cipher_mul": (ctypes.c_int, (_CTX, _I32P, _I32P, _I32P, ctypes.c_int)),
+    "cipher_mul_int": (ctypes.c_int, (_CTX, _I32P, ctypes.c_int64, _I32P, ctypes.c_int)),
+    "cipher_stat": (ctypes.c_int64, (_CTX, ctypes.c_int)),
+    "cipher_stats_reset": (None, (_CTX,)),
+    "cipher_public_export": (ctypes.c_int, (_CTX, ctypes.c_char_p, ctypes.c_char_p, ctypes.c_size_t)),
+    "cipher_secret_export": (ctypes.c_int, (_CTX, ctypes.c_char_p, ctypes.c_char_p, ctypes.c_size_t)),
+}
+
+
+def library_path() -> Path:
+    return lib_dir() / "libcipher.so"
+
+
+@cache
+def _lib() -> ctypes.CDLL:
+    path = library_path()
+    if not path.exists():
+        raise CipherError(
+            Code.BACKEND, f"{path} not found: build the cipher library with scripts/build.sh", "load"
+        )
+    lib = ctypes.CDLL(str(path))
+    for name, (restype, argtypes) in _SIGNATURES.items():
+        fn = getattr(lib, name)
+        fn.restype = restype
+        fn.argtypes = argtypes
+    return lib
+
+
+def strerror(code: int) -> str:
+    return (_lib().cipher_strerror(code) or b"").decode()
+
+
+@dataclass(frozen=True)
+class Stats:
+    """Per-context statistics, one field per CIPHER_STAT_* in the order of cipher.h."""
+
+    encryptions: int
+    decryptions: int
+    additions: int
+    multiplications: int
+    int_multiplications: int
+    exact: int
+    plaintext_overflows: int
+    noise_overflows: int
+    max_plaintext_bits: int
+    max_noise_bits: int
+
+    @property
+    def overflows(self) -> int:
+        return self.plaintext_overflows + self.noise_overflows
+
+
+_STAT_FIELDS = tuple(Stats.__dataclass_fields__)
+
+
+def _ptr(a: np.ndarray) -> Any:
+    return a.ctypes.data_as(_I32P)
+
+
+class Context:
+    """One cipher context: a backend (name or path to a backend library), its keys, its noise
+    stream and its statistics. Use as a context manager, or call `close()`.
+
+    `seed` makes keys and noise reproducible (OS entropy when None); `diagnose` turns on the
+    test-bed mode in which every decryption is classified; `expose_key` allows
+    `secret_export` and is for tests only."""
+
+    def __init__(
+        self,
+        backend: str | Path,
+        *,
+        lambda_: int = 256,
+        rho: int = 1,
+        rho_prime: int = 36,
+        resolution: float = 0.005,
+        seed: int | None = None,
+        diagnose: bool = True,
+        expose_key: bool = False,
+    ) -> None:
+        self._lock = threading.Lock()
+        self._handle: int | None = None
+        if seed is not None and not 0 <= seed < 1 << 64:
+            raise CipherError(Code.PARAM, f"seed must be in [0, 2^64), got {seed}", "Context")
+        for name, value in (("lambda", lambda_), ("rho", rho), ("rho_prime", rho_prime)):
+            if not -(1 << 31) <= value < 1 << 31:
+                raise CipherError(Code.PARAM, f"{name} must fit a C int, got {value}", "Context")
+        params = _Params(
+            lambda_,
+            rho,
+            rho_prime,
+            float(resolution),
+            int(seed is not None),
+            seed or 0,
+            (_DIAGNOSE if diagnose else 0) | (_EXPOSE_KEY if expose_key else 0),
+        )
+        handle = _CTX()
+        err = ctypes.create_string_buffer(ERROR_BYTES)
+        rc = _lib().cipher_create(ctypes.byref(handle), str(backend).encode(), params, err, ERROR_BYTES)
+        if rc < 0:
+            raise CipherError(rc, err.value.decode() or strerror(rc), "cipher_create")
+        self._handle = handle.value
+        self.diagnose = diagnose
+        self.value_limbs: int = _lib().cipher_value_limbs(self._handle)
+        self.ct_limbs: int = _lib().cipher_ct_limbs(self._handle)
+        self.scheme: str = _lib().cipher_scheme_name(self._handle).decode()
+        self.scheme_tag: int = _lib().cipher_scheme_tag(self._handle)
+        self.capabilities = Capability(_lib().cipher_capabilities(self._handle))
+
+    # ---- lifecycle ----------------------------------------------------------
+    def close(self) -> None:
+        with self._lock:
+            if self._handle is not None:
+                _lib().cipher_free(self._handle)
+                self._handle = None
+
+    def __enter__(self) -> Context:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        if getattr(self, "_handle", None) is not None:
+            self.close()
+
+    def _call(self, name: str, *args: Any) -> int:
+        """Call a library function on this context under its lock (a context must not be used
+        by two threads at once) and turn a negative return into CipherError."""
+        with self._lock:
+            if self._handle is None:
+                raise CipherError(Code.STATE, "the context is closed", name)
+            rc = getattr(_lib(), name)(self._handle, *args)
+            if rc < 0:
+                msg = (_lib().cipher_last_error(self._handle) or b"").decode()
+                raise CipherError(rc, msg or strerror(rc), name)
+            return rc
+
+    def restart(self, resolution: float) -> None:
+        """Same key, fresh noise stream and statistics, new encoder resolution."""
+        self._call("cipher_restart", float(resolution))
+
+    # ---- queries ------------------------------------------------------------
+    @property
+    def resolution(self) -> float:
+        with self._lock:
+            return float(_lib().cipher_resolution(self._handle))
+
+    def key_bits(self, which: str) -> int:
+        """Bits of a key value by name: dyer "p" "kappa" "q" "N"; paillier "N" "N2"; "modulus"."""
+        with self._lock:
+            bits = int(_lib().cipher_key_bits(self._handle, which.encode()))
+        if bits < 0:
+            raise CipherError(
+                bits, f"scheme {self.scheme} has no key value named {which!r}", "cipher_key_bits"
+            )
+        return bits
+
+    def stats(self) -> Stats:
+        with self._lock:
+            values = [int(_lib().cipher_stat(self._handle, i)) for i in range(len(_STAT_FIELDS))]
+        return Stats(*values)
+
+    def reset_stats(self) -> None:
+        with self._lock:
+            _lib().cipher_stats_reset(self._handle)
+
+    def _export(self, fn: str, which: str) -> int:
+        buf = ctypes.create_string_buffer(self.key_bits("modulus") // 3 + 3)
+        self._call(fn, which.encode(), buf, len(buf))
+        return int(buf.value.decode())
+
+    def public_export(self, which: str) -> int:
+        """A public value ("N", paillier also "N2")."""
+        return self._export("cipher_public_export", which)
+
+    def secret_export(self, which: str) -> int:
+        """A secret key value; the library refuses (CIPHER_E_STATE) unless expose_key=True.
+        For tests of the key generator only: never log or store the result."""
+        return self._export("cipher_secret_export", which)
+
+    # ---- encryption ---------------------------------------------------------
+    def _new(self) -> np.ndarray:
+        return np.zeros(self.ct_limbs, dtype=np.int32)
+
+    def encrypt(self, x: float, scale: int = 1) -> Ciphertext:
+        """Encode x as m = round(x / resolution^scale) and encrypt it."""
+        out = self._new()
+        self._call("cipher_encrypt", float(x), scale, _ptr(out), out.size)
+        return Ciphertext(self, out)
+
+    def encrypt_integer(self, m: int, scale: int = 0) -> Ciphertext:
+        """Encrypt the exact integer m; the ciphertext then stands for m * resolution^scale."""
+        out = self._new()
+        self._call("cipher_encrypt_integer", str(int(m)).encode(), scale, _ptr(out), out.size)
+        return Ciphertext(self, out)
+
+    def ciphertext(self, limbs: Sequence[int] | np.ndarray) -> Ciphertext:
+        """Wrap limbs received from elsewhere (an FMU output, a file). Not checked here: the
+        library checks header, length and range on every use."""
+        return Ciphertext(self, np.array(limbs, dtype=np.int32))
+
+
+class Ciphertext:
+    """An immutable limb array of one context. Arithmetic returns new ciphertexts."""
+
+    __slots__ = ("_ct", "context")
+
+    def __init__(self, context: Context, limbs: np.ndarray) -> None:
+        self.context = context
+        self._ct = limbs
+        self._ct.setflags(write=False)
+
+    @property
+    def limbs(self) -> np.ndarray:
+        return self._ct.copy()
+
+    @property
+    def scale(self) -> int:
+        return int(self._ct[1])
+
+    def _n(self) -> int:
+        return int(self._ct.size)
+
+    def _binary(self, fn: str, other: Ciphertext) -> Ciphertext:
+        if not isinstance(other, Ciphertext):
+            raise TypeError(f"{fn}: expected a Ciphertext, got {type(other).__name__}")
+        if other.context is not self.context:
+            raise CipherError(Code.HEADER, "the operands are ciphertexts of two different contexts", fn)
+        n = min(self._n(), other._n())
+        out = np.zeros(max(n, 0), dtype=np.int32)
+        self.context._call(fn, _ptr(self._ct), _ptr(other._ct), _ptr(out), n)
+        return Ciphertext(self.context, out)
+
+    def __add__(self, other: Ciphertext) -> Ciphertext:
+        return self._binary("cipher_add", other)
+
+    def __sub__(self, other: Ciphertext) -> Ciphertext:
+        return self._binary("cipher_sub", other)
+
+    def __mul__(self, other: Ciphertext | int) -> Ciphertext:
+        if isinstance(other, Ciphertext):
+            return self._binary("cipher_mul", other)
+        if isinstance(other, (int, np.integer)) and not isinstance(other, bool):
+            return self.mul_int(int(other))
+        return NotImplemented
+
+    def __rmul__(self, other: int) -> Ciphertext:
+        return self.__mul__(other)
+
+    def __neg__(self) -> Ciphertext:
+        return self.mul_int(-1)
+
+    def mul_int(self, v: int) -> Ciphertext:
+        """Multiply by a plaintext integer (int64); the scale is unchanged."""
+        if not _INT64[0] <= v <= _INT64[1]:
+            raise CipherError(Code.PARAM, f"integer factor {v} does not fit int64", "cipher_mul_int")
+        out = np.zeros(self._n(), dtype=np.int32)
+        self.context._call("cipher_mul_int", _ptr(self._ct), v, _ptr(out), out.size)
+        return Ciphertext(self.context, out)
+
+    def decrypt_verdict(self) -> tuple[float, Verdict]:
+        """m * resolution^scale, and the verdict (UNKNOWN when diagnosis is off)."""
+        x = ctypes.c_double()
+        verdict = ctypes.c_int()
+        self.context._call(
+            "cipher_decrypt", _ptr(self._ct), self._n(), ctypes.byref(x), ctypes.byref(verdict)
+        )
+        return x.value, Verdict(verdict.value)
+
+    def decrypt(self) -> float:
+        return self.decrypt_verdict()[0]
+
+    def decrypt_integer(self) -> tuple[int, Verdict]:
+        """The exact decrypted integer m and the verdict."""
+        buf = ctypes.create_string_buffer(self.context.key_bits("modulus") // 3 + 3)
+        verdict = ctypes.c_int()
+        self.context._call(
+            "cipher_decrypt_integer", _ptr(self._ct), self._n(), buf, len(buf), None, ctypes.byref(verdict)
+        )
+        return int(buf.value.decode()), Verdict(verdict.value)
+
+    def __repr__(self) -> str:
+        return f"<Ciphertext {self.context.scheme} scale={self.scale} limbs={self._n()}>"
