@@ -1,0 +1,157 @@
+"""FmuCache: one extraction per FMU file per process, and (when asked) live instances kept
+between runs and reused through fmi2Reset, as sweeps do.
+
+Each instance gets its own FMI callbacks whose componentEnvironment is a key into a table of
+log buffers, so the FMU's own log lines can be shown when it fails. (FMPy's native logger
+proxy keeps one process-wide Python logger; routing by componentEnvironment keeps instances
+apart.)
+"""
+
+from __future__ import annotations
+
+import itertools
+import shutil
+import tempfile
+from collections import deque
+from ctypes import byref, c_void_p
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from fmpy import extract
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+from fmpy.model_description import ModelDescription
+
+from orchestrator.graph import describe_fmu
+
+STATUS_NAMES = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
+_LOG_LINES = 200  # per instance: the newest lines are the ones that explain a failure
+
+_sinks: dict[int, deque[str]] = {}
+_keys = itertools.count(1)
+
+
+def _log(env: Any, instance: bytes, status: int, category: bytes, message: bytes) -> None:
+    sink = _sinks.get(int(env or 0))
+    if sink is not None:
+        label = STATUS_NAMES[status] if 0 <= status < len(STATUS_NAMES) else str(status)
+        cat = (category or b"").decode("utf-8", "replace")
+        sink.append(f"[{label}] {cat}: {(message or b'').decode('utf-8', 'replace')}")
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_log)
+
+
+def _callbacks(key: int) -> fmi2CallbackFunctions:
+    from fmpy import calloc, free
+    from fmpy.logging import addLoggerProxy
+
+    cb = fmi2CallbackFunctions()
+    cb.logger = _LOGGER
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    cb.componentEnvironment = c_void_p(key)
+    addLoggerProxy(byref(cb))
+    return cb
+
+
+@dataclass
+class Unpacked:
+    path: Path
+    md: ModelDescription
+    unzipdir: Path
+
+
+@dataclass
+class Instance:
+    """A live FMU instance with its log buffer."""
+
+    fmu: FMU2Slave
+    unpacked: Unpacked
+    name: str
+    key: int
+    log: deque[str] = field(default_factory=lambda: deque(maxlen=_LOG_LINES))
+    callbacks: fmi2CallbackFunctions | None = None  # kept alive as long as the instance
+
+    def free(self) -> None:
+        _sinks.pop(self.key, None)
+        self.fmu.freeInstance()
+
+
+class FmuCache:
+    def __init__(self, reuse_instances: bool = False) -> None:
+        self.reuse_instances = reuse_instances
+        self._tmp = Path(tempfile.mkdtemp(prefix="encdyn-fmus-"))
+        self._unpacked: dict[Path, Unpacked] = {}
+        self._pool: dict[tuple[Path, str], list[Instance]] = {}
+        self.extractions = 0  # how many archives this cache unpacked (tests check "once")
+
+    def __enter__(self) -> FmuCache:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def unpacked(self, path: Path) -> Unpacked:
+        path = Path(path).resolve()
+        got = self._unpacked.get(path)
+        if got is None:
+            md = describe_fmu(path)
+            target = self._tmp / f"{len(self._unpacked)}-{path.stem}"
+            extract(str(path), str(target))
+            self.extractions += 1
+            got = self._unpacked[path] = Unpacked(path, md, target)
+        return got
+
+    def acquire(self, path: Path, name: str) -> tuple[Instance, bool]:
+        """An instantiated FMU: a pooled one after fmi2Reset (second value True) or a new one."""
+        pool = self._pool.get((Path(path).resolve(), name))
+        if pool:
+            inst = pool.pop()
+            inst.log.clear()
+            return inst, True
+        u = self.unpacked(path)
+        key = next(_keys)
+        log: deque[str] = deque(maxlen=_LOG_LINES)
+        _sinks[key] = log
+        try:
+            fmu = FMU2Slave(guid=u.md.guid, unzipDirectory=str(u.unzipdir),
+                            modelIdentifier=u.md.coSimulation.modelIdentifier, instanceName=name)
+        except BaseException:
+            _sinks.pop(key, None)
+            raise
+        inst = Instance(fmu=fmu, unpacked=u, name=name, key=key, log=log, callbacks=_callbacks(key))
+        try:
+            fmu.instantiate(callbacks=inst.callbacks)
+        except BaseException:
+            _sinks.pop(key, None)
+            fmu.freeLibrary()
+            raise
+        return inst, False
+
+    def release(self, inst: Instance, healthy: bool) -> None:
+        """Give an instance back: pooled after fmi2Reset when reuse is on and the run went well,
+        freed otherwise (an instance that saw an error is never reused)."""
+        if self.reuse_instances and healthy:
+            try:
+                inst.fmu.reset()
+            except Exception:
+                inst.free()
+                return
+            self._pool.setdefault((inst.unpacked.path, inst.name), []).append(inst)
+            return
+        inst.free()
+
+    def close(self) -> None:
+        for pool in self._pool.values():
+            for inst in pool:
+                inst.free()
+        self._pool.clear()
+        self._unpacked.clear()
+        shutil.rmtree(self._tmp, ignore_errors=True)

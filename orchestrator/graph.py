@@ -1,0 +1,464 @@
+"""System graphs: load an SSP-like JSON graph and validate all of it before anything runs.
+
+Every problem is a UserError whose message names the file, the JSON path (`$.connections[2].to`)
+and what was expected. The format is documented in docs/graph.md; the JSON Schema ships in
+orchestrator/schemas/graph.schema.json.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import zipfile
+from dataclasses import dataclass, field
+from functools import cache
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+from fmpy import read_model_description
+from fmpy.model_description import ModelDescription, ModelVariable
+
+from orchestrator.errors import UserError
+
+ALGORITHMS = ("jacobi", "gauss-seidel")
+
+
+@dataclass(frozen=True)
+class VarRef:
+    comp: str
+    var: str
+
+    def __str__(self) -> str:
+        return f"{self.comp}.{self.var}"
+
+    @staticmethod
+    def parse(text: str) -> VarRef:
+        comp, _, var = text.partition(".")
+        return VarRef(comp, var)
+
+
+@dataclass(frozen=True)
+class Connection:
+    src: VarRef
+    dst: VarRef
+
+
+@dataclass
+class Component:
+    name: str
+    fmu: Path
+    md: ModelDescription
+    parameters: dict[str, Any]  # values set on the FMU (graph values and overrides), typed
+
+    def variable(self, name: str) -> ModelVariable:
+        return variables_of(self.md)[name]
+
+    def resolved_parameters(self) -> dict[str, Any]:
+        """Every parameter of the FMU with the value this run uses (defaults filled in)."""
+        out = {}
+        for v in self.md.modelVariables:
+            if v.causality == "parameter":
+                out[v.name] = self.parameters.get(v.name, start_value(v))
+        return out
+
+
+@dataclass
+class Graph:
+    source: Path | None
+    base_dir: Path
+    components: dict[str, Component]
+    connections: list[Connection]
+    start: float
+    stop: float
+    step: float
+    algorithm: str
+    order: list[str]  # Gauss-Seidel step order (also the initialization order), resolved
+    record: list[VarRef]
+    reference: dict[str, Any] | None
+    criteria: dict[str, float]
+    data: dict[str, Any] = field(repr=False)  # the JSON with overrides and algorithm applied
+
+    @property
+    def name(self) -> str:
+        return str(self.source) if self.source else "<graph>"
+
+    def n_steps(self) -> int:
+        return round((self.stop - self.start) / self.step)
+
+    def times(self) -> list[float]:
+        return [self.start + k * self.step for k in range(self.n_steps() + 1)]
+
+
+def schema() -> dict[str, Any]:
+    return json.loads(resources.files("orchestrator").joinpath("schemas/graph.schema.json").read_text())
+
+
+def variables_of(md: ModelDescription) -> dict[str, ModelVariable]:
+    return {v.name: v for v in md.modelVariables}
+
+
+def start_value(v: ModelVariable) -> Any:
+    """The model description's start value of a variable, typed, or None."""
+    if v.start is None:
+        return None
+    if v.type == "Real":
+        return float(v.start)
+    if v.type in ("Integer", "Enumeration"):
+        return int(v.start)
+    if v.type == "Boolean":
+        return v.start in ("true", "1")
+    return v.start
+
+
+@cache
+def _describe_cached(path: str, mtime_ns: int, size: int) -> ModelDescription:
+    del mtime_ns, size  # part of the cache key only: a rebuilt FMU is read again
+    return read_model_description(path)
+
+
+def describe_fmu(path: Path, where: str = "") -> ModelDescription:
+    """The model description of an FMI 2.0 Co-Simulation FMU, or a UserError saying why not."""
+    prefix = f"{where}: " if where else ""
+    if not path.is_file():
+        raise UserError(f"{prefix}FMU file '{path}' does not exist (expected a path to an .fmu file)")
+    if not zipfile.is_zipfile(path):
+        raise UserError(f"{prefix}'{path}' is not an FMU (expected a zip archive with modelDescription.xml)")
+    st = path.stat()
+    try:
+        md = _describe_cached(str(path.resolve()), st.st_mtime_ns, st.st_size)
+    except Exception as exc:
+        raise UserError(f"{prefix}cannot read the model description of '{path}': {exc}") from exc
+    if md.fmiVersion != "2.0":
+        raise UserError(f"{prefix}'{path}' is an FMI {md.fmiVersion} FMU (expected FMI 2.0 Co-Simulation)")
+    if md.coSimulation is None:
+        raise UserError(f"{prefix}'{path}' does not support Co-Simulation (expected FMI 2.0 Co-Simulation)")
+    return md
+
+
+def feedthrough(md: ModelDescription) -> dict[str, set[str]]:
+    """For each output, the inputs it depends on directly (FMI 2.0: no dependency list means all)."""
+    inputs = {v.name for v in md.modelVariables if v.causality == "input"}
+    out = {}
+    for u in md.outputs:
+        if u.dependencies is None:
+            out[u.variable.name] = set(inputs)
+        else:
+            out[u.variable.name] = {d.name for d in u.dependencies if d.name in inputs}
+    return out
+
+
+def convert_value(v: ModelVariable, value: Any, where: str) -> Any:
+    """Check (and for strings from the command line, parse) a value for variable v."""
+    kind = v.type
+    if isinstance(value, str) and kind != "String":
+        value = _parse_text(kind, value, where, v.name)
+    ok = {
+        "Real": isinstance(value, int | float) and not isinstance(value, bool),
+        "Integer": isinstance(value, int) and not isinstance(value, bool),
+        "Enumeration": isinstance(value, int) and not isinstance(value, bool),
+        "Boolean": isinstance(value, bool),
+        "String": isinstance(value, str),
+    }.get(kind, False)
+    if not ok:
+        raise UserError(f"{where}: {v.name} is a {kind} parameter, got {json.dumps(value)}")
+    if kind == "Real":
+        value = float(value)
+        if not math.isfinite(value):
+            raise UserError(f"{where}: {v.name} must be a finite number, got {value}")
+    return value
+
+
+def _parse_text(kind: str, text: str, where: str, name: str) -> Any:
+    try:
+        if kind == "Real":
+            return float(text)
+        if kind in ("Integer", "Enumeration"):
+            return int(text)
+    except ValueError:
+        raise UserError(f"{where}: {name} is a {kind} parameter, got '{text}'") from None
+    if kind == "Boolean":
+        lowered = text.lower()
+        if lowered in ("true", "1"):
+            return True
+        if lowered in ("false", "0"):
+            return False
+        raise UserError(f"{where}: {name} is a Boolean parameter (true/false), got '{text}'")
+    return text
+
+
+def _jsonpath(parts: Any) -> str:
+    out = "$"
+    for p in parts:
+        out += f"[{p}]" if isinstance(p, int) else f".{p}"
+    return out
+
+
+def _schema_message(err: jsonschema.ValidationError) -> str:
+    path = _jsonpath(err.absolute_path)
+    v = err.validator
+    if v == "required":
+        missing = err.message.split("'")[1]
+        return f"{path}: missing field '{missing}'"
+    if v == "additionalProperties":
+        allowed = sorted(err.schema.get("properties", {}))
+        unknown = sorted(set(err.instance) - set(allowed))
+        return f"{path}: unknown field '{unknown[0]}' (expected one of: {', '.join(allowed)})"
+    if v == "type":
+        return f"{path}: expected {err.validator_value}, got {json.dumps(err.instance)}"
+    if v == "enum":
+        allowed = ", ".join(map(str, err.validator_value))
+        return f"{path}: expected one of {allowed}, got {json.dumps(err.instance)}"
+    if v == "exclusiveMinimum":
+        return f"{path}: expected a number > {err.validator_value}, got {json.dumps(err.instance)}"
+    if v == "pattern":
+        return f"{path}: expected 'component.variable', got {json.dumps(err.instance)}"
+    return f"{path}: {err.message}"
+
+
+def _first_schema_error(data: dict[str, Any]) -> str | None:
+    validator = jsonschema.Draft202012Validator(schema())
+    errors = sorted(validator.iter_errors(data), key=lambda e: list(map(str, e.absolute_path)))
+    if not errors:
+        return None
+    err = errors[0]
+    if err.validator == "oneOf" and err.context:
+        # A reference is either a model or a graph: report against the branch the user meant.
+        branch = 1 if isinstance(err.instance, dict) and "graph" in err.instance else 0
+        sub = [e for e in err.context if e.schema_path[0] == branch]
+        if sub:
+            return _schema_message(sub[0])
+    return _schema_message(err)
+
+
+def read_json(path: Path) -> dict[str, Any]:
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise UserError(f"cannot read graph '{path}': {exc.strerror}") from exc
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise UserError(f"{path}: line {exc.lineno} column {exc.colno}: invalid JSON: {exc.msg}") from exc
+    if not isinstance(data, dict):
+        raise UserError(f"{path}: $: expected a JSON object")
+    return data
+
+
+def load_graph(
+    graph: Path | str | dict[str, Any],
+    overrides: dict[str, Any] | None = None,
+    algorithm: str | None = None,
+    base_dir: Path | None = None,
+) -> Graph:
+    """Load and fully validate a graph (a file, or a dict with FMU paths relative to base_dir)."""
+    if isinstance(graph, dict):
+        source, data = None, copy.deepcopy(graph)
+        base = Path(base_dir) if base_dir else Path.cwd()
+    else:
+        source = Path(graph)
+        data = read_json(source)
+        base = source.resolve().parent
+    return _Loader(source, base, data).load(overrides or {}, algorithm)
+
+
+class _Loader:
+    def __init__(self, source: Path | None, base: Path, data: dict[str, Any]) -> None:
+        self.source, self.base, self.data = source, base, data
+        self.name = str(source) if source else "<graph>"
+
+    def fail(self, path: str, what: str) -> UserError:
+        return UserError(f"{self.name}: {path}: {what}")
+
+    def load(self, overrides: dict[str, Any], algorithm: str | None) -> Graph:
+        msg = _first_schema_error(self.data)
+        if msg:
+            raise UserError(f"{self.name}: {msg}")
+        if algorithm is not None:
+            if algorithm not in ALGORITHMS:
+                raise UserError(f"--algorithm: expected one of {', '.join(ALGORITHMS)}, got '{algorithm}'")
+            self.data["experiment"]["algorithm"] = algorithm
+        comps = self._components()
+        self._apply_overrides(comps, overrides)
+        conns = self._connections(comps)
+        exp = self.data["experiment"]
+        start, stop, step = float(exp.get("start", 0.0)), float(exp["stop"]), float(exp["step"])
+        if stop <= start:
+            raise self.fail("$.experiment.stop", f"expected a stop time > start ({start}), got {stop}")
+        n = (stop - start) / step
+        if abs(n - round(n)) > 1e-9 * max(1.0, n):
+            raise self.fail("$.experiment.step", f"expected a step that divides stop - start, got {step}")
+        algo = exp.get("algorithm", "jacobi")
+        order = self._order(comps, conns, algo)
+        record = self._varrefs(comps, self.data["record"], "$.record")
+        reference = self._reference(comps, record)
+        return Graph(
+            source=self.source, base_dir=self.base, components=comps, connections=conns,
+            start=start, stop=stop, step=step, algorithm=algo, order=order, record=record,
+            reference=reference, criteria=dict(self.data["criteria"]), data=self.data,
+        )
+
+    def _components(self) -> dict[str, Component]:
+        comps = {}
+        for name, spec in self.data["components"].items():
+            where = f"{self.name}: $.components.{name}.fmu"
+            path = (self.base / spec["fmu"]).resolve()
+            md = describe_fmu(path, where)
+            comp = Component(name=name, fmu=path, md=md, parameters={})
+            for pname, value in spec.get("parameters", {}).items():
+                ppath = f"$.components.{name}.parameters.{pname}"
+                comp.parameters[pname] = self._parameter_value(comp, pname, value, ppath)
+            comps[name] = comp
+        return comps
+
+    def _parameter_value(self, comp: Component, pname: str, value: Any, where: str) -> Any:
+        variables = variables_of(comp.md)
+        v = variables.get(pname)
+        if v is None:
+            params = sorted(n for n, x in variables.items() if x.causality == "parameter")
+            raise self.fail(where, f"'{pname}' is not a variable of {comp.md.modelName} "
+                            f"(its parameters: {', '.join(params) or 'none'})")
+        if v.causality != "parameter":
+            raise self.fail(where, f"'{pname}' of {comp.md.modelName} is {article(v.causality)} "
+                            "(expected a parameter)")
+        return convert_value(v, value, f"{self.name}: {where}")
+
+    def _apply_overrides(self, comps: dict[str, Component], overrides: dict[str, Any]) -> None:
+        for key, value in overrides.items():
+            ref = VarRef.parse(key)
+            where = f"--set {key}"
+            if ref.comp not in comps or not ref.var:
+                raise UserError(f"{where}: no component '{ref.comp}' in {self.name} "
+                                f"(components: {', '.join(comps)}; expected COMP.PARAM=VALUE)")
+            comp = comps[ref.comp]
+            v = variables_of(comp.md).get(ref.var)
+            if v is None or v.causality != "parameter":
+                what = "not a variable" if v is None else f"{article(v.causality)}"
+                raise UserError(f"{where}: '{ref.var}' of component '{ref.comp}' is {what} "
+                                "(expected a parameter)")
+            comp.parameters[ref.var] = convert_value(v, value, where)
+            self.data["components"][ref.comp].setdefault("parameters", {})[ref.var] = comp.parameters[ref.var]
+
+    def _varref(self, comps: dict[str, Component], text: str, where: str) -> tuple[VarRef, ModelVariable]:
+        ref = VarRef.parse(text)
+        comp = comps.get(ref.comp)
+        if comp is None:
+            raise self.fail(where, f"unknown component '{ref.comp}' (components: {', '.join(comps)})")
+        v = variables_of(comp.md).get(ref.var)
+        if v is None:
+            raise self.fail(where, f"unknown variable '{ref.var}' of component '{ref.comp}' "
+                            f"({comp.md.modelName} has: {', '.join(variables_of(comp.md))})")
+        return ref, v
+
+    def _varrefs(self, comps: dict[str, Component], texts: list[str], where: str) -> list[VarRef]:
+        return [self._varref(comps, t, f"{where}[{i}]")[0] for i, t in enumerate(texts)]
+
+    def _connections(self, comps: dict[str, Component]) -> list[Connection]:
+        conns, fed = [], {}
+        for i, c in enumerate(self.data.get("connections", [])):
+            where = f"$.connections[{i}]"
+            src, sv = self._varref(comps, c["from"], where + ".from")
+            dst, dv = self._varref(comps, c["to"], where + ".to")
+            if sv.causality != "output":
+                raise self.fail(where + ".from", f"'{src}' is {article(sv.causality)} (expected an output)")
+            if dv.causality != "input":
+                raise self.fail(where + ".to", f"'{dst}' is {article(dv.causality)} (expected an input)")
+            if sv.type != dv.type:
+                raise self.fail(where, f"'{src}' is {sv.type} but '{dst}' is {dv.type} "
+                                "(expected the same type on both ends)")
+            if dst in fed:
+                raise self.fail(where + ".to", f"input '{dst}' is already fed by $.connections[{fed[dst]}] "
+                                "(expected at most one connection into each input)")
+            fed[dst] = i
+            conns.append(Connection(src, dst))
+        return conns
+
+    def _order(self, comps: dict[str, Component], conns: list[Connection], algo: str) -> list[str]:
+        given = self.data["experiment"].get("order")
+        if given is not None:
+            if sorted(given) != sorted(comps):
+                raise self.fail("$.experiment.order", f"expected each component exactly once "
+                                f"({', '.join(comps)}), got {', '.join(given)}")
+            order = list(given)
+        else:
+            order = dependency_order(list(comps), conns)
+        if algo == "gauss-seidel":
+            cycle = feedthrough_cycle(comps, conns)
+            if cycle:
+                raise self.fail("$.experiment.algorithm", "Gauss-Seidel cannot order a direct-feedthrough "
+                                f"cycle (an algebraic loop): {' -> '.join(cycle)}")
+        return order
+
+    def _reference(self, comps: dict[str, Component], record: list[VarRef]) -> dict[str, Any] | None:
+        ref = self.data.get("reference")
+        if ref is None:
+            return None
+        ref = copy.deepcopy(ref)
+        for key in ref.get("map", {}):
+            self._varref(comps, key, f"$.reference.map.{key}")
+            if VarRef.parse(key) not in record:
+                raise self.fail(f"$.reference.map.{key}", f"'{key}' is compared but not recorded "
+                                "(expected it in $.record)")
+        if "graph" in ref:
+            path = (self.base / ref["graph"]).resolve()
+            if not path.is_file():
+                raise self.fail("$.reference.graph", f"reference graph '{path}' does not exist")
+            if self.source is not None and path == self.source.resolve():
+                raise self.fail("$.reference.graph", "a graph cannot be its own reference")
+            ref["graph"] = path
+        for role, comp in ref.get("components", {}).items():
+            if comp not in comps:
+                raise self.fail(f"$.reference.components.{role}", f"unknown component '{comp}'")
+        return ref
+
+
+def article(causality: str | None) -> str:
+    word = causality or "variable"
+    return f"an {word}" if word[0] in "aeiou" else f"a {word}"
+
+
+def dependency_order(names: list[str], conns: list[Connection]) -> list[str]:
+    """Producers before consumers; a cycle is broken at the first remaining component in
+    declaration order (every component of a cycle without feedthrough may go first)."""
+    preds = {n: {c.src.comp for c in conns if c.dst.comp == n and c.src.comp != n} for n in names}
+    order: list[str] = []
+    while len(order) < len(names):
+        ready = [n for n in names if n not in order and preds[n] <= set(order)]
+        order.append(ready[0] if ready else next(n for n in names if n not in order))
+    return order
+
+
+def feedthrough_cycle(comps: dict[str, Component], conns: list[Connection]) -> list[str] | None:
+    """A cycle of variables through connections and direct feedthrough, named, or None."""
+    edges: dict[str, set[str]] = {}
+    for c in conns:
+        edges.setdefault(str(c.src), set()).add(str(c.dst))
+    for name, comp in comps.items():
+        for out, ins in feedthrough(comp.md).items():
+            for i in ins:
+                edges.setdefault(f"{name}.{i}", set()).add(f"{name}.{out}")
+    state: dict[str, int] = {}
+    stack: list[str] = []
+
+    def visit(node: str) -> list[str] | None:
+        state[node] = 1
+        stack.append(node)
+        for nxt in sorted(edges.get(node, ())):
+            if state.get(nxt) == 1:
+                return [*stack[stack.index(nxt):], nxt]
+            if nxt not in state:
+                found = visit(nxt)
+                if found:
+                    return found
+        stack.pop()
+        state[node] = 2
+        return None
+
+    for node in sorted(edges):
+        if node not in state:
+            found = visit(node)
+            if found:
+                return found
+    return None

@@ -1,0 +1,279 @@
+"""The fixed-step co-simulation master, on FMPy.
+
+Initialization: instantiate, set parameters, set up the experiment, enter initialization mode;
+then, in dependency order, set each component's inputs from its producers' current outputs,
+exit its initialization mode and read its outputs, so initial outputs propagate.
+
+A macro step from t to t+h:
+  Jacobi        set every component's inputs from the outputs at t, step all, read all: each
+                connection delays its value by exactly one communication step.
+  Gauss-Seidel  in order, set one component's inputs from the freshest outputs (already at
+                t+h for components earlier in the order), step it, read it.
+The values of the FMU calls travel in preallocated ctypes arrays and the raw FMI functions are
+called directly, so the master adds little to each doStep (benchmarks/bench_master.py).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from ctypes import Array, c_char_p, c_double, c_int, c_uint
+from dataclasses import dataclass, field
+from typing import Any
+
+from orchestrator.fmucache import STATUS_NAMES, FmuCache, Instance
+from orchestrator.graph import Component, Graph, VarRef, dependency_order, variables_of
+
+TYPES = ("Real", "Integer", "Boolean")
+_CTYPE = {"Real": c_double, "Integer": c_int, "Boolean": c_int}
+_OK_UP_TO = 1  # fmi2Warning: the step went through
+
+
+class FmuError(Exception):
+    """An FMU returned Discard, Error or Fatal (or could not be loaded): the run stops."""
+
+    def __init__(self, component: str, model: str, function: str, t: float, status: int | str,
+                 log: list[str]) -> None:
+        self.component, self.function, self.time, self.log = component, function, t, log
+        self.status = STATUS_NAMES[status] if isinstance(status, int) and 0 <= status < 6 else str(status)
+        text = f"component '{component}' ({model}): {function} returned {self.status} at t={t:g}"
+        if log:
+            text += "\nFMU log:\n" + "\n".join(f"  {line}" for line in log)
+        super().__init__(text)
+
+
+@dataclass
+class Trace:
+    """What a run produced: recorded values at every communication point reached, timings,
+    final values of the requested variables, and the error that stopped the run, if any."""
+
+    columns: list[str]
+    times: list[float] = field(default_factory=list)
+    rows: list[tuple[float, ...]] = field(default_factory=list)
+    macro_ns: list[int] = field(default_factory=list)
+    component_ns: dict[str, list[int]] = field(default_factory=dict)
+    final: dict[str, Any] = field(default_factory=dict)
+    error: FmuError | None = None
+
+
+class _Group:
+    """Value references of one type and the array their values travel in."""
+
+    def __init__(self, kind: str, vrs: list[int]) -> None:
+        self.kind, self.n = kind, len(vrs)
+        self.vr = (c_uint * self.n)(*vrs)
+        self.values: Array[Any] = (_CTYPE[kind] * self.n)()
+
+
+class _Slot:
+    """One component in the running master."""
+
+    def __init__(self, comp: Component, inst: Instance) -> None:
+        self.comp, self.inst, self.name = comp, inst, comp.name
+        self.handle = inst.fmu.component
+        fns = inst.fmu._functions
+        self.do_step = fns["fmi2DoStep"]
+        self.get = {k: fns[f"fmi2Get{k}"] for k in TYPES}
+        self.set = {k: fns[f"fmi2Set{k}"] for k in TYPES}
+        self.reads: dict[str, _Group] = {}
+        self.writes: dict[str, _Group] = {}
+        self.links: list[tuple[Array[Any], int, Array[Any], int]] = []  # dst, i, src, j
+        self.step_ns: list[int] = []
+
+    def fail(self, function: str, t: float, status: int | str) -> FmuError:
+        return FmuError(self.name, self.comp.md.modelName, function, t, status, list(self.inst.log))
+
+    def check(self, status: int, function: str, t: float) -> None:
+        if status > _OK_UP_TO:
+            raise self.fail(function, t, status)
+
+    def push(self, t: float) -> None:
+        for dst, i, src, j in self.links:
+            dst[i] = src[j]
+        for g in self.writes.values():
+            self.check(self.set[g.kind](self.handle, g.vr, g.n, g.values), f"fmi2Set{g.kind}", t)
+
+    def pull(self, t: float) -> None:
+        for g in self.reads.values():
+            self.check(self.get[g.kind](self.handle, g.vr, g.n, g.values), f"fmi2Get{g.kind}", t)
+
+    def step(self, t: float, h: float) -> None:
+        t0 = time.perf_counter_ns()
+        status = self.do_step(self.handle, t, h, 1)
+        self.step_ns.append(time.perf_counter_ns() - t0)
+        self.check(status, "fmi2DoStep", t)
+
+    def set_parameters(self, t: float) -> None:
+        variables = variables_of(self.comp.md)
+        for name, value in self.comp.parameters.items():
+            v = variables[name]
+            vr = (c_uint * 1)(v.valueReference)
+            if v.type == "String":
+                kind, arr = "String", (c_char_p * 1)(str(value).encode("utf-8"))
+                fn = self.inst.fmu._functions["fmi2SetString"]
+            else:
+                kind = "Real" if v.type == "Real" else ("Boolean" if v.type == "Boolean" else "Integer")
+                arr = (_CTYPE[kind] * 1)(value)
+                fn = self.set[kind]
+            status = fn(self.handle, vr, 1, arr)
+            if status > _OK_UP_TO:
+                raise FmuError(self.name, self.comp.md.modelName, f"fmi2Set{kind}({name}={value!r})", t,
+                               status, list(self.inst.log))
+
+    def read_now(self, names: list[str], t: float) -> dict[str, Any]:
+        variables = variables_of(self.comp.md)
+        out = {}
+        for name in names:
+            v = variables[name]
+            kind = v.type if v.type in TYPES else "Integer"
+            arr = (_CTYPE[kind] * 1)()
+            status = self.get[kind](self.handle, (c_uint * 1)(v.valueReference), 1, arr)
+            self.check(status, f"fmi2Get{kind}", t)
+            out[name] = bool(arr[0]) if kind == "Boolean" else arr[0]
+        return out
+
+
+def _groups(comp: Component, names: list[str]) -> dict[str, _Group]:
+    variables = variables_of(comp.md)
+    by_kind: dict[str, list[str]] = {}
+    for n in names:
+        by_kind.setdefault(variables[n].type, []).append(n)
+    return {k: _Group(k, [variables[n].valueReference for n in ns]) for k, ns in by_kind.items()}
+
+
+def _index(comp: Component, groups: dict[str, _Group], names: list[str]) -> dict[str, tuple[_Group, int]]:
+    variables = variables_of(comp.md)
+    pos: dict[str, tuple[_Group, int]] = {}
+    counters: dict[str, int] = {}
+    for n in names:
+        k = variables[n].type
+        pos[n] = (groups[k], counters.get(k, 0))
+        counters[k] = counters.get(k, 0) + 1
+    return pos
+
+
+def _wire(graph: Graph, slots: dict[str, _Slot]) -> list[tuple[Array[Any], int, str]]:
+    """Build the read/write groups and links; return where each recorded column is read."""
+    reads = {n: [] for n in slots}
+    writes = {n: [] for n in slots}
+    for c in graph.connections:
+        if c.src.var not in reads[c.src.comp]:
+            reads[c.src.comp].append(c.src.var)
+        writes[c.dst.comp].append(c.dst.var)
+    for r in graph.record:
+        if r.var not in reads[r.comp]:
+            reads[r.comp].append(r.var)
+    read_pos, write_pos = {}, {}
+    for n, s in slots.items():
+        s.reads = _groups(s.comp, reads[n])
+        s.writes = _groups(s.comp, writes[n])
+        read_pos[n] = _index(s.comp, s.reads, reads[n])
+        write_pos[n] = _index(s.comp, s.writes, writes[n])
+    for c in graph.connections:
+        src_g, j = read_pos[c.src.comp][c.src.var]
+        dst_g, i = write_pos[c.dst.comp][c.dst.var]
+        slots[c.dst.comp].links.append((dst_g.values, i, src_g.values, j))
+    cols = []
+    for r in graph.record:
+        g, j = read_pos[r.comp][r.var]
+        cols.append((g.values, j, g.kind))
+    return cols
+
+
+def simulate(
+    graph: Graph,
+    cache: FmuCache,
+    final_vars: list[VarRef] | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> Trace:
+    """Run the graph. An FMU failure does not raise: the trace holds the values up to the last
+    communication point reached and `error` says which component failed, when and why."""
+    trace = Trace(columns=[str(r) for r in graph.record])
+    slots: dict[str, _Slot] = {}
+    healthy = False
+    t = graph.start
+    try:
+        for name, comp in graph.components.items():
+            try:
+                inst, _reused = cache.acquire(comp.fmu, name)
+            except Exception as exc:
+                raise FmuError(name, comp.md.modelName, "fmi2Instantiate", t, "failure", [str(exc)]) from exc
+            slots[name] = _Slot(comp, inst)
+        cols = _wire(graph, slots)
+        _initialize(graph, slots)
+        trace.times.append(t)
+        trace.rows.append(tuple(arr[j] for arr, j, _ in cols))
+        _run_steps(graph, slots, cols, trace, progress)
+        t = graph.stop
+        for r in final_vars or []:
+            trace.final[str(r)] = slots[r.comp].read_now([r.var], t)[r.var]
+        for s in slots.values():
+            s.check(s.inst.fmu._functions["fmi2Terminate"](s.handle), "fmi2Terminate", t)
+        healthy = True
+    except FmuError as exc:
+        trace.error = exc
+        if final_vars:
+            trace.final.update(_salvage(slots, final_vars))
+    finally:
+        for s in slots.values():
+            cache.release(s.inst, healthy)
+        trace.component_ns = {n: s.step_ns for n, s in slots.items()}
+    return trace
+
+
+def _salvage(slots: dict[str, _Slot], final_vars: list[VarRef]) -> dict[str, Any]:
+    """Final diagnostics of the components that are still answering after a failure."""
+    out = {}
+    for r in final_vars:
+        try:
+            out[str(r)] = slots[r.comp].read_now([r.var], float("nan"))[r.var]
+        except (FmuError, KeyError):
+            continue
+    return out
+
+
+def _initialize(graph: Graph, slots: dict[str, _Slot]) -> None:
+    t = graph.start
+    for s in slots.values():
+        s.set_parameters(t)
+        fmu = s.inst.fmu._functions
+        s.check(fmu["fmi2SetupExperiment"](s.handle, 0, 0.0, t, 1, graph.stop), "fmi2SetupExperiment", t)
+        s.check(fmu["fmi2EnterInitializationMode"](s.handle), "fmi2EnterInitializationMode", t)
+    for s in slots.values():
+        s.pull(t)
+    for name in dependency_order(list(graph.components), graph.connections):
+        s = slots[name]
+        s.push(t)
+        exit_init = s.inst.fmu._functions["fmi2ExitInitializationMode"]
+        s.check(exit_init(s.handle), "fmi2ExitInitializationMode", t)
+        s.pull(t)
+
+
+def _run_steps(graph: Graph, slots: dict[str, _Slot], cols: list[tuple[Array[Any], int, str]],
+               trace: Trace, progress: Callable[[int], None] | None) -> None:
+    h, n = graph.step, graph.n_steps()
+    jacobi = graph.algorithm == "jacobi"
+    everyone = list(slots.values())
+    ordered = [slots[name] for name in graph.order]
+    tick = max(1, n // 100)
+    clock = time.perf_counter_ns
+    for k in range(n):
+        t = graph.start + k * h
+        t0 = clock()
+        if jacobi:
+            for s in everyone:
+                s.push(t)
+            for s in everyone:
+                s.step(t, h)
+            for s in everyone:
+                s.pull(t + h)
+        else:
+            for s in ordered:
+                s.push(t)
+                s.step(t, h)
+                s.pull(t + h)
+        trace.rows.append(tuple(arr[j] for arr, j, _ in cols))
+        trace.macro_ns.append(clock() - t0)
+        trace.times.append(graph.start + (k + 1) * h)
+        if progress is not None and (k + 1) % tick == 0:
+            progress(k + 1)
