@@ -36,6 +36,13 @@ class Key:
         u = pow(c, self.lam, self.n2)
         return centred((u - 1) // self.n * pow(self.lam, -1, self.n), self.n)
 
+    def noise_of(self, c: int, m: int) -> int:
+        """Recover r (mod N) of a fresh ciphertext of m: c / g^m = r^N mod N^2, and r^N mod N
+        has the N-th root r = (r^N)^(N^-1 mod phi(N)) mod N because gcd(N, phi(N)) = 1."""
+        r_n = c * pow(1 + (m % self.n) * self.n, -1, self.n2) % self.n2
+        phi = (self.p - 1) * (self.q - 1)
+        return pow(r_n % self.n, pow(self.n, -1, phi), self.n)
+
     def add(self, a: int, b: int) -> int:
         return a * b % self.n2
 
