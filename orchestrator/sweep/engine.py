@@ -1,0 +1,244 @@
+"""The sweep engine: run a spec's points on local worker processes or on a Dask cluster,
+append each finished point to the results table, skip finished points on resume.
+
+Both paths run every point inside a `Worker` subprocess with the spec's timeout, so a crash or
+a hang fails that point (failure "crash" or "timeout", with the reason) and never the sweep.
+"""
+
+from __future__ import annotations
+
+import os
+import select
+import sys
+import threading
+import time
+from collections import deque
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from orchestrator.errors import UserError
+from orchestrator.sweep.grid import Point, expand, overrides
+from orchestrator.sweep.spec import SweepSpec
+from orchestrator.sweep.table import RESULT_COLUMNS, ResultsTable
+from orchestrator.sweep.worker import Worker, WorkerDied
+
+TABLE_NAME = "results.csv"
+
+
+@dataclass
+class SweepOutcome:
+    table: Path
+    total: int
+    skipped: int  # finished before (resume)
+    ran: int
+    passed: int
+    elapsed_s: float
+
+
+def columns(spec: SweepSpec) -> list[str]:
+    params = list(dict.fromkeys([*spec.fixed, *spec.grid,
+                                 *([spec.continuation.param] if spec.continuation else [])]))
+    cols = ["id", "graph", "algorithm"]
+    cols += ["direction"] if spec.continuation else []
+    cols += [*params, "repeat", *(m.name for m in spec.metrics)]
+    cols += [f"end:{v}" for v in dict.fromkeys(spec.continuation.carry.values())] if spec.continuation else []
+    return cols + list(RESULT_COLUMNS)
+
+
+def payload(spec: SweepSpec, point: Point, out_dir: Path, carried: dict[str, object]) -> dict[str, Any]:
+    """What a worker needs to run one point (plain data: it is pickled to the worker)."""
+    return {
+        "id": point.id,
+        "graph": point.graph,
+        "algorithm": point.algorithm,
+        "overrides": {**overrides(point.params), **carried},
+        "criteria": dict(spec.criteria),
+        "stop_time": spec.stop_time,
+        "metrics": [vars(m) for m in spec.metrics],
+        "end_vars": sorted(set(spec.continuation.carry.values())) if spec.continuation else [],
+        "series_path": str(out_dir / "series" / f"{point.id}.csv") if spec.save_series else None,
+    }
+
+
+def _failed(reason: str) -> dict[str, Any]:
+    kind = reason.partition(":")[0]
+    return {"pass": False, "failure": kind if kind in ("crash", "timeout") else "error", "reason": reason}
+
+
+class _Run:
+    """Bookkeeping shared by both schedulers: readiness of chained points, rows, progress."""
+
+    def __init__(self, spec: SweepSpec, out_dir: Path, resume: bool, progress: bool) -> None:
+        self.spec, self.out_dir = spec, out_dir
+        self.table = ResultsTable(out_dir / TABLE_NAME, columns(spec))
+        points = expand(spec)
+        self.done = self.table.open(resume)
+        self.total = len(points)
+        todo = [p for p in points if p.id not in self.done]
+        self.skipped = self.total - len(todo)
+        self.waiting: dict[str, list[Point]] = {}
+        self.ready: deque[Point] = deque()
+        for p in todo:
+            if p.after is None or p.after in self.done:
+                self.ready.append(p)
+            else:
+                self.waiting.setdefault(p.after, []).append(p)
+        self.ran = self.passed = 0
+        self.bar = tqdm(total=len(todo), unit="point", disable=not progress, dynamic_ncols=True,
+                        desc=spec.name, file=sys.stderr)
+
+    def carried(self, p: Point) -> dict[str, object]:
+        if p.after is None:
+            return {}
+        prev = self.done.get(p.after, {})
+        out: dict[str, object] = {}
+        for param, var in p.carry.items():
+            value = prev.get(f"end:{var}", "")
+            if value != "":
+                out[param] = float(value)
+        return out
+
+    def payload(self, p: Point) -> dict[str, Any]:
+        return payload(self.spec, p, self.out_dir, self.carried(p))
+
+    def finish(self, p: Point, result: dict[str, Any]) -> list[Point]:
+        """Record a finished point; return the chained points it makes ready."""
+        graph = os.path.relpath(p.graph, self.spec.path.parent)
+        row = {**result, **p.columns(), "graph": graph, "id": p.id}
+        self.table.append(row)
+        self.done[p.id] = self.table.rows[p.id]
+        self.ran += 1
+        self.passed += bool(result.get("pass"))
+        self.bar.update(1)
+        self.bar.set_postfix(passed=self.passed, failed=self.ran - self.passed)
+        return self.waiting.pop(p.id, [])
+
+    def close(self) -> None:
+        self.bar.close()
+        self.table.close()
+
+
+def reply_row(reply: dict[str, Any]) -> dict[str, Any]:
+    return reply["row"] if reply.get("ok") else _failed(reply["reason"])
+
+
+def _run_local(run: _Run, n_workers: int, function: str) -> None:
+    timeout = run.spec.timeout
+    workers = [Worker(function) for _ in range(max(1, min(n_workers, len(run.ready) or 1)))]
+    try:
+        while run.ready or any(w.busy for w in workers):
+            for w in workers:
+                if not w.busy and run.ready:
+                    p = _take(run.ready, w.key)
+                    w.submit(run.payload(p), timeout, point=p, key=p.key_group())
+            busy = [w for w in workers if w.busy]
+            wait = max(0.0, min(w.deadline for w in busy) - time.monotonic())
+            readable, _, _ = select.select([w.fileno for w in busy], [], [], wait)
+            now = time.monotonic()
+            for w in busy:
+                p = w.point
+                started = w.deadline - timeout
+                if w.fileno in readable:
+                    try:
+                        result = reply_row(w.collect())
+                    except WorkerDied as exc:
+                        result = _failed(str(exc))
+                elif now >= w.deadline:
+                    result = _failed(w.expire(timeout))
+                else:
+                    continue
+                result["elapsed_s"] = round(time.monotonic() - started, 3)
+                run.ready.extend(run.finish(p, result))
+    finally:
+        for w in workers:
+            w.close()
+
+
+def _take(ready: deque[Point], key: object) -> Point:
+    """The next ready point, preferring one with the worker's last key (reuses its key)."""
+    if key is not None:
+        for i, p in enumerate(ready):
+            if p.key_group() == key:
+                del ready[i]
+                return p
+    return ready.popleft()
+
+
+_local = threading.local()
+
+
+def dask_point(data: dict[str, Any], function: str, sys_path: list[str], timeout: float) -> dict[str, Any]:
+    """Runs on a Dask worker: the point goes to this thread's own Worker subprocess."""
+    worker = getattr(_local, "worker", None)
+    if worker is None or worker.function != function:
+        worker = _local.worker = Worker(function, sys_path)
+    started = time.monotonic()
+    try:
+        result = reply_row(worker.run(data, timeout))
+    except WorkerDied as exc:
+        result = _failed(str(exc))
+    result["elapsed_s"] = round(time.monotonic() - started, 3)
+    return result
+
+
+def _run_dask(run: _Run, address: str, function: str) -> None:
+    from distributed import Client, as_completed
+
+    try:
+        client = Client(address, timeout="20s")
+    except (OSError, TimeoutError) as exc:
+        raise UserError(f"--scheduler {address}: cannot connect to the Dask scheduler: {exc}") from None
+    try:
+        futures: dict[Any, Point] = {}
+
+        def submit(points: Iterable[Point]) -> list[Any]:
+            new = []
+            for p in points:
+                f = client.submit(dask_point, run.payload(p), function, sys.path, run.spec.timeout,
+                                  key=f"encdyn-point-{p.id}", pure=False, retries=0)
+                futures[f] = p
+                new.append(f)
+            return new
+
+        ac = as_completed(submit(list(run.ready)))
+        run.ready.clear()
+        for fut in ac:
+            p = futures.pop(fut)
+            try:
+                result = fut.result()
+            except Exception as exc:  # the Dask worker itself died or the task was lost
+                result = _failed(f"crash: the Dask task failed: {type(exc).__name__}: {exc}")
+            for f in submit(run.finish(p, result)):
+                ac.add(f)
+    finally:
+        client.close()
+
+
+def run_sweep(
+    spec: SweepSpec,
+    out_dir: Path,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    progress: bool = True,
+    on_start: Callable[[int, int], None] | None = None,
+) -> SweepOutcome:
+    start = time.monotonic()
+    run = _Run(spec, Path(out_dir), resume, progress)
+    if on_start is not None:
+        on_start(run.total, run.skipped)
+    try:
+        if scheduler:
+            _run_dask(run, scheduler, spec.point_function)
+        else:
+            _run_local(run, workers or os.cpu_count() or 1, spec.point_function)
+    finally:
+        run.close()
+    if run.waiting:  # only if a predecessor was never run, which expand() rules out
+        raise AssertionError(f"chained points never became ready: {sorted(run.waiting)}")
+    return SweepOutcome(run.table.path, run.total, run.skipped, run.ran, run.passed,
+                        time.monotonic() - start)

@@ -1,0 +1,88 @@
+"""Grid expansion: a spec becomes a list of points, each with a stable id.
+
+A point's id hashes what defines it (graph, algorithm, parameters, repeat, chain position), so a
+resumed sweep recognises finished points even if the grid was reordered or extended.
+Points are ordered by their cipher key parameters, so that a worker running consecutive
+points with the same key reuses its FMU instance and key (cipher_restart, FmuCache).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+from dataclasses import dataclass, field
+
+from orchestrator.sweep.spec import SweepSpec
+
+# Parameters that select a key: points that share them can share one key generation.
+KEY_PARAMS = ("cipher", "lambda", "rho", "rhoPrime", "nu", "seed")
+
+
+@dataclass(frozen=True)
+class Point:
+    id: str
+    graph: str
+    algorithm: str | None
+    params: dict[str, object]  # the table's parameter columns (may hold the virtual "comp.nu")
+    repeat: int = 0
+    direction: str | None = None  # continuation chains: "up" or "down"
+    after: str | None = None  # id of the point whose end state this one starts from
+    carry: dict[str, str] = field(default_factory=dict)  # param <- output at the end of `after`
+
+    def key_group(self) -> tuple[object, ...]:
+        return (self.graph, *sorted((k, str(v)) for k, v in self.params.items()
+                                    if k.rpartition(".")[2] in KEY_PARAMS))
+
+    def columns(self) -> dict[str, object]:
+        out: dict[str, object] = {"graph": self.graph, "algorithm": self.algorithm or ""}
+        if self.direction is not None:
+            out["direction"] = self.direction
+        out.update(self.params)
+        out["repeat"] = self.repeat
+        return out
+
+
+def overrides(params: dict[str, object]) -> dict[str, object]:
+    """The FMU parameter values of a point: a virtual `comp.nu` becomes `comp.rhoPrime = nu + rho`
+    (nu = rho' - rho, eq. (10)), with rho from the point or the FMU default 1."""
+    out: dict[str, object] = {}
+    for name, value in params.items():
+        comp, _, pname = name.rpartition(".")
+        if pname == "nu":
+            rho = params.get(f"{comp}.rho", 1)
+            out[f"{comp}.rhoPrime"] = int(value) + int(rho)  # type: ignore[call-overload]
+        else:
+            out[name] = value
+    return out
+
+
+def point_id(**what: object) -> str:
+    blob = json.dumps(what, sort_keys=True, default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+def expand(spec: SweepSpec) -> list[Point]:
+    axes = list(spec.grid)
+    points: list[Point] = []
+    for graph, algo, combo, rep in itertools.product(
+        spec.graph, spec.algorithm, itertools.product(*spec.grid.values()), range(spec.repeats)
+    ):
+        params = {**spec.fixed, **dict(zip(axes, combo, strict=True))}
+        base = {"graph": str(graph), "algorithm": algo, "params": params, "repeat": rep}
+        if spec.continuation is None:
+            points.append(Point(point_id(**base), str(graph), algo, params, rep))
+            continue
+        cont = spec.continuation
+        for direction in cont.directions:
+            values = cont.values if direction == "up" else tuple(reversed(cont.values))
+            prev: str | None = None
+            for step, value in enumerate(values):
+                p = {**params, cont.param: value}
+                pid = point_id(**{**base, "params": p, "direction": direction, "step": step})
+                carry = dict(cont.carry) if prev is not None else {}
+                points.append(Point(pid, str(graph), algo, p, rep, direction, prev, carry))
+                prev = pid
+    order = {g: i for i, g in enumerate(dict.fromkeys(p.key_group() for p in points))}
+    # stable sort: chains keep their order, points of one key group become neighbours
+    return sorted(points, key=lambda p: order[p.key_group()])

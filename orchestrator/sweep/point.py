@@ -1,0 +1,149 @@
+"""The real sweep point: one `run_graph` in this worker process, turned into a table row.
+
+One FmuCache per worker process (created on first use, closed at exit) means one extraction per
+FMU per worker, and instances reused through fmi2Reset: an encrypted FMU whose key parameters
+(lambda, rho, rho', seed) did not change keeps its key (cipher_restart), so a worker running a
+key group's points generates that key once.
+"""
+
+from __future__ import annotations
+
+import atexit
+import csv
+import io
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from orchestrator import atomic, security
+from orchestrator.fmucache import FmuCache
+from orchestrator.graph import read_json
+
+_cache: FmuCache | None = None
+
+
+def worker_cache() -> FmuCache:
+    global _cache
+    if _cache is None:
+        _cache = FmuCache(reuse_instances=True)
+        atexit.register(_cache.close)
+    return _cache
+
+
+def prepared_graph(data: dict[str, Any]) -> dict[str, Any]:
+    """The base graph with the spec's stop time and criteria, FMU paths made absolute (a graph
+    given as a dict has no file to be relative to)."""
+    path = Path(data["graph"])
+    graph = read_json(path)
+    for comp in graph.get("components", {}).values():
+        comp["fmu"] = str((path.parent / comp["fmu"]).resolve())
+    if data.get("stop_time") is not None:
+        graph["experiment"]["stop"] = data["stop_time"]
+    graph["criteria"] = {**graph.get("criteria", {}), **data.get("criteria", {})}
+    ref = graph.get("reference")
+    if isinstance(ref, dict) and "graph" in ref:
+        ref["graph"] = str((path.parent / ref["graph"]).resolve())
+    return graph
+
+
+def key_sizes(parameters: dict[str, Any]) -> tuple[int | None, float | None]:
+    """Modulus bits floor(lambda^2/rho') (= lambda + eta, eq. (11)) of the encrypted component,
+    and its security estimate (orchestrator.security: NIST SP 800-57 anchored, ECM on p)."""
+    for name, lam in parameters.items():
+        comp, _, pname = name.rpartition(".")
+        rho_prime = parameters.get(f"{comp}.rhoPrime")
+        if pname == "lambda" and rho_prime:
+            modulus = int(lam) ** 2 // int(rho_prime)
+            eta = modulus - int(lam)
+            if modulus < 2 or eta < 1:
+                return modulus, None
+            return modulus, security.estimate(modulus, min(int(lam), eta)).level
+    return None, None
+
+
+def summary_row(s: dict[str, Any]) -> dict[str, Any]:
+    """The table's result columns from a summary.json."""
+    ov = s.get("overflow_events") or {}
+    tau = s.get("cycle_time_us") or {}
+    modulus, level = key_sizes(s.get("parameters", {}))
+    failure = s.get("failure")
+    return {
+        "pass": bool(s.get("pass")),
+        "failure": failure,
+        "reason": _reason(s) if failure else None,
+        "error_l2_percent": s.get("error_l2_percent"),
+        "overflow_plaintext": ov.get("plaintext"),
+        "overflow_noise": ov.get("noise"),
+        "overflow_total": ov.get("total"),
+        "max_plaintext_bits": s.get("max_plaintext_bits"),
+        "max_noise_bits": s.get("max_noise_bits"),
+        "tau_median_us": tau.get("median"),
+        "tau_p99_us": tau.get("p99"),
+        "tau_max_us": tau.get("max"),
+        "modulus_bits": modulus,
+        "security_bits": None if level is None else round(level, 1),
+    }
+
+
+def _reason(s: dict[str, Any]) -> str:
+    f = s["failure"]
+    ov = s.get("overflow_events") or {}
+    crit = s.get("criteria") or {}
+    if f == "plaintext_overflow":
+        return f"{ov.get('plaintext')} plaintext overflow(s) (|m| >= kappa/2, the L side of (1))"
+    if f == "noise_overflow":
+        return f"{ov.get('noise')} noise overflow(s) (noise beyond p/2, the R side of (1))"
+    if f == "error_above_tolerance":
+        return f"L2 error {s.get('error_l2_percent')} % > {crit.get('error_percent')} %"
+    if f == "cycle_time_above_tolerance":
+        tau = (s.get("cycle_time_us") or {}).get("median")
+        return f"cycle time {tau} us > {crit.get('cycle_time_us')} us"
+    return str(s.get("message") or f)
+
+
+def series(table: Any) -> dict[str, np.ndarray]:
+    """RunResult.table as {column: array} (it is a mapping of columns with a "time" column)."""
+    names = table.dtype.names if hasattr(table, "dtype") and table.dtype.names else list(table.keys())
+    return {str(n): np.asarray(table[n], dtype=float) for n in names}
+
+
+def metric(cols: dict[str, np.ndarray], var: str, op: str, after: float) -> float:
+    t, y = cols["time"], cols[var]
+    y = y[t >= t[0] + after * (t[-1] - t[0])]
+    if op == "maxabs":
+        return float(np.max(np.abs(y)))
+    if op == "rms":
+        return float(np.sqrt(np.mean(y**2)))
+    if op == "amplitude":  # half the peak-to-peak swing of the window
+        return float((np.max(y) - np.min(y)) / 2)
+    return float(y[-1])  # "final"
+
+
+def write_series(path: Path, cols: dict[str, np.ndarray]) -> None:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    names = list(cols)
+    w.writerow(names)
+    for row in zip(*(cols[n] for n in names), strict=True):
+        w.writerow([repr(float(v)) for v in row])
+    atomic.write_text(path, buf.getvalue())
+
+
+def run_point(data: dict[str, Any]) -> dict[str, Any]:
+    from orchestrator.runner import run_graph
+
+    result = run_graph(prepared_graph(data), overrides=data["overrides"], algorithm=data["algorithm"],
+                       cache=worker_cache())
+    row = summary_row(result.summary)
+    if data["metrics"] or data["end_vars"] or data["series_path"]:
+        cols = series(result.table)
+        for m in data["metrics"]:
+            row[m["name"]] = metric(cols, m["var"], m["op"], m["after"])
+        for var in data["end_vars"]:
+            value = float(cols[var][-1])
+            row[f"end:{var}"] = value if math.isfinite(value) else None
+        if data["series_path"]:
+            write_series(Path(data["series_path"]), cols)
+    return row

@@ -1,0 +1,170 @@
+"""The sweep engine on small grids with a fake point function (crash, hang, resume, chains,
+Dask) and the spec validation. The fake's expected rows are worked out here by hand."""
+
+from __future__ import annotations
+
+import ctypes
+import json
+import os
+import threading
+from pathlib import Path
+
+import pytest
+
+from orchestrator.cli import main
+from orchestrator.errors import UserError
+from orchestrator.sweep import engine, grid, table
+from orchestrator.sweep import spec as specs
+
+FAKE = f"{__name__}:fake_point"
+LOG_ENV = "ENCDYN_TEST_SWEEP_LOG"
+
+
+def fake_point(data):
+    """lambda 11: segfault; 13: abort; 17: hang; else pass iff lambda >= 6 nu (nu from rhoPrime)."""
+    o = data["overrides"]
+    with open(os.environ[LOG_ENV], "a") as f:
+        f.write(f"{os.getpid()} {data['id']}\n")
+    lam = o["c.lambda"]
+    if lam == 11:
+        ctypes.string_at(0)
+    if lam == 13:
+        os.abort()
+    if lam == 17:
+        threading.Event().wait()
+    if "c.x0" in o or data["end_vars"]:
+        return {"pass": True, "end:c.x": o.get("c.x0", 0.0) + o["c.omega"]}
+    nu = o["c.rhoPrime"] - o.get("c.rho", 1)
+    ok = lam >= 6 * nu
+    return {"pass": ok, "failure": None if ok else "noise_overflow", "error_l2_percent": 0.5 if ok else 80.0}
+
+
+@pytest.fixture
+def sweep_dir(tmp_path, monkeypatch):
+    (tmp_path / "g.json").write_text("{}")
+    monkeypatch.setenv(LOG_ENV, str(tmp_path / "calls.log"))
+    return tmp_path
+
+
+def calls(d: Path) -> list[str]:
+    log = d / "calls.log"
+    return [line.split()[1] for line in log.read_text().splitlines()] if log.exists() else []
+
+
+def make_spec(d: Path, **raw):
+    raw = {"graph": "g.json", "point_function": FAKE, "timeout": 2, **raw}
+    return specs.parse(raw, d / "s.toml")
+
+
+CORNERS = [(64, 10), (64, 31), (192, 10), (192, 31)]
+
+
+def by_lambda_nu(rows):
+    return {(int(r["c.lambda"]), int(r["c.nu"])): r for r in rows}
+
+
+def test_crash_and_hang_fail_only_their_point(sweep_dir):
+    spec = make_spec(sweep_dir, grid={"c.lambda": [11, 13, 17, 64, 192], "c.nu": [10, 31]})
+    out = engine.run_sweep(spec, sweep_dir / "out", workers=2, progress=False)
+    rows = by_lambda_nu(table.read(out.table))
+    assert len(rows) == out.total == out.ran == 10
+    for nu in (10, 31):
+        assert rows[(11, nu)]["failure"] == "crash" and "SIGSEGV" in rows[(11, nu)]["reason"]
+        assert rows[(13, nu)]["failure"] == "crash" and "SIGABRT" in rows[(13, nu)]["reason"]
+        assert rows[(17, nu)]["failure"] == "timeout" and "2 s" in rows[(17, nu)]["reason"]
+    # 64 >= 6*10 passes; 64 < 6*31 and 192 >= 186: the fake's rule, worked out by hand
+    assert [rows[k]["pass"] for k in CORNERS] == ["true", "false", "true", "true"]
+    assert rows[(64, 31)]["failure"] == "noise_overflow" and rows[(64, 31)]["error_l2_percent"] == "80.0"
+    assert out.passed == 3
+
+
+def test_resume_does_not_redo_finished_points(sweep_dir):
+    spec = make_spec(sweep_dir, grid={"c.lambda": [64, 128, 192], "c.nu": [10, 20, 30]})
+    out = engine.run_sweep(spec, sweep_dir / "out", workers=2, progress=False)
+    assert sorted(calls(sweep_dir)) == sorted(p.id for p in grid.expand(spec))
+    # a sweep killed after 4 points, in the middle of writing the 5th row
+    lines = out.table.read_text().splitlines(keepends=True)
+    out.table.write_text("".join(lines[:5]) + lines[5][:7])
+    kept = {line.split(",")[0] for line in lines[1:5]}
+    (sweep_dir / "calls.log").unlink()
+    with pytest.raises(UserError, match="pass --resume"):
+        engine.run_sweep(spec, sweep_dir / "out", workers=2, progress=False)
+    again = engine.run_sweep(spec, sweep_dir / "out", workers=2, progress=False, resume=True)
+    assert (again.skipped, again.ran) == (4, 5)
+    assert set(calls(sweep_dir)).isdisjoint(kept) and len(calls(sweep_dir)) == 5
+    rows = table.read(out.table)
+    assert len(rows) == 9 and len({r["id"] for r in rows}) == 9
+    assert by_lambda_nu(rows)[(128, 20)]["pass"] == "true"
+    assert by_lambda_nu(rows)[(128, 30)]["pass"] == "false"
+
+
+def test_continuation_carries_the_end_state(sweep_dir):
+    chain = {"param": "c.omega", "values": [1.0, 2.0, 4.0], "carry": {"c.x0": "c.x"},
+             "directions": ["up", "down"]}
+    spec = make_spec(sweep_dir, fixed={"c.lambda": 64}, continuation=chain)
+    out = engine.run_sweep(spec, sweep_dir / "out", workers=2, progress=False)
+    rows = table.read(out.table)
+    ends = {(r["direction"], float(r["c.omega"])): float(r["end:c.x"]) for r in rows}
+    # each run ends at x0 + omega, and x0 is the previous run's end: running sums
+    assert ends == {("up", 1.0): 1.0, ("up", 2.0): 3.0, ("up", 4.0): 7.0,
+                    ("down", 4.0): 4.0, ("down", 2.0): 6.0, ("down", 1.0): 7.0}
+
+
+
+def test_grid_order_and_nu(tmp_path):
+    (tmp_path / "g.json").write_text("{}")
+    spec = specs.parse({"graph": "g.json", "grid": {"c.resolution": [0.01, 0.005], "c.lambda": [128, 256],
+                                                    "c.nu": {"start": 30, "stop": 32, "step": 2}}},
+                       tmp_path / "s.toml")
+    points = grid.expand(spec)
+    assert len(points) == 8
+    keys = [p.key_group() for p in points]
+    assert all(keys[i] == keys[i + 1] for i in range(0, 8, 2))  # both resolutions of one key in a row
+    assert grid.overrides({"c.nu": 35, "c.rho": 2, "c.lambda": 256}) == {"c.rhoPrime": 37, "c.rho": 2,
+                                                                        "c.lambda": 256}
+    assert grid.overrides({"c.nu": 35}) == {"c.rhoPrime": 36}
+
+
+def test_dask_local_cluster(sweep_dir):
+    distributed = pytest.importorskip("distributed")
+    spec = make_spec(sweep_dir, grid={"c.lambda": [13, 64, 192], "c.nu": [10, 31]})
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        out = engine.run_sweep(spec, sweep_dir / "out", scheduler=cluster.scheduler_address, progress=False)
+    rows = by_lambda_nu(table.read(out.table))
+    assert len(rows) == 6
+    assert rows[(13, 10)]["failure"] == "crash" and "SIGABRT" in rows[(13, 10)]["reason"]
+    assert [rows[k]["pass"] for k in CORNERS] == ["true", "false", "true", "true"]
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ('grid = {"c.lambda" = [1]}', "key 'graph': expected the base graph"),
+    ('graph = "nope.json"', "key 'graph': expected an existing graph file"),
+    ('graph = "g.json"\ngrid = {"lambda" = [1]}', "key 'grid.lambda': expected a parameter name"),
+    ('graph = "g.json"\ngrid = {"c.lambda" = 5}', "key 'grid.c.lambda': expected a list of values"),
+    ('graph = "g.json"\ngrid = {"c.nu" = {start = 1, stop = 3}}', "exactly one of step or num"),
+    ('graph = "g.json"\nalgorithm = "euler"', "key 'algorithm': expected one of"),
+    ('graph = "g.json"\ntimeout = -1', "key 'timeout': expected a number > 0, got -1"),
+    ('graph = "g.json"\nbogus = 1', "key '(top level).bogus': expected one of"),
+    ('graph = "g.json"\n[criteria]\nerror = 5', "key 'criteria.error': expected one of"),
+    ('graph = "g.json"\n[metrics.a]\nvar = "c.x"\nop = "mean"', "key 'metrics.a.op': expected one of"),
+    ('graph = "g.json"\ngrid = [', "not valid TOML"),
+])
+def test_spec_errors_exit_2(tmp_path, capsys, text, message):
+    (tmp_path / "g.json").write_text("{}")
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    assert main(["sweep", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert str(path) in err and message in err and "Traceback" not in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_json_spec_and_cli(sweep_dir, capsys):
+    path = sweep_dir / "s.json"
+    raw = {"graph": "g.json", "point_function": FAKE, "grid": {"c.lambda": [64], "c.nu": [10]}}
+    path.write_text(json.dumps(raw))
+    assert main(["sweep", str(path), "--out", str(sweep_dir / "out"), "--quiet", "--workers", "1"]) == 0
+    meta = json.loads((sweep_dir / "out" / "sweep.json").read_text())
+    assert (meta["points"], meta["ran"]) == (1, 1)
+    assert table.read(sweep_dir / "out" / "results.csv")[0]["pass"] == "true"
