@@ -1,0 +1,46 @@
+within EncDyn.Cipher;
+class Context "Cipher context: backend, keys, random state and statistics (ExternalObject)"
+  extends ExternalObject;
+
+  impure function constructor "Create the context (key generation)"
+    input String cipherName "Backend name (dyer, plain, paillier) or path to a backend library";
+    input Integer lambda "lambda: bits of the secret prime p (dyer), of N (paillier)";
+    input Integer rho "rho of Gen (dyer)";
+    input Integer rhoPrime "rho' of Gen (dyer); nu = rho' - rho";
+    input Real resolution "Encoder resolution Delta > 0";
+    input Integer seed "-1: keys and noise from OS entropy; >= 0: reproducible from this seed";
+    input Boolean diagnose "Exact overflow diagnosis (test-bed mode)";
+    input Integer capacity = nLimbs "Limbs available per ciphertext";
+    output Context ctx;
+  external "C" ctx = encdyn_mo_create(cipherName, lambda, rho, rhoPrime, resolution, seed, diagnose, capacity)
+    annotation (Include="#include \"encdyn_modelica.h\"", Library={"cipher"},
+      IncludeDirectory="modelica://EncDyn/Resources/Include",
+      LibraryDirectory="modelica://EncDyn/Resources/Library");
+  end constructor;
+
+  impure function destructor "Free the context"
+    input Context ctx;
+  external "C" encdyn_mo_free(ctx)
+    annotation (Include="#include \"encdyn_modelica.h\"", Library={"cipher"},
+      IncludeDirectory="modelica://EncDyn/Resources/Include",
+      LibraryDirectory="modelica://EncDyn/Resources/Library");
+  end destructor;
+
+  annotation (Documentation(info="<html>
+<p>One instance of a homomorphic cipher (cipher.h <code>cipher_create</code>): the backend library, the keys,
+the seeded or OS-entropy random stream and the per-context statistics. Two contexts never share state.</p>
+<p>Declare it as a parameter of the model that computes in ciphertext:</p>
+<pre>parameter EncDyn.Cipher.Context ctx =
+  EncDyn.Cipher.Context(cipher, lambda, rho, rhoPrime, resolution, seed, diagnose);</pre>
+<p>A bad parameter stops the simulation with a message naming it (the library's range check), and so does a
+key whose ciphertexts would not fit into <code>nLimbs</code> limbs.</p>
+<p><b>Called more than once.</b> A tool may construct the object more than once during initialization
+(OpenModelica does). Construction is self-contained (the specification forbids relying on other calls), takes
+milliseconds, and with <code>seed &gt;= 0</code> yields the same keys and noise stream each time, so the
+result does not depend on how often it ran. With <code>seed = -1</code> each construction draws new keys.</p>
+<p><b>Backend lookup.</b> A bare name such as <code>dyer</code> is first looked up as
+<code>libcipher_dyer.so</code> in the directory of the binary the model was compiled into (an FMU's
+<code>binaries/linux64</code>), then by the library (next to <code>libcipher.so</code>, then
+<code>ENCDYN_CIPHER_PATH</code>). A name containing '/' is a path to a backend library.</p>
+</html>"));
+end Context;

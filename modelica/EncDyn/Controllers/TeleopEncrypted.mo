@@ -1,0 +1,17 @@
+within EncDyn.Controllers;
+block TeleopEncrypted "Teleoperation controller, eqs. (8)-(9), computed in ciphertext"
+  extends PartialTeleop;
+  extends EncDyn.Cipher.PartialEncrypted(lambda=128, rhoPrime=32);
+algorithm
+  when {initial(), trigger} then
+    tau_m := teleopForceEncrypted(ctx, mm - mms, kp, kd, cf*mu_m, am, xs, xm, vs, vm);
+    tau_s := teleopForceEncrypted(ctx, ms - mms, kp, kd, cf*mu_s, as, xm, xs, vm, vs);
+    (overflowPlaintext, overflowNoise, overflowEvents, maxPlaintextBits, maxNoiseBits) :=
+      EncDyn.Cipher.diagnostics(ctx);
+  end when;
+  annotation (Documentation(info="<html>
+<p>Eqs. (8)-(9) with the gains and the plant signals in ciphertext; see
+<a href=\"modelica://EncDyn.Controllers.teleopForceEncrypted\">teleopForceEncrypted</a>. The torques are
+decrypted and held until the next sample. The diagnostics are read after both torques of the same sample.</p>
+</html>"));
+end TeleopEncrypted;

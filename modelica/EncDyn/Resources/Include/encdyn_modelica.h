@@ -1,0 +1,213 @@
+/*
+ * encdyn_modelica.h - glue between EncDyn.Cipher (Modelica) and cipher.h.
+ *
+ * Included through the Include annotation of every external function of
+ * EncDyn.Cipher, so it is compiled by the Modelica tool together with the
+ * model code (and with the tool's ModelicaUtilities.h). That keeps cipher_c
+ * free of Modelica headers.
+ *
+ * Why a glue layer at all: Modelica cannot see C return codes, so every
+ * cipher_* call is checked here and a failure is reported with
+ * ModelicaFormatError (which does not return) naming the function, the
+ * parameter and the library's own message.
+ *
+ * Type mapping (Modelica specification, section 12.9): Integer -> int,
+ * Real -> double, Boolean -> int, String -> const char *, ExternalObject ->
+ * void *, input Integer[:] -> const int *, output Integer[:] -> int *, and
+ * size(c, 1) in an explicit external call -> int. On every platform EncDyn
+ * supports int is 32 bits, the width of one ciphertext limb (int32_t).
+ *
+ * Every function is static inline: the header may be included in more than
+ * one translation unit of one model without clashing or warning.
+ */
+#ifndef ENCDYN_MODELICA_H
+#define ENCDYN_MODELICA_H
+
+#include <limits.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "ModelicaUtilities.h"
+#include "cipher.h"
+
+#define ENCDYN_MO_PATH_BYTES 4096
+
+/* Limbs are int32_t in cipher.h and int in the Modelica mapping. */
+typedef char encdyn_mo_int_is_32_bits[(sizeof(int) == sizeof(int32_t)) ? 1 : -1];
+
+/* The directory of the binary this glue is compiled into (an FMU's
+ * binaries/<platform>/<model>.so, or a simulation executable), from
+ * /proc/self/maps; "" when unknown. Lets an FMU prefer the cipher backend
+ * shipped beside it over whatever libcipher.so was loaded first. */
+static inline void encdyn_mo_own_dir(char *dir, size_t len)
+{
+    dir[0] = '\0';
+#if defined(__linux__)
+    const uintptr_t self = (uintptr_t)&encdyn_mo_own_dir;
+    char line[ENCDYN_MO_PATH_BYTES + 128];
+    FILE *maps = fopen("/proc/self/maps", "r");
+    if (maps == NULL) {
+        return;
+    }
+    while (fgets(line, sizeof line, maps) != NULL) {
+        unsigned long lo = 0, hi = 0;
+        const char *path = strchr(line, '/');
+        if (sscanf(line, "%lx-%lx", &lo, &hi) != 2 || path == NULL || self < lo || self >= hi) {
+            continue;
+        }
+        const char *slash = strrchr(path, '/');
+        size_t n = (size_t)(slash - path);
+        if (n < len) {
+            memcpy(dir, path, n);
+            dir[n] = '\0';
+        }
+        break;
+    }
+    fclose(maps);
+#else
+    (void)len;
+#endif
+}
+
+/* A bare backend name ("dyer") becomes <own dir>/libcipher_<name>.so when
+ * that file exists; anything else goes to cipher_create unchanged. */
+static inline const char *encdyn_mo_backend(const char *name, char *buf, size_t len)
+{
+    char dir[ENCDYN_MO_PATH_BYTES];
+    if (strchr(name, '/') != NULL) {
+        return name;
+    }
+    encdyn_mo_own_dir(dir, sizeof dir);
+    if (dir[0] == '\0') {
+        return name;
+    }
+    int n = snprintf(buf, len, "%s/libcipher_%s.so", dir, name);
+    if (n < 0 || (size_t)n >= len) {
+        return name;
+    }
+    FILE *probe = fopen(buf, "rb");
+    if (probe == NULL) {
+        return name;
+    }
+    fclose(probe);
+    return buf;
+}
+
+/* Constructor of EncDyn.Cipher.Context. capacity is EncDyn.Cipher.nLimbs:
+ * a key whose ciphertexts need more limbs is refused here, by name. */
+static inline void *encdyn_mo_create(const char *cipherName, int lambda, int rho, int rhoPrime,
+                                     double resolution, int seed, int diagnose, int capacity)
+{
+    char err[CIPHER_ERROR_BYTES];
+    char path[ENCDYN_MO_PATH_BYTES];
+    cipher_params params;
+    cipher_ctx *ctx = NULL;
+
+    if (seed < -1) {
+        ModelicaFormatError("EncDyn.Cipher.Context: parameter seed = %d, expected -1 (OS entropy) or >= 0",
+                            seed);
+        return NULL;
+    }
+    memset(&params, 0, sizeof params);
+    params.lambda = lambda;
+    params.rho = rho;
+    params.rho_prime = rhoPrime;
+    params.resolution = resolution;
+    params.has_seed = seed >= 0;
+    params.seed = seed >= 0 ? (uint64_t)seed : 0u;
+    params.flags = diagnose ? CIPHER_DIAGNOSE : 0u;
+    err[0] = '\0';
+    int rc = cipher_create(&ctx, encdyn_mo_backend(cipherName, path, sizeof path), &params, err, sizeof err);
+    if (rc != CIPHER_OK) {
+        ModelicaFormatError("EncDyn.Cipher.Context: cipher \"%s\" (lambda=%d, rho=%d, rhoPrime=%d, "
+                            "resolution=%g): %s (%s)",
+                            cipherName, lambda, rho, rhoPrime, resolution, err, cipher_strerror(rc));
+        return NULL;
+    }
+    int needed = cipher_ct_limbs(ctx);
+    if (needed > capacity) {
+        cipher_free(ctx);
+        ModelicaFormatError("EncDyn.Cipher.Context: cipher \"%s\" with lambda=%d, rhoPrime=%d needs %d limbs "
+                            "per ciphertext, EncDyn.Cipher.nLimbs is %d: lower lambda or raise rhoPrime",
+                            cipherName, lambda, rhoPrime, needed, capacity);
+        return NULL;
+    }
+    return ctx;
+}
+
+/* Destructor of EncDyn.Cipher.Context. */
+static inline void encdyn_mo_free(void *ctx)
+{
+    cipher_free((cipher_ctx *)ctx);
+}
+
+/* Reports a failed cipher_* call; does not return. */
+static inline void encdyn_mo_fail(void *ctx, const char *function, int rc)
+{
+    ModelicaFormatError("EncDyn.Cipher.%s: %s (%s)", function, cipher_last_error((cipher_ctx *)ctx),
+                        cipher_strerror(rc));
+}
+
+static inline void encdyn_mo_encrypt(void *ctx, double x, int scale, int *ct, int n)
+{
+    int rc = cipher_encrypt((cipher_ctx *)ctx, x, scale, (int32_t *)ct, n);
+    if (rc != CIPHER_OK) {
+        encdyn_mo_fail(ctx, "encrypt", rc);
+    }
+}
+
+static inline double encdyn_mo_decrypt(void *ctx, const int *ct, int n, int *verdict)
+{
+    double x = 0.0;
+    int rc = cipher_decrypt((cipher_ctx *)ctx, (const int32_t *)ct, n, &x, verdict);
+    if (rc != CIPHER_OK) {
+        encdyn_mo_fail(ctx, "decrypt", rc);
+    }
+    return x;
+}
+
+static inline void encdyn_mo_add(void *ctx, const int *a, const int *b, int *out, int n)
+{
+    int rc = cipher_add((cipher_ctx *)ctx, (const int32_t *)a, (const int32_t *)b, (int32_t *)out, n);
+    if (rc != CIPHER_OK) {
+        encdyn_mo_fail(ctx, "add", rc);
+    }
+}
+
+static inline void encdyn_mo_sub(void *ctx, const int *a, const int *b, int *out, int n)
+{
+    int rc = cipher_sub((cipher_ctx *)ctx, (const int32_t *)a, (const int32_t *)b, (int32_t *)out, n);
+    if (rc != CIPHER_OK) {
+        encdyn_mo_fail(ctx, "sub", rc);
+    }
+}
+
+static inline void encdyn_mo_mul(void *ctx, const int *a, const int *b, int *out, int n)
+{
+    int rc = cipher_mul((cipher_ctx *)ctx, (const int32_t *)a, (const int32_t *)b, (int32_t *)out, n);
+    if (rc != CIPHER_OK) {
+        encdyn_mo_fail(ctx, "mul", rc);
+    }
+}
+
+static inline void encdyn_mo_mul_int(void *ctx, const int *a, int v, int *out, int n)
+{
+    int rc = cipher_mul_int((cipher_ctx *)ctx, (const int32_t *)a, (int64_t)v, (int32_t *)out, n);
+    if (rc != CIPHER_OK) {
+        encdyn_mo_fail(ctx, "mulInt", rc);
+    }
+}
+
+/* Statistics are int64_t in C and Integer (int) in Modelica: clamped. */
+static inline int encdyn_mo_stat(void *ctx, int which)
+{
+    if (which < 0 || which >= CIPHER_STAT_COUNT) {
+        ModelicaFormatError("EncDyn.Cipher.stat: which = %d, expected 0 .. %d", which, CIPHER_STAT_COUNT - 1);
+        return 0;
+    }
+    int64_t v = cipher_stat((const cipher_ctx *)ctx, which);
+    return v > INT_MAX ? INT_MAX : v < INT_MIN ? INT_MIN : (int)v;
+}
+
+#endif
