@@ -8,7 +8,7 @@ import math
 import pytest
 from pyref import bridge, limbs
 
-from orchestrator.cipher import CipherError, Code, Context
+from orchestrator.cipher import CipherError, Code, Context, Verdict
 
 
 def _dyer(**kw: object) -> Context:
@@ -143,10 +143,25 @@ def test_paillier_ct_times_ct_unsupported(built_lib_dir):
         assert (a * 3).decrypt_integer()[0] == 6
 
 
-def test_unencodable_values(ctx):
+def test_unencodable_values(ctx, built_lib_dir):
     _raises(Code.RANGE, ctx.encrypt, math.inf)
     _raises(Code.RANGE, ctx.encrypt, math.nan)
-    _raises(Code.RANGE, ctx.encrypt_integer, 1 << 600)  # beyond the modulus
+    _raises(Code.PARAM, ctx.encrypt, 1.0, -1)  # scale exponent below 0
+    with Context("plain", seed=55) as plain:  # plain holds |m| < 2^capacity exactly, no more
+        cap = plain.key_bits("modulus")
+        assert plain.encrypt_integer(-(1 << cap) + 1).decrypt_integer()[0] == -(1 << cap) + 1
+        _raises(Code.RANGE, plain.encrypt_integer, 1 << cap)
+        big = plain.encrypt_integer(1 << (cap - 1))
+        _raises(Code.RANGE, lambda: big + big)
+
+
+def test_dyer_encrypts_an_overflowing_plaintext_and_says_so(ctx):
+    # Not an error: the test bed encrypts it and the diagnosis reports the L side of eq. (1).
+    assert ctx.encrypt_integer(1 << 600).decrypt_integer()[1] is Verdict.PLAINTEXT_OVERFLOW
+
+
+def test_bad_shadow_length(ctx):
+    _raises(Code.HEADER, _tampered(ctx, 4 + ctx.value_limbs, ctx.value_limbs + 1).decrypt)
 
 
 def test_closed_context(built_lib_dir):

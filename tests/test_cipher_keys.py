@@ -74,7 +74,7 @@ def test_paillier_key_and_encryptions_rebuilt_by_model(built_lib_dir):
 
 
 def _transcript(ctx: Context) -> list[bytes]:
-    a, b = ctx.encrypt(1.25), ctx.encrypt_integer(-77)
+    a, b = ctx.encrypt(1.25), ctx.encrypt_integer(-77, 1)
     return [x.limbs.tobytes() for x in (a, b, a * b, a - b * 5)]
 
 

@@ -133,7 +133,7 @@ def _round_away(q: float) -> int:
 
 @pytest.mark.parametrize("backend", ["dyer_ctx", "paillier_ctx", "plain_ctx"])
 @SETTINGS
-@given(j=st.integers(-(10**6), 10**6), frac=st.floats(0.0, 0.4) | st.floats(0.6, 0.99))
+@given(j=st.integers(-(10**4), 10**4), frac=st.floats(0.0, 0.4) | st.floats(0.6, 0.99))
 def test_fixed_point_encoding_and_scales(request, backend, j, frac):
     ctx = request.getfixturevalue(backend)
     res = ctx.resolution

@@ -39,7 +39,7 @@ class Decoded:
     flags: int
     fingerprint: int
     value: int
-    shadow: int | None  # the exact plaintext, None when absent
+    shadow: int | None  # the exact plaintext; None when absent or saturated
 
 
 def decode(ct: Sequence[int], v: int) -> Decoded:
@@ -48,7 +48,7 @@ def decode(ct: Sequence[int], v: int) -> Decoded:
     used = int(ct[2])
     flags = word3 & 0xFF
     shadow = None
-    if flags & FLAG_SHADOW:
+    if flags & FLAG_SHADOW and not flags & FLAG_SATURATED:
         count = int(ct[HEADER + v])
         mag = to_int(ct[HEADER + v + 1 : HEADER + v + 1 + abs(count)])
         shadow = -mag if count < 0 else mag
