@@ -70,6 +70,10 @@ CIPHER_API const char *cipher_strerror(int code);
 #define CIPHER_MAGIC 0x4544 /* "ED" */
 #define CIPHER_HEADER_LIMBS 4
 #define CIPHER_ERROR_BYTES 256
+/* Largest scale exponent k a ciphertext may carry (0 <= k <= this). */
+#define CIPHER_MAX_SCALE 4096
+/* plain's fixed capacity: |m| < 2^CIPHER_PLAIN_CAPACITY_BITS, else CIPHER_E_RANGE. */
+#define CIPHER_PLAIN_CAPACITY_BITS 4096
 CIPHER_API int cipher_header_limbs(void);
 CIPHER_API int cipher_error_bytes(void);
 
@@ -128,6 +132,10 @@ CIPHER_API int cipher_key_bits(const cipher_ctx *ctx, const char *which);
 /* V: limbs of one ciphertext value; and n needed for a whole ciphertext. */
 CIPHER_API int cipher_value_limbs(const cipher_ctx *ctx);
 CIPHER_API int cipher_ct_limbs(const cipher_ctx *ctx);
+/* Bytes of a buffer that always holds any decimal this context writes
+ * (cipher_decrypt_integer, cipher_public_export, cipher_secret_export),
+ * sign and terminating NUL included. */
+CIPHER_API int cipher_decimal_bytes(const cipher_ctx *ctx);
 CIPHER_API double cipher_resolution(const cipher_ctx *ctx);
 
 /* ---- encryption --------------------------------------------------------- */

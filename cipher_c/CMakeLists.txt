@@ -1,0 +1,95 @@
+# The cipher library: libcipher.so (the dispatcher behind cipher.h) and one
+# shared library per backend, all in one directory next to copies of the GMP
+# and libsodium shared libraries they need, each with RUNPATH $ORIGIN, so the
+# directory works wherever it is copied (an FMU's binaries/linux64).
+#
+# Built from the top-level CMakeLists (add_subdirectory) or standalone:
+#   cmake -S cipher_c -B build-x && cmake --build build-x && ctest --test-dir build-x
+cmake_minimum_required(VERSION 3.20)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  project(EncDynCipher C)
+  set(CMAKE_C_STANDARD 11)
+  set(CMAKE_C_STANDARD_REQUIRED ON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-Wall -Wextra -Werror)
+  option(ENCDYN_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+  if(ENCDYN_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    add_link_options(-fsanitize=address,undefined)
+  endif()
+  set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  enable_testing()
+endif()
+
+set(CIPHER_LIB_DIR ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
+
+find_path(GMP_INCLUDE_DIR gmp.h REQUIRED)
+find_library(GMP_LIBRARY NAMES gmp REQUIRED)
+find_path(SODIUM_INCLUDE_DIR sodium.h REQUIRED)
+find_library(SODIUM_LIBRARY NAMES sodium REQUIRED)
+find_package(Threads REQUIRED)
+
+# Copy the real shared objects under their SONAME (libgmp.so.10, libsodium.so.23)
+# into the library directory: the loader finds them there through $ORIGIN.
+set(CIPHER_BUNDLED)
+foreach(lib IN ITEMS ${GMP_LIBRARY} ${SODIUM_LIBRARY})
+  get_filename_component(real ${lib} REALPATH)
+  get_filename_component(realname ${real} NAME)
+  string(REGEX REPLACE "^(lib[^.]+\\.so\\.[0-9]+).*$" "\\1" soname ${realname})
+  if(NOT soname MATCHES "\\.so\\.[0-9]+$")
+    message(FATAL_ERROR "cannot derive the SONAME of ${real}")
+  endif()
+  add_custom_command(
+    OUTPUT ${CIPHER_LIB_DIR}/${soname}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CIPHER_LIB_DIR}
+    COMMAND ${CMAKE_COMMAND} -E copy ${real} ${CIPHER_LIB_DIR}/${soname}
+    DEPENDS ${real}
+    COMMENT "Bundling ${soname} into ${CIPHER_LIB_DIR}")
+  list(APPEND CIPHER_BUNDLED ${CIPHER_LIB_DIR}/${soname})
+endforeach()
+add_custom_target(cipher_bundle ALL DEPENDS ${CIPHER_BUNDLED})
+
+# RUNPATH $ORIGIN for the libraries; executables (tests, benchmark) in bin/
+# find them through $ORIGIN/../lib. The build tree uses the same runpath as
+# an install, so what is tested is what ships.
+function(cipher_runpath target origin)
+  set_target_properties(${target} PROPERTIES
+    BUILD_WITH_INSTALL_RPATH ON
+    INSTALL_RPATH "${origin}"
+    C_VISIBILITY_PRESET hidden)
+  add_dependencies(${target} cipher_bundle)
+endfunction()
+file(RELATIVE_PATH CIPHER_BIN_TO_LIB ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CIPHER_LIB_DIR})
+
+add_library(cipher SHARED src/cipher.c src/rng.c)
+target_include_directories(cipher
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${GMP_INCLUDE_DIR}
+  PRIVATE ${SODIUM_INCLUDE_DIR})
+target_link_libraries(cipher PRIVATE ${GMP_LIBRARY} ${SODIUM_LIBRARY} ${CMAKE_DL_LIBS} m)
+cipher_runpath(cipher "\$ORIGIN")
+
+# Backends link GMP only; randomness comes from the dispatcher's services.
+foreach(backend IN ITEMS plain dyer paillier)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/backends/${backend}.c)
+    add_library(cipher_${backend} MODULE backends/${backend}.c)
+    set_target_properties(cipher_${backend} PROPERTIES PREFIX "lib" SUFFIX ".so")
+    target_include_directories(cipher_${backend} PRIVATE
+      ${CMAKE_CURRENT_SOURCE_DIR}/include ${GMP_INCLUDE_DIR})
+    target_link_libraries(cipher_${backend} PRIVATE ${GMP_LIBRARY})
+    cipher_runpath(cipher_${backend} "\$ORIGIN")
+    add_dependencies(cipher cipher_${backend})
+  endif()
+endforeach()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
+  add_subdirectory(tests)
+endif()
+
+set(CIPHER_BENCH ${CMAKE_CURRENT_SOURCE_DIR}/../benchmarks/bench_cipher.c)
+if(EXISTS ${CIPHER_BENCH})
+  add_executable(bench_cipher ${CIPHER_BENCH})
+  target_link_libraries(bench_cipher PRIVATE cipher ${GMP_LIBRARY} m)
+  cipher_runpath(bench_cipher "\$ORIGIN/${CIPHER_BIN_TO_LIB}")
+endif()

@@ -1,0 +1,971 @@
+/* cipher.c - the dispatcher behind cipher.h: loads a backend, checks and
+ * converts every ciphertext, tracks scales, shadows, verdicts and statistics.
+ * The backend only sees mpz values that passed these checks. */
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <sodium.h>
+
+#include "internal.h"
+
+#define CT_FLAGS_KNOWN (CIPHER_CT_SHADOW | CIPHER_CT_SHADOW_SATURATED | CIPHER_CT_NEGATIVE)
+
+enum shadow_state { SH_NONE, SH_EXACT, SH_SATURATED };
+
+/* One decoded ciphertext: value, scale and (test-bed mode) shadow. */
+typedef struct operand {
+    mpz_t v;
+    int scale;
+    int sh; /* enum shadow_state */
+    mpz_t m;
+} operand;
+
+struct cipher_ctx {
+    void *dl;
+    const cipher_backend *be;
+    void *state;
+    cipher_params params;
+    unsigned caps;
+    int diag;
+    int V;        /* value limbs */
+    int nlimbs;   /* 5 + 2V */
+    int mod_bits; /* bits of the modulus, or the signed capacity */
+    int dec_bytes;
+    mpz_srcptr modulus; /* NULL: signed values (plain) */
+    mpz_srcptr ptmod;   /* NULL: always exact */
+    uint32_t fingerprint;
+    cipher_rng key_rng;
+    cipher_rng noise_rng;
+    int64_t stats[CIPHER_STAT_COUNT];
+    operand a, b, r;
+    char err[CIPHER_ERROR_BYTES];
+};
+
+/* ---- small helpers -------------------------------------------------------- */
+
+static int fail(cipher_ctx *ctx, int code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static int fail(cipher_ctx *ctx, int code, const char *fmt, ...)
+{
+    int off = snprintf(ctx->err, sizeof ctx->err, "%s: ", ctx->be->name);
+    if (off < 0 || (size_t)off >= sizeof ctx->err)
+        off = 0;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(ctx->err + off, sizeof ctx->err - (size_t)off, fmt, ap);
+    va_end(ap);
+    return code;
+}
+
+static void write_err(char *err, size_t errlen, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void write_err(char *err, size_t errlen, const char *fmt, ...)
+{
+    if (!err || errlen == 0)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+}
+
+static int bits_of(mpz_srcptr z)
+{
+    return mpz_sgn(z) == 0 ? 0 : (int)mpz_sizeinbase(z, 2);
+}
+
+static void note_max(cipher_ctx *ctx, int which, int64_t v)
+{
+    if (v > ctx->stats[which])
+        ctx->stats[which] = v;
+}
+
+/* z = the unsigned integer in L little-endian 32-bit limbs. */
+static void limbs_to_mpz(mpz_ptr z, const int32_t *src, int L)
+{
+    if (L == 0) {
+        mpz_set_ui(z, 0);
+        return;
+    }
+#if GMP_NUMB_BITS == 64 && GMP_NAIL_BITS == 0
+    int n = (L + 1) / 2;
+    mp_limb_t *d = mpz_limbs_write(z, n);
+    for (int i = 0; i < L / 2; i++)
+        d[i] = (mp_limb_t)(uint32_t)src[2 * i] | ((mp_limb_t)(uint32_t)src[2 * i + 1] << 32);
+    if (L % 2)
+        d[n - 1] = (mp_limb_t)(uint32_t)src[L - 1];
+    mpz_limbs_finish(z, n);
+#else
+    uint32_t tmp[L];
+    for (int i = 0; i < L; i++)
+        tmp[i] = (uint32_t)src[i];
+    mpz_import(z, (size_t)L, -1, sizeof tmp[0], 0, 0, tmp);
+#endif
+}
+
+/* dst[0..V) = |z| in 32-bit limbs, zero-filled; returns the used length.
+ * The caller has checked that |z| < 2^(32 V). */
+static int mpz_to_limbs(int32_t *dst, int V, mpz_srcptr z)
+{
+    int L = (int)((mpz_sizeinbase(z, 2) + 31) / 32);
+    if (mpz_sgn(z) == 0)
+        L = 0;
+#if GMP_NUMB_BITS == 64 && GMP_NAIL_BITS == 0
+    const mp_limb_t *s = mpz_limbs_read(z);
+    for (int i = 0; i < L; i++)
+        dst[i] = (int32_t)(uint32_t)(s[i / 2] >> (32 * (i % 2)));
+#else
+    uint32_t tmp[V > 0 ? V : 1];
+    size_t cnt = 0;
+    mpz_export(tmp, &cnt, -1, sizeof tmp[0], 0, 0, z);
+    for (int i = 0; i < L; i++)
+        dst[i] = (int32_t)tmp[i];
+#endif
+    for (int i = L; i < V; i++)
+        dst[i] = 0;
+    return L;
+}
+
+/* ---- ciphertext checks ---------------------------------------------------- */
+
+/* Decode ct (named `what` in messages) into op; never reads past n. */
+static int load(cipher_ctx *ctx, const char *what, const int32_t *ct, int n, operand *op)
+{
+    if (!ct)
+        return fail(ctx, CIPHER_E_PARAM, "%s: NULL ciphertext", what);
+    if (n < ctx->nlimbs)
+        return fail(ctx, CIPHER_E_BUFFER, "%s: n = %d limbs, this key needs %d (cipher_ct_limbs)",
+                    what, n, ctx->nlimbs);
+    uint32_t h0 = (uint32_t)ct[0];
+    if ((h0 >> 16) != CIPHER_MAGIC)
+        return fail(ctx, CIPHER_E_HEADER, "%s: bad magic 0x%04x in ct[0] (expected 0x%04x)", what,
+                    (unsigned)(h0 >> 16), CIPHER_MAGIC);
+    if ((int)(h0 & 0xFFFF) != ctx->be->scheme_tag)
+        return fail(ctx, CIPHER_E_HEADER, "%s: foreign scheme tag %u in ct[0] (this context: %d)",
+                    what, (unsigned)(h0 & 0xFFFF), ctx->be->scheme_tag);
+    uint32_t h3 = (uint32_t)ct[3];
+    unsigned flags = h3 & 0xFF;
+    if ((h3 >> 8) != ctx->fingerprint)
+        return fail(ctx, CIPHER_E_HEADER,
+                    "%s: foreign key fingerprint 0x%06x in ct[3] (this key: 0x%06x)", what,
+                    (unsigned)(h3 >> 8), (unsigned)ctx->fingerprint);
+    if (flags & ~(unsigned)CT_FLAGS_KNOWN)
+        return fail(ctx, CIPHER_E_HEADER, "%s: unknown flags 0x%02x in ct[3]", what, flags);
+    if ((flags & CIPHER_CT_NEGATIVE) && ctx->modulus)
+        return fail(ctx, CIPHER_E_HEADER, "%s: negative flag on a scheme with a modulus", what);
+    if ((flags & CIPHER_CT_SHADOW_SATURATED) && !(flags & CIPHER_CT_SHADOW))
+        return fail(ctx, CIPHER_E_HEADER, "%s: shadow-saturated flag without the shadow flag", what);
+    int k = ct[1];
+    if (k < 0 || k > CIPHER_MAX_SCALE)
+        return fail(ctx, CIPHER_E_HEADER, "%s: scale %d in ct[1] outside [0, %d]", what, k,
+                    CIPHER_MAX_SCALE);
+    int L = ct[2];
+    if (L < 0 || L > ctx->V)
+        return fail(ctx, CIPHER_E_HEADER, "%s: used length %d in ct[2] outside [0, V = %d]", what,
+                    L, ctx->V);
+    limbs_to_mpz(op->v, ct + CIPHER_HEADER_LIMBS, L);
+    if (ctx->modulus) {
+        if (mpz_cmp(op->v, ctx->modulus) >= 0)
+            return fail(ctx, CIPHER_E_RANGE, "%s: value >= the %d-bit ciphertext modulus", what,
+                        ctx->mod_bits);
+    } else {
+        if (bits_of(op->v) > ctx->mod_bits)
+            return fail(ctx, CIPHER_E_RANGE, "%s: value exceeds the %d-bit capacity", what,
+                        ctx->mod_bits);
+        if (flags & CIPHER_CT_NEGATIVE)
+            mpz_neg(op->v, op->v);
+    }
+    op->scale = k;
+    op->sh = SH_NONE;
+    if (ctx->diag && (flags & CIPHER_CT_SHADOW)) {
+        if (flags & CIPHER_CT_SHADOW_SATURATED) {
+            op->sh = SH_SATURATED;
+        } else {
+            int cnt = ct[CIPHER_HEADER_LIMBS + ctx->V];
+            if (cnt < -ctx->V || cnt > ctx->V)
+                return fail(ctx, CIPHER_E_HEADER, "%s: shadow length %d outside [-V, V], V = %d",
+                            what, cnt, ctx->V);
+            limbs_to_mpz(op->m, ct + CIPHER_HEADER_LIMBS + ctx->V + 1, cnt < 0 ? -cnt : cnt);
+            if (cnt < 0)
+                mpz_neg(op->m, op->m);
+            op->sh = SH_EXACT;
+        }
+    }
+    return CIPHER_OK;
+}
+
+/* Write op to out (n already checked); nothing is written on failure. */
+static int store(cipher_ctx *ctx, const operand *op, int32_t *out)
+{
+    unsigned flags = 0;
+    if (ctx->modulus) {
+        if (mpz_sgn(op->v) < 0 || mpz_cmp(op->v, ctx->modulus) >= 0)
+            return fail(ctx, CIPHER_E_RANGE, "backend returned a value outside [0, modulus)");
+    } else {
+        if (bits_of(op->v) > ctx->mod_bits)
+            return fail(ctx, CIPHER_E_RANGE, "result exceeds the %d-bit capacity of this scheme",
+                        ctx->mod_bits);
+        if (mpz_sgn(op->v) < 0)
+            flags |= CIPHER_CT_NEGATIVE;
+    }
+    int sh = op->sh;
+    if (sh == SH_EXACT && bits_of(op->m) > 32 * ctx->V)
+        sh = SH_SATURATED;
+    if (sh != SH_NONE)
+        flags |= CIPHER_CT_SHADOW;
+    if (sh == SH_SATURATED)
+        flags |= CIPHER_CT_SHADOW_SATURATED;
+
+    int V = ctx->V;
+    out[0] = (int32_t)(((uint32_t)CIPHER_MAGIC << 16) | (uint32_t)ctx->be->scheme_tag);
+    out[1] = op->scale;
+    out[3] = (int32_t)((ctx->fingerprint << 8) | flags);
+    out[2] = mpz_to_limbs(out + CIPHER_HEADER_LIMBS, V, op->v);
+    int cnt = 0;
+    if (sh == SH_EXACT) {
+        cnt = mpz_to_limbs(out + CIPHER_HEADER_LIMBS + V + 1, V, op->m);
+        if (mpz_sgn(op->m) < 0)
+            cnt = -cnt;
+    } else {
+        memset(out + CIPHER_HEADER_LIMBS + V + 1, 0, sizeof(int32_t) * (size_t)V);
+    }
+    out[CIPHER_HEADER_LIMBS + V] = cnt;
+
+    if (sh == SH_EXACT)
+        note_max(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS, bits_of(op->m));
+    else if (sh == SH_SATURATED)
+        note_max(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS, 32 * (int64_t)V + 1);
+    return CIPHER_OK;
+}
+
+static int check_out(cipher_ctx *ctx, const int32_t *out, int n)
+{
+    if (!out)
+        return fail(ctx, CIPHER_E_PARAM, "out: NULL ciphertext");
+    if (n < ctx->nlimbs)
+        return fail(ctx, CIPHER_E_BUFFER, "out: n = %d limbs, this key needs %d (cipher_ct_limbs)",
+                    n, ctx->nlimbs);
+    return CIPHER_OK;
+}
+
+/* ---- encoding ------------------------------------------------------------- */
+
+static int encode(cipher_ctx *ctx, double x, int scale, mpz_ptr m)
+{
+    if (scale < 0 || scale > CIPHER_MAX_SCALE)
+        return fail(ctx, CIPHER_E_PARAM, "scale = %d outside [0, %d]", scale, CIPHER_MAX_SCALE);
+    if (!isfinite(x))
+        return fail(ctx, CIPHER_E_RANGE, "x = %g is not a finite number", x);
+    double d = pow(ctx->params.resolution, scale);
+    double y = x / d;
+    if (d == 0.0 || !isfinite(y))
+        return fail(ctx, CIPHER_E_RANGE,
+                    "x / resolution^k is not finite (x = %g, resolution = %g, k = %d)", x,
+                    ctx->params.resolution, scale);
+    mpz_set_d(m, round(y));
+    return CIPHER_OK;
+}
+
+static double decode(const cipher_ctx *ctx, mpz_srcptr m, int scale)
+{
+    long e = 0;
+    double d = mpz_get_d_2exp(&e, m);
+    double p = pow(ctx->params.resolution, scale);
+    if (e > INT_MAX)
+        e = INT_MAX;
+    return ldexp(d * p, (int)e);
+}
+
+/* ---- backend loading ------------------------------------------------------ */
+
+static int valid_name(const char *s)
+{
+    if (!*s)
+        return 0;
+    for (; *s; s++)
+        if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || (*s >= '0' && *s <= '9') ||
+              *s == '_' || *s == '-'))
+            return 0;
+    return 1;
+}
+
+static int check_table(const cipher_backend *be, const char *path, char *err, size_t errlen)
+{
+    if (!be) {
+        write_err(err, errlen, "backend %s: %s() returned NULL", path, CIPHER_BACKEND_SYMBOL);
+        return CIPHER_E_BACKEND;
+    }
+    if (be->abi_version != CIPHER_BACKEND_ABI) {
+        write_err(err, errlen, "backend %s: ABI version %d, this library needs %d", path,
+                  be->abi_version, CIPHER_BACKEND_ABI);
+        return CIPHER_E_BACKEND;
+    }
+    const char *missing = !be->name               ? "name"
+                          : !be->create           ? "create"
+                          : !be->destroy          ? "destroy"
+                          : !be->modulus          ? "modulus"
+                          : !be->plaintext_modulus ? "plaintext_modulus"
+                          : !be->encrypt          ? "encrypt"
+                          : !be->decrypt          ? "decrypt"
+                          : !be->add              ? "add"
+                                                  : NULL;
+    if (missing) {
+        write_err(err, errlen, "backend %s: required member %s is NULL", path, missing);
+        return CIPHER_E_BACKEND;
+    }
+    unsigned caps = be->capabilities;
+    if (be->scheme_tag <= 0 || be->scheme_tag > 0xFFFF || be->signed_capacity_bits < 0 ||
+        be->signed_capacity_bits > CIPHER_RANDOM_MAX_BITS || !(caps & CIPHER_CAP_ADD) ||
+        !(caps & CIPHER_CAP_SUB) != !be->sub || !(caps & CIPHER_CAP_MUL) != !be->mul ||
+        !(caps & CIPHER_CAP_MUL_INT) != !be->mul_int) {
+        write_err(err, errlen,
+                  "backend %s: inconsistent table (scheme tag, capacity, or capabilities "
+                  "that do not match the members present)",
+                  path);
+        return CIPHER_E_BACKEND;
+    }
+    return CIPHER_OK;
+}
+
+static int open_path(const char *path, void **dl, const cipher_backend **be, char *err,
+                     size_t errlen)
+{
+    void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+        const char *why = dlerror();
+        write_err(err, errlen, "backend %s: cannot load: %s", path, why ? why : "unknown error");
+        return CIPHER_E_BACKEND;
+    }
+    cipher_backend_entry entry;
+    void *sym = dlsym(h, CIPHER_BACKEND_SYMBOL);
+    if (!sym) {
+        write_err(err, errlen, "backend %s: no symbol %s", path, CIPHER_BACKEND_SYMBOL);
+        dlclose(h);
+        return CIPHER_E_BACKEND;
+    }
+    memcpy(&entry, &sym, sizeof entry);
+    const cipher_backend *t = entry();
+    int rc = check_table(t, path, err, errlen);
+    if (rc != CIPHER_OK) {
+        dlclose(h);
+        return rc;
+    }
+    *dl = h;
+    *be = t;
+    return CIPHER_OK;
+}
+
+/* Directory holding libcipher.so itself (found through one of its objects). */
+static int self_dir(char *buf, size_t len)
+{
+    Dl_info info;
+    if (!dladdr(&cipher_services_table, &info) || !info.dli_fname)
+        return 0;
+    const char *slash = strrchr(info.dli_fname, '/');
+    if (!slash)
+        return snprintf(buf, len, ".") < (int)len;
+    size_t n = (size_t)(slash - info.dli_fname);
+    if (n + 1 > len)
+        return 0;
+    memcpy(buf, info.dli_fname, n);
+    buf[n] = '\0';
+    if (n == 0)
+        snprintf(buf, len, "/");
+    return 1;
+}
+
+static int try_dir(const char *dir, size_t dirlen, const char *name, void **dl,
+                   const cipher_backend **be, char *err, size_t errlen, int *found)
+{
+    char path[4096];
+    int w = snprintf(path, sizeof path, "%.*s/libcipher_%s.so", (int)dirlen, dir, name);
+    if (w < 0 || (size_t)w >= sizeof path || access(path, F_OK) != 0)
+        return CIPHER_E_BACKEND;
+    *found = 1;
+    return open_path(path, dl, be, err, errlen);
+}
+
+static int open_backend(const char *spec, void **dl, const cipher_backend **be, char *err,
+                        size_t errlen)
+{
+    if (strchr(spec, '/')) {
+        if (access(spec, F_OK) != 0) {
+            write_err(err, errlen, "backend %s: no such file", spec);
+            return CIPHER_E_BACKEND;
+        }
+        return open_path(spec, dl, be, err, errlen);
+    }
+    if (!valid_name(spec)) {
+        write_err(err, errlen,
+                  "backend '%s': a name must be letters, digits, '_' or '-' (or give a path)",
+                  spec);
+        return CIPHER_E_BACKEND;
+    }
+    int found = 0;
+    char self[4096] = "(unknown)";
+    if (self_dir(self, sizeof self)) {
+        int rc = try_dir(self, strlen(self), spec, dl, be, err, errlen, &found);
+        if (found)
+            return rc;
+    }
+    const char *env = getenv("ENCDYN_CIPHER_PATH");
+    for (const char *p = env; p && *p;) {
+        const char *colon = strchr(p, ':');
+        size_t len = colon ? (size_t)(colon - p) : strlen(p);
+        if (len > 0) {
+            int rc = try_dir(p, len, spec, dl, be, err, errlen, &found);
+            if (found)
+                return rc;
+        }
+        p = colon ? colon + 1 : p + len;
+    }
+    write_err(err, errlen, "backend '%s': libcipher_%s.so not found in %s nor in "
+              "ENCDYN_CIPHER_PATH=%s", spec, spec, self, env ? env : "(unset)");
+    return CIPHER_E_BACKEND;
+}
+
+/* ---- context -------------------------------------------------------------- */
+
+static void operand_init(operand *op)
+{
+    mpz_init(op->v);
+    mpz_init(op->m);
+}
+
+static void operand_clear(operand *op)
+{
+    mpz_clear(op->v);
+    mpz_clear(op->m);
+}
+
+static uint32_t fingerprint_of(const cipher_backend *be, mpz_srcptr modulus)
+{
+    crypto_generichash_state st;
+    unsigned char h[16];
+    unsigned char tag[2] = {(unsigned char)(be->scheme_tag >> 8), (unsigned char)be->scheme_tag};
+    static const char label[] = "encdyn/cipher/v1/fingerprint";
+    crypto_generichash_init(&st, NULL, 0, sizeof h);
+    crypto_generichash_update(&st, (const unsigned char *)label, sizeof label - 1);
+    crypto_generichash_update(&st, tag, sizeof tag);
+    if (modulus) {
+        size_t count = 0;
+        unsigned char *bytes = mpz_export(NULL, &count, 1, 1, 0, 0, modulus);
+        crypto_generichash_update(&st, bytes, count);
+        void (*freefunc)(void *, size_t);
+        mp_get_memory_functions(NULL, NULL, &freefunc);
+        freefunc(bytes, count);
+    }
+    crypto_generichash_final(&st, h, sizeof h);
+    return (uint32_t)h[0] | ((uint32_t)h[1] << 8) | ((uint32_t)h[2] << 16);
+}
+
+static int check_resolution(double r, char *err, size_t errlen)
+{
+    if (!(isfinite(r) && r > 0.0)) {
+        write_err(err, errlen, "resolution = %g: must be a finite number > 0", r);
+        return CIPHER_E_PARAM;
+    }
+    return CIPHER_OK;
+}
+
+int cipher_create(cipher_ctx **out, const char *backend, const cipher_params *params, char *err,
+                  size_t errlen)
+{
+    if (!out) {
+        write_err(err, errlen, "ctx: NULL output pointer");
+        return CIPHER_E_PARAM;
+    }
+    *out = NULL;
+    if (!backend || !params) {
+        write_err(err, errlen, "%s: NULL argument", !backend ? "backend" : "params");
+        return CIPHER_E_PARAM;
+    }
+    int rc = check_resolution(params->resolution, err, errlen);
+    if (rc != CIPHER_OK)
+        return rc;
+    if (params->flags & ~(unsigned)(CIPHER_DIAGNOSE | CIPHER_EXPOSE_KEY)) {
+        write_err(err, errlen, "flags = 0x%x: only CIPHER_DIAGNOSE | CIPHER_EXPOSE_KEY are known",
+                  params->flags);
+        return CIPHER_E_PARAM;
+    }
+    if (sodium_init() < 0) {
+        write_err(err, errlen, "libsodium failed to initialise");
+        return CIPHER_E_RANDOM;
+    }
+    cipher_ctx *ctx = calloc(1, sizeof *ctx);
+    if (!ctx) {
+        write_err(err, errlen, "out of memory");
+        return CIPHER_E_NOMEM;
+    }
+    rc = open_backend(backend, &ctx->dl, &ctx->be, err, errlen);
+    if (rc != CIPHER_OK) {
+        free(ctx);
+        return rc;
+    }
+    ctx->params = *params;
+    ctx->diag = (params->flags & CIPHER_DIAGNOSE) != 0;
+    rc = rng_init(&ctx->key_rng, "encdyn/cipher/v1/keygen", params->has_seed, params->seed);
+    if (rc == CIPHER_OK)
+        rc = rng_init(&ctx->noise_rng, "encdyn/cipher/v1/noise", params->has_seed, params->seed);
+    if (rc != CIPHER_OK) {
+        write_err(err, errlen, "random source failed");
+        dlclose(ctx->dl);
+        free(ctx);
+        return rc;
+    }
+    char msg[CIPHER_ERROR_BYTES] = "";
+    rc = ctx->be->create(&ctx->state, params, &cipher_services_table, &ctx->key_rng, msg,
+                         sizeof msg);
+    rng_wipe(&ctx->key_rng); /* the key is made; its stream is no longer needed */
+    if (rc != CIPHER_OK) {
+        write_err(err, errlen, "%s: %s", ctx->be->name, msg[0] ? msg : cipher_strerror(rc));
+        dlclose(ctx->dl);
+        free(ctx);
+        return rc;
+    }
+    ctx->modulus = ctx->be->modulus(ctx->state);
+    ctx->ptmod = ctx->be->plaintext_modulus(ctx->state);
+    ctx->mod_bits = ctx->modulus ? bits_of(ctx->modulus) : ctx->be->signed_capacity_bits;
+    if ((ctx->modulus == NULL) == (ctx->be->signed_capacity_bits == 0) || ctx->mod_bits < 2) {
+        write_err(err, errlen, "%s: backend gives %s modulus and signed capacity %d bits",
+                  ctx->be->name, ctx->modulus ? "a" : "no", ctx->be->signed_capacity_bits);
+        ctx->be->destroy(ctx->state);
+        dlclose(ctx->dl);
+        free(ctx);
+        return CIPHER_E_BACKEND;
+    }
+    ctx->V = (ctx->mod_bits + 31) / 32;
+    ctx->nlimbs = CIPHER_HEADER_LIMBS + 1 + 2 * ctx->V;
+    ctx->dec_bytes = ctx->mod_bits / 3 + 3;
+    ctx->caps = ctx->be->capabilities | CIPHER_CAP_DIAGNOSE;
+    ctx->fingerprint = fingerprint_of(ctx->be, ctx->modulus);
+    operand_init(&ctx->a);
+    operand_init(&ctx->b);
+    operand_init(&ctx->r);
+    *out = ctx;
+    return CIPHER_OK;
+}
+
+void cipher_free(cipher_ctx *ctx)
+{
+    if (!ctx)
+        return;
+    ctx->be->destroy(ctx->state);
+    operand_clear(&ctx->a);
+    operand_clear(&ctx->b);
+    operand_clear(&ctx->r);
+    void *dl = ctx->dl;
+    sodium_memzero(ctx, sizeof *ctx);
+    free(ctx);
+    dlclose(dl);
+}
+
+int cipher_restart(cipher_ctx *ctx, double resolution)
+{
+    if (!ctx)
+        return CIPHER_E_PARAM;
+    char msg[CIPHER_ERROR_BYTES];
+    int rc = check_resolution(resolution, msg, sizeof msg);
+    if (rc != CIPHER_OK)
+        return fail(ctx, rc, "%s", msg);
+    rng_wipe(&ctx->noise_rng);
+    rc = rng_init(&ctx->noise_rng, "encdyn/cipher/v1/noise", ctx->params.has_seed,
+                  ctx->params.seed);
+    if (rc != CIPHER_OK)
+        return fail(ctx, rc, "random source failed");
+    ctx->params.resolution = resolution;
+    cipher_stats_reset(ctx);
+    return CIPHER_OK;
+}
+
+/* ---- queries -------------------------------------------------------------- */
+
+const char *cipher_strerror(int code)
+{
+    switch (code) {
+    case CIPHER_OK: return "ok";
+    case CIPHER_E_PARAM: return "parameter out of range";
+    case CIPHER_E_BACKEND: return "backend not found, not loadable, or wrong ABI";
+    case CIPHER_E_BUFFER: return "buffer too small";
+    case CIPHER_E_HEADER: return "malformed ciphertext header";
+    case CIPHER_E_RANGE: return "value out of range";
+    case CIPHER_E_SCALE: return "operands carry different scales";
+    case CIPHER_E_UNSUPPORTED: return "operation not supported by this scheme";
+    case CIPHER_E_NOMEM: return "out of memory";
+    case CIPHER_E_RANDOM: return "random source failed";
+    case CIPHER_E_STATE: return "key material not exportable from this context";
+    default: return "unknown error code";
+    }
+}
+
+int cipher_header_limbs(void) { return CIPHER_HEADER_LIMBS; }
+int cipher_error_bytes(void) { return CIPHER_ERROR_BYTES; }
+
+const char *cipher_last_error(const cipher_ctx *ctx)
+{
+    return ctx ? ctx->err : "ctx: NULL context";
+}
+
+const char *cipher_scheme_name(const cipher_ctx *ctx) { return ctx ? ctx->be->name : NULL; }
+int cipher_scheme_tag(const cipher_ctx *ctx) { return ctx ? ctx->be->scheme_tag : -1; }
+unsigned cipher_capabilities(const cipher_ctx *ctx) { return ctx ? ctx->caps : 0u; }
+int cipher_value_limbs(const cipher_ctx *ctx) { return ctx ? ctx->V : -1; }
+int cipher_ct_limbs(const cipher_ctx *ctx) { return ctx ? ctx->nlimbs : -1; }
+int cipher_decimal_bytes(const cipher_ctx *ctx) { return ctx ? ctx->dec_bytes : -1; }
+double cipher_resolution(const cipher_ctx *ctx) { return ctx ? ctx->params.resolution : 0.0; }
+
+int cipher_key_bits(const cipher_ctx *ctx, const char *which)
+{
+    if (!ctx || !which)
+        return -1;
+    if (strcmp(which, "modulus") == 0)
+        return ctx->mod_bits;
+    return ctx->be->key_bits ? ctx->be->key_bits(ctx->state, which) : -1;
+}
+
+int64_t cipher_stat(const cipher_ctx *ctx, int which)
+{
+    if (!ctx || which < 0 || which >= CIPHER_STAT_COUNT)
+        return -1;
+    return ctx->stats[which];
+}
+
+void cipher_stats_reset(cipher_ctx *ctx)
+{
+    if (ctx)
+        memset(ctx->stats, 0, sizeof ctx->stats);
+}
+
+/* ---- encryption and decryption -------------------------------------------- */
+
+/* Encrypt ctx->r.m (the plaintext) at `scale` into ct. */
+static int encrypt_m(cipher_ctx *ctx, int scale, int32_t *ct, int n)
+{
+    int rc = check_out(ctx, ct, n);
+    if (rc != CIPHER_OK)
+        return rc;
+    operand *r = &ctx->r;
+    if (!ctx->modulus && bits_of(r->m) > ctx->mod_bits)
+        return fail(ctx, CIPHER_E_RANGE, "m has %d bits, beyond the %d-bit capacity",
+                    bits_of(r->m), ctx->mod_bits);
+    rc = ctx->be->encrypt(ctx->state, r->v, r->m, &ctx->noise_rng);
+    if (rc != CIPHER_OK)
+        return fail(ctx, rc, "encrypt: %s", cipher_strerror(rc));
+    r->scale = scale;
+    r->sh = ctx->diag ? SH_EXACT : SH_NONE;
+    rc = store(ctx, r, ct);
+    if (rc == CIPHER_OK)
+        ctx->stats[CIPHER_STAT_ENCRYPTIONS]++;
+    return rc;
+}
+
+int cipher_encrypt(cipher_ctx *ctx, double x, int scale, int32_t *ct, int n)
+{
+    if (!ctx)
+        return CIPHER_E_PARAM;
+    int rc = encode(ctx, x, scale, ctx->r.m);
+    return rc != CIPHER_OK ? rc : encrypt_m(ctx, scale, ct, n);
+}
+
+static int parse_decimal(mpz_ptr z, const char *s)
+{
+    const char *p = s;
+    if (*p == '+' || *p == '-')
+        p++;
+    if (!*p)
+        return -1;
+    for (const char *q = p; *q; q++)
+        if (*q < '0' || *q > '9')
+            return -1;
+    if (mpz_set_str(z, p, 10) != 0)
+        return -1;
+    if (*s == '-')
+        mpz_neg(z, z);
+    return 0;
+}
+
+int cipher_encrypt_integer(cipher_ctx *ctx, const char *m, int scale, int32_t *ct, int n)
+{
+    if (!ctx)
+        return CIPHER_E_PARAM;
+    if (!m || parse_decimal(ctx->r.m, m) != 0)
+        return fail(ctx, CIPHER_E_PARAM, "m: expected a decimal integer (optional sign, digits)");
+    if (scale < 0 || scale > CIPHER_MAX_SCALE)
+        return fail(ctx, CIPHER_E_PARAM, "scale = %d outside [0, %d]", scale, CIPHER_MAX_SCALE);
+    return encrypt_m(ctx, scale, ct, n);
+}
+
+/* Decrypt ct into ctx->r.v (the decoded integer) and classify it. */
+static int decrypt_to(cipher_ctx *ctx, const int32_t *ct, int n, int *scale, int *verdict)
+{
+    operand *a = &ctx->a;
+    int rc = load(ctx, "ct", ct, n, a);
+    if (rc != CIPHER_OK)
+        return rc;
+    int noise_bits = 0;
+    rc = ctx->be->decrypt(ctx->state, ctx->r.v, &noise_bits, a->v);
+    if (rc != CIPHER_OK)
+        return fail(ctx, rc, "decrypt: %s", cipher_strerror(rc));
+    mpz_srcptr dec = ctx->r.v;
+    int v;
+    if (!ctx->ptmod) {
+        v = CIPHER_VERDICT_EXACT;
+    } else if (a->sh == SH_NONE) {
+        v = CIPHER_VERDICT_UNKNOWN;
+    } else if (a->sh == SH_EXACT && mpz_cmp(dec, a->m) == 0) {
+        v = CIPHER_VERDICT_EXACT;
+    } else if (a->sh == SH_SATURATED) {
+        v = CIPHER_VERDICT_PLAINTEXT_OVERFLOW;
+    } else {
+        /* |m| >= B/2  <=>  2|m| >= B */
+        mpz_abs(ctx->b.m, a->m);
+        mpz_mul_2exp(ctx->b.m, ctx->b.m, 1);
+        v = mpz_cmp(ctx->b.m, ctx->ptmod) >= 0 ? CIPHER_VERDICT_PLAINTEXT_OVERFLOW
+                                               : CIPHER_VERDICT_NOISE_OVERFLOW;
+    }
+    ctx->stats[CIPHER_STAT_DECRYPTIONS]++;
+    note_max(ctx, CIPHER_STAT_MAX_NOISE_BITS, noise_bits);
+    if (a->sh == SH_EXACT)
+        note_max(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS, bits_of(a->m));
+    else if (a->sh == SH_SATURATED)
+        note_max(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS, 32 * (int64_t)ctx->V + 1);
+    else
+        note_max(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS, bits_of(dec));
+    if (v == CIPHER_VERDICT_EXACT)
+        ctx->stats[CIPHER_STAT_EXACT]++;
+    else if (v == CIPHER_VERDICT_PLAINTEXT_OVERFLOW)
+        ctx->stats[CIPHER_STAT_PLAINTEXT_OVERFLOWS]++;
+    else if (v == CIPHER_VERDICT_NOISE_OVERFLOW)
+        ctx->stats[CIPHER_STAT_NOISE_OVERFLOWS]++;
+    if (scale)
+        *scale = a->scale;
+    if (verdict)
+        *verdict = v;
+    return CIPHER_OK;
+}
+
+int cipher_decrypt(cipher_ctx *ctx, const int32_t *ct, int n, double *x, int *verdict)
+{
+    if (!ctx)
+        return CIPHER_E_PARAM;
+    if (!x)
+        return fail(ctx, CIPHER_E_PARAM, "x: NULL output pointer");
+    int scale = 0;
+    int rc = decrypt_to(ctx, ct, n, &scale, verdict);
+    if (rc == CIPHER_OK)
+        *x = decode(ctx, ctx->r.v, scale);
+    return rc;
+}
+
+static int write_decimal(cipher_ctx *ctx, const char *what, mpz_srcptr z, char *buf,
+                         size_t buflen)
+{
+    if (!buf)
+        return fail(ctx, CIPHER_E_PARAM, "%s: NULL buffer", what);
+    size_t need = mpz_sizeinbase(z, 10) + 2; /* may overestimate by one */
+    if (buflen >= need) {
+        mpz_get_str(buf, 10, z);
+        return CIPHER_OK;
+    }
+    char *tmp = malloc(need);
+    if (!tmp)
+        return fail(ctx, CIPHER_E_NOMEM, "out of memory");
+    mpz_get_str(tmp, 10, z);
+    size_t len = strlen(tmp) + 1;
+    if (len <= buflen)
+        memcpy(buf, tmp, len);
+    sodium_memzero(tmp, need);
+    free(tmp);
+    if (len > buflen)
+        return fail(ctx, CIPHER_E_BUFFER, "%s: buflen = %zu bytes, needs %zu (cipher_decimal_bytes)",
+                    what, buflen, len);
+    return CIPHER_OK;
+}
+
+int cipher_decrypt_integer(cipher_ctx *ctx, const int32_t *ct, int n, char *buf, size_t buflen,
+                           int *scale, int *verdict)
+{
+    if (!ctx)
+        return CIPHER_E_PARAM;
+    if (!buf)
+        return fail(ctx, CIPHER_E_PARAM, "buf: NULL buffer");
+    int k = 0, v = 0;
+    int rc = decrypt_to(ctx, ct, n, &k, &v);
+    if (rc != CIPHER_OK)
+        return rc;
+    rc = write_decimal(ctx, "buf", ctx->r.v, buf, buflen);
+    if (rc != CIPHER_OK)
+        return rc;
+    if (scale)
+        *scale = k;
+    if (verdict)
+        *verdict = v;
+    return CIPHER_OK;
+}
+
+/* ---- homomorphic operations ----------------------------------------------- */
+
+enum binop { OP_ADD, OP_SUB, OP_MUL };
+
+/* Shadow of a result from the operand shadows: an exact zero factor gives an
+ * exact zero; otherwise unknown dominates saturated, saturated dominates exact. */
+static void shadow_combine(cipher_ctx *ctx, enum binop op, const operand *a, const operand *b)
+{
+    operand *r = &ctx->r;
+    if (!ctx->diag) {
+        r->sh = SH_NONE;
+        return;
+    }
+    if (op == OP_MUL && ((a->sh == SH_EXACT && mpz_sgn(a->m) == 0) ||
+                         (b->sh == SH_EXACT && mpz_sgn(b->m) == 0))) {
+        r->sh = SH_EXACT;
+        mpz_set_ui(r->m, 0);
+        return;
+    }
+    if (a->sh == SH_NONE || b->sh == SH_NONE) {
+        r->sh = SH_NONE;
+        return;
+    }
+    if (a->sh == SH_SATURATED || b->sh == SH_SATURATED) {
+        r->sh = SH_SATURATED;
+        return;
+    }
+    r->sh = SH_EXACT;
+    if (op == OP_ADD)
+        mpz_add(r->m, a->m, b->m);
+    else if (op == OP_SUB)
+        mpz_sub(r->m, a->m, b->m);
+    else
+        mpz_mul(r->m, a->m, b->m);
+}
+
+static int binop(cipher_ctx *ctx, enum binop op, const int32_t *pa, const int32_t *pb,
+                 int32_t *out, int n)
+{
+    static const char *const names[] = {"add", "sub", "mul"};
+    if (!ctx)
+        return CIPHER_E_PARAM;
+    const cipher_backend *be = ctx->be;
+    int (*fn)(void *, mpz_ptr, mpz_srcptr, mpz_srcptr) =
+        op == OP_ADD ? be->add : op == OP_SUB ? be->sub : be->mul;
+    if (!fn)
+        return fail(ctx, CIPHER_E_UNSUPPORTED, "%s: not supported by this scheme", names[op]);
+    operand *a = &ctx->a, *b = &ctx->b, *r = &ctx->r;
+    int rc = check_out(ctx, out, n);
+    if (rc == CIPHER_OK)
+        rc = load(ctx, "a", pa, n, a);
+    if (rc == CIPHER_OK)
+        rc = load(ctx, "b", pb, n, b);
+    if (rc != CIPHER_OK)
+        return rc;
+    if (op == OP_MUL) {
+        if (a->scale + b->scale > CIPHER_MAX_SCALE)
+            return fail(ctx, CIPHER_E_RANGE, "mul: scale %d + %d exceeds %d", a->scale, b->scale,
+                        CIPHER_MAX_SCALE);
+        r->scale = a->scale + b->scale;
+    } else {
+        if (a->scale != b->scale)
+            return fail(ctx, CIPHER_E_SCALE,
+                        "%s: a has scale %d, b has scale %d (encode a constant at the scale "
+                        "of the term it joins)",
+                        names[op], a->scale, b->scale);
+        r->scale = a->scale;
+    }
+    rc = fn(ctx->state, r->v, a->v, b->v);
+    if (rc != CIPHER_OK)
+        return fail(ctx, rc, "%s: %s", names[op], cipher_strerror(rc));
+    shadow_combine(ctx, op, a, b);
+    rc = store(ctx, r, out);
+    if (rc == CIPHER_OK)
+        ctx->stats[op == OP_MUL ? CIPHER_STAT_MULTIPLICATIONS : CIPHER_STAT_ADDITIONS]++;
+    return rc;
+}
+
+int cipher_add(cipher_ctx *ctx, const int32_t *a, const int32_t *b, int32_t *out, int n)
+{
+    return binop(ctx, OP_ADD, a, b, out, n);
+}
+
+int cipher_sub(cipher_ctx *ctx, const int32_t *a, const int32_t *b, int32_t *out, int n)
+{
+    return binop(ctx, OP_SUB, a, b, out, n);
+}
+
+int cipher_mul(cipher_ctx *ctx, const int32_t *a, const int32_t *b, int32_t *out, int n)
+{
+    return binop(ctx, OP_MUL, a, b, out, n);
+}
+
+int cipher_mul_int(cipher_ctx *ctx, const int32_t *pa, int64_t v, int32_t *out, int n)
+{
+    if (!ctx)
+        return CIPHER_E_PARAM;
+    if (!ctx->be->mul_int)
+        return fail(ctx, CIPHER_E_UNSUPPORTED, "mul_int: not supported by this scheme");
+    operand *a = &ctx->a, *r = &ctx->r;
+    int rc = check_out(ctx, out, n);
+    if (rc == CIPHER_OK)
+        rc = load(ctx, "a", pa, n, a);
+    if (rc != CIPHER_OK)
+        return rc;
+    rc = ctx->be->mul_int(ctx->state, r->v, a->v, v);
+    if (rc != CIPHER_OK)
+        return fail(ctx, rc, "mul_int: %s", cipher_strerror(rc));
+    r->scale = a->scale;
+    if (!ctx->diag) {
+        r->sh = SH_NONE;
+    } else if (v == 0) {
+        r->sh = SH_EXACT;
+        mpz_set_ui(r->m, 0);
+    } else {
+        r->sh = a->sh;
+        if (a->sh == SH_EXACT) {
+            cipher_mpz_set_i64(ctx->b.m, v);
+            mpz_mul(r->m, a->m, ctx->b.m);
+        }
+    }
+    rc = store(ctx, r, out);
+    if (rc == CIPHER_OK)
+        ctx->stats[CIPHER_STAT_INT_MULTIPLICATIONS]++;
+    return rc;
+}
+
+/* ---- key material --------------------------------------------------------- */
+
+int cipher_public_export(cipher_ctx *ctx, const char *which, char *buf, size_t buflen)
+{
+    if (!ctx)
+        return CIPHER_E_PARAM;
+    if (!which)
+        return fail(ctx, CIPHER_E_PARAM, "which: NULL name");
+    int rc = ctx->be->public_export ? ctx->be->public_export(ctx->state, which, ctx->r.m)
+                                    : CIPHER_E_PARAM;
+    if (rc != CIPHER_OK)
+        return fail(ctx, rc, "public_export: no public value named '%s'", which);
+    return write_decimal(ctx, "buf", ctx->r.m, buf, buflen);
+}
+
+int cipher_secret_export(cipher_ctx *ctx, const char *which, char *buf, size_t buflen)
+{
+    if (!ctx)
+        return CIPHER_E_PARAM;
+    if (!(ctx->params.flags & CIPHER_EXPOSE_KEY))
+        return fail(ctx, CIPHER_E_STATE,
+                    "secret_export: context was not created with CIPHER_EXPOSE_KEY");
+    if (!which)
+        return fail(ctx, CIPHER_E_PARAM, "which: NULL name");
+    int rc = ctx->be->secret_export ? ctx->be->secret_export(ctx->state, which, ctx->r.m)
+                                    : CIPHER_E_PARAM;
+    if (rc != CIPHER_OK)
+        return fail(ctx, rc, "secret_export: no secret value named '%s'", which);
+    rc = write_decimal(ctx, "buf", ctx->r.m, buf, buflen);
+    mpz_set_ui(ctx->r.m, 0);
+    return rc;
+}

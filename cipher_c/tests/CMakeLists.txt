@@ -1,0 +1,12 @@
+# C tests of the cipher library, one executable per concern, run by CTest
+# (scripts/test.sh runs them under AddressSanitizer + UBSan).
+foreach(t IN ITEMS keys ops malformed diagnose threads loading paillier)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.c)
+    add_executable(test_cipher_${t} test_${t}.c)
+    target_link_libraries(test_cipher_${t} PRIVATE cipher ${GMP_LIBRARY} Threads::Threads m)
+    cipher_runpath(test_cipher_${t} "\$ORIGIN/${CIPHER_BIN_TO_LIB}")
+    add_test(NAME cipher_${t} COMMAND test_cipher_${t})
+    set_tests_properties(cipher_${t} PROPERTIES TIMEOUT 60
+      ENVIRONMENT "ENCDYN_TEST_LIB_DIR=${CIPHER_LIB_DIR}")
+  endif()
+endforeach()
