@@ -1,0 +1,57 @@
+# Native FMI 2.0 Co-Simulation FMUs: one folder per model (model.json + model.c)
+# over the shared framework. The generator writes each modelDescription.xml and
+# the C variable table from model.json into build/native_fmus/<Model>/, next to
+# the FMU binary <Model>.so; scripts/export_native.sh packages them.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(ENCDYN_GEN ${CMAKE_CURRENT_SOURCE_DIR}/tools/gen_model.py)
+set(ENCDYN_FW ${CMAKE_CURRENT_SOURCE_DIR}/framework)
+
+file(GLOB model_jsons CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/model.json)
+foreach(json IN LISTS model_jsons)
+  get_filename_component(dir ${json} DIRECTORY)
+  get_filename_component(name ${dir} NAME)
+  set(out ${CMAKE_BINARY_DIR}/native_fmus/${name})
+  file(READ ${json} description)
+  string(JSON encrypted ERROR_VARIABLE no_cipher GET ${description} cipher)
+  string(JSON sources ERROR_VARIABLE no_sources GET ${description} sources)
+  if(no_cipher)
+    set(encrypted "")
+  endif()
+  if(encrypted AND NOT TARGET cipher)
+    message(WARNING "native_fmus: no cipher target, skipping the encrypted FMU ${name}")
+    continue()
+  endif()
+  add_custom_command(
+    OUTPUT ${out}/modelDescription.xml ${out}/${name}_vars.h ${out}/index.html
+    COMMAND Python3::Interpreter ${ENCDYN_GEN} build ${json} ${out}
+    DEPENDS ${json} ${ENCDYN_GEN}
+    COMMENT "Generating the model description of ${name}")
+  add_library(${name} MODULE ${dir}/model.c ${ENCDYN_FW}/fmu.c ${out}/${name}_vars.h)
+  if(NOT no_sources)
+    string(JSON n LENGTH ${sources})
+    math(EXPR last "${n} - 1")
+    foreach(i RANGE ${last})
+      string(JSON src GET ${sources} ${i})
+      target_sources(${name} PRIVATE ${ENCDYN_FW}/${src})
+    endforeach()
+  endif()
+  target_include_directories(${name} PRIVATE ${ENCDYN_FW} ${out})
+  target_link_libraries(${name} PRIVATE m)
+  if(encrypted)
+    target_sources(${name} PRIVATE ${ENCDYN_FW}/encrypted.c)
+    target_link_libraries(${name} PRIVATE cipher ${CMAKE_DL_LIBS})
+  endif()
+  set_target_properties(${name} PROPERTIES
+    PREFIX ""
+    LIBRARY_OUTPUT_DIRECTORY ${out}
+    C_VISIBILITY_PRESET hidden
+    # In the FMU, libcipher.so and its backends sit next to the model binary.
+    BUILD_WITH_INSTALL_RPATH ON
+    INSTALL_RPATH "$ORIGIN")
+  list(APPEND ENCDYN_FMUS ${name})
+endforeach()
+
+# A C loop driver over one extracted FMU binary: benchmarks and leak checks.
+add_executable(fmu_driver ${CMAKE_CURRENT_SOURCE_DIR}/bench/fmu_driver.c)
+target_include_directories(fmu_driver PRIVATE ${ENCDYN_FW})
+target_link_libraries(fmu_driver PRIVATE ${CMAKE_DL_LIBS} m)

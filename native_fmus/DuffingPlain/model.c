@@ -1,0 +1,45 @@
+/* DuffingPlain: eqs (3)-(5) of the paper in doubles (forward Euler at Ts). */
+#include <math.h>
+
+#include "DuffingPlain_vars.h"
+
+typedef struct {
+    long k; /* updates since the start time: t_k = start + k Ts without drift */
+} Private;
+
+static fmi2Status exit_init(FmuInstance *fmu) {
+    ModelVars *m = fmu->vars;
+    Private *p = fmu->priv;
+    p->k = 0;
+    m->x = m->x0;
+    m->v = m->v0;
+    return fmi2OK;
+}
+
+static fmi2Status do_step(FmuInstance *fmu, double t, double h) {
+    (void)t;
+    ModelVars *m = fmu->vars;
+    Private *p = fmu->priv;
+    long n = fmu_sample_count(fmu, h, m->Ts);
+    if (n < 0) return fmi2Error;
+    for (long i = 0; i < n; i++, p->k++) {
+        double tk = fmu->start_time + (double)p->k * m->Ts;
+        double a = m->gamma * cos(m->omega * tk) - m->delta * m->v - m->alpha * m->x - m->beta * m->x * m->x * m->x;
+        double v = m->v;
+        m->v = v + m->Ts * a;
+        m->x = m->x + m->Ts * v;
+    }
+    return fmi2OK;
+}
+
+const FmuModel fmu_model = {
+    .name = MODEL_NAME,
+    .guid = MODEL_GUID,
+    .vars = model_variables,
+    .n_vars = MODEL_N_VARIABLES,
+    .vars_size = sizeof(ModelVars),
+    .private_size = sizeof(Private),
+    .private_is_plain = 1,
+    .exit_init = exit_init,
+    .do_step = do_step,
+};

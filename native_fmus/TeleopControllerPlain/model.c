@@ -1,0 +1,41 @@
+/* TeleopControllerPlain: eqs (8)-(9) in doubles, sampled at Ts. */
+#include "TeleopControllerPlain_vars.h"
+
+static double sign(double v) { return (v > 0.0) - (v < 0.0); }
+
+static void evaluate(ModelVars *m) {
+    m->tau_m = (m->mm - m->mms) * m->am + m->kp * (m->xs - m->xm) + m->kd * (m->vs - m->vm) +
+               m->cf * m->mu_m * sign(m->vm);
+    m->tau_s = (m->ms - m->mms) * m->as + m->kp * (m->xm - m->xs) + m->kd * (m->vm - m->vs) +
+               m->cf * m->mu_s * sign(m->vs);
+}
+
+static fmi2Status exit_init(FmuInstance *fmu) {
+    ModelVars *m = fmu->vars;
+    if (!(m->Ts > 0.0)) {
+        fmu_log(fmu, fmi2Error, "parameter Ts = %g: the sample time must be > 0", m->Ts);
+        return fmi2Error;
+    }
+    evaluate(m);
+    return fmi2OK;
+}
+
+static fmi2Status do_step(FmuInstance *fmu, double t, double h) {
+    (void)t;
+    ModelVars *m = fmu->vars;
+    if (fmu_sample_count(fmu, h, m->Ts) < 0) return fmi2Error;
+    evaluate(m);
+    return fmi2OK;
+}
+
+const FmuModel fmu_model = {
+    .name = MODEL_NAME,
+    .guid = MODEL_GUID,
+    .vars = model_variables,
+    .n_vars = MODEL_N_VARIABLES,
+    .vars_size = sizeof(ModelVars),
+    .private_size = 1,
+    .private_is_plain = 1,
+    .exit_init = exit_init,
+    .do_step = do_step,
+};

@@ -1,0 +1,49 @@
+/* TeleopLocalPlant: eq (6) with a step of operator force f_m. */
+#include "TeleopLocalPlant_vars.h"
+#include "teleop_plant.h"
+
+static double operator_force(const void *model, double t, double x, double v) {
+    (void)x, (void)v;
+    const ModelVars *m = model;
+    return (m->f_start <= t && t < m->f_stop) ? m->f_amp : 0.0;
+}
+
+static Plant plant(const ModelVars *m) {
+    return (Plant){m->m, m->b, m->mu, m->hInt, operator_force, m};
+}
+
+static void outputs(ModelVars *m, double t) {
+    Plant p = plant(m);
+    m->a = plant_acceleration(&p, t, m->tau, m->x, m->v);
+    m->f_m = operator_force(m, t, m->x, m->v);
+}
+
+static fmi2Status exit_init(FmuInstance *fmu) {
+    ModelVars *m = fmu->vars;
+    Plant p = plant(m);
+    if (plant_check(fmu, &p) != fmi2OK) return fmi2Error;
+    m->x = m->x0;
+    m->v = m->v0;
+    outputs(m, fmu->time);
+    return fmi2OK;
+}
+
+static fmi2Status do_step(FmuInstance *fmu, double t, double h) {
+    ModelVars *m = fmu->vars;
+    Plant p = plant(m);
+    plant_advance(&p, t, h, m->tau, &m->x, &m->v);
+    outputs(m, t + h);
+    return fmi2OK;
+}
+
+const FmuModel fmu_model = {
+    .name = MODEL_NAME,
+    .guid = MODEL_GUID,
+    .vars = model_variables,
+    .n_vars = MODEL_N_VARIABLES,
+    .vars_size = sizeof(ModelVars),
+    .private_size = 1,
+    .private_is_plain = 1,
+    .exit_init = exit_init,
+    .do_step = do_step,
+};

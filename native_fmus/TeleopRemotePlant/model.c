@@ -1,0 +1,58 @@
+/* TeleopRemotePlant: eq (7) against a spring-damper wall. */
+#include "TeleopRemotePlant_vars.h"
+#include "teleop_plant.h"
+
+static double wall_force(const ModelVars *m, double x, double v) {
+    if (x <= m->x_wall) return 0.0;
+    double f = m->k_wall * (x - m->x_wall) + m->b_wall * v;
+    return f > 0.0 ? f : 0.0; /* a wall pushes, it never pulls */
+}
+
+static double environment(const void *model, double t, double x, double v) {
+    (void)t;
+    return -wall_force(model, x, v);
+}
+
+static Plant plant(const ModelVars *m) {
+    return (Plant){m->m, m->b, m->mu, m->hInt, environment, m};
+}
+
+static void outputs(ModelVars *m, double t) {
+    Plant p = plant(m);
+    m->a = plant_acceleration(&p, t, m->tau, m->x, m->v);
+    m->f_s = wall_force(m, m->x, m->v);
+}
+
+static fmi2Status exit_init(FmuInstance *fmu) {
+    ModelVars *m = fmu->vars;
+    Plant p = plant(m);
+    if (plant_check(fmu, &p) != fmi2OK) return fmi2Error;
+    if (!(m->k_wall >= 0.0) || !(m->b_wall >= 0.0)) {
+        fmu_log(fmu, fmi2Error, "parameters k_wall = %g and b_wall = %g must be >= 0", m->k_wall, m->b_wall);
+        return fmi2Error;
+    }
+    m->x = m->x0;
+    m->v = m->v0;
+    outputs(m, fmu->time);
+    return fmi2OK;
+}
+
+static fmi2Status do_step(FmuInstance *fmu, double t, double h) {
+    ModelVars *m = fmu->vars;
+    Plant p = plant(m);
+    plant_advance(&p, t, h, m->tau, &m->x, &m->v);
+    outputs(m, t + h);
+    return fmi2OK;
+}
+
+const FmuModel fmu_model = {
+    .name = MODEL_NAME,
+    .guid = MODEL_GUID,
+    .vars = model_variables,
+    .n_vars = MODEL_N_VARIABLES,
+    .vars_size = sizeof(ModelVars),
+    .private_size = 1,
+    .private_is_plain = 1,
+    .exit_init = exit_init,
+    .do_step = do_step,
+};

@@ -1,0 +1,155 @@
+/*
+ * fmu_driver - drive one FMU binary from C, without an importer in between.
+ *
+ *   fmu_driver LIB.so GUID [--real VR=X] [--int VR=N] [--string VR=S]
+ *              [--cycles N] [--steps N] [--h H]
+ *
+ * Each of N cycles (default 1) instantiates, sets the given values,
+ * initializes, takes `steps` doSteps of h (default 10 steps of 0.01),
+ * terminates and frees. With one cycle it prints the median and mean time
+ * per doStep in microseconds as JSON; with more it only exercises the life
+ * cycle (leak checks under valgrind). Exit status 0 only if every call
+ * returned fmi2OK.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <dlfcn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "fmi2_functions.h"
+
+#define MAX_SETS 32
+
+typedef struct {
+    char kind; /* 'r', 'i', 's' */
+    fmi2ValueReference vr;
+    const char *value;
+} Setting;
+
+typedef struct {
+    fmi2Component (*instantiate)(fmi2String, fmi2Type, fmi2String, fmi2String, const fmi2CallbackFunctions *,
+                                 fmi2Boolean, fmi2Boolean);
+    void (*free_instance)(fmi2Component);
+    fmi2Status (*setup)(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real);
+    fmi2Status (*enter_init)(fmi2Component);
+    fmi2Status (*exit_init)(fmi2Component);
+    fmi2Status (*set_real)(fmi2Component, const fmi2ValueReference[], size_t, const fmi2Real[]);
+    fmi2Status (*set_integer)(fmi2Component, const fmi2ValueReference[], size_t, const fmi2Integer[]);
+    fmi2Status (*set_string)(fmi2Component, const fmi2ValueReference[], size_t, const fmi2String[]);
+    fmi2Status (*do_step)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
+    fmi2Status (*terminate)(fmi2Component);
+} Api;
+
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
+                   fmi2String message, ...) {
+    (void)env;
+    fprintf(stderr, "[%s] %s (%d): %s\n", name, category, (int)status, message);
+}
+
+static int load(Api *api, void *lib) {
+    struct { void **slot; const char *name; } syms[] = {
+        {(void **)&api->instantiate, "fmi2Instantiate"}, {(void **)&api->free_instance, "fmi2FreeInstance"},
+        {(void **)&api->setup, "fmi2SetupExperiment"}, {(void **)&api->enter_init, "fmi2EnterInitializationMode"},
+        {(void **)&api->exit_init, "fmi2ExitInitializationMode"}, {(void **)&api->set_real, "fmi2SetReal"},
+        {(void **)&api->set_integer, "fmi2SetInteger"}, {(void **)&api->set_string, "fmi2SetString"},
+        {(void **)&api->do_step, "fmi2DoStep"}, {(void **)&api->terminate, "fmi2Terminate"},
+    };
+    for (size_t i = 0; i < sizeof syms / sizeof syms[0]; i++) {
+        *syms[i].slot = dlsym(lib, syms[i].name);
+        if (*syms[i].slot == NULL) {
+            fprintf(stderr, "fmu_driver: %s not exported\n", syms[i].name);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static int apply(const Api *api, fmi2Component c, const Setting *s) {
+    if (s->kind == 'r') {
+        fmi2Real x = strtod(s->value, NULL);
+        return api->set_real(c, &s->vr, 1, &x);
+    }
+    if (s->kind == 'i') {
+        fmi2Integer n = (fmi2Integer)strtol(s->value, NULL, 10);
+        return api->set_integer(c, &s->vr, 1, &n);
+    }
+    return api->set_string(c, &s->vr, 1, &s->value);
+}
+
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+int main(int argc, char **argv) {
+    if (argc < 3) {
+        fprintf(stderr, "usage: fmu_driver LIB.so GUID [--real VR=X] [--int VR=N] [--string VR=S] "
+                        "[--cycles N] [--steps N] [--h H]\n");
+        return 2;
+    }
+    Setting sets[MAX_SETS];
+    int nsets = 0;
+    long cycles = 1, steps = 10;
+    double h = 0.01;
+    for (int i = 3; i + 1 < argc; i += 2) {
+        const char *opt = argv[i], *arg = argv[i + 1];
+        if (strcmp(opt, "--cycles") == 0) {
+            cycles = strtol(arg, NULL, 10);
+        } else if (strcmp(opt, "--steps") == 0) {
+            steps = strtol(arg, NULL, 10);
+        } else if (strcmp(opt, "--h") == 0) {
+            h = strtod(arg, NULL);
+        } else if (nsets < MAX_SETS && strchr(arg, '=') != NULL &&
+                   (strcmp(opt, "--real") == 0 || strcmp(opt, "--int") == 0 || strcmp(opt, "--string") == 0)) {
+            sets[nsets].kind = opt[2];
+            sets[nsets].vr = (fmi2ValueReference)strtoul(arg, NULL, 10);
+            sets[nsets].value = strchr(arg, '=') + 1;
+            nsets++;
+        } else {
+            fprintf(stderr, "fmu_driver: bad option %s %s\n", opt, arg);
+            return 2;
+        }
+    }
+    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    if (lib == NULL) {
+        fprintf(stderr, "fmu_driver: %s\n", dlerror());
+        return 1;
+    }
+    Api api;
+    if (load(&api, lib) != 0) return 1;
+    const fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
+    double *times = calloc((size_t)(steps > 0 ? steps : 1), sizeof *times);
+    int failed = times == NULL;
+    for (long k = 0; k < cycles && !failed; k++) {
+        fmi2Component c = api.instantiate("driver", fmi2CoSimulation, argv[2], "", &cb, fmi2False, fmi2False);
+        if (c == NULL) {
+            failed = 1;
+            break;
+        }
+        for (int i = 0; i < nsets && !failed; i++) failed = apply(&api, c, &sets[i]) != fmi2OK;
+        failed = failed || api.setup(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) != fmi2OK ||
+                 api.enter_init(c) != fmi2OK || api.exit_init(c) != fmi2OK;
+        for (long s = 0; s < steps && !failed; s++) {
+            struct timespec t0, t1;
+            clock_gettime(CLOCK_MONOTONIC, &t0);
+            failed = api.do_step(c, (double)s * h, h, fmi2True) != fmi2OK;
+            clock_gettime(CLOCK_MONOTONIC, &t1);
+            times[s] = (double)(t1.tv_sec - t0.tv_sec) * 1e6 + (double)(t1.tv_nsec - t0.tv_nsec) * 1e-3;
+        }
+        if (!failed) failed = api.terminate(c) != fmi2OK;
+        api.free_instance(c);
+    }
+    if (!failed && cycles == 1 && steps > 0) {
+        double mean = 0.0;
+        for (long s = 0; s < steps; s++) mean += times[s] / (double)steps;
+        qsort(times, (size_t)steps, sizeof *times, cmp_double);
+        printf("{\"steps\": %ld, \"median_us\": %.4f, \"mean_us\": %.4f}\n", steps, times[steps / 2], mean);
+    } else if (!failed) {
+        printf("{\"cycles\": %ld}\n", cycles);
+    }
+    free(times);
+    dlclose(lib);
+    return failed ? 1 : 0;
+}

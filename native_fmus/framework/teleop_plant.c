@@ -1,0 +1,58 @@
+/* teleop_plant.c - RK4 over the held input with the friction rule of teleop_plant.h. */
+#include "teleop_plant.h"
+
+#include <math.h>
+
+static double sign(double v) { return (v > 0.0) - (v < 0.0); }
+
+fmi2Status plant_check(const FmuInstance *fmu, const Plant *p) {
+    const struct { const char *name; double value; int strict; } checks[] = {
+        {"m", p->m, 1}, {"hInt", p->hInt, 1}, {"b", p->b, 0}, {"mu", p->mu, 0}};
+    for (size_t i = 0; i < sizeof checks / sizeof checks[0]; i++) {
+        double x = checks[i].value;
+        if (checks[i].strict ? !(x > 0.0) : !(x >= 0.0)) {
+            fmu_log(fmu, fmi2Error, "parameter %s = %g must be %s", checks[i].name, x,
+                    checks[i].strict ? "> 0" : ">= 0");
+            return fmi2Error;
+        }
+    }
+    return fmi2OK;
+}
+
+/* Friction direction for a step starting at (x, v): 0 means sticking. */
+static double direction(const Plant *p, double t, double tau, double x, double v) {
+    if (v != 0.0 || p->mu == 0.0) return sign(v);
+    double f = tau + p->force(p->model, t, x, v);
+    return fabs(f) <= p->mu ? 0.0 : sign(f);
+}
+
+static double accel(const Plant *p, double t, double tau, double x, double v, double d) {
+    return (tau + p->force(p->model, t, x, v) - p->b * v - p->mu * d) / p->m;
+}
+
+double plant_acceleration(const Plant *p, double t, double tau, double x, double v) {
+    double d = direction(p, t, tau, x, v);
+    if (v == 0.0 && d == 0.0 && p->mu > 0.0) return 0.0;
+    return accel(p, t, tau, x, v, d);
+}
+
+void plant_advance(const Plant *p, double t, double h, double tau, double *x, double *v) {
+    long n = (long)ceil(h / p->hInt - 1e-9);
+    if (n < 1) n = 1;
+    double dt = h / (double)n;
+    for (long j = 0; j < n; j++) {
+        double tj = t + (double)j * dt;
+        double x0 = *x, v0 = *v;
+        double d = direction(p, tj, tau, x0, v0);
+        if (v0 == 0.0 && d == 0.0 && p->mu > 0.0) continue; /* sticking */
+        /* The external force is evaluated at the step start time tj: a
+         * profile in time is held over the internal step. */
+        double k1x = v0, k1v = accel(p, tj, tau, x0, v0, d);
+        double k2x = v0 + 0.5 * dt * k1v, k2v = accel(p, tj, tau, x0 + 0.5 * dt * k1x, k2x, d);
+        double k3x = v0 + 0.5 * dt * k2v, k3v = accel(p, tj, tau, x0 + 0.5 * dt * k2x, k3x, d);
+        double k4x = v0 + dt * k3v, k4v = accel(p, tj, tau, x0 + dt * k3x, k4x, d);
+        *x = x0 + dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+        *v = v0 + dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        if (p->mu > 0.0 && sign(*v) != d) *v = 0.0; /* friction stopped the arm */
+    }
+}

@@ -1,0 +1,34 @@
+/*
+ * teleop_plant.h - the 1-DOF arm of eqs (6)-(7), m a = tau + F(t, x, v) - b v
+ * - mu sign(v), integrated by classical RK4 with a fixed internal step.
+ * Shared by TeleopLocalPlant (F = f_m(t)) and TeleopRemotePlant (F = -f_s(x, v)).
+ *
+ * Friction, deterministic and simple: within one internal step the friction
+ * direction d is frozen (d = sign(v) at the step start; at rest, d = sign of
+ * the applied force F + tau). At rest with |tau + F| <= mu the arm sticks
+ * (v stays exactly 0, a = 0). When a step ends with v of the other sign than
+ * d, v is set to 0 (the arm stops; the stick test decides the next step).
+ * With mu = 0 none of this applies and sign(v) plays no role.
+ */
+#ifndef ENCDYN_TELEOP_PLANT_H
+#define ENCDYN_TELEOP_PLANT_H
+
+#include "fmu.h"
+
+/* External force F at time t (the start of the internal step) and state. */
+typedef double (*PlantForce)(const void *model, double t, double x, double v);
+
+typedef struct {
+    double m, b, mu, hInt;
+    PlantForce force;
+    const void *model;
+} Plant;
+
+/* Check m > 0, b >= 0, mu >= 0, hInt > 0; log naming the parameter. */
+fmi2Status plant_check(const FmuInstance *fmu, const Plant *p);
+/* Advance (x, v) from t over h with tau held: ceil(h/hInt) equal RK4 steps. */
+void plant_advance(const Plant *p, double t, double h, double tau, double *x, double *v);
+/* The acceleration of the ODE at (t, x, v) with tau (0 while sticking). */
+double plant_acceleration(const Plant *p, double t, double tau, double x, double v);
+
+#endif

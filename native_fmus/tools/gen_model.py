@@ -1,0 +1,270 @@
+#!/usr/bin/env python3
+"""Generate, from one model description (native_fmus/<Model>/model.json), the FMU's
+modelDescription.xml, the C variable table (<Model>_vars.h) and its documentation, so names,
+value references and code cannot drift apart.
+
+    gen_model.py build MODEL.json OUTDIR    modelDescription.xml, <Model>_vars.h, index.html
+    gen_model.py docs OUT.md MODEL.json...  the FMU reference (docs/fmus.md)
+
+Standard library only: it runs at build time before any virtualenv exists.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import sys
+import uuid
+from pathlib import Path
+from typing import Any
+
+# The cipher parameters and diagnostics every encrypted model has (docs/fmu_contract.md).
+CIPHER_PARAMETERS: list[dict[str, Any]] = [
+    {"name": "cipher", "type": "String", "start": "dyer",
+     "description": "cipher backend: a name (dyer, plain, paillier) or a path to a backend library"},
+    {"name": "lambda", "type": "Integer", "description": "lambda: bits of the secret prime p"},
+    {"name": "rho", "type": "Integer", "start": 1, "description": "rho of Dyer's key generation"},
+    {"name": "rhoPrime", "type": "Integer", "description": "rho' of Dyer's key generation; nu = rho' - rho"},
+    {"name": "resolution", "type": "Real", "start": 0.005,
+     "description": "encoder resolution Delta: a value x at scale k is encoded as round(x / Delta^k)"},
+    {"name": "seed", "type": "Integer", "start": -1,
+     "description": ">= 0: reproducible keys and noise from this seed; -1: OS entropy"},
+    {"name": "diagnose", "type": "Boolean", "start": True,
+     "description": "exact overflow diagnosis (test-bed mode: ciphertexts carry their plaintext)"},
+]
+DIAGNOSTICS: list[dict[str, Any]] = [
+    {"name": "overflowPlaintext", "description": "decryptions past the plaintext bound kappa/2 (cumulative)"},
+    {"name": "overflowNoise", "description": "decryptions past the noise bound p/2 (cumulative)"},
+    {"name": "overflowEvents", "description": "overflowPlaintext + overflowNoise"},
+    {"name": "maxPlaintextBits", "description": "bits of the largest plaintext integer |m| seen"},
+    {"name": "maxNoiseBits", "description": "bits of the largest centred noisy integer c mod p seen at decryption"},
+]
+CIPHER_DEPENDENCIES = ["cipher", "lambda", "rho", "rhoPrime", "resolution", "seed", "diagnose"]
+
+UNITS: dict[str, dict[str, int]] = {
+    "s": {"s": 1}, "m": {"m": 1}, "kg": {"kg": 1}, "N": {"kg": 1, "m": 1, "s": -2},
+    "m/s": {"m": 1, "s": -1}, "m/s2": {"m": 1, "s": -2}, "rad/s": {"rad": 1, "s": -1},
+    "N/m": {"kg": 1, "s": -2}, "N.s/m": {"kg": 1, "s": -1}, "1/s": {"s": -1}, "1/s2": {"s": -2},
+}
+C_TYPES = {"Real": "double", "Integer": "int", "Boolean": "int", "String": "char *"}
+FMU_TYPES = {"Real": "FMU_REAL", "Integer": "FMU_INTEGER", "Boolean": "FMU_BOOLEAN", "String": "FMU_STRING"}
+CAUSALITIES = {"parameter": "FMU_PARAMETER", "input": "FMU_INPUT", "output": "FMU_OUTPUT"}
+LOG_CATEGORIES = ["logStatusWarning", "logStatusError", "logAll"]
+
+
+class DescriptionError(Exception):
+    pass
+
+
+def load(path: Path) -> dict[str, Any]:
+    """Read a model description, expand the cipher block, number the variables."""
+    model = json.loads(path.read_text())
+    name = model["name"]
+    variables = [dict(v) for v in model["variables"]]
+    if "cipher" in model:
+        defaults = model["cipher"]
+        params = [dict(v, start=defaults.get(v["name"], v.get("start"))) for v in CIPHER_PARAMETERS]
+        first_output = next(i for i, v in enumerate(variables) if v["causality"] == "output")
+        variables[first_output:first_output] = [dict(v, causality="parameter") for v in params]
+        variables += [dict(v, type="Integer", causality="output", variability="discrete",
+                           initialDependencies=CIPHER_DEPENDENCIES) for v in DIAGNOSTICS]
+    names = [v["name"] for v in variables]
+    for i, v in enumerate(variables):
+        v.setdefault("type", "Real")
+        v["vr"] = i + 1
+        where = f"{path}: variable '{v['name']}'"
+        if names.count(v["name"]) != 1:
+            raise DescriptionError(f"{where} is declared more than once")
+        if v["causality"] not in CAUSALITIES:
+            raise DescriptionError(f"{where}: causality must be one of {sorted(CAUSALITIES)}")
+        if v["causality"] != "output" and v.get("start") is None:
+            raise DescriptionError(f"{where}: a {v['causality']} needs a start value")
+        if v.get("unit") is not None and v["unit"] not in UNITS:
+            raise DescriptionError(f"{where}: unit '{v['unit']}' is not one of {sorted(UNITS)}")
+        for dep in v.get("initialDependencies", []):
+            if dep not in names or variables[names.index(dep)]["causality"] == "output":
+                raise DescriptionError(f"{where}: initial dependency '{dep}' is not a parameter or input")
+    model["variables"] = variables
+    canonical = json.dumps(model, sort_keys=True)
+    model["guid"] = "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, "encdyn:native_fmus:" + canonical)) + "}"
+    model.setdefault("canGetAndSetFMUstate", "cipher" not in model)
+    if name != path.parent.name:
+        raise DescriptionError(f"{path}: name '{name}' must equal its folder name")
+    return model
+
+
+def fmt_start(v: dict[str, Any]) -> str:
+    s = v["start"]
+    if v["type"] == "Boolean":
+        return "true" if s else "false"
+    if v["type"] == "Real":
+        return repr(float(s))
+    return str(s)
+
+
+def variability(v: dict[str, Any], model: dict[str, Any]) -> str:
+    if v["causality"] == "parameter":
+        return "fixed"
+    if v["type"] != "Real":
+        return "discrete"
+    return v.get("variability", "continuous" if v["causality"] == "input" else model["outputVariability"])
+
+
+def model_description(model: dict[str, Any]) -> str:
+    q = html.escape
+    index = {v["name"]: v["vr"] for v in model["variables"]}
+    state = "true" if model["canGetAndSetFMUstate"] else "false"
+    used_units = sorted({v["unit"] for v in model["variables"] if v.get("unit")})
+    out = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<fmiModelDescription fmiVersion="2.0" modelName="{q(model["name"])}" guid="{model["guid"]}"',
+        f'  description="{q(model["description"])}" generationTool="EncDyn native_fmus"',
+        '  variableNamingConvention="flat" numberOfEventIndicators="0">',
+        f'  <CoSimulation modelIdentifier="{q(model["name"])}" canHandleVariableCommunicationStepSize="true"',
+        f'    canGetAndSetFMUstate="{state}" canSerializeFMUstate="{state}"'
+        ' providesDirectionalDerivative="false"/>',
+    ]
+    if used_units:
+        out.append("  <UnitDefinitions>")
+        for u in used_units:
+            exps = " ".join(f'{k}="{e}"' for k, e in UNITS[u].items())
+            out.append(f'    <Unit name="{q(u)}"><BaseUnit {exps}/></Unit>')
+        out.append("  </UnitDefinitions>")
+    out.append("  <LogCategories>")
+    out += [f'    <Category name="{c}"/>' for c in LOG_CATEGORIES]
+    out.append("  </LogCategories>")
+    exp = model["defaultExperiment"]
+    out.append(f'  <DefaultExperiment startTime="{exp["startTime"]}" stopTime="{exp["stopTime"]}"'
+               f' stepSize="{exp["stepSize"]}"/>')
+    if "encryptedOutputs" in model:
+        out += ["  <VendorAnnotations>", '    <Tool name="EncDyn">', "      <EncryptedOutputs>"]
+        for e in model["encryptedOutputs"]:
+            out.append(f'        <Output name="{q(e["name"])}" degree="{e["degree"]}" scale="{e["scale"]}"'
+                       f' terms="{e["terms"]}" products="{e["products"]}"'
+                       f' expression="{q(e["expression"])}"/>')
+        out += ["      </EncryptedOutputs>", "    </Tool>", "  </VendorAnnotations>"]
+    out.append("  <ModelVariables>")
+    for v in model["variables"]:
+        attrs = (f'name="{q(v["name"])}" valueReference="{v["vr"]}" causality="{v["causality"]}"'
+                 f' variability="{variability(v, model)}"')
+        if v["causality"] == "output":
+            attrs += ' initial="calculated"'
+        elif v["causality"] == "parameter":
+            attrs += ' initial="exact"'
+        attrs += f' description="{q(v["description"])}"'
+        type_attrs = f' unit="{q(v["unit"])}"' if v.get("unit") else ""
+        if v["causality"] != "output":
+            type_attrs += f' start="{q(fmt_start(v))}"'
+        out.append(f"    <ScalarVariable {attrs}>")
+        out.append(f'      <{v["type"]}{type_attrs}/>')
+        out.append("    </ScalarVariable>")
+    out.append("  </ModelVariables>")
+    out += ["  <ModelStructure>", "    <Outputs>"]
+    outputs = [v for v in model["variables"] if v["causality"] == "output"]
+    # No direct feedthrough: no output depends on an input at the same communication point.
+    out += [f'      <Unknown index="{v["vr"]}" dependencies=""/>' for v in outputs]
+    out += ["    </Outputs>", "    <InitialUnknowns>"]
+    for v in outputs:
+        deps = " ".join(str(i) for i in sorted(index[d] for d in v.get("initialDependencies", [])))
+        out.append(f'      <Unknown index="{v["vr"]}" dependencies="{deps}"/>')
+    out += ["    </InitialUnknowns>", "  </ModelStructure>", "</fmiModelDescription>", ""]
+    return "\n".join(out)
+
+
+def c_string(s: str) -> str:
+    return json.dumps(s)  # a JSON string literal is a valid C string literal for ASCII text
+
+
+def c_header(model: dict[str, Any]) -> str:
+    name = model["name"]
+    out = [
+        f"/* Generated by native_fmus/tools/gen_model.py from {name}/model.json: do not edit. */",
+        f"#ifndef {name.upper()}_VARS_H", f"#define {name.upper()}_VARS_H", "",
+        "#include <stddef.h>", "", '#include "fmu.h"', "",
+        f"#define MODEL_NAME {c_string(name)}", f"#define MODEL_GUID {c_string(model['guid'])}", "",
+        "typedef struct ModelVars {",
+    ]
+    out += [f"    {C_TYPES[v['type']]} {v['name']};" for v in model["variables"]]
+    out += ["} ModelVars;", "", "enum {"]
+    out += [f"    VR_{v['name']} = {v['vr']}," for v in model["variables"]]
+    out += ["};", "", "static const FmuVar model_variables[] = {"]
+    for v in model["variables"]:
+        real = fmt_start(v) if v["type"] == "Real" and "start" in v else "0.0"
+        integer = (int(v["start"]) if v["type"] in ("Integer", "Boolean") and "start" in v else 0)
+        string = c_string(v["start"]) if v["type"] == "String" else "NULL"
+        out.append(f"    {{{c_string(v['name'])}, {v['vr']}, {FMU_TYPES[v['type']]}, "
+                   f"{CAUSALITIES[v['causality']]}, offsetof(ModelVars, {v['name']}), "
+                   f"{real}, {integer}, {string}}},")
+    out += ["};", "#define MODEL_N_VARIABLES (sizeof model_variables / sizeof model_variables[0])", "",
+            "#endif", ""]
+    return "\n".join(out)
+
+
+def variable_rows(model: dict[str, Any]) -> list[list[str]]:
+    rows = []
+    for v in model["variables"]:
+        start = fmt_start(v) if v["causality"] != "output" else ""
+        rows.append([f"`{v['name']}`", str(v["vr"]), v["causality"], variability(v, model), v["type"],
+                     f"`{start}`" if start else "", v.get("unit", ""), v["description"]])
+    return rows
+
+
+def markdown(model: dict[str, Any]) -> str:
+    out = [f"## {model['name']}", "", model["description"], ""]
+    out += [line for para in model["documentation"] for line in (para, "")]
+    state = "yes" if model["canGetAndSetFMUstate"] else "no"
+    out += [f"GUID `{model['guid']}`; FMU state (get/set/serialize): {state}; default experiment: "
+            + ", ".join(f"{k} {v}" for k, v in model["defaultExperiment"].items()) + ".", ""]
+    head = ["name", "vr", "causality", "variability", "type", "start", "unit", "description"]
+    out += ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    out += ["| " + " | ".join(r) + " |" for r in variable_rows(model)]
+    if "encryptedOutputs" in model:
+        out += ["", "Encrypted outputs (also in the model description, VendorAnnotations/Tool EncDyn):", "",
+                "| output | degree | scale | terms | products | expression |", "| --- | --- | --- | --- | --- | --- |"]
+        out += [f"| `{e['name']}` | {e['degree']} | {e['scale']} | {e['terms']} | {e['products']} |"
+                f" `{e['expression']}` |" for e in model["encryptedOutputs"]]
+    return "\n".join(out) + "\n"
+
+
+def index_html(model: dict[str, Any]) -> str:
+    q = html.escape
+    head = ["name", "vr", "causality", "variability", "type", "start", "unit", "description"]
+    rows = "\n".join("<tr>" + "".join(f"<td>{q(c.strip('`'))}</td>" for c in r) + "</tr>"
+                     for r in variable_rows(model))
+    paras = "\n".join(f"<p>{q(p)}</p>" for p in model["documentation"])
+    return (f"<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{q(model['name'])}</title></head>\n"
+            f"<body><h1>{q(model['name'])}</h1>\n<p>{q(model['description'])}</p>\n{paras}\n"
+            "<table border=\"1\"><tr>" + "".join(f"<th>{h}</th>" for h in head) + f"</tr>\n{rows}\n</table>\n"
+            "</body></html>\n")
+
+
+def write_if_changed(path: Path, text: str) -> None:
+    if not path.exists() or path.read_text() != text:
+        path.write_text(text)
+
+
+def main(argv: list[str]) -> int:
+    try:
+        if len(argv) == 3 and argv[0] == "build":
+            model = load(Path(argv[1]))
+            out = Path(argv[2])
+            out.mkdir(parents=True, exist_ok=True)
+            write_if_changed(out / "modelDescription.xml", model_description(model))
+            write_if_changed(out / f"{model['name']}_vars.h", c_header(model))
+            write_if_changed(out / "index.html", index_html(model))
+            return 0
+        if len(argv) >= 3 and argv[0] == "docs":
+            models = [load(Path(p)) for p in argv[2:]]
+            intro = Path(__file__).with_name("fmus_intro.md").read_text()
+            text = intro + "\n" + "\n".join(markdown(m) for m in models)
+            write_if_changed(Path(argv[1]), text)
+            return 0
+    except (DescriptionError, KeyError, json.JSONDecodeError, OSError) as e:
+        print(f"gen_model.py: {e}", file=sys.stderr)
+        return 1
+    print(__doc__, file=sys.stderr)
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
