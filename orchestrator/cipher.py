@@ -258,9 +258,17 @@ class Context:
         if getattr(self, "_handle", None) is not None:
             self.close()
 
-    def _call(self, name: str, *args: Any) -> int:
+    def _query(self, name: str, *args: Any) -> Any:
         """Call a library function on this context under its lock (a context must not be used
-        by two threads at once) and turn a negative return into CipherError."""
+        by two threads at once) and return what it returns."""
+        with self._lock:
+            if self._handle is None:
+                raise CipherError(Code.STATE, "the context is closed", name)
+            return getattr(_lib(), name)(self._handle, *args)
+
+    def _call(self, name: str, *args: Any) -> int:
+        """Like _query, for functions returning a code: a negative one raises CipherError with
+        the context's message (read under the same lock, so it is this call's message)."""
         with self._lock:
             if self._handle is None:
                 raise CipherError(Code.STATE, "the context is closed", name)
@@ -277,13 +285,11 @@ class Context:
     # ---- queries ------------------------------------------------------------
     @property
     def resolution(self) -> float:
-        with self._lock:
-            return float(_lib().cipher_resolution(self._handle))
+        return float(self._query("cipher_resolution"))
 
     def key_bits(self, which: str) -> int:
         """Bits of a key value by name: dyer "p" "kappa" "q" "N"; paillier "N" "N2"; "modulus"."""
-        with self._lock:
-            bits = int(_lib().cipher_key_bits(self._handle, which.encode()))
+        bits = int(self._query("cipher_key_bits", which.encode()))
         if bits < 0:
             raise CipherError(
                 bits, f"scheme {self.scheme} has no key value named {which!r}", "cipher_key_bits"
@@ -291,13 +297,10 @@ class Context:
         return bits
 
     def stats(self) -> Stats:
-        with self._lock:
-            values = [int(_lib().cipher_stat(self._handle, i)) for i in range(len(_STAT_FIELDS))]
-        return Stats(*values)
+        return Stats(*(int(self._query("cipher_stat", i)) for i in range(len(_STAT_FIELDS))))
 
     def reset_stats(self) -> None:
-        with self._lock:
-            _lib().cipher_stats_reset(self._handle)
+        self._query("cipher_stats_reset")
 
     def _export(self, fn: str, which: str) -> int:
         buf = ctypes.create_string_buffer(self.key_bits("modulus") // 3 + 3)

@@ -9,19 +9,19 @@ from fractions import Fraction
 from typing import Any
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 from pyref import bridge, limbs
 
 from orchestrator.cipher import Context, Verdict
 
-SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 Expr = Any  # ("x", i) | (op, Expr, Expr) | ("mul_int", Expr, int)
 
 
 @st.composite
 def polynomials(draw: st.DrawFn, linear: bool) -> tuple[list[int], Expr]:
-    inputs = draw(st.lists(st.integers(-1000, 1000), min_size=1, max_size=4))
+    inputs = draw(st.lists(st.integers(-(2**14), 2**14), min_size=1, max_size=4))
     leaf = st.tuples(st.just("x"), st.integers(0, len(inputs) - 1))
 
     def extend(children: st.SearchStrategy) -> st.SearchStrategy:
@@ -94,6 +94,7 @@ def test_dyer_polynomials_match_model(dyer_ctx, case):
     value, verdict = out.decrypt_integer()
     assert value == key.decrypt(c_model)
     assert int(verdict) == int(key.classify(c_model, m))
+    event(verdict.name)
     if key.bounds_hold(m, noisy):
         assert (value, verdict) == (m, Verdict.EXACT)
 
