@@ -420,13 +420,15 @@ def article(causality: str | None) -> str:
 
 
 def dependency_order(names: list[str], conns: list[Connection]) -> list[str]:
-    """Producers before consumers; a cycle is broken at the first remaining component in
-    declaration order (every component of a cycle without feedthrough may go first)."""
-    preds = {n: {c.src.comp for c in conns if c.dst.comp == n and c.src.comp != n} for n in names}
+    """Producers before consumers. A cycle is broken at the remaining component with the fewest
+    connections from components not yet placed (ties: declaration order), so in the
+    teleoperation loop both plants (one input each) come before the controller (six)."""
     order: list[str] = []
     while len(order) < len(names):
-        ready = [n for n in names if n not in order and preds[n] <= set(order)]
-        order.append(ready[0] if ready else next(n for n in names if n not in order))
+        placed = set(order)
+        waiting = {n: sum(1 for c in conns if c.dst.comp == n and c.src.comp not in placed | {n})
+                   for n in names if n not in placed}
+        order.append(min(waiting, key=lambda n: (waiting[n], names.index(n))))
     return order
 
 

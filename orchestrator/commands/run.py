@@ -1,0 +1,74 @@
+"""`encdyn run GRAPH`: run a system graph, compare with its reference, write the results."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from orchestrator.errors import UserError
+from orchestrator.graph import ALGORITHMS, load_graph
+from orchestrator.results import SUMMARY, write_run
+from orchestrator.runner import RunResult, run_graph
+
+_LONG_RUN_S = 1.0  # the progress bar appears only when a run takes longer than this
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser("run", help="run a system graph and compare it with its reference",
+                              description="Run a system graph (docs/graph.md) with the co-simulation master, "
+                              "compare it with its plaintext reference and check its pass criteria. "
+                              "Exit code 0: pass, 1: fail, 2: bad input.")
+    p.add_argument("graph", type=Path, help="graph JSON file")
+    p.add_argument("--set", dest="sets", action="append", default=[], metavar="COMP.PARAM=VALUE",
+                   help="override a parameter (repeatable)")
+    p.add_argument("--out", type=Path, help="output directory (default: results/<graph name>)")
+    p.add_argument("--algorithm", choices=ALGORITHMS, help="override the graph's master algorithm")
+    p.add_argument("--plot", action="store_true", help="also write PNG figures")
+    p.set_defaults(func=main)
+
+
+def parse_sets(sets: list[str]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for item in sets:
+        key, eq, value = item.partition("=")
+        if not eq or "." not in key or not key.split(".", 1)[1]:
+            raise UserError(f"--set {item}: expected COMP.PARAM=VALUE")
+        out[key.strip()] = value.strip()
+    return out
+
+
+def one_line(result: RunResult, out_dir: Path) -> str:
+    s = result.summary
+    verdict = "PASS" if s["pass"] else f"FAIL ({s['failure']})"
+    err = s["error_l2_percent"]
+    err_text = "no reference" if s["reference"] is None else (
+        "error inf" if err is None else f"error {err:.4g} % (<= {s['criteria']['error_percent']:g})")
+    tau = s["cycle_time_us"]["median"]
+    tau_text = "" if tau is None else f", cycle {tau:.1f} us (<= {s['criteria']['cycle_time_us']:g})"
+    return (f"{verdict} {result.graph.name}: {err_text}, overflow events {s['overflow_events']['total']}"
+            f"{tau_text}; {out_dir / SUMMARY}")
+
+
+def main(args: argparse.Namespace) -> int:
+    overrides = parse_sets(args.sets)
+    graph = load_graph(args.graph, overrides, args.algorithm)  # every check before anything runs
+    out_dir = args.out or Path("results") / args.graph.stem
+    with tqdm(total=graph.n_steps(), file=sys.stderr, unit="step", delay=_LONG_RUN_S, leave=False,
+              disable=not sys.stderr.isatty()) as bar:
+        def progress(done: int) -> None:
+            bar.update(done - bar.n)
+
+        result = run_graph(args.graph, overrides, args.algorithm, progress=progress)
+    write_run(out_dir, result.summary, result.table)
+    if args.plot:
+        from orchestrator.plots import plot_run
+
+        plot_run(result.table, args.graph.stem, out_dir)
+    if result.message:
+        print(f"encdyn run: {result.message}", file=sys.stderr)
+    print(one_line(result, out_dir))
+    return 0 if result.summary["pass"] else 1

@@ -1,0 +1,90 @@
+"""Run metrics: the paper's error, per-variable largest error, overflow events, cycle-time
+statistics and the pass/fail verdict (the test-bed flow of Fig. 1a).
+
+error_l2_percent = 100 * ||y - y_ref||_2 / ||y_ref||_2, where y stacks every compared variable
+at every communication point (t_0 included) into one vector (docs/graph.md).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+# Diagnostics outputs of the encrypted FMUs (docs/fmu_contract.md), final values are cumulative.
+DIAGNOSTICS = ("overflowPlaintext", "overflowNoise", "maxPlaintextBits", "maxNoiseBits")
+
+FAILURES = ("fmu_error", "plaintext_overflow", "noise_overflow", "error_above_tolerance",
+            "cycle_time_above_tolerance")
+
+
+def l2_error_percent(y: Mapping[str, np.ndarray], y_ref: Mapping[str, np.ndarray]) -> float:
+    """Percent L2 norm of the stacked difference relative to the stacked reference. A reference
+    of norm zero gives 0 when y matches it exactly and inf otherwise; non-finite values give inf."""
+    diff = np.concatenate([np.asarray(y[k], float) - np.asarray(y_ref[k], float) for k in y_ref])
+    ref = np.concatenate([np.asarray(y_ref[k], float) for k in y_ref])
+    if not (np.all(np.isfinite(diff)) and np.all(np.isfinite(ref))):
+        return math.inf
+    num, den = float(np.linalg.norm(diff)), float(np.linalg.norm(ref))
+    if den == 0.0:
+        return 0.0 if num == 0.0 else math.inf
+    return 100.0 * num / den
+
+
+def max_abs_errors(y: Mapping[str, np.ndarray], y_ref: Mapping[str, np.ndarray]) -> dict[str, float]:
+    out = {}
+    for k in y_ref:
+        d = np.abs(np.asarray(y[k], float) - np.asarray(y_ref[k], float))
+        out[k] = float(np.max(d)) if np.all(np.isfinite(d)) else math.inf
+    return out
+
+
+def time_stats_us(ns: list[int] | np.ndarray) -> dict[str, float | None]:
+    """Median, 99th percentile (linear interpolation) and maximum, in microseconds."""
+    if len(ns) == 0:
+        return {"median": None, "p99": None, "max": None}
+    us = np.asarray(ns, float) / 1000.0
+    return {"median": float(np.median(us)), "p99": float(np.percentile(us, 99)), "max": float(np.max(us))}
+
+
+def overflow_summary(final: Mapping[str, Any]) -> tuple[dict[str, int], int | None, int | None]:
+    """Overflow events summed over components, and the largest plaintext / noise bits seen
+    (None when no component reports them). Keys of `final` are "comp.var"."""
+    events = {"plaintext": 0, "noise": 0}
+    bits: dict[str, int | None] = {"maxPlaintextBits": None, "maxNoiseBits": None}
+    for key, value in final.items():
+        var = key.rpartition(".")[2]
+        if var == "overflowPlaintext":
+            events["plaintext"] += int(value)
+        elif var == "overflowNoise":
+            events["noise"] += int(value)
+        elif var in bits:
+            prev = bits[var]
+            bits[var] = int(value) if prev is None else max(prev, int(value))
+    events["total"] = events["plaintext"] + events["noise"]
+    return events, bits["maxPlaintextBits"], bits["maxNoiseBits"]
+
+
+def verdict(
+    error_percent: float | None,
+    events: Mapping[str, int],
+    cycle_median_us: float | None,
+    criteria: Mapping[str, float],
+    fmu_failed: bool = False,
+) -> tuple[bool, str | None]:
+    """(pass, failure kind). The first failing check wins, in this order: an FMU error, a
+    plaintext overflow, a noise overflow (an overflow fails the run even when the error is
+    small: the result is wrong by construction), the error, the cycle time (median)."""
+    if fmu_failed:
+        return False, "fmu_error"
+    if events.get("plaintext", 0) > 0:
+        return False, "plaintext_overflow"
+    if events.get("noise", 0) > 0:
+        return False, "noise_overflow"
+    if error_percent is not None and not error_percent <= criteria["error_percent"]:
+        return False, "error_above_tolerance"
+    if cycle_median_us is not None and cycle_median_us > criteria["cycle_time_us"]:
+        return False, "cycle_time_above_tolerance"
+    return True, None

@@ -1,0 +1,69 @@
+"""Figures in the manner of the paper's: each compared variable over time against its
+reference, and phase plots (x against v of a component) against the reference."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from orchestrator import atomic
+from orchestrator.runner import REF_SUFFIX
+
+
+def _save(fig: plt.Figure, path: Path) -> Path:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=120)
+    plt.close(fig)
+    atomic.write_bytes(path, buf.getvalue())
+    return path
+
+
+def time_series(table: dict[str, np.ndarray], title: str, path: Path) -> Path:
+    names = [n for n in table if n != "time" and not n.endswith(REF_SUFFIX)]
+    fig, axes = plt.subplots(len(names), 1, sharex=True, figsize=(8, 1.8 * len(names) + 1), squeeze=False)
+    t = table["time"]
+    for ax, name in zip(axes[:, 0], names, strict=True):
+        ax.plot(t, table[name], label="co-simulation", lw=1.2)
+        if name + REF_SUFFIX in table:
+            ax.plot(t, table[name + REF_SUFFIX], "--", label="reference", lw=1.0)
+        ax.set_ylabel(name)
+        ax.grid(alpha=0.3)
+    axes[0, 0].set_title(title)
+    axes[0, 0].legend(loc="upper right", fontsize="small")
+    axes[-1, 0].set_xlabel("time [s]")
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def phase_pairs(table: dict[str, np.ndarray]) -> list[tuple[str, str]]:
+    """(comp.x, comp.v) for every component with both recorded."""
+    comps = {n.rpartition(".")[0] for n in table if n.endswith(".x")}
+    return sorted((f"{c}.x", f"{c}.v") for c in comps if f"{c}.v" in table)
+
+
+def phase(table: dict[str, np.ndarray], x: str, v: str, title: str, path: Path) -> Path:
+    fig, ax = plt.subplots(figsize=(5, 5))
+    ax.plot(table[x], table[v], label="co-simulation", lw=1.2)
+    if x + REF_SUFFIX in table and v + REF_SUFFIX in table:
+        ax.plot(table[x + REF_SUFFIX], table[v + REF_SUFFIX], "--", label="reference", lw=1.0)
+    ax.set_xlabel(x)
+    ax.set_ylabel(v)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def plot_run(table: dict[str, np.ndarray], title: str, out_dir: Path) -> list[Path]:
+    paths = [time_series(table, title, Path(out_dir) / "time_series.png")]
+    for x, v in phase_pairs(table):
+        comp = x.rpartition(".")[0]
+        paths.append(phase(table, x, v, f"{title}: {comp}", Path(out_dir) / f"phase_{comp}.png"))
+    return paths

@@ -1,0 +1,1 @@
+"""Plaintext references, independent of the FMUs under test (docs/graph.md, "reference")."""

@@ -1,0 +1,164 @@
+"""run_graph: load and validate a graph, run it with the master, compute its reference and
+metrics, and return the summary (exactly what summary.json holds) with the time series.
+
+This is the interface the sweeps code against (team notes): run_graph(graph, overrides,
+algorithm, cache) -> RunResult with .summary and .table.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from orchestrator import metrics
+from orchestrator.errors import UserError
+from orchestrator.fmucache import FmuCache
+from orchestrator.graph import Graph, VarRef, load_graph, variables_of
+from orchestrator.master import Trace, simulate
+from orchestrator.references.models import model_reference
+
+REF_SUFFIX = ":ref"
+# Never in a summary: names that look like key material (a seed is not a key: it reproduces a run).
+_SECRET = re.compile(r"key|secret|prime|kappa|private", re.IGNORECASE)
+
+
+@dataclass
+class RunResult:
+    summary: dict[str, Any]
+    table: dict[str, np.ndarray]  # "time", every recorded "comp.var", and "comp.var:ref" beside compared ones
+    graph: Graph
+    message: str | None = None  # the FMU error with its log lines, when the run stopped on one
+
+
+def run_graph(
+    graph: Path | str | dict[str, Any],
+    overrides: dict[str, object] | None = None,
+    algorithm: str | None = None,
+    cache: FmuCache | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> RunResult:
+    """Run one graph. UserError for bad input (nothing has run then); an FMU failure is a
+    result with failure "fmu_error", not an exception."""
+    g = load_graph(graph, overrides, algorithm)
+    own = cache is None
+    cache = cache or FmuCache()
+    try:
+        trace = simulate(g, cache, diagnostics_of(g), progress)
+        ref = reference_table(g, np.asarray(trace.times), overrides or {}, cache)
+    finally:
+        if own:
+            cache.close()
+    return _result(g, trace, ref)
+
+
+def diagnostics_of(g: Graph) -> list[VarRef]:
+    out = []
+    for name, comp in g.components.items():
+        variables = variables_of(comp.md)
+        out += [VarRef(name, d) for d in metrics.DIAGNOSTICS if d in variables]
+    return out
+
+
+def reference_table(g: Graph, times: np.ndarray, overrides: dict[str, object],
+                    cache: FmuCache) -> dict[str, np.ndarray] | None:
+    """{"comp.var": values at `times`} for every compared variable, or None without a reference."""
+    ref = g.reference
+    if ref is None:
+        return None
+    if "graph" in ref:
+        twin = load_graph(ref["graph"])
+        keep = {k: v for k, v in overrides.items() if _has_parameter(twin, k)}
+        data = twin.data
+        data["experiment"].update(start=g.start, stop=g.stop, step=g.step)
+        twin = load_graph(data, keep, g.algorithm, base_dir=twin.base_dir)
+        tr = simulate(twin, cache)
+        if tr.error is not None:
+            raise RuntimeError(f"reference graph {ref['graph']} failed: {tr.error}")
+        mapping = ref.get("map") or {str(r): str(r) for r in g.record if r in twin.record}
+        cols = {c: np.array([row[i] for row in tr.rows], float) for i, c in enumerate(tr.columns)}
+        missing = [v for v in mapping.values() if v not in cols]
+        if missing:
+            raise UserError(f"{g.name}: $.reference.map: '{missing[0]}' is not recorded by the reference "
+                            f"graph {ref['graph']} (it records: {', '.join(cols)})")
+        return {k: cols[v][: len(times)] for k, v in mapping.items()}
+    values = model_reference(g, times) if len(times) > 1 else {}
+    out = {}
+    for key, var in ref["map"].items():
+        if var not in values:
+            raise UserError(f"{g.name}: $.reference.map.{key}: '{var}' is not a variable of the "
+                            f"{ref['model']} reference (expected one of: {', '.join(values)})")
+        out[key] = values[var]
+    return out
+
+
+def _has_parameter(g: Graph, key: str) -> bool:
+    ref = VarRef.parse(key)
+    comp = g.components.get(ref.comp)
+    return comp is not None and ref.var in comp.resolved_parameters()
+
+
+def _result(g: Graph, trace: Trace, ref: dict[str, np.ndarray] | None) -> RunResult:
+    table: dict[str, np.ndarray] = {"time": np.asarray(trace.times, float)}
+    for i, col in enumerate(trace.columns):
+        table[col] = np.array([row[i] for row in trace.rows], float)
+        if ref is not None and col in ref:
+            table[col + REF_SUFFIX] = np.asarray(ref[col], float)
+    if ref is not None and len(trace.times) > 1:
+        y = {k: table[k] for k in ref}
+        error: float | None = metrics.l2_error_percent(y, ref)
+        max_abs: dict[str, float] = metrics.max_abs_errors(y, ref)
+    else:
+        error, max_abs = None, {}
+    events, pt_bits, noise_bits = metrics.overflow_summary(trace.final)
+    cycle = metrics.time_stats_us(trace.macro_ns)
+    ok, failure = metrics.verdict(error, events, cycle["median"], g.criteria, trace.error is not None)
+    summary = {
+        "graph": g.name,
+        "algorithm": g.algorithm,
+        "order": g.order,
+        "reference": _describe_reference(g),
+        "parameters": _parameters(g),
+        "start": g.start,
+        "stop": g.stop,
+        "step": g.step,
+        "steps_done": len(trace.macro_ns),
+        "error_l2_percent": _finite(error),
+        "max_abs_error": {k: _finite(v) for k, v in max_abs.items()},
+        "overflow_events": events,
+        "max_plaintext_bits": pt_bits,
+        "max_noise_bits": noise_bits,
+        "cycle_time_us": cycle,
+        "component_step_us": {n: metrics.time_stats_us(ns) for n, ns in trace.component_ns.items()},
+        "criteria": {k: float(v) for k, v in g.criteria.items()},
+        "pass": ok,
+        "failure": failure,
+        "message": None if trace.error is None else str(trace.error),
+    }
+    return RunResult(summary=summary, table=table, graph=g, message=summary["message"])
+
+
+def _finite(x: float | None) -> float | None:
+    """JSON has no infinity: a non-finite error is reported as null (and fails the run)."""
+    return x if x is not None and math.isfinite(x) else None
+
+
+def _describe_reference(g: Graph) -> str | None:
+    ref = g.reference
+    if ref is None:
+        return None
+    return str(ref["graph"]) if "graph" in ref else ref["model"]
+
+
+def _parameters(g: Graph) -> dict[str, Any]:
+    out = {}
+    for name, comp in g.components.items():
+        for pname, value in comp.resolved_parameters().items():
+            if not _SECRET.search(pname):
+                out[f"{name}.{pname}"] = value
+    return out
