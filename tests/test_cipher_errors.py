@@ -36,7 +36,8 @@ def _raises(code: Code, fn: object, *args: object) -> CipherError:
     [
         ({"rho_prime": 2}, ("nu", "rho")),  # nu = 1 < 2
         ({"rho": 5, "rho_prime": 5}, ("nu", "rho")),  # nu = 0
-        ({"lambda_": 8, "rho_prime": 32}, ("eta", "lambda")),  # eta = 2 - 8 < 2
+        ({"lambda_": 16, "rho_prime": 15}, ("eta",)),  # eta = 17 - 16 = 1 < 2
+        ({"lambda_": 8, "rho_prime": 4}, ("lambda",)),  # below the smallest supported p
         ({"lambda_": 0}, ("lambda",)),
         ({"resolution": 0.0}, ("resolution",)),
         ({"resolution": -0.1}, ("resolution",)),
