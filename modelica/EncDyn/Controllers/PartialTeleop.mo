@@ -1,22 +1,22 @@
 within EncDyn.Controllers;
 partial block PartialTeleop "Parameters, inputs and outputs of the teleoperation controller"
-  parameter Real mm = 0.5 "Local plant mass m_m (kg)";
-  parameter Real ms = 0.5 "Remote plant mass m_s (kg)";
-  parameter Real mms = 0.4 "Compensated mass m_ms (kg)";
-  parameter Real mu_m = 0.1 "Local Coulomb friction mu_m (N)";
-  parameter Real mu_s = 0.1 "Remote Coulomb friction mu_s (N)";
-  parameter Real kp = 100 "Position gain k_p (N/m)";
-  parameter Real kd = 10 "Velocity gain k_d (N s/m)";
+  parameter Real mm(unit="kg") = 0.8 "Local (master) mass m_m";
+  parameter Real ms(unit="kg") = 3 "Remote (slave) mass m_s";
+  parameter Real mms(unit="kg") = 0.5 "Apparent mass m_ms both arms are given";
+  parameter Real mu_m(unit="N") = 0.1 "Local friction mu_m";
+  parameter Real mu_s(unit="N") = 0.5 "Remote friction mu_s";
+  parameter Real kp(unit="N/m") = 300 "Position coupling gain k_p";
+  parameter Real kd(unit="N.s/m") = 12 "Velocity coupling gain k_d";
   parameter Real cf = 0.9 "Friction compensation factor";
-  parameter Real Ts(min=0) = 0.004 "Sample time T_s (s)";
-  input Real xm(start=0) "Local position (m)";
-  input Real vm(start=0) "Local velocity (m/s)";
-  input Real am(start=0) "Local acceleration (m/s2)";
-  input Real xs(start=0) "Remote position (m)";
-  input Real vs(start=0) "Remote velocity (m/s)";
-  input Real as(start=0) "Remote acceleration (m/s2)";
-  output Real tau_m(start=0, fixed=true) "Local actuator force (N), held between samples";
-  output Real tau_s(start=0, fixed=true) "Remote actuator force (N), held between samples";
+  parameter Real Ts(unit="s", min=0) = 0.004 "Sample time T_s";
+  input Real xm(unit="m", start=0) "Local position";
+  input Real vm(unit="m/s", start=0) "Local velocity";
+  input Real am(unit="m/s2", start=0) "Local acceleration";
+  input Real xs(unit="m", start=0) "Remote position";
+  input Real vs(unit="m/s", start=0) "Remote velocity";
+  input Real as(unit="m/s2", start=0) "Remote acceleration";
+  output Real tau_m(unit="N", start=0, fixed=true) "Local actuator force, eq. (8), held between samples";
+  output Real tau_s(unit="N", start=0, fixed=true) "Remote actuator force, eq. (9), held between samples";
 protected
   Boolean trigger = sample(0.5*Ts, Ts) "Samples at t = (k + 1/2) Ts";
   annotation (Documentation(info="<html>

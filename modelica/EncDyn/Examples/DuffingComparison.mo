@@ -5,7 +5,7 @@ model DuffingComparison "Plaintext and encrypted Duffing oscillator side by side
   Real xError = encrypted.x - plain.x "Position error of the encrypted model";
   Real vError = encrypted.v - plain.v "Velocity error of the encrypted model";
   annotation (
-    experiment(StartTime=0, StopTime=10, Interval=0.01),
+    experiment(StartTime=0, StopTime=20, Interval=0.01),
     Documentation(info="<html>
 <p>Both models run eqs. (3)-(5) with the same parameters (paper Fig. 4: alpha = delta = 1, beta = 0.04,
 gamma = 0.1) and Ts = 10 ms; <code>xError</code>, <code>vError</code> show the quantization and cipher

@@ -13,7 +13,7 @@ equation
   local.tau = controller.tau_m;
   remote.tau = controller.tau_s;
   annotation (
-    experiment(StartTime=0, StopTime=5, Interval=0.004),
+    experiment(StartTime=0, StopTime=4, Interval=0.004),
     Documentation(info="<html>
 <p>Fig. 3 of the seed paper in one model: the operator pushes the local plant (force profile f_m), the
 controller couples it to the remote plant, which meets the wall at x_wall. Plot <code>local.x</code> and

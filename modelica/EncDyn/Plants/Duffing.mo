@@ -5,7 +5,7 @@ equation
   when sample(0.5*Ts, Ts) then
     k = pre(k) + 1;
     x = pre(x) + Ts*pre(v);
-    v = pre(v) + Ts*(gamma*cos(omega*pre(k)*Ts) - delta*pre(v) - alpha*pre(x) - beta*pre(x)^3);
+    v = pre(v) + Ts*(gamma*cos(omega*(t0 + pre(k)*Ts)) - delta*pre(v) - alpha*pre(x) - beta*pre(x)^3);
   end when;
   annotation (Documentation(info="<html>
 <p>The explicit update of eqs. (3)-(5) without encryption:</p>

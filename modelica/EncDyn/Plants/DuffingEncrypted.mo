@@ -4,7 +4,7 @@ block DuffingEncrypted "Duffing oscillator, eqs. (3)-(5) computed in ciphertext"
   extends EncDyn.Cipher.PartialEncrypted(lambda=256, rhoPrime=36);
 algorithm
   when sample(0.5*Ts, Ts) then
-    (x, v) := duffingUpdateEncrypted(ctx, alpha, beta, delta, gamma, Ts, x, v, cos(omega*k*Ts));
+    (x, v) := duffingUpdateEncrypted(ctx, alpha, beta, delta, gamma, Ts, x, v, cos(omega*(t0 + k*Ts)));
     k := k + 1;
     (overflowPlaintext, overflowNoise, overflowEvents, maxPlaintextBits, maxNoiseBits) :=
       EncDyn.Cipher.diagnostics(ctx);
@@ -15,6 +15,6 @@ the forcing in ciphertext, as in Fig. 2 of the seed paper: see
 <a href=\"modelica://EncDyn.Plants.duffingUpdateEncrypted\">duffingUpdateEncrypted</a>. The state x, v is
 observed in plaintext (decrypted after each update, encrypted again for the next), as in the paper.</p>
 <p>The statements of the when-clause run in order: the forcing uses k before it is incremented
-(t_k = k Ts), and the diagnostics read the statistics after the update of the same sample.</p>
+(t_k = t_0 + k Ts), and the diagnostics read the statistics after the update of the same sample.</p>
 </html>"));
 end DuffingEncrypted;

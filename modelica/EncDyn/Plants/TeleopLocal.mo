@@ -1,10 +1,10 @@
 within EncDyn.Plants;
 block TeleopLocal "Local (operator) plant, eq. (6), with the operator force profile f_m"
   extends PartialTeleopPlant;
-  parameter Real f_amp = 1 "Operator force amplitude (N)";
-  parameter Real f_start = 0.5 "Operator force on from this time (s)";
-  parameter Real f_stop = 2.5 "Operator force off from this time (s)";
-  output Real f_m "Operator force (N)";
+  parameter Real f_amp(unit="N") = 2 "Operator force amplitude";
+  parameter Real f_start(unit="s") = 0.5 "Time the operator starts pushing";
+  parameter Real f_stop(unit="s") = 2.5 "Time the operator lets go";
+  output Real f_m(unit="N") "Operator force";
 equation
   f_m = if time >= f_start and time < f_stop then f_amp else 0;
   fEnv = f_m;
