@@ -38,7 +38,6 @@ foreach(json IN LISTS model_jsons)
   target_include_directories(${name} PRIVATE ${ENCDYN_FW} ${out})
   target_link_libraries(${name} PRIVATE m)
   if(encrypted)
-    target_sources(${name} PRIVATE ${ENCDYN_FW}/encrypted.c)
     target_link_libraries(${name} PRIVATE cipher ${CMAKE_DL_LIBS})
   endif()
   set_target_properties(${name} PROPERTIES

@@ -1,0 +1,108 @@
+/* DuffingEncrypted: eqs (3)-(5) of the paper in ciphertext (scales and
+ * degrees in model.json and docs/fmus.md). */
+#include <math.h>
+
+#include "DuffingEncrypted_vars.h"
+#include "encrypted.h"
+
+/* Ciphertext buffers: parameters (encrypted once per run), then per-update values. */
+enum { C_TS, C_GAMMA, C_NDELTA, C_NALPHA, C_NBETA, C_X, C_V, C_X3, C_COS, C_A, C_TMP, C_V3, C_X2, C_VN, C_XN, N_CT };
+
+typedef struct {
+    EncCipher enc;
+    long k; /* updates since the start time */
+} Private;
+
+#define TRY(call, what)                                               \
+    do {                                                              \
+        int rc_ = (call);                                             \
+        if (rc_ != CIPHER_OK) return enc_fail(fmu, &p->enc, what, rc_); \
+    } while (0)
+
+static fmi2Status exit_init(FmuInstance *fmu) {
+    ModelVars *m = fmu->vars;
+    Private *p = fmu->priv;
+    EncParams ep = ENC_PARAMS(m);
+    if (!(m->Ts > 0.0)) {
+        fmu_log(fmu, fmi2Error, "parameter Ts = %g: the sample time must be > 0", m->Ts);
+        return fmi2Error;
+    }
+    if (enc_start(fmu, &p->enc, &ep, N_CT) != fmi2OK) return fmi2Error;
+    cipher_ctx *c = p->enc.ctx;
+    int n = p->enc.limbs;
+    const struct { int buf; double value; const char *name; } params[] = {
+        {C_TS, m->Ts, "encrypting Ts"},          {C_GAMMA, m->gamma, "encrypting gamma"},
+        {C_NDELTA, -m->delta, "encrypting -delta"}, {C_NALPHA, -m->alpha, "encrypting -alpha"},
+        {C_NBETA, -m->beta, "encrypting -beta"}};
+    for (size_t i = 0; i < sizeof params / sizeof params[0]; i++)
+        TRY(cipher_encrypt(c, params[i].value, 1, enc_buf(&p->enc, params[i].buf), n), params[i].name);
+    p->k = 0;
+    m->x = m->x0;
+    m->v = m->v0;
+    ENC_DIAGNOSTICS(&p->enc, m);
+    return fmi2OK;
+}
+
+/* One update of eqs (3)-(5) in ciphertext. */
+static fmi2Status update(FmuInstance *fmu, ModelVars *m, Private *p, double t) {
+    cipher_ctx *c = p->enc.ctx;
+    int n = p->enc.limbs;
+#define B(i) enc_buf(&p->enc, (i))
+    TRY(cipher_encrypt(c, m->x, 1, B(C_X), n), "encrypting x");
+    TRY(cipher_encrypt(c, m->v, 1, B(C_V), n), "encrypting v");
+    TRY(cipher_encrypt(c, m->x * m->x * m->x, 1, B(C_X3), n), "encrypting x^3");
+    TRY(cipher_encrypt(c, cos(m->omega * t), 1, B(C_COS), n), "encrypting cos(omega t)");
+    /* a = gamma cos + (-delta) v + (-alpha) x + (-beta) x^3, scale 2 */
+    TRY(cipher_mul(c, B(C_GAMMA), B(C_COS), B(C_A), n), "a: gamma * cos(omega t)");
+    TRY(cipher_mul(c, B(C_NDELTA), B(C_V), B(C_TMP), n), "a: -delta * v");
+    TRY(cipher_add(c, B(C_A), B(C_TMP), B(C_A), n), "a: + (-delta v)");
+    TRY(cipher_mul(c, B(C_NALPHA), B(C_X), B(C_TMP), n), "a: -alpha * x");
+    TRY(cipher_add(c, B(C_A), B(C_TMP), B(C_A), n), "a: + (-alpha x)");
+    TRY(cipher_mul(c, B(C_NBETA), B(C_X3), B(C_TMP), n), "a: -beta * x^3");
+    TRY(cipher_add(c, B(C_A), B(C_TMP), B(C_A), n), "a: + (-beta x^3)");
+    /* v_next = Ts a + v (scale 3); x_next = Ts v + x (scale 2) */
+    TRY(cipher_encrypt(c, m->v, 3, B(C_V3), n), "encrypting v at scale 3");
+    TRY(cipher_mul(c, B(C_TS), B(C_A), B(C_VN), n), "v: Ts * a");
+    TRY(cipher_add(c, B(C_VN), B(C_V3), B(C_VN), n), "v: + v");
+    TRY(cipher_encrypt(c, m->x, 2, B(C_X2), n), "encrypting x at scale 2");
+    TRY(cipher_mul(c, B(C_TS), B(C_V), B(C_XN), n), "x: Ts * v");
+    TRY(cipher_add(c, B(C_XN), B(C_X2), B(C_XN), n), "x: + x");
+    double v, x;
+    TRY(cipher_decrypt(c, B(C_VN), n, &v, NULL), "decrypting v");
+    TRY(cipher_decrypt(c, B(C_XN), n, &x, NULL), "decrypting x");
+#undef B
+    m->v = v;
+    m->x = x;
+    return fmi2OK;
+}
+
+static fmi2Status do_step(FmuInstance *fmu, double t, double h) {
+    (void)t;
+    ModelVars *m = fmu->vars;
+    Private *p = fmu->priv;
+    long n = fmu_sample_count(fmu, h, m->Ts);
+    if (n < 0) return fmi2Error;
+    fmi2Status s = fmi2OK;
+    for (long i = 0; i < n && s == fmi2OK; i++, p->k++)
+        s = update(fmu, m, p, fmu->start_time + (double)p->k * m->Ts);
+    ENC_DIAGNOSTICS(&p->enc, m);
+    return s;
+}
+
+static void release(FmuInstance *fmu) {
+    Private *p = fmu->priv;
+    enc_release(fmu, &p->enc);
+}
+
+const FmuModel fmu_model = {
+    .name = MODEL_NAME,
+    .guid = MODEL_GUID,
+    .vars = model_variables,
+    .n_vars = MODEL_N_VARIABLES,
+    .vars_size = sizeof(ModelVars),
+    .private_size = sizeof(Private),
+    .private_is_plain = 0,
+    .exit_init = exit_init,
+    .do_step = do_step,
+    .release = release,
+};

@@ -1,0 +1,128 @@
+/* encrypted.c - cipher context life cycle and helpers for the encrypted models. */
+#define _GNU_SOURCE
+#include "encrypted.h"
+
+#include <dlfcn.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+/* A bare backend name resolves to libcipher_<name>.so in this FMU's own
+ * binaries directory when that file exists (found with dladdr on one of our
+ * own symbols); anything else goes to cipher_create unchanged. */
+static void resolve_backend(const char *cipher, char *out, size_t outlen) {
+    snprintf(out, outlen, "%s", cipher);
+    if (strchr(cipher, '/') != NULL) return;
+    Dl_info info;
+    if (dladdr((void *)&resolve_backend, &info) == 0 || info.dli_fname == NULL) return;
+    const char *slash = strrchr(info.dli_fname, '/');
+    if (slash == NULL) return;
+    char path[4096];
+    int n = snprintf(path, sizeof path, "%.*s/libcipher_%s.so", (int)(slash - info.dli_fname), info.dli_fname,
+                     cipher);
+    if (n > 0 && (size_t)n < sizeof path && access(path, R_OK) == 0) snprintf(out, outlen, "%s", path);
+}
+
+static int same_key(const EncCipher *e, const EncParams *p, const char *backend) {
+    return e->ctx != NULL && p->seed >= 0 && strcmp(e->backend, backend) == 0 && e->key.lambda == p->lambda &&
+           e->key.rho == p->rho && e->key.rho_prime == p->rho_prime && e->key.seed == p->seed &&
+           e->key.diagnose == p->diagnose;
+}
+
+static char *copy(FmuInstance *fmu, const char *s) {
+    size_t n = strlen(s) + 1;
+    char *d = fmu_calloc(fmu, n, 1);
+    if (d != NULL) memcpy(d, s, n);
+    return d;
+}
+
+static void drop_context(FmuInstance *fmu, EncCipher *e) {
+    cipher_free(e->ctx);
+    e->ctx = NULL;
+    fmu_free(fmu, e->backend);
+    e->backend = NULL;
+}
+
+static fmi2Status start_error(FmuInstance *fmu, const EncParams *p, const char *msg) {
+    fmu_log(fmu, fmi2Error,
+            "fmi2ExitInitializationMode: cipher parameters (cipher = '%s', lambda = %d, rho = %d, rhoPrime = %d, "
+            "resolution = %g, seed = %d): %s",
+            p->cipher, p->lambda, p->rho, p->rho_prime, p->resolution, p->seed, msg);
+    return fmi2Error;
+}
+
+fmi2Status enc_start(FmuInstance *fmu, EncCipher *e, const EncParams *p, int n_buffers) {
+    char backend[4096];
+    resolve_backend(p->cipher, backend, sizeof backend);
+    if (same_key(e, p, backend)) {
+        int rc = cipher_restart(e->ctx, p->resolution);
+        if (rc != CIPHER_OK) return start_error(fmu, p, cipher_last_error(e->ctx));
+    } else {
+        drop_context(fmu, e);
+        cipher_params cp = {.lambda = p->lambda,
+                            .rho = p->rho,
+                            .rho_prime = p->rho_prime,
+                            .resolution = p->resolution,
+                            .has_seed = p->seed >= 0,
+                            .seed = p->seed >= 0 ? (uint64_t)p->seed : 0,
+                            .flags = p->diagnose ? CIPHER_DIAGNOSE : 0u};
+        char err[CIPHER_ERROR_BYTES];
+        err[0] = '\0';
+        if (cipher_create(&e->ctx, backend, &cp, err, sizeof err) != CIPHER_OK) {
+            e->ctx = NULL;
+            return start_error(fmu, p, err);
+        }
+        e->backend = copy(fmu, backend);
+        if (e->backend == NULL) {
+            drop_context(fmu, e);
+            return start_error(fmu, p, "out of memory");
+        }
+        e->key = *p;
+        e->key.cipher = NULL;
+    }
+    if (!(cipher_capabilities(e->ctx) & CIPHER_CAP_MUL)) {
+        char msg[256];
+        snprintf(msg, sizeof msg, "parameter cipher: the scheme '%s' cannot multiply ciphertexts, which %s needs",
+                 cipher_scheme_name(e->ctx), fmu->model->name);
+        drop_context(fmu, e);
+        return start_error(fmu, p, msg);
+    }
+    int limbs = cipher_ct_limbs(e->ctx);
+    if (e->pool == NULL || limbs != e->limbs || n_buffers != e->n_buffers) {
+        fmu_free(fmu, e->pool);
+        e->pool = fmu_calloc(fmu, (size_t)limbs * (size_t)n_buffers, sizeof(int32_t));
+        if (e->pool == NULL) {
+            drop_context(fmu, e);
+            return start_error(fmu, p, "out of memory for ciphertexts");
+        }
+        e->limbs = limbs;
+        e->n_buffers = n_buffers;
+    }
+    return fmi2OK;
+}
+
+int32_t *enc_buf(EncCipher *e, int i) { return e->pool + (size_t)i * (size_t)e->limbs; }
+
+fmi2Status enc_fail(FmuInstance *fmu, const EncCipher *e, const char *what, int rc) {
+    fmu_log(fmu, fmi2Error, "%s failed (%s): %s", what, cipher_strerror(rc), cipher_last_error(e->ctx));
+    return fmi2Error;
+}
+
+static int clamp_int(int64_t v) { return v > INT32_MAX ? INT32_MAX : (int)v; }
+
+void enc_diagnostics(const EncCipher *e, int *plaintext, int *noise, int *events, int *max_plain_bits,
+                     int *max_noise_bits) {
+    int64_t pl = cipher_stat(e->ctx, CIPHER_STAT_PLAINTEXT_OVERFLOWS);
+    int64_t no = cipher_stat(e->ctx, CIPHER_STAT_NOISE_OVERFLOWS);
+    *plaintext = clamp_int(pl);
+    *noise = clamp_int(no);
+    *events = clamp_int(pl + no);
+    *max_plain_bits = clamp_int(cipher_stat(e->ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS));
+    *max_noise_bits = clamp_int(cipher_stat(e->ctx, CIPHER_STAT_MAX_NOISE_BITS));
+}
+
+void enc_release(FmuInstance *fmu, EncCipher *e) {
+    drop_context(fmu, e);
+    fmu_free(fmu, e->pool);
+    e->pool = NULL;
+}

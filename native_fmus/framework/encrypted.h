@@ -1,0 +1,52 @@
+/*
+ * encrypted.h - what the encrypted models share: the cipher context with its
+ * parameters (created in fmi2ExitInitializationMode, kept across fmi2Reset
+ * when the key parameters are unchanged and seeded), a pool of ciphertext
+ * buffers, error reporting, and the diagnostics outputs.
+ */
+#ifndef ENCDYN_ENCRYPTED_H
+#define ENCDYN_ENCRYPTED_H
+
+#include <stdint.h>
+
+#include "cipher.h"
+#include "fmu.h"
+
+typedef struct {
+    const char *cipher;
+    int lambda, rho, rho_prime;
+    double resolution;
+    int seed, diagnose;
+} EncParams;
+
+typedef struct {
+    cipher_ctx *ctx;
+    EncParams key;  /* parameters the context was made with (cipher: owned copy) */
+    char *backend;  /* what was passed to cipher_create */
+    int limbs;      /* n of every ciphertext buffer */
+    int n_buffers;
+    int32_t *pool;
+} EncCipher;
+
+/* Every encrypted model's ModelVars has the cipher parameters and the
+ * diagnostics of docs/fmu_contract.md under the same names. */
+#define ENC_PARAMS(m) \
+    ((EncParams){(m)->cipher, (m)->lambda, (m)->rho, (m)->rhoPrime, (m)->resolution, (m)->seed, (m)->diagnose})
+#define ENC_DIAGNOSTICS(e, m) \
+    enc_diagnostics((e), &(m)->overflowPlaintext, &(m)->overflowNoise, &(m)->overflowEvents, \
+                    &(m)->maxPlaintextBits, &(m)->maxNoiseBits)
+
+/* Make the context ready for a run and provide n_buffers ciphertexts: reuse
+ * the existing context (cipher_restart) when cipher, lambda, rho, rhoPrime,
+ * seed and diagnose are unchanged and seed >= 0, else create a new one.
+ * Refuses schemes that cannot multiply ciphertexts. Logs naming the
+ * parameters on failure. */
+fmi2Status enc_start(FmuInstance *fmu, EncCipher *e, const EncParams *p, int n_buffers);
+int32_t *enc_buf(EncCipher *e, int i);
+/* Log a failed cipher call (rc < 0) with the library's message and return fmi2Error. */
+fmi2Status enc_fail(FmuInstance *fmu, const EncCipher *e, const char *what, int rc);
+void enc_diagnostics(const EncCipher *e, int *plaintext, int *noise, int *events, int *max_plain_bits,
+                     int *max_noise_bits);
+void enc_release(FmuInstance *fmu, EncCipher *e);
+
+#endif

@@ -1,0 +1,145 @@
+"""Helpers shared by the tests of the native FMUs (tests/test_fmu_*.py): one FMU instance
+driven by name through FMPy, with the FMU's log captured, and the teleoperation loop.
+This module holds no tests."""
+
+from __future__ import annotations
+
+import atexit
+import shutil
+from ctypes import byref
+from collections.abc import Iterable
+from pathlib import Path
+
+import numpy as np
+from fmpy import calloc, extract, free, read_model_description
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+from fmpy.fmi1 import FMICallException
+from fmpy.logging import addLoggerProxy
+
+_EXTRACTED: dict[Path, str] = {}
+
+
+def extracted(fmu: Path) -> str:
+    """One extraction per FMU file per test session."""
+    if fmu not in _EXTRACTED:
+        _EXTRACTED[fmu] = extract(str(fmu))
+        atexit.register(shutil.rmtree, _EXTRACTED[fmu], True)
+    return _EXTRACTED[fmu]
+
+
+class Instance:
+    """An FMU instance addressed by variable names; `log` collects (status, message)."""
+
+    def __init__(self, fmu: Path, name: str = "inst", unzipdir: str | None = None) -> None:
+        self.dir = unzipdir or extracted(fmu)
+        self.md = read_model_description(self.dir)
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.log: list[tuple[int, str]] = []
+        self._callbacks = fmi2CallbackFunctions()
+        self._callbacks.logger = fmi2CallbackLoggerTYPE(self._logger)
+        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(byref(self._callbacks))
+        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                               modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        self.slave.instantiate(callbacks=self._callbacks)
+        self.time = 0.0
+
+    def _logger(self, env, name, status, category, message) -> None:  # noqa: ARG002
+        self.log.append((status, message.decode()))
+
+    def messages(self) -> str:
+        return "\n".join(m for _, m in self.log)
+
+    def set(self, **values: object) -> None:
+        for name, value in values.items():
+            v = self.vars[name]
+            setter = {"Real": self.slave.setReal, "Integer": self.slave.setInteger,
+                      "Boolean": self.slave.setBoolean, "String": self.slave.setString}[v.type]
+            setter([v.valueReference], [value.encode() if isinstance(value, str) else value])
+
+    def get(self, *names: str) -> list:
+        out = []
+        for name in names:
+            v = self.vars[name]
+            getter = {"Real": self.slave.getReal, "Integer": self.slave.getInteger,
+                      "Boolean": self.slave.getBoolean, "String": self.slave.getString}[v.type]
+            out.append(getter([v.valueReference])[0])
+        return out
+
+    def init(self, start: float = 0.0, **params: object) -> None:
+        self.set(**params)
+        self.slave.setupExperiment(startTime=start)
+        self.slave.enterInitializationMode()
+        self.slave.exitInitializationMode()
+        self.time = start
+
+    def step(self, h: float) -> None:
+        self.slave.doStep(self.time, h)
+        self.time += h
+
+    def close(self) -> None:
+        self.slave.freeInstance()
+
+
+def call_fails(fn: object, *args: object) -> bool:
+    try:
+        fn(*args)  # type: ignore[operator]
+    except FMICallException:
+        return True
+    return False
+
+
+def teleop_loop(fmu_dir: Path, Ts: float, scheme: str, controller: str = "TeleopControllerPlain",
+                T: float = 4.0, controller_params: dict | None = None) -> dict[str, np.ndarray]:
+    """Local plant, controller, remote plant at macro step Ts. 'jacobi': every FMU gets the
+    outputs of the last communication point (the paper's one-step delay per connection);
+    'gauss-seidel': plants first, then the controller with their fresh outputs."""
+    local = Instance(fmu_dir / "TeleopLocalPlant.fmu", "local")
+    remote = Instance(fmu_dir / "TeleopRemotePlant.fmu", "remote")
+    ctrl = Instance(fmu_dir / f"{controller}.fmu", "controller")
+    try:
+        local.init()
+        remote.init()
+        ctrl.set(**(controller_params or {}), Ts=Ts)
+
+        def measure() -> dict[str, float]:
+            xm, vm, am = local.get("x", "v", "a")
+            xs, vs, as_ = remote.get("x", "v", "a")
+            return {"xm": xm, "vm": vm, "am": am, "xs": xs, "vs": vs, "as": as_}
+
+        ctrl.set(**measure())
+        ctrl.init()
+        rows = []
+        for _ in range(round(T / Ts)):
+            tau_m, tau_s = ctrl.get("tau_m", "tau_s")
+            meas = measure()
+            local.set(tau=tau_m)
+            remote.set(tau=tau_s)
+            if scheme == "jacobi":
+                ctrl.set(**meas)
+            local.step(Ts)
+            remote.step(Ts)
+            if scheme != "jacobi":
+                ctrl.set(**measure())
+            ctrl.step(Ts)
+            xm, xs = local.get("x")[0], remote.get("x")[0]
+            rows.append((local.time, xm, xs))
+            if not (abs(xm) < 1e3 and abs(xs) < 1e3):
+                break
+        a = np.array(rows)
+        return {"t": a[:, 0], "xm": a[:, 1], "xs": a[:, 2]}
+    finally:
+        for inst in (local, remote, ctrl):
+            inst.close()
+
+
+def rms(values: Iterable[float]) -> float:
+    v = np.asarray(list(values), dtype=float)
+    return float(np.sqrt(np.mean(v**2)))
