@@ -150,10 +150,10 @@ def feedthrough(md: ModelDescription) -> dict[str, set[str]]:
     return out
 
 
-def convert_value(v: ModelVariable, value: Any, where: str) -> Any:
-    """Check (and for strings from the command line, parse) a value for variable v."""
+def convert_value(v: ModelVariable, value: Any, where: str, from_text: bool = False) -> Any:
+    """Check a value for variable v; with from_text (--set), parse a string by v's type."""
     kind = v.type
-    if isinstance(value, str) and kind != "String":
+    if from_text and isinstance(value, str) and kind != "String":
         value = _parse_text(kind, value, where, v.name)
     ok = {
         "Real": isinstance(value, int | float) and not isinstance(value, bool),
@@ -338,7 +338,7 @@ class _Loader:
                 what = "not a variable" if v is None else f"{article(v.causality)}"
                 raise UserError(f"{where}: '{ref.var}' of component '{ref.comp}' is {what} "
                                 "(expected a parameter)")
-            comp.parameters[ref.var] = convert_value(v, value, where)
+            comp.parameters[ref.var] = convert_value(v, value, where, from_text=True)
             self.data["components"][ref.comp].setdefault("parameters", {})[ref.var] = comp.parameters[ref.var]
 
     def _varref(self, comps: dict[str, Component], text: str, where: str) -> tuple[VarRef, ModelVariable]:

@@ -1,0 +1,158 @@
+"""Every validation error of a graph: its message (file, JSON path, what was expected), exit
+code 2 from `encdyn run`, and no result files left behind."""
+
+from __future__ import annotations
+
+import copy
+import json
+
+import pytest
+from fmus.build import build_all
+from fmus.fixtures import chain_graph, write_graph
+
+from orchestrator import cli
+from orchestrator.graph import load_graph
+
+
+@pytest.fixture(scope="module")
+def blocks(tmp_path_factory):
+    return build_all(tmp_path_factory.mktemp("blocks"))
+
+
+def _del(path):
+    def edit(g):
+        *head, last = path
+        node = g
+        for k in head:
+            node = node[k]
+        del node[last]
+    return edit
+
+
+def _set(path, value):
+    def edit(g):
+        *head, last = path
+        node = g
+        for k in head:
+            node = node[k]
+        node[last] = value
+    return edit
+
+
+def _connect(src, dst):
+    return lambda g: g["connections"].append({"from": src, "to": dst})
+
+
+def _gains_in_a_loop(g):
+    fmu = g["components"]["b"]["fmu"].replace("TestHold", "TestGain")
+    g["components"]["g1"] = {"fmu": fmu}
+    g["components"]["g2"] = {"fmu": fmu}
+    g["connections"] += [{"from": "g1.y", "to": "g2.u"}, {"from": "g2.y", "to": "g1.u"}]
+    g["experiment"]["algorithm"] = "gauss-seidel"
+
+
+CASES = {
+    "missing field": (_del(["experiment"]), ["$: missing field 'experiment'"]),
+    "missing nested field": (_del(["experiment", "step"]), ["$.experiment: missing field 'step'"]),
+    "unknown field": (_set(["experiment", "stepsize"], 0.1),
+                      ["$.experiment: unknown field 'stepsize'", "expected one of: algorithm, order, start"]),
+    "wrong type": (_set(["experiment", "stop"], "10"), ["$.experiment.stop: expected number, got \"10\""]),
+    "non-positive step": (_set(["experiment", "step"], 0),
+                          ["$.experiment.step: expected a number > 0, got 0"]),
+    "negative step": (_set(["experiment", "step"], -0.1), ["$.experiment.step: expected a number > 0"]),
+    "bad algorithm": (_set(["experiment", "algorithm"], "newton"),
+                      ["$.experiment.algorithm: expected one of jacobi, gauss-seidel"]),
+    "missing fmu": (_set(["components", "b", "fmu"], "nowhere/Missing.fmu"),
+                    ["$.components.b.fmu: FMU file", "Missing.fmu' does not exist"]),
+    "not co-simulation": (lambda g: g["components"]["b"].update(fmu=g["components"]["b"]["fmu"].replace(
+        "TestHold", "OnlyME")), ["$.components.b.fmu:", "does not support Co-Simulation (expected FMI 2.0"]),
+    "unknown variable": (_set(["connections", 1, "to"], "c.w"),
+                         ["$.connections[1].to: unknown variable 'w' of component 'c'"]),
+    "unknown component": (_set(["record", 0], "nobody.y"), ["$.record[0]: unknown component 'nobody'"]),
+    "incompatible types": (_set(["connections", 0, "from"], "src.n"),
+                           ["$.connections[0]: 'src.n' is Integer but 'b.u' is Real"]),
+    "output to output": (_set(["connections", 0, "to"], "b.y"),
+                         ["$.connections[0].to: 'b.y' is an output (expected an input)"]),
+    "from an input": (_set(["connections", 0, "from"], "c.u"),
+                      ["$.connections[0].from: 'c.u' is an input (expected an output)"]),
+    "input fed twice": (_connect("src.y", "c.u"),
+                        ["$.connections[2].to: input 'c.u' is already fed by $.connections[1]"]),
+    "value on a non-parameter": (_set(["components", "b", "parameters"], {"y": 1.0}),
+                                 ["$.components.b.parameters.y: 'y' of TestHold is an output "
+                                  "(expected a parameter)"]),
+    "value of the wrong type": (_set(["components", "b", "parameters"], {"k": "fast"}),
+                                ["$.components.b.parameters.k: k is a Real parameter, got \"fast\""]),
+    "feedthrough cycle under gauss-seidel": (_gains_in_a_loop, [
+        "$.experiment.algorithm: Gauss-Seidel cannot order a direct-feedthrough cycle",
+        "g1.u -> g1.y -> g2.u -> g2.y -> g1.u"]),
+    "order not a permutation": (_set(["experiment", "order"], ["src", "b"]),
+                                ["$.experiment.order: expected each component exactly once"]),
+    "bad variable reference": (_set(["record", 0], "noDot"), ["$.record[0]: expected 'component.variable'"]),
+    "reference on an unrecorded variable": (
+        _set(["reference"], {"model": "duffing-euler", "map": {"c.u": "x"}}),
+        ["$.reference.map.c.u: 'c.u' is compared but not recorded"]),
+    "reference model unknown": (_set(["reference"], {"model": "lorenz", "map": {"c.y": "x"}}),
+                                ["$.reference.model: expected one of duffing-continuous"]),
+    "reference graph missing": (_set(["reference"], {"graph": "twin.json"}),
+                                ["$.reference.graph: reference graph", "twin.json' does not exist"]),
+}
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_each_validation_error_names_file_path_and_expectation(blocks, tmp_path, capsys, case):
+    edit, expected = CASES[case]
+    g = copy.deepcopy(chain_graph(blocks))
+    edit(g)
+    path = write_graph(tmp_path / "graph.json", g)
+    out = tmp_path / "out"
+    assert cli.main(["run", str(path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"encdyn run: error: {path}: ")
+    for piece in expected:
+        assert piece in err
+    assert "Traceback" not in err
+    assert not out.exists()
+
+
+def test_invalid_json_names_line_and_column(tmp_path, capsys):
+    path = tmp_path / "broken.json"
+    path.write_text('{"components": {\n  "a": }\n}')
+    assert cli.main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
+    assert f"{path}: line 2 column 8: invalid JSON" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("setting, expected", [
+    ("b.k=fast", "--set b.k: k is a Real parameter, got 'fast'"),
+    ("b.y=1", "--set b.y: 'y' of component 'b' is an output (expected a parameter)"),
+    ("zz.k=1", "--set zz.k: no component 'zz'"),
+    ("b.k", "--set b.k: expected COMP.PARAM=VALUE"),
+])
+def test_bad_overrides_are_user_errors(blocks, tmp_path, capsys, setting, expected):
+    path = write_graph(tmp_path / "graph.json", chain_graph(blocks))
+    assert cli.main(["run", str(path), "--set", setting, "--out", str(tmp_path / "out")]) == 2
+    assert expected in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def test_fmu_paths_are_relative_to_the_graph_file(blocks, tmp_path):
+    g = chain_graph(blocks)
+    for comp in g["components"].values():
+        comp["fmu"] = f"../{blocks['TestHold'].parent.name}/{comp['fmu'].rsplit('/', 1)[1]}"
+    sub = blocks["TestHold"].parent.parent / "graphs"
+    sub.mkdir(exist_ok=True)
+    graph = load_graph(write_graph(sub / "g.json", g))
+    assert graph.components["b"].fmu == blocks["TestHold"].resolve()
+
+
+def test_overrides_are_typed_and_recorded(blocks):
+    graph = load_graph(chain_graph(blocks), {"b.k": "3", "b.enabled": "false", "b.failStatus": "2"})
+    assert graph.components["b"].parameters == {"k": 3.0, "enabled": False, "failStatus": 2}
+    assert graph.data["components"]["b"]["parameters"]["k"] == 3.0
+
+
+def test_schema_ships_in_the_package():
+    from orchestrator.graph import schema
+
+    s = schema()
+    assert s["properties"]["experiment"]["properties"]["step"]["exclusiveMinimum"] == 0
+    json.dumps(s)
