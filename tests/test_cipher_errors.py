@@ -170,3 +170,14 @@ def test_closed_context(built_lib_dir):
     a = c.encrypt_integer(1)
     c.close()
     _raises(Code.STATE, a.decrypt)
+
+
+def test_paillier_value_that_is_no_ciphertext(built_lib_dir):
+    with Context("paillier", lambda_=512, seed=56, expose_key=True) as p:
+        key = bridge.paillier_key(p)
+        v = p.value_limbs
+        for value in (0, key.p, key.q * 7):  # not units modulo N^2: no encryption gives them
+            ls = p.encrypt_integer(1).limbs
+            ls[4 : 4 + v] = limbs.from_int(value, v)
+            ls[2] = v
+            _raises(Code.RANGE, p.ciphertext(ls).decrypt)

@@ -137,3 +137,15 @@ def test_secret_export_refused_without_expose_key(built_lib_dir):
             with pytest.raises(CipherError) as info:
                 ctx.secret_export(which)
             assert info.value.code == Code.STATE and info.value.message
+
+
+def test_backend_by_path_and_on_search_path(built_lib_dir, tmp_path, monkeypatch):
+    kw = {"lambda_": 128, "rho": 1, "rho_prime": 32, "seed": 41, "expose_key": True}
+    with Context("dyer", **kw) as by_name, Context(built_lib_dir / "libcipher_dyer.so", **kw) as by_path:
+        assert by_path.scheme == "dyer"
+        assert by_path.secret_export("p") == by_name.secret_export("p")
+        assert _transcript(by_path) == _transcript(by_name)
+    (tmp_path / "libcipher_mydyer.so").symlink_to(built_lib_dir / "libcipher_dyer.so")
+    monkeypatch.setenv("ENCDYN_CIPHER_PATH", f"/nonexistent:{tmp_path}")
+    with Context("mydyer", **kw) as found:
+        assert found.scheme == "dyer" and found.ct_limbs == by_name.ct_limbs
