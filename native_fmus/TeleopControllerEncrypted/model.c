@@ -1,0 +1,112 @@
+/* TeleopControllerEncrypted: eqs (8)-(9) in ciphertext, sampled at Ts
+ * (scales and degrees in model.json and docs/fmus.md). */
+#include "TeleopControllerEncrypted_vars.h"
+#include "encrypted.h"
+
+enum {
+    /* gains, encrypted once per run */
+    C_GM, C_GS, C_KP, C_KD, C_FM, C_FS,
+    /* signals, encrypted at every evaluation */
+    C_XM, C_VM, C_AM, C_XS, C_VS, C_AS, C_SM, C_SS,
+    /* differences, products, results */
+    C_EX, C_EV, C_TMP, C_TAU,
+    N_CT
+};
+
+typedef struct {
+    EncCipher enc;
+} Private;
+
+#define TRY(call, what)                                                 \
+    do {                                                                \
+        int rc_ = (call);                                               \
+        if (rc_ != CIPHER_OK) return enc_fail(fmu, &p->enc, what, rc_); \
+    } while (0)
+#define B(i) enc_buf(&p->enc, (i))
+
+static double sign(double v) { return (v > 0.0) - (v < 0.0); }
+
+/* tau = gain * acc + kp (x_other - x_own) + kd (v_other - v_own) + friction * sign, scale 2. */
+static fmi2Status side(FmuInstance *fmu, Private *p, int gain, int acc, int x_own, int x_other, int v_own,
+                       int v_other, int friction, int sgn, double *tau, const char *name) {
+    cipher_ctx *c = p->enc.ctx;
+    int n = p->enc.limbs;
+    TRY(cipher_mul(c, B(gain), B(acc), B(C_TAU), n), name);
+    TRY(cipher_sub(c, B(x_other), B(x_own), B(C_EX), n), name);
+    TRY(cipher_mul(c, B(C_KP), B(C_EX), B(C_TMP), n), name);
+    TRY(cipher_add(c, B(C_TAU), B(C_TMP), B(C_TAU), n), name);
+    TRY(cipher_sub(c, B(v_other), B(v_own), B(C_EV), n), name);
+    TRY(cipher_mul(c, B(C_KD), B(C_EV), B(C_TMP), n), name);
+    TRY(cipher_add(c, B(C_TAU), B(C_TMP), B(C_TAU), n), name);
+    TRY(cipher_mul(c, B(friction), B(sgn), B(C_TMP), n), name);
+    TRY(cipher_add(c, B(C_TAU), B(C_TMP), B(C_TAU), n), name);
+    TRY(cipher_decrypt(c, B(C_TAU), n, tau, NULL), name);
+    return fmi2OK;
+}
+
+static fmi2Status evaluate(FmuInstance *fmu, ModelVars *m, Private *p) {
+    cipher_ctx *c = p->enc.ctx;
+    int n = p->enc.limbs;
+    const struct { int buf; double value; const char *name; } signals[] = {
+        {C_XM, m->xm, "encrypting xm"}, {C_VM, m->vm, "encrypting vm"},
+        {C_AM, m->am, "encrypting am"}, {C_XS, m->xs, "encrypting xs"},
+        {C_VS, m->vs, "encrypting vs"}, {C_AS, m->as, "encrypting as"},
+        {C_SM, sign(m->vm), "encrypting sign(vm)"}, {C_SS, sign(m->vs), "encrypting sign(vs)"}};
+    for (size_t i = 0; i < sizeof signals / sizeof signals[0]; i++)
+        TRY(cipher_encrypt(c, signals[i].value, 1, B(signals[i].buf), n), signals[i].name);
+    double tau_m, tau_s;
+    if (side(fmu, p, C_GM, C_AM, C_XM, C_XS, C_VM, C_VS, C_FM, C_SM, &tau_m, "tau_m") != fmi2OK ||
+        side(fmu, p, C_GS, C_AS, C_XS, C_XM, C_VS, C_VM, C_FS, C_SS, &tau_s, "tau_s") != fmi2OK)
+        return fmi2Error;
+    m->tau_m = tau_m;
+    m->tau_s = tau_s;
+    return fmi2OK;
+}
+
+static fmi2Status exit_init(FmuInstance *fmu) {
+    ModelVars *m = fmu->vars;
+    Private *p = fmu->priv;
+    EncParams ep = ENC_PARAMS(m);
+    if (!(m->Ts > 0.0)) {
+        fmu_log(fmu, fmi2Error, "parameter Ts = %g: the sample time must be > 0", m->Ts);
+        return fmi2Error;
+    }
+    if (enc_start(fmu, &p->enc, &ep, N_CT) != fmi2OK) return fmi2Error;
+    const struct { int buf; double value; const char *name; } gains[] = {
+        {C_GM, m->mm - m->mms, "encrypting mm - mms"}, {C_GS, m->ms - m->mms, "encrypting ms - mms"},
+        {C_KP, m->kp, "encrypting kp"}, {C_KD, m->kd, "encrypting kd"},
+        {C_FM, m->cf * m->mu_m, "encrypting cf mu_m"}, {C_FS, m->cf * m->mu_s, "encrypting cf mu_s"}};
+    for (size_t i = 0; i < sizeof gains / sizeof gains[0]; i++)
+        TRY(cipher_encrypt(p->enc.ctx, gains[i].value, 1, B(gains[i].buf), p->enc.limbs), gains[i].name);
+    fmi2Status s = evaluate(fmu, m, p);
+    ENC_DIAGNOSTICS(&p->enc, m);
+    return s;
+}
+
+static fmi2Status do_step(FmuInstance *fmu, double t, double h) {
+    (void)t;
+    ModelVars *m = fmu->vars;
+    Private *p = fmu->priv;
+    if (fmu_sample_count(fmu, h, m->Ts) < 0) return fmi2Error;
+    fmi2Status s = evaluate(fmu, m, p);
+    ENC_DIAGNOSTICS(&p->enc, m);
+    return s;
+}
+
+static void release(FmuInstance *fmu) {
+    Private *p = fmu->priv;
+    enc_release(fmu, &p->enc);
+}
+
+const FmuModel fmu_model = {
+    .name = MODEL_NAME,
+    .guid = MODEL_GUID,
+    .vars = model_variables,
+    .n_vars = MODEL_N_VARIABLES,
+    .vars_size = sizeof(ModelVars),
+    .private_size = sizeof(Private),
+    .private_is_plain = 0,
+    .exit_init = exit_init,
+    .do_step = do_step,
+    .release = release,
+};
