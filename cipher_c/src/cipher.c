@@ -362,23 +362,24 @@ static int open_path(const char *path, void **dl, const cipher_backend **be, cha
     return CIPHER_OK;
 }
 
-/* Directory holding libcipher.so itself (found through one of its objects). */
+/* Directory holding libcipher.so itself (found through one of its objects),
+ * canonical so that messages show a plain path. */
 static int self_dir(char *buf, size_t len)
 {
     Dl_info info;
     if (!dladdr(&cipher_services_table, &info) || !info.dli_fname)
         return 0;
-    const char *slash = strrchr(info.dli_fname, '/');
-    if (!slash)
-        return snprintf(buf, len, ".") < (int)len;
-    size_t n = (size_t)(slash - info.dli_fname);
-    if (n + 1 > len)
+    char *real = realpath(info.dli_fname, NULL);
+    if (!real)
         return 0;
-    memcpy(buf, info.dli_fname, n);
-    buf[n] = '\0';
-    if (n == 0)
-        snprintf(buf, len, "/");
-    return 1;
+    char *slash = strrchr(real, '/');
+    if (slash)
+        *(slash == real ? slash + 1 : slash) = '\0';
+    int ok = slash && strlen(real) < len;
+    if (ok)
+        memcpy(buf, real, strlen(real) + 1);
+    free(real);
+    return ok;
 }
 
 static int try_dir(const char *dir, size_t dirlen, const char *name, void **dl,

@@ -10,3 +10,11 @@ foreach(t IN ITEMS keys ops malformed diagnose threads loading paillier)
       ENVIRONMENT "ENCDYN_TEST_LIB_DIR=${CIPHER_LIB_DIR}")
   endif()
 endforeach()
+
+# The bundle: a copy of the lib directory works on its own.
+add_executable(test_cipher_bundle test_bundle.c)
+target_include_directories(test_cipher_bundle PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../include)
+target_link_libraries(test_cipher_bundle PRIVATE ${CMAKE_DL_LIBS})
+add_dependencies(test_cipher_bundle cipher)
+add_test(NAME cipher_bundle
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bundle_test.sh ${CIPHER_LIB_DIR} $<TARGET_FILE:test_cipher_bundle>)
