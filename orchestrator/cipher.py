@@ -112,6 +112,7 @@ _SIGNATURES: dict[str, tuple[Any, tuple[Any, ...]]] = {
     "cipher_key_bits": (ctypes.c_int, (_CTX, ctypes.c_char_p)),
     "cipher_value_limbs": (ctypes.c_int, (_CTX,)),
     "cipher_ct_limbs": (ctypes.c_int, (_CTX,)),
+    "cipher_decimal_bytes": (ctypes.c_int, (_CTX,)),
     "cipher_resolution": (ctypes.c_double, (_CTX,)),
     "cipher_encrypt": (ctypes.c_int, (_CTX, ctypes.c_double, ctypes.c_int, _I32P, ctypes.c_int)),
     "cipher_encrypt_integer": (ctypes.c_int, (_CTX, ctypes.c_char_p, ctypes.c_int, _I32P, ctypes.c_int)),
@@ -237,6 +238,7 @@ class Context:
         self.diagnose = diagnose
         self.value_limbs: int = _lib().cipher_value_limbs(self._handle)
         self.ct_limbs: int = _lib().cipher_ct_limbs(self._handle)
+        self.decimal_bytes: int = _lib().cipher_decimal_bytes(self._handle)
         self.scheme: str = _lib().cipher_scheme_name(self._handle).decode()
         self.scheme_tag: int = _lib().cipher_scheme_tag(self._handle)
         self.capabilities = Capability(_lib().cipher_capabilities(self._handle))
@@ -303,7 +305,7 @@ class Context:
         self._query("cipher_stats_reset")
 
     def _export(self, fn: str, which: str) -> int:
-        buf = ctypes.create_string_buffer(self.key_bits("modulus") // 3 + 3)
+        buf = ctypes.create_string_buffer(self.decimal_bytes)
         self._call(fn, which.encode(), buf, len(buf))
         return int(buf.value.decode())
 
@@ -410,7 +412,7 @@ class Ciphertext:
 
     def decrypt_integer(self) -> tuple[int, Verdict]:
         """The exact decrypted integer m and the verdict."""
-        buf = ctypes.create_string_buffer(self.context.key_bits("modulus") // 3 + 3)
+        buf = ctypes.create_string_buffer(self.context.decimal_bytes)
         verdict = ctypes.c_int()
         self.context._call(
             "cipher_decrypt_integer", _ptr(self._ct), self._n(), buf, len(buf), None, ctypes.byref(verdict)
