@@ -26,6 +26,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="local worker processes (default: the number of cores)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="run the points on this Dask scheduler")
     p.add_argument("--resume", action="store_true", help="continue DIR/results.csv, skipping finished points")
+    p.add_argument("--limit", type=int, metavar="N", help="run only the first N points (in run order)")
     p.add_argument("--no-plot", action="store_true", help="do not write figures")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)
@@ -46,7 +47,8 @@ def _run(args: argparse.Namespace) -> int:
         print(f"sweep {spec.name}: {total} points, {skipped} already finished, on {where}")
 
     outcome = engine.run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler,
-                               resume=args.resume, progress=not args.quiet, on_start=started)
+                               resume=args.resume, progress=not args.quiet, on_start=started,
+                               limit=args.limit)
     meta = {
         "spec": str(spec.path), "name": spec.name, "table": engine.TABLE_NAME,
         "points": outcome.total, "skipped": outcome.skipped, "ran": outcome.ran,

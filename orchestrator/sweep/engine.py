@@ -58,6 +58,7 @@ def payload(spec: SweepSpec, point: Point, out_dir: Path, carried: dict[str, obj
         "overrides": {**overrides(point.params), **carried},
         "criteria": dict(spec.criteria),
         "stop_time": spec.stop_time,
+        "step": point.params.get(spec.step_from) if spec.step_from else None,
         "metrics": [vars(m) for m in spec.metrics],
         "end_vars": sorted(set(spec.continuation.carry.values())) if spec.continuation else [],
         "series_path": str(out_dir / "series" / f"{point.id}.csv") if spec.save_series else None,
@@ -72,10 +73,11 @@ def _failed(reason: str) -> dict[str, Any]:
 class _Run:
     """Bookkeeping shared by both schedulers: readiness of chained points, rows, progress."""
 
-    def __init__(self, spec: SweepSpec, out_dir: Path, resume: bool, progress: bool) -> None:
+    def __init__(self, spec: SweepSpec, out_dir: Path, resume: bool, progress: bool,
+                 limit: int | None) -> None:
         self.spec, self.out_dir = spec, out_dir
         self.table = ResultsTable(out_dir / TABLE_NAME, columns(spec))
-        points = expand(spec)
+        points = expand(spec)[:limit]
         self.done = self.table.open(resume)
         self.total = len(points)
         todo = [p for p in points if p.id not in self.done]
@@ -226,9 +228,11 @@ def run_sweep(
     resume: bool = False,
     progress: bool = True,
     on_start: Callable[[int, int], None] | None = None,
+    limit: int | None = None,
 ) -> SweepOutcome:
+    """Run the spec's points (the first `limit` of them, in run order, when given)."""
     start = time.monotonic()
-    run = _Run(spec, Path(out_dir), resume, progress)
+    run = _Run(spec, Path(out_dir), resume, progress, limit)
     if on_start is not None:
         on_start(run.total, run.skipped)
     try:

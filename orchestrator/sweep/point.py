@@ -9,15 +9,13 @@ key group's points generates that key once.
 from __future__ import annotations
 
 import atexit
-import csv
-import io
 import math
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from orchestrator import atomic, security
+from orchestrator import atomic, results, security
 from orchestrator.fmucache import FmuCache
 from orchestrator.graph import read_json
 
@@ -33,14 +31,16 @@ def worker_cache() -> FmuCache:
 
 
 def prepared_graph(data: dict[str, Any]) -> dict[str, Any]:
-    """The base graph with the spec's stop time and criteria, FMU paths made absolute (a graph
-    given as a dict has no file to be relative to)."""
+    """The base graph with the spec's stop time, step and criteria, FMU paths made absolute (a
+    graph given as a dict has no file to be relative to)."""
     path = Path(data["graph"])
     graph = read_json(path)
     for comp in graph.get("components", {}).values():
         comp["fmu"] = str((path.parent / comp["fmu"]).resolve())
     if data.get("stop_time") is not None:
         graph["experiment"]["stop"] = data["stop_time"]
+    if data.get("step") is not None:
+        graph["experiment"]["step"] = data["step"]
     graph["criteria"] = {**graph.get("criteria", {}), **data.get("criteria", {})}
     ref = graph.get("reference")
     if isinstance(ref, dict) and "graph" in ref:
@@ -103,12 +103,6 @@ def _reason(s: dict[str, Any]) -> str:
     return str(s.get("message") or f)
 
 
-def series(table: Any) -> dict[str, np.ndarray]:
-    """RunResult.table as {column: array} (it is a mapping of columns with a "time" column)."""
-    names = table.dtype.names if hasattr(table, "dtype") and table.dtype.names else list(table.keys())
-    return {str(n): np.asarray(table[n], dtype=float) for n in names}
-
-
 def metric(cols: dict[str, np.ndarray], var: str, op: str, after: float) -> float:
     t, y = cols["time"], cols[var]
     y = y[t >= t[0] + after * (t[-1] - t[0])]
@@ -121,16 +115,6 @@ def metric(cols: dict[str, np.ndarray], var: str, op: str, after: float) -> floa
     return float(y[-1])  # "final"
 
 
-def write_series(path: Path, cols: dict[str, np.ndarray]) -> None:
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    names = list(cols)
-    w.writerow(names)
-    for row in zip(*(cols[n] for n in names), strict=True):
-        w.writerow([repr(float(v)) for v in row])
-    atomic.write_text(path, buf.getvalue())
-
-
 def run_point(data: dict[str, Any]) -> dict[str, Any]:
     from orchestrator.runner import run_graph
 
@@ -138,12 +122,12 @@ def run_point(data: dict[str, Any]) -> dict[str, Any]:
                        cache=worker_cache())
     row = summary_row(result.summary)
     if data["metrics"] or data["end_vars"] or data["series_path"]:
-        cols = series(result.table)
+        cols = result.table
         for m in data["metrics"]:
             row[m["name"]] = metric(cols, m["var"], m["op"], m["after"])
         for var in data["end_vars"]:
             value = float(cols[var][-1])
             row[f"end:{var}"] = value if math.isfinite(value) else None
         if data["series_path"]:
-            write_series(Path(data["series_path"]), cols)
+            atomic.write_text(Path(data["series_path"]), results.table_csv(cols))
     return row

@@ -19,7 +19,7 @@ ALGORITHMS = ("jacobi", "gauss-seidel")
 METRIC_OPS = ("maxabs", "rms", "final", "amplitude")
 _TOP_KEYS = {
     "name", "description", "graph", "algorithm", "timeout", "repeats", "grid", "fixed",
-    "criteria", "stop_time", "continuation", "metrics", "save_series", "plot", "point_function",
+    "criteria", "stop_time", "step_from", "continuation", "metrics", "save_series", "plot", "point_function",
 }
 _CRITERIA_KEYS = {"error_percent", "cycle_time_us"}
 _PLOT_KEYS = {"x", "y", "degree", "terms", "lines", "title", "log_x", "log_y"}
@@ -68,6 +68,7 @@ class SweepSpec:
     repeats: int
     criteria: dict[str, float]
     stop_time: float | None
+    step_from: str | None  # the communication step follows this parameter (e.g. Ts sweeps)
     continuation: Continuation | None
     metrics: tuple[Metric, ...]
     save_series: bool
@@ -210,6 +211,9 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
     if not isinstance(repeats, int) or isinstance(repeats, bool) or repeats < 1:
         raise c.fail("repeats", "an integer >= 1", repeats)
     stop_time = raw.get("stop_time")
+    step_from = raw.get("step_from")
+    if step_from is not None:
+        c.param_name(c.string("step_from", step_from), "step_from")
     continuation = _continuation(c, raw["continuation"], grid, fixed) if "continuation" in raw else None
     metrics = tuple(_metric(c, k, v) for k, v in c.table("metrics", raw.get("metrics", {})).items())
     save_series = raw.get("save_series", False)
@@ -228,6 +232,7 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
         repeats=repeats,
         criteria=criteria,
         stop_time=None if stop_time is None else c.number("stop_time", stop_time),
+        step_from=step_from,
         continuation=continuation,
         metrics=metrics,
         save_series=save_series,

@@ -1,0 +1,49 @@
+"""`encdyn plot DIR`: redraw the figures of a sweep directory (also from a partial sweep)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from orchestrator.errors import UserError
+from orchestrator.sweep import spec as specs
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "plot", help="draw a sweep's pass/fail, error and cycle-time maps",
+        description="Reads DIR/results.csv and the spec named in DIR/sweep.json (or --spec) and "
+        "writes DIR/figures/*.png: pass/fail by failure kind with the prediction of eq. (1), "
+        "the paper's lines and security contours; error and cycle-time maps.",
+    )
+    p.add_argument("dir", type=Path, help="a sweep output directory")
+    p.add_argument("--spec", type=Path, help="the sweep spec (default: the one in DIR/sweep.json)")
+    p.set_defaults(func=_run)
+
+
+def spec_of(out_dir: Path, given: Path | None) -> specs.SweepSpec:
+    if given is not None:
+        return specs.load(given)
+    meta_path = out_dir / "sweep.json"
+    if not meta_path.is_file():
+        raise UserError(f"{meta_path}: not found (expected a sweep directory, or pass --spec)")
+    try:
+        meta = json.loads(meta_path.read_text())
+        return specs.load(Path(meta["spec"]))
+    except (json.JSONDecodeError, KeyError, TypeError):
+        raise UserError(f"{meta_path}: expected a JSON object with key 'spec'") from None
+
+
+def _run(args: argparse.Namespace) -> int:
+    from orchestrator import heatmaps
+    from orchestrator.sweep.engine import TABLE_NAME
+
+    if not (args.dir / TABLE_NAME).is_file():
+        raise UserError(f"{args.dir / TABLE_NAME}: not found (expected a sweep output directory)")
+    spec = spec_of(args.dir, args.spec)
+    if spec.plot is None:
+        raise UserError(f"{spec.path}: key 'plot': expected a [plot] table with x and y to draw maps")
+    for line in heatmaps.plot_sweep(spec, args.dir).lines:
+        print(line)
+    return 0

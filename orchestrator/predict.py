@@ -1,0 +1,189 @@
+"""Predict pass/fail over a sweep's grid from eq. (1), without running the grid.
+
+In the appendix, M bounds the plaintext integers m_1..m_n fed to a polynomial of degree d with
+n terms (eqs (12), (13)): every encrypted factor, encoded at scale 1, must stay below M. So for
+each encrypted component the predictor takes
+  - d and n of its polynomial: from the FMU's modelDescription.xml, an element with attributes
+    `degree` and `terms` under <VendorAnnotations><Tool name="EncDyn">, or, when the FMU has
+    none, from DEFAULT_POLYNOMIALS below (the paper's own values: d=3 for Duffing, d=2 for
+    the teleoperation controller), and says which source it used;
+  - the largest factor |value|: its encrypted parameters (from the point, else the graph,
+    else the FMU default) and signals (largest |value| over one plaintext run, with the
+    `plain` cipher backend: the same encoding, no encryption);
+and predicts, with F = max|factor| / Delta (the encoded magnitude) and M from `bound`:
+  R <= 0            fail, noise_overflow (no value can be evaluated: the R side)
+  F >= M            fail, plaintext_overflow when L is the minimum, noise_overflow when R is
+  otherwise         pass.
+Signal magnitudes come from the base parameters: the predictor does not foresee a grid axis
+that changes the trajectory itself (Ts, omega).
+"""
+
+from __future__ import annotations
+
+import math
+import zipfile
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from lxml import etree
+
+from orchestrator.bound import bound
+
+Factors = Callable[[Mapping[str, float], Mapping[str, float]], list[float]]
+
+
+@dataclass(frozen=True)
+class Polynomial:
+    degree: int
+    terms: int
+    source: str  # "modelDescription.xml" or "default table"
+
+
+def _duffing_factors(p: Mapping[str, float], s: Mapping[str, float]) -> list[float]:
+    # eq. (3)-(5): gamma*cos, -delta*v, -alpha*x, -beta*x^3 (x^3 encoded as one value), Ts*a, Ts*v
+    return [p["alpha"], p["beta"], p["gamma"], p["delta"], p["Ts"], 1.0, s["x"], s["v"], s["x"] ** 3]
+
+
+def _teleop_factors(p: Mapping[str, float], s: Mapping[str, float]) -> list[float]:
+    # eqs (8)-(9): (m - mms)*a, kp*(x - x'), kd*(v - v'), 0.9*mu*sign
+    gains = [p["mm"] - p["mms"], p["ms"] - p["mms"], p["kp"], p["kd"],
+             p["cf"] * p["mu_m"], p["cf"] * p["mu_s"], 1.0]
+    return gains + [s[k] for k in ("xm", "vm", "am", "xs", "vs", "as")]
+
+
+# model name -> (the paper's d, n, the encrypted factors). n counts the products summed in one
+# output: 4 in eq. (3); 6 in eq. (8) once the differences are expanded.
+DEFAULT_POLYNOMIALS: dict[str, tuple[int, int, Factors]] = {
+    "DuffingEncrypted": (3, 4, _duffing_factors),
+    "TeleopControllerEncrypted": (2, 6, _teleop_factors),
+}
+
+
+def read_polynomial(fmu: Path, model: str) -> Polynomial | None:
+    """The largest degree (and its term count) that the FMU's EncDyn annotation declares."""
+    with zipfile.ZipFile(fmu) as z:
+        root = etree.fromstring(z.read("modelDescription.xml"))
+    found = []
+    for tool in root.iterfind("VendorAnnotations/Tool[@name='EncDyn']"):
+        for el in tool.iter():
+            if "degree" in el.attrib and "terms" in el.attrib:
+                found.append((int(el.attrib["degree"]), int(el.attrib["terms"])))
+    if found:
+        d, n = max(found)
+        return Polynomial(d, n, "modelDescription.xml")
+    if model in DEFAULT_POLYNOMIALS:
+        d, n, _ = DEFAULT_POLYNOMIALS[model]
+        return Polynomial(d, n, "default table")
+    return None
+
+
+@dataclass(frozen=True)
+class Prediction:
+    passed: bool
+    failure: str | None
+    log2_factor: float  # log2 of the largest encoded factor F
+    log2_M: float
+    minimum: str  # side of (1) that is the minimum
+    R_negative: bool
+
+
+@dataclass
+class _Encrypted:
+    name: str
+    model: str
+    poly: Polynomial
+    factors: Factors
+    params: dict[str, Any]  # resolved parameter values of the base graph
+    signals: dict[str, float]  # largest |value| of each input/output of the component
+
+
+class Predictor:
+    """Built once per graph (one plaintext run); `predict` is then pure arithmetic."""
+
+    def __init__(self, components: list[_Encrypted]) -> None:
+        self.components = components
+
+    @property
+    def sources(self) -> dict[str, str]:
+        return {c.name: f"{c.model}: d={c.poly.degree}, n={c.poly.terms} from {c.poly.source}"
+                for c in self.components}
+
+    def predict(self, overrides: Mapping[str, object]) -> Prediction | None:
+        """Prediction for one point (parameter values "comp.param"; "comp.nu" is accepted)."""
+        worst: Prediction | None = None
+        for c in self.components:
+            p = dict(c.params)
+            for key, value in overrides.items():
+                comp, _, name = key.rpartition(".")
+                if comp == c.name:
+                    p[name] = value
+            rho = int(p.get("rho", 1))
+            nu = int(p["nu"]) if "nu" in p else int(p["rhoPrime"]) - rho
+            delta = float(p["resolution"])
+            factor = max(abs(float(v)) for v in c.factors(p, c.signals)) / delta
+            b = bound(int(p["lambda"]), nu, c.poly.degree, c.poly.terms)
+            log2_f = math.log2(factor) if factor > 0 else -math.inf
+            if b.R_sign <= 0:
+                failure: str | None = "noise_overflow"
+            elif log2_f >= b.log2_M:
+                failure = "plaintext_overflow" if b.minimum == "L" else "noise_overflow"
+            else:
+                failure = None
+            pred = Prediction(failure is None, failure, log2_f, b.log2_M, b.minimum, b.R_negative)
+            if worst is None or (worst.passed and not pred.passed):
+                worst = pred
+        return worst
+
+
+def _plain_run_magnitudes(graph: dict[str, Any], names: list[str]) -> dict[str, float]:
+    """Largest |value| of each connected input and output of the encrypted components, from
+    one run with the `plain` backend (fixed-point encoding without encryption)."""
+    from orchestrator.fmucache import FmuCache
+    from orchestrator.runner import run_graph
+
+    record = list(graph["record"])
+    sources: dict[str, str] = {}  # "comp.input" -> the recorded source "comp.output"
+    for conn in graph.get("connections", []):
+        if conn["to"].partition(".")[0] in names:
+            sources[conn["to"]] = conn["from"]
+    for var in sources.values():
+        if var not in record:
+            record.append(var)
+    graph = {**graph, "record": record}
+    overrides = {f"{n}.cipher": "plain" for n in names}
+    with FmuCache() as cache:
+        result = run_graph(graph, overrides=overrides, cache=cache)
+    out = {k: float(np.max(np.abs(v))) for k, v in result.table.items() if k != "time"}
+    for dst, src in sources.items():
+        out[dst] = out[src]
+    return out
+
+
+def build(graph_path: Path) -> Predictor:
+    """A predictor for a graph file: reads each encrypted component's polynomial and runs the
+    graph once in plaintext for the signal magnitudes."""
+    from orchestrator.graph import load_graph
+    from orchestrator.sweep.point import prepared_graph
+
+    data = prepared_graph({"graph": str(graph_path)})
+    g = load_graph(data)
+    enc = {n: c for n, c in g.components.items() if "lambda" in c.resolved_parameters()}
+    mags = _plain_run_magnitudes(data, list(enc))
+    comps = []
+    for name, c in enc.items():
+        model = c.md.modelName
+        poly = read_polynomial(c.fmu, model)
+        if poly is None or model not in DEFAULT_POLYNOMIALS:
+            continue  # no factor table for this model: it is left out of the prediction
+        signals = {k.partition(".")[2]: v for k, v in mags.items() if k.partition(".")[0] == name}
+        comps.append(_Encrypted(name, model, poly, DEFAULT_POLYNOMIALS[model][2],
+                                c.resolved_parameters(), signals))
+    return Predictor(comps)
+
+
+def agreement(pairs: list[tuple[bool, bool]]) -> float | None:
+    """Share of (predicted, measured) pairs that agree."""
+    return sum(p == m for p, m in pairs) / len(pairs) if pairs else None
