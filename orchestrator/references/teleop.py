@@ -86,10 +86,12 @@ class Plant:
             self._segment(a, b, tau)
 
     def _segment(self, t: float, t_end: float, tau: float) -> None:
+        # The wall's modes change only where an event says so: deciding them again from a state
+        # that sits on a switching surface (to within the root tolerance) could chatter.
+        contact, pushing = self.contact_state(self.x, self.v)
         for _ in range(_MAX_EVENTS):
             if t >= t_end:
                 return
-            contact, pushing = self.contact_state(self.x, self.v)
             f0 = tau + self.external(t, self.x, self.v, contact, pushing)
             if self.v == 0 and abs(f0) <= self.mu:
                 return  # stuck: x, v and so all forces stay as they are until the segment ends
@@ -113,8 +115,15 @@ class Plant:
                 raise RuntimeError(f"teleop reference: solve_ivp failed: {sol.message}")
             self.x, self.v = float(sol.y[0, -1]), float(sol.y[1, -1])
             t = float(sol.t[-1])
-            if sol.status == 1 and len(sol.t_events[0]):
-                self.v = 0.0  # the velocity event: land exactly on zero so friction is decided anew
+            if sol.status != 1:
+                continue
+            if len(sol.t_events[0]):
+                self.v = 0.0  # land exactly on zero so friction is decided anew
+            elif len(sol.t_events[1]):
+                contact = not contact
+                pushing = contact and self.b_wall * self.v >= 0
+            else:
+                pushing = not pushing
         raise RuntimeError("teleop reference: too many friction/contact events in one step")
 
 
