@@ -52,11 +52,21 @@ def test_bad_dyer_parameters_name_the_parameter(built_lib_dir, params, names):
     assert any(n in err.message for n in names), err.message
 
 
-@pytest.mark.parametrize("backend", ["nosuchscheme", "/nonexistent/libcipher_x.so"])
+@pytest.mark.parametrize("backend", ["nosuchscheme", "/nonexistent/libcipher_x.so", "bad name"])
 def test_unknown_backend(built_lib_dir, backend):
     with pytest.raises(CipherError) as info:
         Context(backend, seed=1)
     assert info.value.code == Code.BACKEND and backend in info.value.message
+
+
+def test_library_that_is_no_backend(built_lib_dir, tmp_path):
+    junk = tmp_path / "libcipher_junk.so"
+    junk.write_text("not a shared library")
+    gmp = next(built_lib_dir.glob("libgmp.so.*"))  # a real shared library, but no backend
+    for path, why in ((gmp, "encdyn_cipher_backend"), (junk, "cannot load")):
+        with pytest.raises(CipherError) as info:
+            Context(path, seed=1)
+        assert info.value.code == Code.BACKEND and why in info.value.message
 
 
 def test_seed_out_of_range(built_lib_dir):
