@@ -100,6 +100,7 @@ static inline void *encdyn_mo_create(const char *cipherName, int lambda, int rho
                                      double resolution, int seed, int diagnose, int capacity)
 {
     char err[CIPHER_ERROR_BYTES];
+    const size_t errlen = sizeof err;
     char path[ENCDYN_MO_PATH_BYTES];
     cipher_params params;
     cipher_ctx *ctx = NULL;
@@ -118,7 +119,8 @@ static inline void *encdyn_mo_create(const char *cipherName, int lambda, int rho
     params.seed = seed >= 0 ? (uint64_t)seed : 0u;
     params.flags = diagnose ? CIPHER_DIAGNOSE : 0u;
     err[0] = '\0';
-    int rc = cipher_create(&ctx, encdyn_mo_backend(cipherName, path, sizeof path), &params, err, sizeof err);
+    const char *backend = encdyn_mo_backend(cipherName, path, sizeof path);
+    int rc = cipher_create(&ctx, backend, &params, err, errlen);
     if (rc != CIPHER_OK) {
         ModelicaFormatError("EncDyn.Cipher.Context: cipher \"%s\" (lambda=%d, rho=%d, rhoPrime=%d, "
                             "resolution=%g): %s (%s)",

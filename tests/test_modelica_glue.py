@@ -1,0 +1,380 @@
+"""EncDyn.Cipher's external C interface, checked without OpenModelica.
+
+1. Each external declaration matches its glue wrapper in Resources/Include/encdyn_modelica.h by the
+   Modelica specification's type mapping (section 12.9), argument by argument.
+2. Each wrapper calls the cipher.h function of the same role with the arguments in cipher.h's order,
+   and checks its return code.
+3. The glue header compiles with -Wall -Wextra -Werror against a minimal ModelicaUtilities.h and,
+   linked with the built libcipher, encrypts, computes and decrypts to the fixed-point reference,
+   and reports every failure through ModelicaFormatError naming the parameter.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import re
+import shutil
+import subprocess
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from orchestrator.paths import REPO_ROOT
+
+LIB = REPO_ROOT / "modelica" / "EncDyn"
+GLUE = LIB / "Resources" / "Include" / "encdyn_modelica.h"
+CIPHER_H = REPO_ROOT / "cipher_c" / "include" / "cipher.h"
+
+# The cipher.h function each glue wrapper stands for.
+ROLE = {
+    "encdyn_mo_create": "cipher_create",
+    "encdyn_mo_free": "cipher_free",
+    "encdyn_mo_encrypt": "cipher_encrypt",
+    "encdyn_mo_decrypt": "cipher_decrypt",
+    "encdyn_mo_add": "cipher_add",
+    "encdyn_mo_sub": "cipher_sub",
+    "encdyn_mo_mul": "cipher_mul",
+    "encdyn_mo_mul_int": "cipher_mul_int",
+    "encdyn_mo_stat": "cipher_stat",
+}
+# Wrappers of functions without a return code (cipher_free, cipher_stat).
+NO_RETURN_CODE = {"encdyn_mo_free", "encdyn_mo_stat"}
+
+# Modelica specification 12.9.1: scalar types, and arrays passed as pointers.
+SCALAR_C = {
+    "Integer": "int", "Real": "double", "Boolean": "int", "String": "const char *", "Context": "void *",
+}
+ARRAY_C = {("input", "Integer"): "const int *", ("output", "Integer"): "int *"}
+
+
+@dataclass(frozen=True)
+class Formal:
+    direction: str  # input or output
+    type: str
+    array: bool
+
+
+@dataclass(frozen=True)
+class ExternalDecl:
+    where: str
+    formals: dict[str, Formal]
+    result: str | None
+    function: str
+    args: list[str]
+
+
+def split_args(text: str) -> list[str]:
+    """Top-level comma-separated arguments of a call."""
+    args, depth, cur = [], 0, ""
+    for ch in text:
+        if ch == "," and depth == 0:
+            args.append(cur.strip())
+            cur = ""
+            continue
+        depth += ch in "([{"
+        depth -= ch in ")]}"
+        cur += ch
+    return [*args, cur.strip()] if cur.strip() else args
+
+
+FORMAL = r"^\s*(input|output)\s+([\w.]+)(\([^)]*\))?\s+(\w+)(\[[^]]*\])?"
+
+
+def modelica_externals() -> list[ExternalDecl]:
+    decls = []
+    for path in sorted(LIB.rglob("*.mo")):
+        text = path.read_text(encoding="utf-8")
+        for m in re.finditer(r"function\s+(\w+)(.*?)\bend\s+\1\s*;", text, re.S):
+            body = m.group(2)
+            ext = re.search(r'external\s+"C"\s+(?:(\w+)\s*=\s*)?(\w+)\s*\((.*?)\)\s*annotation', body, re.S)
+            if not ext:
+                continue
+            formals = {
+                f.group(4): Formal(f.group(1), f.group(2).split(".")[-1], f.group(5) is not None)
+                for f in re.finditer(FORMAL, body, re.M)
+            }
+            decls.append(ExternalDecl(f"{path.relative_to(LIB)}:{m.group(1)}", formals, ext.group(1),
+                                      ext.group(2), split_args(ext.group(3))))
+    return decls
+
+
+def c_functions(text: str, prefix: str) -> dict[str, tuple[str, list[tuple[str, str]], str]]:
+    """name -> (return type, [(param type, param name)], body) of the C functions named prefix*."""
+    out = {}
+    pattern = rf"^(?:static inline|CIPHER_API)\s+([\w\s*]+?)\s*\b({prefix}\w*)\s*\(([^)]*)\)\s*(;|\{{)"
+    for m in re.finditer(pattern, text, re.M):
+        params = []
+        for p in split_args(m.group(3)):
+            if p == "void":
+                continue
+            pm = re.fullmatch(r"(.*?)(\w+)", p.strip())
+            assert pm, f"{m.group(2)}: cannot read parameter '{p}'"
+            params.append((norm(pm.group(1)), pm.group(2)))
+        body = ""
+        if m.group(4) == "{":
+            depth, i = 1, m.end()
+            while depth:
+                depth += {"{": 1, "}": -1}.get(text[i], 0)
+                i += 1
+            body = text[m.end():i - 1]
+        out[m.group(2)] = (norm(m.group(1)), params, body)
+    return out
+
+
+def norm(ctype: str) -> str:
+    return re.sub(r"\s+", " ", ctype.replace("*", " * ")).strip().replace("* *", "**")
+
+
+def expected_c_type(decl: ExternalDecl, arg: str) -> str:
+    if re.fullmatch(r"size\(\s*\w+\s*,\s*\d+\s*\)", arg):
+        return "int"
+    formal = decl.formals.get(arg)
+    assert formal is not None, f"{decl.where}: external argument '{arg}' is not a formal parameter"
+    if formal.array:
+        return norm(ARRAY_C[formal.direction, formal.type])
+    c = norm(SCALAR_C[formal.type])
+    # An output scalar in the argument list is passed by address.
+    return norm(c + " *") if formal.direction == "output" else c
+
+
+GLUE_FUNCTIONS = c_functions(GLUE.read_text(encoding="utf-8"), "encdyn_mo_")
+CIPHER_FUNCTIONS = c_functions(CIPHER_H.read_text(encoding="utf-8"), "cipher_")
+EXTERNALS = modelica_externals()
+
+
+def test_every_glue_wrapper_is_used_and_every_external_has_a_wrapper() -> None:
+    used = {d.function for d in EXTERNALS}
+    assert used == set(ROLE), f"external functions {sorted(used)} vs glue wrappers {sorted(ROLE)}"
+    assert used <= set(GLUE_FUNCTIONS)
+
+
+@pytest.mark.parametrize("decl", EXTERNALS, ids=lambda d: d.where)
+def test_external_declaration_matches_glue_prototype(decl: ExternalDecl) -> None:
+    ret, params, _ = GLUE_FUNCTIONS[decl.function]
+    assert [expected_c_type(decl, a) for a in decl.args] == [t for t, _ in params], (
+        f"{decl.where}: argument types of {decl.function}")
+    expected_ret = "void" if decl.result is None else norm(SCALAR_C[decl.formals[decl.result].type])
+    assert ret == expected_ret, f"{decl.where}: return type of {decl.function}"
+
+
+@pytest.mark.parametrize("wrapper", sorted(ROLE))
+def test_glue_wrapper_calls_cipher_h_in_order_and_checks_it(wrapper: str) -> None:
+    body = GLUE_FUNCTIONS[wrapper][2]
+    target = ROLE[wrapper]
+    call = re.search(rf"\b{target}\s*\((.*?)\)\s*;", body, re.S)
+    assert call, f"{wrapper} does not call {target}"
+    # Strip casts and address-of: what remains names the variable passed.
+    passed = [re.sub(r"^\([^)]*\)\s*|^&", "", a).strip() for a in split_args(call.group(1))]
+    assert passed == [name for _, name in CIPHER_FUNCTIONS[target][1]], f"{wrapper}: arguments of {target}"
+    if wrapper not in NO_RETURN_CODE:
+        assert re.search(rf"int rc = {target}\(", body) and "rc != CIPHER_OK" in body, (
+            f"{wrapper} must check the return code of {target}")
+        assert "ModelicaFormatError" in body or "encdyn_mo_fail(" in body
+
+
+def test_glue_cipher_h_functions_exist() -> None:
+    assert set(ROLE.values()) <= set(CIPHER_FUNCTIONS)
+
+
+# ---- the glue compiled and run against the built library -------------------------------------
+
+STUB_HEADER = """
+#ifndef MODELICA_UTILITIES_H
+#define MODELICA_UTILITIES_H
+void ModelicaFormatError(const char *string, ...) __attribute__((noreturn));
+#endif
+"""
+
+HARNESS = r"""
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include "encdyn_modelica.h"
+
+static jmp_buf jump;
+static char message[1024];
+
+void ModelicaFormatError(const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(message, sizeof message, fmt, ap);
+    va_end(ap);
+    longjmp(jump, 1);
+}
+
+const char *h_message(void) { return message; }
+#define TRY(stmt) do { message[0] = '\0'; if (setjmp(jump)) return -1; stmt; return 0; } while (0)
+
+int h_create(const char *name, int lambda, int rho, int rhoPrime, double res, int seed, int diag,
+             int cap, void **out) {
+    TRY(*out = encdyn_mo_create(name, lambda, rho, rhoPrime, res, seed, diag, cap));
+}
+void h_free(void *ctx) { encdyn_mo_free(ctx); }
+int h_encrypt(void *ctx, double x, int scale, int *ct, int n) {
+    TRY(encdyn_mo_encrypt(ctx, x, scale, ct, n));
+}
+int h_decrypt(void *ctx, const int *ct, int n, double *x, int *verdict) {
+    TRY(*x = encdyn_mo_decrypt(ctx, ct, n, verdict));
+}
+int h_add(void *ctx, const int *a, const int *b, int *out, int n) { TRY(encdyn_mo_add(ctx, a, b, out, n)); }
+int h_sub(void *ctx, const int *a, const int *b, int *out, int n) { TRY(encdyn_mo_sub(ctx, a, b, out, n)); }
+int h_mul(void *ctx, const int *a, const int *b, int *out, int n) { TRY(encdyn_mo_mul(ctx, a, b, out, n)); }
+int h_mul_int(void *ctx, const int *a, int v, int *out, int n) { TRY(encdyn_mo_mul_int(ctx, a, v, out, n)); }
+int h_stat(void *ctx, int which, int *value) { TRY(*value = encdyn_mo_stat(ctx, which)); }
+const char *h_backend(const char *name, char *buf, int len) {
+    return encdyn_mo_backend(name, buf, (size_t)len);
+}
+"""
+
+N_LIMBS = 517  # EncDyn.Cipher.nLimbs (test_modelica_library checks the constant)
+DELTA = 0.005
+Ct = ctypes.c_int * N_LIMBS
+
+
+class Glue:
+    """The compiled harness: each call raises GlueError with the ModelicaFormatError text."""
+
+    def __init__(self, path: Path) -> None:
+        self.dll = ctypes.CDLL(str(path))
+        self.dll.h_message.restype = ctypes.c_char_p
+        self.dll.h_create.argtypes = [ctypes.c_char_p, *[ctypes.c_int] * 3, ctypes.c_double,
+                                      *[ctypes.c_int] * 3, ctypes.POINTER(ctypes.c_void_p)]
+        self.dll.h_free.argtypes = [ctypes.c_void_p]
+        self.dll.h_encrypt.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_int, Ct, ctypes.c_int]
+        self.dll.h_decrypt.argtypes = [ctypes.c_void_p, Ct, ctypes.c_int, ctypes.POINTER(ctypes.c_double),
+                                       ctypes.POINTER(ctypes.c_int)]
+        for op in ("h_add", "h_sub", "h_mul"):
+            getattr(self.dll, op).argtypes = [ctypes.c_void_p, Ct, Ct, Ct, ctypes.c_int]
+        self.dll.h_mul_int.argtypes = [ctypes.c_void_p, Ct, ctypes.c_int, Ct, ctypes.c_int]
+        self.dll.h_stat.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.POINTER(ctypes.c_int)]
+        self.dll.h_backend.restype = ctypes.c_char_p
+        self.dll.h_backend.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_int]
+
+    def check(self, rc: int) -> None:
+        if rc != 0:
+            raise GlueError(self.dll.h_message().decode())
+
+    def create(self, name: str, lambda_: int = 128, rho: int = 1, rho_prime: int = 32, seed: int = 7,
+               capacity: int = N_LIMBS) -> int:
+        ctx = ctypes.c_void_p()
+        self.check(self.dll.h_create(name.encode(), lambda_, rho, rho_prime, DELTA, seed, 1, capacity,
+                                     ctypes.byref(ctx)))
+        return ctx.value
+
+    def encrypt(self, ctx: int, x: float, scale: int) -> ctypes.Array:
+        ct = Ct()
+        self.check(self.dll.h_encrypt(ctx, x, scale, ct, N_LIMBS))
+        return ct
+
+    def decrypt(self, ctx: int, ct: ctypes.Array) -> tuple[float, int]:
+        x, verdict = ctypes.c_double(), ctypes.c_int()
+        self.check(self.dll.h_decrypt(ctx, ct, N_LIMBS, ctypes.byref(x), ctypes.byref(verdict)))
+        return x.value, verdict.value
+
+    def binop(self, op: str, ctx: int, a: ctypes.Array, b: ctypes.Array) -> ctypes.Array:
+        out = Ct()
+        self.check(getattr(self.dll, f"h_{op}")(ctx, a, b, out, N_LIMBS))
+        return out
+
+    def mul_int(self, ctx: int, a: ctypes.Array, v: int) -> ctypes.Array:
+        out = Ct()
+        self.check(self.dll.h_mul_int(ctx, a, v, out, N_LIMBS))
+        return out
+
+    def stat(self, ctx: int, which: int) -> int:
+        value = ctypes.c_int()
+        self.check(self.dll.h_stat(ctx, which, ctypes.byref(value)))
+        return value.value
+
+
+class GlueError(Exception):
+    pass
+
+
+@pytest.fixture(scope="module")
+def glue(built_lib_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> Glue:
+    d = tmp_path_factory.mktemp("glue")
+    (d / "ModelicaUtilities.h").write_text(STUB_HEADER)
+    (d / "harness.c").write_text(HARNESS)
+    so = d / "harness.so"
+    cmd = ["gcc", "-std=c11", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC", "-o", str(so),
+           str(d / "harness.c"), f"-I{d}", f"-I{GLUE.parent}", f"-I{CIPHER_H.parent}",
+           f"-L{built_lib_dir}", "-lcipher", f"-Wl,-rpath,{built_lib_dir}"]
+    result = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    assert result.returncode == 0, f"the glue header does not compile cleanly:\n{result.stderr}"
+    return Glue(so)
+
+
+def m_of(x: float) -> int:
+    """cipher.h's encoding at scale 1: round(x / Delta), ties away from zero."""
+    q = abs(x) / DELTA
+    return int(q + 0.5) * (1 if x >= 0 else -1)
+
+
+@pytest.mark.parametrize("backend", ["plain", "dyer"])
+def test_glue_computes_the_fixed_point_reference(glue: Glue, backend: str) -> None:
+    ctx = glue.create(backend)
+    try:
+        a, b = 1.234, -0.5678
+        ca, cb = glue.encrypt(ctx, a, 1), glue.encrypt(ctx, b, 1)
+        assert glue.decrypt(ctx, glue.binop("mul", ctx, ca, cb)) == pytest.approx(
+            (m_of(a) * m_of(b) * DELTA**2, 0), rel=1e-12)
+        assert glue.decrypt(ctx, glue.binop("add", ctx, ca, cb))[0] == pytest.approx(
+            (m_of(a) + m_of(b)) * DELTA, rel=1e-12)
+        assert glue.decrypt(ctx, glue.binop("sub", ctx, ca, cb))[0] == pytest.approx(
+            (m_of(a) - m_of(b)) * DELTA, rel=1e-12)
+        assert glue.decrypt(ctx, glue.mul_int(ctx, ca, -7))[0] == pytest.approx(
+            -7 * m_of(a) * DELTA, rel=1e-12)
+        assert glue.stat(ctx, 0) == 2  # CIPHER_STAT_ENCRYPTIONS
+        assert glue.stat(ctx, 1) == 4  # CIPHER_STAT_DECRYPTIONS
+        assert glue.stat(ctx, 5) == 4  # CIPHER_STAT_EXACT
+        assert glue.stat(ctx, 8) == abs(m_of(a) * m_of(b)).bit_length()  # CIPHER_STAT_MAX_PLAINTEXT_BITS
+    finally:
+        glue.dll.h_free(ctx)
+
+
+def test_seeded_context_is_the_same_each_time_it_is_constructed(glue: Glue) -> None:
+    # OpenModelica may run an ExternalObject constructor more than once.
+    first, second = glue.create("dyer", seed=11), glue.create("dyer", seed=11)
+    try:
+        assert list(glue.encrypt(first, 0.75, 1)) == list(glue.encrypt(second, 0.75, 1))
+    finally:
+        glue.dll.h_free(first)
+        glue.dll.h_free(second)
+
+
+@pytest.mark.parametrize(("kwargs", "expected"), [
+    ({"lambda_": -5}, "lambda"),
+    ({"seed": -2}, "parameter seed = -2"),
+    ({"capacity": 10}, "EncDyn.Cipher.nLimbs is 10"),
+])
+def test_constructor_failures_name_the_parameter(glue: Glue, kwargs: dict, expected: str) -> None:
+    with pytest.raises(GlueError, match=re.escape(expected)) as info:
+        glue.create("dyer", **kwargs)
+    assert str(info.value).startswith("EncDyn.Cipher.Context: ")
+
+
+def test_unknown_backend_is_named(glue: Glue) -> None:
+    with pytest.raises(GlueError, match="nosuchcipher"):
+        glue.create("nosuchcipher")
+
+
+def test_operation_failures_report_the_library_message(glue: Glue) -> None:
+    ctx = glue.create("dyer")
+    try:
+        with pytest.raises(GlueError, match=r"^EncDyn\.Cipher\.add: .*scale"):
+            glue.binop("add", ctx, glue.encrypt(ctx, 1.0, 1), glue.encrypt(ctx, 1.0, 2))
+        with pytest.raises(GlueError, match=r"^EncDyn\.Cipher\.stat: which = 99"):
+            glue.stat(ctx, 99)
+    finally:
+        glue.dll.h_free(ctx)
+
+
+def test_bare_backend_name_prefers_the_binary_directory(glue: Glue, built_lib_dir: Path) -> None:
+    here = Path(glue.dll._name).parent
+    buf = ctypes.create_string_buffer(4096)
+    assert glue.dll.h_backend(b"plain", buf, len(buf)) == b"plain"
+    shutil.copy(built_lib_dir / "libcipher_plain.so", here / "libcipher_plain.so")
+    assert glue.dll.h_backend(b"plain", buf, len(buf)) == str(here / "libcipher_plain.so").encode()
+    assert glue.dll.h_backend(b"./lib/x.so", buf, len(buf)) == b"./lib/x.so"
