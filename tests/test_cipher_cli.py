@@ -47,6 +47,7 @@ def test_json_values_match_the_twin(capsys, twin):
     info = json.loads(out)
     assert set(info) == JSON_KEYS
     key = bridge.dyer_key(twin)
+    assert info["parameters"] == {"lambda": 256, "rho": 1, "rho_prime": 36, "resolution": 0.005, "seed": 71}
     assert (info["nu"], info["eta"]) == dyer.nu_eta(256, 1, 36) == (35, 1564)
     assert info["key_bits"] == {
         "p": 256,
@@ -89,6 +90,7 @@ def test_paillier_and_plain(capsys, built_lib_dir):
     info = json.loads(capsys.readouterr().out)
     assert info["key_bits"]["N"] == 2048 and info["key_bits"]["N2"] in (4095, 4096)
     assert "mul" not in info["capabilities"] and "nu" not in info
+    assert info["parameters"] == {"lambda": 2048, "resolution": 0.005, "seed": 72}
     assert info["security"]["level_bits"] == 112 and info["security"]["warnings"] == []
     assert main(["cipher", "info", "--scheme", "plain", "--json"]) == 0
     info = json.loads(capsys.readouterr().out)

@@ -60,19 +60,14 @@ def describe(args: argparse.Namespace) -> dict[str, Any]:
                 continue
         out: dict[str, Any] = {
             "scheme": ctx.scheme,
-            "parameters": {
-                "lambda": args.lambda_,
-                "rho": args.rho,
-                "rho_prime": args.rho_prime,
-                "resolution": ctx.resolution,
-                "seed": args.seed,
-            },
+            "parameters": {"lambda": args.lambda_, "resolution": ctx.resolution, "seed": args.seed},
             "key_bits": bits,
             "value_limbs": ctx.value_limbs,
             "ct_limbs": ctx.ct_limbs,
             "capabilities": [c.name.lower() for c in Capability if c in ctx.capabilities],
         }
         if ctx.scheme == "dyer":
+            out["parameters"] |= {"rho": args.rho, "rho_prime": args.rho_prime}
             # Eqs (10) and (11) of the seed's appendix.
             out["nu"] = args.rho_prime - args.rho
             out["eta"] = args.lambda_**2 // args.rho_prime - args.lambda_
