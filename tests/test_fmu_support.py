@@ -62,7 +62,7 @@ class Instance:
             v = self.vars[name]
             setter = {"Real": self.slave.setReal, "Integer": self.slave.setInteger,
                       "Boolean": self.slave.setBoolean, "String": self.slave.setString}[v.type]
-            setter([v.valueReference], [value.encode() if isinstance(value, str) else value])
+            setter([v.valueReference], [value])
 
     def get(self, *names: str) -> list:
         out = []
@@ -88,9 +88,10 @@ class Instance:
         self.slave.freeInstance()
 
 
-def call_fails(fn: object, *args: object) -> bool:
+def call_fails(fn: object, *args: object, **kwargs: object) -> bool:
+    """True when the FMI call raises FMPy's FMICallException (status fmi2Error or worse)."""
     try:
-        fn(*args)  # type: ignore[operator]
+        fn(*args, **kwargs)  # type: ignore[operator]
     except FMICallException:
         return True
     return False

@@ -65,7 +65,7 @@ long fmu_sample_count(const FmuInstance *fmu, double h, double Ts) {
     double k = nearbyint(n);
     if (k < 1.0 || fabs(h - k * Ts) > 1e-9 * h) {
         fmu_log(fmu, fmi2Error,
-                "fmi2DoStep: communication step size h = %.17g is not a whole multiple of the sample time Ts = %.17g",
+                "fmi2DoStep: communication step size h = %.15g is not a whole multiple of the sample time Ts = %.15g",
                 h, Ts);
         return -1;
     }

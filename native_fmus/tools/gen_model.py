@@ -36,7 +36,7 @@ DIAGNOSTICS: list[dict[str, Any]] = [
     {"name": "overflowPlaintext", "description": "decryptions past the plaintext bound kappa/2 (cumulative)"},
     {"name": "overflowNoise", "description": "decryptions past the noise bound p/2 (cumulative)"},
     {"name": "overflowEvents", "description": "overflowPlaintext + overflowNoise"},
-    {"name": "maxPlaintextBits", "description": "bits of the largest plaintext integer |m| seen"},
+    {"name": "maxPlaintextBits", "description": "bits of the largest plaintext integer (absolute value) seen"},
     {"name": "maxNoiseBits", "description": "bits of the largest centred noisy integer c mod p seen at decryption"},
 ]
 CIPHER_DEPENDENCIES = ["cipher", "lambda", "rho", "rhoPrime", "resolution", "seed", "diagnose"]

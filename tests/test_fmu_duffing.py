@@ -1,0 +1,125 @@
+"""DuffingPlain and DuffingEncrypted against independent Python versions of eqs (3)-(5)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from test_fmu_support import Instance, call_fails
+
+P = {"alpha": 1.0, "beta": 0.04, "delta": 1.0, "gamma": 0.1, "omega": 1.2, "x0": 1.0, "v0": 0.0, "Ts": 0.01}
+
+
+def euler(p: dict[str, float], n: int) -> list[tuple[float, float]]:
+    x, v, out = p["x0"], p["v0"], []
+    for k in range(n):
+        t = k * p["Ts"]
+        a = p["gamma"] * math.cos(p["omega"] * t) - p["delta"] * v - p["alpha"] * x - p["beta"] * x * x * x
+        x, v = x + p["Ts"] * v, v + p["Ts"] * a
+        out.append((x, v))
+    return out
+
+
+def encode(y: float, scale: int, res: float) -> int:
+    """round(y / res^scale), ties away from zero."""
+    z = y / res**scale
+    return int(math.copysign(math.floor(abs(z) + 0.5), z))
+
+
+def quantized(p: dict[str, float], n: int, res: float) -> list[tuple[float, float]]:
+    """The encrypted update with exact integers: what any exact decryption must give."""
+    g, nd, na, nb, ts = (encode(c, 1, res) for c in (p["gamma"], -p["delta"], -p["alpha"], -p["beta"], p["Ts"]))
+    x, v, out = p["x0"], p["v0"], []
+    for k in range(n):
+        c = encode(math.cos(p["omega"] * k * p["Ts"]), 1, res)
+        a = g * c + nd * encode(v, 1, res) + na * encode(x, 1, res) + nb * encode(x * x * x, 1, res)  # scale 2
+        v_next = ts * a + encode(v, 3, res)  # scale 3
+        x_next = ts * encode(v, 1, res) + encode(x, 2, res)  # scale 2
+        x, v = x_next * res**2, v_next * res**3
+        out.append((x, v))
+    return out
+
+
+def run(fmu, steps: int, h: float, **params) -> tuple[list[tuple[float, float]], Instance]:
+    inst = Instance(fmu)
+    inst.init(**params)
+    out = []
+    for _ in range(steps):
+        inst.step(h)
+        out.append(tuple(inst.get("x", "v")))
+    return out, inst
+
+
+def test_plain_matches_python_euler(built_fmu_dir):
+    p = dict(P, omega=1.7, x0=0.5, v0=-0.3, Ts=0.02)
+    got, inst = run(built_fmu_dir / "DuffingPlain.fmu", 500, 0.02, **{k: p[k] for k in ("omega", "x0", "v0", "Ts")})
+    inst.close()
+    for (x, v), (xr, vr) in zip(got, euler(p, 500), strict=True):
+        assert abs(x - xr) <= 1e-12 and abs(v - vr) <= 1e-12
+
+
+def test_steps_of_several_updates_equal_single_updates(built_fmu_dir):
+    fmu = built_fmu_dir / "DuffingPlain.fmu"
+    single, a = run(fmu, 100, 0.01)
+    multi, b = run(fmu, 20, 0.05)
+    a.close(), b.close()
+    assert multi == single[4::5]
+
+
+def test_encrypted_with_plain_backend_is_the_quantized_computation(built_fmu_dir):
+    got, inst = run(built_fmu_dir / "DuffingEncrypted.fmu", 1000, 0.01, cipher="plain")
+    assert inst.get("overflowEvents") == [0]
+    inst.close()
+    assert got == quantized(P, 1000, 0.005)
+
+
+def test_encrypted_with_coarser_resolution_is_the_quantized_computation(built_fmu_dir):
+    got, inst = run(built_fmu_dir / "DuffingEncrypted.fmu", 300, 0.02, cipher="plain", resolution=0.01, Ts=0.02)
+    inst.close()
+    assert got == quantized(dict(P, Ts=0.02), 300, 0.01)
+
+
+# Tolerance of the encrypted run against DuffingPlain at the defaults: the quantization of x, v,
+# x^3 and cos at resolution 0.005 moves the trajectory by well under one resolution step.
+TOLERANCE = 0.002
+
+
+def test_dyer_at_defaults_decrypts_exactly_and_stays_near_plain(built_fmu_dir):
+    enc, inst = run(built_fmu_dir / "DuffingEncrypted.fmu", 200, 0.1, seed=11)
+    diag = dict(zip(("overflowEvents", "maxNoiseBits"), inst.get("overflowEvents", "maxNoiseBits"), strict=True))
+    inst.close()
+    assert diag["overflowEvents"] == 0 and diag["maxNoiseBits"] > 0  # really ciphertexts, never overflowing
+    assert enc == quantized(P, 2000, 0.005)[9::10]
+    plain, ref = run(built_fmu_dir / "DuffingPlain.fmu", 200, 0.1)
+    ref.close()
+    assert max(abs(a - b) for e, p in zip(enc, plain, strict=True) for a, b in zip(e, p, strict=True)) < TOLERANCE
+
+
+def test_dyer_past_the_noise_bound_reports_noise_overflow(built_fmu_dir):
+    lam, rho, rho_prime, res = 128, 1, 36, 0.005
+    nu = rho_prime - rho
+    # Fresh noise is about kappa^2 = 2^(2 nu); a degree-d product about 2^(2 nu d). Both outputs
+    # (d = 2 and 3) pass p/2 = 2^(lambda - 1); their plaintexts (< 2^23) stay far below kappa/2.
+    assert 2 * nu * 2 > lam - 1 and math.log2(abs(encode(1.0, 3, res)) * 4) < nu - 1
+    inst = Instance(built_fmu_dir / "DuffingEncrypted.fmu")
+    inst.init(seed=5, **{"lambda": lam, "rhoPrime": rho_prime})
+    inst.step(0.01)
+    noise, plain, events = inst.get("overflowNoise", "overflowPlaintext", "overflowEvents")
+    inst.close()
+    assert (noise, plain, events) == (2, 0, 2)
+
+
+def test_step_not_a_multiple_of_ts_is_an_error(built_fmu_dir):
+    inst = Instance(built_fmu_dir / "DuffingEncrypted.fmu")
+    inst.init(cipher="plain")
+    assert call_fails(inst.step, 0.025)
+    assert "h = 0.025 is not a whole multiple of the sample time Ts = 0.01" in inst.messages()
+    inst.close()
+
+
+@pytest.mark.parametrize("h", [0.01, 0.03])
+def test_plain_and_encrypted_step_alike(built_fmu_dir, h):
+    plain, a = run(built_fmu_dir / "DuffingPlain.fmu", 30, h)
+    enc, b = run(built_fmu_dir / "DuffingEncrypted.fmu", 30, h, cipher="plain", resolution=1e-4)
+    a.close(), b.close()
+    assert max(abs(p[0] - e[0]) for p, e in zip(plain, enc, strict=True)) < 1e-3

@@ -1,0 +1,171 @@
+"""The six native FMUs: FMI validation, a plain run under FMPy, agreement with the contract and
+the generated reference, call-order checks, and FMU state for the plain models."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+import pytest
+from fmpy import read_model_description, simulate_fmu
+from fmpy.validation import validate_fmu
+from test_fmu_support import Instance, call_fails
+
+MODELS = ["DuffingPlain", "DuffingEncrypted", "TeleopLocalPlant", "TeleopRemotePlant",
+          "TeleopControllerPlain", "TeleopControllerEncrypted"]
+ENCRYPTED = {"DuffingEncrypted", "TeleopControllerEncrypted"}
+CIPHER_PARAMS = {"cipher", "lambda", "rho", "rhoPrime", "resolution", "seed", "diagnose"}
+DIAGNOSTICS = {"overflowPlaintext", "overflowNoise", "overflowEvents", "maxPlaintextBits", "maxNoiseBits"}
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_validates_and_simulates(built_fmu_dir, name):
+    fmu = built_fmu_dir / f"{name}.fmu"
+    assert validate_fmu(str(fmu)) == []
+    result = simulate_fmu(str(fmu), start_values={"seed": 7} if name in ENCRYPTED else {})
+    md = read_model_description(str(fmu))
+    assert result["time"][-1] == pytest.approx(float(md.defaultExperiment.stopTime))
+    for v in md.modelVariables:
+        if v.causality == "output" and v.type == "Real":
+            assert all(abs(result[v.name]) < 1e3), v.name
+
+
+def contract_table(repo_root: Path) -> dict[str, dict[str, set[str]]]:
+    """The Models table of docs/fmu_contract.md: FMU -> parameters, inputs, outputs."""
+    text = (repo_root / "docs" / "fmu_contract.md").read_text()
+    models = text.split("\n## Models\n", 1)[1].split("\n#", 1)[0]
+    rows = {}
+    for line in models.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 5 and re.fullmatch(r"`\w+`", cells[0]):
+            names = [set(re.findall(r"`([^`]+)`", c)[0].split()) if "`" in c else set() for c in cells[2:]]
+            rows[cells[0].strip("`")] = dict(zip(("parameter", "input", "output"), names, strict=True))
+    return rows
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_variables_are_the_contract(built_fmu_dir, repo_root, name):
+    expected = contract_table(repo_root)[name]
+    plain_twin = {"DuffingEncrypted": "DuffingPlain", "TeleopControllerEncrypted": "TeleopControllerPlain"}
+    if name in plain_twin:  # "+ cipher parameters": the plain twin's parameters plus the cipher block
+        expected["parameter"] = contract_table(repo_root)[plain_twin[name]]["parameter"] | CIPHER_PARAMS
+        expected["output"] |= DIAGNOSTICS
+    md = read_model_description(str(built_fmu_dir / f"{name}.fmu"))
+    for causality, names in expected.items():
+        assert {v.name for v in md.modelVariables if v.causality == causality} == names, causality
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_model_structure_has_no_direct_feedthrough(built_fmu_dir, name):
+    md = read_model_description(str(built_fmu_dir / f"{name}.fmu"))
+    outputs = [v for v in md.modelVariables if v.causality == "output"]
+    assert [u.variable for u in md.outputs] == outputs
+    assert all(u.dependencies == [] for u in md.outputs)
+    assert [u.variable for u in md.initialUnknowns] == outputs
+    state = name not in ENCRYPTED
+    assert md.coSimulation.canGetAndSetFMUstate is state and md.coSimulation.canSerializeFMUstate is state
+
+
+def test_encrypted_outputs_are_annotated(built_fmu_dir):
+    expected = {"DuffingEncrypted": {"v": (3, 3, 5), "x": (2, 2, 2)},
+                "TeleopControllerEncrypted": {"tau_m": (2, 2, 6), "tau_s": (2, 2, 6)}}
+    for name, outputs in expected.items():
+        with zipfile.ZipFile(built_fmu_dir / f"{name}.fmu") as z:
+            root = ET.fromstring(z.read("modelDescription.xml"))
+        found = {o.get("name"): (int(o.get("degree")), int(o.get("scale")), int(o.get("terms")))
+                 for o in root.findall("./VendorAnnotations/Tool[@name='EncDyn']/EncryptedOutputs/Output")}
+        assert found == outputs
+
+
+def test_encrypted_fmus_carry_the_cipher_library(built_fmu_dir):
+    for name in ENCRYPTED:
+        with zipfile.ZipFile(built_fmu_dir / f"{name}.fmu") as z:
+            files = set(z.namelist())
+        for lib in ("libcipher.so", "libcipher_dyer.so", "libcipher_plain.so", "libcipher_paillier.so"):
+            assert f"binaries/linux64/{lib}" in files
+        assert any(f.startswith("binaries/linux64/libgmp.so.") for f in files)
+        assert any(f.startswith("binaries/linux64/libsodium.so.") for f in files)
+
+
+def test_reference_doc_is_generated_and_current(repo_root, tmp_path):
+    models = sorted(str(p) for p in (repo_root / "native_fmus").glob("*/model.json"))
+    out = tmp_path / "fmus.md"
+    gen = repo_root / "native_fmus" / "tools" / "gen_model.py"
+    subprocess.run([sys.executable, str(gen), "docs", str(out), *models], check=True)
+    assert out.read_text() == (repo_root / "docs" / "fmus.md").read_text(), "regenerate docs/fmus.md"
+
+
+def test_call_order_and_variable_access_are_checked(built_fmu_dir):
+    inst = Instance(built_fmu_dir / "DuffingPlain.fmu")
+    try:
+        assert call_fails(inst.slave.doStep, 0.0, 0.01)
+        assert "fmi2DoStep must not be called in state 'instantiated'" in inst.messages()
+        inst.init()
+        assert call_fails(inst.set, alpha=2.0)
+        assert "parameter 'alpha' cannot be set in state 'step complete'" in inst.messages()
+        assert call_fails(inst.set, x=1.0)
+        assert "'x' is an output and cannot be set" in inst.messages()
+        assert call_fails(inst.slave.getInteger, [1])
+        assert "value reference 1 is the Real variable 'alpha', not a Integer" in inst.messages()
+        assert call_fails(inst.slave.doStep, 0.0, 0.015)
+        assert "h = 0.015" in inst.messages() and "Ts = 0.01" in inst.messages()
+    finally:
+        inst.close()
+
+
+def test_bad_plant_parameter_is_named(built_fmu_dir):
+    inst = Instance(built_fmu_dir / "TeleopRemotePlant.fmu")
+    try:
+        assert call_fails(inst.init, hInt=0.0)
+        assert "parameter hInt = 0 must be > 0" in inst.messages()
+    finally:
+        inst.close()
+
+
+@pytest.mark.parametrize("name", ["DuffingPlain", "TeleopLocalPlant", "TeleopRemotePlant", "TeleopControllerPlain"])
+def test_fmu_state_round_trips(built_fmu_dir, name):
+    inst = Instance(built_fmu_dir / f"{name}.fmu")
+    md = inst.md
+    h = float(md.defaultExperiment.stepSize)
+    outputs = [v.name for v in md.modelVariables if v.causality == "output"]
+    inputs = [v.name for v in md.modelVariables if v.causality == "input"]
+    try:
+        inst.init()
+
+        def run(n: int) -> list[list[float]]:
+            rows = []
+            for k in range(n):
+                inst.set(**{u: 0.3 * (k % 3) - 0.2 for u in inputs})
+                inst.step(h)
+                rows.append(inst.get(*outputs))
+            return rows
+
+        run(150)
+        saved, t_saved = inst.slave.getFMUstate(), inst.time
+        first = run(200)
+        inst.slave.setFMUstate(saved)
+        inst.time = t_saved
+        assert run(200) == first
+        blob = inst.slave.serializeFMUstate(saved)
+        restored = inst.slave.deSerializeFMUstate(blob)
+        inst.slave.setFMUstate(restored)
+        inst.time = t_saved
+        assert run(200) == first
+        inst.slave.freeFMUstate(saved)
+        inst.slave.freeFMUstate(restored)
+    finally:
+        inst.close()
+
+
+def test_encrypted_fmu_refuses_state(built_fmu_dir):
+    inst = Instance(built_fmu_dir / "DuffingEncrypted.fmu")
+    try:
+        inst.init(cipher="plain")
+        assert call_fails(inst.slave.getFMUstate)
+        assert 'canGetAndSetFMUstate="false"' in inst.messages()
+    finally:
+        inst.close()
