@@ -98,15 +98,20 @@ def test_paillier_and_plain(capsys, built_lib_dir):
 
 
 @pytest.mark.parametrize(
-    ("extra", "named"),
-    [(["--rho-prime", "2"], ("nu", "rho")), (["--lambda", "8", "--rho-prime", "32"], ("eta", "lambda"))],
+    ("extra", "code", "named"),
+    [
+        (["--rho-prime", "2"], "CIPHER_E_PARAM", ("nu", "rho")),
+        (["--lambda", "16", "--rho-prime", "15"], "CIPHER_E_PARAM", ("eta",)),
+        (["--resolution", "0"], "CIPHER_E_PARAM", ("resolution",)),
+        (["--scheme", "nosuch"], "CIPHER_E_BACKEND", ("nosuch",)),
+    ],
 )
-def test_bad_parameters_exit_2_with_the_library_message(capsys, built_lib_dir, extra, named):
+def test_bad_parameters_exit_2_with_the_library_message(capsys, built_lib_dir, extra, code, named):
     rc = main([*ARGS, *extra])
-    err = capsys.readouterr().err
-    assert rc == 2
-    assert err.startswith("encdyn cipher: error: ") and "CIPHER_E_PARAM" in err
-    assert any(n in err for n in named)
+    captured = capsys.readouterr()
+    assert rc == 2 and captured.out == ""
+    assert captured.err.startswith("encdyn cipher: error: ") and code in captured.err
+    assert any(n in captured.err for n in named)
 
 
 def test_bad_parameters_no_traceback_from_the_console_script(built_lib_dir):
