@@ -1,7 +1,9 @@
 /* paillier.c - Paillier's additively homomorphic scheme over GMP, with
  * g = N + 1: Enc(m) = (1 + m N) r^N mod N^2; add = product mod N^2;
  * sub through the inverse; mul_int = c^v mod N^2; decryption centred so
- * negatives decode. ct x ct is not possible (CIPHER_E_UNSUPPORTED). */
+ * negatives decode. ct x ct is not possible (CIPHER_E_UNSUPPORTED).
+ * The key holder's shortcuts: r^N and decryption are computed modulo p^2
+ * and q^2 and recombined by the CRT (same results, several times faster). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,7 +16,9 @@
 typedef struct paillier {
     const cipher_services *svc;
     mpz_t p, q, N, N2, lambda, mu, half_N;
-    mpz_t r, t; /* scratch */
+    /* CRT: p^2, q^2, N mod p(p-1), N mod q(q-1), h_p, h_q, q^-1 mod p, q^-2 mod p^2 */
+    mpz_t p2, q2, ep, eq, hp, hq, qinv, q2inv;
+    mpz_t r, t, u; /* scratch */
 } paillier;
 
 static void paillier_destroy(void *state)
@@ -22,8 +26,24 @@ static void paillier_destroy(void *state)
     paillier *k = state;
     if (!k)
         return;
-    mpz_clears(k->p, k->q, k->N, k->N2, k->lambda, k->mu, k->half_N, k->r, k->t, NULL);
+    mpz_clears(k->p, k->q, k->N, k->N2, k->lambda, k->mu, k->half_N, k->p2, k->q2, k->ep, k->eq,
+               k->hp, k->hq, k->qinv, k->q2inv, k->r, k->t, k->u, NULL);
     free(k);
+}
+
+/* For a prime factor f: f2 = f^2, e = N mod f(f-1) (r^N = r^e mod f^2 for r
+ * prime to f), h = L_f((N+1)^(f-1) mod f^2)^-1 mod f with L_f(x) = (x-1)/f. */
+static int crt_setup(paillier *k, mpz_srcptr f, mpz_ptr f2, mpz_ptr e, mpz_ptr h)
+{
+    mpz_mul(f2, f, f);
+    mpz_sub_ui(k->t, f, 1);
+    mpz_mul(k->u, k->t, f);
+    mpz_mod(e, k->N, k->u);
+    mpz_add_ui(k->u, k->N, 1);
+    mpz_powm(k->u, k->u, k->t, f2);
+    mpz_sub_ui(k->u, k->u, 1);
+    mpz_divexact(k->u, k->u, f);
+    return mpz_invert(h, k->u, f) != 0;
 }
 
 /* Two distinct primes of lambda/2 bits whose product has exactly lambda bits
@@ -52,7 +72,9 @@ static int paillier_keygen(paillier *k, int bits, cipher_rng *rng)
             continue;
         mpz_mul(k->N2, k->N, k->N);
         mpz_fdiv_q_2exp(k->half_N, k->N, 1);
-        return CIPHER_OK;
+        if (crt_setup(k, k->p, k->p2, k->ep, k->hp) && crt_setup(k, k->q, k->q2, k->eq, k->hq) &&
+            mpz_invert(k->qinv, k->q, k->p) && mpz_invert(k->q2inv, k->q2, k->p2))
+            return CIPHER_OK;
     }
     return CIPHER_E_RANDOM;
 }
@@ -69,7 +91,8 @@ static int paillier_create(void **state, const cipher_params *params, const ciph
     paillier *k = calloc(1, sizeof *k);
     if (!k)
         return CIPHER_E_NOMEM;
-    mpz_inits(k->p, k->q, k->N, k->N2, k->lambda, k->mu, k->half_N, k->r, k->t, NULL);
+    mpz_inits(k->p, k->q, k->N, k->N2, k->lambda, k->mu, k->half_N, k->p2, k->q2, k->ep, k->eq,
+              k->hp, k->hq, k->qinv, k->q2inv, k->r, k->t, k->u, NULL);
     k->svc = svc;
     int rc = paillier_keygen(k, bits, key_rng);
     if (rc != CIPHER_OK) {
@@ -94,7 +117,16 @@ static int paillier_encrypt(void *state, mpz_ptr c, mpz_srcptr m, cipher_rng *no
             return rc;
         mpz_gcd(k->t, k->r, k->N);
     } while (mpz_sgn(k->r) == 0 || mpz_cmp_ui(k->t, 1) != 0);
-    mpz_powm(k->r, k->r, k->N, k->N2);
+    /* r^N mod N^2 from r^N mod p^2 and mod q^2 */
+    mpz_mod(k->t, k->r, k->p2);
+    mpz_powm(k->t, k->t, k->ep, k->p2);
+    mpz_mod(k->u, k->r, k->q2);
+    mpz_powm(k->u, k->u, k->eq, k->q2);
+    mpz_sub(k->t, k->t, k->u);
+    mpz_mul(k->t, k->t, k->q2inv);
+    mpz_mod(k->t, k->t, k->p2);
+    mpz_mul(k->t, k->t, k->q2);
+    mpz_add(k->r, k->t, k->u);
     mpz_mod(k->t, m, k->N);
     mpz_mul(k->t, k->t, k->N);
     mpz_add_ui(k->t, k->t, 1); /* (1 + m N) < N^2 */
@@ -103,17 +135,32 @@ static int paillier_encrypt(void *state, mpz_ptr c, mpz_srcptr m, cipher_rng *no
     return CIPHER_OK;
 }
 
+static void crt_part(paillier *k, mpz_ptr out, mpz_srcptr c, mpz_srcptr f, mpz_srcptr f2,
+                     mpz_srcptr h)
+{
+    mpz_sub_ui(k->t, f, 1);
+    mpz_mod(out, c, f2);
+    mpz_powm(out, out, k->t, f2);
+    mpz_sub_ui(out, out, 1);
+    mpz_divexact(out, out, f);
+    mpz_mul(out, out, h);
+    mpz_mod(out, out, f);
+}
+
 static int paillier_decrypt(void *state, mpz_ptr m, int *noise_bits, mpz_srcptr c)
 {
     paillier *k = state;
     mpz_gcd(k->t, c, k->N);
     if (mpz_cmp_ui(k->t, 1) != 0)
         return CIPHER_E_RANGE; /* not a unit mod N^2: no ciphertext */
-    mpz_powm(k->t, c, k->lambda, k->N2);
-    mpz_sub_ui(k->t, k->t, 1);
-    mpz_divexact(k->t, k->t, k->N); /* L(u) = (u - 1) / N */
-    mpz_mul(k->t, k->t, k->mu);
-    mpz_mod(m, k->t, k->N);
+    /* m_f = L_f(c^(f-1) mod f^2) h_f mod f for f = p, q; then the CRT */
+    crt_part(k, k->r, c, k->p, k->p2, k->hp);
+    crt_part(k, k->u, c, k->q, k->q2, k->hq);
+    mpz_sub(k->t, k->r, k->u);
+    mpz_mul(k->t, k->t, k->qinv);
+    mpz_mod(k->t, k->t, k->p);
+    mpz_mul(k->t, k->t, k->q);
+    mpz_add(m, k->t, k->u);
     if (mpz_cmp(m, k->half_N) > 0)
         mpz_sub(m, m, k->N);
     *noise_bits = 0;

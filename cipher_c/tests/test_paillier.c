@@ -51,6 +51,32 @@ static void test_key(int bits)
     cipher_free(ctx);
 }
 
+/* Textbook decryption from the exported lambda and mu, reading the
+ * ciphertext limbs directly: m = L(c^lambda mod N^2) mu mod N, centred. */
+static void textbook_decrypt(cipher_ctx *ctx, const int32_t *ct, mpz_t m)
+{
+    mpz_t N, N2, lambda, mu, c;
+    mpz_inits(N, N2, lambda, mu, c, NULL);
+    secret(ctx, "N", 0, N);
+    secret(ctx, "N2", 0, N2);
+    secret(ctx, "lambda", 1, lambda);
+    secret(ctx, "mu", 1, mu);
+    int V = cipher_value_limbs(ctx);
+    uint32_t limbs[N_MAX];
+    for (int i = 0; i < V; i++)
+        limbs[i] = (uint32_t)ct[4 + i];
+    mpz_import(c, (size_t)V, -1, sizeof limbs[0], 0, 0, limbs);
+    mpz_powm(c, c, lambda, N2);
+    mpz_sub_ui(c, c, 1);
+    mpz_divexact(c, c, N);
+    mpz_mul(c, c, mu);
+    mpz_mod(m, c, N);
+    mpz_fdiv_q_2exp(c, N, 1);
+    if (mpz_cmp(m, c) > 0)
+        mpz_sub(m, m, N);
+    mpz_clears(N, N2, lambda, mu, c, NULL);
+}
+
 static long long dec_int(cipher_ctx *ctx, const int32_t *ct, int *scale, int *verdict)
 {
     char buf[1024];
@@ -70,6 +96,12 @@ static void test_operations(void)
     CHECK_OK(ctx, cipher_encrypt(ctx, 1.5, 1, a, N_MAX));   /* 150 */
     CHECK_OK(ctx, cipher_encrypt(ctx, -2.75, 1, b, N_MAX)); /* -275 */
     CHECK(dec_int(ctx, b, &scale, &verdict) == -275 && scale == 1);
+    mpz_t tb;
+    mpz_init(tb);
+    textbook_decrypt(ctx, b, tb);
+    CHECK(mpz_cmp_si(tb, -275) == 0);
+    textbook_decrypt(ctx, a, tb);
+    CHECK(mpz_cmp_si(tb, 150) == 0);
     CHECK(verdict == CIPHER_VERDICT_EXACT);
     CHECK_OK(ctx, cipher_add(ctx, a, b, r, N_MAX));
     CHECK(dec_int(ctx, r, NULL, NULL) == -125);
@@ -77,6 +109,9 @@ static void test_operations(void)
     CHECK(dec_int(ctx, r, NULL, NULL) == 425);
     CHECK_OK(ctx, cipher_mul_int(ctx, b, -1000003, r, N_MAX));
     CHECK(dec_int(ctx, r, NULL, &verdict) == 275000825LL && verdict == CIPHER_VERDICT_EXACT);
+    textbook_decrypt(ctx, r, tb);
+    CHECK(mpz_cmp_si(tb, 275000825L) == 0);
+    mpz_clear(tb);
     CHECK_OK(ctx, cipher_mul_int(ctx, a, 0, r, N_MAX));
     CHECK(dec_int(ctx, r, NULL, NULL) == 0);
     CHECK_OK(ctx, cipher_mul_int(ctx, a, INT64_MIN, r, N_MAX));
