@@ -149,3 +149,23 @@ def test_backend_by_path_and_on_search_path(built_lib_dir, tmp_path, monkeypatch
     monkeypatch.setenv("ENCDYN_CIPHER_PATH", f"/nonexistent:{tmp_path}")
     with Context("mydyer", **kw) as found:
         assert found.scheme == "dyer" and found.ct_limbs == by_name.ct_limbs
+
+
+def test_dyer_noise_ranges_are_exactly_those_of_eq_14(built_lib_dir):
+    # lambda=16, rho=9, rho'=13: kappa is a 4-bit prime and q a 3-bit prime, so a few hundred
+    # encryptions show every s in [0, kappa) and every r in [0, q), and nothing outside.
+    with _dyer(16, 9, 13, seed=42, expose_key=True) as ctx:
+        key = bridge.dyer_key(ctx)
+        assert (key.kappa.bit_length(), key.q.bit_length()) == dyer.nu_eta(16, 9, 13)
+        seen_s: dict[int, int] = {}
+        seen_r: dict[int, int] = {}
+        draws = 600
+        for i in range(draws):
+            m = i % 3 - 1
+            s, r = key.noise_of(bridge.decode(ctx.encrypt_integer(m)).value, m)
+            seen_s[s] = seen_s.get(s, 0) + 1
+            seen_r[r] = seen_r.get(r, 0) + 1
+        assert sorted(seen_s) == list(range(key.kappa)) and sorted(seen_r) == list(range(key.q))
+        # roughly uniform: every value within a factor 2 of its expected count
+        for seen, size in ((seen_s, key.kappa), (seen_r, key.q)):
+            assert all(draws / size / 2 < n < 2 * draws / size for n in seen.values())
