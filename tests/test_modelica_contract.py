@@ -1,0 +1,169 @@
+"""The FMU contract, Modelica side: each model of EncDyn.FMUs declares the same parameters, inputs
+and outputs (name, causality, variability, type, start value, unit) as the native FMU of the same
+name in build/fmus (docs/fmu_contract.md: one contract for both exporters).
+
+The Modelica declarations are read from the .mo text (following `extends` with their modifiers),
+because rumoca cannot give a DAE for the models holding a cipher context (docs/modelica.md); the
+reader is checked against rumoca's own parameter values on the models it can compile.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+import rumoca
+from fmpy import read_model_description
+
+from orchestrator.paths import REPO_ROOT
+
+MODELICA = REPO_ROOT / "modelica"
+LIB = MODELICA / "EncDyn"
+CONTRACT = (LIB / "FMUs" / "package.order").read_text().split()
+SECTION_END = re.compile(r"^\s*(protected|equation|algorithm|initial\s+equation|annotation)\b", re.M)
+DECL = re.compile(
+    r'^(parameter|input|output)\s+(Real|Integer|Boolean|String)\s+(\w+)\s*(?:\((.*)\))?\s*'
+    r'(?:=\s*(.*?))?\s*(?:"[^"]*")?$', re.S)
+EXTENDS = re.compile(r"^extends\s+([\w.]+)\s*(?:\((.*)\))?$", re.S)
+
+
+@dataclass(frozen=True)
+class Var:
+    causality: str
+    variability: str
+    type: str
+    start: object
+    unit: str | None
+
+
+def split_top(text: str, sep: str) -> list[str]:
+    """Split at `sep` outside strings and brackets."""
+    parts, cur, depth, in_str = [], "", 0, False
+    for i, ch in enumerate(text):
+        if ch == '"' and (i == 0 or text[i - 1] != "\\"):
+            in_str = not in_str
+        elif not in_str:
+            depth += ch in "([{"
+            depth -= ch in ")]}"
+            if ch == sep and depth == 0:
+                parts.append(cur.strip())
+                cur = ""
+                continue
+        cur += ch
+    return [p for p in [*parts, cur.strip()] if p]
+
+
+def modifiers(text: str | None) -> dict[str, str]:
+    out = {}
+    for item in split_top(text or "", ","):
+        name, _, value = item.partition("=")
+        out[name.strip()] = value.strip()
+    return out
+
+
+def literal(text: str, type_: str) -> object:
+    text = text.strip()
+    if type_ == "String":
+        assert text.startswith('"') and text.endswith('"'), text
+        return text[1:-1]
+    if type_ == "Boolean":
+        return {"true": True, "false": False}[text]
+    return int(text) if type_ == "Integer" else float(text)
+
+
+def class_file(name: str) -> Path:
+    return MODELICA.joinpath(*name.split(".")).with_suffix(".mo")
+
+
+def when_assigned(text: str) -> set[str]:
+    """Names assigned inside when-clauses (equations or statements): discrete-time variables."""
+    names: set[str] = set()
+    for body in re.findall(r"^\s*when\b.*?\bthen(.*?)^\s*end\s+when\s*;", text, re.M | re.S):
+        for lhs in re.findall(r"^\s*(\(?[\w\s,]+\)?)\s*:?=", body, re.M):
+            names |= set(re.findall(r"\w+", lhs))
+    return names
+
+
+def declared(name: str, mods: dict[str, str] | None = None) -> tuple[dict[str, Var], set[str]]:
+    """Public parameters/inputs/outputs of class `name` and the names its equations assign in
+    when-clauses, with `extends` followed and modifiers applied."""
+    text = class_file(name).read_text(encoding="utf-8")
+    package = name.rsplit(".", 1)[0]
+    body = text.split("\n", 2)[2]  # after `within ...;` and the class header
+    public = body[: SECTION_END.search(body).start()]
+    found: dict[str, Var] = {}
+    discrete = when_assigned(text)
+    for stmt in split_top(public, ";"):
+        if m := EXTENDS.match(stmt):
+            base = m.group(1) if m.group(1).startswith("EncDyn.") else f"{package}.{m.group(1)}"
+            inherited, assigned = declared(base, modifiers(m.group(2)))
+            found.update(inherited)
+            discrete |= assigned
+            continue
+        m = DECL.match(stmt)
+        assert m, f"{class_file(name)}: cannot read the declaration '{stmt}'"
+        causality, type_, var, attrs, binding = m.groups()
+        attrs_ = modifiers(attrs)
+        # Outputs are calculated (FMI initial="calculated"): their start is not part of the contract.
+        value = {"parameter": binding, "input": attrs_.get("start"), "output": None}[causality]
+        found[var] = Var(causality, "", type_, None if value is None else literal(value, type_),
+                         literal(attrs_["unit"], "String") if "unit" in attrs_ else None)
+    for var, value in (mods or {}).items():
+        assert found[var].causality == "parameter", f"{name}: modifier {var} is not a parameter"
+        found[var] = Var("parameter", "", found[var].type, literal(value, found[var].type), found[var].unit)
+    return found, discrete
+
+
+def modelica_interface(model: str) -> dict[str, Var]:
+    found, discrete = declared(f"EncDyn.FMUs.{model}")
+    out = {}
+    for var, v in found.items():
+        if v.causality == "parameter":
+            variability = "fixed"
+        elif v.type != "Real" or var in discrete:
+            variability = "discrete"
+        else:
+            variability = "continuous"
+        out[var] = Var(v.causality, variability, v.type, v.start, v.unit)
+    return out
+
+
+def native_interface(fmu: Path) -> dict[str, Var]:
+    out = {}
+    for v in read_model_description(str(fmu)).modelVariables:
+        if v.causality not in ("parameter", "input", "output"):
+            continue
+        start = None if v.causality == "output" or v.start is None else literal(
+            f'"{v.start}"' if v.type == "String" else str(v.start), v.type)
+        out[v.name] = Var(v.causality, v.variability, v.type, start, v.unit)
+    return out
+
+
+def test_contract_models_are_the_six_of_the_contract() -> None:
+    table = (REPO_ROOT / "docs" / "fmu_contract.md").read_text()
+    models = table[table.index("## Models"):].split("\n\n")[0]  # the table under the heading
+    names = re.findall(r"^\| `(\w+)` \|", models, re.M)
+    assert sorted(CONTRACT) == sorted(names) and len(names) == 6
+
+
+@pytest.mark.parametrize("model", CONTRACT)
+def test_fmu_model_declares_the_native_variables(model: str, built_fmu_dir: Path) -> None:
+    fmu = built_fmu_dir / f"{model}.fmu"
+    assert fmu.is_file(), f"{fmu} is missing: the native exporter must build every contract model"
+    native, ours = native_interface(fmu), modelica_interface(model)
+    assert sorted(ours) == sorted(native), f"{model}: variable names differ"
+    diffs = {n: (ours[n], native[n]) for n in native if ours[n] != native[n]}
+    assert diffs == {}, f"{model}: (EncDyn.FMUs, native) differ"
+
+
+@pytest.mark.parametrize("model", ["DuffingPlain", "TeleopLocalPlant", "TeleopRemotePlant",
+                                   "TeleopControllerPlain"])
+def test_declaration_reader_agrees_with_rumoca(model: str) -> None:
+    compiled = rumoca.Session(roots=[str(MODELICA)]).load(LIB / "package.mo", model=f"EncDyn.FMUs.{model}")
+    ours = {n: v.start for n, v in modelica_interface(model).items() if v.causality == "parameter"}
+    theirs = {p.name: p.value for p in compiled.parameters if p.name in ours}
+    assert theirs == ours
+    inputs = {n for n, v in modelica_interface(model).items() if v.causality == "input"}
+    assert set(compiled.inputs.names) == inputs
