@@ -135,7 +135,10 @@ def teleop_loop(fmu_dir: Path, Ts: float, scheme: str, controller: str = "Teleop
             if not (abs(xm) < 1e3 and abs(xs) < 1e3):
                 break
         a = np.array(rows)
-        return {"t": a[:, 0], "xm": a[:, 1], "xs": a[:, 2]}
+        out = {"t": a[:, 0], "xm": a[:, 1], "xs": a[:, 2]}
+        if "overflowEvents" in ctrl.vars:
+            out["overflowEvents"] = np.array(ctrl.get("overflowEvents"))
+        return out
     finally:
         for inst in (local, remote, ctrl):
             inst.close()

@@ -9,7 +9,7 @@ static double operator_force(const void *model, double t, double x, double v) {
 }
 
 static Plant plant(const ModelVars *m) {
-    return (Plant){m->m, m->b, m->mu, m->hInt, operator_force, m};
+    return (Plant){m->m, m->b, m->mu, m->hInt, operator_force, NULL, m};
 }
 
 static void outputs(ModelVars *m, double t) {

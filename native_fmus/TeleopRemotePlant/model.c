@@ -13,8 +13,17 @@ static double environment(const void *model, double t, double x, double v) {
     return -wall_force(model, x, v);
 }
 
+/* The pieces of the wall force: free (0), pushing (1), in the wall but
+ * clamped at 0 (2). The force jumps (b_wall v) at contact and kinks at the
+ * clamp: the integrator cuts its step at every change. */
+static int in_contact(const void *model, double x, double v) {
+    const ModelVars *m = model;
+    if (x <= m->x_wall) return 0;
+    return m->k_wall * (x - m->x_wall) + m->b_wall * v > 0.0 ? 1 : 2;
+}
+
 static Plant plant(const ModelVars *m) {
-    return (Plant){m->m, m->b, m->mu, m->hInt, environment, m};
+    return (Plant){m->m, m->b, m->mu, m->hInt, environment, in_contact, m};
 }
 
 static void outputs(ModelVars *m, double t) {

@@ -6,9 +6,14 @@
  * Friction, deterministic and simple: within one internal step the friction
  * direction d is frozen (d = sign(v) at the step start; at rest, d = sign of
  * the applied force F + tau). At rest with |tau + F| <= mu the arm sticks
- * (v stays exactly 0, a = 0). When a step ends with v of the other sign than
- * d, v is set to 0 (the arm stops; the stick test decides the next step).
- * With mu = 0 none of this applies and sign(v) plays no role.
+ * (v stays exactly 0, a = 0). When v would change sign against d within a
+ * step, the step is cut at that instant and v set to 0 (the arm stops; the
+ * stick test decides what follows). With mu = 0 none of this applies.
+ *
+ * Events: an internal step is also cut where the model's `contact` function
+ * changes value (the wall of the remote arm, whose damping force jumps at
+ * contact), so RK4 never steps across a discontinuity of the right-hand side.
+ * Each event instant is located by bisection on the RK4 step to 1e-12 of it.
  */
 #ifndef ENCDYN_TELEOP_PLANT_H
 #define ENCDYN_TELEOP_PLANT_H
@@ -18,9 +23,13 @@
 /* External force F at time t (the start of the internal step) and state. */
 typedef double (*PlantForce)(const void *model, double t, double x, double v);
 
+/* Which smooth piece of the right-hand side (x, v) is in; NULL: only one. */
+typedef int (*PlantContact)(const void *model, double x, double v);
+
 typedef struct {
     double m, b, mu, hInt;
     PlantForce force;
+    PlantContact contact;
     const void *model;
 } Plant;
 
