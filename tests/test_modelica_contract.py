@@ -2,6 +2,9 @@
 and outputs (name, causality, variability, type, start value, unit) as the native FMU of the same
 name in build/fmus (docs/fmu_contract.md: one contract for both exporters).
 
+The plain models, simulated by rumoca, also follow the native FMUs' trajectories within stated
+tolerances (the same equations; the encrypted ones need OpenModelica, see test_modelica_omc.py).
+
 The Modelica declarations are read from the .mo text (following `extends` with their modifiers),
 because rumoca cannot give a DAE for the models holding a cipher context (docs/modelica.md); the
 reader is checked against rumoca's own parameter values on the models it can compile.
@@ -13,9 +16,10 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 import pytest
 import rumoca
-from fmpy import read_model_description
+from fmpy import read_model_description, simulate_fmu
 
 from orchestrator.paths import REPO_ROOT
 
@@ -167,3 +171,36 @@ def test_declaration_reader_agrees_with_rumoca(model: str) -> None:
     assert theirs == ours
     inputs = {n for n, v in modelica_interface(model).items() if v.causality == "input"}
     assert set(compiled.inputs.names) == inputs
+
+
+# ---- behaviour: the plain Modelica models (simulated by rumoca) against the native FMUs ------
+
+# (model, modifiers, stop time, tolerance on each output): the same equations, integrated by
+# rumoca's solver with events against the native fixed-step RK4 (hInt = 1 ms); the wall contact
+# (k_wall = 2000 N/m) is the stiffest part.
+BEHAVIOUR = [
+    ("DuffingPlain", {"omega": 2.0, "x0": 0.5}, 5.0, {"x": 1e-12, "v": 1e-12}),
+    ("TeleopControllerPlain", {"xm": 0.1, "vm": 0.2, "am": 1.5, "xs": 0.05, "vs": -0.1, "as": -2.0}, 0.1,
+     {"tau_m": 1e-12, "tau_s": 1e-12}),
+    ("TeleopLocalPlant", {"tau": 0.0}, 6.0, {"x": 1e-4, "v": 1e-4}),
+    ("TeleopRemotePlant", {"tau": 10.0}, 4.0, {"x": 2e-3, "v": 5e-2, "f_s": 5.0}),
+    ("TeleopRemotePlant", {"tau": 0.3, "v0": 0.5}, 4.0, {"x": 2e-4, "v": 2e-3}),
+]
+
+
+@pytest.mark.parametrize(("model", "values", "stop", "tolerances"), BEHAVIOUR,
+                         ids=[f"{b[0]}-{i}" for i, b in enumerate(BEHAVIOUR)])
+def test_plain_model_follows_the_native_fmu(model: str, values: dict[str, float], stop: float,
+                                            tolerances: dict[str, float], built_fmu_dir: Path) -> None:
+    mods = ", ".join(f"{k}={v!r}" for k, v in values.items())
+    step = 0.01 if model.startswith("Duffing") else 0.004
+    ours = rumoca.Session(roots=[str(MODELICA)]).loads(
+        f"model W EncDyn.FMUs.{model} m({mods}); end W;", model="W").simulate(t=(0, stop), dt=step)
+    native = simulate_fmu(str(built_fmu_dir / f"{model}.fmu"), stop_time=stop, output_interval=step,
+                          start_values=values, output=list(tolerances))
+    times = np.asarray(ours.time)
+    # After an event rumoca keeps the value before and after it: take the last one at each time.
+    last = np.searchsorted(times, native["time"] + 1e-9) - 1
+    for var, tol in tolerances.items():
+        np.testing.assert_allclose(np.asarray(ours[f"m.{var}"])[last], native[var], rtol=0, atol=tol,
+                                   err_msg=f"{model}.{var}")
