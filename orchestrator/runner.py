@@ -69,7 +69,7 @@ def reference_table(g: Graph, times: np.ndarray, overrides: dict[str, object],
                     cache: FmuCache) -> dict[str, np.ndarray] | None:
     """{"comp.var": values at `times`} for every compared variable, or None without a reference."""
     ref = g.reference
-    if ref is None:
+    if ref is None or len(times) < 2:  # nothing to compare when the run stopped at once
         return None
     if "graph" in ref:
         twin = load_graph(ref["graph"])
@@ -87,7 +87,7 @@ def reference_table(g: Graph, times: np.ndarray, overrides: dict[str, object],
             raise UserError(f"{g.name}: $.reference.map: '{missing[0]}' is not recorded by the reference "
                             f"graph {ref['graph']} (it records: {', '.join(cols)})")
         return {k: cols[v][: len(times)] for k, v in mapping.items()}
-    values = model_reference(g, times) if len(times) > 1 else {}
+    values = model_reference(g, times)
     out = {}
     for key, var in ref["map"].items():
         if var not in values:

@@ -1,0 +1,110 @@
+"""The plaintext references against closed-form solutions and hand-derived numbers, and the
+teleoperation reference with delays against the plain-controller co-simulation."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from orchestrator.references import duffing, teleop
+from orchestrator.runner import run_graph
+
+DUFF = {"alpha": 1.0, "beta": 0.04, "delta": 1.0, "gamma": 0.1, "omega": 1.2, "x0": 1.0, "v0": 0.0,
+        "Ts": 0.01}
+
+
+def test_duffing_continuous_is_the_harmonic_oscillator_without_damping_forcing_or_cubic_term():
+    p = {**DUFF, "beta": 0.0, "delta": 0.0, "gamma": 0.0, "alpha": 4.0}
+    t = np.linspace(0.0, 5.0, 51)
+    ref = duffing.continuous(p, t)
+    assert np.allclose(ref["x"], np.cos(2 * t), atol=1e-9)
+    assert np.allclose(ref["v"], -2 * np.sin(2 * t), atol=1e-9)
+
+
+def test_duffing_euler_first_two_updates_by_hand():
+    p = {**DUFF, "Ts": 0.1}
+    ref = duffing.euler(p, np.array([0.0, 0.1, 0.2]))
+    # k=0: a0 = 0.1 cos 0 - 0 - 1 - 0.04 = -0.94; v1 = -0.094; x1 = 1
+    # k=1: a1 = 0.1 cos(0.12) + 0.094 - 1 - 0.04; v2 = v1 + 0.1 a1; x2 = 1 + 0.1 v1
+    a1 = 0.1 * math.cos(0.12) + 0.094 - 1.0 - 0.04
+    assert ref["x"].tolist() == pytest.approx([1.0, 1.0, 1.0 - 0.0094], abs=1e-15)
+    assert ref["v"].tolist() == pytest.approx([0.0, -0.094, -0.094 + 0.1 * a1], abs=1e-15)
+
+
+def test_duffing_euler_converges_to_the_continuous_solution():
+    t = np.linspace(0.0, 10.0, 101)
+    exact = duffing.continuous(DUFF, t)["x"]
+    errs = [np.max(np.abs(duffing.euler({**DUFF, "Ts": ts}, t)["x"] - exact)) for ts in (0.01, 0.001)]
+    assert errs[1] < errs[0] / 8  # first order: ten times smaller step, about ten times smaller error
+
+
+def _plant(**kw):
+    base = {"m": 2.0, "b": 0.0, "mu": 0.0, "x0": 0.0, "v0": 0.0, "f_amp": 0.0, "f_start": 0.0, "f_stop": 0.0,
+            "x_wall": 10.0, "k_wall": 0.0, "b_wall": 0.0}
+    base.update(kw)
+    return teleop.make_plant(base, remote="k_wall" in kw)
+
+
+def test_plant_viscous_response_to_a_held_force():
+    p = _plant(b=4.0)
+    for k in range(10):
+        p.step(0.1 * k, 0.1, 3.0)
+    # m v' = tau - b v: v = (tau/b)(1 - exp(-b t/m)), x = (tau/b)(t - (m/b)(1 - exp(-b t/m)))
+    e = math.exp(-4.0 * 1.0 / 2.0)
+    assert p.v == pytest.approx(0.75 * (1 - e), rel=1e-9)
+    assert p.x == pytest.approx(0.75 * (1.0 - 0.5 * (1 - e)), rel=1e-9)
+
+
+def test_plant_sticks_while_forces_do_not_exceed_friction_and_stops_where_coulomb_says():
+    p = _plant(mu=1.0)
+    p.step(0.0, 1.0, 0.9)
+    assert (p.x, p.v) == (0.0, 0.0)
+    q = _plant(mu=1.0, v0=2.0)
+    q.step(0.0, 10.0, 0.0)
+    # decelerates at mu/m = 0.5 until t = 4, then stays: x = v0^2 / (2 * 0.5) = 4
+    assert q.v == 0.0 and q.x == pytest.approx(4.0, rel=1e-9)
+
+
+def test_operator_force_pulse_and_wall():
+    p = _plant(f_amp=2.0, f_start=0.25, f_stop=0.75)
+    p.step(0.0, 1.0, 0.0)
+    assert p.v == pytest.approx(2.0 * 0.5 / 2.0, rel=1e-9)  # impulse / m
+    wall = _plant(x_wall=0.1, k_wall=100.0, b_wall=5.0, b=2.0)
+    for k in range(100):
+        wall.step(0.1 * k, 0.1, 5.0)
+    assert wall.x == pytest.approx(0.1 + 5.0 / 100.0, rel=1e-6)  # spring holds the push at rest
+    assert wall.env_force(10.0) == pytest.approx(5.0, rel=1e-5)
+
+
+def test_controller_equations_8_and_9():
+    p = {"mm": 0.8, "ms": 3.0, "mms": 0.5, "mu_m": 0.1, "mu_s": 0.5, "kp": 300.0, "kd": 12.0, "cf": 0.9}
+    tm, ts = teleop.controller(p, {"x": 0.1, "v": 0.2, "a": 1.0}, {"x": 0.05, "v": -0.1, "a": -2.0})
+    assert tm == pytest.approx(0.3 * 1.0 + 300 * (-0.05) + 12 * (-0.3) + 0.09)
+    assert ts == pytest.approx(2.5 * -2.0 + 300 * 0.05 + 12 * 0.3 - 0.45)
+
+
+def _teleop(built_fmu_dir, repo_root, stop, h_int):
+    g = json.loads((repo_root / "examples" / "teleop_plain.json").read_text())
+    for c in g["components"].values():
+        c["fmu"] = str(built_fmu_dir / c["fmu"].rsplit("/", 1)[1])
+    g["experiment"]["stop"] = stop
+    return g, {"local.hInt": h_int, "remote.hInt": h_int}
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel"])
+def test_teleop_reference_with_delays_agrees_with_the_plain_cosimulation(built_fmu_dir, repo_root, algorithm):
+    # Stated tolerance: 1 % L2 with the plants' RK4 at 0.1 ms (the remaining error is the fixed
+    # step across the non-smooth wall; it shrinks with hInt).
+    g, fine = _teleop(built_fmu_dir, repo_root, 2.0, 1e-4)
+    delayed = run_graph(g, fine, algorithm).summary
+    assert delayed["error_l2_percent"] < 1.0
+    g["reference"]["model"] = "teleop-monolithic"
+    mono = run_graph(g, fine, algorithm).summary["error_l2_percent"]
+    if algorithm == "jacobi":  # Jacobi's one-step delays are a large error of their own
+        assert mono > 10 * delayed["error_l2_percent"]
+    else:  # plants, then controller: the controller reads fresh values, as the sampled loop does
+        assert delayed["order"] == ["local", "remote", "controller"]
+        assert mono == pytest.approx(delayed["error_l2_percent"], rel=1e-9)

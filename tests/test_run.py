@@ -1,0 +1,94 @@
+"""End to end on the built FMUs: every example runs; the encrypted Duffing example passes at its
+defaults; past the bound it fails with overflow events; `encdyn run` writes what it promises."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+from orchestrator import cli
+from orchestrator.runner import run_graph
+
+SUMMARY_KEYS = {"graph", "algorithm", "parameters", "error_l2_percent", "max_abs_error", "overflow_events",
+                "max_plaintext_bits", "max_noise_bits", "cycle_time_us", "component_step_us", "criteria",
+                "pass", "failure"}
+EXAMPLES = ("duffing_plain", "duffing_encrypted", "teleop_plain", "teleop_encrypted")
+
+
+def _copy_examples(repo_root: Path, fmu_dir: Path, dest: Path, stop: dict[str, float]) -> dict[str, Path]:
+    """The examples with absolute FMU paths and shorter stop times, side by side in dest."""
+    out = {}
+    for name in EXAMPLES:
+        g = json.loads((repo_root / "examples" / f"{name}.json").read_text())
+        for c in g["components"].values():
+            c["fmu"] = str(fmu_dir / Path(c["fmu"]).name)
+        g["experiment"]["stop"] = stop[name.split("_")[0]]
+        out[name] = dest / f"{name}.json"
+        out[name].write_text(json.dumps(g))
+    return out
+
+
+@pytest.fixture(scope="module")
+def examples(built_fmu_dir, repo_root, tmp_path_factory):
+    return _copy_examples(repo_root, built_fmu_dir, tmp_path_factory.mktemp("examples"),
+                          {"duffing": 5.0, "teleop": 1.0})
+
+
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_each_example_runs(examples, name):
+    s = run_graph(examples[name]).summary
+    assert SUMMARY_KEYS <= set(s)
+    assert s["failure"] in (None, "error_above_tolerance") and s["message"] is None
+    assert s["error_l2_percent"] is not None and s["overflow_events"]["total"] == 0
+    if name.startswith("duffing"):
+        assert s["pass"], s
+
+
+def test_the_examples_run_as_shipped_from_the_repository(built_fmu_dir, repo_root):
+    # relative FMU paths (../build/fmus) resolve against the graph file
+    assert run_graph(repo_root / "examples" / "duffing_plain.json").summary["pass"]
+
+
+def test_encrypted_duffing_passes_at_its_defaults_and_fails_past_the_bound(examples, tmp_path, capsys):
+    out = tmp_path / "ok"
+    assert cli.main(["run", str(examples["duffing_encrypted"]), "--out", str(out), "--plot"]) == 0
+    line = capsys.readouterr().out.strip()
+    assert line.startswith("PASS ") and str(out / "summary.json") in line
+    s = json.loads((out / "summary.json").read_text())
+    assert s["pass"] and s["overflow_events"] == {"plaintext": 0, "noise": 0, "total": 0}
+    assert s["max_noise_bits"] > 0 and s["max_plaintext_bits"] > 0
+    assert s["parameters"]["osc.lambda"] == 256 and s["parameters"]["osc.seed"] == 1
+    assert {p.name for p in out.glob("*.png")} == {"time_series.png", "phase_osc.png"}
+    with open(out / "results.csv", newline="") as f:
+        header = next(csv.reader(f))
+    assert header[:4] == ["time", "osc.x", "osc.x:ref", "osc.v"]
+
+    bad = tmp_path / "bad"
+    argv = ["run", str(examples["duffing_encrypted"]), "--out", str(bad), "--set", "osc.lambda=128",
+            "--set", "osc.rhoPrime=36"]
+    assert cli.main(argv) == 1
+    s = json.loads((bad / "summary.json").read_text())
+    assert not s["pass"] and s["failure"] in ("plaintext_overflow", "noise_overflow")
+    assert s["overflow_events"]["total"] > 0
+    assert capsys.readouterr().out.startswith("FAIL (")
+
+
+def test_an_fmu_error_is_reported_with_the_fmus_log(examples, tmp_path, capsys):
+    out = tmp_path / "err"
+    assert cli.main(["run", str(examples["duffing_plain"]), "--out", str(out), "--set", "osc.Ts=0.003"]) == 1
+    err = capsys.readouterr().err
+    assert "component 'osc' (DuffingPlain): fmi2DoStep returned Error at t=0" in err
+    assert "Ts" in err.split("FMU log:")[1]
+    assert json.loads((out / "summary.json").read_text())["failure"] == "fmu_error"
+
+
+def test_summary_holds_no_key_material(examples):
+    s = run_graph(examples["teleop_encrypted"]).summary
+    text = json.dumps(s).lower()
+    for word in ("key", "secret", "prime", "kappa"):
+        assert word not in text
+    assert s["parameters"]["controller.lambda"] == 128
+    assert set(s["component_step_us"]) == {"local", "controller", "remote"}
