@@ -111,23 +111,31 @@ class PyDyer:
 
 
 class PyPaillier:
-    """Paillier with g = N + 1 on Python ints, exponents of the key's sizes."""
+    """Paillier with g = N + 1 on Python ints, with the library's CRT shortcuts (r^N and
+    decryption modulo p^2 and q^2), on factors of the key's sizes."""
 
     def __init__(self, n_bits: int) -> None:
-        self.N = odd_of_bits(n_bits)
+        self.p, self.q = odd_of_bits(n_bits // 2), odd_of_bits(n_bits // 2)
+        self.N = self.p * self.q
         self.N2 = self.N * self.N
-        self.lam = odd_of_bits(n_bits)
-        self.mu = secrets.randbelow(self.N)
+        self.p2, self.q2 = self.p * self.p, self.q * self.q
+        self.ep, self.eq = self.N % (self.p * (self.p - 1)), self.N % (self.q * (self.q - 1))
+        self.hp, self.hq = secrets.randbelow(self.p), secrets.randbelow(self.q)
+        self.qinv, self.q2inv = secrets.randbelow(self.p), secrets.randbelow(self.p2)
 
     def encrypt(self, m: int) -> int:
         r = secrets.randbelow(self.N - 1) + 1
-        return (1 + m % self.N * self.N) * pow(r, self.N, self.N2) % self.N2
+        xp, xq = pow(r, self.ep, self.p2), pow(r, self.eq, self.q2)
+        rn = xq + self.q2 * ((xp - xq) * self.q2inv % self.p2)
+        return (1 + m % self.N * self.N) * rn % self.N2
 
     def add(self, a: int, b: int) -> int:
         return a * b % self.N2
 
     def decrypt(self, c: int) -> int:
-        return centred((pow(c, self.lam, self.N2) - 1) // self.N * self.mu, self.N)
+        mp = (pow(c, self.p - 1, self.p2) - 1) // self.p * self.hp % self.p
+        mq = (pow(c, self.q - 1, self.q2) - 1) // self.q * self.hq % self.q
+        return centred(mq + self.q * ((mp - mq) * self.qinv % self.p), self.N)
 
 
 def python_ops(label: str, cfg: Config, samples: int) -> dict[str, float]:

@@ -151,6 +151,11 @@ CIPHER_API int cipher_encrypt_integer(cipher_ctx *ctx, const char *m, int scale,
 #define CIPHER_VERDICT_PLAINTEXT_OVERFLOW 1 /* |m| >= kappa/2: the L side of eq. (1) */
 #define CIPHER_VERDICT_NOISE_OVERFLOW 2     /* m fits, noisy integer left (-p/2, p/2): the R side */
 #define CIPHER_VERDICT_UNKNOWN 3            /* no shadow: diagnosis off */
+/* plain decrypts exactly by construction: its verdict is always EXACT.
+ * B above is the plaintext modulus: kappa for dyer, N for paillier.
+ * Shadow propagation: add/sub/mul/mul_int act exactly on the shadows; a
+ * product with an exact zero is an exact zero; otherwise a missing shadow
+ * gives a missing one and a saturated shadow a saturated one. */
 
 /* Decrypt and decode with the ciphertext's own scale: *x = m * Delta^k.
  * verdict may be NULL. */
@@ -163,7 +168,7 @@ CIPHER_API int cipher_decrypt_integer(cipher_ctx *ctx, const int32_t *ct, int n,
 /* ---- homomorphic operations (out may alias a or b; all buffers n limbs) --- */
 CIPHER_API int cipher_add(cipher_ctx *ctx, const int32_t *a, const int32_t *b, int32_t *out, int n);
 CIPHER_API int cipher_sub(cipher_ctx *ctx, const int32_t *a, const int32_t *b, int32_t *out, int n);
-/* ciphertext x ciphertext: scales add. */
+/* ciphertext x ciphertext: scales add (CIPHER_E_RANGE past CIPHER_MAX_SCALE). */
 CIPHER_API int cipher_mul(cipher_ctx *ctx, const int32_t *a, const int32_t *b, int32_t *out, int n);
 /* ciphertext x plaintext integer v: the scale is unchanged. */
 CIPHER_API int cipher_mul_int(cipher_ctx *ctx, const int32_t *a, int64_t v, int32_t *out, int n);
@@ -177,9 +182,12 @@ CIPHER_API int cipher_mul_int(cipher_ctx *ctx, const int32_t *a, int64_t v, int3
 #define CIPHER_STAT_EXACT 5 /* decryptions classified exact */
 #define CIPHER_STAT_PLAINTEXT_OVERFLOWS 6
 #define CIPHER_STAT_NOISE_OVERFLOWS 7
-#define CIPHER_STAT_MAX_PLAINTEXT_BITS 8 /* largest |m| seen, in bits */
+#define CIPHER_STAT_MAX_PLAINTEXT_BITS 8 /* largest |m| seen, in bits: from the shadow of every
+                                          * ciphertext produced or decrypted in test-bed mode
+                                          * (32V+1 if saturated), else from decoded values */
 #define CIPHER_STAT_MAX_NOISE_BITS 9     /* largest |c mod p| (centred) seen at decryption, in bits */
 #define CIPHER_STAT_COUNT 10
+/* -1 for an unknown `which`. */
 CIPHER_API int64_t cipher_stat(const cipher_ctx *ctx, int which);
 CIPHER_API void cipher_stats_reset(cipher_ctx *ctx);
 
