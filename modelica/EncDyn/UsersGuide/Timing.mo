@@ -23,7 +23,7 @@ held inputs, with the same result (no state).</li>
 </ul>
 <p><b>Not enforced by the OpenModelica FMUs.</b> The native FMUs reject a doStep that is not a whole multiple
 of Ts (fmi2Error naming Ts and h); a Modelica model cannot see the master's step size, so the OpenModelica
-FMUs accept any h and then simply hold their outputs between samples. The EncDyn orchestrator checks h
-against Ts before it runs either kind.</p>
+FMUs accept any h and then simply hold their outputs between samples: a master must keep h a whole
+multiple of Ts itself.</p>
 </html>"));
 end Timing;
