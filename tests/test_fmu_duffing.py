@@ -28,11 +28,15 @@ def encode(y: float, scale: int, res: float) -> int:
 
 def quantized(p: dict[str, float], n: int, res: float) -> list[tuple[float, float]]:
     """The encrypted update with exact integers: what any exact decryption must give."""
-    g, nd, na, nb, ts = (encode(c, 1, res) for c in (p["gamma"], -p["delta"], -p["alpha"], -p["beta"], p["Ts"]))
+    g, nd, na, nb, ts = (
+        encode(c, 1, res) for c in (p["gamma"], -p["delta"], -p["alpha"], -p["beta"], p["Ts"])
+    )
     x, v, out = p["x0"], p["v0"], []
     for k in range(n):
         c = encode(math.cos(p["omega"] * k * p["Ts"]), 1, res)
-        a = g * c + nd * encode(v, 1, res) + na * encode(x, 1, res) + nb * encode(x * x * x, 1, res)  # scale 2
+        a = (
+            g * c + nd * encode(v, 1, res) + na * encode(x, 1, res) + nb * encode(x * x * x, 1, res)
+        )  # scale 2
         v_next = ts * a + encode(v, 3, res)  # scale 3
         x_next = ts * encode(v, 1, res) + encode(x, 2, res)  # scale 2
         x, v = x_next * res**2, v_next * res**3
@@ -52,7 +56,9 @@ def run(fmu, steps: int, h: float, **params) -> tuple[list[tuple[float, float]],
 
 def test_plain_matches_python_euler(built_fmu_dir):
     p = dict(P, omega=1.7, x0=0.5, v0=-0.3, Ts=0.02)
-    got, inst = run(built_fmu_dir / "DuffingPlain.fmu", 500, 0.02, **{k: p[k] for k in ("omega", "x0", "v0", "Ts")})
+    got, inst = run(
+        built_fmu_dir / "DuffingPlain.fmu", 500, 0.02, **{k: p[k] for k in ("omega", "x0", "v0", "Ts")}
+    )
     inst.close()
     for (x, v), (xr, vr) in zip(got, euler(p, 500), strict=True):
         assert abs(x - xr) <= 1e-12 and abs(v - vr) <= 1e-12
@@ -74,7 +80,9 @@ def test_encrypted_with_plain_backend_is_the_quantized_computation(built_fmu_dir
 
 
 def test_encrypted_with_coarser_resolution_is_the_quantized_computation(built_fmu_dir):
-    got, inst = run(built_fmu_dir / "DuffingEncrypted.fmu", 300, 0.02, cipher="plain", resolution=0.01, Ts=0.02)
+    got, inst = run(
+        built_fmu_dir / "DuffingEncrypted.fmu", 300, 0.02, cipher="plain", resolution=0.01, Ts=0.02
+    )
     inst.close()
     assert got == quantized(dict(P, Ts=0.02), 300, 0.01)
 
@@ -86,13 +94,18 @@ TOLERANCE = 0.002
 
 def test_dyer_at_defaults_decrypts_exactly_and_stays_near_plain(built_fmu_dir):
     enc, inst = run(built_fmu_dir / "DuffingEncrypted.fmu", 200, 0.1, seed=11)
-    diag = dict(zip(("overflowEvents", "maxNoiseBits"), inst.get("overflowEvents", "maxNoiseBits"), strict=True))
+    diag = dict(
+        zip(("overflowEvents", "maxNoiseBits"), inst.get("overflowEvents", "maxNoiseBits"), strict=True)
+    )
     inst.close()
     assert diag["overflowEvents"] == 0 and diag["maxNoiseBits"] > 0  # really ciphertexts, never overflowing
     assert enc == quantized(P, 2000, 0.005)[9::10]
     plain, ref = run(built_fmu_dir / "DuffingPlain.fmu", 200, 0.1)
     ref.close()
-    assert max(abs(a - b) for e, p in zip(enc, plain, strict=True) for a, b in zip(e, p, strict=True)) < TOLERANCE
+    assert (
+        max(abs(a - b) for e, p in zip(enc, plain, strict=True) for a, b in zip(e, p, strict=True))
+        < TOLERANCE
+    )
 
 
 def test_dyer_past_the_noise_bound_reports_noise_overflow(built_fmu_dir):

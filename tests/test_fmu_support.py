@@ -6,12 +6,13 @@ from __future__ import annotations
 
 import atexit
 import shutil
-from ctypes import byref
 from collections.abc import Iterable
+from ctypes import byref
 from pathlib import Path
 
 import numpy as np
 from fmpy import calloc, extract, free, read_model_description
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (
     FMU2Slave,
     fmi2CallbackAllocateMemoryTYPE,
@@ -19,7 +20,6 @@ from fmpy.fmi2 import (
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
 )
-from fmpy.fmi1 import FMICallException
 from fmpy.logging import addLoggerProxy
 
 _EXTRACTED: dict[Path, str] = {}
@@ -46,12 +46,16 @@ class Instance:
         self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         addLoggerProxy(byref(self._callbacks))
-        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                               modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        self.slave = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=self.dir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
         self.slave.instantiate(callbacks=self._callbacks)
         self.time = 0.0
 
-    def _logger(self, env, name, status, category, message) -> None:  # noqa: ARG002
+    def _logger(self, env, name, status, category, message) -> None:
         self.log.append((status, message.decode()))
 
     def messages(self) -> str:
@@ -60,16 +64,24 @@ class Instance:
     def set(self, **values: object) -> None:
         for name, value in values.items():
             v = self.vars[name]
-            setter = {"Real": self.slave.setReal, "Integer": self.slave.setInteger,
-                      "Boolean": self.slave.setBoolean, "String": self.slave.setString}[v.type]
+            setter = {
+                "Real": self.slave.setReal,
+                "Integer": self.slave.setInteger,
+                "Boolean": self.slave.setBoolean,
+                "String": self.slave.setString,
+            }[v.type]
             setter([v.valueReference], [value])
 
     def get(self, *names: str) -> list:
         out = []
         for name in names:
             v = self.vars[name]
-            getter = {"Real": self.slave.getReal, "Integer": self.slave.getInteger,
-                      "Boolean": self.slave.getBoolean, "String": self.slave.getString}[v.type]
+            getter = {
+                "Real": self.slave.getReal,
+                "Integer": self.slave.getInteger,
+                "Boolean": self.slave.getBoolean,
+                "String": self.slave.getString,
+            }[v.type]
             out.append(getter([v.valueReference])[0])
         return out
 
@@ -97,8 +109,14 @@ def call_fails(fn: object, *args: object, **kwargs: object) -> bool:
     return False
 
 
-def teleop_loop(fmu_dir: Path, Ts: float, scheme: str, controller: str = "TeleopControllerPlain",
-                T: float = 4.0, controller_params: dict | None = None) -> dict[str, np.ndarray]:
+def teleop_loop(
+    fmu_dir: Path,
+    Ts: float,
+    scheme: str,
+    controller: str = "TeleopControllerPlain",
+    T: float = 4.0,
+    controller_params: dict | None = None,
+) -> dict[str, np.ndarray]:
     """Local plant, controller, remote plant at macro step Ts. 'jacobi': every FMU gets the
     outputs of the last communication point (the paper's one-step delay per connection);
     'gauss-seidel': plants first, then the controller with their fresh outputs."""

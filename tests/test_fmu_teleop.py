@@ -28,16 +28,31 @@ def reference(rhs, y0: tuple[float, float], taus: list[float], h: float) -> np.n
     """solve_ivp over each step with that step's held tau (piecewise-constant input)."""
     y, rows = np.array(y0, dtype=float), [y0]
     for k, tau in enumerate(taus):
-        sol = solve_ivp(lambda t, z, tau=tau: [z[1], rhs(t, z[0], z[1], tau)], (k * h, (k + 1) * h), y,
-                        method="DOP853", rtol=1e-12, atol=1e-14)
+        sol = solve_ivp(
+            lambda t, z, tau=tau: [z[1], rhs(t, z[0], z[1], tau)],
+            (k * h, (k + 1) * h),
+            y,
+            method="DOP853",
+            rtol=1e-12,
+            atol=1e-14,
+        )
         y = sol.y[:, -1]
         rows.append(tuple(y))
     return np.array(rows)
 
 
 def test_local_plant_matches_solve_ivp(built_fmu_dir):
-    p = {"m": 0.8, "b": 1.0, "mu": 0.1, "x0": 0.02, "v0": 0.1, "hInt": 0.001, "f_amp": 2.0, "f_start": 0.5,
-         "f_stop": 1.5}
+    p = {
+        "m": 0.8,
+        "b": 1.0,
+        "mu": 0.1,
+        "x0": 0.02,
+        "v0": 0.1,
+        "hInt": 0.001,
+        "f_amp": 2.0,
+        "f_start": 0.5,
+        "f_stop": 1.5,
+    }
     h, taus = 0.01, [0.5 + 0.3 * math.sin(k) for k in range(200)]
 
     def rhs(t: float, x: float, v: float, tau: float) -> float:  # v > 0 throughout: friction is -mu
@@ -53,8 +68,17 @@ def test_local_plant_matches_solve_ivp(built_fmu_dir):
 
 
 def test_remote_plant_against_the_wall_matches_solve_ivp(built_fmu_dir):
-    p = {"m": 3.0, "b": 4.0, "mu": 0.0, "x0": 0.0, "v0": 0.0, "hInt": 0.001, "x_wall": 0.05, "k_wall": 2000.0,
-         "b_wall": 20.0}
+    p = {
+        "m": 3.0,
+        "b": 4.0,
+        "mu": 0.0,
+        "x0": 0.0,
+        "v0": 0.0,
+        "hInt": 0.001,
+        "x_wall": 0.05,
+        "k_wall": 2000.0,
+        "b_wall": 20.0,
+    }
     h, taus = 0.01, [3.0 + math.sin(0.1 * k) for k in range(150)]
 
     def rhs(t: float, x: float, v: float, tau: float) -> float:
@@ -80,7 +104,7 @@ def test_friction_sticks_and_stops(built_fmu_dir):
     x_stop = m / b * (v0 + mu / b) * (1 - math.exp(-b * t_stop / m)) - mu / b * t_stop
     assert stop[-1, 1] == 0.0 and stop[-1, 2] == 0.0
     assert stop[-1, 0] == pytest.approx(x_stop, abs=1e-9)  # the stop instant is located
-    after = int(math.ceil(t_stop / 0.01)) + 1
+    after = math.ceil(t_stop / 0.01) + 1
     assert np.all(stop[after:, 0] == stop[-1, 0])
 
 
@@ -104,10 +128,18 @@ def sign(v: float) -> int:
 
 
 def eqs_8_9(c: dict, s: dict) -> tuple[float, float]:
-    tau_m = ((c["mm"] - c["mms"]) * s["am"] + c["kp"] * (s["xs"] - s["xm"]) + c["kd"] * (s["vs"] - s["vm"])
-             + c["cf"] * c["mu_m"] * sign(s["vm"]))
-    tau_s = ((c["ms"] - c["mms"]) * s["as"] + c["kp"] * (s["xm"] - s["xs"]) + c["kd"] * (s["vm"] - s["vs"])
-             + c["cf"] * c["mu_s"] * sign(s["vs"]))
+    tau_m = (
+        (c["mm"] - c["mms"]) * s["am"]
+        + c["kp"] * (s["xs"] - s["xm"])
+        + c["kd"] * (s["vs"] - s["vm"])
+        + c["cf"] * c["mu_m"] * sign(s["vm"])
+    )
+    tau_s = (
+        (c["ms"] - c["mms"]) * s["as"]
+        + c["kp"] * (s["xm"] - s["xs"])
+        + c["kd"] * (s["vm"] - s["vs"])
+        + c["cf"] * c["mu_s"] * sign(s["vs"])
+    )
     return tau_m, tau_s
 
 
@@ -185,6 +217,8 @@ def test_loop_tracks_without_delay_at_20ms_and_with_jacobi_only_at_4ms(built_fmu
 
 
 def test_encrypted_loop_works_at_4ms(built_fmu_dir):
-    run = teleop_loop(built_fmu_dir, 0.004, "jacobi", "TeleopControllerEncrypted", controller_params={"seed": 4})
+    run = teleop_loop(
+        built_fmu_dir, 0.004, "jacobi", "TeleopControllerEncrypted", controller_params={"seed": 4}
+    )
     assert run["overflowEvents"] == 0
     assert rms(run["xm"] - run["xs"]) < 0.01 and run["xs"].max() > 0.2

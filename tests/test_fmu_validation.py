@@ -15,8 +15,14 @@ from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 from test_fmu_support import Instance, call_fails
 
-MODELS = ["DuffingPlain", "DuffingEncrypted", "TeleopLocalPlant", "TeleopRemotePlant",
-          "TeleopControllerPlain", "TeleopControllerEncrypted"]
+MODELS = [
+    "DuffingPlain",
+    "DuffingEncrypted",
+    "TeleopLocalPlant",
+    "TeleopRemotePlant",
+    "TeleopControllerPlain",
+    "TeleopControllerEncrypted",
+]
 ENCRYPTED = {"DuffingEncrypted", "TeleopControllerEncrypted"}
 CIPHER_PARAMS = {"cipher", "lambda", "rho", "rhoPrime", "resolution", "seed", "diagnose"}
 DIAGNOSTICS = {"overflowPlaintext", "overflowNoise", "overflowEvents", "maxPlaintextBits", "maxNoiseBits"}
@@ -71,13 +77,17 @@ def test_model_structure_has_no_direct_feedthrough(built_fmu_dir, name):
 
 
 def test_encrypted_outputs_are_annotated(built_fmu_dir):
-    expected = {"DuffingEncrypted": {"v": (3, 3, 5), "x": (2, 2, 2)},
-                "TeleopControllerEncrypted": {"tau_m": (2, 2, 6), "tau_s": (2, 2, 6)}}
+    expected = {
+        "DuffingEncrypted": {"v": (3, 3, 5), "x": (2, 2, 2)},
+        "TeleopControllerEncrypted": {"tau_m": (2, 2, 6), "tau_s": (2, 2, 6)},
+    }
     for name, outputs in expected.items():
         with zipfile.ZipFile(built_fmu_dir / f"{name}.fmu") as z:
             root = ET.fromstring(z.read("modelDescription.xml"))
-        found = {o.get("name"): (int(o.get("degree")), int(o.get("scale")), int(o.get("terms")))
-                 for o in root.findall("./VendorAnnotations/Tool[@name='EncDyn']/EncryptedOutputs/Output")}
+        found = {
+            o.get("name"): (int(o.get("degree")), int(o.get("scale")), int(o.get("terms")))
+            for o in root.findall("./VendorAnnotations/Tool[@name='EncDyn']/EncryptedOutputs/Output")
+        }
         assert found == outputs
 
 
@@ -126,7 +136,9 @@ def test_bad_plant_parameter_is_named(built_fmu_dir):
         inst.close()
 
 
-@pytest.mark.parametrize("name", ["DuffingPlain", "TeleopLocalPlant", "TeleopRemotePlant", "TeleopControllerPlain"])
+@pytest.mark.parametrize(
+    "name", ["DuffingPlain", "TeleopLocalPlant", "TeleopRemotePlant", "TeleopControllerPlain"]
+)
 def test_fmu_state_round_trips(built_fmu_dir, name):
     inst = Instance(built_fmu_dir / f"{name}.fmu")
     md = inst.md

@@ -20,31 +20,61 @@ from typing import Any
 
 # The cipher parameters and diagnostics every encrypted model has (docs/fmu_contract.md).
 CIPHER_PARAMETERS: list[dict[str, Any]] = [
-    {"name": "cipher", "type": "String", "start": "dyer",
-     "description": "cipher backend: a name (dyer, plain, paillier) or a path to a backend library"},
+    {
+        "name": "cipher",
+        "type": "String",
+        "start": "dyer",
+        "description": "cipher backend: a name (dyer, plain, paillier) or a path to a backend library",
+    },
     {"name": "lambda", "type": "Integer", "description": "lambda: bits of the secret prime p"},
     {"name": "rho", "type": "Integer", "start": 1, "description": "rho of Dyer's key generation"},
     {"name": "rhoPrime", "type": "Integer", "description": "rho' of Dyer's key generation; nu = rho' - rho"},
-    {"name": "resolution", "type": "Real", "start": 0.005,
-     "description": "encoder resolution Delta: a value x at scale k is encoded as round(x / Delta^k)"},
-    {"name": "seed", "type": "Integer", "start": -1,
-     "description": ">= 0: reproducible keys and noise from this seed; -1: OS entropy"},
-    {"name": "diagnose", "type": "Boolean", "start": True,
-     "description": "exact overflow diagnosis (test-bed mode: ciphertexts carry their plaintext)"},
+    {
+        "name": "resolution",
+        "type": "Real",
+        "start": 0.005,
+        "description": "encoder resolution Delta: a value x at scale k is encoded as round(x / Delta^k)",
+    },
+    {
+        "name": "seed",
+        "type": "Integer",
+        "start": -1,
+        "description": ">= 0: reproducible keys and noise from this seed; -1: OS entropy",
+    },
+    {
+        "name": "diagnose",
+        "type": "Boolean",
+        "start": True,
+        "description": "exact overflow diagnosis (test-bed mode: ciphertexts carry their plaintext)",
+    },
 ]
 DIAGNOSTICS: list[dict[str, Any]] = [
     {"name": "overflowPlaintext", "description": "decryptions past the plaintext bound kappa/2 (cumulative)"},
     {"name": "overflowNoise", "description": "decryptions past the noise bound p/2 (cumulative)"},
     {"name": "overflowEvents", "description": "overflowPlaintext + overflowNoise"},
-    {"name": "maxPlaintextBits", "description": "bits of the largest plaintext integer (absolute value) seen"},
-    {"name": "maxNoiseBits", "description": "bits of the largest centred noisy integer c mod p seen at decryption"},
+    {
+        "name": "maxPlaintextBits",
+        "description": "bits of the largest plaintext integer (absolute value) seen",
+    },
+    {
+        "name": "maxNoiseBits",
+        "description": "bits of the largest centred noisy integer c mod p seen at decryption",
+    },
 ]
 CIPHER_DEPENDENCIES = ["cipher", "lambda", "rho", "rhoPrime", "resolution", "seed", "diagnose"]
 
 UNITS: dict[str, dict[str, int]] = {
-    "s": {"s": 1}, "m": {"m": 1}, "kg": {"kg": 1}, "N": {"kg": 1, "m": 1, "s": -2},
-    "m/s": {"m": 1, "s": -1}, "m/s2": {"m": 1, "s": -2}, "rad/s": {"rad": 1, "s": -1},
-    "N/m": {"kg": 1, "s": -2}, "N.s/m": {"kg": 1, "s": -1}, "1/s": {"s": -1}, "1/s2": {"s": -2},
+    "s": {"s": 1},
+    "m": {"m": 1},
+    "kg": {"kg": 1},
+    "N": {"kg": 1, "m": 1, "s": -2},
+    "m/s": {"m": 1, "s": -1},
+    "m/s2": {"m": 1, "s": -2},
+    "rad/s": {"rad": 1, "s": -1},
+    "N/m": {"kg": 1, "s": -2},
+    "N.s/m": {"kg": 1, "s": -1},
+    "1/s": {"s": -1},
+    "1/s2": {"s": -2},
 }
 C_TYPES = {"Real": "double", "Integer": "int", "Boolean": "int", "String": "char *"}
 FMU_TYPES = {"Real": "FMU_REAL", "Integer": "FMU_INTEGER", "Boolean": "FMU_BOOLEAN", "String": "FMU_STRING"}
@@ -66,8 +96,16 @@ def load(path: Path) -> dict[str, Any]:
         params = [dict(v, start=defaults.get(v["name"], v.get("start"))) for v in CIPHER_PARAMETERS]
         first_output = next(i for i, v in enumerate(variables) if v["causality"] == "output")
         variables[first_output:first_output] = [dict(v, causality="parameter") for v in params]
-        variables += [dict(v, type="Integer", causality="output", variability="discrete",
-                           initialDependencies=CIPHER_DEPENDENCIES) for v in DIAGNOSTICS]
+        variables += [
+            dict(
+                v,
+                type="Integer",
+                causality="output",
+                variability="discrete",
+                initialDependencies=CIPHER_DEPENDENCIES,
+            )
+            for v in DIAGNOSTICS
+        ]
     names = [v["name"] for v in variables]
     for i, v in enumerate(variables):
         v.setdefault("type", "Real")
@@ -134,19 +172,25 @@ def model_description(model: dict[str, Any]) -> str:
     out += [f'    <Category name="{c}"/>' for c in LOG_CATEGORIES]
     out.append("  </LogCategories>")
     exp = model["defaultExperiment"]
-    out.append(f'  <DefaultExperiment startTime="{exp["startTime"]}" stopTime="{exp["stopTime"]}"'
-               f' stepSize="{exp["stepSize"]}"/>')
+    out.append(
+        f'  <DefaultExperiment startTime="{exp["startTime"]}" stopTime="{exp["stopTime"]}"'
+        f' stepSize="{exp["stepSize"]}"/>'
+    )
     if "encryptedOutputs" in model:
         out += ["  <VendorAnnotations>", '    <Tool name="EncDyn">', "      <EncryptedOutputs>"]
         for e in model["encryptedOutputs"]:
-            out.append(f'        <Output name="{q(e["name"])}" degree="{e["degree"]}" scale="{e["scale"]}"'
-                       f' terms="{e["terms"]}" products="{e["products"]}"'
-                       f' expression="{q(e["expression"])}"/>')
+            out.append(
+                f'        <Output name="{q(e["name"])}" degree="{e["degree"]}" scale="{e["scale"]}"'
+                f' terms="{e["terms"]}" products="{e["products"]}"'
+                f' expression="{q(e["expression"])}"/>'
+            )
         out += ["      </EncryptedOutputs>", "    </Tool>", "  </VendorAnnotations>"]
     out.append("  <ModelVariables>")
     for v in model["variables"]:
-        attrs = (f'name="{q(v["name"])}" valueReference="{v["vr"]}" causality="{v["causality"]}"'
-                 f' variability="{variability(v, model)}"')
+        attrs = (
+            f'name="{q(v["name"])}" valueReference="{v["vr"]}" causality="{v["causality"]}"'
+            f' variability="{variability(v, model)}"'
+        )
         if v["causality"] == "output":
             attrs += ' initial="calculated"'
         elif v["causality"] == "parameter":
@@ -156,7 +200,7 @@ def model_description(model: dict[str, Any]) -> str:
         if v["causality"] != "output":
             type_attrs += f' start="{q(fmt_start(v))}"'
         out.append(f"    <ScalarVariable {attrs}>")
-        out.append(f'      <{v["type"]}{type_attrs}/>')
+        out.append(f"      <{v['type']}{type_attrs}/>")
         out.append("    </ScalarVariable>")
     out.append("  </ModelVariables>")
     out += ["  <ModelStructure>", "    <Outputs>"]
@@ -179,9 +223,16 @@ def c_header(model: dict[str, Any]) -> str:
     name = model["name"]
     out = [
         f"/* Generated by native_fmus/tools/gen_model.py from {name}/model.json: do not edit. */",
-        f"#ifndef {name.upper()}_VARS_H", f"#define {name.upper()}_VARS_H", "",
-        "#include <stddef.h>", "", '#include "fmu.h"', "",
-        f"#define MODEL_NAME {c_string(name)}", f"#define MODEL_GUID {c_string(model['guid'])}", "",
+        f"#ifndef {name.upper()}_VARS_H",
+        f"#define {name.upper()}_VARS_H",
+        "",
+        "#include <stddef.h>",
+        "",
+        '#include "fmu.h"',
+        "",
+        f"#define MODEL_NAME {c_string(name)}",
+        f"#define MODEL_GUID {c_string(model['guid'])}",
+        "",
         "typedef struct ModelVars {",
     ]
     out += [f"    {C_TYPES[v['type']]} {v['name']};" for v in model["variables"]]
@@ -190,13 +241,20 @@ def c_header(model: dict[str, Any]) -> str:
     out += ["};", "", "static const FmuVar model_variables[] = {"]
     for v in model["variables"]:
         real = fmt_start(v) if v["type"] == "Real" and "start" in v else "0.0"
-        integer = (int(v["start"]) if v["type"] in ("Integer", "Boolean") and "start" in v else 0)
+        integer = int(v["start"]) if v["type"] in ("Integer", "Boolean") and "start" in v else 0
         string = c_string(v["start"]) if v["type"] == "String" else "NULL"
-        out.append(f"    {{{c_string(v['name'])}, {v['vr']}, {FMU_TYPES[v['type']]}, "
-                   f"{CAUSALITIES[v['causality']]}, offsetof(ModelVars, {v['name']}), "
-                   f"{real}, {integer}, {string}}},")
-    out += ["};", "#define MODEL_N_VARIABLES (sizeof model_variables / sizeof model_variables[0])", "",
-            "#endif", ""]
+        out.append(
+            f"    {{{c_string(v['name'])}, {v['vr']}, {FMU_TYPES[v['type']]}, "
+            f"{CAUSALITIES[v['causality']]}, offsetof(ModelVars, {v['name']}), "
+            f"{real}, {integer}, {string}}},"
+        )
+    out += [
+        "};",
+        "#define MODEL_N_VARIABLES (sizeof model_variables / sizeof model_variables[0])",
+        "",
+        "#endif",
+        "",
+    ]
     return "\n".join(out)
 
 
@@ -204,8 +262,18 @@ def variable_rows(model: dict[str, Any]) -> list[list[str]]:
     rows = []
     for v in model["variables"]:
         start = fmt_start(v) if v["causality"] != "output" else ""
-        rows.append([f"`{v['name']}`", str(v["vr"]), v["causality"], variability(v, model), v["type"],
-                     f"`{start}`" if start else "", v.get("unit", ""), v["description"]])
+        rows.append(
+            [
+                f"`{v['name']}`",
+                str(v["vr"]),
+                v["causality"],
+                variability(v, model),
+                v["type"],
+                f"`{start}`" if start else "",
+                v.get("unit", ""),
+                v["description"],
+            ]
+        )
     return rows
 
 
@@ -213,29 +281,44 @@ def markdown(model: dict[str, Any]) -> str:
     out = [f"## {model['name']}", "", model["description"], ""]
     out += [line for para in model["documentation"] for line in (para, "")]
     state = "yes" if model["canGetAndSetFMUstate"] else "no"
-    out += [f"GUID `{model['guid']}`; FMU state (get/set/serialize): {state}; default experiment: "
-            + ", ".join(f"{k} {v}" for k, v in model["defaultExperiment"].items()) + ".", ""]
+    out += [
+        f"GUID `{model['guid']}`; FMU state (get/set/serialize): {state}; default experiment: "
+        + ", ".join(f"{k} {v}" for k, v in model["defaultExperiment"].items())
+        + ".",
+        "",
+    ]
     head = ["name", "vr", "causality", "variability", "type", "start", "unit", "description"]
     out += ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
     out += ["| " + " | ".join(r) + " |" for r in variable_rows(model)]
     if "encryptedOutputs" in model:
-        out += ["", "Encrypted outputs (also in the model description, VendorAnnotations/Tool EncDyn):", "",
-                "| output | degree | scale | terms | products | expression |", "| --- | --- | --- | --- | --- | --- |"]
-        out += [f"| `{e['name']}` | {e['degree']} | {e['scale']} | {e['terms']} | {e['products']} |"
-                f" `{e['expression']}` |" for e in model["encryptedOutputs"]]
+        out += [
+            "",
+            "Encrypted outputs (also in the model description, VendorAnnotations/Tool EncDyn):",
+            "",
+            "| output | degree | scale | terms | products | expression |",
+            "| --- | --- | --- | --- | --- | --- |",
+        ]
+        out += [
+            f"| `{e['name']}` | {e['degree']} | {e['scale']} | {e['terms']} | {e['products']} |"
+            f" `{e['expression']}` |"
+            for e in model["encryptedOutputs"]
+        ]
     return "\n".join(out) + "\n"
 
 
 def index_html(model: dict[str, Any]) -> str:
     q = html.escape
     head = ["name", "vr", "causality", "variability", "type", "start", "unit", "description"]
-    rows = "\n".join("<tr>" + "".join(f"<td>{q(c.strip('`'))}</td>" for c in r) + "</tr>"
-                     for r in variable_rows(model))
+    rows = "\n".join(
+        "<tr>" + "".join(f"<td>{q(c.strip('`'))}</td>" for c in r) + "</tr>" for r in variable_rows(model)
+    )
     paras = "\n".join(f"<p>{q(p)}</p>" for p in model["documentation"])
-    return (f"<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{q(model['name'])}</title></head>\n"
-            f"<body><h1>{q(model['name'])}</h1>\n<p>{q(model['description'])}</p>\n{paras}\n"
-            "<table border=\"1\"><tr>" + "".join(f"<th>{h}</th>" for h in head) + f"</tr>\n{rows}\n</table>\n"
-            "</body></html>\n")
+    return (
+        f'<!DOCTYPE html>\n<html><head><meta charset="utf-8"><title>{q(model["name"])}</title></head>\n'
+        f"<body><h1>{q(model['name'])}</h1>\n<p>{q(model['description'])}</p>\n{paras}\n"
+        '<table border="1"><tr>' + "".join(f"<th>{h}</th>" for h in head) + f"</tr>\n{rows}\n</table>\n"
+        "</body></html>\n"
+    )
 
 
 def write_if_changed(path: Path, text: str) -> None:

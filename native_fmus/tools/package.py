@@ -18,7 +18,7 @@ import zipfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from gen_model import DescriptionError, load  # noqa: E402
+from gen_model import DescriptionError, load
 
 NATIVE = Path(__file__).resolve().parent.parent
 CIPHER_LIBS = ("libcipher.so", "libcipher_*.so", "libgmp.so.*", "libsodium.so.*")
@@ -36,9 +36,11 @@ def package(model_json: Path, build: Path, out: Path) -> str:
     model = load(model_json)
     name = model["name"]
     made = build / "native_fmus" / name
-    files = {"modelDescription.xml": made / "modelDescription.xml",
-             f"binaries/linux64/{name}.so": made / f"{name}.so",
-             "documentation/index.html": made / "index.html"}
+    files = {
+        "modelDescription.xml": made / "modelDescription.xml",
+        f"binaries/linux64/{name}.so": made / f"{name}.so",
+        "documentation/index.html": made / "index.html",
+    }
     if "cipher" in model:
         libs = sorted({p for pattern in CIPHER_LIBS for p in (build / "lib").glob(pattern)})
         backends = [p for p in libs if p.name.startswith("libcipher_")]
