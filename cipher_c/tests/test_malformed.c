@@ -156,12 +156,43 @@ static void test_lengths(void)
     free(small);
 }
 
+/* Random corruptions of a valid ciphertext: every call returns OK or a
+ * documented error code, and (under ASan) touches nothing outside n limbs. */
+static void test_random_corruption(void)
+{
+    int32_t *ok = fresh(0.5, 1);
+    int32_t *bad = malloc(sizeof(int32_t) * (size_t)n);
+    int32_t *out = malloc(sizeof(int32_t) * (size_t)n);
+    unsigned long long lcg = 99;
+    int rejected = 0;
+    for (int trial = 0; trial < 3000; trial++) {
+        memcpy(bad, ok, sizeof(int32_t) * (size_t)n);
+        for (int k = 0; k < 1 + trial % 3; k++) {
+            lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
+            int at = (int)((lcg >> 33) % (unsigned long long)(trial % 2 ? 8 : n));
+            bad[at] = (int32_t)(lcg >> 17);
+        }
+        double x;
+        int rc1 = cipher_decrypt(ctx, bad, n, &x, NULL);
+        int rc2 = cipher_mul(ctx, ok, bad, out, n);
+        int rc3 = cipher_sub(ctx, bad, ok, out, n);
+        CHECK(rc1 <= 0 && rc1 >= CIPHER_E_STATE && rc2 <= 0 && rc2 >= CIPHER_E_STATE &&
+              rc3 <= 0 && rc3 >= CIPHER_E_STATE);
+        rejected += rc1 != CIPHER_OK;
+    }
+    CHECK(rejected > 1000);
+    free(ok);
+    free(bad);
+    free(out);
+}
+
 int main(void)
 {
     ctx = test_ctx("dyer", test_params(128, 1, 32, 0.01, 1, 5, CIPHER_DIAGNOSE));
     n = cipher_ct_limbs(ctx);
     test_headers();
     test_lengths();
+    test_random_corruption();
     cipher_free(ctx);
     return check_report("test_malformed");
 }

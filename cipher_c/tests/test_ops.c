@@ -138,6 +138,37 @@ static void test_plain_capacity(void)
     CHECK_OK(ctx, cipher_decrypt(ctx, a, N_MAX, &x, &verdict));
     CHECK(verdict == CIPHER_VERDICT_EXACT);
     CHECK(isinf(x));
+
+    /* cipher_decimal_bytes holds the longest decimal: -(2^4096 - 1), whose
+     * digits are computed here by schoolbook doubling */
+    int len = cipher_decimal_bytes(ctx);
+    char *dec = malloc((size_t)len);
+    char *neg = malloc((size_t)len);
+    static unsigned char digits[1300];
+    int nd = 1;
+    digits[0] = 1;
+    for (int i = 0; i < 4096; i++) {
+        int carry = 0;
+        for (int d = 0; d < nd; d++) {
+            int v = digits[d] * 2 + carry;
+            digits[d] = (unsigned char)(v % 10);
+            carry = v / 10;
+        }
+        if (carry)
+            digits[nd++] = (unsigned char)carry;
+    }
+    digits[0] -= 1; /* 2^4096 ends in 6: no borrow */
+    CHECK(nd + 2 <= len);
+    neg[0] = '-';
+    for (int d = 0; d < nd; d++)
+        neg[1 + d] = (char)('0' + digits[nd - 1 - d]);
+    neg[1 + nd] = '\0';
+    CHECK_OK(ctx, cipher_encrypt_integer(ctx, neg, 0, a, N_MAX));
+    CHECK_OK(ctx, cipher_decrypt_integer(ctx, a, N_MAX, dec, (size_t)len, NULL, NULL));
+    CHECK(strcmp(dec, neg) == 0);
+    CHECK_FAILS(ctx, cipher_add(ctx, a, a, r, N_MAX), CIPHER_E_RANGE, "capacity");
+    free(dec);
+    free(neg);
     cipher_free(ctx);
 }
 
