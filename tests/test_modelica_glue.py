@@ -299,7 +299,8 @@ def glue(built_lib_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> Glue:
     (d / "harness.c").write_text(HARNESS)
     so = d / "harness.so"
     cmd = ["gcc", "-std=c11", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC", "-o", str(so),
-           str(d / "harness.c"), f"-I{d}", f"-I{GLUE.parent}", f"-I{CIPHER_H.parent}",
+           # cipher.h from cipher_c first: Resources/Include may hold an older copy.
+           str(d / "harness.c"), f"-I{d}", f"-I{CIPHER_H.parent}", f"-I{GLUE.parent}",
            f"-L{built_lib_dir}", "-lcipher", f"-Wl,-rpath,{built_lib_dir}"]
     result = subprocess.run(cmd, capture_output=True, text=True, check=False)
     assert result.returncode == 0, f"the glue header does not compile cleanly:\n{result.stderr}"

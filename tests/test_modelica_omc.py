@@ -81,6 +81,17 @@ def test_missing_package_order_is_named(tmp_path: Path) -> None:
         omc_export.contract_models(tmp_path)
 
 
+def test_resources_only_copies_the_built_library_and_header(built_lib_dir: Path) -> None:
+    subprocess.run(["bash", "scripts/export_omc.sh", "--resources-only"], cwd=REPO_ROOT, check=True,
+                   capture_output=True)
+    copied = {p.name for p in (LIB / "Resources" / "Library" / "linux64").iterdir()}
+    built = {p.name for p in built_lib_dir.iterdir()
+             if p.name.startswith(("libcipher", "libgmp", "libsodium"))}
+    assert copied == built and {"libcipher.so", "libcipher_dyer.so"} <= copied
+    header = (LIB / "Resources" / "Include" / "cipher.h").read_bytes()
+    assert header == (REPO_ROOT / "cipher_c" / "include" / "cipher.h").read_bytes()
+
+
 # ---- cross-check with OpenModelica -------------------------------------------------------------
 
 # Tolerances, and why:
@@ -94,8 +105,14 @@ TELEOP_TOL = {"x": 2e-3, "v": 2e-2, "tau": 0.5}
 OMC = shutil.which("omc")
 
 
+START = {"Real": float, "Integer": int, "Boolean": lambda s: str(s).lower() in ("true", "1"), "String": str}
+
+
 def interface(fmu: Path) -> dict[str, tuple]:
-    return {v.name: (v.causality, v.variability, v.type, v.start, v.unit)
+    """The contract part of a model description: an output's start value is not part of it, and
+    start values compare as values (exporters write 1 or 1.0)."""
+    return {v.name: (v.causality, v.variability, v.type,
+                     None if v.causality == "output" or v.start is None else START[v.type](v.start), v.unit)
             for v in read_model_description(str(fmu)).modelVariables
             if v.causality in ("parameter", "input", "output")}
 
