@@ -79,7 +79,8 @@ def reference_table(g: Graph, times: np.ndarray, overrides: dict[str, object],
         twin = load_graph(data, keep, g.algorithm, base_dir=twin.base_dir)
         tr = simulate(twin, cache)
         if tr.error is not None:
-            raise RuntimeError(f"reference graph {ref['graph']} failed: {tr.error}")
+            raise UserError(f"{g.name}: $.reference.graph: the reference graph {ref['graph']} failed: "
+                            f"{tr.error}")
         mapping = ref.get("map") or {str(r): str(r) for r in g.record if r in twin.record}
         cols = {c: np.array([row[i] for row in tr.rows], float) for i, c in enumerate(tr.columns)}
         missing = [v for v in mapping.values() if v not in cols]

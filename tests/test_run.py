@@ -7,9 +7,11 @@ import csv
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from orchestrator import cli
+from orchestrator.fmucache import FmuCache
 from orchestrator.runner import run_graph
 
 SUMMARY_KEYS = {"graph", "algorithm", "parameters", "error_l2_percent", "max_abs_error", "overflow_events",
@@ -92,3 +94,16 @@ def test_summary_holds_no_key_material(examples):
         assert word not in text
     assert s["parameters"]["controller.lambda"] == 128
     assert set(s["component_step_us"]) == {"local", "controller", "remote"}
+
+
+@pytest.mark.parametrize("name, override", [("duffing_encrypted", {"osc.alpha": 2.0}),
+                                            ("teleop_encrypted", {"controller.kp": 200.0})])
+def test_reused_instances_reproduce_a_fresh_run(examples, name, override):
+    # what sweeps rely on: fmi2Reset brings an instance back to its defaults and its seeded keys
+    fresh = run_graph(examples[name]).table
+    with FmuCache(reuse_instances=True) as cache:
+        run_graph(examples[name], override, cache=cache)
+        again = run_graph(examples[name], cache=cache).table
+        assert all(len(pool) == 1 for pool in cache._pool.values())
+    for col in fresh:
+        assert np.array_equal(fresh[col], again[col]), col
