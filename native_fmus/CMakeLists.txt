@@ -54,3 +54,12 @@ endforeach()
 add_executable(fmu_driver ${CMAKE_CURRENT_SOURCE_DIR}/bench/fmu_driver.c)
 target_include_directories(fmu_driver PRIVATE ${ENCDYN_FW})
 target_link_libraries(fmu_driver PRIVATE ${CMAKE_DL_LIBS} m)
+
+# Life cycles and steps of every FMU binary from the build tree, so that CI
+# runs the framework and models under AddressSanitizer and UBSan too.
+foreach(name IN LISTS ENCDYN_FMUS)
+  add_test(NAME fmu_cycles_${name}
+           COMMAND fmu_driver $<TARGET_FILE:${name}> - --cycles 3 --steps 100 --h 0.02)
+  set_tests_properties(fmu_cycles_${name} PROPERTIES
+    ENVIRONMENT "LD_LIBRARY_PATH=${CMAKE_LIBRARY_OUTPUT_DIRECTORY}")
+endforeach()

@@ -4,6 +4,8 @@
  *   fmu_driver LIB.so GUID [--real VR=X] [--int VR=N] [--string VR=S]
  *              [--cycles N] [--steps N] [--h H]
  *
+ * GUID "-" reads it from the modelDescription.xml next to LIB.so (the build
+ * tree) or two directories up (an extracted FMU).
  * Each of N cycles (default 1) instantiates, sets the given values,
  * initializes, takes `steps` doSteps of h (default 10 steps of 0.01),
  * terminates and frees. With one cycle it prints the median and mean time
@@ -78,6 +80,31 @@ static int apply(const Api *api, fmi2Component c, const Setting *s) {
     return api->set_string(c, &s->vr, 1, &s->value);
 }
 
+/* The guid="..." attribute of a modelDescription.xml beside or above lib. */
+static int read_guid(const char *lib, char *guid, size_t len) {
+    static const char *const places[] = {"modelDescription.xml", "../../modelDescription.xml"};
+    const char *slash = strrchr(lib, '/');
+    int dirlen = slash != NULL ? (int)(slash - lib) : 1;
+    const char *dir = slash != NULL ? lib : ".";
+    for (size_t i = 0; i < sizeof places / sizeof places[0]; i++) {
+        char path[4096], text[8192];
+        snprintf(path, sizeof path, "%.*s/%s", dirlen, dir, places[i]);
+        FILE *f = fopen(path, "r");
+        if (f == NULL) continue;
+        size_t n = fread(text, 1, sizeof text - 1, f);
+        fclose(f);
+        text[n] = '\0';
+        const char *g = strstr(text, "guid=\"");
+        const char *end = g != NULL ? strchr(g + 6, '"') : NULL;
+        if (end != NULL && (size_t)(end - g - 6) < len) {
+            snprintf(guid, len, "%.*s", (int)(end - g - 6), g + 6);
+            return 0;
+        }
+    }
+    fprintf(stderr, "fmu_driver: no modelDescription.xml with a guid beside %s\n", lib);
+    return -1;
+}
+
 static int cmp_double(const void *a, const void *b) {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
@@ -118,12 +145,17 @@ int main(int argc, char **argv) {
         return 1;
     }
     Api api;
-    if (load(&api, lib) != 0) return 1;
+    char guid[128];
+    snprintf(guid, sizeof guid, "%s", argv[2]);
+    if (load(&api, lib) != 0 || (strcmp(argv[2], "-") == 0 && read_guid(argv[1], guid, sizeof guid) != 0)) {
+        dlclose(lib);
+        return 1;
+    }
     const fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
     double *times = calloc((size_t)(steps > 0 ? steps : 1), sizeof *times);
     int failed = times == NULL;
     for (long k = 0; k < cycles && !failed; k++) {
-        fmi2Component c = api.instantiate("driver", fmi2CoSimulation, argv[2], "", &cb, fmi2False, fmi2False);
+        fmi2Component c = api.instantiate("driver", fmi2CoSimulation, guid, "", &cb, fmi2False, fmi2False);
         if (c == NULL) {
             failed = 1;
             break;
