@@ -61,6 +61,12 @@ def _callbacks(key: int) -> fmi2CallbackFunctions:
     return cb
 
 
+def _claim_logger() -> None:
+    """Point FMPy's process-wide logger proxy back at our router (fmpy.simulate_fmu, run in the
+    same process, points it at its own logger)."""
+    _callbacks(0)
+
+
 @dataclass
 class Unpacked:
     path: Path
@@ -111,6 +117,7 @@ class FmuCache:
 
     def acquire(self, path: Path, name: str) -> tuple[Instance, bool]:
         """An instantiated FMU: a pooled one after fmi2Reset (second value True) or a new one."""
+        _claim_logger()
         pool = self._pool.get((Path(path).resolve(), name))
         if pool:
             inst = pool.pop()

@@ -139,3 +139,13 @@ def test_timings_are_recorded_per_step_and_component(blocks):
     assert set(s["component_step_us"]) == {"src", "b", "c"}
     tau = s["cycle_time_us"]
     assert 0 < tau["median"] <= tau["p99"] <= tau["max"]
+
+
+def test_fmu_log_lines_still_arrive_after_fmpy_simulate_fmu(blocks):
+    # FMPy's logger proxy is process-wide; simulate_fmu points it at FMPy's own logger
+    import fmpy
+
+    fmpy.simulate_fmu(str(blocks["TestHold"]), stop_time=0.1, output_interval=0.1)
+    g = chain_graph(blocks)
+    g["components"]["b"]["parameters"] = {"failTime": 1.05}
+    assert "failing at t=1 as asked" in run_graph(g).summary["message"]
