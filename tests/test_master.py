@@ -142,10 +142,14 @@ def test_timings_are_recorded_per_step_and_component(blocks):
 
 
 def test_fmu_log_lines_still_arrive_after_fmpy_simulate_fmu(blocks):
-    # FMPy's logger proxy is process-wide; simulate_fmu points it at FMPy's own logger
+    # FMPy's logger proxy is process-wide; simulate_fmu points it at FMPy's own logger, and a
+    # pooled instance keeps the callbacks it was instantiated with
     import fmpy
 
-    fmpy.simulate_fmu(str(blocks["TestHold"]), stop_time=0.1, output_interval=0.1)
     g = chain_graph(blocks)
-    g["components"]["b"]["parameters"] = {"failTime": 1.05}
-    assert "failing at t=1 as asked" in run_graph(g).summary["message"]
+    with FmuCache(reuse_instances=True) as cache:
+        _run(g, cache)
+        fmpy.simulate_fmu(str(blocks["TestHold"]), stop_time=0.1, output_interval=0.1,
+                          logger=lambda *a: None)  # without reclaiming, a call into a freed thunk
+        g["components"]["b"]["parameters"] = {"failTime": 1.05}
+        assert "failing at t=1 as asked" in run_graph(g, cache=cache).summary["message"]
