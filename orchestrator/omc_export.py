@@ -1,17 +1,27 @@
-"""The OpenModelica script (.mos) that exports the FMU contract models of the Modelica library.
+"""The OpenModelica export of the FMU contract models of the Modelica library, in two steps that
+`scripts/export_omc.sh` runs around `omc`:
 
-`scripts/export_omc.sh` writes it with `python -m orchestrator.omc_export` and runs `omc` on it;
-the text is generated here so that a test can check the exact `buildModelFMU` calls without omc.
-The script stops omc with exit status 1 and omc's own error messages at the first failure.
+- `script`: the omc script (.mos). Its text is generated here so that a test can check the exact
+  `buildModelFMU` calls without omc; it stops omc with exit status 1 and omc's own messages at the
+  first failure.
+- `bundle`: adds the cipher backends and bundled libraries to an exported FMU's binaries/linux64
+  (libcipher opens the backends at run time, so no exporter sees them as dependencies, and
+  OpenModelica never bundles a system libgmp), checks that the model binary finds them there
+  (RUNPATH $ORIGIN) and validates the FMU with fmpy.validation.
 """
 
 from __future__ import annotations
 
 import argparse
+import subprocess
+import tempfile
+import zipfile
 from collections.abc import Sequence
 from pathlib import Path
 
-from orchestrator.atomic import write_text
+from fmpy.validation import validate_fmu
+
+from orchestrator.atomic import write_bytes, write_text
 from orchestrator.errors import UserError
 
 PACKAGE = "EncDyn.FMUs"
@@ -67,15 +77,70 @@ def mos_script(library: Path, out_dir: Path, models: Sequence[str]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def bundled_libraries(lib_dir: Path) -> list[Path]:
+    """libcipher, its backends, and the GMP and libsodium copies it runs with (never the native
+    FMU binaries that may share the directory)."""
+    patterns = ("libcipher*.so", "libgmp*.so*", "libsodium*.so*")
+    libs = sorted(p for pattern in patterns for p in lib_dir.glob(pattern))
+    if not any(p.name == "libcipher.so" for p in libs):
+        raise UserError(f"{lib_dir}: no libcipher.so; run scripts/build.sh")
+    return libs
+
+
+def _has_origin_runpath(binary: bytes) -> bool:
+    with tempfile.NamedTemporaryFile(suffix=".so") as f:
+        f.write(binary)
+        f.flush()
+        dynamic = subprocess.run(["readelf", "-d", f.name], capture_output=True, text=True, check=True).stdout
+    return any("$ORIGIN" in line for line in dynamic.splitlines() if "RUNPATH" in line or "RPATH" in line)
+
+
+def bundle_fmu(fmu: Path, libs: Sequence[Path]) -> None:
+    """Put `libs` into the FMU's binaries/linux64 (replacing same-named entries), check that its
+    model binary has RUNPATH $ORIGIN, and validate it; the FMU is rewritten atomically."""
+    binary = f"binaries/linux64/{fmu.stem}.so"
+    with zipfile.ZipFile(fmu) as z:
+        names = z.namelist()
+        if binary not in names:
+            raise UserError(f"{fmu}: no {binary} in the FMU")
+        if not _has_origin_runpath(z.read(binary)):
+            raise UserError(f"{fmu}: {binary} has no RUNPATH $ORIGIN, so it would not find libcipher.so "
+                            "in its binaries/linux64")
+        added = {f"binaries/linux64/{lib.name}": lib for lib in libs}
+        with tempfile.SpooledTemporaryFile() as buf:
+            with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as out:
+                for name in names:
+                    if name not in added:
+                        out.writestr(z.getinfo(name), z.read(name))
+                for name, lib in added.items():
+                    out.write(lib, name)
+            buf.seek(0)
+            data = buf.read()
+    write_bytes(fmu, data)
+    problems = validate_fmu(str(fmu))
+    if problems:
+        raise UserError(f"{fmu}: fmpy.validation: " + "; ".join(problems))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description="Write the omc script that exports EncDyn.FMUs.")
-    parser.add_argument("--library", type=Path, required=True, help="the EncDyn library directory")
-    parser.add_argument("--out", type=Path, required=True, help="directory for the FMUs")
-    parser.add_argument("--script", type=Path, required=True, help="the .mos file to write")
+    parser = argparse.ArgumentParser(description="OpenModelica export of EncDyn.FMUs.")
+    sub = parser.add_subparsers(dest="step", required=True)
+    script = sub.add_parser("script", help="write the omc script")
+    script.add_argument("--library", type=Path, required=True, help="the EncDyn library directory")
+    script.add_argument("--out", type=Path, required=True, help="directory for the FMUs")
+    script.add_argument("--script", type=Path, required=True, help="the .mos file to write")
+    bundle = sub.add_parser("bundle", help="add the cipher libraries to exported FMUs and validate them")
+    bundle.add_argument("--libs", type=Path, required=True, help="directory of the built cipher library")
+    bundle.add_argument("fmus", type=Path, nargs="+")
     args = parser.parse_args(argv)
-    if not (args.library / "package.mo").is_file():
-        raise UserError(f"--library {args.library}: no package.mo there; expected modelica/EncDyn")
-    write_text(args.script, mos_script(args.library, args.out, contract_models(args.library)))
+    if args.step == "script":
+        if not (args.library / "package.mo").is_file():
+            raise UserError(f"--library {args.library}: no package.mo there; expected modelica/EncDyn")
+        write_text(args.script, mos_script(args.library, args.out, contract_models(args.library)))
+    else:
+        libs = bundled_libraries(args.libs)
+        for fmu in args.fmus:
+            bundle_fmu(fmu, libs)
     return 0
 
 

@@ -4,7 +4,8 @@
 # modelica/EncDyn/Resources/Library/linux64 and cipher.h into
 # Resources/Include, exports every model of EncDyn.FMUs with omc into <out>
 # (default build/fmus), adds the cipher backends and bundled libraries to each
-# FMU's binaries/linux64 and checks each FMU with fmpy.validation.
+# FMU's binaries/linux64 and checks each FMU with fmpy.validation
+# (orchestrator/omc_export.py writes the omc script and does the bundling).
 #   scripts/export_omc.sh [--out DIR] [--resources-only]
 # --resources-only stops after the copy (for simulating in OMEdit).
 set -euo pipefail
@@ -25,9 +26,9 @@ library=modelica/EncDyn
 libdir=$library/Resources/Library/linux64
 
 bash scripts/build.sh
-shopt -s nullglob
 # libcipher, its backends, and the GMP and libsodium copies it runs with (never the
 # native FMU binaries that may share build/lib).
+shopt -s nullglob
 libs=(build/lib/libcipher*.so build/lib/libgmp*.so* build/lib/libsodium*.so*)
 shopt -u nullglob
 if [ ! -f build/lib/libcipher.so ]; then
@@ -36,7 +37,7 @@ if [ ! -f build/lib/libcipher.so ]; then
 fi
 rm -rf "$libdir"
 mkdir -p "$libdir" "$library/Resources/Include"
-cp -P "${libs[@]}" "$libdir/"
+cp "${libs[@]}" "$libdir/"
 cp cipher_c/include/cipher.h "$library/Resources/Include/cipher.h"
 echo "export_omc.sh: copied ${#libs[@]} libraries to $libdir and cipher.h to $library/Resources/Include"
 [ "$resources_only" = 1 ] && exit 0
@@ -46,46 +47,26 @@ if ! command -v omc >/dev/null 2>&1; then
     exit 1
 fi
 mkdir -p "$out"
-out=$(cd "$out" && pwd)
 work=$(mktemp -d "${TMPDIR:-/tmp}/encdyn-omc.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-"$python" -m orchestrator.omc_export --library "$library" --out "$work" --script "$work/export.mos"
-# omc prints its own messages; the script exits 1 at the first failed call.
+"$python" -m orchestrator.omc_export script --library "$library" --out "$work" --script "$work/export.mos"
+# The script exits 1 at the first failed call, after printing omc's own messages.
 if ! (cd "$work" && omc export.mos) >"$work/omc.log" 2>&1; then
     cat "$work/omc.log" >&2
-    echo "export_omc.sh: omc failed (messages above)" >&2
+    echo "export_omc.sh: omc failed (its messages above)" >&2
     exit 1
 fi
-
-for fmu in "$work"/*.fmu; do
-    name=$(basename "$fmu" .fmu)
-    unpacked="$work/$name.unpacked"
-    mkdir -p "$unpacked"
-    (cd "$unpacked" && unzip -q "$fmu")
-    bin="$unpacked/binaries/linux64"
-    if [ ! -f "$bin/$name.so" ]; then
-        echo "export_omc.sh: $name.fmu has no binaries/linux64/$name.so" >&2
-        exit 1
-    fi
-    # The backends are opened by libcipher at run time, so no exporter sees them as
-    # dependencies; GMP and libsodium come from build/lib, never from the system.
-    cp -P "${libs[@]}" "$bin/"
-    if ! readelf -d "$bin/$name.so" | grep -E 'R(UN)?PATH' | grep -q '\$ORIGIN'; then
-        echo "export_omc.sh: $name.so has no RUNPATH \$ORIGIN, so it would not find libcipher.so in its" \
-             "binaries/linux64 (readelf -d: $(readelf -d "$bin/$name.so" | grep -E 'R(UN)?PATH' || echo none))" >&2
-        exit 1
-    fi
-    rm -f "$fmu"
-    (cd "$unpacked" && zip -q -r "$fmu" .)
-    "$python" - "$fmu" <<'EOF'
-import sys
-
-from fmpy.validation import validate_fmu
-
-problems = validate_fmu(sys.argv[1])
-if problems:
-    sys.exit(f"{sys.argv[1]}: fmpy.validation: " + "; ".join(problems))
-EOF
-    cp "$fmu" "$out/$name.fmu"
-    echo "export_omc.sh: $out/$name.fmu"
+shopt -s nullglob
+fmus=("$work"/*.fmu)
+shopt -u nullglob
+expected=$(grep -c . "$library/FMUs/package.order")
+if [ "${#fmus[@]}" -ne "$expected" ]; then
+    cat "$work/omc.log" >&2
+    echo "export_omc.sh: omc made ${#fmus[@]} FMUs, expected $expected (omc's output above)" >&2
+    exit 1
+fi
+"$python" -m orchestrator.omc_export bundle --libs build/lib "${fmus[@]}"
+for fmu in "${fmus[@]}"; do
+    cp "$fmu" "$out/"
+    echo "export_omc.sh: $out/$(basename "$fmu")"
 done

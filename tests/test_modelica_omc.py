@@ -13,6 +13,7 @@ from __future__ import annotations
 import shutil
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -71,7 +72,7 @@ def test_paths_are_modelica_string_literals() -> None:
 
 def test_command_line_writes_the_same_script(tmp_path: Path) -> None:
     target = tmp_path / "export.mos"
-    subprocess.run([sys.executable, "-m", "orchestrator.omc_export", "--library", str(LIB),
+    subprocess.run([sys.executable, "-m", "orchestrator.omc_export", "script", "--library", str(LIB),
                     "--out", str(tmp_path), "--script", str(target)], check=True, cwd=REPO_ROOT)
     assert target.read_text() == omc_export.mos_script(LIB, tmp_path, CONTRACT)
 
@@ -90,6 +91,49 @@ def test_resources_only_copies_the_built_library_and_header(built_lib_dir: Path)
     assert copied == built and {"libcipher.so", "libcipher_dyer.so"} <= copied
     header = (LIB / "Resources" / "Include" / "cipher.h").read_bytes()
     assert header == (REPO_ROOT / "cipher_c" / "include" / "cipher.h").read_bytes()
+
+
+def rezip_without(src: Path, dst: Path, drop: str) -> None:
+    with zipfile.ZipFile(src) as z, zipfile.ZipFile(dst, "w") as out:
+        for name in z.namelist():
+            if drop not in name:
+                out.writestr(z.getinfo(name), z.read(name))
+
+
+def test_bundle_adds_the_cipher_libraries_and_the_fmu_runs(built_fmu_dir: Path, built_lib_dir: Path,
+                                                           tmp_path: Path) -> None:
+    # An FMU as omc leaves it: the model binary linking libcipher.so, no backends beside it.
+    fmu = tmp_path / "DuffingEncrypted.fmu"
+    rezip_without(built_fmu_dir / "DuffingEncrypted.fmu", fmu, "/lib")
+    libs = omc_export.bundled_libraries(built_lib_dir)
+    omc_export.bundle_fmu(fmu, libs)
+    with zipfile.ZipFile(fmu) as z:
+        for lib in libs:
+            assert z.read(f"binaries/linux64/{lib.name}") == lib.read_bytes()
+    result = simulate_fmu(str(fmu), stop_time=0.05, output_interval=0.01, start_values={"seed": 1},
+                          output=["x", "overflowEvents"])
+    assert result["x"][0] == 1.0 and result["overflowEvents"][-1] == 0
+
+
+def test_bundled_libraries_are_the_cipher_gmp_and_sodium_ones(tmp_path: Path) -> None:
+    for name in ("libcipher.so", "libcipher_dyer.so", "libgmp.so.10", "libsodium.so.23", "DuffingPlain.so"):
+        (tmp_path / name).write_bytes(b"")
+    assert [p.name for p in omc_export.bundled_libraries(tmp_path)] == [
+        "libcipher.so", "libcipher_dyer.so", "libgmp.so.10", "libsodium.so.23"]
+    (tmp_path / "libcipher.so").unlink()
+    with pytest.raises(UserError, match=r"no libcipher\.so"):
+        omc_export.bundled_libraries(tmp_path)
+
+
+def test_bundle_refuses_a_binary_that_would_not_find_its_libraries(tmp_path: Path) -> None:
+    (tmp_path / "m.c").write_text("int m(void) { return 0; }\n")
+    so = tmp_path / "M.so"
+    subprocess.run(["gcc", "-shared", "-fPIC", "-o", str(so), str(tmp_path / "m.c")], check=True)
+    fmu = tmp_path / "M.fmu"
+    with zipfile.ZipFile(fmu, "w") as z:
+        z.write(so, "binaries/linux64/M.so")
+    with pytest.raises(UserError, match=r"M.so has no RUNPATH \$ORIGIN"):
+        omc_export.bundle_fmu(fmu, [])
 
 
 # ---- cross-check with OpenModelica -------------------------------------------------------------

@@ -11,10 +11,10 @@ bundled GMP and libsodium libraries into <code>EncDyn/Resources/Library/linux64<
 model of <a href=\"modelica://EncDyn.FMUs\">EncDyn.FMUs</a>,
 <code>buildModelFMU(EncDyn.FMUs.&lt;Name&gt;, version=\"2.0\", fmuType=\"cs\", fileNamePrefix=\"&lt;Name&gt;\")</code>
 with <code>--fmiFlags=s:cvode</code>;</li>
-<li>runs omc, stops with omc's own messages on any error, copies the cipher backends and bundled libraries
-into each FMU's <code>binaries/linux64</code> (omc bundles the libraries it links, not the backends the cipher
-library opens at run time, and never a system libgmp), and checks every FMU with
-<code>fmpy.validation</code>.</li>
+<li>runs omc, stops with omc's own messages on any error, adds the cipher library, its backends and the
+bundled libraries to each FMU's <code>binaries/linux64</code> (the backends are opened at run time, so no
+exporter sees them as dependencies, and OpenModelica never bundles a system libgmp), and checks every FMU
+with <code>fmpy.validation</code>.</li>
 </ol>
 <p><b>Solver.</b> OpenModelica's co-simulation FMUs integrate with forward Euler over the whole communication
 step unless told otherwise; <code>--fmiFlags=s:cvode</code> selects CVODE, which the continuous plants need.
