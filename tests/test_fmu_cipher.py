@@ -66,8 +66,12 @@ def test_bad_cipher_parameters_are_errors_naming_them(built_fmu_dir, fmu, params
     inst = Instance(built_fmu_dir / fmu)
     assert call_fails(inst.init, **params)
     log = inst.messages()
-    inst.close()
     assert "fmi2ExitInitializationMode: cipher parameters" in log and named in log, log
+    inst.slave.reset()  # a reused instance recovers: the next point of a sweep runs
+    inst.init(cipher="plain")
+    inst.step(0.02)
+    assert inst.get("overflowEvents") == [0]
+    inst.close()
 
 
 def test_reset_keeps_the_key_only_for_unchanged_seeded_parameters(built_fmu_dir, dyer_copy):
