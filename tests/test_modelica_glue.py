@@ -4,7 +4,8 @@
    Modelica specification's type mapping (section 12.9), argument by argument.
 2. Each wrapper calls the cipher.h function of the same role with the arguments in cipher.h's order,
    and checks its return code.
-3. The glue header compiles with -Wall -Wextra -Werror against a minimal ModelicaUtilities.h and,
+3. The glue header compiles with -Wall -Wextra -Werror against a minimal ModelicaUtilities.h (with
+   the printf format checking that OpenModelica's declares) and,
    linked with the built libcipher, encrypts, computes and decrypts to the fixed-point reference,
    and reports every failure through ModelicaFormatError naming the parameter.
 """
@@ -173,6 +174,20 @@ def test_glue_wrapper_calls_cipher_h_in_order_and_checks_it(wrapper: str) -> Non
         assert "ModelicaFormatError" in body or "encdyn_mo_fail(" in body
 
 
+ANNOTATION = ('annotation (Include="#include \\"encdyn_modelica.h\\"", Library={"cipher"},\n'
+              '      IncludeDirectory="modelica://EncDyn/Resources/Include",\n'
+              '      LibraryDirectory="modelica://EncDyn/Resources/Library");')
+
+
+def test_every_external_function_has_the_include_and_library_annotation() -> None:
+    # With an Include annotation OpenModelica emits no prototype of its own for the external
+    # function, which is what lets the glue define its wrappers static inline.
+    for path in sorted(LIB.rglob("*.mo")):
+        text = path.read_text(encoding="utf-8")
+        externals = len(re.findall(r'\bexternal\s+"C"', text))
+        assert text.count(ANNOTATION) == externals, path
+
+
 def test_glue_cipher_h_functions_exist() -> None:
     assert set(ROLE.values()) <= set(CIPHER_FUNCTIONS)
 
@@ -182,7 +197,7 @@ def test_glue_cipher_h_functions_exist() -> None:
 STUB_HEADER = """
 #ifndef MODELICA_UTILITIES_H
 #define MODELICA_UTILITIES_H
-void ModelicaFormatError(const char *string, ...) __attribute__((noreturn));
+void ModelicaFormatError(const char *string, ...) __attribute__((noreturn, format(printf, 1, 2)));
 #endif
 """
 
