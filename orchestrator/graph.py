@@ -24,6 +24,7 @@ from fmpy.model_description import ModelDescription, ModelVariable
 from orchestrator.errors import UserError
 
 ALGORITHMS = ("jacobi", "gauss-seidel")
+EXCHANGED_TYPES = ("Real", "Integer", "Boolean", "Enumeration")  # what connections and records carry
 
 
 @dataclass(frozen=True)
@@ -353,7 +354,14 @@ class _Loader:
         return ref, v
 
     def _varrefs(self, comps: dict[str, Component], texts: list[str], where: str) -> list[VarRef]:
-        return [self._varref(comps, t, f"{where}[{i}]")[0] for i, t in enumerate(texts)]
+        out = []
+        for i, t in enumerate(texts):
+            ref, v = self._varref(comps, t, f"{where}[{i}]")
+            if v.type not in EXCHANGED_TYPES:
+                raise self.fail(f"{where}[{i}]", f"'{ref}' is a {v.type} (expected a Real, Integer, "
+                                "Boolean or Enumeration variable)")
+            out.append(ref)
+        return out
 
     def _connections(self, comps: dict[str, Component]) -> list[Connection]:
         conns, fed = [], {}
@@ -365,6 +373,9 @@ class _Loader:
                 raise self.fail(where + ".from", f"'{src}' is {article(sv.causality)} (expected an output)")
             if dv.causality != "input":
                 raise self.fail(where + ".to", f"'{dst}' is {article(dv.causality)} (expected an input)")
+            if sv.type not in EXCHANGED_TYPES:
+                raise self.fail(where + ".from", f"'{src}' is a {sv.type} (expected a Real, Integer, "
+                                "Boolean or Enumeration variable)")
             if sv.type != dv.type:
                 raise self.fail(where, f"'{src}' is {sv.type} but '{dst}' is {dv.type} "
                                 "(expected the same type on both ends)")

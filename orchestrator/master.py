@@ -112,7 +112,7 @@ class _Slot:
                 kind, arr = "String", (c_char_p * 1)(str(value).encode("utf-8"))
                 fn = self.inst.fmu._functions["fmi2SetString"]
             else:
-                kind = "Real" if v.type == "Real" else ("Boolean" if v.type == "Boolean" else "Integer")
+                kind = kind_of(v.type)
                 arr = (_CTYPE[kind] * 1)(value)
                 fn = self.set[kind]
             status = fn(self.handle, vr, 1, arr)
@@ -125,7 +125,7 @@ class _Slot:
         out = {}
         for name in names:
             v = variables[name]
-            kind = v.type if v.type in TYPES else "Integer"
+            kind = kind_of(v.type)
             arr = (_CTYPE[kind] * 1)()
             status = self.get[kind](self.handle, (c_uint * 1)(v.valueReference), 1, arr)
             self.check(status, f"fmi2Get{kind}", t)
@@ -133,11 +133,16 @@ class _Slot:
         return out
 
 
+def kind_of(fmi_type: str) -> str:
+    """The FMI 2.0 get/set family of a variable type (an Enumeration travels as an Integer)."""
+    return "Integer" if fmi_type == "Enumeration" else fmi_type
+
+
 def _groups(comp: Component, names: list[str]) -> dict[str, _Group]:
     variables = variables_of(comp.md)
     by_kind: dict[str, list[str]] = {}
     for n in names:
-        by_kind.setdefault(variables[n].type, []).append(n)
+        by_kind.setdefault(kind_of(variables[n].type), []).append(n)
     return {k: _Group(k, [variables[n].valueReference for n in ns]) for k, ns in by_kind.items()}
 
 
@@ -146,7 +151,7 @@ def _index(comp: Component, groups: dict[str, _Group], names: list[str]) -> dict
     pos: dict[str, tuple[_Group, int]] = {}
     counters: dict[str, int] = {}
     for n in names:
-        k = variables[n].type
+        k = kind_of(variables[n].type)
         pos[n] = (groups[k], counters.get(k, 0))
         counters[k] = counters.get(k, 0) + 1
     return pos

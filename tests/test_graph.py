@@ -87,6 +87,8 @@ CASES = {
         "g1.u -> g1.y -> g2.u -> g2.y -> g1.u"]),
     "order not a permutation": (_set(["experiment", "order"], ["src", "b"]),
                                 ["$.experiment.order: expected each component exactly once"]),
+    "string recorded": (_set(["record", 0], "b.label"),
+                        ["$.record[0]: 'b.label' is a String (expected a Real, Integer, Boolean"]),
     "bad variable reference": (_set(["record", 0], "noDot"), ["$.record[0]: expected 'component.variable'"]),
     "reference on an unrecorded variable": (
         _set(["reference"], {"model": "duffing-euler", "map": {"c.u": "x"}}),
