@@ -2,7 +2,9 @@
 and outputs (name, causality, variability, type, start value, unit) as the native FMU of the same
 name in build/fmus (docs/fmu_contract.md: one contract for both exporters).
 
-The plain models, simulated by rumoca, also follow the native FMUs' trajectories within stated
+The encrypted update functions combine ciphertexts at matching scales and compute outputs of the
+scale, degree, number of terms and of ciphertext products that the native FMUs declare (their
+EncryptedOutputs vendor annotation). The plain models, simulated by rumoca, also follow the native FMUs' trajectories within stated
 tolerances (the same equations; the encrypted ones need OpenModelica, see test_modelica_omc.py).
 
 The Modelica declarations are read from the .mo text (following `extends` with their modifiers),
@@ -13,6 +15,7 @@ reader is checked against rumoca's own parameter values on the models it can com
 from __future__ import annotations
 
 import re
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -20,6 +23,7 @@ import numpy as np
 import pytest
 import rumoca
 from fmpy import read_model_description, simulate_fmu
+from lxml import etree
 
 from orchestrator.paths import REPO_ROOT
 
@@ -204,3 +208,72 @@ def test_plain_model_follows_the_native_fmu(model: str, values: dict[str, float]
     for var, tol in tolerances.items():
         np.testing.assert_allclose(np.asarray(ours[f"m.{var}"])[last], native[var], rtol=0, atol=tol,
                                    err_msg=f"{model}.{var}")
+
+
+# ---- the encrypted formulation: scales and structure against the native FMUs -----------------
+
+@dataclass(frozen=True)
+class Enc:
+    """What a ciphertext expression computes: scale k, degree, monomials, ciphertext products."""
+
+    scale: int
+    degree: int
+    terms: int
+    products: int
+
+
+def call_parts(expr: str) -> tuple[str, list[str]]:
+    m = re.fullmatch(r"\s*([\w.]+)\s*\((.*)\)\s*", expr, re.S)
+    assert m, f"not a call: {expr}"
+    return m.group(1).split(".")[-1], split_top(m.group(2), ",")
+
+
+def evaluate(expr: str, env: dict[str, Enc]) -> Enc:
+    """Follow encrypt/add/sub/mul through an expression, checking that add and sub see equal scales."""
+    if re.fullmatch(r"\s*\w+\s*", expr):
+        return env[expr.strip()]
+    name, args = call_parts(expr)
+    if name == "encrypt":
+        return Enc(int(args[2]), 1, 1, 0)
+    a, b = evaluate(args[1], env), evaluate(args[2], env)
+    if name == "mul":
+        return Enc(a.scale + b.scale, a.degree + b.degree, a.terms * b.terms, a.products + b.products + 1)
+    assert name in ("add", "sub"), name
+    assert a.scale == b.scale, f"{name} of scales {a.scale} and {b.scale} in {expr}"
+    return Enc(a.scale, max(a.degree, b.degree), a.terms + b.terms, a.products + b.products)
+
+
+def decrypted(function: str) -> dict[str, Enc]:
+    """Output name -> what was decrypted into it, for an encrypted update function."""
+    text = class_file(function).read_text(encoding="utf-8")
+    env: dict[str, Enc] = {}
+    for name, expr in re.findall(r"^\s*Integer (\w+)\[nLimbs\] = (.*?);", text, re.M | re.S):
+        env[name] = evaluate(expr, env)
+    body = text[text.index("\nalgorithm\n"):text.index("  annotation (")]
+    out = {}
+    for stmt in split_top(body.replace("algorithm", "", 1), ";"):
+        lhs, _, rhs = stmt.partition(":=")
+        if rhs.strip().startswith("decrypt("):
+            out[re.findall(r"\w+", lhs)[0]] = evaluate(call_parts(rhs)[1][1], env)
+        else:
+            env[lhs.strip()] = evaluate(rhs, env)
+    return out
+
+
+def native_encrypted_outputs(fmu: Path) -> dict[str, Enc]:
+    with zipfile.ZipFile(fmu) as z:
+        root = etree.fromstring(z.read("modelDescription.xml"))
+    return {o.get("name"): Enc(int(o.get("scale")), int(o.get("degree")), int(o.get("terms")),
+                               int(o.get("products"))) for o in root.iter("Output")}
+
+
+@pytest.mark.parametrize(("model", "function", "outputs"), [
+    ("DuffingEncrypted", "EncDyn.Plants.duffingUpdateEncrypted", {"v": "vNext", "x": "xNext"}),
+    ("TeleopControllerEncrypted", "EncDyn.Controllers.teleopForceEncrypted",
+     {"tau_m": "tau", "tau_s": "tau"}),
+])
+def test_encrypted_formulation_matches_the_native_fmu(model: str, function: str, outputs: dict[str, str],
+                                                      built_fmu_dir: Path) -> None:
+    native = native_encrypted_outputs(built_fmu_dir / f"{model}.fmu")
+    ours = decrypted(function)
+    assert {out: ours[var] for out, var in outputs.items()} == native
