@@ -61,7 +61,6 @@ DIAGNOSTICS: list[dict[str, Any]] = [
         "description": "bits of the largest centred noisy integer c mod p seen at decryption",
     },
 ]
-CIPHER_DEPENDENCIES = ["cipher", "lambda", "rho", "rhoPrime", "resolution", "seed", "diagnose"]
 
 UNITS: dict[str, dict[str, int]] = {
     "s": {"s": 1},
@@ -96,14 +95,10 @@ def load(path: Path) -> dict[str, Any]:
         params = [dict(v, start=defaults.get(v["name"], v.get("start"))) for v in CIPHER_PARAMETERS]
         first_output = next(i for i, v in enumerate(variables) if v["causality"] == "output")
         variables[first_output:first_output] = [dict(v, causality="parameter") for v in params]
+        # Conservatively, the initial diagnostics depend on every parameter and input.
+        knowns = [v["name"] for v in variables if v["causality"] != "output"]
         variables += [
-            dict(
-                v,
-                type="Integer",
-                causality="output",
-                variability="discrete",
-                initialDependencies=CIPHER_DEPENDENCIES,
-            )
+            dict(v, type="Integer", causality="output", variability="discrete", initialDependencies=knowns)
             for v in DIAGNOSTICS
         ]
     names = [v["name"] for v in variables]
