@@ -115,14 +115,14 @@ class FmuCache:
             got = self._unpacked[path] = Unpacked(path, md, target)
         return got
 
-    def acquire(self, path: Path, name: str) -> tuple[Instance, bool]:
-        """An instantiated FMU: a pooled one after fmi2Reset (second value True) or a new one."""
+    def acquire(self, path: Path, name: str) -> Instance:
+        """An instantiated FMU: a pooled one (reset after its last run) or a new one."""
         _claim_logger()
         pool = self._pool.get((Path(path).resolve(), name))
         if pool:
             inst = pool.pop()
             inst.log.clear()
-            return inst, True
+            return inst
         u = self.unpacked(path)
         key = next(_keys)
         log: deque[str] = deque(maxlen=_LOG_LINES)
@@ -140,7 +140,7 @@ class FmuCache:
             _sinks.pop(key, None)
             fmu.freeLibrary()
             raise
-        return inst, False
+        return inst
 
     def release(self, inst: Instance, healthy: bool) -> None:
         """Give an instance back: pooled after fmi2Reset when reuse is on and the run went well,

@@ -200,7 +200,7 @@ def simulate(
     try:
         for name, comp in graph.components.items():
             try:
-                inst, _reused = cache.acquire(comp.fmu, name)
+                inst = cache.acquire(comp.fmu, name)
             except Exception as exc:
                 raise FmuError(name, comp.md.modelName, "fmi2Instantiate", t, "failure", [str(exc)]) from exc
             slots[name] = _Slot(comp, inst)

@@ -3,7 +3,6 @@ defaults; past the bound it fails with overflow events; `encdyn run` writes what
 
 from __future__ import annotations
 
-import csv
 import json
 from pathlib import Path
 
@@ -12,12 +11,18 @@ import pytest
 
 from orchestrator import cli
 from orchestrator.fmucache import FmuCache
+from orchestrator.references import duffing
+from orchestrator.results import read_table
 from orchestrator.runner import run_graph
 
 SUMMARY_KEYS = {"graph", "algorithm", "parameters", "error_l2_percent", "max_abs_error", "overflow_events",
                 "max_plaintext_bits", "max_noise_bits", "cycle_time_us", "component_step_us", "criteria",
                 "pass", "failure"}
 EXAMPLES = ("duffing_plain", "duffing_encrypted", "teleop_plain", "teleop_encrypted")
+
+
+def s_params(summary: dict) -> dict[str, float]:
+    return {k.split(".", 1)[1]: v for k, v in summary["parameters"].items() if k.startswith("osc.")}
 
 
 def _copy_examples(repo_root: Path, fmu_dir: Path, dest: Path, stop: dict[str, float]) -> dict[str, Path]:
@@ -64,9 +69,11 @@ def test_encrypted_duffing_passes_at_its_defaults_and_fails_past_the_bound(examp
     assert s["max_noise_bits"] > 0 and s["max_plaintext_bits"] > 0
     assert s["parameters"]["osc.lambda"] == 256 and s["parameters"]["osc.seed"] == 1
     assert {p.name for p in out.glob("*.png")} == {"time_series.png", "phase_osc.png"}
-    with open(out / "results.csv", newline="") as f:
-        header = next(csv.reader(f))
-    assert header[:4] == ["time", "osc.x", "osc.x:ref", "osc.v"]
+    table = read_table(out / "results.csv")
+    assert list(table)[:5] == ["time", "osc.x", "osc.x:ref", "osc.v", "osc.v:ref"]
+    assert np.max(np.abs(table["osc.x"] - table["osc.x:ref"])) == s["max_abs_error"]["osc.x"]
+    euler = duffing.euler(s_params(s), table["time"])  # the reference column is eqs (3)-(5)
+    assert np.array_equal(table["osc.x:ref"], euler["x"])
 
     bad = tmp_path / "bad"
     argv = ["run", str(examples["duffing_encrypted"]), "--out", str(bad), "--set", "osc.lambda=128",
