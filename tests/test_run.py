@@ -114,3 +114,18 @@ def test_reused_instances_reproduce_a_fresh_run(examples, name, override):
         assert all(len(pool) == 1 for pool in cache._pool.values())
     for col in fresh:
         assert np.array_equal(fresh[col], again[col]), col
+
+
+def test_inspect_shows_an_fmu_and_a_resolved_graph(built_fmu_dir, examples, capsys):
+    assert cli.main(["inspect", str(built_fmu_dir / "DuffingEncrypted.fmu")]) == 0
+    out = capsys.readouterr().out
+    assert "DuffingEncrypted (FMI 2.0 Co-Simulation)" in out
+    assert "  lambda: Integer = 256" in out and "  rhoPrime: Integer = 36" in out
+    assert "  overflowNoise: Integer" in out
+    assert cli.main(["inspect", str(examples["teleop_plain"]), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["experiment"]["order"] == ["local", "remote", "controller"]
+    assert info["experiment"]["steps"] == 250
+    kp = info["components"]["controller"]["parameters"]["kp"]
+    assert kp["set"] is False and kp["value"] > 0  # the FMU's default, resolved
+    assert cli.main(["inspect", str(examples["teleop_plain"]).replace(".json", ".txt")]) == 2
