@@ -160,8 +160,9 @@ CIPHER_API int cipher_encrypt_integer(cipher_ctx *ctx, const char *m, int scale,
 /* Decrypt and decode with the ciphertext's own scale: *x = m * Delta^k.
  * verdict may be NULL. */
 CIPHER_API int cipher_decrypt(cipher_ctx *ctx, const int32_t *ct, int n, double *x, int *verdict);
-/* Decrypt to the exact integer m in decimal; buflen >= cipher_key_bits(ctx,
- * "modulus") / 3 + 3 always suffices. scale and verdict may be NULL. */
+/* Decrypt to the exact integer m in decimal; a buffer of
+ * cipher_decimal_bytes(ctx) bytes always suffices. scale and verdict may be
+ * NULL. */
 CIPHER_API int cipher_decrypt_integer(cipher_ctx *ctx, const int32_t *ct, int n, char *buf,
                                       size_t buflen, int *scale, int *verdict);
 
