@@ -4,8 +4,10 @@ name in build/fmus (docs/fmu_contract.md: one contract for both exporters).
 
 The encrypted update functions combine ciphertexts at matching scales and compute outputs of the
 scale, degree, number of terms and of ciphertext products that the native FMUs declare (their
-EncryptedOutputs vendor annotation). The plain models, simulated by rumoca, also follow the native FMUs' trajectories within stated
-tolerances (the same equations; the encrypted ones need OpenModelica, see test_modelica_omc.py).
+EncryptedOutputs vendor annotation). The plain models, simulated by rumoca, also follow the native
+FMUs' trajectories within stated tolerances (the same equations; the encrypted ones need
+OpenModelica, see test_modelica_omc.py). The experiment annotations are the native default
+experiments.
 
 The Modelica declarations are read from the .mo text (following `extends` with their modifiers),
 because rumoca cannot give a DAE for the models holding a cipher context (docs/modelica.md); the
@@ -164,6 +166,16 @@ def test_fmu_model_declares_the_native_variables(model: str, built_fmu_dir: Path
     assert sorted(ours) == sorted(native), f"{model}: variable names differ"
     diffs = {n: (ours[n], native[n]) for n in native if ours[n] != native[n]}
     assert diffs == {}, f"{model}: (EncDyn.FMUs, native) differ"
+
+
+@pytest.mark.parametrize("model", CONTRACT)
+def test_experiment_annotation_is_the_native_default_experiment(model: str, built_fmu_dir: Path) -> None:
+    text = class_file(f"EncDyn.FMUs.{model}").read_text(encoding="utf-8")
+    ours = modifiers(re.search(r"experiment\((.*?)\)", text).group(1))
+    native = read_model_description(str(built_fmu_dir / f"{model}.fmu")).defaultExperiment
+    assert {k: float(v) for k, v in ours.items()} == {"StartTime": float(native.startTime),
+                                                      "StopTime": float(native.stopTime),
+                                                      "Interval": float(native.stepSize)}
 
 
 @pytest.mark.parametrize("model", ["DuffingPlain", "TeleopLocalPlant", "TeleopRemotePlant",
