@@ -136,6 +136,15 @@ def test_bad_overrides_are_user_errors(blocks, tmp_path, capsys, setting, expect
     assert not (tmp_path / "out").exists()
 
 
+def test_output_directory_must_be_a_directory(blocks, tmp_path, capsys):
+    path = write_graph(tmp_path / "graph.json", chain_graph(blocks))
+    (tmp_path / "file").write_text("")
+    assert cli.main(["run", str(path), "--out", str(tmp_path / "file")]) == 2
+    assert "exists and is not a directory" in capsys.readouterr().err
+    assert cli.main(["run", str(tmp_path / "missing.json")]) == 2
+    assert "cannot read graph" in capsys.readouterr().err
+
+
 def test_fmu_paths_are_relative_to_the_graph_file(blocks, tmp_path):
     g = chain_graph(blocks)
     for comp in g["components"].values():

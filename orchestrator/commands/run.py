@@ -57,6 +57,8 @@ def main(args: argparse.Namespace) -> int:
     overrides = parse_sets(args.sets)
     graph = load_graph(args.graph, overrides, args.algorithm)  # every check before anything runs
     out_dir = args.out or Path("results") / args.graph.stem
+    if out_dir.exists() and not out_dir.is_dir():
+        raise UserError(f"--out {out_dir}: exists and is not a directory (expected a directory)")
     with tqdm(total=graph.n_steps(), file=sys.stderr, unit="step", delay=_LONG_RUN_S, leave=False,
               disable=not sys.stderr.isatty()) as bar:
         def progress(done: int) -> None:
