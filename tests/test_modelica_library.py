@@ -252,3 +252,11 @@ def test_controller_evaluates_eqs_8_9_at_initialization_and_holds(session: rumoc
     for t in (0.0, 0.004, 0.02):
         assert at(r, "c.tau_m", t) == pytest.approx(tau_m, abs=1e-12)
         assert at(r, "c.tau_s", t) == pytest.approx(tau_s, abs=1e-12)
+
+
+def test_the_documented_example_model_resolves(session: rumoca.Session) -> None:
+    doc = (REPO_ROOT / "docs" / "modelica.md").read_text(encoding="utf-8")
+    source = re.search(r"```modelica\n(.*?)```", doc, re.S).group(1)
+    name = re.match(r"model (\w+)", source).group(1)
+    with pytest.raises(rumoca.CompileError, match=EXTERNAL_OBJECT_LIMIT):
+        session.loads(source, model=name)
