@@ -115,10 +115,7 @@ class _Slot:
                 kind = kind_of(v.type)
                 arr = (_CTYPE[kind] * 1)(value)
                 fn = self.set[kind]
-            status = fn(self.handle, vr, 1, arr)
-            if status > _OK_UP_TO:
-                raise FmuError(self.name, self.comp.md.modelName, f"fmi2Set{kind}({name}={value!r})", t,
-                               status, list(self.inst.log))
+            self.check(fn(self.handle, vr, 1, arr), f"fmi2Set{kind}({name}={value!r})", t)
 
     def read_now(self, names: list[str], t: float) -> dict[str, Any]:
         variables = variables_of(self.comp.md)
