@@ -1,6 +1,7 @@
 /* dyer.c - Dyer's somewhat homomorphic scheme exactly as the seed's appendix:
  *   nu = rho' - rho, eta = floor(lambda^2 / rho') - lambda;
- *   p a lambda-bit prime, kappa a nu-bit prime, q an eta-bit prime != p;
+ *   p a lambda-bit prime, kappa a nu-bit prime, q an eta-bit prime != p
+ *   (and != kappa, except at eta = 2 where 3 is the only odd 2-bit prime);
  *   N = p q; Enc(m) = m + s kappa + r p mod N, s in [0, kappa), r in [0, q);
  *   Dec(c) = centred(centred(c mod p) mod kappa); add, sub, mul mod N. */
 #include <stdio.h>
@@ -84,7 +85,8 @@ static int dyer_create(void **state, const cipher_params *params, const cipher_s
     do {
         if (rc == CIPHER_OK)
             rc = svc->random_prime(key_rng, d->q, eta);
-    } while (rc == CIPHER_OK && (mpz_cmp(d->q, d->p) == 0 || mpz_cmp(d->q, d->kappa) == 0));
+    } while (rc == CIPHER_OK &&
+             (mpz_cmp(d->q, d->p) == 0 || (eta > 2 && mpz_cmp(d->q, d->kappa) == 0)));
     if (rc != CIPHER_OK) {
         snprintf(err, errlen, "key generation failed");
         dyer_destroy(d);

@@ -60,7 +60,8 @@ typedef struct cipher_services {
     int (*random_bytes)(cipher_rng *rng, void *buf, size_t len);
     /* out uniform in [0, bound); bound > 0 and at most CIPHER_RANDOM_MAX_BITS bits. */
     int (*random_below)(cipher_rng *rng, mpz_ptr out, mpz_srcptr bound);
-    /* a probable prime of exactly `bits` bits (2 <= bits <= CIPHER_RANDOM_MAX_BITS). */
+    /* an odd probable prime of exactly `bits` bits (2 <= bits <=
+     * CIPHER_RANDOM_MAX_BITS); 2 is never returned, so at 2 bits it is 3. */
     int (*random_prime)(cipher_rng *rng, mpz_ptr out, int bits);
 } cipher_services;
 

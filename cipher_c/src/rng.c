@@ -104,6 +104,10 @@ int rng_prime(cipher_rng *rng, mpz_ptr out, int bits)
         if (rc != CIPHER_OK)
             return rc;
         mpz_setbit(out, (mp_bitcnt_t)bits - 1);
+        /* odd candidate, so the result is odd: a 2-bit prime is 3, never 2
+         * (an even kappa makes the centred decoding asymmetric). From 3 bits
+         * on the primes drawn are unchanged: an even candidate is no prime. */
+        mpz_setbit(out, 0);
         /* the first prime >= the candidate; retry if it spills into bits+1 */
         mpz_sub_ui(out, out, 1);
         mpz_nextprime(out, out);

@@ -129,6 +129,36 @@ static void test_golden(void)
     cipher_free(ctx);
 }
 
+/* The smallest moduli (nu = eta = 2 at lambda=16, rho=12, rho'=14): every
+ * generated prime is odd, so kappa = q = 3, never 2, and the centred
+ * decoding is symmetric: +-1 decrypt exactly, 2 = |m| >= kappa/2 overflows
+ * to 2 - 3 = -1. An even kappa = 2 would report m = 1 exact. */
+static void test_smallest_key(void)
+{
+    for (uint64_t seed = 1; seed <= 12; seed++) {
+        cipher_ctx *ctx = test_ctx("dyer", test_params(16, 12, 14, 1.0, 1, seed,
+                                                       CIPHER_EXPOSE_KEY | CIPHER_DIAGNOSE));
+        char buf[64];
+        CHECK_OK(ctx, cipher_secret_export(ctx, "kappa", buf, sizeof buf));
+        CHECK(strcmp(buf, "3") == 0);
+        CHECK_OK(ctx, cipher_secret_export(ctx, "q", buf, sizeof buf));
+        CHECK(strcmp(buf, "3") == 0);
+        static const char *const ms[] = {"1", "-1", "0", "2"};
+        static const char *const want[] = {"1", "-1", "0", "-1"};
+        static const int verdicts[] = {CIPHER_VERDICT_EXACT, CIPHER_VERDICT_EXACT,
+                                       CIPHER_VERDICT_EXACT, CIPHER_VERDICT_PLAINTEXT_OVERFLOW};
+        int32_t ct[64];
+        for (int i = 0; i < 4; i++) {
+            int v = -1;
+            CHECK_OK(ctx, cipher_encrypt_integer(ctx, ms[i], 0, ct, 64));
+            CHECK_OK(ctx, cipher_decrypt_integer(ctx, ct, 64, buf, sizeof buf, NULL, &v));
+            CHECK(strcmp(buf, want[i]) == 0);
+            CHECK(v == verdicts[i]);
+        }
+        cipher_free(ctx);
+    }
+}
+
 static void expect_param_error(const char *backend, cipher_params p, const char *word)
 {
     cipher_ctx *ctx = (cipher_ctx *)1;
@@ -184,6 +214,7 @@ int main(void)
     test_dyer_key(32, 2, 8, 14);
     test_seeds();
     test_golden();
+    test_smallest_key();
     test_bad_params();
     test_plain_sizes();
     return check_report("test_keys");
