@@ -18,6 +18,4 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 enable_testing()
 add_subdirectory(cipher_c)
-if(EXISTS ${CMAKE_SOURCE_DIR}/native_fmus/CMakeLists.txt)
-  add_subdirectory(native_fmus)
-endif()
+add_subdirectory(native_fmus)
