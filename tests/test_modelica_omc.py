@@ -10,6 +10,7 @@ declare the native FMUs' variables and follow their trajectories within the tole
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 import sys
@@ -134,6 +135,46 @@ def test_bundle_refuses_a_binary_that_would_not_find_its_libraries(tmp_path: Pat
         z.write(so, "binaries/linux64/M.so")
     with pytest.raises(UserError, match=r"M.so has no RUNPATH \$ORIGIN"):
         omc_export.bundle_fmu(fmu, [])
+
+
+def run_export_with_stub_omc(tmp_path: Path, body: str) -> subprocess.CompletedProcess:
+    """scripts/export_omc.sh with `omc` replaced by a stub (its plumbing, not OpenModelica)."""
+    stub = tmp_path / "bin" / "omc"
+    stub.parent.mkdir()
+    stub.write_text("#!/usr/bin/env bash\n" + body)
+    stub.chmod(0o755)
+    env = {**os.environ, "PATH": f"{stub.parent}:{os.environ['PATH']}"}
+    return subprocess.run(["bash", "scripts/export_omc.sh", "--out", str(tmp_path / "out")], cwd=REPO_ROOT,
+                          env=env, capture_output=True, text=True, check=False)
+
+
+def test_export_stops_with_omc_messages(tmp_path: Path) -> None:
+    result = run_export_with_stub_omc(tmp_path, 'echo "[Context.mo:15:3] Error: from omc"\nexit 1\n')
+    assert result.returncode == 1
+    assert "[Context.mo:15:3] Error: from omc" in result.stderr and "omc failed" in result.stderr
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+
+
+def test_export_bundles_what_omc_made_into_out(tmp_path: Path, built_fmu_dir: Path) -> None:
+    # The stub checks that it was handed the generated script and leaves FMUs as omc would:
+    # model binaries without the cipher libraries beside them.
+    stripped = tmp_path / "made"
+    stripped.mkdir()
+    for model in CONTRACT:
+        rezip_without(built_fmu_dir / f"{model}.fmu", stripped / f"{model}.fmu", "/lib")
+    body = (f'grep -qF \'{build_call("DuffingPlain")}\' "$1" || exit 3\n'
+            f'cp {stripped}/*.fmu .\n')
+    result = run_export_with_stub_omc(tmp_path, body)
+    assert result.returncode == 0, result.stderr
+    for model in CONTRACT:
+        with zipfile.ZipFile(tmp_path / "out" / f"{model}.fmu") as z:
+            assert "binaries/linux64/libcipher_dyer.so" in z.namelist(), model
+
+
+def test_export_refuses_a_missing_fmu(tmp_path: Path, built_fmu_dir: Path) -> None:
+    body = f"cp {built_fmu_dir}/DuffingPlain.fmu .\n"
+    result = run_export_with_stub_omc(tmp_path, body)
+    assert result.returncode == 1 and "omc made 1 FMUs, expected 6" in result.stderr
 
 
 # ---- cross-check with OpenModelica -------------------------------------------------------------
