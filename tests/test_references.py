@@ -108,3 +108,20 @@ def test_teleop_reference_with_delays_agrees_with_the_plain_cosimulation(built_f
     else:  # plants, then controller: the controller reads fresh values, as the sampled loop does
         assert delayed["order"] == ["local", "remote", "controller"]
         assert mono == pytest.approx(delayed["error_l2_percent"], rel=1e-9)
+
+
+def test_monolithic_loop_samples_the_controller_at_ts_whatever_the_recording_step():
+    local = {"m": 0.8, "b": 1.0, "mu": 0.1, "x0": 0.0, "v0": 0.0, "f_amp": 2.0, "f_start": 0.02,
+             "f_stop": 0.3}
+    remote = {"m": 3.0, "b": 4.0, "mu": 0.5, "x0": 0.0, "v0": 0.0, "x_wall": 0.2, "k_wall": 2000.0,
+              "b_wall": 20.0}
+    ctrl = {"mm": 0.8, "ms": 3.0, "mms": 0.5, "mu_m": 0.1, "mu_s": 0.5, "kp": 300.0, "kd": 12.0, "cf": 0.9,
+            "Ts": 0.004}
+    at_ts = teleop.closed_loop(local, remote, ctrl, 0.004 * np.arange(101))
+    finer = teleop.closed_loop(local, remote, ctrl, 0.002 * np.arange(201))
+    coarser = teleop.closed_loop(local, remote, ctrl, 0.008 * np.arange(51))
+    assert np.max(np.abs(at_ts["xm"])) > 0.01  # the arm moved
+    for var in ("xm", "vs", "tau_s"):
+        assert np.allclose(finer[var][::2], at_ts[var], rtol=0, atol=1e-9)
+        assert np.allclose(coarser[var], at_ts[var][::2], rtol=0, atol=1e-9)
+    assert np.array_equal(finer["tau_m"][1::2], finer["tau_m"][::2][:-1])  # held between samples

@@ -160,22 +160,19 @@ def closed_loop(
 ) -> dict[str, np.ndarray]:
     """The loop sampled at `times` (equally spaced, h); see the module docstring for `delays`."""
     pm, ps = make_plant(local, False), make_plant(remote, True)
-    h = float(times[1] - times[0])
-    ts = float(ctrl["Ts"])
     out: dict[str, list[float]] = {k: [] for k in VARIABLES}
+    if delays is None:
+        _monolithic(ctrl, pm, ps, [float(t) for t in times], out)
+        return {k: np.array(v) for k, v in out.items()}
+    h = float(times[1] - times[0])
     # initial outputs: the plants' accelerations with their inputs' start value 0
     tau = controller(ctrl, pm.outputs(times[0], 0.0), ps.outputs(times[0], 0.0))
     held = (0.0, 0.0)  # the input each plant integrated its last step with (for its output a)
     for k, t in enumerate(times):
-        if delays is None:  # the torques that act from t on
-            tau = controller(ctrl, pm.outputs(float(t), held[0]), ps.outputs(float(t), held[1]))
         _sample(out, pm, ps, float(t), held, tau)
         if k == len(times) - 1:
             break
-        if delays is None:
-            held = _monolithic_step(ctrl, pm, ps, float(t), h, ts, held)
-        else:
-            tau, held = _cosim_step(ctrl, pm, ps, float(t), h, tau, held, delays, order)
+        tau, held = _cosim_step(ctrl, pm, ps, float(t), h, tau, held, delays, order)
     return {k: np.array(v) for k, v in out.items()}
 
 
@@ -191,17 +188,35 @@ def _sample(out: dict[str, list[float]], pm: Plant, ps: Plant, t: float, held: t
     out["tau_s"].append(tau[1])
 
 
-def _monolithic_step(ctrl: Mapping[str, float], pm: Plant, ps: Plant, t: float, h: float, ts: float,
-                     held: tuple[float, float]) -> tuple[float, float]:
-    """One communication step of h as round(h/Ts) controller samples (at least one)."""
-    n = max(1, round(h / ts))
-    dt = h / n
-    for i in range(n):
-        ti = t + i * dt
-        held = controller(ctrl, pm.outputs(ti, held[0]), ps.outputs(ti, held[1]))
-        pm.step(ti, dt, held[0])
-        ps.step(ti, dt, held[1])
-    return held
+def _monolithic(ctrl: Mapping[str, float], pm: Plant, ps: Plant, times: list[float],
+                out: dict[str, list[float]]) -> None:
+    """Controller samples at t0 + j Ts, whatever the recording step; torques act at once and are
+    held to the next sample; `tau_*` recorded at t are the torques acting from t on."""
+    t0, ts = times[0], float(ctrl["Ts"])
+    held = (0.0, 0.0)  # the plants' inputs start at 0
+    tau = held
+
+    def sample(t: float) -> tuple[float, float]:
+        return controller(ctrl, pm.outputs(t, held[0]), ps.outputs(t, held[1]))
+
+    for k, t in enumerate(times):
+        if abs(t0 + round((t - t0) / ts) * ts - t) <= 1e-9 * ts:
+            tau = sample(t)
+        _sample(out, pm, ps, t, held, tau)
+        if k == len(times) - 1:
+            return
+        t_next = times[k + 1]
+        j = math.floor((t - t0) / ts + 1e-9) + 1
+        inner = []
+        while t0 + j * ts < t_next - 1e-9 * ts:
+            inner.append(t0 + j * ts)
+            j += 1
+        for a, b in itertools.pairwise([t, *inner, t_next]):
+            if a in inner:
+                tau = sample(a)
+            pm.step(a, b - a, tau[0])
+            ps.step(a, b - a, tau[1])
+            held = tau
 
 
 def _cosim_step(ctrl: Mapping[str, float], pm: Plant, ps: Plant, t: float, h: float,
