@@ -91,17 +91,22 @@ class _Slot:
         for dst, i, src, j in self.links:
             dst[i] = src[j]
         for g in self.writes.values():
-            self.check(self.set[g.kind](self.handle, g.vr, g.n, g.values), f"fmi2Set{g.kind}", t)
+            status = self.set[g.kind](self.handle, g.vr, g.n, g.values)
+            if status > _OK_UP_TO:  # inline: this runs every step
+                raise self.fail(f"fmi2Set{g.kind}", t, status)
 
     def pull(self, t: float) -> None:
         for g in self.reads.values():
-            self.check(self.get[g.kind](self.handle, g.vr, g.n, g.values), f"fmi2Get{g.kind}", t)
+            status = self.get[g.kind](self.handle, g.vr, g.n, g.values)
+            if status > _OK_UP_TO:
+                raise self.fail(f"fmi2Get{g.kind}", t, status)
 
     def step(self, t: float, h: float) -> None:
         t0 = time.perf_counter_ns()
         status = self.do_step(self.handle, t, h, 1)
         self.step_ns.append(time.perf_counter_ns() - t0)
-        self.check(status, "fmi2DoStep", t)
+        if status > _OK_UP_TO:
+            raise self.fail("fmi2DoStep", t, status)
 
     def set_parameters(self, t: float) -> None:
         variables = variables_of(self.comp.md)
