@@ -99,6 +99,8 @@ def bundle_fmu(fmu: Path, libs: Sequence[Path]) -> None:
     """Put `libs` into the FMU's binaries/linux64 (replacing same-named entries), check that its
     model binary has RUNPATH $ORIGIN, and validate it; the FMU is rewritten atomically."""
     binary = f"binaries/linux64/{fmu.stem}.so"
+    if not zipfile.is_zipfile(fmu):
+        raise UserError(f"{fmu}: not an FMU (no zip archive there)")
     with zipfile.ZipFile(fmu) as z:
         names = z.namelist()
         if binary not in names:

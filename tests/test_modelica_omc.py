@@ -126,6 +126,18 @@ def test_bundled_libraries_are_the_cipher_gmp_and_sodium_ones(tmp_path: Path) ->
         omc_export.bundled_libraries(tmp_path)
 
 
+def test_bundle_names_a_file_that_is_not_an_fmu(tmp_path: Path) -> None:
+    (tmp_path / "X.fmu").write_text("not a zip")
+    cmd = [sys.executable, "-m", "orchestrator.omc_export", "bundle", "--libs", str(tmp_path),
+           str(tmp_path / "X.fmu")]
+    result = subprocess.run(cmd, cwd=REPO_ROOT, capture_output=True, text=True, check=False)
+    assert result.returncode != 0 and "Traceback" not in result.stderr
+    assert "no libcipher.so" in result.stderr  # the library directory is checked first
+    (tmp_path / "libcipher.so").write_bytes(b"")
+    with pytest.raises(UserError, match=r"X\.fmu: not an FMU"):
+        omc_export.bundle_fmu(tmp_path / "X.fmu", [])
+
+
 def test_bundle_refuses_a_binary_that_would_not_find_its_libraries(tmp_path: Path) -> None:
     (tmp_path / "m.c").write_text("int m(void) { return 0; }\n")
     so = tmp_path / "M.so"
