@@ -53,7 +53,8 @@ class Code(IntEnum):
 
 
 class Verdict(IntEnum):
-    """How a decryption relates to the exact plaintext (DESIGN decision 3)."""
+    """How a decryption relates to the exact plaintext (DESIGN decision 3); UNKNOWN when the
+    plaintext is not known (diagnosis off, no shadow, or a saturated shadow)."""
 
     EXACT = 0
     PLAINTEXT_OVERFLOW = 1
@@ -180,6 +181,7 @@ class Stats:
     noise_overflows: int
     max_plaintext_bits: int
     max_noise_bits: int
+    unclassified: int
 
     @property
     def overflows(self) -> int:
@@ -399,7 +401,7 @@ class Ciphertext:
         return Ciphertext(self.context, out)
 
     def decrypt_verdict(self) -> tuple[float, Verdict]:
-        """m * resolution^scale, and the verdict (UNKNOWN when diagnosis is off)."""
+        """m * resolution^scale, and the verdict (UNKNOWN when the true plaintext is not known)."""
         x = ctypes.c_double()
         verdict = ctypes.c_int()
         self.context._call(

@@ -88,7 +88,7 @@ def test_statistics_count_each_kind(ctx):
     s = ctx.stats()
     assert (s.encryptions, s.decryptions) == (2, 4)
     assert (s.additions, s.multiplications, s.int_multiplications) == (2, 3, 1)
-    assert (s.exact, s.plaintext_overflows, s.noise_overflows) == (2, 1, 1)
+    assert (s.exact, s.plaintext_overflows, s.noise_overflows, s.unclassified) == (2, 1, 1, 0)
     assert s.overflows == 2
     assert s.max_noise_bits == noise_bits
     assert s.max_plaintext_bits == 41  # |m| = 2^40 is the largest plaintext of the run
@@ -96,14 +96,31 @@ def test_statistics_count_each_kind(ctx):
     assert ctx.stats().decryptions == 0 and ctx.stats().overflows == 0
 
 
-def test_saturated_shadow_still_classifies_plaintext_overflow(ctx):
-    key = bridge.dyer_key(ctx)
-    x = ctx.encrypt_integer(1 << 16)
-    for _ in range(6):  # |m| = 2^1024 outgrows the shadow's V limbs
-        x = x * x
-    assert (1 << 1024).bit_length() > 32 * ctx.value_limbs
-    _check(x, key, 1 << 1024, Verdict.PLAINTEXT_OVERFLOW)
-    assert bridge.decode(x).flags & 0x02  # CIPHER_CT_SHADOW_SATURATED
+def _check_unknown(ct, key: dyer.Key) -> None:
+    """A saturated shadow: C decrypts as the model does and claims no verdict."""
+    d = bridge.decode(ct)
+    assert d.flags & 0x02 and d.shadow is None  # CIPHER_CT_SHADOW_SATURATED
+    assert key.classify(d.value, d.shadow) is dyer.Verdict.UNKNOWN
+    assert ct.decrypt_integer() == (key.decrypt(d.value), Verdict.UNKNOWN)
+
+
+def test_saturated_shadow_is_unclassified(built_lib_dir):
+    with Context("dyer", lambda_=128, rho=1, rho_prime=32, seed=1, expose_key=True) as ctx:
+        key = bridge.dyer_key(ctx)
+        x = ctx.encrypt_integer(1 << 16)
+        for _ in range(6):  # |m| = 2^1024 outgrows the shadow's V limbs
+            x = x * x
+        assert (1 << 1024).bit_length() > 32 * ctx.value_limbs
+        ctx.reset_stats()
+        _check_unknown(x, key)
+        # x - x of the saturated x cancels: it decrypts (correctly) to 0, no overflow claimed
+        zero = x - x
+        _check_unknown(zero, key)
+        assert zero.decrypt_integer()[0] == 0
+        # a product with an exact zero is an exact zero again
+        assert (x * 0).decrypt_integer() == (0, Verdict.EXACT)
+        s = ctx.stats()
+        assert (s.decryptions, s.unclassified, s.exact, s.overflows) == (4, 3, 1, 0)
 
 
 def test_diagnosis_off_gives_unknown_and_no_shadow(built_lib_dir):
@@ -113,6 +130,7 @@ def test_diagnosis_off_gives_unknown_and_no_shadow(built_lib_dir):
         assert (a * a).decrypt_integer() == (25, Verdict.UNKNOWN)
         s = ctx.stats()
         assert (s.exact, s.plaintext_overflows, s.noise_overflows) == (0, 0, 0)
+        assert s.unclassified == s.decryptions == 1
 
 
 def test_paillier_plaintext_overflow_past_n_half(built_lib_dir):

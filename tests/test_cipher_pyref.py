@@ -43,6 +43,7 @@ def test_dyer_model_hand_example():
     # 3 * -4 = -12 leaves (-5.5, 5.5): the noisy 25 * 7 = 175 = 16*11 - 1 decrypts to -1.
     assert key.decrypt(key.mul(c, neg)) == -1
     assert key.classify(key.mul(c, neg), -12) is dyer.Verdict.PLAINTEXT_OVERFLOW
+    assert key.classify(c, None) is dyer.Verdict.UNKNOWN  # true plaintext unknown: no claim
     assert dyer.nu_eta(256, 1, 36) == (35, 1564)
 
 

@@ -30,10 +30,12 @@
  *
  * V = cipher_value_limbs(ctx). The shadow is the exact plaintext integer m
  * the ciphertext should decrypt to; it exists only in test-bed mode
- * (CIPHER_DIAGNOSE) and lets every decryption be classified exactly
- * (DESIGN decision 3). If |m| outgrows V limbs, CIPHER_CT_SHADOW_SATURATED is
- * set: |m| is then certainly beyond any plaintext bound, so the
- * classification stays exact. Limbs past 5+2V are left untouched.
+ * (CIPHER_DIAGNOSE) and lets decryptions be classified exactly (DESIGN
+ * decision 3) while every intermediate |m| fits the shadow's V limbs. Once
+ * |m| outgrows them, CIPHER_CT_SHADOW_SATURATED is set and m is no longer
+ * known (a later x - x may well bring it back to 0): a decryption of a
+ * saturated ciphertext claims nothing, its verdict is CIPHER_VERDICT_UNKNOWN.
+ * Limbs past 5+2V are left untouched.
  */
 #ifndef ENCDYN_CIPHER_H
 #define ENCDYN_CIPHER_H
@@ -150,12 +152,15 @@ CIPHER_API int cipher_encrypt_integer(cipher_ctx *ctx, const char *m, int scale,
 #define CIPHER_VERDICT_EXACT 0
 #define CIPHER_VERDICT_PLAINTEXT_OVERFLOW 1 /* |m| >= kappa/2: the L side of eq. (1) */
 #define CIPHER_VERDICT_NOISE_OVERFLOW 2     /* m fits, noisy integer left (-p/2, p/2): the R side */
-#define CIPHER_VERDICT_UNKNOWN 3            /* no shadow: diagnosis off */
+#define CIPHER_VERDICT_UNKNOWN 3            /* m not known: diagnosis off, no shadow, or a
+                                             * saturated shadow */
 /* plain decrypts exactly by construction: its verdict is always EXACT.
  * B above is the plaintext modulus: kappa for dyer, N for paillier.
  * Shadow propagation: add/sub/mul/mul_int act exactly on the shadows; a
  * product with an exact zero is an exact zero; otherwise a missing shadow
- * gives a missing one and a saturated shadow a saturated one. */
+ * gives a missing one and a saturated shadow a saturated one. Every
+ * decryption is counted under exactly one verdict (CIPHER_STAT_EXACT ..
+ * CIPHER_STAT_NOISE_OVERFLOWS, CIPHER_STAT_UNCLASSIFIED). */
 
 /* Decrypt and decode with the ciphertext's own scale: *x = m * Delta^k.
  * verdict may be NULL. */
@@ -187,7 +192,9 @@ CIPHER_API int cipher_mul_int(cipher_ctx *ctx, const int32_t *a, int64_t v, int3
                                           * ciphertext produced or decrypted in test-bed mode
                                           * (32V+1 if saturated), else from decoded values */
 #define CIPHER_STAT_MAX_NOISE_BITS 9     /* largest |c mod p| (centred) seen at decryption, in bits */
-#define CIPHER_STAT_COUNT 10
+#define CIPHER_STAT_UNCLASSIFIED 10      /* decryptions with verdict UNKNOWN (appended last: the
+                                          * indices above never change) */
+#define CIPHER_STAT_COUNT 11
 /* -1 for an unknown `which`. */
 CIPHER_API int64_t cipher_stat(const cipher_ctx *ctx, int which);
 CIPHER_API void cipher_stats_reset(cipher_ctx *ctx);

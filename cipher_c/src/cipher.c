@@ -718,12 +718,11 @@ static int decrypt_to(cipher_ctx *ctx, const int32_t *ct, int n, int *scale, int
     int v;
     if (!ctx->ptmod) {
         v = CIPHER_VERDICT_EXACT;
-    } else if (a->sh == SH_NONE) {
+    } else if (a->sh != SH_EXACT) {
+        /* no shadow, or a saturated one: m is not known, so nothing is claimed */
         v = CIPHER_VERDICT_UNKNOWN;
-    } else if (a->sh == SH_EXACT && mpz_cmp(dec, a->m) == 0) {
+    } else if (mpz_cmp(dec, a->m) == 0) {
         v = CIPHER_VERDICT_EXACT;
-    } else if (a->sh == SH_SATURATED) {
-        v = CIPHER_VERDICT_PLAINTEXT_OVERFLOW;
     } else {
         /* |m| >= B/2  <=>  2|m| >= B */
         mpz_abs(ctx->b.m, a->m);
@@ -745,6 +744,8 @@ static int decrypt_to(cipher_ctx *ctx, const int32_t *ct, int n, int *scale, int
         ctx->stats[CIPHER_STAT_PLAINTEXT_OVERFLOWS]++;
     else if (v == CIPHER_VERDICT_NOISE_OVERFLOW)
         ctx->stats[CIPHER_STAT_NOISE_OVERFLOWS]++;
+    else
+        ctx->stats[CIPHER_STAT_UNCLASSIFIED]++;
     if (scale)
         *scale = a->scale;
     if (verdict)

@@ -62,9 +62,11 @@ static void test_shadow_layout(void)
     CHECK(strcmp(dec, "-1000") == 0);
     CHECK(cipher_stat(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS) == 10);
     CHECK(cipher_stat(ctx, CIPHER_STAT_EXACT) == 0);
+    CHECK(cipher_stat(ctx, CIPHER_STAT_UNCLASSIFIED) == 1);
     /* the same key with diagnosis on accepts it, but cannot classify it */
     cipher_ctx *diag = test_ctx("dyer", test_params(128, 1, 32, 0.01, 1, 3, CIPHER_DIAGNOSE));
     CHECK(verdict_of(diag, ct, dec, sizeof dec) == CIPHER_VERDICT_UNKNOWN);
+    CHECK(cipher_stat(diag, CIPHER_STAT_UNCLASSIFIED) == 1);
     cipher_free(diag);
     cipher_free(ctx);
 }
@@ -142,8 +144,10 @@ static void test_noise_overflow(void)
     cipher_free(ctx);
 }
 
-/* A shadow that outgrows V limbs saturates, stays saturated, and is reset
- * by a multiplication with an exact zero. */
+/* A shadow that outgrows V limbs saturates and stays saturated; the true
+ * plaintext is then unknown (x - x cancels it to 0), so its decryptions get
+ * no verdict and are counted as unclassified. A multiplication with an
+ * exact zero resets it to an exact 0. */
 static void test_saturation(void)
 {
     cipher_ctx *ctx = test_ctx("dyer", test_params(64, 1, 20, 0.01, 1, 8, CIPHER_DIAGNOSE));
@@ -159,15 +163,31 @@ static void test_saturation(void)
     CHECK(squarings == 4); /* 2^17 -> 2^34 -> 2^68 -> 2^136 -> 2^272 > 32 V = 224 bits */
     CHECK(V == 7);
     CHECK((r[3] & 0xFF) == (CIPHER_CT_SHADOW | CIPHER_CT_SHADOW_SATURATED));
-    CHECK(verdict_of(ctx, r, dec, sizeof dec) == CIPHER_VERDICT_PLAINTEXT_OVERFLOW);
+    CHECK(verdict_of(ctx, r, dec, sizeof dec) == CIPHER_VERDICT_UNKNOWN);
     CHECK(cipher_stat(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS) == 32 * V + 1);
+    /* x - x: a saturated shadow, while the ciphertext decrypts (correctly) to 0 */
+    CHECK_OK(ctx, cipher_sub(ctx, r, r, z, N_MAX));
+    CHECK(z[3] & CIPHER_CT_SHADOW_SATURATED);
+    CHECK(verdict_of(ctx, z, dec, sizeof dec) == CIPHER_VERDICT_UNKNOWN);
+    CHECK(strcmp(dec, "0") == 0);
+    CHECK(cipher_stat(ctx, CIPHER_STAT_UNCLASSIFIED) == 2);
+    CHECK(cipher_stat(ctx, CIPHER_STAT_PLAINTEXT_OVERFLOWS) == 0);
+    CHECK(cipher_stat(ctx, CIPHER_STAT_EXACT) == 0);
     CHECK_OK(ctx, cipher_add(ctx, r, r, r, N_MAX));
     CHECK(r[3] & CIPHER_CT_SHADOW_SATURATED);
     CHECK_OK(ctx, cipher_encrypt_integer(ctx, "0", 0, z, N_MAX));
     CHECK_OK(ctx, cipher_mul(ctx, r, z, z, N_MAX));
     CHECK((z[3] & 0xFF) == CIPHER_CT_SHADOW && z[4 + V] == 0);
+    /* m = 0 is known again: classified (the huge noisy integer of r times that of
+     * Enc(0) may leave (-p/2, p/2), which is then a noise overflow) */
+    int v = verdict_of(ctx, z, dec, sizeof dec);
+    CHECK(v == (strcmp(dec, "0") == 0 ? CIPHER_VERDICT_EXACT : CIPHER_VERDICT_NOISE_OVERFLOW));
     CHECK_OK(ctx, cipher_mul_int(ctx, r, 0, z, N_MAX));
     CHECK((z[3] & 0xFF) == CIPHER_CT_SHADOW && z[4 + V] == 0);
+    CHECK(verdict_of(ctx, z, dec, sizeof dec) == CIPHER_VERDICT_EXACT && strcmp(dec, "0") == 0);
+    CHECK(cipher_stat(ctx, CIPHER_STAT_UNCLASSIFIED) == 2);
+    CHECK(cipher_stat(ctx, CIPHER_STAT_DECRYPTIONS) == 4);
+    CHECK(cipher_stat(ctx, CIPHER_STAT_EXACT) + cipher_stat(ctx, CIPHER_STAT_NOISE_OVERFLOWS) == 2);
     cipher_free(ctx);
 }
 

@@ -14,6 +14,7 @@ class Verdict(IntEnum):
     EXACT = 0
     PLAINTEXT_OVERFLOW = 1
     NOISE_OVERFLOW = 2
+    UNKNOWN = 3
 
 
 def nu_eta(lam: int, rho: int, rho_prime: int) -> tuple[int, int]:
@@ -68,9 +69,12 @@ class Key:
     def mul_int(self, a: int, v: int) -> int:
         return a * v % self.n
 
-    def classify(self, c: int, m: int) -> Verdict:
+    def classify(self, c: int, m: int | None) -> Verdict:
         """Exact when Dec gives the true plaintext m; otherwise which bound was crossed: the
-        plaintext left (-kappa/2, kappa/2), or it fits and the noisy integer left (-p/2, p/2)."""
+        plaintext left (-kappa/2, kappa/2), or it fits and the noisy integer left (-p/2, p/2).
+        m is None when the true plaintext is not known (a saturated shadow): nothing is claimed."""
+        if m is None:
+            return Verdict.UNKNOWN
         if self.decrypt(c) == m:
             return Verdict.EXACT
         if 2 * abs(m) >= self.kappa:
