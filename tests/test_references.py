@@ -86,23 +86,23 @@ def test_controller_equations_8_and_9():
     assert ts == pytest.approx(2.5 * -2.0 + 300 * 0.05 + 12 * 0.3 - 0.45)
 
 
-def _teleop(built_fmu_dir, repo_root, stop, h_int):
+def _teleop(built_fmu_dir, repo_root, stop):
     g = json.loads((repo_root / "examples" / "teleop_plain.json").read_text())
     for c in g["components"].values():
         c["fmu"] = str(built_fmu_dir / c["fmu"].rsplit("/", 1)[1])
     g["experiment"]["stop"] = stop
-    return g, {"local.hInt": h_int, "remote.hInt": h_int}
+    return g
 
 
 @pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel"])
 def test_teleop_reference_with_delays_agrees_with_the_plain_cosimulation(built_fmu_dir, repo_root, algorithm):
-    # Stated tolerance: 1 % L2 with the plants' RK4 at 0.1 ms (the remaining error is the fixed
-    # step across the non-smooth wall; it shrinks with hInt).
-    g, fine = _teleop(built_fmu_dir, repo_root, 2.0, 1e-4)
-    delayed = run_graph(g, fine, algorithm).summary
-    assert delayed["error_l2_percent"] < 1.0
+    # Stated tolerance: 0.1 % L2 at the plants' default internal step (what remains is their
+    # fixed-step RK4 against solve_ivp; measured 0.006 % over the example's 4 s).
+    g = _teleop(built_fmu_dir, repo_root, 2.0)
+    delayed = run_graph(g, algorithm=algorithm).summary
+    assert delayed["error_l2_percent"] < 0.1
     g["reference"]["model"] = "teleop-monolithic"
-    mono = run_graph(g, fine, algorithm).summary["error_l2_percent"]
+    mono = run_graph(g, algorithm=algorithm).summary["error_l2_percent"]
     if algorithm == "jacobi":  # Jacobi's one-step delays are a large error of their own
         assert mono > 10 * delayed["error_l2_percent"]
     else:  # plants, then controller: the controller reads fresh values, as the sampled loop does
