@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from fmus.build import build_all
-from fmus.fixtures import chain_graph
+from fmus.fixtures import chain_graph, write_graph
 
 from orchestrator import fmucache
 from orchestrator.fmucache import FmuCache
@@ -153,3 +153,19 @@ def test_fmu_log_lines_still_arrive_after_fmpy_simulate_fmu(blocks):
                           logger=lambda *a: None)  # without reclaiming, a call into a freed thunk
         g["components"]["b"]["parameters"] = {"failTime": 1.05}
         assert "failing at t=1 as asked" in run_graph(g, cache=cache).summary["message"]
+
+
+def test_a_graph_reference_runs_the_twin_with_the_shared_overrides(blocks, tmp_path):
+    twin = chain_graph(blocks)
+    twin["components"]["c"]["parameters"]["c"] = 0.0  # differs from the graph under test: 2 u vs 2 u + 0.5
+    write_graph(tmp_path / "twin.json", twin)
+    g = chain_graph(blocks)
+    g["reference"] = {"graph": "twin.json", "map": {"c.y": "c.y"}}
+    path = write_graph(tmp_path / "graph.json", g)
+    result = run_graph(path, {"b.k": 3.0})  # b.k exists in the twin too: both runs use it
+    table = result.table
+    assert np.allclose(table["c.y"] - table["c.y:ref"], 0.5)
+    assert np.allclose(table["c.y:ref"][2:], 2 * 3.0 * table["time"][:-2])
+    ref = table["c.y:ref"]
+    expected = 100 * np.linalg.norm(np.full(len(ref), 0.5)) / np.linalg.norm(ref)
+    assert result.summary["error_l2_percent"] == pytest.approx(expected, rel=1e-12)
