@@ -33,13 +33,8 @@ static fmi2Status do_step(FmuInstance *fmu, double t, double h) {
 }
 
 const FmuModel fmu_model = {
-    .name = MODEL_NAME,
-    .guid = MODEL_GUID,
-    .vars = model_variables,
-    .n_vars = MODEL_N_VARIABLES,
-    .vars_size = sizeof(ModelVars),
+    FMU_MODEL_DESCRIPTION,
     .private_size = sizeof(Private),
-    .private_is_plain = 1,
     .exit_init = exit_init,
     .do_step = do_step,
 };

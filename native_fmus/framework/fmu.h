@@ -50,8 +50,8 @@ typedef struct {
     size_t vars_size;    /* sizeof the generated ModelVars block */
     size_t private_size; /* model data the framework allocates and zeroes */
     /* 1: the private block is plain data (no pointers), so fmi2GetFMUstate
-     * and serialization copy it with the variable block; 0: they are refused
-     * (the model description says canGetAndSetFMUstate="false"). */
+     * and serialization copy it with the variable block; 0: they are refused.
+     * Generated from canGetAndSetFMUstate (FMU_MODEL_DESCRIPTION). */
     int private_is_plain;
     /* Everything below may be NULL. */
     fmi2Status (*exit_init)(FmuInstance *fmu);

@@ -247,6 +247,11 @@ def c_header(model: dict[str, Any]) -> str:
         "};",
         "#define MODEL_N_VARIABLES (sizeof model_variables / sizeof model_variables[0])",
         "",
+        "/* The FmuModel fields that follow from the model description; model.c adds its own. */",
+        "#define FMU_MODEL_DESCRIPTION \\",
+        "    .name = MODEL_NAME, .guid = MODEL_GUID, .vars = model_variables, .n_vars = MODEL_N_VARIABLES, \\",
+        f"    .vars_size = sizeof(ModelVars), .private_is_plain = {int(bool(model['canGetAndSetFMUstate']))}",
+        "",
         "#endif",
         "",
     ]
