@@ -9,33 +9,23 @@
 enum { C_TS, C_GAMMA, C_NDELTA, C_NALPHA, C_NBETA, C_X, C_V, C_X3, C_COS, C_A, C_TMP, C_V3, C_X2, C_VN, C_XN, N_CT };
 
 typedef struct {
-    EncCipher enc;
-    long k; /* updates since the start time */
+    EncCipher enc; /* first, for enc_release_private */
+    long k;        /* updates since the start time */
 } Private;
 
-#define TRY(call, what)                                               \
-    do {                                                              \
-        int rc_ = (call);                                             \
-        if (rc_ != CIPHER_OK) return enc_fail(fmu, &p->enc, what, rc_); \
-    } while (0)
+#define TRY(call, what) ENC_TRY(fmu, &p->enc, call, what)
 
 static fmi2Status exit_init(FmuInstance *fmu) {
     ModelVars *m = fmu->vars;
     Private *p = fmu->priv;
     EncParams ep = ENC_PARAMS(m);
-    if (!(m->Ts > 0.0)) {
-        fmu_log(fmu, fmi2Error, "parameter Ts = %g: the sample time must be > 0", m->Ts);
-        return fmi2Error;
-    }
+    if (fmu_check_sample_time(fmu, m->Ts) != fmi2OK) return fmi2Error;
     if (enc_start(fmu, &p->enc, &ep, N_CT) != fmi2OK) return fmi2Error;
-    cipher_ctx *c = p->enc.ctx;
-    int n = p->enc.limbs;
-    const struct { int buf; double value; const char *name; } params[] = {
+    const EncValue params[] = {
         {C_TS, m->Ts, "encrypting Ts"},          {C_GAMMA, m->gamma, "encrypting gamma"},
         {C_NDELTA, -m->delta, "encrypting -delta"}, {C_NALPHA, -m->alpha, "encrypting -alpha"},
         {C_NBETA, -m->beta, "encrypting -beta"}};
-    for (size_t i = 0; i < sizeof params / sizeof params[0]; i++)
-        TRY(cipher_encrypt(c, params[i].value, 1, enc_buf(&p->enc, params[i].buf), n), params[i].name);
+    if (ENC_ENCRYPT(fmu, &p->enc, params) != fmi2OK) return fmi2Error;
     p->k = 0;
     m->x = m->x0;
     m->v = m->v0;
@@ -89,15 +79,10 @@ static fmi2Status do_step(FmuInstance *fmu, double t, double h) {
     return s;
 }
 
-static void release(FmuInstance *fmu) {
-    Private *p = fmu->priv;
-    enc_release(fmu, &p->enc);
-}
-
 const FmuModel fmu_model = {
     FMU_MODEL_DESCRIPTION,
     .private_size = sizeof(Private),
     .exit_init = exit_init,
     .do_step = do_step,
-    .release = release,
+    .release = enc_release_private,
 };

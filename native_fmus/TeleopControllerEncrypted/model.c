@@ -14,14 +14,10 @@ enum {
 };
 
 typedef struct {
-    EncCipher enc;
+    EncCipher enc; /* first, for enc_release_private */
 } Private;
 
-#define TRY(call, what)                                                 \
-    do {                                                                \
-        int rc_ = (call);                                               \
-        if (rc_ != CIPHER_OK) return enc_fail(fmu, &p->enc, what, rc_); \
-    } while (0)
+#define TRY(call, what) ENC_TRY(fmu, &p->enc, call, what)
 #define B(i) enc_buf(&p->enc, (i))
 
 static double sign(double v) { return (v > 0.0) - (v < 0.0); }
@@ -45,17 +41,14 @@ static fmi2Status side(FmuInstance *fmu, Private *p, int gain, int acc, int x_ow
 }
 
 static fmi2Status evaluate(FmuInstance *fmu, ModelVars *m, Private *p) {
-    cipher_ctx *c = p->enc.ctx;
-    int n = p->enc.limbs;
-    const struct { int buf; double value; const char *name; } signals[] = {
+    const EncValue signals[] = {
         {C_XM, m->xm, "encrypting xm"}, {C_VM, m->vm, "encrypting vm"},
         {C_AM, m->am, "encrypting am"}, {C_XS, m->xs, "encrypting xs"},
         {C_VS, m->vs, "encrypting vs"}, {C_AS, m->as, "encrypting as"},
         {C_SM, sign(m->vm), "encrypting sign(vm)"}, {C_SS, sign(m->vs), "encrypting sign(vs)"}};
-    for (size_t i = 0; i < sizeof signals / sizeof signals[0]; i++)
-        TRY(cipher_encrypt(c, signals[i].value, 1, B(signals[i].buf), n), signals[i].name);
     double tau_m, tau_s;
-    if (side(fmu, p, C_GM, C_AM, C_XM, C_XS, C_VM, C_VS, C_FM, C_SM, &tau_m, "tau_m") != fmi2OK ||
+    if (ENC_ENCRYPT(fmu, &p->enc, signals) != fmi2OK ||
+        side(fmu, p, C_GM, C_AM, C_XM, C_XS, C_VM, C_VS, C_FM, C_SM, &tau_m, "tau_m") != fmi2OK ||
         side(fmu, p, C_GS, C_AS, C_XS, C_XM, C_VS, C_VM, C_FS, C_SS, &tau_s, "tau_s") != fmi2OK)
         return fmi2Error;
     m->tau_m = tau_m;
@@ -67,17 +60,13 @@ static fmi2Status exit_init(FmuInstance *fmu) {
     ModelVars *m = fmu->vars;
     Private *p = fmu->priv;
     EncParams ep = ENC_PARAMS(m);
-    if (!(m->Ts > 0.0)) {
-        fmu_log(fmu, fmi2Error, "parameter Ts = %g: the sample time must be > 0", m->Ts);
-        return fmi2Error;
-    }
+    if (fmu_check_sample_time(fmu, m->Ts) != fmi2OK) return fmi2Error;
     if (enc_start(fmu, &p->enc, &ep, N_CT) != fmi2OK) return fmi2Error;
-    const struct { int buf; double value; const char *name; } gains[] = {
+    const EncValue gains[] = {
         {C_GM, m->mm - m->mms, "encrypting mm - mms"}, {C_GS, m->ms - m->mms, "encrypting ms - mms"},
         {C_KP, m->kp, "encrypting kp"}, {C_KD, m->kd, "encrypting kd"},
         {C_FM, m->cf * m->mu_m, "encrypting cf mu_m"}, {C_FS, m->cf * m->mu_s, "encrypting cf mu_s"}};
-    for (size_t i = 0; i < sizeof gains / sizeof gains[0]; i++)
-        TRY(cipher_encrypt(p->enc.ctx, gains[i].value, 1, B(gains[i].buf), p->enc.limbs), gains[i].name);
+    if (ENC_ENCRYPT(fmu, &p->enc, gains) != fmi2OK) return fmi2Error;
     fmi2Status s = evaluate(fmu, m, p);
     ENC_DIAGNOSTICS(&p->enc, m);
     return s;
@@ -93,15 +82,10 @@ static fmi2Status do_step(FmuInstance *fmu, double t, double h) {
     return s;
 }
 
-static void release(FmuInstance *fmu) {
-    Private *p = fmu->priv;
-    enc_release(fmu, &p->enc);
-}
-
 const FmuModel fmu_model = {
     FMU_MODEL_DESCRIPTION,
     .private_size = sizeof(Private),
     .exit_init = exit_init,
     .do_step = do_step,
-    .release = release,
+    .release = enc_release_private,
 };

@@ -12,10 +12,7 @@ static void evaluate(ModelVars *m) {
 
 static fmi2Status exit_init(FmuInstance *fmu) {
     ModelVars *m = fmu->vars;
-    if (!(m->Ts > 0.0)) {
-        fmu_log(fmu, fmi2Error, "parameter Ts = %g: the sample time must be > 0", m->Ts);
-        return fmi2Error;
-    }
+    if (fmu_check_sample_time(fmu, m->Ts) != fmi2OK) return fmi2Error;
     evaluate(m);
     return fmi2OK;
 }

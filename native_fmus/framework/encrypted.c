@@ -108,6 +108,13 @@ fmi2Status enc_fail(FmuInstance *fmu, const EncCipher *e, const char *what, int 
     return fmi2Error;
 }
 
+fmi2Status enc_encrypt_values(FmuInstance *fmu, EncCipher *e, const EncValue *values, size_t n) {
+    for (size_t i = 0; i < n; i++)
+        ENC_TRY(fmu, e, cipher_encrypt(e->ctx, values[i].value, 1, enc_buf(e, values[i].buf), e->limbs),
+                values[i].what);
+    return fmi2OK;
+}
+
 static int clamp_int(int64_t v) { return v > INT32_MAX ? INT32_MAX : (int)v; }
 
 void enc_diagnostics(const EncCipher *e, int *plaintext, int *noise, int *events, int *max_plain_bits,
@@ -126,3 +133,5 @@ void enc_release(FmuInstance *fmu, EncCipher *e) {
     fmu_free(fmu, e->pool);
     e->pool = NULL;
 }
+
+void enc_release_private(FmuInstance *fmu) { enc_release(fmu, fmu->priv); }

@@ -45,8 +45,26 @@ fmi2Status enc_start(FmuInstance *fmu, EncCipher *e, const EncParams *p, int n_b
 int32_t *enc_buf(EncCipher *e, int i);
 /* Log a failed cipher call (rc < 0) with the library's message and return fmi2Error. */
 fmi2Status enc_fail(FmuInstance *fmu, const EncCipher *e, const char *what, int rc);
+/* Return enc_fail(fmu, e, what, rc) from the caller when a cipher call fails. */
+#define ENC_TRY(fmu, e, call, what)                                   \
+    do {                                                              \
+        int rc_ = (call);                                             \
+        if (rc_ != CIPHER_OK) return enc_fail((fmu), (e), (what), rc_); \
+    } while (0)
+
+/* One value to encrypt at scale 1 into buffer `buf`; `what` names it on failure. */
+typedef struct {
+    int buf;
+    double value;
+    const char *what;
+} EncValue;
+/* Encrypt every value of an EncValue array, stopping at the first failure (logged). */
+fmi2Status enc_encrypt_values(FmuInstance *fmu, EncCipher *e, const EncValue *values, size_t n);
+#define ENC_ENCRYPT(fmu, e, values) enc_encrypt_values((fmu), (e), (values), sizeof(values) / sizeof(values)[0])
 void enc_diagnostics(const EncCipher *e, int *plaintext, int *noise, int *events, int *max_plain_bits,
                      int *max_noise_bits);
 void enc_release(FmuInstance *fmu, EncCipher *e);
+/* FmuModel.release of a model whose private block begins with its EncCipher. */
+void enc_release_private(FmuInstance *fmu);
 
 #endif

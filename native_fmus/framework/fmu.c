@@ -72,6 +72,12 @@ long fmu_sample_count(const FmuInstance *fmu, double h, double Ts) {
     return (long)k;
 }
 
+fmi2Status fmu_check_sample_time(const FmuInstance *fmu, double Ts) {
+    if (Ts > 0.0) return fmi2OK;
+    fmu_log(fmu, fmi2Error, "parameter Ts = %g: the sample time must be > 0", Ts);
+    return fmi2Error;
+}
+
 /* ---- call order ------------------------------------------------------------ */
 
 static const char *state_name(FmuState s) {

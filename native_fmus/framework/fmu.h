@@ -87,5 +87,8 @@ void fmu_free(const FmuInstance *fmu, void *p);
 /* For sampled models: the number of updates in a step of h at sample time
  * Ts, or -1 (logged, naming Ts and h) when h is not a whole multiple. */
 long fmu_sample_count(const FmuInstance *fmu, double h, double Ts);
+/* For sampled models in fmi2ExitInitializationMode: fmi2Error (logged,
+ * naming Ts) unless Ts > 0. */
+fmi2Status fmu_check_sample_time(const FmuInstance *fmu, double Ts);
 
 #endif
