@@ -12,27 +12,20 @@ static Plant plant(const ModelVars *m) {
     return (Plant){m->m, m->b, m->mu, m->hInt, operator_force, NULL, m};
 }
 
-static void outputs(ModelVars *m, double t) {
-    Plant p = plant(m);
-    m->a = plant_acceleration(&p, t, m->tau, m->x, m->v);
-    m->f_m = operator_force(m, t, m->x, m->v);
-}
-
 static fmi2Status exit_init(FmuInstance *fmu) {
     ModelVars *m = fmu->vars;
     Plant p = plant(m);
     if (plant_check(fmu, &p) != fmi2OK) return fmi2Error;
-    m->x = m->x0;
-    m->v = m->v0;
-    outputs(m, fmu->time);
+    plant_start(&p, fmu->time, m->tau, m->x0, m->v0, &m->x, &m->v, &m->a);
+    m->f_m = operator_force(m, fmu->time, m->x, m->v);
     return fmi2OK;
 }
 
 static fmi2Status do_step(FmuInstance *fmu, double t, double h) {
     ModelVars *m = fmu->vars;
     Plant p = plant(m);
-    plant_advance(&p, t, h, m->tau, &m->x, &m->v);
-    outputs(m, t + h);
+    plant_step(&p, t, h, m->tau, &m->x, &m->v, &m->a);
+    m->f_m = operator_force(m, t + h, m->x, m->v);
     return fmi2OK;
 }
 

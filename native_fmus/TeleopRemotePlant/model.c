@@ -26,12 +26,6 @@ static Plant plant(const ModelVars *m) {
     return (Plant){m->m, m->b, m->mu, m->hInt, environment, in_contact, m};
 }
 
-static void outputs(ModelVars *m, double t) {
-    Plant p = plant(m);
-    m->a = plant_acceleration(&p, t, m->tau, m->x, m->v);
-    m->f_s = wall_force(m, m->x, m->v);
-}
-
 static fmi2Status exit_init(FmuInstance *fmu) {
     ModelVars *m = fmu->vars;
     Plant p = plant(m);
@@ -40,17 +34,16 @@ static fmi2Status exit_init(FmuInstance *fmu) {
         fmu_log(fmu, fmi2Error, "parameters k_wall = %g and b_wall = %g must be >= 0", m->k_wall, m->b_wall);
         return fmi2Error;
     }
-    m->x = m->x0;
-    m->v = m->v0;
-    outputs(m, fmu->time);
+    plant_start(&p, fmu->time, m->tau, m->x0, m->v0, &m->x, &m->v, &m->a);
+    m->f_s = wall_force(m, m->x, m->v);
     return fmi2OK;
 }
 
 static fmi2Status do_step(FmuInstance *fmu, double t, double h) {
     ModelVars *m = fmu->vars;
     Plant p = plant(m);
-    plant_advance(&p, t, h, m->tau, &m->x, &m->v);
-    outputs(m, t + h);
+    plant_step(&p, t, h, m->tau, &m->x, &m->v, &m->a);
+    m->f_s = wall_force(m, m->x, m->v);
     return fmi2OK;
 }
 

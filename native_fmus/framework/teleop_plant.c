@@ -36,7 +36,7 @@ static int contact(const Plant *p, double x, double v) {
     return p->contact != NULL ? p->contact(p->model, x, v) : 0;
 }
 
-double plant_acceleration(const Plant *p, double t, double tau, double x, double v) {
+static double acceleration(const Plant *p, double t, double tau, double x, double v) {
     double d = direction(p, t, tau, x, v);
     if (v == 0.0 && d == 0.0 && p->mu > 0.0) return 0.0;
     return accel(p, t, tau, x, v, d);
@@ -91,7 +91,7 @@ static double advance_once(const Plant *p, double t, double dt, double tau, doub
     return used;
 }
 
-void plant_advance(const Plant *p, double t, double h, double tau, double *x, double *v) {
+static void advance(const Plant *p, double t, double h, double tau, double *x, double *v) {
     long n = (long)ceil(h / p->hInt - 1e-9);
     if (n < 1) n = 1;
     double dt = h / (double)n;
@@ -101,4 +101,15 @@ void plant_advance(const Plant *p, double t, double h, double tau, double *x, do
          * 1e-12 dt still counts, so this always ends. */
         while (done < dt * (1.0 - 1e-12)) done += fmax(advance_once(p, tj, dt - done, tau, x, v), 1e-12 * dt);
     }
+}
+
+void plant_start(const Plant *p, double t, double tau, double x0, double v0, double *x, double *v, double *a) {
+    *x = x0;
+    *v = v0;
+    *a = acceleration(p, t, tau, *x, *v);
+}
+
+void plant_step(const Plant *p, double t, double h, double tau, double *x, double *v, double *a) {
+    advance(p, t, h, tau, x, v);
+    *a = acceleration(p, t + h, tau, *x, *v);
 }

@@ -35,9 +35,10 @@ typedef struct {
 
 /* Check m > 0, b >= 0, mu >= 0, hInt > 0; log naming the parameter. */
 fmi2Status plant_check(const FmuInstance *fmu, const Plant *p);
-/* Advance (x, v) from t over h with tau held: ceil(h/hInt) equal RK4 steps. */
-void plant_advance(const Plant *p, double t, double h, double tau, double *x, double *v);
-/* The acceleration of the ODE at (t, x, v) with tau (0 while sticking). */
-double plant_acceleration(const Plant *p, double t, double tau, double x, double v);
+/* Every arm outputs its state (x, v) and the acceleration a of the ODE at
+ * (t, x, v) with tau (0 while sticking). At the start of a run: (x0, v0) at t. */
+void plant_start(const Plant *p, double t, double tau, double x0, double v0, double *x, double *v, double *a);
+/* Advance (x, v) from t over h with tau held (ceil(h/hInt) equal RK4 steps); a at t + h. */
+void plant_step(const Plant *p, double t, double h, double tau, double *x, double *v, double *a);
 
 #endif
