@@ -24,8 +24,9 @@ from orchestrator.master import Trace, simulate
 from orchestrator.references.models import model_reference
 
 REF_SUFFIX = ":ref"
-# Never in a summary: names that look like key material (a seed is not a key: it reproduces a run).
-_SECRET = re.compile(r"key|secret|prime|kappa|private", re.IGNORECASE)
+# Never in a summary: names that look like key material (a seed is not a key: it reproduces a run;
+# rhoPrime is a size, not a prime).
+_SECRET = re.compile(r"key|secret|private|^kappa$", re.IGNORECASE)
 
 
 @dataclass

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from orchestrator import cli
+from orchestrator.cipher import Context
 from orchestrator.fmucache import FmuCache
 from orchestrator.references import duffing
 from orchestrator.results import read_table
@@ -94,12 +95,16 @@ def test_an_fmu_error_is_reported_with_the_fmus_log(examples, tmp_path, capsys):
     assert json.loads((out / "summary.json").read_text())["failure"] == "fmu_error"
 
 
-def test_summary_holds_no_key_material(examples):
+def test_summary_holds_every_parameter_and_no_key_material(examples):
     s = run_graph(examples["teleop_encrypted"]).summary
-    text = json.dumps(s).lower()
-    for word in ("key", "secret", "prime", "kappa"):
-        assert word not in text
-    assert s["parameters"]["controller.lambda"] == 128
+    p = s["parameters"]
+    assert (p["controller.lambda"], p["controller.rho"], p["controller.rhoPrime"]) == (128, 1, 32)
+    # the same seed gives the same key: its secret values must appear nowhere in the summary
+    with Context("dyer", lambda_=128, rho=1, rho_prime=32, resolution=p["controller.resolution"],
+                 seed=p["controller.seed"], expose_key=True) as twin:
+        secrets = [twin.secret_export(name) for name in ("p", "kappa", "q")]
+    text = json.dumps(s)
+    assert all(str(v) not in text for v in secrets)
     assert set(s["component_step_us"]) == {"local", "controller", "remote"}
 
 
