@@ -24,18 +24,11 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
+sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
+from fmu_helpers import ENCRYPTED, MODELS, PLAIN_TWIN  # noqa: E402
+
 from orchestrator.paths import fmu_dir, lib_dir  # noqa: E402
 
-TWINS = {"DuffingEncrypted": "DuffingPlain", "TeleopControllerEncrypted": "TeleopControllerPlain"}
-MODELS = [
-    "DuffingPlain",
-    "DuffingEncrypted",
-    "TeleopLocalPlant",
-    "TeleopRemotePlant",
-    "TeleopControllerPlain",
-    "TeleopControllerEncrypted",
-]
 SEED = {"seed": 1}
 # Inputs held for the whole run, so the plants keep moving (an arm at rest sticks and its step costs
 # next to nothing; the remote arm's wall is moved out of reach for that) and the controllers see
@@ -105,20 +98,20 @@ def main() -> int:
     dirs = {m: extract(str(fmu_dir() / f"{m}.fmu")) for m in MODELS}
     rows = {}
     for m in MODELS:
-        params = {**(SEED if m in TWINS else {}), **INPUTS.get(m, {})}
+        params = {**(SEED if m in ENCRYPTED else {}), **INPUTS.get(m, {})}
         rows[m] = {
             "fmpy": fmpy_median_us(dirs[m], args.steps, params),
             "c": c_median_us(dirs[m], args.steps, params),
         }
-        if m in TWINS:
+        if m in PLAIN_TWIN:
             rows[m]["c_plain_backend"] = c_median_us(dirs[m], args.steps, {**params, "cipher": "plain"})
     print(f"Median time per doStep at the default parameters ({args.steps} steps each; µs)\n")
     print("| FMU | FMPy | C loop | FMPy / C | C vs plaintext twin | in cipher library | encryption share |")
     print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
     for m, r in rows.items():
         cells = [m, f"{r['fmpy']:.2f}", f"{r['c']:.2f}", f"{r['fmpy'] / r['c']:.1f}"]
-        if m in TWINS:
-            twin = rows[TWINS[m]]["c"]
+        if m in PLAIN_TWIN:
+            twin = rows[PLAIN_TWIN[m]]["c"]
             cells += [
                 f"{r['c'] / twin:.0f}x",
                 f"{1 - twin / r['c']:.1%}",

@@ -13,17 +13,9 @@ from pathlib import Path
 import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
+from fmu_helpers import ENCRYPTED, MODELS, PLAIN_TWIN
 from test_fmu_support import Instance, call_fails
 
-MODELS = [
-    "DuffingPlain",
-    "DuffingEncrypted",
-    "TeleopLocalPlant",
-    "TeleopRemotePlant",
-    "TeleopControllerPlain",
-    "TeleopControllerEncrypted",
-]
-ENCRYPTED = {"DuffingEncrypted", "TeleopControllerEncrypted"}
 CIPHER_PARAMS = {"cipher", "lambda", "rho", "rhoPrime", "resolution", "seed", "diagnose"}
 DIAGNOSTICS = {"overflowPlaintext", "overflowNoise", "overflowEvents", "maxPlaintextBits", "maxNoiseBits"}
 
@@ -56,9 +48,8 @@ def contract_table(repo_root: Path) -> dict[str, dict[str, set[str]]]:
 @pytest.mark.parametrize("name", MODELS)
 def test_variables_are_the_contract(built_fmu_dir, repo_root, name):
     expected = contract_table(repo_root)[name]
-    plain_twin = {"DuffingEncrypted": "DuffingPlain", "TeleopControllerEncrypted": "TeleopControllerPlain"}
-    if name in plain_twin:  # "+ cipher parameters": the plain twin's parameters plus the cipher block
-        expected["parameter"] = contract_table(repo_root)[plain_twin[name]]["parameter"] | CIPHER_PARAMS
+    if name in PLAIN_TWIN:  # "+ cipher parameters": the plain twin's parameters plus the cipher block
+        expected["parameter"] = contract_table(repo_root)[PLAIN_TWIN[name]]["parameter"] | CIPHER_PARAMS
         expected["output"] |= DIAGNOSTICS
     md = read_model_description(str(built_fmu_dir / f"{name}.fmu"))
     for causality, names in expected.items():
