@@ -168,7 +168,10 @@ def test_unencodable_values(ctx, built_lib_dir):
 
 def test_dyer_encrypts_an_overflowing_plaintext_and_says_so(ctx):
     # Not an error: the test bed encrypts it and the diagnosis reports the L side of eq. (1).
-    assert ctx.encrypt_integer(1 << 600).decrypt_integer()[1] is Verdict.PLAINTEXT_OVERFLOW
+    assert ctx.encrypt_integer(1 << 100).decrypt_integer()[1] is Verdict.PLAINTEXT_OVERFLOW
+    # Past the shadow's 32 V bits even the encryption's m is not kept: no verdict is claimed.
+    assert 600 > 32 * ctx.value_limbs
+    assert ctx.encrypt_integer(1 << 600).decrypt_integer()[1] is Verdict.UNKNOWN
 
 
 def test_bad_shadow_length(ctx):
