@@ -136,3 +136,11 @@ def test_plain_and_encrypted_step_alike(built_fmu_dir, h):
     enc, b = run(built_fmu_dir / "DuffingEncrypted.fmu", 30, h, cipher="plain", resolution=1e-4)
     a.close(), b.close()
     assert max(abs(p[0] - e[0]) for p, e in zip(plain, enc, strict=True)) < 1e-3
+
+
+@pytest.mark.parametrize("name, params", [("DuffingPlain", {}), ("DuffingEncrypted", {"cipher": "plain"})])
+def test_non_positive_ts_is_refused_at_initialization(built_fmu_dir, name, params):
+    inst = Instance(built_fmu_dir / f"{name}.fmu")
+    assert call_fails(inst.init, Ts=0.0, **params)
+    assert "parameter Ts = 0: the sample time must be > 0" in inst.messages()
+    inst.close()

@@ -10,6 +10,7 @@ typedef struct {
 static fmi2Status exit_init(FmuInstance *fmu) {
     ModelVars *m = fmu->vars;
     Private *p = fmu->priv;
+    if (fmu_check_sample_time(fmu, m->Ts) != fmi2OK) return fmi2Error;
     p->k = 0;
     m->x = m->x0;
     m->v = m->v0;
