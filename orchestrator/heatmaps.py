@@ -19,6 +19,7 @@ from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.patches import Patch
 
 from orchestrator.sweep import engine, table
+from orchestrator.sweep.grid import expand as grid_points
 from orchestrator.sweep.spec import PlotSpec, SweepSpec
 
 # Cell categories: pass, the failure kinds of summary.json, then the engine's own.
@@ -57,10 +58,14 @@ def _num(text: str) -> float:
 
 
 def _cell_kind(rows: list[dict[str, str]]) -> str:
-    """A cell passes only if every repeat passed; else the first failure kind among them."""
+    """A cell passes only if every repeat passed; else the first failure kind among them (for
+    an overflow, the kind that came first: see sweep.point.first_overflow)."""
     for r in rows:
         if r["pass"] != "true":
-            return r["failure"] if r["failure"] in KINDS else "error"
+            kind = r["failure"]
+            if kind in ("plaintext_overflow", "noise_overflow") and r.get("overflow_first"):
+                kind = r["overflow_first"]
+            return kind if kind in KINDS else "error"
     return "pass"
 
 
@@ -78,21 +83,43 @@ def _nu_of(name: str, value: float, row: dict[str, str]) -> float:
 
 def plot_sweep(spec: SweepSpec, out_dir: Path, predictor: Any = None) -> PlotReport:
     """Write the figures of a finished (or partial) sweep; returns what was written."""
-    assert spec.plot is not None
-    rows = table.read(Path(out_dir) / engine.TABLE_NAME)
+    ids = {p.id for p in grid_points(spec)}  # a table resumed under an edited spec holds others too
+    rows = [r for r in table.read(Path(out_dir) / engine.TABLE_NAME) if r["id"] in ids]
     report = PlotReport()
     if not rows:
         report.lines.append("no finished points to plot")
         return report
-    if predictor is None and spec.plot.x and _wants_prediction(spec.plot):
-        predictor = _build_predictor(spec, report)
     fig_dir = Path(out_dir) / "figures"
     fig_dir.mkdir(parents=True, exist_ok=True)
-    facets = _facets(spec, rows)
+    for plot in spec.plots:
+        chosen = [r for r in rows if _matches(r, plot.where)]
+        if plot.kind == "map":
+            predictor = predictor or (_build_predictor(spec, report) if _wants_prediction(plot) else None)
+            _maps(spec, plot, chosen, predictor, fig_dir, report)
+        elif plot.kind == "curve":
+            _curve(spec, plot, chosen, fig_dir / f"{spec.name}-{plot.name}.png", report)
+        else:
+            target = fig_dir / f"{spec.name}-{plot.name}.png"
+            _series(spec, plot, chosen, Path(out_dir) / "series", target, report)
+    report.lines += [f"figure {f}" for f in report.figures]
+    return report
+
+
+def _matches(row: dict[str, str], where: dict[str, tuple[str, ...]]) -> bool:
+    return all(any(_same(row.get(k, ""), v) for v in values) for k, values in where.items())
+
+
+def _same(a: str, b: str) -> bool:
+    fa, fb = _num(a), _num(b)
+    return a == b or (fa == fa and fb == fb and math.isclose(fa, fb, rel_tol=1e-9))
+
+
+def _maps(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], predictor: Any, fig_dir: Path,
+          report: PlotReport) -> None:
     pairs: list[tuple[bool, bool]] = []
-    for label, frows in facets.items():
+    for label, frows in _facets(spec, plot, rows).items():
         stem = spec.name + (f"-{label}" if label else "")
-        grid = _Grid(spec.plot, frows)
+        grid = _Grid(plot, frows)
         pairs += _passfail(spec, grid, predictor, fig_dir / f"{stem}-passfail.png", report)
         _value_map(grid, "error_l2_percent", "L2 error (%)", fig_dir / f"{stem}-error.png", report, log=True)
         _value_map(grid, "tau_median_us", "median cycle time τ (µs)", fig_dir / f"{stem}-tau.png", report)
@@ -104,8 +131,83 @@ def plot_sweep(spec: SweepSpec, out_dir: Path, predictor: Any = None) -> PlotRep
         if share is not None:
             report.lines.append(f"prediction (eq. (1)) agrees with the measurement on {share:.0%} "
                                 f"of {len(pairs)} grid points")
-    report.lines += [f"figure {f}" for f in report.figures]
-    return report
+
+
+def _shown(axis: str, row: dict[str, str]) -> str:
+    value = row.get(axis, "")
+    return Path(value).stem if axis == "graph" else value
+
+
+def _label(spec: SweepSpec, row: dict[str, str], skip: tuple[str, ...]) -> str:
+    return ", ".join(f"{a.rpartition('.')[2]}={_shown(a, row)}" for a in spec.axes
+                     if a not in skip and a != "repeat")
+
+
+def _curve(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], path: Path,
+           report: PlotReport) -> None:
+    lines: dict[str, list[tuple[float, float, bool]]] = {}
+    for r in rows:
+        lines.setdefault(_label(spec, r, (plot.x,)), []).append((_num(r[plot.x]), _num(r.get(plot.y, "")),
+                                                                 r["pass"] == "true"))
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    for label, pts in lines.items():
+        pts.sort(key=lambda p: p[0])
+        (line,) = ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", ms=3, lw=1.2, label=label)
+        failed = [p for p in pts if not p[2]]
+        ax.plot([p[0] for p in failed], [p[1] for p in failed], ls="none", marker="x", ms=7,
+                color=line.get_color())
+    ax.set_xlabel(plot.x)
+    ax.set_ylabel(plot.y)
+    ax.set_xscale("log" if plot.log_x else "linear")
+    ax.set_yscale("log" if plot.log_y else "linear")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title((plot.title or f"{spec.name}: {plot.y} against {plot.x}") + "  (x: failed)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    report.figures.append(str(path))
+
+
+def _series(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], series_dir: Path, path: Path,
+            report: PlotReport) -> None:
+    from orchestrator.results import read_table
+
+    runs = [(r, series_dir / f"{r['id']}.csv") for r in rows]
+    runs = [(r, read_table(f)) for r, f in runs if f.is_file()]
+    if not runs:
+        report.lines.append(f"plot {plot.name}: no saved series (set save_series = true)")
+        return
+    n = len(plot.vars)
+    fig, axes = plt.subplots(n, 1, figsize=(7.5, 2.6 * n), sharex=True, squeeze=False)
+    for ax, var in zip(axes[:, 0], plot.vars, strict=True):
+        ref = next((t for _, t in runs if f"{var}:ref" in t), None)
+        if ref is not None:
+            ax.plot(ref["time"], ref[f"{var}:ref"], color="black", lw=2.2, alpha=0.35, label="reference")
+        for r, t in runs:
+            if var in t:
+                verdict = "pass" if r["pass"] == "true" else f"fail: {r['failure']}"
+                ax.plot(t["time"], t[var], lw=1.0, label=f"{_label(spec, r, ())} ({verdict})")
+        ax.set_ylabel(var)
+        ax.grid(alpha=0.3)
+        arrays = [t[var] for _, t in runs if var in t] + ([ref[f"{var}:ref"]] if ref else [])
+        low, high = _robust_limits(arrays)
+        ax.set_ylim(low, high)
+    axes[0, 0].legend(fontsize=7)
+    axes[-1, 0].set_xlabel("time (s)")
+    axes[0, 0].set_title(plot.title or f"{spec.name}: trajectories", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    report.figures.append(str(path))
+
+
+def _robust_limits(arrays: list[np.ndarray]) -> tuple[float, float]:
+    """Axis limits from the reference-like runs: a diverging run must not flatten the others."""
+    spans = [(float(np.nanmin(a)), float(np.nanmax(a))) for a in arrays if np.isfinite(a).any()]
+    low, high = np.median([s[0] for s in spans]), np.median([s[1] for s in spans])
+    pad = 0.25 * (high - low or 1.0)
+    return low - pad, high + pad
 
 
 def _wants_prediction(plot: PlotSpec) -> bool:
@@ -128,14 +230,12 @@ def _build_predictor(spec: SweepSpec, report: PlotReport) -> Any:
     return p
 
 
-def _facets(spec: SweepSpec, rows: list[dict[str, str]]) -> dict[str, list[dict[str, str]]]:
+def _facets(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]]) -> dict[str, list[dict[str, str]]]:
     """One figure per combination of the varying columns other than x, y and repeat."""
-    plot = spec.plot
-    assert plot is not None
     others = [a for a in spec.axes if a not in (plot.x, plot.y, "repeat")]
     out: dict[str, list[dict[str, str]]] = {}
     for r in rows:
-        label = "_".join(f"{a.rpartition('.')[2]}{Path(r.get(a, '')).stem}" for a in others)
+        label = "_".join(f"{a.rpartition('.')[2]}{_shown(a, r)}" for a in others)
         out.setdefault(label, []).append(r)
     return out
 

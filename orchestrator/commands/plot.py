@@ -42,8 +42,8 @@ def _run(args: argparse.Namespace) -> int:
     if not (args.dir / TABLE_NAME).is_file():
         raise UserError(f"{args.dir / TABLE_NAME}: not found (expected a sweep output directory)")
     spec = spec_of(args.dir, args.spec)
-    if spec.plot is None:
-        raise UserError(f"{spec.path}: key 'plot': expected a [plot] table with x and y to draw maps")
+    if not spec.plots:
+        raise UserError(f"{spec.path}: key 'plot': expected a [plot] table (or [[plot]] tables) to draw")
     for line in heatmaps.plot_sweep(spec, args.dir).lines:
         print(line)
     return 0

@@ -57,7 +57,7 @@ def _run(args: argparse.Namespace) -> int:
     }
     print(f"sweep {spec.name}: ran {outcome.ran} point(s) in {outcome.elapsed_s:.1f} s; "
           f"table {outcome.table}")
-    if spec.plot is not None and not args.no_plot:
+    if spec.plots and not args.no_plot:
         from orchestrator import heatmaps
 
         report = heatmaps.plot_sweep(spec, out)

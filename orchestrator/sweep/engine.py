@@ -40,9 +40,8 @@ class SweepOutcome:
 
 
 def columns(spec: SweepSpec) -> list[str]:
-    params = list(dict.fromkeys([*spec.fixed, *spec.grid,
-                                 *([spec.continuation.param] if spec.continuation else [])]))
-    cols = ["id", "graph", "algorithm"]
+    params = spec.params
+    cols = ["id", "graph", "algorithm", *(["function"] if any(v.function for v in spec.points) else [])]
     cols += ["direction"] if spec.continuation else []
     cols += [*params, "repeat", *(m.name for m in spec.metrics)]
     cols += [f"end:{v}" for v in dict.fromkeys(spec.continuation.carry.values())] if spec.continuation else []
@@ -53,6 +52,7 @@ def payload(spec: SweepSpec, point: Point, out_dir: Path, carried: dict[str, obj
     """What a worker needs to run one point (plain data: it is pickled to the worker)."""
     return {
         "id": point.id,
+        "function": point.function or spec.point_function,
         "graph": point.graph,
         "algorithm": point.algorithm,
         "overrides": {**overrides(point.params), **carried},
@@ -111,6 +111,8 @@ class _Run:
         """Record a finished point; return the chained points it makes ready."""
         graph = os.path.relpath(p.graph, self.spec.path.parent)
         row = {**result, **p.columns(), "graph": graph, "id": p.id}
+        if row.get("reason"):  # one line in the table (FMU logs span several)
+            row["reason"] = " ".join(str(row["reason"]).split())[:400]
         self.table.append(row)
         self.done[p.id] = self.table.rows[p.id]
         self.ran += 1
@@ -128,9 +130,9 @@ def reply_row(reply: dict[str, Any]) -> dict[str, Any]:
     return reply["row"] if reply.get("ok") else _failed(reply["reason"])
 
 
-def _run_local(run: _Run, n_workers: int, function: str) -> None:
+def _run_local(run: _Run, n_workers: int) -> None:
     timeout = run.spec.timeout
-    workers = [Worker(function) for _ in range(max(1, min(n_workers, len(run.ready) or 1)))]
+    workers = [Worker() for _ in range(max(1, min(n_workers, len(run.ready) or 1)))]
     try:
         while run.ready or any(w.busy for w in workers):
             for w in workers:
@@ -173,11 +175,11 @@ def _take(ready: deque[Point], key: object) -> Point:
 _local = threading.local()
 
 
-def dask_point(data: dict[str, Any], function: str, sys_path: list[str], timeout: float) -> dict[str, Any]:
+def dask_point(data: dict[str, Any], sys_path: list[str], timeout: float) -> dict[str, Any]:
     """Runs on a Dask worker: the point goes to this thread's own Worker subprocess."""
     worker = getattr(_local, "worker", None)
-    if worker is None or worker.function != function:
-        worker = _local.worker = Worker(function, sys_path)
+    if worker is None:
+        worker = _local.worker = Worker(sys_path)
     started = time.monotonic()
     try:
         result = reply_row(worker.run(data, timeout))
@@ -187,7 +189,7 @@ def dask_point(data: dict[str, Any], function: str, sys_path: list[str], timeout
     return result
 
 
-def _run_dask(run: _Run, address: str, function: str) -> None:
+def _run_dask(run: _Run, address: str) -> None:
     from distributed import Client, as_completed
 
     try:
@@ -200,7 +202,7 @@ def _run_dask(run: _Run, address: str, function: str) -> None:
         def submit(points: Iterable[Point]) -> list[Any]:
             new = []
             for p in points:
-                f = client.submit(dask_point, run.payload(p), function, sys.path, run.spec.timeout,
+                f = client.submit(dask_point, run.payload(p), sys.path, run.spec.timeout,
                                   key=f"encdyn-point-{p.id}", pure=False, retries=0)
                 futures[f] = p
                 new.append(f)
@@ -237,9 +239,9 @@ def run_sweep(
         on_start(run.total, run.skipped)
     try:
         if scheduler:
-            _run_dask(run, scheduler, spec.point_function)
+            _run_dask(run, scheduler)
         else:
-            _run_local(run, workers or os.cpu_count() or 1, spec.point_function)
+            _run_local(run, workers or os.cpu_count() or 1)
     finally:
         run.close()
     if run.waiting:  # only if a predecessor was never run, which expand() rules out

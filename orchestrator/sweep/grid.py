@@ -13,7 +13,7 @@ import itertools
 import json
 from dataclasses import dataclass, field
 
-from orchestrator.sweep.spec import SweepSpec
+from orchestrator.sweep.spec import SweepSpec, Variant
 
 # Parameters that select a key: points that share them can share one key generation.
 KEY_PARAMS = ("cipher", "lambda", "rho", "rhoPrime", "nu", "seed")
@@ -26,6 +26,7 @@ class Point:
     algorithm: str | None
     params: dict[str, object]  # the table's parameter columns (may hold the virtual "comp.nu")
     repeat: int = 0
+    function: str | None = None  # the point function, when a [[points]] entry names its own
     direction: str | None = None  # continuation chains: "up" or "down"
     after: str | None = None  # id of the point whose end state this one starts from
     carry: dict[str, str] = field(default_factory=dict)  # param <- output at the end of `after`
@@ -35,7 +36,8 @@ class Point:
                                     if k.rpartition(".")[2] in KEY_PARAMS))
 
     def columns(self) -> dict[str, object]:
-        out: dict[str, object] = {"graph": self.graph, "algorithm": self.algorithm or ""}
+        out: dict[str, object] = {"graph": self.graph, "algorithm": self.algorithm or "",
+                                  "function": (self.function or "").rpartition(":")[2]}
         if self.direction is not None:
             out["direction"] = self.direction
         out.update(self.params)
@@ -65,13 +67,19 @@ def point_id(**what: object) -> str:
 def expand(spec: SweepSpec) -> list[Point]:
     axes = list(spec.grid)
     points: list[Point] = []
-    for graph, algo, combo, rep in itertools.product(
-        spec.graph, spec.algorithm, itertools.product(*spec.grid.values()), range(spec.repeats)
-    ):
-        params = {**spec.fixed, **dict(zip(axes, combo, strict=True))}
-        base = {"graph": str(graph), "algorithm": algo, "params": params, "repeat": rep}
+    combos = [
+        (v, graph, algo, combo, rep)
+        for v in spec.points or (Variant(),)
+        for graph, algo, combo, rep in itertools.product(
+            (v.graph,) if v.graph else spec.graph, (v.algorithm,) if v.algorithm else spec.algorithm,
+            itertools.product(*spec.grid.values()), range(spec.repeats))
+    ]
+    for v, graph, algo, combo, rep in combos:
+        params = {**spec.fixed, **v.params, **dict(zip(axes, combo, strict=True))}
+        base = {"graph": str(graph), "algorithm": algo, "params": params, "repeat": rep,
+                "function": v.function}
         if spec.continuation is None:
-            points.append(Point(point_id(**base), str(graph), algo, params, rep))
+            points.append(Point(point_id(**base), str(graph), algo, params, rep, v.function))
             continue
         cont = spec.continuation
         for direction in cont.directions:
@@ -81,7 +89,7 @@ def expand(spec: SweepSpec) -> list[Point]:
                 p = {**params, cont.param: value}
                 pid = point_id(**{**base, "params": p, "direction": direction, "step": step})
                 carry = dict(cont.carry) if prev is not None else {}
-                points.append(Point(pid, str(graph), algo, p, rep, direction, prev, carry))
+                points.append(Point(pid, str(graph), algo, p, rep, v.function, direction, prev, carry))
                 prev = pid
     order = {g: i for i, g in enumerate(dict.fromkeys(p.key_group() for p in points))}
     # stable sort: chains keep their order, points of one key group become neighbours

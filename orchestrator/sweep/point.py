@@ -17,7 +17,7 @@ import numpy as np
 
 from orchestrator import atomic, results, security
 from orchestrator.fmucache import FmuCache
-from orchestrator.graph import read_json
+from orchestrator.graph import describe_fmu, read_json
 
 _cache: FmuCache | None = None
 
@@ -32,11 +32,14 @@ def worker_cache() -> FmuCache:
 
 def prepared_graph(data: dict[str, Any]) -> dict[str, Any]:
     """The base graph with the spec's stop time, step and criteria, FMU paths made absolute (a
-    graph given as a dict has no file to be relative to)."""
+    graph given as a dict has no file to be relative to), the overflow counters recorded."""
     path = Path(data["graph"])
     graph = read_json(path)
-    for comp in graph.get("components", {}).values():
+    for name, comp in graph.get("components", {}).items():
         comp["fmu"] = str((path.parent / comp["fmu"]).resolve())
+        variables = {v.name for v in describe_fmu(Path(comp["fmu"])).modelVariables}
+        graph["record"] += [f"{name}.{c}" for c in COUNTERS
+                            if c in variables and f"{name}.{c}" not in graph["record"]]
     if data.get("stop_time") is not None:
         graph["experiment"]["stop"] = data["stop_time"]
     if data.get("step") is not None:
@@ -61,6 +64,28 @@ def key_sizes(parameters: dict[str, Any]) -> tuple[int | None, float | None]:
                 return modulus, None
             return modulus, security.estimate(modulus, min(int(lam), eta)).level
     return None, None
+
+
+COUNTERS = {"overflowPlaintext": "plaintext_overflow", "overflowNoise": "noise_overflow"}
+
+
+def first_overflow(table: dict[str, np.ndarray]) -> str | None:
+    """The overflow kind that occurred first. summary.json's failure names the plaintext kind
+    whenever both occurred, but one overflow garbles the state and overflows of the other kind
+    follow on later steps: the cause is the first. From the recorded cumulative counters; in a
+    step where both first appear, the kind with more events (noise on a tie)."""
+    first: dict[str, tuple[int, float]] = {}
+    for col, values in table.items():
+        kind = COUNTERS.get(col.rpartition(".")[2])
+        hits = np.flatnonzero(values > 0) if kind else []
+        if kind and len(hits):
+            at = int(hits[0])
+            prev = first.get(kind)
+            if prev is None or at < prev[0]:
+                first[kind] = (at, float(values[at]))
+    if not first:
+        return None
+    return min(first, key=lambda k: (first[k][0], -first[k][1], k != "noise_overflow"))
 
 
 def summary_row(s: dict[str, Any]) -> dict[str, Any]:
@@ -121,6 +146,7 @@ def run_point(data: dict[str, Any]) -> dict[str, Any]:
     result = run_graph(prepared_graph(data), overrides=data["overrides"], algorithm=data["algorithm"],
                        cache=worker_cache())
     row = summary_row(result.summary)
+    row["overflow_first"] = first_overflow(result.table)
     if data["metrics"] or data["end_vars"] or data["series_path"]:
         cols = result.table
         for m in data["metrics"]:
@@ -131,3 +157,27 @@ def run_point(data: dict[str, Any]) -> dict[str, Any]:
         if data["series_path"]:
             atomic.write_text(Path(data["series_path"]), results.table_csv(cols))
     return row
+
+
+def run_model_point(data: dict[str, Any]) -> dict[str, Any]:
+    """A point without FMUs: the graph's model reference at the point's parameters (e.g. the
+    monolithic teleoperation loop at its Ts, the paper's "plaintext Simulink" model) against the
+    same reference with the reference's own `parameters` on top (e.g. Ts = 1 ms: the truth)."""
+    from orchestrator.graph import load_graph
+    from orchestrator.metrics import l2_error_percent, verdict
+    from orchestrator.references.models import model_reference
+
+    graph = prepared_graph(data)
+    g = load_graph(graph, data["overrides"], data["algorithm"])
+    times = np.asarray(g.times())
+    truth = model_reference(g, times)
+    graph["reference"].pop("parameters", None)
+    model = model_reference(load_graph(graph, data["overrides"], data["algorithm"]), times)
+    mapping = g.reference["map"] if g.reference else {}
+    error = l2_error_percent({k: model[v] for k, v in mapping.items()},
+                             {k: truth[v] for k, v in mapping.items()})
+    ok, failure = verdict(error, {"plaintext": 0, "noise": 0, "total": 0}, None, g.criteria)
+    summary = {"error_l2_percent": error if math.isfinite(error) else None, "criteria": g.criteria,
+               "pass": ok, "failure": failure}
+    return {"pass": ok, "failure": failure, "reason": _reason(summary) if failure else None,
+            "error_l2_percent": summary["error_l2_percent"]}

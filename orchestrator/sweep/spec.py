@@ -19,12 +19,26 @@ ALGORITHMS = ("jacobi", "gauss-seidel")
 METRIC_OPS = ("maxabs", "rms", "final", "amplitude")
 _TOP_KEYS = {
     "name", "description", "graph", "algorithm", "timeout", "repeats", "grid", "fixed",
-    "criteria", "stop_time", "step_from", "continuation", "metrics", "save_series", "plot", "point_function",
+    "criteria", "stop_time", "step_from", "points", "continuation", "metrics", "save_series", "plot",
+    "point_function",
 }
 _CRITERIA_KEYS = {"error_percent", "cycle_time_us"}
-_PLOT_KEYS = {"x", "y", "degree", "terms", "lines", "title", "log_x", "log_y"}
+_PLOT_KEYS = {"kind", "x", "y", "degree", "terms", "lines", "title", "log_x", "log_y", "vars", "where",
+              "name"}
+PLOT_KINDS = ("map", "curve", "series")
 # Parameters a grid may vary besides component parameters ("comp.param").
 SPECIAL_AXES = ("graph", "algorithm")
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One [[points]] entry: parameter values, and optionally its own graph, algorithm or point
+    function. The grid is expanded for every entry."""
+
+    params: dict[str, object] = field(default_factory=dict)
+    graph: Path | None = None
+    algorithm: str | None = None
+    function: str | None = None
 
 
 @dataclass(frozen=True)
@@ -45,8 +59,16 @@ class Continuation:
 
 @dataclass(frozen=True)
 class PlotSpec:
+    """A figure: "map" (pass/fail and value maps over x and y), "curve" (column y against x, one
+    line per combination of the other varying columns) or "series" (the saved time series
+    `vars` of the points, filtered by `where`)."""
+
+    kind: str
     x: str
     y: str
+    name: str = ""
+    vars: tuple[str, ...] = ()
+    where: dict[str, tuple[str, ...]] = field(default_factory=dict)
     degree: int | None = None
     terms: int | None = None
     lines: tuple[str, ...] = ()
@@ -64,6 +86,7 @@ class SweepSpec:
     algorithm: tuple[str | None, ...]
     grid: dict[str, tuple[object, ...]]
     fixed: dict[str, object]
+    points: tuple[Variant, ...]
     timeout: float
     repeats: int
     criteria: dict[str, float]
@@ -72,14 +95,24 @@ class SweepSpec:
     continuation: Continuation | None
     metrics: tuple[Metric, ...]
     save_series: bool
-    plot: PlotSpec | None
+    plots: tuple[PlotSpec, ...]
     point_function: str
     raw: dict[str, Any] = field(repr=False, default_factory=dict)
 
     @property
+    def params(self) -> list[str]:
+        """Every parameter column, in table order."""
+        cont = [self.continuation.param] if self.continuation else []
+        variants = [k for v in self.points for k in v.params]
+        return list(dict.fromkeys([*self.fixed, *variants, *self.grid, *cont]))
+
+    @property
     def axes(self) -> list[str]:
         """Columns that vary between points, in table order."""
-        out = [a for a in SPECIAL_AXES if len(getattr(self, a)) > 1]
+        out = [a for a in SPECIAL_AXES
+               if len({*getattr(self, a), *(getattr(v, a) for v in self.points if getattr(v, a))}) > 1]
+        out += ["function"] if len({v.function for v in self.points}) > 1 else []
+        out += list(dict.fromkeys(k for v in self.points for k in v.params if len(self.points) > 1))
         out += list(self.grid)
         if self.continuation is not None:
             out += ["direction", self.continuation.param]
@@ -186,13 +219,8 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
     if "graph" not in raw:
         raise c.fail("graph", "the base graph: a path, or a list of paths, relative to the spec")
     graphs_raw = raw["graph"] if isinstance(raw["graph"], list) else [raw["graph"]]
-    graphs = []
-    for i, g in enumerate(graphs_raw):
-        key = "graph" if len(graphs_raw) == 1 else f"graph[{i}]"
-        gp = (path.parent / c.string(key, g)).resolve()
-        if not gp.is_file():
-            raise c.fail(key, f"an existing graph file (looked for {gp})", g)
-        graphs.append(gp)
+    graphs = [_graph(c, path, "graph" if len(graphs_raw) == 1 else f"graph[{i}]", g)
+              for i, g in enumerate(graphs_raw)]
     algos_raw = raw.get("algorithm", [None])
     algos_raw = algos_raw if isinstance(algos_raw, list) else [algos_raw]
     for i, a in enumerate(algos_raw):
@@ -202,6 +230,7 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
             c.table("grid", raw.get("grid", {})).items()}
     fixed = {c.param_name(k, f"fixed.{k}"): c.scalar(f"fixed.{k}", v) for k, v in
              c.table("fixed", raw.get("fixed", {})).items()}
+    points = tuple(_variant(c, path, i, v) for i, v in enumerate(_list(c, "points", raw.get("points", []))))
     both = sorted(set(grid) & set(fixed))
     if both:
         raise c.fail(f"fixed.{both[0]}", "a parameter not also in [grid]")
@@ -219,7 +248,10 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
     save_series = raw.get("save_series", False)
     if not isinstance(save_series, bool):
         raise c.fail("save_series", "true or false", save_series)
-    plot = _plot(c, raw["plot"]) if "plot" in raw else None
+    plots_raw = raw.get("plot", [])
+    one = isinstance(plots_raw, dict)
+    plots = tuple(_plot(c, "plot" if one else f"plot[{i}]", t)
+                  for i, t in enumerate([plots_raw] if one else _list(c, "plot", plots_raw)))
     return SweepSpec(
         path=path.resolve(),
         name=c.string("name", raw.get("name", path.stem)),
@@ -228,6 +260,7 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
         algorithm=tuple(algos_raw),
         grid=grid,
         fixed=fixed,
+        points=points,
         timeout=c.number("timeout", raw.get("timeout", 120)),
         repeats=repeats,
         criteria=criteria,
@@ -236,13 +269,39 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
         continuation=continuation,
         metrics=metrics,
         save_series=save_series,
-        plot=plot,
+        plots=plots,
         point_function=c.string("point_function", raw.get("point_function", DEFAULT_POINT_FUNCTION)),
         raw=raw,
     )
 
 
 DEFAULT_POINT_FUNCTION = "orchestrator.sweep.point:run_point"
+
+
+def _graph(c: _Checker, spec_path: Path, key: str, value: object) -> Path:
+    gp = (spec_path.parent / c.string(key, value)).resolve()
+    if not gp.is_file():
+        raise c.fail(key, f"an existing graph file (looked for {gp})", value)
+    return gp
+
+
+def _list(c: _Checker, key: str, value: object) -> list[Any]:
+    if not isinstance(value, list):
+        raise c.fail(key, "a list", value)
+    return value
+
+
+def _variant(c: _Checker, spec_path: Path, i: int, raw: object) -> Variant:
+    key = f"points[{i}]"
+    t = c.table(key, raw)
+    params = {c.param_name(k, f"{key}.{k}"): c.scalar(f"{key}.{k}", v) for k, v in t.items()
+              if k not in ("graph", "algorithm", "point_function")}
+    algo = t.get("algorithm")
+    if algo is not None and algo not in ALGORITHMS:
+        raise c.fail(f"{key}.algorithm", f"one of {ALGORITHMS}", algo)
+    graph = _graph(c, spec_path, f"{key}.graph", t["graph"]) if "graph" in t else None
+    function = c.string(f"{key}.point_function", t["point_function"]) if "point_function" in t else None
+    return Variant(params, graph, algo, function)
 
 
 def _continuation(c: _Checker, raw: object, grid: dict[str, Any], fixed: dict[str, Any]) -> Continuation:
@@ -276,20 +335,30 @@ def _metric(c: _Checker, name: str, raw: object) -> Metric:
     return Metric(name, var, op, after)
 
 
-def _plot(c: _Checker, raw: object) -> PlotSpec:
-    t = c.table("plot", raw, _PLOT_KEYS)
-    for key in ("x", "y"):
-        if key not in t:
-            raise c.fail(f"plot.{key}", "the column on this axis")
+def _plot(c: _Checker, key: str, raw: object) -> PlotSpec:
+    t = c.table(key, raw, _PLOT_KEYS)
+    kind = t.get("kind", "map")
+    if kind not in PLOT_KINDS:
+        raise c.fail(f"{key}.kind", f"one of {PLOT_KINDS}", kind)
+    for axis in ("x", "y") if kind != "series" else ():
+        if axis not in t:
+            raise c.fail(f"{key}.{axis}", "the column on this axis")
     ints = {}
-    for key in ("degree", "terms"):
-        v = t.get(key)
+    for name in ("degree", "terms"):
+        v = t.get(name)
         if v is not None and (not isinstance(v, int) or isinstance(v, bool) or v < 1):
-            raise c.fail(f"plot.{key}", "an integer >= 1", v)
-        ints[key] = v
-    lines = t.get("lines", [])
-    if not isinstance(lines, list) or not all(isinstance(x, str) for x in lines):
-        raise c.fail("plot.lines", "a list of line names", lines)
-    return PlotSpec(x=c.string("plot.x", t["x"]), y=c.string("plot.y", t["y"]), lines=tuple(lines),
-                    title=str(t.get("title", "")), log_x=bool(t.get("log_x", False)),
-                    log_y=bool(t.get("log_y", False)), **ints)
+            raise c.fail(f"{key}.{name}", "an integer >= 1", v)
+        ints[name] = v
+    lists = {}
+    for name in ("lines", "vars"):
+        v = t.get(name, [])
+        if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
+            raise c.fail(f"{key}.{name}", "a list of strings", v)
+        lists[name] = tuple(v)
+    if kind == "series" and not lists["vars"]:
+        raise c.fail(f"{key}.vars", "the recorded variables to draw ('comp.var')")
+    where = {k: tuple(str(x) for x in c.values(f"{key}.where.{k}", v))
+             for k, v in c.table(f"{key}.where", t.get("where", {})).items()}
+    return PlotSpec(kind=kind, x=str(t.get("x", "time")), y=str(t.get("y", "")),
+                    name=str(t.get("name", kind)), where=where, title=str(t.get("title", "")),
+                    log_x=bool(t.get("log_x", False)), log_y=bool(t.get("log_y", False)), **lists, **ints)

@@ -7,6 +7,7 @@ A worker lives across points, so the FMU cache of the point function (one extrac
 instances and keys) lives across points too. A plain subprocess (not multiprocessing) can also
 be started from inside a daemonic Dask worker.
 
+Each point's payload names its point function ("module:function"), resolved once per worker.
 Parent side: `Worker`. Child side: `python -m orchestrator.sweep.worker READ_FD WRITE_FD`.
 """
 
@@ -69,8 +70,7 @@ def resolve(name: str) -> PointFunction:
 class Worker:
     """Parent-side handle of one worker process (started lazily, restarted after a death)."""
 
-    def __init__(self, function: str, sys_path: list[str] | None = None) -> None:
-        self.function = function
+    def __init__(self, sys_path: list[str] | None = None) -> None:
         self.sys_path = list(sys.path if sys_path is None else sys_path)
         self.proc: subprocess.Popen[bytes] | None = None
         self.deadline = 0.0
@@ -98,7 +98,7 @@ class Worker:
         os.close(p2c_r)
         os.close(c2p_w)
         self._wfd, self._rfd = p2c_w, c2p_r
-        _send(self._wfd, {"function": self.function, "sys_path": self.sys_path})
+        _send(self._wfd, {"sys_path": self.sys_path})
         self.key = None
 
     def submit(self, payload: dict[str, Any], timeout: float, point: object, key: object) -> None:
@@ -181,7 +181,7 @@ def _child(rfd: int, wfd: int) -> None:
     init = _recv(rfd)
     assert isinstance(init, dict)
     sys.path[:0] = [p for p in init["sys_path"] if p not in sys.path]
-    function = resolve(init["function"])
+    functions: dict[str, PointFunction] = {}
     while True:
         try:
             payload = _recv(rfd)
@@ -191,6 +191,8 @@ def _child(rfd: int, wfd: int) -> None:
             return
         assert isinstance(payload, dict)
         try:
+            name = payload["function"]
+            function = functions.get(name) or functions.setdefault(name, resolve(name))
             reply = {"ok": True, "row": function(payload)}
         except Exception as exc:  # a failing point, not a failing worker
             reply = {"ok": False, "reason": f"error: {type(exc).__name__}: {exc}",
