@@ -143,7 +143,9 @@ CIPHER_API double cipher_resolution(const cipher_ctx *ctx);
 /* ---- encryption --------------------------------------------------------- */
 /* Encode x at scale k (m = round(x / Delta^k), ties away from zero) and
  * encrypt. Any scale k >= 0 may be used: constants are encoded at the scale
- * of the term they are added to. */
+ * of the term they are added to. While pow(Delta, k) is a normal double, m is
+ * exactly round(x / pow(Delta, k)) in double; beyond, x / Delta^k is rounded
+ * exactly. CIPHER_E_RANGE if |m| would exceed both 2^1024 and the modulus. */
 CIPHER_API int cipher_encrypt(cipher_ctx *ctx, double x, int scale, int32_t *ct, int n);
 /* Encrypt the integer m given in decimal (optionally signed) at scale k. */
 CIPHER_API int cipher_encrypt_integer(cipher_ctx *ctx, const char *m, int scale, int32_t *ct, int n);
@@ -162,8 +164,10 @@ CIPHER_API int cipher_encrypt_integer(cipher_ctx *ctx, const char *m, int scale,
  * decryption is counted under exactly one verdict (CIPHER_STAT_EXACT ..
  * CIPHER_STAT_NOISE_OVERFLOWS, CIPHER_STAT_UNCLASSIFIED). */
 
-/* Decrypt and decode with the ciphertext's own scale: *x = m * Delta^k.
- * verdict may be NULL. */
+/* Decrypt and decode with the ciphertext's own scale: *x = m * Delta^k,
+ * right to double precision at every scale. CIPHER_E_RANGE (x and verdict
+ * not written) if m * Delta^k is beyond the largest double or, m != 0, below
+ * the smallest. verdict may be NULL. */
 CIPHER_API int cipher_decrypt(cipher_ctx *ctx, const int32_t *ct, int n, double *x, int *verdict);
 /* Decrypt to the exact integer m in decimal; a buffer of
  * cipher_decimal_bytes(ctx) bytes always suffices. scale and verdict may be

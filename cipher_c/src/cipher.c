@@ -3,6 +3,7 @@
  * The backend only sees mpz values that passed these checks. */
 #define _GNU_SOURCE
 #include <dlfcn.h>
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -257,30 +258,116 @@ static int check_out(cipher_ctx *ctx, const int32_t *out, int n)
 
 /* ---- encoding ------------------------------------------------------------- */
 
+/* Delta^k exactly: out = M^k and the return value E k, where Delta = M 2^E
+ * with M odd (every finite double is such a product). For the scales where
+ * pow(Delta, k) leaves the normal double range. */
+static long exact_power(const cipher_ctx *ctx, int scale, mpz_ptr out)
+{
+    int ed = 0;
+    double fd = frexp(ctx->params.resolution, &ed);
+    mpz_set_d(out, ldexp(fd, DBL_MANT_DIG)); /* an integer: fd has DBL_MANT_DIG bits */
+    long E = (long)ed - DBL_MANT_DIG;
+    mp_bitcnt_t tz = mpz_scan1(out, 0);
+    mpz_fdiv_q_2exp(out, out, tz);
+    E += (long)tz;
+    mpz_pow_ui(out, out, (unsigned long)scale);
+    return E * scale;
+}
+
+/* m = round(x / Delta^k) exactly, ties away from zero, for the scales where
+ * pow(Delta, k) is not a normal double. x = Mx 2^Ex, Delta^k = P 2^F, so
+ * x / Delta^k = (Mx 2^s) / P with s = Ex - F, shifted into whichever side
+ * keeps both integers. |m| may reach the larger of the fast path's bound
+ * (2^DBL_MAX_EXP) and the context's modulus or capacity; past that it could
+ * only be refused later, so it is refused before the big shift. */
+static int encode_exact(cipher_ctx *ctx, double x, int scale, mpz_ptr m)
+{
+    mpz_t num, den, rem;
+    mpz_inits(num, den, rem, NULL);
+    int ex = 0;
+    double fx = frexp(fabs(x), &ex);
+    mpz_set_d(num, ldexp(fx, DBL_MANT_DIG));
+    long s = (long)ex - DBL_MANT_DIG - exact_power(ctx, scale, den);
+    /* log2 |x / Delta^k| lies in (diff - 1, diff + 1) */
+    long diff = (long)mpz_sizeinbase(num, 2) + s - (long)mpz_sizeinbase(den, 2);
+    int rc = CIPHER_OK;
+    if (x == 0.0 || diff < -1) {
+        mpz_set_ui(m, 0); /* |x / Delta^k| < 1/2 */
+    } else if (diff > (ctx->mod_bits > DBL_MAX_EXP ? ctx->mod_bits : DBL_MAX_EXP)) {
+        rc = fail(ctx, CIPHER_E_RANGE,
+                  "x / resolution^k is about 2^%ld, too large to encode with this key (x = %g, "
+                  "resolution = %g, k = %d)", diff, x, ctx->params.resolution, scale);
+    } else {
+        if (s >= 0)
+            mpz_mul_2exp(num, num, (mp_bitcnt_t)s);
+        else
+            mpz_mul_2exp(den, den, (mp_bitcnt_t)-s);
+        mpz_tdiv_qr(m, rem, num, den);
+        mpz_mul_2exp(rem, rem, 1);
+        if (mpz_cmp(rem, den) >= 0)
+            mpz_add_ui(m, m, 1);
+        if (x < 0)
+            mpz_neg(m, m);
+    }
+    mpz_clears(num, den, rem, NULL);
+    return rc;
+}
+
 static int encode(cipher_ctx *ctx, double x, int scale, mpz_ptr m)
 {
     if (scale < 0 || scale > CIPHER_MAX_SCALE)
         return fail(ctx, CIPHER_E_PARAM, "scale = %d outside [0, %d]", scale, CIPHER_MAX_SCALE);
     if (!isfinite(x))
         return fail(ctx, CIPHER_E_RANGE, "x = %g is not a finite number", x);
+    /* fast path, the one every FMU's quantisation relies on bit for bit */
     double d = pow(ctx->params.resolution, scale);
     double y = x / d;
-    if (d == 0.0 || !isfinite(y))
-        return fail(ctx, CIPHER_E_RANGE,
-                    "x / resolution^k is not finite (x = %g, resolution = %g, k = %d)", x,
-                    ctx->params.resolution, scale);
-    mpz_set_d(m, round(y));
-    return CIPHER_OK;
+    if (isnormal(d) && isfinite(y)) {
+        mpz_set_d(m, round(y));
+        return CIPHER_OK;
+    }
+    return encode_exact(ctx, x, scale, m);
 }
 
-static double decode(const cipher_ctx *ctx, mpz_srcptr m, int scale)
+/* *x = m Delta^k. Fast path while pow(Delta, k) is a normal double and the
+ * product stays normal; otherwise m Delta^k is formed exactly (m M^k 2^(E k))
+ * and converted once, so the value is right to double precision (truncated
+ * beyond 53 bits, like mpz_get_d), or CIPHER_E_RANGE if it has no double. */
+static int decode(cipher_ctx *ctx, mpz_srcptr m, int scale, double *x)
 {
     long e = 0;
     double d = mpz_get_d_2exp(&e, m);
     double p = pow(ctx->params.resolution, scale);
-    if (e > INT_MAX)
-        e = INT_MAX;
-    return ldexp(d * p, (int)e);
+    if (mpz_sgn(m) == 0) {
+        *x = 0.0;
+        return CIPHER_OK;
+    }
+    if (isnormal(p) && isnormal(d * p) && e < DBL_MAX_EXP - DBL_MIN_EXP) {
+        double r = ldexp(d * p, (int)e);
+        if (isnormal(r)) {
+            *x = r;
+            return CIPHER_OK;
+        }
+    }
+    mpz_t prod;
+    mpz_init(prod);
+    long t = exact_power(ctx, scale, prod);
+    mpz_mul(prod, prod, m);
+    d = mpz_get_d_2exp(&e, prod); /* prod = d 2^e, 0.5 <= |d| < 1 */
+    mpz_clear(prod);
+    t += e;
+    if (t > DBL_MAX_EXP)
+        return fail(ctx, CIPHER_E_RANGE,
+                    "m * resolution^k is about 2^%ld, beyond the largest double (k = %d, "
+                    "resolution = %g)", t, scale, ctx->params.resolution);
+    double r = t < DBL_MIN_EXP - DBL_MANT_DIG - 1 ? 0.0 : ldexp(d, (int)t);
+    if (r == 0.0 || !isfinite(r))
+        return fail(ctx, CIPHER_E_RANGE,
+                    "m * resolution^k is about 2^%ld, %s the double range (k = %d, "
+                    "resolution = %g)", t, r == 0.0 ? "below" : "beyond", scale,
+                    ctx->params.resolution);
+    *x = r;
+    return CIPHER_OK;
 }
 
 /* ---- backend loading ------------------------------------------------------ */
@@ -759,10 +846,12 @@ int cipher_decrypt(cipher_ctx *ctx, const int32_t *ct, int n, double *x, int *ve
         return CIPHER_E_PARAM;
     if (!x)
         return fail(ctx, CIPHER_E_PARAM, "x: NULL output pointer");
-    int scale = 0;
-    int rc = decrypt_to(ctx, ct, n, &scale, verdict);
+    int scale = 0, v = 0;
+    int rc = decrypt_to(ctx, ct, n, &scale, &v);
     if (rc == CIPHER_OK)
-        *x = decode(ctx, ctx->r.v, scale);
+        rc = decode(ctx, ctx->r.v, scale, x);
+    if (rc == CIPHER_OK && verdict)
+        *verdict = v;
     return rc;
 }
 

@@ -133,11 +133,11 @@ static void test_plain_capacity(void)
     char back[1300];
     CHECK_OK(ctx, cipher_decrypt_integer(ctx, a, N_MAX, back, sizeof back, NULL, NULL));
     CHECK(strcmp(back, big) == 0);
+    /* about 2^2325 has no double: an error naming the bound, x and verdict untouched */
     int verdict = -1;
-    double x;
-    CHECK_OK(ctx, cipher_decrypt(ctx, a, N_MAX, &x, &verdict));
-    CHECK(verdict == CIPHER_VERDICT_EXACT);
-    CHECK(isinf(x));
+    double x = 42.0;
+    CHECK_FAILS(ctx, cipher_decrypt(ctx, a, N_MAX, &x, &verdict), CIPHER_E_RANGE, "beyond");
+    CHECK(verdict == -1 && x == 42.0);
 
     /* cipher_decimal_bytes holds the longest decimal: -(2^4096 - 1), whose
      * digits are computed here by schoolbook doubling */
@@ -172,6 +172,40 @@ static void test_plain_capacity(void)
     cipher_free(ctx);
 }
 
+/* Scales where pow(resolution, k) is no normal double: the values stay right
+ * (200^150 * 0.005^150 is 1 to about 3e-15, 0.005 being a little above 1/200
+ * as a double), and a value beyond the double range is an error, not 0/inf. */
+static void test_large_scales(void)
+{
+    cipher_ctx *ctx = test_ctx("plain", test_params(0, 0, 0, 0.005, 0, 0, 0));
+    int32_t a[N_MAX], x[N_MAX];
+    double y = 0.0;
+    int verdict = -1;
+    CHECK_OK(ctx, cipher_encrypt(ctx, 1.0, 1, a, N_MAX)); /* m = 200 */
+    memcpy(x, a, sizeof x);
+    for (int i = 1; i < 150; i++)
+        CHECK_OK(ctx, cipher_mul(ctx, x, a, x, N_MAX));
+    CHECK(x[1] == 150);
+    CHECK_OK(ctx, cipher_decrypt(ctx, x, N_MAX, &y, NULL));
+    CHECK(fabs(y - 1.0) < 1e-14);
+    CHECK_OK(ctx, cipher_encrypt(ctx, -2.0, 150, x, N_MAX)); /* m about -2 * 200^150 */
+    CHECK_OK(ctx, cipher_decrypt(ctx, x, N_MAX, &y, NULL));
+    CHECK(fabs(y + 2.0) < 1e-14);
+    CHECK_OK(ctx, cipher_encrypt_integer(ctx, "1", 150, x, N_MAX)); /* about 7e-346 */
+    y = 42.0;
+    CHECK_FAILS(ctx, cipher_decrypt(ctx, x, N_MAX, &y, &verdict), CIPHER_E_RANGE, "below");
+    CHECK(y == 42.0 && verdict == -1);
+    CHECK_FAILS(ctx, cipher_encrypt(ctx, 1.0, CIPHER_MAX_SCALE, x, N_MAX), CIPHER_E_RANGE,
+                "resolution");
+    CHECK_OK(ctx, cipher_restart(ctx, 1e10));
+    CHECK_OK(ctx, cipher_encrypt_integer(ctx, "1", 31, x, N_MAX)); /* 1e310 */
+    CHECK_FAILS(ctx, cipher_decrypt(ctx, x, N_MAX, &y, NULL), CIPHER_E_RANGE, "beyond");
+    CHECK_OK(ctx, cipher_encrypt_integer(ctx, "0", 200, x, N_MAX));
+    CHECK_OK(ctx, cipher_decrypt(ctx, x, N_MAX, &y, NULL));
+    CHECK(y == 0.0);
+    cipher_free(ctx);
+}
+
 int main(void)
 {
     cipher_params plain = test_params(0, 0, 0, 0.01, 0, 0, 0);
@@ -183,5 +217,6 @@ int main(void)
     test_operations("dyer", dyer);
     test_operations("dyer", dyer_diag);
     test_plain_capacity();
+    test_large_scales();
     return check_report("test_ops");
 }
