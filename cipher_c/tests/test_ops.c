@@ -210,7 +210,10 @@ int main(void)
 {
     cipher_params plain = test_params(0, 0, 0, 0.01, 0, 0, 0);
     cipher_params dyer = test_params(256, 1, 36, 0.01, 1, 7, 0);
-    cipher_params dyer_diag = test_params(128, 1, 32, 0.01, 0, 0, CIPHER_DIAGNOSE);
+    /* OS-entropy keys, so the polynomial's noise (4 products of ~2 nu-bit noisy
+     * integers, times 7) must stay below p/2 for every key: at lambda = 128,
+     * nu = 31 it reached 2^127 in about 3 % of runs */
+    cipher_params dyer_diag = test_params(256, 1, 36, 0.01, 0, 0, CIPHER_DIAGNOSE);
     test_encoding("plain", plain);
     test_encoding("dyer", dyer);
     test_operations("plain", plain);
