@@ -24,6 +24,7 @@ from fmpy.model_description import ModelDescription, ModelVariable
 from orchestrator.errors import UserError
 
 ALGORITHMS = ("jacobi", "gauss-seidel")
+SAMPLE_TIME = "Ts"  # the parameter of the sampled models (docs/fmu_contract.md)
 EXCHANGED_TYPES = ("Real", "Integer", "Boolean", "Enumeration")  # what connections and records carry
 
 
@@ -291,6 +292,7 @@ class _Loader:
         n = (stop - start) / step
         if abs(n - round(n)) > 1e-9 * max(1.0, n):
             raise self.fail("$.experiment.step", f"expected a step that divides stop - start, got {step}")
+        self._check_sample_times(comps, step)
         algo = exp.get("algorithm", "jacobi")
         order = self._order(comps, conns, algo)
         record = self._varrefs(comps, self.data["record"], "$.record")
@@ -341,6 +343,23 @@ class _Loader:
                                 "(expected a parameter)")
             comp.parameters[ref.var] = convert_value(v, value, where, from_text=True)
             self.data["components"][ref.comp].setdefault("parameters", {})[ref.var] = comp.parameters[ref.var]
+
+    def _check_sample_times(self, comps: dict[str, Component], step: float) -> None:
+        """A sampled model (a parameter Ts) needs a step that is a whole multiple of Ts: the native
+        FMUs refuse another step only once running, FMUs exported by OpenModelica not at all."""
+        for name, comp in comps.items():
+            v = variables_of(comp.md).get(SAMPLE_TIME)
+            if v is None or v.causality != "parameter" or v.type not in ("Real", "Integer"):
+                continue
+            ts = comp.parameters.get(SAMPLE_TIME, start_value(v))
+            if ts is None:
+                continue
+            n = step / ts if ts > 0 else 0.0
+            k = round(n) if math.isfinite(n) else 0
+            if k < 1 or abs(step - k * ts) > 1e-9 * step:
+                raise self.fail("$.experiment.step", f"component '{name}' ({comp.md.modelName}) samples "
+                                f"at Ts = {ts:.15g}, so its communication step must be a whole multiple of "
+                                f"Ts > 0 (tolerance 1e-9), got step {step:.15g}")
 
     def _varref(self, comps: dict[str, Component], text: str, where: str) -> tuple[VarRef, ModelVariable]:
         ref = VarRef.parse(text)

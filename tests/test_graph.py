@@ -167,3 +167,46 @@ def test_schema_ships_in_the_package():
     s = schema()
     assert s["properties"]["experiment"]["properties"]["step"]["exclusiveMinimum"] == 0
     json.dumps(s)
+
+
+def _sampled(fmu_dir, model, step, ts=None):
+    params = {} if ts is None else {"Ts": ts}
+    return {
+        "components": {"m": {"fmu": str(fmu_dir / f"{model}.fmu"), "parameters": params}},
+        "experiment": {"stop": 0.12, "step": step},
+        "record": ["m.Ts"],
+        "criteria": {"error_percent": 1.0, "cycle_time_us": 1e6},
+    }
+
+
+@pytest.mark.parametrize("model, step, ts, sets", [
+    ("DuffingPlain", 0.01, 0.01, ["m.Ts=0.003"]),  # the override is what is checked
+    ("DuffingEncrypted", 0.01, 0.02, []),  # a step shorter than Ts
+    ("DuffingPlain", 0.015, None, []),  # the FMU's default Ts = 0.01
+    ("TeleopControllerPlain", 0.004, None, ["m.Ts=0.003"]),
+    ("TeleopControllerEncrypted", 0.01, 0.004, []),
+    ("DuffingPlain", 0.01, 0.0, []),
+])
+def test_a_sampled_model_needs_a_step_that_is_a_multiple_of_its_ts(built_fmu_dir, tmp_path, capsys,
+                                                                   model, step, ts, sets):
+    path = write_graph(tmp_path / "graph.json", _sampled(built_fmu_dir, model, step, ts))
+    out = tmp_path / "out"
+    argv = ["run", str(path), "--out", str(out)] + [a for s in sets for a in ("--set", s)]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err
+    used = float(sets[0].split("=")[1]) if sets else (0.01 if ts is None and model.startswith("Duffing")
+                                                      else ts)
+    assert err.startswith(f"encdyn run: error: {path}: $.experiment.step: component 'm' ({model}) ")
+    assert f"Ts = {used:g}" in err and f"got step {step:g}" in err
+    assert "Traceback" not in err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("model, step, ts", [
+    ("DuffingPlain", 0.03, 0.01),  # 0.03 / 0.01 = 2.9999999999999996: three updates per step
+    ("DuffingEncrypted", 0.02, None),
+    ("TeleopControllerPlain", 0.004, 0.001),
+])
+def test_a_whole_multiple_of_ts_is_accepted(built_fmu_dir, model, step, ts):
+    g = load_graph(_sampled(built_fmu_dir, model, step, ts))
+    assert g.step == step

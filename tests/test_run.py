@@ -87,11 +87,13 @@ def test_encrypted_duffing_passes_at_its_defaults_and_fails_past_the_bound(examp
 
 
 def test_an_fmu_error_is_reported_with_the_fmus_log(examples, tmp_path, capsys):
+    # (a step that is not a multiple of Ts no longer gets this far: the graph check refuses it)
     out = tmp_path / "err"
-    assert cli.main(["run", str(examples["duffing_plain"]), "--out", str(out), "--set", "osc.Ts=0.003"]) == 1
+    argv = ["run", str(examples["duffing_encrypted"]), "--out", str(out), "--set", "osc.cipher=nosuch"]
+    assert cli.main(argv) == 1
     err = capsys.readouterr().err
-    assert "component 'osc' (DuffingPlain): fmi2DoStep returned Error at t=0" in err
-    assert "Ts" in err.split("FMU log:")[1]
+    assert "component 'osc' (DuffingEncrypted): fmi2ExitInitializationMode returned Error at t=0" in err
+    assert "backend 'nosuch'" in err.split("FMU log:")[1]
     assert json.loads((out / "summary.json").read_text())["failure"] == "fmu_error"
 
 
