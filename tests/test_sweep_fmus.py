@@ -1,0 +1,90 @@
+"""The sweep engine and the predictor on the real encrypted Duffing FMU. Expected verdicts are
+worked out by hand from the scheme's bounds (comments), not taken from a previous run."""
+
+from __future__ import annotations
+
+import ctypes
+import math
+
+import pytest
+
+from orchestrator import predict
+from orchestrator.paths import REPO_ROOT
+from orchestrator.sweep import engine, point, table
+from orchestrator.sweep import spec as specs
+
+GRAPH = REPO_ROOT / "examples" / "studies" / "graphs" / "duffing_encrypted.json"
+# (lambda, nu) -> expected failure. Delta = 0.005; v leaves the FMU at scale 3, |v| <= 0.6, so
+# |m| <= 0.6 / 0.005^3 ~ 2^22.2; a degree-3 product of fresh ciphertexts carries noise ~ kappa^6.
+EXPECTED = {
+    (256, 35): None,  # 2^22 < kappa/2 ~ 2^33; noise 2^(6*35) = 2^210 < p/2 = 2^254
+    (128, 35): "noise_overflow",  # noise 2^210 > p/2 = 2^126
+    (256, 16): "plaintext_overflow",  # |m| ~ 2^22 > kappa/2 ~ 2^14
+}
+
+
+def crashing_point(data):
+    """The real point, then a segfault: the worker dies after its FMU ran."""
+    point.run_point(data)
+    ctypes.string_at(0)
+
+
+def counting_point(data):
+    row = point.run_point(data)
+    row["reason"] = f"extractions={point.worker_cache().extractions}"
+    return row
+
+
+def small_spec(tmp_path, **extra):
+    raw = {"graph": str(GRAPH), "stop_time": 2.0, "timeout": 60,
+           "points": [{"duffing.lambda": lam, "duffing.nu": nu} for lam, nu in EXPECTED], **extra}
+    return specs.parse(raw, tmp_path / "s.toml")
+
+
+def test_real_fmu_sweep_with_a_crashing_point(built_fmu_dir, tmp_path):
+    spec = small_spec(tmp_path)
+    crash = specs.Variant({"duffing.lambda": 256, "duffing.nu": 30}, None, None, f"{__name__}:crashing_point")
+    spec = specs.SweepSpec(**{**vars(spec), "points": (*spec.points, crash)})
+    out = engine.run_sweep(spec, tmp_path / "out", workers=2, progress=False)
+    rows = table.read(out.table)
+    assert len(rows) == 4
+    by = {(int(r["duffing.lambda"]), int(r["duffing.nu"])): r for r in rows}
+    assert by[(256, 30)]["failure"] == "crash" and "SIGSEGV" in by[(256, 30)]["reason"]
+    for key, failure in EXPECTED.items():
+        r = by[key]
+        assert r["pass"] == ("true" if failure is None else "false"), (key, r["reason"])
+        assert (r["overflow_first"] or None) == failure, key
+    good = by[(256, 35)]
+    assert float(good["error_l2_percent"]) < 1.0
+    assert int(good["modulus_bits"]) == 256 * 256 // 36  # floor(lambda^2 / rho')
+
+
+def test_one_extraction_per_worker_and_resume(built_fmu_dir, tmp_path):
+    spec = small_spec(tmp_path, point_function=f"{__name__}:counting_point")
+    first = engine.run_sweep(spec, tmp_path / "out", workers=1, progress=False, limit=1)
+    assert first.ran == 1
+    done = table.read(first.table)[0]
+    again = engine.run_sweep(spec, tmp_path / "out", workers=1, progress=False, resume=True)
+    assert (again.skipped, again.ran) == (1, 2)
+    rows = table.read(again.table)
+    assert rows[0] == done  # the finished point was kept, not redone
+    assert [r["reason"] for r in rows[1:]] == ["extractions=1", "extractions=1"]  # one worker, one unzip
+
+
+def test_predictor_on_the_measured_grid(built_fmu_dir, tmp_path):
+    p = predict.build(GRAPH)
+    (comp,) = p.components
+    assert (comp.poly.degree, comp.poly.terms, comp.poly.source) == (3, 5, "modelDescription.xml")
+    # the largest encrypted factor is alpha = delta = 1 (and x0 = 1): F = 1 / 0.005 = 200
+    pred = p.predict({"duffing.lambda": 256, "duffing.nu": 35})
+    assert pred.log2_factor == pytest.approx(math.log2(200))
+    # eq. (1) at lambda=256, nu=35, d=3, n=5: L = 2^(34/3)/6 = 430 > 200, R > 0: pass
+    assert pred.passed and pred.minimum == "L"
+    # lambda=128: R = 2^(127/3)/6 - 2^68 < 0: the R side, no value can be evaluated
+    assert p.predict({"duffing.lambda": 128, "duffing.nu": 35}).failure == "noise_overflow"
+    # nu=16: L = 2^5/6 = 5.3 < 200
+    assert p.predict({"duffing.lambda": 256, "duffing.nu": 16}).failure == "plaintext_overflow"
+    measured = {k: v is None for k, v in EXPECTED.items()}
+    pairs = [(p.predict({"duffing.lambda": lam, "duffing.nu": nu}).passed, ok)
+             for (lam, nu), ok in measured.items()]
+    assert predict.agreement(pairs) == 1.0
