@@ -15,13 +15,13 @@ from dataclasses import dataclass, field
 from functools import cache
 from importlib import resources
 from pathlib import Path
-from typing import Any
-
-import jsonschema
-from fmpy import read_model_description
-from fmpy.model_description import ModelDescription, ModelVariable
+from typing import TYPE_CHECKING, Any
 
 from orchestrator.errors import UserError
+
+if TYPE_CHECKING:  # fmpy and jsonschema are imported where used: `encdyn --help` needs neither
+    import jsonschema
+    from fmpy.model_description import ModelDescription, ModelVariable
 
 ALGORITHMS = ("jacobi", "gauss-seidel")
 SAMPLE_TIME = "Ts"  # the parameter of the sampled models (docs/fmu_contract.md)
@@ -117,6 +117,8 @@ def start_value(v: ModelVariable) -> Any:
 
 @cache
 def _describe_cached(path: str, mtime_ns: int, size: int) -> ModelDescription:
+    from fmpy import read_model_description
+
     del mtime_ns, size  # part of the cache key only: a rebuilt FMU is read again
     return read_model_description(path)
 
@@ -221,6 +223,8 @@ def _schema_message(err: jsonschema.ValidationError) -> str:
 
 
 def _first_schema_error(data: dict[str, Any]) -> str | None:
+    import jsonschema
+
     validator = jsonschema.Draft202012Validator(schema())
     errors = sorted(validator.iter_errors(data), key=lambda e: list(map(str, e.absolute_path)))
     if not errors:

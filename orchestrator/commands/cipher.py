@@ -1,15 +1,20 @@
 """`encdyn cipher info`: what a cipher configuration gives (derived parameters, key and ciphertext
-sizes, capabilities, a security estimate) without ever showing key material."""
+sizes, capabilities, a security estimate) without ever showing key material.
+
+The binding (numpy, ctypes, the library) is imported where used, so that parsing the command
+line and `--help` cost only argparse."""
 
 from __future__ import annotations
 
 import argparse
 import json
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from orchestrator import security
-from orchestrator.cipher import Capability, CipherError, Context
 from orchestrator.errors import UserError
+
+if TYPE_CHECKING:
+    from orchestrator.cipher import Capability
 
 # Key values whose sizes the schemes report (cipher_key_bits); a name a scheme lacks is skipped.
 KEY_NAMES = ("p", "kappa", "q", "N", "N2", "modulus")
@@ -39,6 +44,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def describe(args: argparse.Namespace) -> dict[str, Any]:
     """Everything `info` reports, as a JSON-ready dict."""
+    from orchestrator.cipher import Capability, CipherError, Context
+
     try:
         ctx = Context(
             args.scheme,
@@ -76,6 +83,8 @@ def describe(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _security(capabilities: Capability, bits: dict[str, int]) -> dict[str, Any]:
+    from orchestrator.cipher import Capability
+
     if Capability.ENCRYPTED not in capabilities or "N" not in bits:
         return {
             "level_bits": 0,

@@ -1,18 +1,20 @@
-"""`encdyn run GRAPH`: run a system graph, compare with its reference, write the results."""
+"""`encdyn run GRAPH`: run a system graph, compare with its reference, write the results.
+
+The runner (numpy, scipy, fmpy) and tqdm are imported in the handler, so that parsing the
+command line and `--help` cost only argparse."""
 
 from __future__ import annotations
 
 import argparse
 import sys
 from pathlib import Path
-from typing import Any
-
-from tqdm import tqdm
+from typing import TYPE_CHECKING, Any
 
 from orchestrator.errors import UserError
 from orchestrator.graph import ALGORITHMS, load_graph
-from orchestrator.results import SUMMARY, write_run
-from orchestrator.runner import RunResult, run_graph
+
+if TYPE_CHECKING:
+    from orchestrator.runner import RunResult
 
 _LONG_RUN_S = 1.0  # the progress bar appears only when a run takes longer than this
 
@@ -42,6 +44,8 @@ def parse_sets(sets: list[str]) -> dict[str, Any]:
 
 
 def one_line(result: RunResult, out_dir: Path) -> str:
+    from orchestrator.results import SUMMARY
+
     s = result.summary
     verdict = "PASS" if s["pass"] else f"FAIL ({s['failure']})"
     err = s["error_l2_percent"]
@@ -54,6 +58,11 @@ def one_line(result: RunResult, out_dir: Path) -> str:
 
 
 def main(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from orchestrator.results import write_run
+    from orchestrator.runner import run_graph
+
     overrides = parse_sets(args.sets)
     graph = load_graph(args.graph, overrides, args.algorithm)  # every check before anything runs
     out_dir = args.out or Path("results") / args.graph.stem
