@@ -244,6 +244,8 @@ def read_json(path: Path) -> dict[str, Any]:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise UserError(f"cannot read graph '{path}': {exc.strerror}") from exc
+    except UnicodeDecodeError as exc:  # e.g. an .fmu passed where the graph goes
+        raise UserError(f"{path}: byte {exc.start} is not UTF-8 text (expected a graph JSON file)") from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:

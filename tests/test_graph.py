@@ -123,6 +123,14 @@ def test_invalid_json_names_line_and_column(tmp_path, capsys):
     assert f"{path}: line 2 column 8: invalid JSON" in capsys.readouterr().err
 
 
+def test_a_binary_file_given_as_the_graph_is_a_user_error(blocks, tmp_path, capsys):
+    fmu = blocks["TestHold"]  # a zip archive: not UTF-8 text
+    assert cli.main(["run", str(fmu), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"encdyn run: error: {fmu}: byte ") and "expected a graph JSON file" in err
+    assert "Traceback" not in err and not (tmp_path / "out").exists()
+
+
 @pytest.mark.parametrize("setting, expected", [
     ("b.k=fast", "--set b.k: k is a Real parameter, got 'fast'"),
     ("b.y=1", "--set b.y: 'y' of component 'b' is an output (expected a parameter)"),
