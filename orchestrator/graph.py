@@ -24,6 +24,7 @@ if TYPE_CHECKING:  # fmpy and jsonschema are imported where used: `encdyn --help
     from fmpy.model_description import ModelDescription, ModelVariable
 
 ALGORITHMS = ("jacobi", "gauss-seidel")
+FMI_INT_MIN, FMI_INT_MAX = -(2**31), 2**31 - 1  # fmi2Integer is a C int
 SAMPLE_TIME = "Ts"  # the parameter of the sampled models (docs/fmu_contract.md)
 EXCHANGED_TYPES = ("Real", "Integer", "Boolean", "Enumeration")  # what connections and records carry
 
@@ -172,6 +173,10 @@ def convert_value(v: ModelVariable, value: Any, where: str, from_text: bool = Fa
         value = float(value)
         if not math.isfinite(value):
             raise UserError(f"{where}: {v.name} must be a finite number, got {value}")
+    elif kind in ("Integer", "Enumeration") and not FMI_INT_MIN <= value <= FMI_INT_MAX:
+        # ctypes would silently keep the low 32 bits, so the FMU would run with another value
+        raise UserError(f"{where}: {v.name} is a 32-bit {kind} parameter (expected {FMI_INT_MIN} .. "
+                        f"{FMI_INT_MAX}), got {value}")
     return value
 
 

@@ -82,6 +82,9 @@ CASES = {
                                   "(expected a parameter)"]),
     "value of the wrong type": (_set(["components", "b", "parameters"], {"k": "fast"}),
                                 ["$.components.b.parameters.k: k is a Real parameter, got \"fast\""]),
+    "integer out of 32 bits": (_set(["components", "b", "parameters"], {"failStatus": -(2**31) - 1}),
+                               ["$.components.b.parameters.failStatus: failStatus is a 32-bit Integer "
+                                "parameter (expected -2147483648 .. 2147483647), got -2147483649"]),
     "feedthrough cycle under gauss-seidel": (_gains_in_a_loop, [
         "$.experiment.algorithm: Gauss-Seidel cannot order a direct-feedthrough cycle",
         "g1.u -> g1.y -> g2.u -> g2.y -> g1.u"]),
@@ -136,6 +139,9 @@ def test_a_binary_file_given_as_the_graph_is_a_user_error(blocks, tmp_path, caps
     ("b.y=1", "--set b.y: 'y' of component 'b' is an output (expected a parameter)"),
     ("zz.k=1", "--set zz.k: no component 'zz'"),
     ("b.k", "--set b.k: expected COMP.PARAM=VALUE"),
+    # 2**32 + 2 would reach the FMU as 2 (ctypes keeps the low 32 bits)
+    ("b.failStatus=4294967298", "--set b.failStatus: failStatus is a 32-bit Integer parameter "
+     "(expected -2147483648 .. 2147483647), got 4294967298"),
 ])
 def test_bad_overrides_are_user_errors(blocks, tmp_path, capsys, setting, expected):
     path = write_graph(tmp_path / "graph.json", chain_graph(blocks))
