@@ -135,6 +135,8 @@ def _maps(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], predictor
 
 def _shown(axis: str, row: dict[str, str]) -> str:
     value = row.get(axis, "")
+    if axis == "function":  # the default point function runs the co-simulation
+        return value or "run_point"
     return Path(value).stem if axis == "graph" else value
 
 
@@ -307,7 +309,7 @@ def _overlay_prediction(grid: _Grid, predictor: Any, ax: Any, handles: list[Any]
         return 1.0 if pred.passed else 0.0
 
     pred = grid.array(predicted)
-    if np.isfinite(pred).any() and 0 < np.nanmax(pred) and np.nanmin(pred) < 1:
+    if min(pred.shape) >= 2 and np.isfinite(pred).any() and 0 < np.nanmax(pred) and np.nanmin(pred) < 1:
         ax.contour(np.arange(len(grid.xs)), np.arange(len(grid.ys)), pred, levels=[0.5],
                    colors="black", linewidths=2.0, linestyles="--")
     handles.append(plt.Line2D([], [], color="black", lw=2, ls="--", label="predicted boundary, eq. (1)"))
@@ -339,7 +341,7 @@ def _overlay_lines(spec: SweepSpec, grid: _Grid, ax: Any, handles: list[Any]) ->
 
 def _overlay_security(grid: _Grid, ax: Any) -> None:
     sec = grid.array(lambda rows: _num(rows[0].get("security_bits", "")))
-    if np.isfinite(sec).sum() < 4 or np.nanmax(sec) - np.nanmin(sec) < 1:
+    if min(sec.shape) < 2 or np.isfinite(sec).sum() < 4 or np.nanmax(sec) - np.nanmin(sec) < 1:
         return
     levels = np.unique(np.round(np.linspace(np.nanmin(sec), np.nanmax(sec), 6)[1:-1]))
     cs = ax.contour(np.arange(len(grid.xs)), np.arange(len(grid.ys)), sec, levels=levels,

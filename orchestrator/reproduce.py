@@ -19,7 +19,7 @@ from orchestrator.bound import bound
 from orchestrator.paths import REPO_ROOT
 from orchestrator.sweep import table
 
-STUDIES = ("fig4", "fig5", "fig6", "fig7", "fig8", "fig9")
+STUDIES = ("fig4", "fig4_hardening", "fig5", "fig6", "fig7", "fig8", "fig9")
 MAX_FIGURE_BYTES = 300_000
 Rows = list[dict[str, str]]
 
@@ -85,6 +85,24 @@ def fig4_encrypted(rows: Rows) -> tuple[str, str]:
     return (f"encrypted amplitudes within {100 * max(gaps):.2f} % of the plaintext ones; {failed} "
             "encrypted run(s) failed", "Agrees: at Delta = 0.005 the encoding error is small against "
             "amplitudes of about 0.1.")
+
+
+def fig4_jumps(rows: Rows) -> tuple[str, str]:
+    out = []
+    for graph in ("plain", "encrypted"):
+        up, down = _amplitudes(rows, graph, "up"), _amplitudes(rows, graph, "down")
+        ws = sorted(up)
+        drop = max(range(len(ws) - 1), key=lambda i: up[ws[i]] - up[ws[i + 1]])
+        wd = sorted(down)
+        rise = max(range(len(wd) - 1), key=lambda i: down[wd[i]] - down[wd[i + 1]])
+        out.append(f"{graph}: up sweep jumps down between omega {ws[drop]:g} and {ws[drop + 1]:g} "
+                   f"({up[ws[drop]]:.2f} -> {up[ws[drop + 1]]:.2f}), down sweep jumps up between "
+                   f"{wd[rise + 1]:g} and {wd[rise]:g} ({down[wd[rise + 1]]:.2f} -> {down[wd[rise]]:.2f})")
+    return ("; ".join(out),
+            "With light damping the continuation shows what Fig. 4 describes: two branches over an "
+            "interval of omega above the linear resonance (a hardening overhang), the upper one reached "
+            "only from below. Each run lasts whole forcing periods, so the next starts in phase with its "
+            "forcing; the encrypted oscillator jumps at the same frequencies.")
 
 
 # ---- Fig. 5 -----------------------------------------------------------------------------
@@ -334,6 +352,8 @@ CLAIMS = (
           "fig4", fig4_overhang),
     Claim("Fig. 4", "encrypted response (lambda=256, rho=1, nu=35, Delta=0.005) follows the plaintext one",
           "same curve", "fig4", fig4_encrypted),
+    Claim("Fig. 4 (check)", "the same continuation at delta = 0.1, gamma = 0.5 shows the overhang and "
+          "its jumps", "(not in the paper)", "fig4_hardening", fig4_jumps),
     Claim("Fig. 5b", "L2 error of the encrypted Duffing run, Delta = 0.005, Ts = 10 ms", "6.93 %", "fig5",
           fig5_error),
     Claim("Fig. 5c", "Delta = 0.004 fails", "failure", "fig5", fig5_failure),

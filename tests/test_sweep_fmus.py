@@ -88,3 +88,22 @@ def test_predictor_on_the_measured_grid(built_fmu_dir, tmp_path):
     pairs = [(p.predict({"duffing.lambda": lam, "duffing.nu": nu}).passed, ok)
              for (lam, nu), ok in measured.items()]
     assert predict.agreement(pairs) == 1.0
+
+
+def test_prepared_graph_records_counters_and_whole_periods(built_fmu_dir):
+    # omega = pi: one period is 2 s, three are 6 s (600 steps of 10 ms)
+    g = point.prepared_graph({"graph": str(GRAPH), "stop_periods": (math.pi, 3.0)})
+    assert g["experiment"]["stop"] == pytest.approx(6.0, abs=1e-12)
+    assert {"duffing.overflowPlaintext", "duffing.overflowNoise"} <= set(g["record"])
+    assert g["components"]["duffing"]["fmu"].startswith("/")
+
+
+def test_first_overflow_from_counters():
+    import numpy as np
+
+    table_ = {"time": np.arange(4.0), "c.overflowPlaintext": np.array([0, 0, 1, 5]),
+              "c.overflowNoise": np.array([0, 1, 3, 9])}
+    assert point.first_overflow(table_) == "noise_overflow"
+    table_["c.overflowPlaintext"] = np.array([0, 2, 3, 4])  # same step: the one with more events
+    assert point.first_overflow(table_) == "plaintext_overflow"
+    assert point.first_overflow({"time": np.arange(2.0)}) is None

@@ -59,6 +59,8 @@ def payload(spec: SweepSpec, point: Point, out_dir: Path, carried: dict[str, obj
         "criteria": dict(spec.criteria),
         "stop_time": spec.stop_time,
         "step": point.params.get(spec.step_from) if spec.step_from else None,
+        "stop_periods": ((float(point.params[spec.stop_periods[0]]), spec.stop_periods[1])  # type: ignore[arg-type]
+                         if spec.stop_periods else None),
         "metrics": [vars(m) for m in spec.metrics],
         "end_vars": sorted(set(spec.continuation.carry.values())) if spec.continuation else [],
         "series_path": str(out_dir / "series" / f"{point.id}.csv") if spec.save_series else None,

@@ -44,6 +44,10 @@ def prepared_graph(data: dict[str, Any]) -> dict[str, Any]:
         graph["experiment"]["stop"] = data["stop_time"]
     if data.get("step") is not None:
         graph["experiment"]["step"] = data["step"]
+    if data.get("stop_periods"):  # whole forcing periods: the next run of a chain starts in phase
+        omega, periods = data["stop_periods"]
+        step = float(graph["experiment"]["step"])
+        graph["experiment"]["stop"] = round(periods * 2 * math.pi / omega / step) * step
     graph["criteria"] = {**graph.get("criteria", {}), **data.get("criteria", {})}
     ref = graph.get("reference")
     if isinstance(ref, dict) and "graph" in ref:

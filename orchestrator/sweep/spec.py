@@ -19,7 +19,8 @@ ALGORITHMS = ("jacobi", "gauss-seidel")
 METRIC_OPS = ("maxabs", "rms", "final", "amplitude")
 _TOP_KEYS = {
     "name", "description", "graph", "algorithm", "timeout", "repeats", "grid", "fixed",
-    "criteria", "stop_time", "step_from", "points", "continuation", "metrics", "save_series", "plot",
+    "criteria", "stop_time", "stop_periods", "step_from", "points", "continuation", "metrics",
+    "save_series", "plot",
     "point_function",
 }
 _CRITERIA_KEYS = {"error_percent", "cycle_time_us"}
@@ -92,6 +93,7 @@ class SweepSpec:
     criteria: dict[str, float]
     stop_time: float | None
     step_from: str | None  # the communication step follows this parameter (e.g. Ts sweeps)
+    stop_periods: tuple[str, float] | None  # (angular frequency parameter, periods): stop time
     continuation: Continuation | None
     metrics: tuple[Metric, ...]
     save_series: bool
@@ -241,6 +243,15 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
         raise c.fail("repeats", "an integer >= 1", repeats)
     stop_time = raw.get("stop_time")
     step_from = raw.get("step_from")
+    stop_periods = None
+    if "stop_periods" in raw:
+        t = c.table("stop_periods", raw["stop_periods"], {"omega", "periods"})
+        if "omega" not in t or "periods" not in t:
+            raise c.fail("stop_periods", "a table { omega = 'comp.param', periods = N }")
+        stop_periods = (c.param_name(c.string("stop_periods.omega", t["omega"]), "stop_periods.omega"),
+                        c.number("stop_periods.periods", t["periods"]))
+        if stop_time is not None:
+            raise c.fail("stop_periods", "either stop_time or stop_periods, not both")
     if step_from is not None:
         c.param_name(c.string("step_from", step_from), "step_from")
     continuation = _continuation(c, raw["continuation"], grid, fixed) if "continuation" in raw else None
@@ -266,6 +277,7 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
         criteria=criteria,
         stop_time=None if stop_time is None else c.number("stop_time", stop_time),
         step_from=step_from,
+        stop_periods=stop_periods,
         continuation=continuation,
         metrics=metrics,
         save_series=save_series,

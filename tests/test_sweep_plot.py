@@ -1,0 +1,58 @@
+"""Figures and the prediction overlay of a sweep, on a fake measured grid whose agreement with
+eq. (1) is worked out by hand."""
+
+from __future__ import annotations
+
+import os
+from typing import ClassVar
+
+from test_sweep import FAKE, LOG_ENV
+
+from orchestrator import heatmaps, predict
+from orchestrator.bound import bound
+from orchestrator.sweep import engine, grid
+from orchestrator.sweep import spec as specs
+
+
+class Eq1Predictor:
+    """eq. (1) with d = 3, n = 4 and nothing else: pass iff R > 0."""
+
+    sources: ClassVar[dict[str, str]] = {"c": "test: d=3, n=4"}
+
+    def predict(self, params):
+        b = bound(int(params["c.lambda"]), int(params["c.nu"]), 3, 4)
+        return predict.Prediction(not b.R_negative, "noise_overflow" if b.R_negative else None, 0.0,
+                                  b.log2_M, b.minimum, b.R_negative)
+
+
+def test_map_overlay_and_agreement(tmp_path):
+    (tmp_path / "g.json").write_text("{}")
+    os.environ[LOG_ENV] = str(tmp_path / "calls.log")
+    raw = {"graph": "g.json", "point_function": FAKE,
+           "grid": {"c.lambda": [60, 61, 62, 63], "c.nu": [10]},
+           "plot": [{"x": "c.nu", "y": "c.lambda", "degree": 3, "lines": ["lambda=6nu"]},
+                    {"kind": "curve", "name": "err", "x": "c.lambda", "y": "error_l2_percent"}]}
+    spec = specs.parse(raw, tmp_path / "s.toml")
+    engine.run_sweep(spec, tmp_path / "out", workers=1, progress=False)
+    report = heatmaps.plot_sweep(spec, tmp_path / "out", predictor=Eq1Predictor())
+    # measured (the fake): pass iff lambda >= 6 nu = 60, so all four pass. eq. (1): R > 0 iff
+    # 2^(lambda-1) > (5 * 2^18)^3 = 2^(54 + log2 125), i.e. lambda - 1 > 60.97: only 62 and 63.
+    assert report.prediction["agreement"] == 0.5 and report.prediction["points"] == 4
+    names = sorted(os.path.basename(f) for f in report.figures)
+    assert names == ["s-err.png", "s-error.png", "s-passfail.png"]
+    assert all(0 < os.path.getsize(f) < 300_000 for f in report.figures)
+
+
+def test_points_variants_and_stop_periods(tmp_path):
+    (tmp_path / "g.json").write_text("{}")
+    (tmp_path / "h.json").write_text("{}")
+    raw = {"graph": "g.json", "stop_periods": {"omega": "c.omega", "periods": 3},
+           "points": [{"graph": "h.json", "point_function": "m:f"}, {"c.gain": 2.0}],
+           "grid": {"c.omega": [1.0, 2.0]}}
+    spec = specs.parse(raw, tmp_path / "s.toml")
+    points = grid.expand(spec)
+    assert len(points) == 4
+    assert {(os.path.basename(p.graph), p.function) for p in points} == {("h.json", "m:f"), ("g.json", None)}
+    assert "c.gain" in spec.params and "function" in engine.columns(spec)
+    data = engine.payload(spec, points[0], tmp_path, {})
+    assert data["stop_periods"] == (float(points[0].params["c.omega"]), 3.0)
