@@ -50,11 +50,16 @@ def run_graph(
     own = cache is None
     cache = cache or FmuCache()
     try:
+        # The reference first: a problem with it (an unknown role or variable, a reference graph
+        # that does not load) is bad input, to be reported before the run, not after it.
+        ref = reference_table(g, np.asarray(g.times()), overrides or {}, cache)
         trace = simulate(g, cache, diagnostics_of(g), progress)
-        ref = reference_table(g, np.asarray(trace.times), overrides or {}, cache)
     finally:
         if own:
             cache.close()
+    done = len(trace.times)
+    if ref is not None:  # cut to the points reached; nothing to compare when the run stopped at once
+        ref = {k: v[:done] for k, v in ref.items()} if done > 1 else None
     return _result(g, trace, ref)
 
 
@@ -70,7 +75,7 @@ def reference_table(g: Graph, times: np.ndarray, overrides: dict[str, object],
                     cache: FmuCache) -> dict[str, np.ndarray] | None:
     """{"comp.var": values at `times`} for every compared variable, or None without a reference."""
     ref = g.reference
-    if ref is None or len(times) < 2:  # nothing to compare when the run stopped at once
+    if ref is None:
         return None
     if "graph" in ref:
         twin = load_graph(ref["graph"])
@@ -78,16 +83,17 @@ def reference_table(g: Graph, times: np.ndarray, overrides: dict[str, object],
         data = twin.data
         data["experiment"].update(start=g.start, stop=g.stop, step=g.step)
         twin = load_graph(data, keep, g.algorithm, base_dir=twin.base_dir)
+        mapping = ref.get("map") or {str(r): str(r) for r in g.record if r in twin.record}
+        recorded = [str(r) for r in twin.record]
+        missing = [v for v in mapping.values() if v not in recorded]
+        if missing:
+            raise UserError(f"{g.name}: $.reference.map: '{missing[0]}' is not recorded by the reference "
+                            f"graph {ref['graph']} (it records: {', '.join(recorded)})")
         tr = simulate(twin, cache)
         if tr.error is not None:
             raise UserError(f"{g.name}: $.reference.graph: the reference graph {ref['graph']} failed: "
                             f"{tr.error}")
-        mapping = ref.get("map") or {str(r): str(r) for r in g.record if r in twin.record}
         cols = {c: np.array([row[i] for row in tr.rows], float) for i, c in enumerate(tr.columns)}
-        missing = [v for v in mapping.values() if v not in cols]
-        if missing:
-            raise UserError(f"{g.name}: $.reference.map: '{missing[0]}' is not recorded by the reference "
-                            f"graph {ref['graph']} (it records: {', '.join(cols)})")
         return {k: cols[v][: len(times)] for k, v in mapping.items()}
     values = model_reference(g, times)
     out = {}

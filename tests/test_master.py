@@ -9,6 +9,7 @@ from fmus.build import build_all
 from fmus.fixtures import chain_graph, write_graph
 
 from orchestrator import fmucache
+from orchestrator.errors import UserError
 from orchestrator.fmucache import FmuCache
 from orchestrator.graph import load_graph
 from orchestrator.master import simulate
@@ -169,3 +170,21 @@ def test_a_graph_reference_runs_the_twin_with_the_shared_overrides(blocks, tmp_p
     ref = table["c.y:ref"]
     expected = 100 * np.linalg.norm(np.full(len(ref), 0.5)) / np.linalg.norm(ref)
     assert result.summary["error_l2_percent"] == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("reference, expected", [
+    ({"graph": "twin.json", "map": {"c.y": "b.y"}}, "$.reference.map: 'b.y' is not recorded by"),
+    ({"model": "duffing-euler", "map": {"c.y": "x"}}, "$.reference.components.oscillator: expected the"),
+])
+def test_a_bad_reference_is_reported_before_anything_runs(blocks, tmp_path, reference, expected):
+    twin = chain_graph(blocks)
+    twin["record"] = ["c.y"]
+    write_graph(tmp_path / "twin.json", twin)
+    g = chain_graph(blocks)
+    g["reference"] = reference
+    path = write_graph(tmp_path / "graph.json", g)
+    steps: list[int] = []
+    with FmuCache() as cache, pytest.raises(UserError) as err:
+        run_graph(path, cache=cache, progress=steps.append)
+    assert expected in str(err.value)
+    assert cache.extractions == 0 and steps == []  # neither graph ran
