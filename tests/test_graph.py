@@ -96,6 +96,15 @@ CASES = {
     "reference on an unrecorded variable": (
         _set(["reference"], {"model": "duffing-euler", "map": {"c.u": "x"}}),
         ["$.reference.map.c.u: 'c.u' is compared but not recorded"]),
+    "reference parameter of an unknown component": (
+        _set(["reference"], {"model": "duffing-euler", "map": {"c.y": "x"}, "parameters": {"cc.k": 1.0}}),
+        ["$.reference.parameters.cc.k: unknown component 'cc' (components: src, b, c)"]),
+    "reference parameter misspelt": (
+        _set(["reference"], {"model": "duffing-euler", "map": {"c.y": "x"}, "parameters": {"c.kk": 1.0}}),
+        ["$.reference.parameters.c.kk: 'kk' is not a parameter of component 'c'"]),
+    "bare reference parameter unknown": (
+        _set(["reference"], {"model": "duffing-euler", "map": {"c.y": "x"}, "parameters": {"Ts": 0.1}}),
+        ["$.reference.parameters.Ts: 'Ts' is not a parameter of any component"]),
     "reference model unknown": (_set(["reference"], {"model": "lorenz", "map": {"c.y": "x"}}),
                                 ["$.reference.model: expected one of duffing-continuous"]),
     "reference graph missing": (_set(["reference"], {"graph": "twin.json"}),
