@@ -244,6 +244,19 @@ def _first_schema_error(data: dict[str, Any]) -> str | None:
     return _schema_message(err)
 
 
+class _DuplicateKey(Exception):
+    pass
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise _DuplicateKey(key)
+        out[key] = value
+    return out
+
+
 def read_json(path: Path) -> dict[str, Any]:
     try:
         text = path.read_text(encoding="utf-8")
@@ -252,9 +265,12 @@ def read_json(path: Path) -> dict[str, Any]:
     except UnicodeDecodeError as exc:  # e.g. an .fmu passed where the graph goes
         raise UserError(f"{path}: byte {exc.start} is not UTF-8 text (expected a graph JSON file)") from None
     try:
-        data = json.loads(text)
+        data = json.loads(text, object_pairs_hook=_unique_keys)
     except json.JSONDecodeError as exc:
         raise UserError(f"{path}: line {exc.lineno} column {exc.colno}: invalid JSON: {exc.msg}") from exc
+    except _DuplicateKey as exc:
+        raise UserError(f"{path}: duplicate key '{exc.args[0]}' in one JSON object (expected each key "
+                        "once: JSON would keep only the last, e.g. one of two components)") from None
     if not isinstance(data, dict):
         raise UserError(f"{path}: $: expected a JSON object")
     return data

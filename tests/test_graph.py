@@ -135,6 +135,17 @@ def test_invalid_json_names_line_and_column(tmp_path, capsys):
     assert f"{path}: line 2 column 8: invalid JSON" in capsys.readouterr().err
 
 
+def test_a_duplicate_key_is_a_user_error(blocks, tmp_path, capsys):
+    text = json.dumps(chain_graph(blocks))
+    b = json.dumps(chain_graph(blocks)["components"]["b"])
+    path = tmp_path / "graph.json"
+    path.write_text(text.replace('"components": {', f'"components": {{"b": {b}, ', 1))
+    assert cli.main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"encdyn run: error: {path}: duplicate key 'b' in one JSON object")
+    assert not (tmp_path / "out").exists()
+
+
 def test_a_binary_file_given_as_the_graph_is_a_user_error(blocks, tmp_path, capsys):
     fmu = blocks["TestHold"]  # a zip archive: not UTF-8 text
     assert cli.main(["run", str(fmu), "--out", str(tmp_path / "out")]) == 2
