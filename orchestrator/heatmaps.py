@@ -116,21 +116,24 @@ def _same(a: str, b: str) -> bool:
 
 def _maps(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], predictor: Any, fig_dir: Path,
           report: PlotReport) -> None:
-    pairs: list[tuple[bool, bool]] = []
+    pairs: Pairs = {m: [] for m in METHODS}
     for label, frows in _facets(spec, plot, rows).items():
         stem = spec.name + (f"-{label}" if label else "")
         grid = _Grid(plot, frows)
-        pairs += _passfail(spec, grid, predictor, fig_dir / f"{stem}-passfail.png", report)
+        for method, got in _passfail(spec, grid, predictor, fig_dir / f"{stem}-passfail.png", report).items():
+            pairs[method] += got
         _value_map(grid, "error_l2_percent", "L2 error (%)", fig_dir / f"{stem}-error.png", report, log=True)
         _value_map(grid, "tau_median_us", "median cycle time τ (µs)", fig_dir / f"{stem}-tau.png", report)
     if predictor is not None:
         from orchestrator.predict import agreement
 
-        share = agreement(pairs)
-        report.prediction = {"agreement": share, "points": len(pairs), "sources": predictor.sources}
-        if share is not None:
-            report.lines.append(f"prediction (eq. (1)) agrees with the measurement on {share:.0%} "
-                                f"of {len(pairs)} grid points")
+        report.prediction = {"sources": predictor.sources}
+        for method, got in pairs.items():
+            share = agreement(got)
+            report.prediction[method] = {"agreement": share, "points": len(got)}
+            if share is not None:
+                report.lines.append(f"prediction ({METHODS[method][0]}) agrees with the measurement on "
+                                    f"{share:.0%} of {len(got)} grid points")
 
 
 def _shown(axis: str, row: dict[str, str]) -> str:
@@ -269,8 +272,7 @@ class _Grid:
         return np.interp(v, values, np.arange(len(values)), left=np.nan, right=np.nan)
 
 
-def _passfail(spec: SweepSpec, grid: _Grid, predictor: Any, path: Path,
-              report: PlotReport) -> list[tuple[bool, bool]]:
+def _passfail(spec: SweepSpec, grid: _Grid, predictor: Any, path: Path, report: PlotReport) -> Pairs:
     plot = grid.plot
     kinds = grid.array(lambda rows: KINDS.index(_cell_kind(rows)))
     fig, ax = plt.subplots(figsize=(7.5, 5.2))
@@ -282,7 +284,7 @@ def _passfail(spec: SweepSpec, grid: _Grid, predictor: Any, path: Path,
     handles = [Patch(color=COLOURS[k], label=LABELS[k]) for k in present]
     pairs = _overlay_prediction(grid, predictor, ax, handles)
     _overlay_lines(spec, grid, ax, handles)
-    _overlay_security(grid, ax)
+    _overlay_security(grid, ax, handles)
     ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title(plot.title or f"{spec.name}: pass/fail by failure kind", fontsize=10)
     fig.tight_layout()
@@ -292,27 +294,35 @@ def _passfail(spec: SweepSpec, grid: _Grid, predictor: Any, path: Path,
     return pairs
 
 
-def _overlay_prediction(grid: _Grid, predictor: Any, ax: Any, handles: list[Any]) -> list[tuple[bool, bool]]:
+# prediction methods (orchestrator.predict): label and line style of their boundary
+METHODS = {"eq1": ("eq. (1)", "--"), "bounds": ("decryption bounds", ":")}
+Pairs = dict[str, list[tuple[bool, bool]]]
+
+
+def _overlay_prediction(grid: _Grid, predictor: Any, ax: Any, handles: list[Any]) -> Pairs:
+    """Draw each method's predicted boundary; return its (predicted, measured) pass pairs
+    (crashes, timeouts, point and FMU errors left out: the prediction is about overflows)."""
+    pairs: Pairs = {m: [] for m in METHODS}
     if predictor is None:
-        return []
-    pairs: list[tuple[bool, bool]] = []
+        return pairs
+    for method, (label, style) in METHODS.items():
 
-    def predicted(rows: list[dict[str, str]]) -> float:
-        r = rows[0]
-        params = {k: _num(v) if k.count(".") == 1 and _num(v) == _num(v) else v for k, v in r.items()}
-        pred = predictor.predict(params)
-        if pred is None:
-            return math.nan
-        for row in rows:
-            if row["failure"] not in ("crash", "timeout", "error", "fmu_error"):
-                pairs.append((pred.passed, row["pass"] == "true"))
-        return 1.0 if pred.passed else 0.0
+        def predicted(rows: list[dict[str, str]], method: str = method) -> float:
+            params = {k: _num(v) if k.count(".") == 1 and _num(v) == _num(v) else v
+                      for k, v in rows[0].items()}
+            pred = predictor.predict(params, method=method)
+            if pred is None:
+                return math.nan
+            pairs[method] += [(pred.passed, r["pass"] == "true") for r in rows
+                              if r["failure"] not in ("crash", "timeout", "error", "fmu_error")]
+            return 1.0 if pred.passed else 0.0
 
-    pred = grid.array(predicted)
-    if min(pred.shape) >= 2 and np.isfinite(pred).any() and 0 < np.nanmax(pred) and np.nanmin(pred) < 1:
-        ax.contour(np.arange(len(grid.xs)), np.arange(len(grid.ys)), pred, levels=[0.5],
-                   colors="black", linewidths=2.0, linestyles="--")
-    handles.append(plt.Line2D([], [], color="black", lw=2, ls="--", label="predicted boundary, eq. (1)"))
+        pred = grid.array(predicted)
+        if min(pred.shape) >= 2 and np.isfinite(pred).any() and 0 < np.nanmax(pred) and np.nanmin(pred) < 1:
+            ax.contour(np.arange(len(grid.xs)), np.arange(len(grid.ys)), pred, levels=[0.5],
+                       colors="black", linewidths=2.0, linestyles=style)
+        if pairs[method]:
+            handles.append(plt.Line2D([], [], color="black", lw=2, ls=style, label=f"predicted, {label}"))
     return pairs
 
 
@@ -339,14 +349,16 @@ def _overlay_lines(spec: SweepSpec, grid: _Grid, ax: Any, handles: list[Any]) ->
                                   label=f"paper: {name}"))
 
 
-def _overlay_security(grid: _Grid, ax: Any) -> None:
+def _overlay_security(grid: _Grid, ax: Any, handles: list[Any]) -> None:
     sec = grid.array(lambda rows: _num(rows[0].get("security_bits", "")))
     if min(sec.shape) < 2 or np.isfinite(sec).sum() < 4 or np.nanmax(sec) - np.nanmin(sec) < 1:
         return
     levels = np.unique(np.round(np.linspace(np.nanmin(sec), np.nanmax(sec), 6)[1:-1]))
     cs = ax.contour(np.arange(len(grid.xs)), np.arange(len(grid.ys)), sec, levels=levels,
-                    colors="#00bcd4", linewidths=0.9)
-    ax.clabel(cs, fmt=lambda v: f"{v:.0f} bit", fontsize=7)
+                    colors="#0d47a1", linewidths=1.0, linestyles="-.")
+    ax.clabel(cs, fmt=lambda v: f"{v:.0f} bit", fontsize=8, colors="black")
+    handles.append(plt.Line2D([], [], color="#0d47a1", lw=1.0, ls="-.",
+                              label="security level (bits, orchestrator.security)"))
 
 
 def _value_map(grid: _Grid, column: str, label: str, path: Path, report: PlotReport,

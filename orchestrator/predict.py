@@ -36,10 +36,22 @@ Factors = Callable[[Mapping[str, float], Mapping[str, float]], list[float]]
 
 
 @dataclass(frozen=True)
+class Output:
+    """One encrypted output as the FMU annotates it: decrypted at `scale`, a polynomial of
+    `degree` with `terms` monomials."""
+
+    name: str
+    degree: int
+    scale: int
+    terms: int
+
+
+@dataclass(frozen=True)
 class Polynomial:
     degree: int
     terms: int
     source: str  # "modelDescription.xml" or "default table"
+    outputs: tuple[Output, ...] = ()
 
 
 def _duffing_factors(p: Mapping[str, float], s: Mapping[str, float]) -> list[float]:
@@ -69,11 +81,13 @@ def read_polynomial(fmu: Path, model: str) -> Polynomial | None:
     found = []
     for tool in root.iterfind("VendorAnnotations/Tool[@name='EncDyn']"):
         for el in tool.iter():
-            if "degree" in el.attrib and "terms" in el.attrib:
-                found.append((int(el.attrib["degree"]), int(el.attrib["terms"])))
+            a = el.attrib
+            if "degree" in a and "terms" in a:
+                found.append(Output(a.get("name", ""), int(a["degree"]), int(a.get("scale", a["degree"])),
+                                    int(a["terms"])))
     if found:
-        d, n = max(found)
-        return Polynomial(d, n, "modelDescription.xml")
+        top = max(found, key=lambda o: (o.degree, o.terms))
+        return Polynomial(top.degree, top.terms, "modelDescription.xml", tuple(found))
     if model in DEFAULT_POLYNOMIALS:
         d, n, _ = DEFAULT_POLYNOMIALS[model]
         return Polynomial(d, n, "default table")
@@ -111,8 +125,12 @@ class Predictor:
         return {c.name: f"{c.model}: d={c.poly.degree}, n={c.poly.terms} from {c.poly.source}"
                 for c in self.components}
 
-    def predict(self, overrides: Mapping[str, object]) -> Prediction | None:
-        """Prediction for one point (parameter values "comp.param"; "comp.nu" is accepted)."""
+    def predict(self, overrides: Mapping[str, object], method: str = "eq1") -> Prediction | None:
+        """Prediction for one point (parameter values "comp.param"; "comp.nu" is accepted).
+        method "eq1": eq. (1) as above. method "bounds": the decryption bounds themselves on each
+        annotated output y at its scale k: plaintext overflow when |y|/Delta^k >= kappa/2 =
+        2^(nu-2); noise overflow when its noise, at most terms * (kappa^2)^d < terms * 2^(2 d nu)
+        (each fresh factor carries m + s kappa with s < kappa), reaches p/2 = 2^(lambda-2)."""
         worst: Prediction | None = None
         for c in self.components:
             p = dict(c.params)
@@ -125,22 +143,45 @@ class Predictor:
             delta = float(p["resolution"])
             factor = max(abs(float(v)) for v in c.factors(p, c.signals)) / delta
             b = bound(int(p["lambda"]), nu, c.poly.degree, c.poly.terms)
-            log2_f = math.log2(factor) if factor > 0 else -math.inf
-            if b.R_sign <= 0:
-                failure: str | None = "noise_overflow"
-            elif log2_f >= b.log2_M:
-                failure = "plaintext_overflow" if b.minimum == "L" else "noise_overflow"
+            if method == "bounds":
+                pred = self._bounds(c, int(p["lambda"]), nu, delta, b)
             else:
-                failure = None
-            pred = Prediction(failure is None, failure, log2_f, b.log2_M, b.minimum, b.R_negative)
+                pred = self._eq1(factor, b)
             if worst is None or (worst.passed and not pred.passed):
                 worst = pred
         return worst
 
 
-def _plain_run_magnitudes(graph: dict[str, Any], names: list[str]) -> dict[str, float]:
+    @staticmethod
+    def _eq1(factor: float, b: Any) -> Prediction:
+        log2_f = math.log2(factor) if factor > 0 else -math.inf
+        if b.R_sign <= 0:
+            failure: str | None = "noise_overflow"
+        elif log2_f >= b.log2_M:
+            failure = "plaintext_overflow" if b.minimum == "L" else "noise_overflow"
+        else:
+            failure = None
+        return Prediction(failure is None, failure, log2_f, b.log2_M, b.minimum, b.R_negative)
+
+    @staticmethod
+    def _bounds(c: _Encrypted, lam: int, nu: int, delta: float, b: Any) -> Prediction:
+        log2_m = -math.inf
+        failure = None
+        for o in c.poly.outputs:
+            y = c.signals.get(o.name, 0.0)
+            log2_y = math.log2(y / delta**o.scale) if y > 0 else -math.inf
+            log2_m = max(log2_m, log2_y)
+            if 2 * o.degree * nu + math.log2(o.terms) >= lam - 2:
+                failure = "noise_overflow"
+            elif log2_y >= nu - 2 and failure is None:
+                failure = "plaintext_overflow"
+        return Prediction(failure is None, failure, log2_m, b.log2_M, b.minimum, b.R_negative)
+
+
+def _plain_run_magnitudes(graph: dict[str, Any], names: dict[str, list[str]]) -> dict[str, float]:
     """Largest |value| of each connected input and output of the encrypted components, from
-    one run with the `plain` backend (fixed-point encoding without encryption)."""
+    one run with the `plain` backend (fixed-point encoding without encryption). `names`: the
+    encrypted components and their Real outputs."""
     from orchestrator.fmucache import FmuCache
     from orchestrator.runner import run_graph
 
@@ -149,7 +190,8 @@ def _plain_run_magnitudes(graph: dict[str, Any], names: list[str]) -> dict[str, 
     for conn in graph.get("connections", []):
         if conn["to"].partition(".")[0] in names:
             sources[conn["to"]] = conn["from"]
-    for var in sources.values():
+    outputs = [f"{n}.{v}" for n, outs in names.items() for v in outs]
+    for var in [*sources.values(), *outputs]:
         if var not in record:
             record.append(var)
     graph = {**graph, "record": record}
@@ -171,7 +213,9 @@ def build(graph_path: Path) -> Predictor:
     data = prepared_graph({"graph": str(graph_path)})
     g = load_graph(data)
     enc = {n: c for n, c in g.components.items() if "lambda" in c.resolved_parameters()}
-    mags = _plain_run_magnitudes(data, list(enc))
+    outputs = {n: [v.name for v in c.md.modelVariables if v.causality == "output" and v.type == "Real"]
+               for n, c in enc.items()}
+    mags = _plain_run_magnitudes(data, outputs)
     comps = []
     for name, c in enc.items():
         model = c.md.modelName

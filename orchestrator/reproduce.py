@@ -205,18 +205,33 @@ def fig6_monotone(rows: Rows) -> tuple[str, str]:
 def _agreement(study: str) -> str:
     meta = REPO_ROOT / "results" / "studies" / study / "sweep.json"
     if not meta.is_file():
-        return ""
+        return "no prediction recorded"
     pred = json.loads(meta.read_text()).get("prediction") or {}
-    share = pred.get("agreement")
-    if share is None:
-        return ""
-    return f"; eq. (1) predicts {100 * share:.0f} % of the {pred['points']} points right"
+    parts = []
+    for method, label in (("eq1", "eq. (1)"), ("bounds", "the decryption bounds")):
+        got = pred.get(method) or {}
+        if got.get("agreement") is not None:
+            parts.append(f"{label}: {100 * got['agreement']:.0f} % of {got['points']} points")
+    return "; ".join(parts) or "no prediction recorded"
+
+
+def prediction(study: str) -> Callable[[Rows], tuple[str, str]]:
+    def measure(rows: Rows) -> tuple[str, str]:
+        del rows  # the shares are computed by the sweep (sweep.json), over the same rows
+        return (_agreement(study),
+                "Predicted from one plaintext run and each FMU's annotated degree, scale and terms, "
+                "without running the grid. Eq. (1) bounds every encrypted factor at scale 1 by M: it is "
+                "sufficient, not necessary, so it calls failures where the runs work (its L side asks "
+                "for more bits of nu than the decrypted output needs). The decryption bounds compare each "
+                "output at its own scale with kappa/2 and its noise (at most terms x 2^(2 d nu)) with "
+                "p/2; both miss failures that are not overflows (error above tolerance).")
+
+    return measure
 
 
 def fig6_sides(rows: Rows) -> tuple[str, str]:
     b = bound(192, 32, 3, 5)
-    return (f"at (192, 32): L = {b.L:.0f}, R {'< 0' if b.R_negative else '> 0'}, minimum {b.minimum}"
-            + _agreement("fig6"),
+    return (f"at (192, 32): L = {b.L:.0f}, R {'< 0' if b.R_negative else '> 0'}, minimum {b.minimum}",
             "At the paper's own smallest point R is negative, so eq. (1) as written says no value can be "
             "evaluated there, while the run works: (1) is a sufficient bound built from worst cases "
             "(every noise term at its maximum). Its L side asks the largest encoded factor (alpha/Delta "
@@ -361,6 +376,8 @@ CLAIMS = (
     Claim("Fig. 6", "pass/fail boundary", "lambda ~ 6 nu", "fig6", fig6_line),
     Claim("Fig. 6", "for a constant lambda, increasing nu leads to overflow", "yes", "fig6", fig6_monotone),
     Claim("Fig. 6", "the L argument dominates and R = M", "L dominates", "fig6", fig6_sides),
+    Claim("Fig. 6", "pass/fail predicted without running the grid", "(not in the paper)", "fig6",
+          prediction("fig6")),
     Claim("Fig. 7a", "largest step of the plaintext (monolithic, Simulink) model", "20 ms", "fig7",
           fig7_monolithic),
     Claim("Fig. 7", "largest step of the FMU co-simulation", "5 ms", "fig7", fig7_cosim),
@@ -372,8 +389,12 @@ CLAIMS = (
           fig8_smallest),
     Claim("Fig. 8", "pass/fail boundary (teleoperation)", "lambda ~ 4 nu", "fig8", fig8_line),
     Claim("Fig. 8", "smallest lambda lower than Duffing's", "about 33 % lower", "fig8", fig8_vs_fig6),
+    Claim("Fig. 8", "pass/fail predicted without running the grid", "(not in the paper)", "fig8",
+          prediction("fig8")),
     Claim("Fig. 9", "lambda = 256: R dominates for nu < 36, L above", "switch at nu = 36", "fig9",
           fig9_sides),
+    Claim("Fig. 9", "pass/fail predicted without running the grid", "(not in the paper)", "fig9",
+          prediction("fig9")),
     Claim("Sec. IV", "nu >= lambda/(2d) fails", "fails", "fig6", summary_rule),
 )
 

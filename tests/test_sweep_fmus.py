@@ -84,6 +84,10 @@ def test_predictor_on_the_measured_grid(built_fmu_dir, tmp_path):
     assert p.predict({"duffing.lambda": 128, "duffing.nu": 35}).failure == "noise_overflow"
     # nu=16: L = 2^5/6 = 5.3 < 200
     assert p.predict({"duffing.lambda": 256, "duffing.nu": 16}).failure == "plaintext_overflow"
+    # the decryption bounds: v at scale 3 is ~2^22 (>= nu - 2 = 14 at nu = 16); its noise is below
+    # 5 * 2^(6 nu) = 2^212.3 at nu = 35, past p/2 = 2^126 at lambda = 128 but not 2^254 at 256
+    for (lam, nu), failure in EXPECTED.items():
+        assert p.predict({"duffing.lambda": lam, "duffing.nu": nu}, method="bounds").failure == failure
     measured = {k: v is None for k, v in EXPECTED.items()}
     pairs = [(p.predict({"duffing.lambda": lam, "duffing.nu": nu}).passed, ok)
              for (lam, nu), ok in measured.items()]

@@ -19,7 +19,9 @@ class Eq1Predictor:
 
     sources: ClassVar[dict[str, str]] = {"c": "test: d=3, n=4"}
 
-    def predict(self, params):
+    def predict(self, params, method="eq1"):
+        if method != "eq1":
+            return None
         b = bound(int(params["c.lambda"]), int(params["c.nu"]), 3, 4)
         return predict.Prediction(not b.R_negative, "noise_overflow" if b.R_negative else None, 0.0,
                                   b.log2_M, b.minimum, b.R_negative)
@@ -37,7 +39,8 @@ def test_map_overlay_and_agreement(tmp_path):
     report = heatmaps.plot_sweep(spec, tmp_path / "out", predictor=Eq1Predictor())
     # measured (the fake): pass iff lambda >= 6 nu = 60, so all four pass. eq. (1): R > 0 iff
     # 2^(lambda-1) > (5 * 2^18)^3 = 2^(54 + log2 125), i.e. lambda - 1 > 60.97: only 62 and 63.
-    assert report.prediction["agreement"] == 0.5 and report.prediction["points"] == 4
+    assert report.prediction["eq1"] == {"agreement": 0.5, "points": 4}
+    assert report.prediction["bounds"] == {"agreement": None, "points": 0}
     names = sorted(os.path.basename(f) for f in report.figures)
     assert names == ["s-err.png", "s-error.png", "s-passfail.png"]
     assert all(0 < os.path.getsize(f) < 300_000 for f in report.figures)

@@ -6,6 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
+from orchestrator import atomic
 from orchestrator.errors import UserError
 from orchestrator.sweep import spec as specs
 
@@ -44,6 +45,12 @@ def _run(args: argparse.Namespace) -> int:
     spec = spec_of(args.dir, args.spec)
     if not spec.plots:
         raise UserError(f"{spec.path}: key 'plot': expected a [plot] table (or [[plot]] tables) to draw")
-    for line in heatmaps.plot_sweep(spec, args.dir).lines:
+    report = heatmaps.plot_sweep(spec, args.dir)
+    meta_path = args.dir / "sweep.json"
+    if meta_path.is_file():  # keep the sweep's record of its figures and prediction current
+        meta = json.loads(meta_path.read_text())
+        meta.update(figures=report.figures, prediction=report.prediction)
+        atomic.write_text(meta_path, json.dumps(meta, indent=2) + "\n")
+    for line in report.lines:
         print(line)
     return 0
