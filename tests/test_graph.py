@@ -175,6 +175,10 @@ def test_output_directory_must_be_a_directory(blocks, tmp_path, capsys):
     (tmp_path / "file").write_text("")
     assert cli.main(["run", str(path), "--out", str(tmp_path / "file")]) == 2
     assert "exists and is not a directory" in capsys.readouterr().err
+    # below a file: refused before the run (it used to fail writing the results, with a traceback)
+    sub = tmp_path / "file" / "sub"
+    assert cli.main(["run", str(path), "--out", str(sub)]) == 2
+    assert f"--out {sub}: '{sub.parent}' is not a directory" in capsys.readouterr().err
     assert cli.main(["run", str(tmp_path / "missing.json")]) == 2
     assert "cannot read graph" in capsys.readouterr().err
 

@@ -6,6 +6,7 @@ command line and `--help` cost only argparse."""
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -43,6 +44,19 @@ def parse_sets(sets: list[str]) -> dict[str, Any]:
     return out
 
 
+def check_out_dir(out_dir: Path) -> None:
+    """Refuse, before the run rather than after it, an output directory that cannot be made."""
+    if out_dir.exists() and not out_dir.is_dir():
+        raise UserError(f"--out {out_dir}: exists and is not a directory (expected a directory)")
+    existing = out_dir
+    while not existing.exists():  # ends: the current directory and / exist
+        existing = existing.parent
+    if not existing.is_dir():
+        raise UserError(f"--out {out_dir}: '{existing}' is not a directory (expected a directory path)")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise UserError(f"--out {out_dir}: cannot create files in '{existing}' (permission denied)")
+
+
 def one_line(result: RunResult, out_dir: Path) -> str:
     from orchestrator.results import SUMMARY
 
@@ -66,8 +80,7 @@ def main(args: argparse.Namespace) -> int:
     overrides = parse_sets(args.sets)
     graph = load_graph(args.graph, overrides, args.algorithm)  # every check before anything runs
     out_dir = args.out or Path("results") / args.graph.stem
-    if out_dir.exists() and not out_dir.is_dir():
-        raise UserError(f"--out {out_dir}: exists and is not a directory (expected a directory)")
+    check_out_dir(out_dir)
     with tqdm(total=graph.n_steps(), file=sys.stderr, unit="step", delay=_LONG_RUN_S, leave=False,
               disable=not sys.stderr.isatty()) as bar:
         def progress(done: int) -> None:
