@@ -168,7 +168,7 @@ def convert_value(v: ModelVariable, value: Any, where: str, from_text: bool = Fa
         "String": isinstance(value, str),
     }.get(kind, False)
     if not ok:
-        raise UserError(f"{where}: {v.name} is a {kind} parameter, got {json.dumps(value)}")
+        raise UserError(f"{where}: {v.name} is {article(kind)} parameter, got {json.dumps(value)}")
     if kind == "Real":
         value = float(value)
         if not math.isfinite(value):
@@ -187,7 +187,7 @@ def _parse_text(kind: str, text: str, where: str, name: str) -> Any:
         if kind in ("Integer", "Enumeration"):
             return int(text)
     except ValueError:
-        raise UserError(f"{where}: {name} is a {kind} parameter, got '{text}'") from None
+        raise UserError(f"{where}: {name} is {article(kind)} parameter, got '{text}'") from None
     if kind == "Boolean":
         lowered = text.lower()
         if lowered in ("true", "1"):
@@ -404,7 +404,7 @@ class _Loader:
         for i, t in enumerate(texts):
             ref, v = self._varref(comps, t, f"{where}[{i}]")
             if v.type not in EXCHANGED_TYPES:
-                raise self.fail(f"{where}[{i}]", f"'{ref}' is a {v.type} (expected a Real, Integer, "
+                raise self.fail(f"{where}[{i}]", f"'{ref}' is {article(v.type)} (expected a Real, Integer, "
                                 "Boolean or Enumeration variable)")
             out.append(ref)
         return out
@@ -420,7 +420,7 @@ class _Loader:
             if dv.causality != "input":
                 raise self.fail(where + ".to", f"'{dst}' is {article(dv.causality)} (expected an input)")
             if sv.type not in EXCHANGED_TYPES:
-                raise self.fail(where + ".from", f"'{src}' is a {sv.type} (expected a Real, Integer, "
+                raise self.fail(where + ".from", f"'{src}' is {article(sv.type)} (expected a Real, Integer, "
                                 "Boolean or Enumeration variable)")
             if sv.type != dv.type:
                 raise self.fail(where, f"'{src}' is {sv.type} but '{dst}' is {dv.type} "
@@ -488,7 +488,7 @@ class _Loader:
 
 def article(causality: str | None) -> str:
     word = causality or "variable"
-    return f"an {word}" if word[0] in "aeiou" else f"a {word}"
+    return f"an {word}" if word[0].lower() in "aeiou" else f"a {word}"
 
 
 def dependency_order(names: list[str], conns: list[Connection]) -> list[str]:

@@ -159,6 +159,7 @@ def test_a_binary_file_given_as_the_graph_is_a_user_error(blocks, tmp_path, caps
     ("b.y=1", "--set b.y: 'y' of component 'b' is an output (expected a parameter)"),
     ("zz.k=1", "--set zz.k: no component 'zz'"),
     ("b.k", "--set b.k: expected COMP.PARAM=VALUE"),
+    ("b.failStatus=2.5", "--set b.failStatus: failStatus is an Integer parameter, got '2.5'"),
     # 2**32 + 2 would reach the FMU as 2 (ctypes keeps the low 32 bits)
     ("b.failStatus=4294967298", "--set b.failStatus: failStatus is a 32-bit Integer parameter "
      "(expected -2147483648 .. 2147483647), got 4294967298"),
