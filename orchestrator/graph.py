@@ -359,7 +359,9 @@ class _Loader:
         for key, value in overrides.items():
             ref = VarRef.parse(key)
             where = f"--set {key}"
-            if ref.comp not in comps or not ref.var:
+            if not ref.var:
+                raise UserError(f"{where}: expected COMP.PARAM (a component and one of its parameters)")
+            if ref.comp not in comps:
                 raise UserError(f"{where}: no component '{ref.comp}' in {self.name} "
                                 f"(components: {', '.join(comps)}; expected COMP.PARAM=VALUE)")
             comp = comps[ref.comp]

@@ -11,6 +11,7 @@ from fmus.build import build_all
 from fmus.fixtures import chain_graph, write_graph
 
 from orchestrator import cli
+from orchestrator.errors import UserError
 from orchestrator.graph import load_graph
 
 
@@ -169,6 +170,12 @@ def test_bad_overrides_are_user_errors(blocks, tmp_path, capsys, setting, expect
     assert cli.main(["run", str(path), "--set", setting, "--out", str(tmp_path / "out")]) == 2
     assert expected in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def test_an_override_without_a_parameter_name_says_so(blocks):
+    # run_graph's overrides (sweeps) skip the CLI's parsing: 'b' exists, the name is what is missing
+    with pytest.raises(UserError, match=r"^--set b\.: expected COMP\.PARAM \(a component and one"):
+        load_graph(chain_graph(blocks), {"b.": 1.0})
 
 
 def test_output_directory_must_be_a_directory(blocks, tmp_path, capsys):
