@@ -118,9 +118,9 @@ def fig5_error(rows: Rows) -> tuple[str, str]:
             "encoding alone: x, v, x^3 and cos(omega t) quantized to 0.005, the parameters exact multiples "
             "of 0.005. The paper's 6.93 % is about 100 times more. Candidate causes in the seed "
             "implementation: its reference is not stated (an L2 error against the continuous equation "
-            "also holds the Euler discretization error, and the phase error of the forcing); decoding "
-            "through a 32-bit int is not the cause here, since the largest scale-3 integer is about "
-            "2^22.")
+            "also holds the Euler discretization error, and the phase error of the forcing); with "
+            "EncDyn's scales the largest decrypted integer is about 2^22, so a decode through a 32-bit "
+            "int would not change this run.")
 
 
 def fig5_failure(rows: Rows) -> tuple[str, str]:
@@ -164,12 +164,25 @@ def _slope(rows: Rows, comp: str) -> tuple[float, int]:
     return (ratios[len(ratios) // 2] if ratios else float("nan")), len(ratios)
 
 
+def eq1_smallest(d: int, n: int, factor: float) -> tuple[int, int]:
+    """The smallest (lambda, nu) that eq. (1) admits for a largest encoded factor: the smallest nu
+    with L > factor, then the smallest lambda with M > factor at that nu."""
+    nu = next(v for v in range(2, 512) if bound(4 * 512, v, d, n).L > factor)
+    lam = next(lam for lam in range(2, 8192) if not bound(lam, nu, d, n).R_negative
+               and bound(lam, nu, d, n).M > factor)
+    return lam, nu
+
+
 def fig6_smallest(rows: Rows) -> tuple[str, str]:
+    lam, nu = eq1_smallest(3, 5, 1 / 0.005)
     return (_smallest(rows, "duffing"),
-            "The lower nu limit is the plaintext bound: v leaves the FMU at scale 3 (Ts x a), "
-            "|v| / 0.005^3 ~ 2^22, which must stay below kappa/2 ~ 2^(nu-2), so nu >= 24; the lower "
-            "lambda limit then follows from the noise line lambda ~ 6 nu. The paper's (192, 32) is 8 bits "
-            "of nu higher. Candidate causes: the seed decodes through a 32-bit int and draws its noise "
+            f"Eq. (1) itself, with this FMU's d = 3, n = 5 and its largest encoded factor alpha/Delta = "
+            f"200, admits (lambda, nu) from ({lam}, {nu}) on: the paper's point. The runs work further "
+            "down. Their lower nu limit is the plaintext bound on the decrypted output: v leaves the FMU "
+            "at scale 3 (Ts x a), |v| / 0.005^3 ~ 2^22, which must stay below kappa/2 ~ 2^(nu-2), so "
+            "nu >= 24; the lower lambda limit then follows from the noise line lambda ~ 6 nu. If the "
+            "paper's boundary is measured, candidate causes of its 8 extra bits of nu: the seed decodes "
+            "through a 32-bit int and draws its noise "
             "from a non-cryptographic generator (rand(): at most 31 random bits, so s is not uniform "
             "below kappa once nu > 31), and reads kappa and p from a fixed public table instead of "
             "generating them; EncDyn generates fresh primes from a seeded ChaCha20 CSPRNG and "
@@ -234,16 +247,20 @@ def fig6_sides(rows: Rows) -> tuple[str, str]:
     return (f"at (192, 32): L = {b.L:.0f}, R {'< 0' if b.R_negative else '> 0'}, minimum {b.minimum}",
             "At the paper's own smallest point R is negative, so eq. (1) as written says no value can be "
             "evaluated there, while the run works: (1) is a sufficient bound built from worst cases "
-            "(every noise term at its maximum). Its L side asks the largest encoded factor (alpha/Delta "
-            "= 200) to stay below kappa^(1/3)/(n+1), i.e. nu >= 31, while the measured bound is on the "
-            "decrypted output at its own scale (nu >= 24): that is where the prediction and the map "
-            "differ.")
+            f"(every noise term at its maximum). Its L side asks the largest encoded factor (alpha/Delta "
+            f"= 200) to stay below kappa^(1/3)/(n+1), i.e. nu >= {eq1_smallest(3, 5, 200)[1]}, while the "
+            "measured bound is on the decrypted output at its own scale (nu >= 24): that is where the "
+            "prediction and the map differ.")
 
 
 def fig8_smallest(rows: Rows) -> tuple[str, str]:
+    lam, nu = eq1_smallest(2, 6, 300 / 0.01)
     return (_smallest(rows, "controller"),
             "Same structure as Fig. 6 with d = 2: the plaintext side is set by tau at scale 2 (Delta = "
-            "0.01), the noise side by lambda ~ 4 nu.")
+            "0.01), the noise side by lambda ~ 4 nu. Eq. (1) with d = 2, n = 6 and the largest encoded "
+            f"factor kp/Delta = 300/0.01 admits ({lam}, {nu}) on. The paper does not give its gains; "
+            "EncDyn's (kp = 300 N/m, kd = 12 N s/m, docs/fmu_contract.md) set the encoded magnitudes, so "
+            "the paper's (125, 31) is not expected exactly.")
 
 
 def fig8_line(rows: Rows) -> tuple[str, str]:
