@@ -129,8 +129,8 @@ def fig5_failure(rows: Rows) -> tuple[str, str]:
             f"{r['overflow_total'] or 0} overflow events)",
             "Agrees that Delta = 0.004 fails, and shows why: not an overflow but quantization of the "
             "parameters. Ts = 0.01 is not a multiple of 0.004 and is encoded as 3 x 0.004 = 0.012, so "
-            "every encrypted update advances time by 20 % too much; alpha, delta, gamma, beta are not "
-            "exact either (beta = 0.04 is exactly 10 x 0.004, the others are not).")
+            "every encrypted update advances time by 20 % too much (alpha, delta, gamma and beta are "
+            "exact multiples of 0.004, Ts is the one parameter that is not).")
 
 
 # ---- Figs. 6 and 8: lambda x nu ---------------------------------------------------------
@@ -182,11 +182,10 @@ def fig6_smallest(rows: Rows) -> tuple[str, str]:
             "at scale 3 (Ts x a), |v| / 0.005^3 ~ 2^22, which must stay below kappa/2 ~ 2^(nu-2), so "
             "nu >= 24; the lower lambda limit then follows from the noise line lambda ~ 6 nu. If the "
             "paper's boundary is measured, candidate causes of its 8 extra bits of nu: the seed decodes "
-            "through a 32-bit int and draws its noise "
-            "from a non-cryptographic generator (rand(): at most 31 random bits, so s is not uniform "
-            "below kappa once nu > 31), and reads kappa and p from a fixed public table instead of "
-            "generating them; EncDyn generates fresh primes from a seeded ChaCha20 CSPRNG and "
-            "decodes with GMP integers.")
+            "through a 32-bit int, draws its noise from a non-cryptographic generator (if it is C's "
+            "rand(), at most 31 random bits a draw, so s is not uniform below kappa once nu > 31) and "
+            "reads kappa and p from a fixed public table instead of generating them; EncDyn generates "
+            "fresh primes from a seeded ChaCha20 CSPRNG and decodes with GMP integers.")
 
 
 def _line(rows: Rows, comp: str, d: int) -> tuple[str, str]:
@@ -326,8 +325,9 @@ def fig7_delay(rows: Rows) -> tuple[str, str]:
             "to the monolithic limit under Gauss-Seidel, so the drop is the scheduling delay and not the "
             "FMUs. Under Jacobi every one of the 4 connections on the path local -> controller -> remote "
             "-> controller -> local delays by one step (the paper's four steps) and each plant's own "
-            "feedback loop through the controller by two; Gauss-Seidel (order local, controller, remote) "
-            "gives the controller fresh values.")
+            "feedback loop through the controller by two; Gauss-Seidel (the graph's order: local, remote, "
+            "controller) lets the controller read both plants' fresh outputs, which leaves the one step "
+            "of the sampled controller in each loop, as in the monolithic model.")
 
 
 def fig7_encrypted(rows: Rows) -> tuple[str, str]:
@@ -345,8 +345,8 @@ def fig7_encrypted(rows: Rows) -> tuple[str, str]:
             "Agrees. At 20 ms the Jacobi loop goes unstable, the plant states grow and their encodings "
             "cross kappa/2: a plaintext overflow, the L side. The controller uses each side's own "
             "velocity in its sign term; the seed authors' code uses the local velocity in the remote "
-            "sign term, which changes the friction compensation of the remote arm and so the trajectories "
-            "(not the step-size limits, which the plaintext loop sets).")
+            "sign term, which changes the friction compensation of the remote arm and so its trajectory. "
+            "The FMU has no switch for that variant, so its effect is not measured here.")
 
 
 # ---- Fig. 9 -----------------------------------------------------------------------------
