@@ -108,17 +108,20 @@ def fig4_jumps(rows: Rows) -> tuple[str, str]:
 # ---- Fig. 5 -----------------------------------------------------------------------------
 
 def _fig5(rows: Rows, resolution: str) -> dict[str, str]:
-    return next(r for r in rows if "encrypted" in r["graph"] and r["duffing.resolution"] == resolution)
+    return next(r for r in rows if r["graph"].endswith("duffing_encrypted.json")
+                and r["duffing.resolution"] == resolution)
 
 
 def fig5_error(rows: Rows) -> tuple[str, str]:
     r = _fig5(rows, "0.005")
-    return (f"{_f(r['error_l2_percent']):.3f} % ({'pass' if _passed(r) else 'fail'})",
+    cont = next(x for x in rows if "continuous" in x["graph"])
+    return (f"{_f(r['error_l2_percent']):.3f} % ({'pass' if _passed(r) else 'fail'}) against the same Euler "
+            f"update in floats; {_f(cont['error_l2_percent']):.2f} % against the continuous equation (2)",
             "EncDyn compares with the same Euler update in floating point, so the error is that of the "
             "encoding alone: x, v, x^3 and cos(omega t) quantized to 0.005, the parameters exact multiples "
-            "of 0.005. The paper's 6.93 % is about 100 times more. Candidate causes in the seed "
-            "implementation: its reference is not stated (an L2 error against the continuous equation "
-            "also holds the Euler discretization error, and the phase error of the forcing); with "
+            "of 0.005. Against the continuous equation the Euler discretization at Ts = 10 ms is added, "
+            "still an order of magnitude below the paper's 6.93 %, whose reference the paper does not "
+            "state. With "
             "EncDyn's scales the largest decrypted integer is about 2^22, so a decode through a 32-bit "
             "int would not change this run.")
 
