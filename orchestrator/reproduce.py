@@ -9,6 +9,7 @@ run yet is reported as "not reproduced yet", never guessed.
 from __future__ import annotations
 
 import json
+import os
 import shutil
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -21,6 +22,7 @@ from orchestrator.sweep import table
 
 STUDIES = ("fig4", "fig4_hardening", "fig5", "fig6", "fig7", "fig8", "fig9")
 MAX_FIGURE_BYTES = 300_000
+RESULTS = REPO_ROOT / "results" / "studies"
 Rows = list[dict[str, str]]
 
 
@@ -30,7 +32,7 @@ class Claim:
     claim: str
     paper: str
     study: str
-    measure: Callable[[Rows], tuple[str, str]]  # rows -> (EncDyn's value, explanation)
+    measure: Callable[[Rows, Path], tuple[str, str]]  # (rows, studies dir) -> (value, explanation)
 
 
 def _f(text: str) -> float:
@@ -58,7 +60,7 @@ def _amplitudes(rows: Rows, graph: str, direction: str) -> dict[float, float]:
             if graph in r["graph"] and r["direction"] == direction and r["amplitude"]}
 
 
-def fig4_overhang(rows: Rows) -> tuple[str, str]:
+def fig4_overhang(rows: Rows, results: Path) -> tuple[str, str]:
     up, down = _amplitudes(rows, "plain", "up"), _amplitudes(rows, "plain", "down")
     common = sorted(set(up) & set(down))
     gap = max(abs(up[w] - down[w]) for w in common)
@@ -76,7 +78,7 @@ def fig4_overhang(rows: Rows) -> tuple[str, str]:
     return value, why
 
 
-def fig4_encrypted(rows: Rows) -> tuple[str, str]:
+def fig4_encrypted(rows: Rows, results: Path) -> tuple[str, str]:
     gaps = []
     for d in ("up", "down"):
         plain, enc = _amplitudes(rows, "plain", d), _amplitudes(rows, "encrypted", d)
@@ -87,7 +89,7 @@ def fig4_encrypted(rows: Rows) -> tuple[str, str]:
             "amplitudes of about 0.1.")
 
 
-def fig4_jumps(rows: Rows) -> tuple[str, str]:
+def fig4_jumps(rows: Rows, results: Path) -> tuple[str, str]:
     out = []
     for graph in ("plain", "encrypted"):
         up, down = _amplitudes(rows, graph, "up"), _amplitudes(rows, graph, "down")
@@ -112,7 +114,7 @@ def _fig5(rows: Rows, resolution: str) -> dict[str, str]:
                 and r["duffing.resolution"] == resolution)
 
 
-def fig5_error(rows: Rows) -> tuple[str, str]:
+def fig5_error(rows: Rows, results: Path) -> tuple[str, str]:
     r = _fig5(rows, "0.005")
     cont = next(x for x in rows if "continuous" in x["graph"])
     return (f"{_f(r['error_l2_percent']):.3f} % ({'pass' if _passed(r) else 'fail'}) against the same Euler "
@@ -126,7 +128,7 @@ def fig5_error(rows: Rows) -> tuple[str, str]:
             "int would not change this run.")
 
 
-def fig5_failure(rows: Rows) -> tuple[str, str]:
+def fig5_failure(rows: Rows, results: Path) -> tuple[str, str]:
     r = _fig5(rows, "0.004")
     return (f"fails: {r['failure']} ({_f(r['error_l2_percent']):.1f} % error, "
             f"{r['overflow_total'] or 0} overflow events)",
@@ -176,7 +178,7 @@ def eq1_smallest(d: int, n: int, factor: float) -> tuple[int, int]:
     return lam, nu
 
 
-def fig6_smallest(rows: Rows) -> tuple[str, str]:
+def fig6_smallest(rows: Rows, results: Path) -> tuple[str, str]:
     lam, nu = eq1_smallest(3, 5, 1 / 0.005)
     return (_smallest(rows, "duffing"),
             f"Eq. (1) itself, with this FMU's d = 3, n = 5 and its largest encoded factor alpha/Delta = "
@@ -199,11 +201,11 @@ def _line(rows: Rows, comp: str, d: int) -> tuple[str, str]:
             f"~ kappa^{2 * d} = 2^({2 * d} nu), which must stay below p/2 = 2^(lambda-2).")
 
 
-def fig6_line(rows: Rows) -> tuple[str, str]:
+def fig6_line(rows: Rows, results: Path) -> tuple[str, str]:
     return _line(rows, "duffing", 3)
 
 
-def fig6_monotone(rows: Rows) -> tuple[str, str]:
+def fig6_monotone(rows: Rows, results: Path) -> tuple[str, str]:
     g = _grid(rows, "duffing")
     ok = total = 0
     for lam in sorted({k[0] for k in g}):
@@ -217,8 +219,8 @@ def fig6_monotone(rows: Rows) -> tuple[str, str]:
             "L side (plaintext overflow).")
 
 
-def _agreement(study: str) -> str:
-    meta = REPO_ROOT / "results" / "studies" / study / "sweep.json"
+def _agreement(results: Path, study: str) -> str:
+    meta = results / study / "sweep.json"
     if not meta.is_file():
         return "no prediction recorded"
     pred = json.loads(meta.read_text()).get("prediction") or {}
@@ -230,10 +232,10 @@ def _agreement(study: str) -> str:
     return "; ".join(parts) or "no prediction recorded"
 
 
-def prediction(study: str) -> Callable[[Rows], tuple[str, str]]:
-    def measure(rows: Rows) -> tuple[str, str]:
+def prediction(study: str) -> Callable[[Rows, Path], tuple[str, str]]:
+    def measure(rows: Rows, results: Path) -> tuple[str, str]:
         del rows  # the shares are computed by the sweep (sweep.json), over the same rows
-        return (_agreement(study),
+        return (_agreement(results, study),
                 "Predicted from one plaintext run and each FMU's annotated degree, scale and terms, "
                 "without running the grid. Eq. (1) bounds every encrypted factor at scale 1 by M: it is "
                 "sufficient, not necessary, so it calls failures where the runs work (its L side asks "
@@ -244,7 +246,7 @@ def prediction(study: str) -> Callable[[Rows], tuple[str, str]]:
     return measure
 
 
-def fig6_sides(rows: Rows) -> tuple[str, str]:
+def fig6_sides(rows: Rows, results: Path) -> tuple[str, str]:
     b = bound(192, 32, 3, 5)
     return (f"at (192, 32): L = {b.L:.0f}, R {'< 0' if b.R_negative else '> 0'}, minimum {b.minimum}",
             "At the paper's own smallest point R is negative, so eq. (1) as written says no value can be "
@@ -255,7 +257,7 @@ def fig6_sides(rows: Rows) -> tuple[str, str]:
             "prediction and the map differ.")
 
 
-def fig8_smallest(rows: Rows) -> tuple[str, str]:
+def fig8_smallest(rows: Rows, results: Path) -> tuple[str, str]:
     lam, nu = eq1_smallest(2, 6, 300 / 0.01)
     return (_smallest(rows, "controller"),
             "Same structure as Fig. 6 with d = 2: the plaintext side is set by tau at scale 2 (Delta = "
@@ -265,12 +267,12 @@ def fig8_smallest(rows: Rows) -> tuple[str, str]:
             "the paper's (125, 31) is not expected exactly.")
 
 
-def fig8_line(rows: Rows) -> tuple[str, str]:
+def fig8_line(rows: Rows, results: Path) -> tuple[str, str]:
     return _line(rows, "controller", 2)
 
 
-def fig8_vs_fig6(rows: Rows) -> tuple[str, str]:
-    duffing = _rows("fig6")
+def fig8_vs_fig6(rows: Rows, results: Path) -> tuple[str, str]:
+    duffing = _rows(results, "fig6")
     if duffing is None:
         return "Fig. 6 study not run", ""
     lam_t = min((k[0] for k, r in _grid(rows, "controller").items() if _passed(r)), default=None)
@@ -300,14 +302,14 @@ def _ms(ts: float | None) -> str:
     return "none" if ts is None else f"{1000 * ts:g} ms"
 
 
-def fig7_monolithic(rows: Rows) -> tuple[str, str]:
+def fig7_monolithic(rows: Rows, results: Path) -> tuple[str, str]:
     return (_ms(_largest_ts(rows, "run_model_point", "plain", "jacobi")),
             "The monolithic loop (controller sampled at Ts, plants continuous, no co-simulation delay) "
             "against the same loop at 1 ms, within 10 % L2 error. Agrees with the paper's Simulink "
             "value.")
 
 
-def fig7_cosim(rows: Rows) -> tuple[str, str]:
+def fig7_cosim(rows: Rows, results: Path) -> tuple[str, str]:
     jac = _largest_ts(rows, "", "teleop_plain", "jacobi")
     gs = _largest_ts(rows, "", "teleop_plain", "gauss-seidel")
     return (f"Jacobi {_ms(jac)}; Gauss-Seidel {_ms(gs)}",
@@ -315,7 +317,7 @@ def fig7_cosim(rows: Rows) -> tuple[str, str]:
             "previous step).")
 
 
-def fig7_delay(rows: Rows) -> tuple[str, str]:
+def fig7_delay(rows: Rows, results: Path) -> tuple[str, str]:
     mono = {r["controller.Ts"]: _f(r["error_l2_percent"]) for r in rows
             if r["function"] == "run_model_point" and r["algorithm"] == "jacobi"}
     gs = {r["controller.Ts"]: _f(r["error_l2_percent"]) for r in rows
@@ -333,7 +335,7 @@ def fig7_delay(rows: Rows) -> tuple[str, str]:
             "of the sampled controller in each loop, as in the monolithic model.")
 
 
-def fig7_encrypted(rows: Rows) -> tuple[str, str]:
+def fig7_encrypted(rows: Rows, results: Path) -> tuple[str, str]:
     def at(ts: str, algo: str) -> dict[str, str]:
         return next(r for r in rows if "encrypted" in r["graph"] and r["algorithm"] == algo
                     and abs(_f(r["controller.Ts"]) - float(ts)) < 1e-12)
@@ -354,7 +356,7 @@ def fig7_encrypted(rows: Rows) -> tuple[str, str]:
 
 # ---- Fig. 9 -----------------------------------------------------------------------------
 
-def fig9_sides(rows: Rows) -> tuple[str, str]:
+def fig9_sides(rows: Rows, results: Path) -> tuple[str, str]:
     switch = next((nu for nu in range(2, 128) if bound(256, nu, 2, 6).minimum == "R"), None)
     by_delta: dict[str, list[int]] = {}
     for r in rows:
@@ -374,7 +376,7 @@ def fig9_sides(rows: Rows) -> tuple[str, str]:
             "more fail on accuracy instead.")
 
 
-def summary_rule(rows: Rows) -> tuple[str, str]:
+def summary_rule(rows: Rows, results: Path) -> tuple[str, str]:
     g = _grid(rows, "duffing")
     above = [r for (lam, nu), r in g.items() if nu >= lam / 6]
     failed = sum(not _passed(r) for r in above)
@@ -419,17 +421,17 @@ CLAIMS = (
 )
 
 
-def _rows(study: str) -> Rows | None:
-    path = REPO_ROOT / "results" / "studies" / study / "results.csv"
+def _rows(results: Path, study: str) -> Rows | None:
+    path = results / study / "results.csv"
     return table.read(path) if path.is_file() else None
 
 
-def _copy_figures(figures: Path) -> dict[str, list[str]]:
+def _copy_figures(results: Path, figures: Path) -> dict[str, list[str]]:
     """The studies' PNGs into docs/figures/ (each under MAX_FIGURE_BYTES, else left out)."""
     figures.mkdir(parents=True, exist_ok=True)
     out: dict[str, list[str]] = {}
     for study in STUDIES:
-        for png in sorted((REPO_ROOT / "results" / "studies" / study / "figures").glob("*.png")):
+        for png in sorted((results / study / "figures").glob("*.png")):
             if png.stat().st_size < MAX_FIGURE_BYTES:
                 shutil.copyfile(png, figures / png.name)
                 out.setdefault(study, []).append(png.name)
@@ -440,10 +442,10 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
 
-def generate(doc: Path, figures: Path) -> list[str]:
-    """Write the document; return the claims that could not be evaluated."""
-    figs = _copy_figures(figures)
-    rel = Path("figures") if figures.parent == doc.parent else figures
+def generate(doc: Path, figures: Path, results: Path = RESULTS) -> list[str]:
+    """Write the document from the studies in `results`; return the claims not evaluated."""
+    figs = _copy_figures(results, figures)
+    rel = Path(os.path.relpath(figures, doc.parent))
     lines = [
         "# Reproduction of the paper's results",
         "",
@@ -456,13 +458,13 @@ def generate(doc: Path, figures: Path) -> list[str]:
     ]
     notes, missing = [], []
     for i, c in enumerate(CLAIMS, 1):
-        rows = _rows(c.study)
+        rows = _rows(results, c.study)
         if rows is None:
             value, why = "not reproduced yet (study not run)", ""
             missing.append(f"{c.where}: {c.claim}")
         else:
             try:
-                value, why = c.measure(rows)
+                value, why = c.measure(rows, results)
             except (StopIteration, ValueError, KeyError) as exc:
                 value, why = f"not reproduced yet (incomplete results: {type(exc).__name__})", ""
                 missing.append(f"{c.where}: {c.claim}")

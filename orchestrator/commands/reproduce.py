@@ -29,7 +29,7 @@ def _run(args: argparse.Namespace) -> int:
         from orchestrator.cli import main
 
         for study in reproduce.STUDIES:
-            out = REPO_ROOT / "results" / "studies" / study
+            out = reproduce.RESULTS / study
             if not (out / "sweep.json").is_file():
                 spec = REPO_ROOT / "examples" / "studies" / f"{study}.toml"
                 rc = main(["sweep", str(spec), "--out", str(out), "--workers", str(args.workers), "--resume"])
