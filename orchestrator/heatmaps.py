@@ -143,16 +143,21 @@ def _shown(axis: str, row: dict[str, str]) -> str:
     return Path(value).stem if axis == "graph" else value
 
 
-def _label(spec: SweepSpec, row: dict[str, str], skip: tuple[str, ...]) -> str:
-    return ", ".join(f"{a.rpartition('.')[2]}={_shown(a, row)}" for a in spec.axes
-                     if a not in skip and a != "repeat")
+def _varying(spec: SweepSpec, rows: list[dict[str, str]], skip: tuple[str, ...]) -> list[str]:
+    """The axes that take more than one value among these rows (the others say nothing)."""
+    return [a for a in spec.axes if a not in skip and a != "repeat" and len({r.get(a) for r in rows}) > 1]
+
+
+def _label(axes: list[str], row: dict[str, str]) -> str:
+    return ", ".join(f"{a.rpartition('.')[2]}={_shown(a, row)}" for a in axes)
 
 
 def _curve(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], path: Path,
            report: PlotReport) -> None:
     lines: dict[str, list[tuple[float, float, bool]]] = {}
+    axes = _varying(spec, rows, (plot.x,))
     for r in rows:
-        lines.setdefault(_label(spec, r, (plot.x,)), []).append((_num(r[plot.x]), _num(r.get(plot.y, "")),
+        lines.setdefault(_label(axes, r), []).append((_num(r[plot.x]), _num(r.get(plot.y, "")),
                                                                  r["pass"] == "true"))
     fig, ax = plt.subplots(figsize=(7.5, 4.8))
     for label, pts in lines.items():
@@ -169,7 +174,7 @@ def _curve(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], path: Pa
     ax.legend(fontsize=7)
     ax.set_title((plot.title or f"{spec.name}: {plot.y} against {plot.x}") + "  (x: failed)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
+    fig.savefig(path, dpi=DPI, bbox_inches="tight")
     plt.close(fig)
     report.figures.append(str(path))
 
@@ -184,7 +189,8 @@ def _series(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], series_
         report.lines.append(f"plot {plot.name}: no saved series (set save_series = true)")
         return
     n = len(plot.vars)
-    fig, axes = plt.subplots(n, 1, figsize=(7.5, 2.6 * n), sharex=True, squeeze=False)
+    shown = _varying(spec, [r for r, _ in runs], ())
+    fig, axes = plt.subplots(n, 1, figsize=(10, 2.8 * n), sharex=True, squeeze=False)
     for ax, var in zip(axes[:, 0], plot.vars, strict=True):
         ref = next((t for _, t in runs if f"{var}:ref" in t), None)
         if ref is not None:
@@ -192,17 +198,17 @@ def _series(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], series_
         for r, t in runs:
             if var in t:
                 verdict = "pass" if r["pass"] == "true" else f"fail: {r['failure']}"
-                ax.plot(t["time"], t[var], lw=1.0, label=f"{_label(spec, r, ())} ({verdict})")
+                ax.plot(t["time"], t[var], lw=1.0, label=f"{_label(shown, r)} ({verdict})")
         ax.set_ylabel(var)
         ax.grid(alpha=0.3)
         arrays = [t[var] for _, t in runs if var in t] + ([ref[f"{var}:ref"]] if ref else [])
         low, high = _robust_limits(arrays)
         ax.set_ylim(low, high)
-    axes[0, 0].legend(fontsize=7)
+    axes[0, 0].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     axes[-1, 0].set_xlabel("time (s)")
     axes[0, 0].set_title(plot.title or f"{spec.name}: trajectories", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
+    fig.savefig(path, dpi=DPI, bbox_inches="tight")
     plt.close(fig)
     report.figures.append(str(path))
 
@@ -288,7 +294,7 @@ def _passfail(spec: SweepSpec, grid: _Grid, predictor: Any, path: Path, report: 
     ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title(plot.title or f"{spec.name}: pass/fail by failure kind", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
+    fig.savefig(path, dpi=DPI, bbox_inches="tight")
     plt.close(fig)
     report.figures.append(str(path))
     return pairs
@@ -375,6 +381,6 @@ def _value_map(grid: _Grid, column: str, label: str, path: Path, report: PlotRep
     grid.axes(ax)
     ax.set_title(label, fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
+    fig.savefig(path, dpi=DPI, bbox_inches="tight")
     plt.close(fig)
     report.figures.append(str(path))

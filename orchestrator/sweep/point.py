@@ -181,6 +181,10 @@ def run_model_point(data: dict[str, Any]) -> dict[str, Any]:
     error = l2_error_percent({k: model[v] for k, v in mapping.items()},
                              {k: truth[v] for k, v in mapping.items()})
     ok, failure = verdict(error, {"plaintext": 0, "noise": 0, "total": 0}, None, g.criteria)
+    if data["series_path"]:
+        cols = {"time": times, **{k: model[v] for k, v in mapping.items()},
+                **{f"{k}:ref": truth[v] for k, v in mapping.items()}}
+        atomic.write_text(Path(data["series_path"]), results.table_csv(cols))
     summary = {"error_l2_percent": error if math.isfinite(error) else None, "criteria": g.criteria,
                "pass": ok, "failure": failure}
     return {"pass": ok, "failure": failure, "reason": _reason(summary) if failure else None,
