@@ -162,7 +162,8 @@ def _curve(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], path: Pa
     fig, ax = plt.subplots(figsize=(7.5, 4.8))
     for label, pts in lines.items():
         pts.sort(key=lambda p: p[0])
-        (line,) = ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", ms=3, lw=1.2, label=label)
+        (line,) = ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", ms=3, lw=1.2,
+                          label=label or plot.y)
         failed = [p for p in pts if not p[2]]
         ax.plot([p[0] for p in failed], [p[1] for p in failed], ls="none", marker="x", ms=7,
                 color=line.get_color())
