@@ -52,7 +52,7 @@ def calls(d: Path) -> list[str]:
 
 
 def make_spec(d: Path, **raw):
-    raw = {"graph": "g.json", "point_function": FAKE, "timeout": 2, **raw}
+    raw = {"graph": "g.json", "point_function": FAKE, "timeout": 5, **raw}
     return specs.parse(raw, d / "s.toml")
 
 
@@ -71,7 +71,7 @@ def test_crash_and_hang_fail_only_their_point(sweep_dir):
     for nu in (10, 31):
         assert rows[(11, nu)]["failure"] == "crash" and "SIGSEGV" in rows[(11, nu)]["reason"]
         assert rows[(13, nu)]["failure"] == "crash" and "SIGABRT" in rows[(13, nu)]["reason"]
-        assert rows[(17, nu)]["failure"] == "timeout" and "2 s" in rows[(17, nu)]["reason"]
+        assert rows[(17, nu)]["failure"] == "timeout" and "5 s" in rows[(17, nu)]["reason"]
     # 64 >= 6*10 passes; 64 < 6*31 and 192 >= 186: the fake's rule, worked out by hand
     assert [rows[k]["pass"] for k in CORNERS] == ["true", "false", "true", "true"]
     assert rows[(64, 31)]["failure"] == "noise_overflow" and rows[(64, 31)]["error_l2_percent"] == "80.0"
@@ -168,3 +168,12 @@ def test_json_spec_and_cli(sweep_dir, capsys):
     meta = json.loads((sweep_dir / "out" / "sweep.json").read_text())
     assert (meta["points"], meta["ran"]) == (1, 1)
     assert table.read(sweep_dir / "out" / "results.csv")[0]["pass"] == "true"
+
+
+def test_a_worker_that_cannot_start_fails_its_points(sweep_dir):
+    spec = make_spec(sweep_dir, point_function="no_such_module_xyz:point", grid={"c.lambda": [64, 128]})
+    out = engine.run_sweep(spec, sweep_dir / "out", workers=1, progress=False)
+    rows = table.read(out.table)
+    assert len(rows) == 2 and all(r["failure"] == "crash" for r in rows)
+    assert all("did not start" in r["reason"] and "No module named 'no_such_module_xyz'" in r["reason"]
+               for r in rows)

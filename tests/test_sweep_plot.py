@@ -27,9 +27,9 @@ class Eq1Predictor:
                                   b.log2_M, b.minimum, b.R_negative)
 
 
-def test_map_overlay_and_agreement(tmp_path):
+def test_map_overlay_and_agreement(tmp_path, monkeypatch):
     (tmp_path / "g.json").write_text("{}")
-    os.environ[LOG_ENV] = str(tmp_path / "calls.log")
+    monkeypatch.setenv(LOG_ENV, str(tmp_path / "calls.log"))
     raw = {"graph": "g.json", "point_function": FAKE,
            "grid": {"c.lambda": [60, 61, 62, 63], "c.nu": [10]},
            "plot": [{"x": "c.nu", "y": "c.lambda", "degree": 3, "lines": ["lambda=6nu"]},

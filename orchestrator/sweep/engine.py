@@ -134,14 +134,20 @@ def reply_row(reply: dict[str, Any]) -> dict[str, Any]:
 
 def _run_local(run: _Run, n_workers: int) -> None:
     timeout = run.spec.timeout
-    workers = [Worker() for _ in range(max(1, min(n_workers, len(run.ready) or 1)))]
+    functions = tuple(sorted({run.spec.point_function, *(v.function for v in run.spec.points if v.function)}))
+    workers = [Worker(preload=functions) for _ in range(max(1, min(n_workers, len(run.ready) or 1)))]
     try:
         while run.ready or any(w.busy for w in workers):
             for w in workers:
                 if not w.busy and run.ready:
                     p = _take(run.ready, w.key)
-                    w.submit(run.payload(p), timeout, point=p, key=p.key_group())
+                    try:
+                        w.submit(run.payload(p), timeout, point=p, key=p.key_group())
+                    except WorkerDied as exc:  # the worker could not even start
+                        run.ready.extend(run.finish(p, _failed(str(exc))))
             busy = [w for w in workers if w.busy]
+            if not busy:  # every free worker failed to start: the next ones try again
+                continue
             wait = max(0.0, min(w.deadline for w in busy) - time.monotonic())
             readable, _, _ = select.select([w.fileno for w in busy], [], [], wait)
             now = time.monotonic()
@@ -181,7 +187,7 @@ def dask_point(data: dict[str, Any], sys_path: list[str], timeout: float) -> dic
     """Runs on a Dask worker: the point goes to this thread's own Worker subprocess."""
     worker = getattr(_local, "worker", None)
     if worker is None:
-        worker = _local.worker = Worker(sys_path)
+        worker = _local.worker = Worker(sys_path, (data["function"],))
     started = time.monotonic()
     try:
         result = reply_row(worker.run(data, timeout))

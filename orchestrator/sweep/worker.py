@@ -28,6 +28,7 @@ from collections.abc import Callable
 from typing import Any
 
 _LEN = struct.Struct(">Q")
+STARTUP_TIMEOUT_S = 120.0
 PointFunction = Callable[[dict[str, Any]], dict[str, Any]]
 
 
@@ -70,7 +71,8 @@ def resolve(name: str) -> PointFunction:
 class Worker:
     """Parent-side handle of one worker process (started lazily, restarted after a death)."""
 
-    def __init__(self, sys_path: list[str] | None = None) -> None:
+    def __init__(self, sys_path: list[str] | None = None, preload: tuple[str, ...] = ()) -> None:
+        self.preload = preload  # point functions imported before the worker reports ready
         self.sys_path = list(sys.path if sys_path is None else sys_path)
         self.proc: subprocess.Popen[bytes] | None = None
         self.deadline = 0.0
@@ -98,8 +100,15 @@ class Worker:
         os.close(p2c_r)
         os.close(c2p_w)
         self._wfd, self._rfd = p2c_w, c2p_r
-        _send(self._wfd, {"sys_path": self.sys_path})
         self.key = None
+        # the imports happen before any point's clock starts: a slow start is not a timeout
+        _send(self._wfd, {"sys_path": self.sys_path, "preload": list(self.preload)})
+        ready, _, _ = select.select([self._rfd], [], [], STARTUP_TIMEOUT_S)
+        try:
+            if not ready or _recv(self._rfd) != "ready":
+                raise EOFError
+        except (EOFError, OSError):
+            raise WorkerDied(self._death_reason(starting=True)) from None
 
     def submit(self, payload: dict[str, Any], timeout: float, point: object, key: object) -> None:
         if self.proc is None:
@@ -137,10 +146,10 @@ class Worker:
             raise WorkerDied(self.expire(timeout))
         return self.collect()
 
-    def _death_reason(self) -> str:
+    def _death_reason(self, starting: bool = False) -> str:
         assert self.proc is not None
         try:
-            code = self.proc.wait(timeout=10)
+            code = self.proc.wait(timeout=1 if starting else 10)
         except subprocess.TimeoutExpired:
             code = None
         how = "closed its pipe" if code is None else (
@@ -151,6 +160,8 @@ class Worker:
             lines = self._stderr.read().decode(errors="replace").strip().splitlines()
             tail = f"; last stderr: {lines[-1][:300]}" if lines else ""
         self.kill()
+        if starting:
+            return f"crash: the worker process did not start ({how}){tail}"
         return f"crash: the worker process {how}{tail}"
 
     def kill(self) -> None:
@@ -181,7 +192,8 @@ def _child(rfd: int, wfd: int) -> None:
     init = _recv(rfd)
     assert isinstance(init, dict)
     sys.path[:0] = [p for p in init["sys_path"] if p not in sys.path]
-    functions: dict[str, PointFunction] = {}
+    functions: dict[str, PointFunction] = {name: resolve(name) for name in init["preload"]}
+    _send(wfd, "ready")
     while True:
         try:
             payload = _recv(rfd)
