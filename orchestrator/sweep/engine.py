@@ -197,13 +197,18 @@ def dask_point(data: dict[str, Any], sys_path: list[str], timeout: float) -> dic
     return result
 
 
-def _run_dask(run: _Run, address: str) -> None:
-    from distributed import Client, as_completed
+def _connect(address: str) -> Any:
+    from distributed import Client
 
     try:
-        client = Client(address, timeout="20s")
+        return Client(address, timeout="20s")
     except (OSError, TimeoutError) as exc:
         raise UserError(f"--scheduler {address}: cannot connect to the Dask scheduler: {exc}") from None
+
+
+def _run_dask(run: _Run, client: Any) -> None:
+    from distributed import as_completed
+
     try:
         futures: dict[Any, Point] = {}
 
@@ -242,12 +247,18 @@ def run_sweep(
 ) -> SweepOutcome:
     """Run the spec's points (the first `limit` of them, in run order, when given)."""
     start = time.monotonic()
-    run = _Run(spec, Path(out_dir), resume, progress, limit)
+    client = _connect(scheduler) if scheduler else None  # before the table: a bad address writes nothing
+    try:
+        run = _Run(spec, Path(out_dir), resume, progress, limit)
+    except BaseException:
+        if client is not None:
+            client.close()
+        raise
     if on_start is not None:
         on_start(run.total, run.skipped)
     try:
-        if scheduler:
-            _run_dask(run, scheduler)
+        if client is not None:
+            _run_dask(run, client)
         else:
             _run_local(run, workers or os.cpu_count() or 1)
     finally:
