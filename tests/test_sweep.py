@@ -7,6 +7,7 @@ import ctypes
 import json
 import os
 import threading
+from collections import deque
 from pathlib import Path
 
 import pytest
@@ -177,3 +178,17 @@ def test_a_worker_that_cannot_start_fails_its_points(sweep_dir):
     assert len(rows) == 2 and all(r["failure"] == "crash" for r in rows)
     assert all("did not start" in r["reason"] and "No module named 'no_such_module_xyz'" in r["reason"]
                for r in rows)
+
+
+def test_a_free_worker_takes_a_key_no_other_worker_holds():
+    def pt(lam, res):
+        return grid.Point(f"{lam}-{res}", "g.json", None, {"c.lambda": lam, "c.resolution": res})
+
+    ready = deque([pt(128, 0.01), pt(128, 0.02), pt(256, 0.01), pt(256, 0.02)])
+    held = ready[0].key_group()
+    first = engine._take(ready, None, set())
+    assert first.id == "128-0.01"
+    # another worker holds lambda = 128: the free one starts on lambda = 256, not on 128 again
+    assert engine._take(ready, None, {held}).id == "256-0.01"
+    # a worker whose last key was 128 keeps it
+    assert engine._take(ready, held, set()).id == "128-0.02"

@@ -140,7 +140,7 @@ def _run_local(run: _Run, n_workers: int) -> None:
         while run.ready or any(w.busy for w in workers):
             for w in workers:
                 if not w.busy and run.ready:
-                    p = _take(run.ready, w.key)
+                    p = _take(run.ready, w.key, {o.key for o in workers if o.busy})
                     try:
                         w.submit(run.payload(p), timeout, point=p, key=p.key_group())
                     except WorkerDied as exc:  # the worker could not even start
@@ -170,11 +170,12 @@ def _run_local(run: _Run, n_workers: int) -> None:
             w.close()
 
 
-def _take(ready: deque[Point], key: object) -> Point:
-    """The next ready point, preferring one with the worker's last key (reuses its key)."""
-    if key is not None:
+def _take(ready: deque[Point], key: object, taken: set[object]) -> Point:
+    """The next ready point: one with the worker's last key (it reuses that key), else one whose
+    key no other worker is using (so a key is generated once, not once per worker), else any."""
+    for wanted in (lambda k: k == key, lambda k: k not in taken):
         for i, p in enumerate(ready):
-            if p.key_group() == key:
+            if wanted(p.key_group()):
                 del ready[i]
                 return p
     return ready.popleft()
