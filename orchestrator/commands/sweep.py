@@ -55,15 +55,15 @@ def _run(args: argparse.Namespace) -> int:
         "elapsed_s": round(outcome.elapsed_s, 3), "workers": None if args.scheduler else args.workers,
         "scheduler": args.scheduler, "columns": engine.columns(spec),
     }
-    print(f"sweep {spec.name}: ran {outcome.ran} point(s) in {outcome.elapsed_s:.1f} s; "
-          f"table {outcome.table}")
+    lines = [f"sweep {spec.name}: ran {outcome.ran} point(s) in {outcome.elapsed_s:.1f} s; "
+             f"table {outcome.table}"]
     if spec.plots and not args.no_plot:
         from orchestrator import heatmaps
 
         report = heatmaps.plot_sweep(spec, out)
         meta["figures"] = report.figures
         meta["prediction"] = report.prediction
-        for line in report.lines:
-            print(line)
-    atomic.write_text(out / "sweep.json", json.dumps(meta, indent=2) + "\n")
+        lines += report.lines
+    atomic.write_text(out / "sweep.json", json.dumps(meta, indent=2) + "\n")  # before any output
+    print("\n".join(lines))
     return 0
