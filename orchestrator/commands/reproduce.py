@@ -7,6 +7,7 @@ import os
 from pathlib import Path
 
 from orchestrator import reproduce
+from orchestrator.errors import UserError
 from orchestrator.paths import REPO_ROOT
 
 
@@ -35,6 +36,9 @@ def _run(args: argparse.Namespace) -> int:
                 rc = main(["sweep", str(spec), "--out", str(out), "--workers", str(args.workers), "--resume"])
                 if rc != 0:
                     return rc
+    if not any((reproduce.RESULTS / study / "results.csv").is_file() for study in reproduce.STUDIES):
+        raise UserError(f"{reproduce.RESULTS}: no study results (run `encdyn reproduce --run`, or the "
+                        f"studies one by one); {args.out} is left as it is")
     missing = reproduce.generate(args.out, args.figures)
     done = len(reproduce.CLAIMS) - len(missing)
     print(f"wrote {args.out} ({done} of {len(reproduce.CLAIMS)} claims evaluated)")
