@@ -35,3 +35,13 @@ def test_claims_from_a_synthetic_table(tmp_path):
     assert "Fig. 4: hardening: the frequency response overhangs to the high-frequency side" in missing
     assert "Fig. 6: smallest working security parameters" not in missing
     assert "## Not reproduced yet" in text and "not reproduced yet (study not run)" in text
+
+
+def test_no_results_leaves_the_document_alone(tmp_path, monkeypatch, capsys):
+    from orchestrator.cli import main
+
+    monkeypatch.setattr(reproduce, "RESULTS", tmp_path / "nothing")
+    doc = tmp_path / "reproduction.md"
+    doc.write_text("committed")
+    assert main(["reproduce", "--out", str(doc), "--figures", str(tmp_path / "f")]) == 2
+    assert "no study results" in capsys.readouterr().err and doc.read_text() == "committed"
