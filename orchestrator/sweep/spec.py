@@ -99,7 +99,6 @@ class SweepSpec:
     save_series: bool
     plots: tuple[PlotSpec, ...]
     point_function: str
-    raw: dict[str, Any] = field(repr=False, default_factory=dict)
 
     @property
     def params(self) -> list[str]:
@@ -283,7 +282,6 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
         save_series=save_series,
         plots=plots,
         point_function=c.string("point_function", raw.get("point_function", DEFAULT_POINT_FUNCTION)),
-        raw=raw,
     )
 
 
