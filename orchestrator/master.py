@@ -45,7 +45,8 @@ class FmuError(Exception):
 @dataclass
 class Trace:
     """What a run produced: recorded values at every communication point reached, timings,
-    final values of the requested variables, and the error that stopped the run, if any."""
+    final values of the requested variables, where each watched counter first became positive
+    ({"comp.var": index into `times`}, in the order found), and the error that stopped the run."""
 
     columns: list[str]
     times: list[float] = field(default_factory=list)
@@ -53,6 +54,7 @@ class Trace:
     macro_ns: list[int] = field(default_factory=list)
     component_ns: dict[str, list[int]] = field(default_factory=dict)
     final: dict[str, Any] = field(default_factory=dict)
+    first_positive: dict[str, int] = field(default_factory=dict)
     error: FmuError | None = None
 
 
@@ -79,6 +81,8 @@ class _Slot:
         self.writes: dict[str, _Group] = {}
         self.links: list[tuple[Array[Any], int, Array[Any], int]] = []  # dst, i, src, j
         self.step_ns: list[int] = []
+        self.watch: _Group | None = None  # Integer counters still at zero, read every point
+        self.watch_keys: list[str] = []
 
     def fail(self, function: str, t: float, status: int | str) -> FmuError:
         return FmuError(self.name, self.comp.md.modelName, function, t, status, list(self.inst.log))
@@ -107,6 +111,25 @@ class _Slot:
         self.step_ns.append(time.perf_counter_ns() - t0)
         if status > _OK_UP_TO:
             raise self.fail("fmi2DoStep", t, status)
+
+    def look(self, k: int, t: float, first: dict[str, int]) -> bool:
+        """Read the watched counters at communication point k (one fmi2GetInteger); note those
+        that became positive and stop watching them. True while some are still at zero."""
+        g = self.watch
+        assert g is not None
+        status = self.get["Integer"](self.handle, g.vr, g.n, g.values)
+        if status > _OK_UP_TO:
+            raise self.fail("fmi2GetInteger", t, status)
+        hit = [i for i in range(g.n) if g.values[i] > 0]
+        if not hit:
+            return True
+        for i in hit:
+            first[self.watch_keys[i]] = k
+        keep = [i for i in range(g.n) if i not in hit]
+        vrs = [g.vr[i] for i in keep]
+        self.watch_keys = [self.watch_keys[i] for i in keep]
+        self.watch = _Group("Integer", vrs) if vrs else None
+        return self.watch is not None
 
     def set_parameters(self, t: float) -> None:
         variables = variables_of(self.comp.md)
@@ -192,9 +215,12 @@ def simulate(
     cache: FmuCache,
     final_vars: list[VarRef] | None = None,
     progress: Callable[[int], None] | None = None,
+    watch: list[VarRef] | None = None,
 ) -> Trace:
     """Run the graph. An FMU failure does not raise: the trace holds the values up to the last
-    communication point reached and `error` says which component failed, when and why."""
+    communication point reached and `error` says which component failed, when and why.
+    `watch`: Integer variables (the overflow counters) read at every communication point, outside
+    the timed macro step, to find where each first becomes positive (Trace.first_positive)."""
     trace = Trace(columns=[str(r) for r in graph.record])
     slots: dict[str, _Slot] = {}
     healthy = False
@@ -207,6 +233,7 @@ def simulate(
                 raise FmuError(name, comp.md.modelName, "fmi2Instantiate", t, "failure", [str(exc)]) from exc
             slots[name] = _Slot(comp, inst)
         cols = _wire(graph, slots)
+        _watch(slots, watch or [])
         _initialize(graph, slots)
         trace.times.append(t)
         trace.rows.append(tuple(arr[j] for arr, j, _ in cols))
@@ -226,6 +253,16 @@ def simulate(
             cache.release(s.inst, healthy)
         trace.component_ns = {n: s.step_ns for n, s in slots.items()}
     return trace
+
+
+def _watch(slots: dict[str, _Slot], watch: list[VarRef]) -> None:
+    """One Integer group per component for its watched counters (Integer by the FMU contract)."""
+    for name, s in slots.items():
+        names = [r.var for r in watch if r.comp == name]
+        if names:
+            variables = variables_of(s.comp.md)
+            s.watch = _Group("Integer", [variables[n].valueReference for n in names])
+            s.watch_keys = [f"{name}.{n}" for n in names]
 
 
 def _salvage(slots: dict[str, _Slot], final_vars: list[VarRef]) -> dict[str, Any]:
@@ -264,6 +301,8 @@ def _run_steps(graph: Graph, slots: dict[str, _Slot], cols: list[tuple[Array[Any
     ordered = [slots[name] for name in graph.order]
     tick = max(1, n // 100)
     clock = time.perf_counter_ns
+    first = trace.first_positive
+    watching = [s for s in everyone if s.watch is not None and s.look(0, graph.start, first)]
     for k in range(n):
         t = graph.start + k * h
         t0 = clock()
@@ -282,5 +321,7 @@ def _run_steps(graph: Graph, slots: dict[str, _Slot], cols: list[tuple[Array[Any
         trace.rows.append(tuple(arr[j] for arr, j, _ in cols))
         trace.macro_ns.append(clock() - t0)
         trace.times.append(graph.start + (k + 1) * h)
+        if watching:
+            watching = [s for s in watching if s.look(k + 1, trace.times[-1], first)]
         if progress is not None and (k + 1) % tick == 0:
             progress(k + 1)

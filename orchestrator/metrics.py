@@ -8,13 +8,16 @@ at every communication point (t_0 included) into one vector (docs/graph.md).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
 # Diagnostics outputs of the encrypted FMUs (docs/fmu_contract.md), final values are cumulative.
 DIAGNOSTICS = ("overflowPlaintext", "overflowNoise", "maxPlaintextBits", "maxNoiseBits")
+
+# The cumulative overflow counters among them, and the failure kind each one stands for.
+COUNTERS = {"overflowPlaintext": "plaintext_overflow", "overflowNoise": "noise_overflow"}
 
 FAILURES = ("fmu_error", "plaintext_overflow", "noise_overflow", "error_above_tolerance",
             "cycle_time_above_tolerance")
@@ -67,22 +70,42 @@ def overflow_summary(final: Mapping[str, Any]) -> tuple[dict[str, int], int | No
     return events, bits["maxPlaintextBits"], bits["maxNoiseBits"]
 
 
+def first_overflow(first_positive: Mapping[str, int], times: Sequence[float]) -> dict[str, Any] | None:
+    """The overflow that occurred first: {"kind", "time", "component"}, or None without one.
+    `first_positive` maps "comp.var" (a counter of COUNTERS) to the index in `times` of the first
+    communication point where it was positive, in the order found (by time, then the graph's
+    component order). At the same point noise comes first: a noise-overflowed decryption gives a
+    garbage value whose later products can overflow the plaintext bound within the same step,
+    while a plaintext overflow leaves the noise of the fresh re-encryption small."""
+    found = []
+    for key, k in first_positive.items():
+        comp, _, var = key.rpartition(".")
+        kind = COUNTERS[var]
+        found.append((k, kind != "noise_overflow", kind, comp))
+    if not found:
+        return None
+    k, _, kind, comp = min(found, key=lambda f: f[:2])  # min keeps the first of equals: component order
+    return {"kind": kind, "time": float(times[k]), "component": comp}
+
+
 def verdict(
     error_percent: float | None,
     events: Mapping[str, int],
     cycle_median_us: float | None,
     criteria: Mapping[str, float],
     fmu_failed: bool = False,
+    first_kind: str | None = None,
 ) -> tuple[bool, str | None]:
-    """(pass, failure kind). The first failing check wins, in this order: an FMU error, a
-    plaintext overflow, a noise overflow (an overflow fails the run even when the error is
-    small: the result is wrong by construction), the error, the cycle time (median)."""
+    """(pass, failure kind). The first failing check wins, in this order: an FMU error, an
+    overflow (it fails the run even when the error is small: the result is wrong by
+    construction), the error, the cycle time (median). The overflow kind is `first_kind`, the
+    one that occurred first (first_overflow), when known; else plaintext before noise."""
     if fmu_failed:
         return False, "fmu_error"
-    if events.get("plaintext", 0) > 0:
-        return False, "plaintext_overflow"
-    if events.get("noise", 0) > 0:
-        return False, "noise_overflow"
+    if events.get("plaintext", 0) > 0 or events.get("noise", 0) > 0:
+        if first_kind is not None:
+            return False, first_kind
+        return False, "plaintext_overflow" if events.get("plaintext", 0) > 0 else "noise_overflow"
     if error_percent is not None and not error_percent <= criteria["error_percent"]:
         return False, "error_above_tolerance"
     if cycle_median_us is not None and cycle_median_us > criteria["cycle_time_us"]:

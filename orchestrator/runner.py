@@ -53,7 +53,9 @@ def run_graph(
         # The reference first: a problem with it (an unknown role or variable, a reference graph
         # that does not load) is bad input, to be reported before the run, not after it.
         ref = reference_table(g, np.asarray(g.times()), overrides or {}, cache)
-        trace = simulate(g, cache, diagnostics_of(g), progress)
+        diagnostics = diagnostics_of(g)
+        counters = [r for r in diagnostics if r.var in metrics.COUNTERS]
+        trace = simulate(g, cache, diagnostics, progress, watch=counters)
     finally:
         if own:
             cache.close()
@@ -124,8 +126,10 @@ def _result(g: Graph, trace: Trace, ref: dict[str, np.ndarray] | None) -> RunRes
     else:
         error, max_abs = None, {}
     events, pt_bits, noise_bits = metrics.overflow_summary(trace.final)
+    first = metrics.first_overflow(trace.first_positive, trace.times)
     cycle = metrics.time_stats_us(trace.macro_ns)
-    ok, failure = metrics.verdict(error, events, cycle["median"], g.criteria, trace.error is not None)
+    ok, failure = metrics.verdict(error, events, cycle["median"], g.criteria, trace.error is not None,
+                                  first["kind"] if first else None)
     summary = {
         "graph": g.name,
         "algorithm": g.algorithm,
@@ -139,6 +143,7 @@ def _result(g: Graph, trace: Trace, ref: dict[str, np.ndarray] | None) -> RunRes
         "error_l2_percent": _finite(error),
         "max_abs_error": {k: _finite(v) for k, v in max_abs.items()},
         "overflow_events": events,
+        "overflow_first": first,
         "max_plaintext_bits": pt_bits,
         "max_noise_bits": noise_bits,
         "cycle_time_us": cycle,

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from orchestrator import metrics
+from orchestrator.master import Trace
 
 CRIT = {"error_percent": 5.0, "cycle_time_us": 60.0}
 
@@ -45,6 +46,32 @@ def test_overflow_summary_sums_components_and_takes_largest_bits():
     assert events == {"plaintext": 3, "noise": 4, "total": 7}
     assert (pt, noise) == (41, 100)
     assert metrics.overflow_summary({}) == ({"plaintext": 0, "noise": 0, "total": 0}, None, None)
+
+
+def test_the_first_overflow_in_time_is_the_failure_not_the_plaintext_kind():
+    # a hand-built trace: noise overflows at t=0.2, the garbage state then overflows the
+    # plaintext at t=0.3 and more often: the counters alone would name the plaintext kind
+    trace = Trace(columns=[], times=[0.0, 0.1, 0.2, 0.3, 0.4],
+                  first_positive={"osc.overflowNoise": 2, "osc.overflowPlaintext": 3})
+    events = {"plaintext": 7, "noise": 2, "total": 9}
+    first = metrics.first_overflow(trace.first_positive, trace.times)
+    assert first == {"kind": "noise_overflow", "time": 0.2, "component": "osc"}
+    assert metrics.verdict(0.1, events, 30.0, CRIT, False, first["kind"]) == (False, "noise_overflow")
+    assert metrics.verdict(0.1, events, 30.0, CRIT) == (False, "plaintext_overflow")  # kind unknown
+    assert metrics.first_overflow({}, trace.times) is None
+
+
+@pytest.mark.parametrize("first_positive, expected", [
+    # another component's plaintext overflow one point earlier comes first
+    ({"a.overflowNoise": 2, "b.overflowPlaintext": 1}, ("plaintext_overflow", 0.1, "b")),
+    # the same point: noise first (docs/graph.md), whatever the order found
+    ({"a.overflowPlaintext": 1, "a.overflowNoise": 1}, ("noise_overflow", 0.1, "a")),
+    # the same point and kind in two components: the first in the graph's order
+    ({"b.overflowNoise": 3, "a.overflowNoise": 3}, ("noise_overflow", 0.3, "b")),
+])
+def test_first_overflow_ties(first_positive, expected):
+    first = metrics.first_overflow(first_positive, [0.0, 0.1, 0.2, 0.3])
+    assert (first["kind"], first["time"], first["component"]) == expected
 
 
 @pytest.mark.parametrize("error, events, tau, fmu, expected", [

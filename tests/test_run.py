@@ -17,8 +17,8 @@ from orchestrator.results import read_table
 from orchestrator.runner import run_graph
 
 SUMMARY_KEYS = {"graph", "algorithm", "parameters", "error_l2_percent", "max_abs_error", "overflow_events",
-                "max_plaintext_bits", "max_noise_bits", "cycle_time_us", "component_step_us", "criteria",
-                "pass", "failure"}
+                "overflow_first", "max_plaintext_bits", "max_noise_bits", "cycle_time_us",
+                "component_step_us", "criteria", "pass", "failure"}
 EXAMPLES = ("duffing_plain", "duffing_encrypted", "teleop_plain", "teleop_encrypted")
 
 
@@ -67,6 +67,7 @@ def test_encrypted_duffing_passes_at_its_defaults_and_fails_past_the_bound(examp
     assert line.startswith("PASS ") and str(out / "summary.json") in line
     s = json.loads((out / "summary.json").read_text())
     assert s["pass"] and s["overflow_events"] == {"plaintext": 0, "noise": 0, "total": 0}
+    assert s["overflow_first"] is None
     assert s["max_noise_bits"] > 0 and s["max_plaintext_bits"] > 0
     assert s["parameters"]["osc.lambda"] == 256 and s["parameters"]["osc.seed"] == 1
     assert {p.name for p in out.glob("*.png")} == {"time_series.png", "phase_osc.png"}
@@ -81,9 +82,13 @@ def test_encrypted_duffing_passes_at_its_defaults_and_fails_past_the_bound(examp
             "--set", "osc.rhoPrime=36"]
     assert cli.main(argv) == 1
     s = json.loads((bad / "summary.json").read_text())
-    assert not s["pass"] and s["failure"] in ("plaintext_overflow", "noise_overflow")
-    assert s["overflow_events"]["total"] > 0
-    assert capsys.readouterr().out.startswith("FAIL (")
+    # lambda=128 is past the noise bound from the first update (tests/test_fmu_duffing.py); the
+    # garbage state then overflows the plaintext too, but the failure is the first kind
+    assert s["overflow_events"]["plaintext"] > 0 and s["overflow_events"]["noise"] > 0
+    assert not s["pass"] and s["failure"] == "noise_overflow"
+    first_point = s["start"] + s["step"]
+    assert s["overflow_first"] == {"kind": "noise_overflow", "time": first_point, "component": "osc"}
+    assert capsys.readouterr().out.startswith("FAIL (noise_overflow) ")
 
 
 def test_an_fmu_error_is_reported_with_the_fmus_log(examples, tmp_path, capsys):

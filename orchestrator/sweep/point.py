@@ -18,6 +18,7 @@ import numpy as np
 from orchestrator import atomic, results, security
 from orchestrator.fmucache import FmuCache
 from orchestrator.graph import describe_fmu, read_json
+from orchestrator.metrics import COUNTERS
 
 _cache: FmuCache | None = None
 
@@ -68,28 +69,6 @@ def key_sizes(parameters: dict[str, Any]) -> tuple[int | None, float | None]:
                 return modulus, None
             return modulus, security.estimate(modulus, min(int(lam), eta)).level
     return None, None
-
-
-COUNTERS = {"overflowPlaintext": "plaintext_overflow", "overflowNoise": "noise_overflow"}
-
-
-def first_overflow(table: dict[str, np.ndarray]) -> str | None:
-    """The overflow kind that occurred first. summary.json's failure names the plaintext kind
-    whenever both occurred, but one overflow garbles the state and overflows of the other kind
-    follow on later steps: the cause is the first. From the recorded cumulative counters; in a
-    step where both first appear, the kind with more events (noise on a tie)."""
-    first: dict[str, tuple[int, float]] = {}
-    for col, values in table.items():
-        kind = COUNTERS.get(col.rpartition(".")[2])
-        hits = np.flatnonzero(values > 0) if kind else []
-        if kind and len(hits):
-            at = int(hits[0])
-            prev = first.get(kind)
-            if prev is None or at < prev[0]:
-                first[kind] = (at, float(values[at]))
-    if not first:
-        return None
-    return min(first, key=lambda k: (first[k][0], -first[k][1], k != "noise_overflow"))
 
 
 def summary_row(s: dict[str, Any]) -> dict[str, Any]:
@@ -150,7 +129,7 @@ def run_point(data: dict[str, Any]) -> dict[str, Any]:
     result = run_graph(prepared_graph(data), overrides=data["overrides"], algorithm=data["algorithm"],
                        cache=worker_cache())
     row = summary_row(result.summary)
-    row["overflow_first"] = first_overflow(result.table)
+    row["overflow_first"] = (result.summary["overflow_first"] or {}).get("kind")
     if data["metrics"] or data["end_vars"] or data["series_path"]:
         cols = result.table
         for m in data["metrics"]:
