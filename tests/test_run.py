@@ -91,15 +91,28 @@ def test_encrypted_duffing_passes_at_its_defaults_and_fails_past_the_bound(examp
     assert capsys.readouterr().out.startswith("FAIL (noise_overflow) ")
 
 
-def test_an_fmu_error_is_reported_with_the_fmus_log(examples, tmp_path, capsys):
-    # (a step that is not a multiple of Ts no longer gets this far: the graph check refuses it)
+@pytest.mark.parametrize("name, setting", [("duffing_encrypted", "osc.cipher=nosuch"),
+                                           ("teleop_encrypted", "controller.cipher=nosuch")])
+def test_an_fmu_error_is_reported_with_the_fmus_log(examples, tmp_path, capsys, name, setting):
+    # the FMU fails at initialization: no step completes, so there is nothing to compare with the
+    # reference (a model reference, a reference graph), and the FMU failure is what is reported.
+    # (A step that is not a multiple of Ts no longer gets this far: the graph check refuses it.)
+    comp = setting.split(".")[0]
+    model = {"osc": "DuffingEncrypted", "controller": "TeleopControllerEncrypted"}[comp]
     out = tmp_path / "err"
-    argv = ["run", str(examples["duffing_encrypted"]), "--out", str(out), "--set", "osc.cipher=nosuch"]
-    assert cli.main(argv) == 1
-    err = capsys.readouterr().err
-    assert "component 'osc' (DuffingEncrypted): fmi2ExitInitializationMode returned Error at t=0" in err
-    assert "backend 'nosuch'" in err.split("FMU log:")[1]
-    assert json.loads((out / "summary.json").read_text())["failure"] == "fmu_error"
+    assert cli.main(["run", str(examples[name]), "--out", str(out), "--set", setting]) == 1
+    captured = capsys.readouterr()
+    head = f"component '{comp}' ({model}): fmi2ExitInitializationMode returned Error at t=0"
+    assert captured.err.startswith(f"encdyn run: {head}\nFMU log:\n")
+    assert "backend 'nosuch'" in captured.err.split("FMU log:")[1]
+    assert "is not a variable" not in captured.err and captured.out.startswith("FAIL (fmu_error) ")
+    # both files whole (written through a temporary name: none is left behind)
+    assert sorted(p.name for p in out.iterdir()) == ["results.csv", "summary.json"]
+    s = json.loads((out / "summary.json").read_text())
+    assert (s["pass"], s["failure"], s["steps_done"]) == (False, "fmu_error", 0)
+    assert s["message"].startswith(head) and "backend 'nosuch'" in s["message"].split("FMU log:")[1]
+    assert s["error_l2_percent"] is None and s["max_abs_error"] == {} and s["overflow_first"] is None
+    assert all(len(col) == 0 for col in read_table(out / "results.csv").values())
 
 
 def test_summary_holds_every_parameter_and_no_key_material(examples):
