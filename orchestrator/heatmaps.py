@@ -59,7 +59,7 @@ def _num(text: str) -> float:
 
 def _cell_kind(rows: list[dict[str, str]]) -> str:
     """A cell passes only if every repeat passed; else the first failure kind among them (for
-    an overflow, the kind that came first: see sweep.point.first_overflow)."""
+    an overflow, the kind that came first: summary.json's overflow_first)."""
     for r in rows:
         if r["pass"] != "true":
             kind = r["failure"]

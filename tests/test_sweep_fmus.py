@@ -100,14 +100,3 @@ def test_prepared_graph_records_counters_and_whole_periods(built_fmu_dir):
     assert g["experiment"]["stop"] == pytest.approx(6.0, abs=1e-12)
     assert {"duffing.overflowPlaintext", "duffing.overflowNoise"} <= set(g["record"])
     assert g["components"]["duffing"]["fmu"].startswith("/")
-
-
-def test_first_overflow_from_counters():
-    import numpy as np
-
-    table_ = {"time": np.arange(4.0), "c.overflowPlaintext": np.array([0, 0, 1, 5]),
-              "c.overflowNoise": np.array([0, 1, 3, 9])}
-    assert point.first_overflow(table_) == "noise_overflow"
-    table_["c.overflowPlaintext"] = np.array([0, 2, 3, 4])  # same step: the one with more events
-    assert point.first_overflow(table_) == "plaintext_overflow"
-    assert point.first_overflow({"time": np.arange(2.0)}) is None
