@@ -105,7 +105,9 @@ def test_an_fmu_error_is_reported_with_the_fmus_log(examples, tmp_path, capsys, 
     head = f"component '{comp}' ({model}): fmi2ExitInitializationMode returned Error at t=0"
     assert captured.err.startswith(f"encdyn run: {head}\nFMU log:\n")
     assert "backend 'nosuch'" in captured.err.split("FMU log:")[1]
-    assert "is not a variable" not in captured.err and captured.out.startswith("FAIL (fmu_error) ")
+    assert "is not a variable" not in captured.err
+    assert captured.out.startswith("FAIL (fmu_error) ")
+    assert "no step completed, nothing compared" in captured.out
     # both files whole (written through a temporary name: none is left behind)
     assert sorted(p.name for p in out.iterdir()) == ["results.csv", "summary.json"]
     s = json.loads((out / "summary.json").read_text())

@@ -63,8 +63,14 @@ def one_line(result: RunResult, out_dir: Path) -> str:
     s = result.summary
     verdict = "PASS" if s["pass"] else f"FAIL ({s['failure']})"
     err = s["error_l2_percent"]
-    err_text = "no reference" if s["reference"] is None else (
-        "error inf" if err is None else f"error {err:.4g} % (<= {s['criteria']['error_percent']:g})")
+    if s["steps_done"] == 0:
+        err_text = "no step completed, nothing compared"
+    elif s["reference"] is None:
+        err_text = "no reference"
+    elif err is None:
+        err_text = "error inf"
+    else:
+        err_text = f"error {err:.4g} % (<= {s['criteria']['error_percent']:g})"
     tau = s["cycle_time_us"]["median"]
     tau_text = "" if tau is None else f", cycle {tau:.1f} us (<= {s['criteria']['cycle_time_us']:g})"
     return (f"{verdict} {result.graph.name}: {err_text}, overflow events {s['overflow_events']['total']}"
