@@ -127,7 +127,9 @@ def sign(v: float) -> int:
     return (v > 0) - (v < 0)
 
 
-def eqs_8_9(c: dict, s: dict) -> tuple[float, float]:
+def eqs_8_9(c: dict, s: dict, seed_sign_defect: bool = False) -> tuple[float, float]:
+    """Eqs (8)-(9); with seed_sign_defect, tau_s's friction term from sign(vm) as the seed code has it."""
+    v_friction_s = s["vm"] if seed_sign_defect else s["vs"]
     tau_m = (
         (c["mm"] - c["mms"]) * s["am"]
         + c["kp"] * (s["xs"] - s["xm"])
@@ -138,12 +140,12 @@ def eqs_8_9(c: dict, s: dict) -> tuple[float, float]:
         (c["ms"] - c["mms"]) * s["as"]
         + c["kp"] * (s["xm"] - s["xs"])
         + c["kd"] * (s["vm"] - s["vs"])
-        + c["cf"] * c["mu_s"] * sign(s["vs"])
+        + c["cf"] * c["mu_s"] * sign(v_friction_s)
     )
     return tau_m, tau_s
 
 
-def quantized_8_9(c: dict, s: dict, res: float) -> tuple[float, float]:
+def quantized_8_9(c: dict, s: dict, res: float, seed_sign_defect: bool = False) -> tuple[float, float]:
     def q(y: float) -> int:  # scale 1, ties away from zero
         z = y / res
         return int(math.copysign(math.floor(abs(z) + 0.5), z))
@@ -151,7 +153,7 @@ def quantized_8_9(c: dict, s: dict, res: float) -> tuple[float, float]:
     gm, gs, kp, kd = q(c["mm"] - c["mms"]), q(c["ms"] - c["mms"]), q(c["kp"]), q(c["kd"])
     fm, fs = q(c["cf"] * c["mu_m"]), q(c["cf"] * c["mu_s"])
     x = {k: q(s[k]) for k in SIGNALS}
-    sm, ss = q(sign(s["vm"])), q(sign(s["vs"]))
+    sm, ss = q(sign(s["vm"])), q(sign(s["vm" if seed_sign_defect else "vs"]))
     tau_m = gm * x["am"] + kp * (x["xs"] - x["xm"]) + kd * (x["vs"] - x["vm"]) + fm * sm
     tau_s = gs * x["as"] + kp * (x["xm"] - x["xs"]) + kd * (x["vm"] - x["vs"]) + fs * ss
     return tau_m * res**2, tau_s * res**2
@@ -177,19 +179,34 @@ def controller_run(fmu, seq: list[dict[str, float]], **params) -> tuple[list[tup
     return out, inst
 
 
-def test_plain_controller_is_eqs_8_9(built_fmu_dir):
+def test_signal_sequence_tells_the_sign_defect_apart():
+    # Otherwise the seedSignDefect cases below could not fail: sign(vm) != sign(vs) at some samples.
+    seq = signal_sequence(40)
+    assert sum(sign(s["vm"]) != sign(s["vs"]) for s in seq) >= 10
+    assert any(eqs_8_9(CTRL, s, True)[1] != eqs_8_9(CTRL, s)[1] for s in seq)
+
+
+# None: the FMU's default (false); True/False: set explicitly.
+SIGN_DEFECT = [None, False, True]
+
+
+@pytest.mark.parametrize("defect", SIGN_DEFECT)
+def test_plain_controller_is_eqs_8_9(built_fmu_dir, defect):
     seq = signal_sequence(40)
     c = dict(CTRL, kp=250.0, cf=0.8)
-    got, inst = controller_run(built_fmu_dir / "TeleopControllerPlain.fmu", seq, kp=250.0, cf=0.8)
+    extra = {} if defect is None else {"seedSignDefect": defect}
+    got, inst = controller_run(built_fmu_dir / "TeleopControllerPlain.fmu", seq, kp=250.0, cf=0.8, **extra)
     inst.close()
-    np.testing.assert_allclose(got, [eqs_8_9(c, s) for s in seq], rtol=1e-14, atol=1e-12)
+    np.testing.assert_allclose(got, [eqs_8_9(c, s, bool(defect)) for s in seq], rtol=1e-14, atol=1e-12)
 
 
-def test_encrypted_controller_with_plain_backend_is_the_quantized_computation(built_fmu_dir):
+@pytest.mark.parametrize("defect", SIGN_DEFECT)
+def test_encrypted_controller_with_plain_backend_is_the_quantized_computation(built_fmu_dir, defect):
     seq = signal_sequence(40)
-    got, inst = controller_run(built_fmu_dir / "TeleopControllerEncrypted.fmu", seq, cipher="plain")
+    extra = {} if defect is None else {"seedSignDefect": defect}
+    got, inst = controller_run(built_fmu_dir / "TeleopControllerEncrypted.fmu", seq, cipher="plain", **extra)
     inst.close()
-    assert got == [quantized_8_9(CTRL, s, 0.005) for s in seq]
+    assert got == [quantized_8_9(CTRL, s, 0.005, bool(defect)) for s in seq]
 
 
 def test_encrypted_controller_with_dyer_decrypts_exactly(built_fmu_dir):

@@ -45,7 +45,8 @@ static fmi2Status evaluate(FmuInstance *fmu, ModelVars *m, Private *p) {
         {C_XM, m->xm, "encrypting xm"}, {C_VM, m->vm, "encrypting vm"},
         {C_AM, m->am, "encrypting am"}, {C_XS, m->xs, "encrypting xs"},
         {C_VS, m->vs, "encrypting vs"}, {C_AS, m->as, "encrypting as"},
-        {C_SM, sign(m->vm), "encrypting sign(vm)"}, {C_SS, sign(m->vs), "encrypting sign(vs)"}};
+        {C_SM, sign(m->vm), "encrypting sign(vm)"},
+        {C_SS, sign(m->seedSignDefect ? m->vm : m->vs), "encrypting the sign of tau_s"}};
     double tau_m, tau_s;
     if (ENC_ENCRYPT(fmu, &p->enc, signals) != fmi2OK ||
         side(fmu, p, C_GM, C_AM, C_XM, C_XS, C_VM, C_VS, C_FM, C_SM, &tau_m, "tau_m") != fmi2OK ||

@@ -1,4 +1,5 @@
-/* TeleopControllerPlain: eqs (8)-(9) in doubles, sampled at Ts. */
+/* TeleopControllerPlain: eqs (8)-(9) in doubles, sampled at Ts (seedSignDefect: tau_s's friction
+ * term from sign(vm), as the paper's seed code computes it). */
 #include "TeleopControllerPlain_vars.h"
 
 static double sign(double v) { return (v > 0.0) - (v < 0.0); }
@@ -7,7 +8,7 @@ static void evaluate(ModelVars *m) {
     m->tau_m = (m->mm - m->mms) * m->am + m->kp * (m->xs - m->xm) + m->kd * (m->vs - m->vm) +
                m->cf * m->mu_m * sign(m->vm);
     m->tau_s = (m->ms - m->mms) * m->as + m->kp * (m->xm - m->xs) + m->kd * (m->vm - m->vs) +
-               m->cf * m->mu_s * sign(m->vs);
+               m->cf * m->mu_s * sign(m->seedSignDefect ? m->vm : m->vs);
 }
 
 static fmi2Status exit_init(FmuInstance *fmu) {

@@ -9,6 +9,8 @@ partial block PartialTeleop "Parameters, inputs and outputs of the teleoperation
   parameter Real kd(unit="N.s/m") = 12 "Velocity coupling gain k_d";
   parameter Real cf = 0.9 "Friction compensation factor";
   parameter Real Ts(unit="s", min=0) = 0.004 "Sample time T_s";
+  parameter Boolean seedSignDefect = false
+    "true: tau_s compensates friction with sign(vm), as the paper's seed code does (kept to measure that defect); false: sign(vs), eq. (9)";
   input Real xm(unit="m", start=0) "Local position";
   input Real vm(unit="m/s", start=0) "Local velocity";
   input Real am(unit="m/s2", start=0) "Local acceleration";

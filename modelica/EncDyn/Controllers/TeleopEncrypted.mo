@@ -4,8 +4,9 @@ block TeleopEncrypted "Teleoperation controller, eqs. (8)-(9), computed in ciphe
   extends EncDyn.Cipher.PartialEncrypted(lambda=128, rhoPrime=32);
 algorithm
   when {initial(), trigger} then
-    tau_m := teleopForceEncrypted(ctx, mm - mms, kp, kd, cf*mu_m, am, xs, xm, vs, vm);
-    tau_s := teleopForceEncrypted(ctx, ms - mms, kp, kd, cf*mu_s, as, xm, xs, vm, vs);
+    tau_m := teleopForceEncrypted(ctx, mm - mms, kp, kd, cf*mu_m, am, xs, xm, vs, vm, vm);
+    tau_s := teleopForceEncrypted(ctx, ms - mms, kp, kd, cf*mu_s, as, xm, xs, vm, vs,
+      if seedSignDefect then vm else vs);
     (overflowPlaintext, overflowNoise, overflowEvents, maxPlaintextBits, maxNoiseBits) :=
       EncDyn.Cipher.diagnostics(ctx);
   end when;
