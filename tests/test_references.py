@@ -94,13 +94,23 @@ def _teleop(built_fmu_dir, repo_root, stop):
     return g
 
 
+@pytest.mark.parametrize("defect", [False, True], ids=["eqs-8-9", "seedSignDefect"])
 @pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel"])
-def test_teleop_reference_with_delays_agrees_with_the_plain_cosimulation(built_fmu_dir, repo_root, algorithm):
+def test_teleop_reference_with_delays_agrees_with_the_plain_cosimulation(built_fmu_dir, repo_root, algorithm,
+                                                                         defect):
     # Stated tolerance: 0.1 % L2 at the plants' default internal step (what remains is their
     # fixed-step RK4 against solve_ivp; measured 0.006 % over the example's 4 s).
     g = _teleop(built_fmu_dir, repo_root, 2.0)
-    delayed = run_graph(g, algorithm=algorithm).summary
+    if defect:  # the reference reads the switch from the graph, as it reads every parameter
+        g["components"]["controller"]["parameters"]["seedSignDefect"] = True
+    run = run_graph(g, algorithm=algorithm)
+    delayed = run.summary
     assert delayed["error_l2_percent"] < 0.1
+    assert delayed["parameters"]["controller.seedSignDefect"] is defect
+    if defect:  # and the switch matters: eqs (8)-(9)'s reference is beyond the tolerance from it
+        ref = run_graph(_teleop(built_fmu_dir, repo_root, 2.0), algorithm=algorithm).table["remote.x:ref"]
+        gap = np.linalg.norm(run.table["remote.x"] - ref) / np.linalg.norm(ref)
+        assert 100 * gap > 0.2  # measured 0.28 % (Gauss-Seidel) and 1.0 % (Jacobi)
     g["reference"]["model"] = "teleop-monolithic"
     mono = run_graph(g, algorithm=algorithm).summary["error_l2_percent"]
     if algorithm == "jacobi":  # Jacobi's one-step delays are a large error of their own

@@ -4,7 +4,9 @@ Plants, eqs (6)-(7): m a = tau + f_m - b v - mu sign(v)  and  m a = tau - f_s - 
 integrated by solve_ivp (DOP853, rtol 1e-10) between samples with the input held; Coulomb
 friction sticks (v = 0) while the other forces do not exceed mu; the operator force is a pulse
 f_amp on [f_start, f_stop); the wall pushes back with k_wall (x - x_wall) + b_wall v (never
-pulls) while x > x_wall. Controller, eqs (8)-(9), sampled with a zero-order hold.
+pulls) while x > x_wall. Controller, eqs (8)-(9), sampled with a zero-order hold; with the
+controller parameter seedSignDefect true, tau_s's friction term takes sign(vm) as the paper's seed
+code does (docs/fmu_contract.md).
 
 `delays=None` is the sampled loop without co-simulation: every Ts the controller reads both
 plants at that instant and its torques act at once. `delays="jacobi"` or "gauss-seidel" (with
@@ -136,10 +138,11 @@ def _event(fn: object, direction: float) -> object:
 def controller(p: Mapping[str, float], ym: Mapping[str, float],
                ys: Mapping[str, float]) -> tuple[float, float]:
     """Eqs (8)-(9) with cf the friction-compensation factor (0.9 in the paper)."""
+    v_friction_s = ym["v"] if p.get("seedSignDefect") else ys["v"]
     tau_m = ((p["mm"] - p["mms"]) * ym["a"] + p["kp"] * (ys["x"] - ym["x"]) + p["kd"] * (ys["v"] - ym["v"])
              + p["cf"] * p["mu_m"] * _sign(ym["v"]))
     tau_s = ((p["ms"] - p["mms"]) * ys["a"] + p["kp"] * (ym["x"] - ys["x"]) + p["kd"] * (ym["v"] - ys["v"])
-             + p["cf"] * p["mu_s"] * _sign(ys["v"]))
+             + p["cf"] * p["mu_s"] * _sign(v_friction_s))
     return tau_m, tau_s
 
 
