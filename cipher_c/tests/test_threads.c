@@ -25,7 +25,8 @@ static void *run(void *arg)
     j->rc = cipher_create(&ctx, "dyer", &p, err, sizeof err);
     if (j->rc != CIPHER_OK)
         return NULL;
-    int32_t x[N_MAX], v[N_MAX], ts[N_MAX], t[N_MAX];
+    /* zeroed: the library leaves limbs past cipher_ct_limbs() untouched, and they are compared */
+    int32_t x[N_MAX] = {0}, v[N_MAX] = {0}, ts[N_MAX] = {0}, t[N_MAX] = {0};
     j->rc |= cipher_encrypt(ctx, 1.0, 1, x, N_MAX);
     j->rc |= cipher_encrypt(ctx, 0.0, 1, v, N_MAX);
     j->rc |= cipher_encrypt(ctx, 0.01, 1, ts, N_MAX);
