@@ -189,9 +189,10 @@ def test_cipher_constants_equal_cipher_h() -> None:
                  re.finditer(r"constant Integer (\w+) = (-?\d+)", text)}
     defines = cipher_h_defines()
     named = {k: v for k, v in constants.items() if k.startswith(("STAT_", "VERDICT_"))}
-    assert len(named) == 14
-    for name, value in named.items():
-        assert defines[f"CIPHER_{name}"] == value, name
+    # every statistic and verdict of cipher.h has its constant, with the same value
+    wanted = {k.removeprefix("CIPHER_"): v for k, v in defines.items()
+              if k.startswith(("CIPHER_STAT_", "CIPHER_VERDICT_")) and k != "CIPHER_STAT_COUNT"}
+    assert named == wanted
     # 4 header limbs, V = 256 value limbs (8192 bits), the shadow count and V shadow limbs.
     assert constants["nLimbs"] == defines["CIPHER_HEADER_LIMBS"] + 2 * 256 + 1
 

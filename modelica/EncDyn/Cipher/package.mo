@@ -13,11 +13,12 @@ package Cipher "Homomorphic cipher context and operations on ciphertexts (extern
   constant Integer STAT_NOISE_OVERFLOWS = 7 "stat(): noise overflows (CIPHER_STAT_NOISE_OVERFLOWS)";
   constant Integer STAT_MAX_PLAINTEXT_BITS = 8 "stat(): largest |m| seen, in bits (CIPHER_STAT_MAX_PLAINTEXT_BITS)";
   constant Integer STAT_MAX_NOISE_BITS = 9 "stat(): largest noise seen at decryption, in bits (CIPHER_STAT_MAX_NOISE_BITS)";
+  constant Integer STAT_UNCLASSIFIED = 10 "stat(): decryptions with verdict unknown (CIPHER_STAT_UNCLASSIFIED)";
 
   constant Integer VERDICT_EXACT = 0 "decrypt() verdict: the true value (CIPHER_VERDICT_EXACT)";
   constant Integer VERDICT_PLAINTEXT_OVERFLOW = 1 "decrypt() verdict: plaintext bound crossed (CIPHER_VERDICT_PLAINTEXT_OVERFLOW)";
   constant Integer VERDICT_NOISE_OVERFLOW = 2 "decrypt() verdict: noise bound crossed (CIPHER_VERDICT_NOISE_OVERFLOW)";
-  constant Integer VERDICT_UNKNOWN = 3 "decrypt() verdict: no diagnosis (CIPHER_VERDICT_UNKNOWN)";
+  constant Integer VERDICT_UNKNOWN = 3 "decrypt() verdict: not classified: diagnosis off, or the plaintext outgrew the shadow (CIPHER_VERDICT_UNKNOWN)";
 
   annotation (Documentation(info="<html>
 <p>Encrypted arithmetic for Modelica models, through the EncDyn cipher library
