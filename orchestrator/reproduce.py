@@ -15,9 +15,12 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from orchestrator import atomic
 from orchestrator.bound import bound
 from orchestrator.paths import REPO_ROOT
+from orchestrator.results import read_table
 from orchestrator.sweep import table
 
 STUDIES = ("fig4", "fig4_hardening", "fig5", "fig6", "fig7", "fig8", "fig9")
@@ -350,8 +353,51 @@ def fig7_encrypted(rows: Rows, results: Path) -> tuple[str, str]:
             "Agrees. At 20 ms the Jacobi loop goes unstable, the plant states grow and their encodings "
             "cross kappa/2: a plaintext overflow, the L side. The controller uses each side's own "
             "velocity in its sign term; the seed authors' code uses the local velocity in the remote "
-            "sign term, which changes the friction compensation of the remote arm and so its trajectory. "
-            "The FMU has no switch for that variant, so its effect is not measured here.")
+            "sign term, which changes the friction compensation of the remote arm and so its trajectory; "
+            "its effect is measured in its own row (seedSignDefect).")
+
+
+def _defect(r: dict[str, str]) -> bool:
+    return r.get("controller.seedSignDefect") == "true"
+
+
+def eqs_8_9(measure: Callable[[Rows, Path], tuple[str, str]]) -> Callable[[Rows, Path], tuple[str, str]]:
+    """`measure` on the runs whose controller is eqs (8)-(9), not the seed code's variant."""
+    return lambda rows, results: measure([r for r in rows if not _defect(r)], results)
+
+
+def _l2_percent(a: np.ndarray, b: np.ndarray) -> float:
+    return float(100 * np.linalg.norm(a - b) / np.linalg.norm(b))
+
+
+def fig7_sign_defect(rows: Rows, results: Path) -> tuple[str, str]:
+    def at(defect: bool) -> dict[str, str]:
+        return next(r for r in rows if "encrypted" in r["graph"] and r["algorithm"] == "jacobi"
+                    and _defect(r) == defect and abs(_f(r["controller.Ts"]) - 0.004) < 1e-12)
+
+    files = [results / "fig7" / "series" / f"{at(d)['id']}.csv" for d in (True, False)]
+    if not all(f.is_file() for f in files):
+        return "not reproduced yet (the study saves no series)", ""
+    seed, ours = (read_table(f) for f in files)
+    diff = np.abs(seed["remote.x"] - ours["remote.x"])
+    gap, ref_gap = (_l2_percent(seed[v], ours[v]) for v in ("remote.x", "remote.x:ref"))
+    largest = [_ms(_largest_ts([r for r in rows if _defect(r) == d], "", "teleop_encrypted", "jacobi"))
+               for d in (True, False)]
+    same = largest[0] == largest[1]
+    when = seed["time"][int(np.argmax(diff))]
+    return (f"Ts = 4 ms: the remote position differs by {gap:.2f} % L2 (at most {1000 * diff.max():.1f} mm, "
+            f"at t = {when:.2f} s) from the run with sign(vs); the 1 ms monolithic loops by {ref_gap:.2f} %; "
+            f"largest working Ts {largest[0]} with sign(vm), {largest[1]} with "
+            f"sign(vs) ({'unchanged' if same else 'changed'})",
+            "The seed code compensates the remote friction with 0.9 mu_s sign(vm), the local arm's velocity "
+            "(controller parameter seedSignDefect, docs/fmu_contract.md). The two signs differ only where "
+            "vm and vs have opposite signs or one of them is zero: around the wall contact and while the "
+            "arms come to rest after the operator force ends. The Jacobi co-simulation's delays make the "
+            f"difference {gap / ref_gap:.0f} times that of the monolithic loops. Each run is judged against "
+            "the monolithic loop with the same controller, so the largest working Ts is the defect's effect "
+            "on the loop's stability: "
+            + ("none on this grid, so the defect does not explain a different step-size limit in Fig. 7."
+               if same else "it moves the step-size limit, so it can explain a different one in Fig. 7."))
 
 
 # ---- Fig. 9 -----------------------------------------------------------------------------
@@ -401,12 +447,14 @@ CLAIMS = (
     Claim("Fig. 6", "pass/fail predicted without running the grid", "(not in the paper)", "fig6",
           prediction("fig6")),
     Claim("Fig. 7a", "largest step of the plaintext (monolithic, Simulink) model", "20 ms", "fig7",
-          fig7_monolithic),
-    Claim("Fig. 7", "largest step of the FMU co-simulation", "5 ms", "fig7", fig7_cosim),
+          eqs_8_9(fig7_monolithic)),
+    Claim("Fig. 7", "largest step of the FMU co-simulation", "5 ms", "fig7", eqs_8_9(fig7_cosim)),
     Claim("Sec. IV-B", "the drop from 20 ms to 5 ms is the co-simulation's four-step loop delay",
-          "four-step delay", "fig7", fig7_delay),
+          "four-step delay", "fig7", eqs_8_9(fig7_delay)),
     Claim("Figs. 7b-c", "encrypted (lambda=128, rho'=32, Delta=0.005): Ts = 4 ms works, 20 ms fails; "
-          "refresh rate", "works / fails; > 200 Hz", "fig7", fig7_encrypted),
+          "refresh rate", "works / fails; > 200 Hz", "fig7", eqs_8_9(fig7_encrypted)),
+    Claim("Fig. 7 (check)", "the seed code's remote friction term from sign(vm) instead of sign(vs), "
+          "encrypted, Jacobi", "(not in the paper)", "fig7", fig7_sign_defect),
     Claim("Fig. 8", "smallest working security parameters (teleoperation)", "nu = 31, lambda = 125", "fig8",
           fig8_smallest),
     Claim("Fig. 8", "pass/fail boundary (teleoperation)", "lambda ~ 4 nu", "fig8", fig8_line),
