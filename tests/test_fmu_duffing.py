@@ -122,6 +122,35 @@ def test_dyer_past_the_noise_bound_reports_noise_overflow(built_fmu_dir):
     assert (noise, plain, events) == (2, 0, 2)
 
 
+OVERFLOWS = ("overflowPlaintext", "overflowNoise", "overflowEvents")
+
+
+@pytest.mark.parametrize(("diagnose", "unclassified_per_update"), [(False, 2), (True, 0)])
+def test_unclassified_decryptions_count_what_diagnosis_did_not_check(built_fmu_dir, diagnose,
+                                                                      unclassified_per_update):
+    # Each update decrypts v and x once. Without diagnosis none is classified (the overflow
+    # counters stay 0 though nothing was checked); with it, at the defaults, every one is.
+    steps = 50
+    got, inst = run(built_fmu_dir / "DuffingEncrypted.fmu", steps, 0.01, seed=3, diagnose=diagnose)
+    counts = dict(zip((*OVERFLOWS, "unclassifiedDecryptions"),
+                      inst.get(*OVERFLOWS, "unclassifiedDecryptions"), strict=True))
+    inst.close()
+    assert counts == {"overflowPlaintext": 0, "overflowNoise": 0, "overflowEvents": 0,
+                      "unclassifiedDecryptions": unclassified_per_update * steps}
+    assert got == quantized(P, steps, 0.005)  # the decryptions were exact either way
+
+
+def test_noise_overflow_without_diagnosis_is_unclassified_not_zero_events(built_fmu_dir):
+    # The parameters of test_dyer_past_the_noise_bound_reports_noise_overflow: both decryptions
+    # of the step overflow the noise bound, but with diagnose = false they are only unclassified.
+    inst = Instance(built_fmu_dir / "DuffingEncrypted.fmu")
+    inst.init(seed=5, diagnose=False, **{"lambda": 128, "rhoPrime": 36})
+    inst.step(0.01)
+    got = inst.get(*OVERFLOWS, "unclassifiedDecryptions")
+    inst.close()
+    assert got == [0, 0, 0, 2]
+
+
 def test_step_not_a_multiple_of_ts_is_an_error(built_fmu_dir):
     inst = Instance(built_fmu_dir / "DuffingEncrypted.fmu")
     inst.init(cipher="plain")

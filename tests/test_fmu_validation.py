@@ -17,7 +17,8 @@ from fmu_helpers import ENCRYPTED, MODELS, PLAIN_TWIN
 from test_fmu_support import Instance, call_fails
 
 CIPHER_PARAMS = {"cipher", "lambda", "rho", "rhoPrime", "resolution", "seed", "diagnose"}
-DIAGNOSTICS = {"overflowPlaintext", "overflowNoise", "overflowEvents", "maxPlaintextBits", "maxNoiseBits"}
+DIAGNOSTICS = {"overflowPlaintext", "overflowNoise", "overflowEvents", "maxPlaintextBits", "maxNoiseBits",
+               "unclassifiedDecryptions"}
 
 
 @pytest.mark.parametrize("name", MODELS)

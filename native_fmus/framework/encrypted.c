@@ -118,7 +118,7 @@ fmi2Status enc_encrypt_values(FmuInstance *fmu, EncCipher *e, const EncValue *va
 static int clamp_int(int64_t v) { return v > INT32_MAX ? INT32_MAX : (int)v; }
 
 void enc_diagnostics(const EncCipher *e, int *plaintext, int *noise, int *events, int *max_plain_bits,
-                     int *max_noise_bits) {
+                     int *max_noise_bits, int *unclassified) {
     int64_t pl = cipher_stat(e->ctx, CIPHER_STAT_PLAINTEXT_OVERFLOWS);
     int64_t no = cipher_stat(e->ctx, CIPHER_STAT_NOISE_OVERFLOWS);
     *plaintext = clamp_int(pl);
@@ -126,6 +126,7 @@ void enc_diagnostics(const EncCipher *e, int *plaintext, int *noise, int *events
     *events = clamp_int(pl + no);
     *max_plain_bits = clamp_int(cipher_stat(e->ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS));
     *max_noise_bits = clamp_int(cipher_stat(e->ctx, CIPHER_STAT_MAX_NOISE_BITS));
+    *unclassified = clamp_int(cipher_stat(e->ctx, CIPHER_STAT_UNCLASSIFIED));
 }
 
 void enc_release(FmuInstance *fmu, EncCipher *e) {

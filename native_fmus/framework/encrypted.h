@@ -34,7 +34,7 @@ typedef struct {
     ((EncParams){(m)->cipher, (m)->lambda, (m)->rho, (m)->rhoPrime, (m)->resolution, (m)->seed, (m)->diagnose})
 #define ENC_DIAGNOSTICS(e, m) \
     enc_diagnostics((e), &(m)->overflowPlaintext, &(m)->overflowNoise, &(m)->overflowEvents, \
-                    &(m)->maxPlaintextBits, &(m)->maxNoiseBits)
+                    &(m)->maxPlaintextBits, &(m)->maxNoiseBits, &(m)->unclassifiedDecryptions)
 
 /* Make the context ready for a run and provide n_buffers ciphertexts: reuse
  * the existing context (cipher_restart) when cipher, lambda, rho, rhoPrime,
@@ -61,8 +61,10 @@ typedef struct {
 /* Encrypt every value of an EncValue array, stopping at the first failure (logged). */
 fmi2Status enc_encrypt_values(FmuInstance *fmu, EncCipher *e, const EncValue *values, size_t n);
 #define ENC_ENCRYPT(fmu, e, values) enc_encrypt_values((fmu), (e), (values), sizeof(values) / sizeof(values)[0])
+/* Fill the diagnostics outputs from the context statistics. unclassified counts the decryptions
+ * whose verdict is unknown: they were not checked, so events = 0 says nothing about them. */
 void enc_diagnostics(const EncCipher *e, int *plaintext, int *noise, int *events, int *max_plain_bits,
-                     int *max_noise_bits);
+                     int *max_noise_bits, int *unclassified);
 void enc_release(FmuInstance *fmu, EncCipher *e);
 /* FmuModel.release of a model whose private block begins with its EncCipher. */
 void enc_release_private(FmuInstance *fmu);

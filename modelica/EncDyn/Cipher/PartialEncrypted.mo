@@ -12,11 +12,12 @@ partial block PartialEncrypted "Cipher parameters, the cipher context and the di
   output Integer overflowEvents(start=0, fixed=true) "overflowPlaintext + overflowNoise";
   output Integer maxPlaintextBits(start=0, fixed=true) "Largest plaintext magnitude seen, in bits";
   output Integer maxNoiseBits(start=0, fixed=true) "Largest noise magnitude seen at decryption, in bits";
+  output Integer unclassifiedDecryptions(start=0, fixed=true) "Decryptions not checked for overflow (verdict unknown: diagnose = false, or a plaintext past its shadow) (cumulative)";
 protected
   parameter Context ctx = Context(cipher, lambda, rho, rhoPrime, resolution, seed, diagnose) "Keys, random state, statistics";
   annotation (Documentation(info="<html>
 <p>Common part of every encrypted model: the cipher parameters of the FMU contract, the
-<a href=\"modelica://EncDyn.Cipher.Context\">Context</a> built from them, and the five diagnostics outputs.
+<a href=\"modelica://EncDyn.Cipher.Context\">Context</a> built from them, and the six diagnostics outputs.
 A model extending this block updates the diagnostics with
 <a href=\"modelica://EncDyn.Cipher.diagnostics\">diagnostics</a>(ctx) in the same when-statement, after
 its ciphertext computation, so they are never one sample late.</p>

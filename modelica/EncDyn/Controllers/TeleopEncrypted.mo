@@ -7,7 +7,8 @@ algorithm
     tau_m := teleopForceEncrypted(ctx, mm - mms, kp, kd, cf*mu_m, am, xs, xm, vs, vm, vm);
     tau_s := teleopForceEncrypted(ctx, ms - mms, kp, kd, cf*mu_s, as, xm, xs, vm, vs,
       if seedSignDefect then vm else vs);
-    (overflowPlaintext, overflowNoise, overflowEvents, maxPlaintextBits, maxNoiseBits) :=
+    (overflowPlaintext, overflowNoise, overflowEvents, maxPlaintextBits, maxNoiseBits,
+      unclassifiedDecryptions) :=
       EncDyn.Cipher.diagnostics(ctx);
   end when;
   annotation (Documentation(info="<html>

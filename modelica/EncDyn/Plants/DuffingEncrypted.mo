@@ -6,7 +6,8 @@ algorithm
   when sample(0.5*Ts, Ts) then
     (x, v) := duffingUpdateEncrypted(ctx, alpha, beta, delta, gamma, Ts, x, v, cos(omega*(t0 + k*Ts)));
     k := k + 1;
-    (overflowPlaintext, overflowNoise, overflowEvents, maxPlaintextBits, maxNoiseBits) :=
+    (overflowPlaintext, overflowNoise, overflowEvents, maxPlaintextBits, maxNoiseBits,
+      unclassifiedDecryptions) :=
       EncDyn.Cipher.diagnostics(ctx);
   end when;
   annotation (Documentation(info="<html>
