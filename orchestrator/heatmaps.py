@@ -29,6 +29,7 @@ COLOURS = ("#4caf50", "#ff9800", "#d32f2f", "#7b1fa2", "#1976d2", "#616161", "#2
 LABELS = ("pass", "plaintext overflow (L side)", "noise overflow (R side)", "error above tolerance",
           "cycle time above tolerance", "FMU error", "worker crash", "timeout", "point error")
 DPI = 90
+STYLES = ("-", "--", "-.", ":")  # lines that coincide stay visible
 
 
 def empirical_lines(degree: int | None) -> dict[str, Callable[[np.ndarray], np.ndarray]]:
@@ -83,8 +84,10 @@ def _nu_of(name: str, value: float, row: dict[str, str]) -> float:
 
 def plot_sweep(spec: SweepSpec, out_dir: Path, predictor: Any = None) -> PlotReport:
     """Write the figures of a finished (or partial) sweep; returns what was written."""
-    ids = {p.id for p in grid_points(spec)}  # a table resumed under an edited spec holds others too
-    rows = [r for r in table.read(Path(out_dir) / engine.TABLE_NAME) if r["id"] in ids]
+    # a table resumed under an edited spec holds others too; the spec's order groups the legends
+    order = {p.id: i for i, p in enumerate(grid_points(spec))}
+    rows = sorted((r for r in table.read(Path(out_dir) / engine.TABLE_NAME) if r["id"] in order),
+                  key=lambda r: order[r["id"]])
     report = PlotReport()
     if not rows:
         report.lines.append("no finished points to plot")
@@ -122,8 +125,10 @@ def _maps(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], predictor
         grid = _Grid(plot, frows)
         for method, got in _passfail(spec, grid, predictor, fig_dir / f"{stem}-passfail.png", report).items():
             pairs[method] += got
-        _value_map(grid, "error_l2_percent", "L2 error (%)", fig_dir / f"{stem}-error.png", report, log=True)
-        _value_map(grid, "tau_median_us", "median cycle time τ (µs)", fig_dir / f"{stem}-tau.png", report)
+        _value_map(grid, "error_l2_percent", "L2 error (%)", stem, fig_dir / f"{stem}-error.png", report,
+                   log=True)
+        _value_map(grid, "tau_median_us", "median cycle time τ (µs)", stem, fig_dir / f"{stem}-tau.png",
+                   report)
     if predictor is not None:
         from orchestrator.predict import agreement
 
@@ -148,8 +153,41 @@ def _varying(spec: SweepSpec, rows: list[dict[str, str]], skip: tuple[str, ...])
     return [a for a in spec.axes if a not in skip and a != "repeat" and len({r.get(a) for r in rows}) > 1]
 
 
-def _label(axes: list[str], row: dict[str, str]) -> str:
-    return ", ".join(f"{a.rpartition('.')[2]}={_shown(a, row)}" for a in axes)
+def legend_label(axes: list[str], row: dict[str, str], labels: dict[str, str]) -> str:
+    """The legend label of a row: its values on these axes, where the spec's labels name a value
+    (or a combination, which wins over its parts) in words; empty values say nothing."""
+    left, parts = list(axes), []
+    for key, text in sorted(labels.items(), key=lambda kv: -kv[0].count("=")):
+        cols = [_column_of(term, row) for term in key.split(", ")] if "=" in key else [None]
+        if None in cols or not set(cols) & set(left):
+            continue
+        parts.append((min(axes.index(c) for c in cols if c in left), text))
+        left = [a for a in left if a not in cols]
+    parts += [(axes.index(a), f"{a.rpartition('.')[2]}={_shown(a, row)}") for a in left if _shown(a, row)]
+    return ", ".join(text for _, text in sorted(parts) if text)
+
+
+def _column_of(term: str, row: dict[str, str]) -> str | None:
+    """The column a 'column=value' term names (full or short name) if the row has that value."""
+    col, _, value = term.partition("=")
+    return next((c for c in dict.fromkeys([*row, "function"])
+                 if col in (c, c.rpartition(".")[2]) and _same(_shown(c, row), value)), None)
+
+
+def _axis_label(plot: PlotSpec, column: str) -> str:
+    return plot.labels.get(column) or plot.labels.get(column.rpartition(".")[2]) or column
+
+
+def _verdict(row: dict[str, str]) -> str:
+    kind = _cell_kind([row])
+    return "pass" if kind == "pass" else f"fail: {LABELS[KINDS.index(kind)]}"
+
+
+def _legend_below(ax: Any, handles: list[Any], offset: float) -> None:
+    """The legend under the axes (off the data), in two columns when the labels are short."""
+    wide = max(len(h.get_label()) for h in handles) > 45
+    ax.legend(handles=handles, fontsize=7.5, loc="upper center", bbox_to_anchor=(0.5, offset),
+              ncol=1 if wide else 2, frameon=False)
 
 
 def _curve(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], path: Path,
@@ -157,23 +195,25 @@ def _curve(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], path: Pa
     lines: dict[str, list[tuple[float, float, bool]]] = {}
     axes = _varying(spec, rows, (plot.x,))
     for r in rows:
-        lines.setdefault(_label(axes, r), []).append((_num(r[plot.x]), _num(r.get(plot.y, "")),
-                                                                 r["pass"] == "true"))
+        lines.setdefault(legend_label(axes, r, plot.labels), []).append(
+            (_num(r[plot.x]), _num(r.get(plot.y, "")), r["pass"] == "true"))
     fig, ax = plt.subplots(figsize=(7.5, 4.8))
-    for label, pts in lines.items():
+    for i, (label, pts) in enumerate(lines.items()):
         pts.sort(key=lambda p: p[0])
         (line,) = ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", ms=3, lw=1.2,
-                          label=label or plot.y)
+                          ls=STYLES[i % len(STYLES)], label=label or _axis_label(plot, plot.y))
         failed = [p for p in pts if not p[2]]
         ax.plot([p[0] for p in failed], [p[1] for p in failed], ls="none", marker="x", ms=7,
                 color=line.get_color())
-    ax.set_xlabel(plot.x)
-    ax.set_ylabel(plot.y)
+    ax.set_xlabel(_axis_label(plot, plot.x))
+    ax.set_ylabel(_axis_label(plot, plot.y))
     ax.set_xscale("log" if plot.log_x else "linear")
     ax.set_yscale("log" if plot.log_y else "linear")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    ax.set_title((plot.title or f"{spec.name}: {plot.y} against {plot.x}") + "  (x: failed)", fontsize=10)
+    failed = [plt.Line2D([], [], ls="none", marker="x", ms=7, color="black", label="failed run")]
+    _legend_below(ax, ax.get_legend_handles_labels()[0] + failed * any(r["pass"] != "true" for r in rows),
+                  -0.14)
+    ax.set_title(plot.title or f"{spec.name}: {plot.y} against {plot.x}", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=DPI, bbox_inches="tight")
     plt.close(fig)
@@ -196,16 +236,16 @@ def _series(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], series_
         ref = next((t for _, t in runs if f"{var}:ref" in t), None)
         if ref is not None:
             ax.plot(ref["time"], ref[f"{var}:ref"], color="black", lw=2.2, alpha=0.35, label="reference")
-        for r, t in runs:
+        for i, (r, t) in enumerate(runs):  # a run keeps its colour and style in every panel
             if var in t:
-                verdict = "pass" if r["pass"] == "true" else f"fail: {r['failure']}"
-                ax.plot(t["time"], t[var], lw=1.0, label=f"{_label(shown, r)} ({verdict})")
-        ax.set_ylabel(var)
+                ax.plot(t["time"], t[var], lw=1.1, color=f"C{i % 10}", ls=STYLES[i % len(STYLES)],
+                        label=f"{legend_label(shown, r, plot.labels)} ({_verdict(r)})")
+        ax.set_ylabel(_axis_label(plot, var))
         ax.grid(alpha=0.3)
         arrays = [t[var] for _, t in runs if var in t] + ([ref[f"{var}:ref"]] if ref else [])
         low, high = _robust_limits(arrays)
         ax.set_ylim(low, high)
-    axes[0, 0].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    _legend_below(axes[-1, 0], axes[0, 0].get_legend_handles_labels()[0], -0.25)
     axes[-1, 0].set_xlabel("time (s)")
     axes[0, 0].set_title(plot.title or f"{spec.name}: trajectories", fontsize=10)
     fig.tight_layout()
@@ -271,8 +311,8 @@ class _Grid:
         rotation = 90 if len(self.xs) > 12 else 0
         ax.set_xticks(range(len(self.xs)), [f"{v:g}" for v in self.xs], rotation=rotation)
         ax.set_yticks(range(len(self.ys)), [f"{v:g}" for v in self.ys])
-        ax.set_xlabel(self.plot.x)
-        ax.set_ylabel(self.plot.y)
+        ax.set_xlabel(_axis_label(self.plot, self.plot.x))
+        ax.set_ylabel(_axis_label(self.plot, self.plot.y))
 
     def coord(self, values: list[float], v: np.ndarray) -> np.ndarray:
         """Data values -> cell-index coordinates (linear interpolation between cell centres)."""
@@ -368,7 +408,7 @@ def _overlay_security(grid: _Grid, ax: Any, handles: list[Any]) -> None:
                               label="security level (bits, orchestrator.security)"))
 
 
-def _value_map(grid: _Grid, column: str, label: str, path: Path, report: PlotReport,
+def _value_map(grid: _Grid, column: str, label: str, stem: str, path: Path, report: PlotReport,
                log: bool = False) -> None:
     values = grid.array(lambda rows: float(np.nanmedian([_num(r.get(column, "")) for r in rows]))
                         if any(r.get(column) for r in rows) else math.nan)
@@ -380,7 +420,7 @@ def _value_map(grid: _Grid, column: str, label: str, path: Path, report: PlotRep
     im = ax.imshow(shown, origin="lower", aspect="auto", cmap="viridis", interpolation="nearest")
     fig.colorbar(im, ax=ax, label=f"log10 {label}" if log else label)
     grid.axes(ax)
-    ax.set_title(label, fontsize=10)
+    ax.set_title(f"{stem}: {label}", fontsize=10)  # which study, when shown beside the others
     fig.tight_layout()
     fig.savefig(path, dpi=DPI, bbox_inches="tight")
     plt.close(fig)

@@ -150,6 +150,10 @@ def test_dask_local_cluster(sweep_dir):
     ('graph = "g.json"\n[criteria]\nerror = 5', "key 'criteria.error': expected one of"),
     ('graph = "g.json"\n[metrics.a]\nvar = "c.x"\nop = "mean"', "key 'metrics.a.op': expected one of"),
     ('graph = "g.json"\ngrid = [', "not valid TOML"),
+    ('graph = "g.json"\n[labels]\n"graph=g, =x" = "a"',
+     "key 'labels.graph=g, =x': expected a column name, or 'column=value' terms"),
+    ('graph = "g.json"\n[plot]\nx = "c.a"\ny = "c.b"\nlabels = { "c.a" = 1 }',
+     "key 'plot.labels.c.a': expected a string (the label), got 1"),
 ])
 def test_spec_errors_exit_2(tmp_path, capsys, text, message):
     (tmp_path / "g.json").write_text("{}")

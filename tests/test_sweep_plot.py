@@ -4,6 +4,7 @@ eq. (1) is worked out by hand."""
 from __future__ import annotations
 
 import os
+from pathlib import Path
 from typing import ClassVar
 
 from test_sweep import FAKE, LOG_ENV
@@ -59,3 +60,33 @@ def test_points_variants_and_stop_periods(tmp_path):
     assert "c.gain" in spec.params and "function" in engine.columns(spec)
     data = engine.payload(spec, points[0], tmp_path, {})
     assert data["stop_periods"] == (float(points[0].params["c.omega"]), 3.0)
+
+
+def test_legend_labels_from_the_spec():
+    spec = specs.load(Path(__file__).parents[1] / "examples" / "studies" / "fig7.toml")
+    axes = ["graph", "algorithm", "function", "controller.seedSignDefect"]
+    row = {"graph": "graphs/teleop_plain.json", "algorithm": "jacobi", "function": "run_model_point",
+           "controller.seedSignDefect": "false", "controller.Ts": "0.020"}
+    labels = spec.plots[0].labels
+    # the three-term label wins over "graph=teleop_plain" and "algorithm=jacobi" (the monolithic
+    # loop has no co-simulation schedule); seedSignDefect=false is labelled "" and left out
+    assert heatmaps.legend_label(axes, row, labels) == "monolithic plaintext loop (no co-simulation delay)"
+    assert heatmaps.legend_label([*axes, "controller.Ts"], {**row, "function": ""}, labels) == \
+        "plaintext co-simulation, Jacobi, Ts = 20 ms"  # "" is the default point function, run_point
+    defect = {**row, "graph": "graphs/teleop_encrypted.json", "function": "",
+              "controller.seedSignDefect": "true"}
+    assert heatmaps.legend_label(axes, defect, labels) == \
+        "encrypted co-simulation, Jacobi, with the seed code's sign(vm) defect"
+    # no labels: the raw values, short column names, empty values left out
+    assert heatmaps.legend_label([*axes, "c.resolution"], {**row, "c.resolution": ""}, {}) == \
+        "graph=teleop_plain, algorithm=jacobi, function=run_model_point, seedSignDefect=false"
+    assert heatmaps._axis_label(spec.plots[0], "controller.Ts") == "step size Ts (s)"
+    assert all(p.labels == spec.plots[0].labels for p in spec.plots)  # [labels] serves every figure
+
+
+def test_plot_labels_add_to_the_spec_labels(tmp_path):
+    (tmp_path / "g.json").write_text("{}")
+    raw = {"graph": "g.json", "grid": {"c.a": [1]}, "labels": {"c.a": "a", "algorithm = jacobi": "J"},
+           "plot": [{"kind": "curve", "x": "c.a", "y": "c.b", "labels": {"c.a": "A", "c.b": "B"}}]}
+    assert specs.parse(raw, tmp_path / "s.toml").plots[0].labels == {"c.a": "A", "algorithm=jacobi": "J",
+                                                                      "c.b": "B"}

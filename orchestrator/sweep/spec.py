@@ -20,12 +20,12 @@ METRIC_OPS = ("maxabs", "rms", "final", "amplitude")
 _TOP_KEYS = {
     "name", "description", "graph", "algorithm", "timeout", "repeats", "grid", "fixed",
     "criteria", "stop_time", "stop_periods", "step_from", "points", "continuation", "metrics",
-    "save_series", "plot",
+    "save_series", "plot", "labels",
     "point_function",
 }
 _CRITERIA_KEYS = {"error_percent", "cycle_time_us"}
 _PLOT_KEYS = {"kind", "x", "y", "degree", "terms", "lines", "title", "log_x", "log_y", "vars", "where",
-              "name"}
+              "name", "labels"}
 PLOT_KINDS = ("map", "curve", "series")
 # Parameters a grid may vary besides component parameters ("comp.param").
 SPECIAL_AXES = ("graph", "algorithm")
@@ -76,6 +76,9 @@ class PlotSpec:
     title: str = ""
     log_x: bool = False
     log_y: bool = False
+    # what a reader sees instead of raw values: "column=value" (or several, comma-separated) -> a
+    # legend label ("" leaves the terms out); a bare column name -> its axis label
+    labels: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -260,7 +263,8 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
         raise c.fail("save_series", "true or false", save_series)
     plots_raw = raw.get("plot", [])
     one = isinstance(plots_raw, dict)
-    plots = tuple(_plot(c, "plot" if one else f"plot[{i}]", t)
+    labels = _labels(c, "labels", raw.get("labels", {}))
+    plots = tuple(_plot(c, "plot" if one else f"plot[{i}]", t, labels)
                   for i, t in enumerate([plots_raw] if one else _list(c, "plot", plots_raw)))
     return SweepSpec(
         path=path.resolve(),
@@ -345,7 +349,19 @@ def _metric(c: _Checker, name: str, raw: object) -> Metric:
     return Metric(name, var, op, after)
 
 
-def _plot(c: _Checker, key: str, raw: object) -> PlotSpec:
+def _labels(c: _Checker, key: str, raw: object) -> dict[str, str]:
+    out = {}
+    for k, v in c.table(key, raw).items():
+        terms = [t.partition("=") for t in k.split(",")] if "=" in k else []
+        if not k.strip() or any(not col.strip() or not eq for col, eq, _ in terms):
+            raise c.fail(f"{key}.{k}", "a column name, or 'column=value' terms separated by commas")
+        if not isinstance(v, str):
+            raise c.fail(f"{key}.{k}", "a string (the label)", v)
+        out[", ".join(f"{col.strip()}={val.strip()}" for col, _, val in terms) if terms else k.strip()] = v
+    return out
+
+
+def _plot(c: _Checker, key: str, raw: object, labels: dict[str, str]) -> PlotSpec:
     t = c.table(key, raw, _PLOT_KEYS)
     kind = t.get("kind", "map")
     if kind not in PLOT_KINDS:
@@ -369,6 +385,7 @@ def _plot(c: _Checker, key: str, raw: object) -> PlotSpec:
         raise c.fail(f"{key}.vars", "the recorded variables to draw ('comp.var')")
     where = {k: tuple(str(x) for x in c.values(f"{key}.where.{k}", v))
              for k, v in c.table(f"{key}.where", t.get("where", {})).items()}
+    labels = {**labels, **_labels(c, f"{key}.labels", t.get("labels", {}))}
     return PlotSpec(kind=kind, x=str(t.get("x", "time")), y=str(t.get("y", "")),
-                    name=str(t.get("name", kind)), where=where, title=str(t.get("title", "")),
+                    name=str(t.get("name", kind)), where=where, labels=labels, title=str(t.get("title", "")),
                     log_x=bool(t.get("log_x", False)), log_y=bool(t.get("log_y", False)), **lists, **ints)
