@@ -194,3 +194,20 @@ def test_paillier_value_that_is_no_ciphertext(built_lib_dir):
             ls[4 : 4 + v] = limbs.from_int(value, v)
             ls[2] = v
             _raises(Code.RANGE, p.ciphertext(ls).decrypt)
+
+
+def test_exact_encoding_refuses_m_past_both_2_1024_and_the_modulus(built_lib_dir):
+    # pow(0.5, 1100) is 0 in double, so these take the exact encoding path; x / 0.5^1100 is
+    # x * 2^1100 exactly. cipher.h: CIPHER_E_RANGE once |m| reaches both 2^1024 and the modulus.
+    below, above = 2.0**-77, 1.5 * 2.0**-76  # m = 2^1023 and m = 1.5 * 2^1024
+    with _dyer(resolution=0.5) as small:  # a modulus of about 512 bits
+        assert small.key_bits("modulus") < 1024
+        # accepted (|m| < 2^1024); m outgrows the shadow, so no verdict is claimed
+        assert small.encrypt(below, 1100).decrypt_integer()[1] is Verdict.UNKNOWN
+        err = _raises(Code.RANGE, small.encrypt, above, 1100)
+        assert "too large to encode" in err.message
+    with Context("paillier", lambda_=1024, resolution=0.5, seed=57) as big:  # modulus N^2: 2048 bits
+        n = big.public_export("N")
+        m = 3 << 1023
+        centred = m % n - (n if m % n > n // 2 else 0)
+        assert big.encrypt(above, 1100).decrypt_integer()[0] == centred

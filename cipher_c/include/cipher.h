@@ -145,7 +145,8 @@ CIPHER_API double cipher_resolution(const cipher_ctx *ctx);
  * encrypt. Any scale k >= 0 may be used: constants are encoded at the scale
  * of the term they are added to. While pow(Delta, k) is a normal double, m is
  * exactly round(x / pow(Delta, k)) in double; beyond, x / Delta^k is rounded
- * exactly. CIPHER_E_RANGE if |m| would exceed both 2^1024 and the modulus. */
+ * exactly. CIPHER_E_RANGE if |m| would reach both 2^1024 and the modulus
+ * (plain: its capacity 2^CIPHER_PLAIN_CAPACITY_BITS). */
 CIPHER_API int cipher_encrypt(cipher_ctx *ctx, double x, int scale, int32_t *ct, int n);
 /* Encrypt the integer m given in decimal (optionally signed) at scale k. */
 CIPHER_API int cipher_encrypt_integer(cipher_ctx *ctx, const char *m, int scale, int32_t *ct, int n);

@@ -278,8 +278,8 @@ static long exact_power(const cipher_ctx *ctx, int scale, mpz_ptr out)
  * pow(Delta, k) is not a normal double. x = Mx 2^Ex, Delta^k = P 2^F, so
  * x / Delta^k = (Mx 2^s) / P with s = Ex - F, shifted into whichever side
  * keeps both integers. |m| may reach the larger of the fast path's bound
- * (2^DBL_MAX_EXP) and the context's modulus or capacity; past that it could
- * only be refused later, so it is refused before the big shift. */
+ * (2^DBL_MAX_EXP) and the context's modulus or capacity; far past that it is
+ * refused before the big shift, just past it once m is known exactly. */
 static int encode_exact(cipher_ctx *ctx, double x, int scale, mpz_ptr m)
 {
     mpz_t num, den, rem;
@@ -308,6 +308,12 @@ static int encode_exact(cipher_ctx *ctx, double x, int scale, mpz_ptr m)
             mpz_add_ui(m, m, 1);
         if (x < 0)
             mpz_neg(m, m);
+        /* the estimate above is within one bit: decide on the exact m */
+        if (bits_of(m) > DBL_MAX_EXP &&
+            (ctx->modulus ? mpz_cmpabs(m, ctx->modulus) >= 0 : bits_of(m) > ctx->mod_bits))
+            rc = fail(ctx, CIPHER_E_RANGE,
+                      "x / resolution^k has %d bits, too large to encode with this key (x = %g, "
+                      "resolution = %g, k = %d)", bits_of(m), x, ctx->params.resolution, scale);
     }
     mpz_clears(num, den, rem, NULL);
     return rc;
