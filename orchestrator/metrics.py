@@ -14,7 +14,8 @@ from typing import Any
 import numpy as np
 
 # Diagnostics outputs of the encrypted FMUs (docs/fmu_contract.md), final values are cumulative.
-DIAGNOSTICS = ("overflowPlaintext", "overflowNoise", "maxPlaintextBits", "maxNoiseBits")
+DIAGNOSTICS = ("overflowPlaintext", "overflowNoise", "maxPlaintextBits", "maxNoiseBits",
+               "unclassifiedDecryptions")
 
 # The cumulative overflow counters among them, and the failure kind each one stands for.
 COUNTERS = {"overflowPlaintext": "plaintext_overflow", "overflowNoise": "noise_overflow"}
@@ -70,6 +71,13 @@ def overflow_summary(final: Mapping[str, Any]) -> tuple[dict[str, int], int | No
     return events, bits["maxPlaintextBits"], bits["maxNoiseBits"]
 
 
+def unclassified_decryptions(final: Mapping[str, Any]) -> int:
+    """Decryptions whose verdict is unknown (diagnosis off, or a plaintext past its shadow),
+    summed over components: none of them was checked, so they are not in the overflow events.
+    Keys of `final` are "comp.var"."""
+    return sum(int(v) for k, v in final.items() if k.rpartition(".")[2] == "unclassifiedDecryptions")
+
+
 def first_overflow(first_positive: Mapping[str, int], times: Sequence[float]) -> dict[str, Any] | None:
     """The overflow that occurred first: {"kind", "time", "component"}, or None without one.
     `first_positive` maps "comp.var" (a counter of COUNTERS) to the index in `times` of the first
@@ -99,7 +107,10 @@ def verdict(
     """(pass, failure kind). The first failing check wins, in this order: an FMU error, an
     overflow (it fails the run even when the error is small: the result is wrong by
     construction), the error, the cycle time (median). The overflow kind is `first_kind`, the
-    one that occurred first (first_overflow), when known; else plaintext before noise."""
+    one that occurred first (first_overflow), when known; else plaintext before noise.
+    Unclassified decryptions are no check of their own: diagnosis off is a legitimate way to run
+    (the deployed mode, or a timing measurement), so the error still judges such a run; the
+    summary and `encdyn run` say how many decryptions went unchecked."""
     if fmu_failed:
         return False, "fmu_error"
     if events.get("plaintext", 0) > 0 or events.get("noise", 0) > 0:

@@ -146,6 +146,7 @@ def _result(g: Graph, trace: Trace, ref: dict[str, np.ndarray] | None) -> RunRes
         "overflow_first": first,
         "max_plaintext_bits": pt_bits,
         "max_noise_bits": noise_bits,
+        "unclassified_decryptions": metrics.unclassified_decryptions(trace.final),
         "cycle_time_us": cycle,
         "component_step_us": {n: metrics.time_stats_us(ns) for n, ns in trace.component_ns.items()},
         "criteria": {k: float(v) for k, v in g.criteria.items()},

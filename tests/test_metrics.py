@@ -48,6 +48,13 @@ def test_overflow_summary_sums_components_and_takes_largest_bits():
     assert metrics.overflow_summary({}) == ({"plaintext": 0, "noise": 0, "total": 0}, None, None)
 
 
+def test_unclassified_decryptions_sum_over_components():
+    final = {"a.unclassifiedDecryptions": 40, "a.overflowNoise": 0, "b.unclassifiedDecryptions": 2,
+             "b.x": 7.0, "c.overflowPlaintext": 0}
+    assert metrics.unclassified_decryptions(final) == 42
+    assert metrics.unclassified_decryptions({}) == 0
+
+
 def test_the_first_overflow_in_time_is_the_failure_not_the_plaintext_kind():
     # a hand-built trace: noise overflows at t=0.2, the garbage state then overflows the
     # plaintext at t=0.3 and more often: the counters alone would name the plaintext kind

@@ -11,6 +11,7 @@ import pytest
 
 from orchestrator import cli
 from orchestrator.cipher import Context
+from orchestrator.commands import run as run_cmd
 from orchestrator.fmucache import FmuCache
 from orchestrator.references import duffing
 from orchestrator.results import read_table
@@ -18,7 +19,7 @@ from orchestrator.runner import run_graph
 
 SUMMARY_KEYS = {"graph", "algorithm", "parameters", "error_l2_percent", "max_abs_error", "overflow_events",
                 "overflow_first", "max_plaintext_bits", "max_noise_bits", "cycle_time_us",
-                "component_step_us", "criteria", "pass", "failure"}
+                "component_step_us", "criteria", "pass", "failure", "unclassified_decryptions"}
 EXAMPLES = ("duffing_plain", "duffing_encrypted", "teleop_plain", "teleop_encrypted")
 
 
@@ -69,6 +70,7 @@ def test_encrypted_duffing_passes_at_its_defaults_and_fails_past_the_bound(examp
     assert s["pass"] and s["overflow_events"] == {"plaintext": 0, "noise": 0, "total": 0}
     assert s["overflow_first"] is None
     assert s["max_noise_bits"] > 0 and s["max_plaintext_bits"] > 0
+    assert s["unclassified_decryptions"] == 0 and "unclassified" not in line  # diagnosis on: all checked
     assert s["parameters"]["osc.lambda"] == 256 and s["parameters"]["osc.seed"] == 1
     assert {p.name for p in out.glob("*.png")} == {"time_series.png", "phase_osc.png"}
     table = read_table(out / "results.csv")
@@ -89,6 +91,27 @@ def test_encrypted_duffing_passes_at_its_defaults_and_fails_past_the_bound(examp
     first_point = s["start"] + s["step"]
     assert s["overflow_first"] == {"kind": "noise_overflow", "time": first_point, "component": "osc"}
     assert capsys.readouterr().out.startswith("FAIL (noise_overflow) ")
+
+
+def test_a_run_without_diagnosis_says_its_decryptions_were_not_checked(examples, tmp_path, capsys):
+    out = tmp_path / "off"
+    argv = ["run", str(examples["duffing_encrypted"]), "--out", str(out), "--set", "osc.diagnose=false"]
+    assert cli.main(argv) == 0  # not a failure: the error still judges the run (docs/graph.md)
+    line = capsys.readouterr().out.strip()
+    s = json.loads((out / "summary.json").read_text())
+    steps = round((s["stop"] - s["start"]) / s["step"])
+    assert s["steps_done"] == steps and s["step"] == s["parameters"]["osc.Ts"]  # one update per step
+    # two decryptions (v and x) per update, none classified, so no overflow counted either
+    assert s["unclassified_decryptions"] == 2 * steps
+    assert s["overflow_events"]["total"] == 0 and s["pass"]
+    assert f"overflow events 0 ({2 * steps} decryptions unclassified: diagnosis off)" in line
+
+
+def test_unclassified_decryptions_with_diagnosis_on_are_named_unchecked():
+    # a plaintext past its shadow leaves a decryption unclassified although diagnose is true
+    s = {"unclassified_decryptions": 3, "parameters": {"osc.diagnose": True, "osc.seed": 1}}
+    assert run_cmd.unclassified_text(s) == " (3 decryptions unclassified: not checked for overflow)"
+    assert run_cmd.unclassified_text(dict(s, unclassified_decryptions=0)) == ""
 
 
 @pytest.mark.parametrize("name, setting", [("duffing_encrypted", "osc.cipher=nosuch"),

@@ -74,7 +74,17 @@ def one_line(result: RunResult, out_dir: Path) -> str:
     tau = s["cycle_time_us"]["median"]
     tau_text = "" if tau is None else f", cycle {tau:.1f} us (<= {s['criteria']['cycle_time_us']:g})"
     return (f"{verdict} {result.graph.name}: {err_text}, overflow events {s['overflow_events']['total']}"
-            f"{tau_text}; {out_dir / SUMMARY}")
+            f"{unclassified_text(s)}{tau_text}; {out_dir / SUMMARY}")
+
+
+def unclassified_text(s: dict[str, Any]) -> str:
+    """Next to the overflow events, how many decryptions were not checked at all, so that
+    "overflow events 0" of a run without diagnosis is not read as "no overflow"."""
+    n = s["unclassified_decryptions"]
+    if n == 0:
+        return ""
+    off = any(k.rpartition(".")[2] == "diagnose" and v is False for k, v in s["parameters"].items())
+    return f" ({n} decryptions unclassified: {'diagnosis off' if off else 'not checked for overflow'})"
 
 
 def main(args: argparse.Namespace) -> int:
