@@ -470,22 +470,26 @@ class _Loader:
         for role, comp in ref.get("components", {}).items():
             if comp not in comps:
                 raise self.fail(f"$.reference.components.{role}", f"unknown component '{comp}'")
-        for key in ref.get("parameters", {}):
-            self._reference_parameter(comps, key)
+        for key, value in ref.get("parameters", {}).items():
+            ref["parameters"][key] = self._reference_parameter(comps, key, value)
         return ref
 
-    def _reference_parameter(self, comps: dict[str, Component], key: str) -> None:
+    def _reference_parameter(self, comps: dict[str, Component], key: str, value: Any) -> Any:
         """A reference's own parameter names a parameter of a component (comp.name) or of some
-        component (name): a misspelt one would otherwise be ignored and the truth be wrong."""
+        component (name): a misspelt one would otherwise be ignored and the truth be wrong. Its
+        value is checked, and typed, as the FMU variable's type demands (as a component's)."""
         owner, _, pname = key.rpartition(".")
         where = f"$.reference.parameters.{key}"
         if owner and owner not in comps:
             raise self.fail(where, f"unknown component '{owner}' (components: {', '.join(comps)})")
         targets = [comps[owner]] if owner else list(comps.values())
-        if not any(pname in c.resolved_parameters() for c in targets):
+        found = [v for c in targets if (v := variables_of(c.md).get(pname)) and v.causality == "parameter"]
+        if not found:
             whose = f"of component '{owner}'" if owner else "of any component"
             raise self.fail(where, f"'{pname}' is not a parameter {whose} (expected 'comp.param' or "
                             "'param' naming an FMU parameter)")
+        typed = [convert_value(v, value, f"{self.name}: {where}") for v in found]  # each must accept it
+        return typed[0]
 
 
 def article(causality: str | None) -> str:

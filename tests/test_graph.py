@@ -13,6 +13,7 @@ from fmus.fixtures import chain_graph, write_graph
 from orchestrator import cli
 from orchestrator.errors import UserError
 from orchestrator.graph import load_graph
+from orchestrator.references.models import parameters as model_parameters
 
 
 @pytest.fixture(scope="module")
@@ -106,6 +107,12 @@ CASES = {
     "bare reference parameter unknown": (
         _set(["reference"], {"model": "duffing-euler", "map": {"c.y": "x"}, "parameters": {"Ts": 0.1}}),
         ["$.reference.parameters.Ts: 'Ts' is not a parameter of any component"]),
+    "reference parameter of the wrong type": (
+        _set(["reference"], {"model": "duffing-euler", "map": {"c.y": "x"}, "parameters": {"c.enabled": 1}}),
+        ["$.reference.parameters.c.enabled: enabled is a Boolean parameter, got 1"]),
+    "bare reference parameter of the wrong type": (
+        _set(["reference"], {"model": "duffing-euler", "map": {"c.y": "x"}, "parameters": {"k": "fast"}}),
+        ["$.reference.parameters.k: k is a Real parameter, got \"fast\""]),
     "reference model unknown": (_set(["reference"], {"model": "lorenz", "map": {"c.y": "x"}}),
                                 ["$.reference.model: expected one of duffing-continuous"]),
     "reference graph missing": (_set(["reference"], {"graph": "twin.json"}),
@@ -127,6 +134,21 @@ def test_each_validation_error_names_file_path_and_expectation(blocks, tmp_path,
         assert piece in err
     assert "Traceback" not in err
     assert not out.exists()
+
+
+def test_reference_parameters_take_the_fmu_variables_types(blocks, tmp_path):
+    g = chain_graph(blocks)
+    g["reference"] = {"model": "duffing-euler", "map": {"c.y": "x"},
+                      "parameters": {"c.enabled": False, "c.label": "ref", "c.failStatus": 2, "k": 3}}
+    graph = load_graph(write_graph(tmp_path / "graph.json", g))
+    # the same types as component parameters: Boolean, String, Integer as given, a Real as a float
+    assert graph.reference["parameters"] == {"c.enabled": False, "c.label": "ref", "c.failStatus": 2,
+                                             "k": 3.0}
+    assert isinstance(graph.reference["parameters"]["k"], float)
+    # a reference model sees them over the component's own values (c.k stays the graph's 2.0 but
+    # the bare k applies to every component, so 3.0)
+    p = model_parameters(graph, "c", ("enabled", "label", "k"))
+    assert (p["enabled"], p["label"], p["failStatus"], p["k"], p["c"]) == (False, "ref", 2, 3.0, 0.5)
 
 
 def test_invalid_json_names_line_and_column(tmp_path, capsys):
