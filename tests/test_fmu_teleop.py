@@ -222,6 +222,19 @@ def test_encrypted_controller_with_dyer_decrypts_exactly(built_fmu_dir):
     assert max(abs(a - b) for g, p in zip(got, plain, strict=True) for a, b in zip(g, p, strict=True)) < bound
 
 
+@pytest.mark.parametrize(("diagnose", "unclassified_per_evaluation"), [(False, 2), (True, 0)])
+def test_encrypted_controller_counts_unclassified_decryptions(built_fmu_dir, diagnose,
+                                                              unclassified_per_evaluation):
+    # One evaluation at initialization and one per step, each decrypting tau_m and tau_s.
+    seq = signal_sequence(40)
+    fmu = built_fmu_dir / "TeleopControllerEncrypted.fmu"
+    got, inst = controller_run(fmu, seq, seed=2, diagnose=diagnose)
+    events, unclassified = inst.get("overflowEvents", "unclassifiedDecryptions")
+    inst.close()
+    assert (events, unclassified) == (0, unclassified_per_evaluation * len(seq))
+    assert got == [quantized_8_9(CTRL, s, 0.005) for s in seq]
+
+
 def test_loop_tracks_without_delay_at_20ms_and_with_jacobi_only_at_4ms(built_fmu_dir):
     gs20 = teleop_loop(built_fmu_dir, 0.02, "gauss-seidel")
     jac20 = teleop_loop(built_fmu_dir, 0.02, "jacobi")
