@@ -15,29 +15,30 @@ import fmpy
 HERE = Path(__file__).resolve().parent
 FMI_HEADERS = Path(fmpy.__file__).parent / "c-code"
 
-_VARIABLES = """\
-    <ScalarVariable name="u" valueReference="0" causality="input" variability="continuous">
-      <Real start="0"/></ScalarVariable>
-    <ScalarVariable name="y" valueReference="1" causality="output" variability="continuous"
-      initial="calculated">
-      <Real/></ScalarVariable>
-    <ScalarVariable name="k" valueReference="2" causality="parameter" variability="fixed">
-      <Real start="1"/></ScalarVariable>
-    <ScalarVariable name="c" valueReference="3" causality="parameter" variability="fixed">
-      <Real start="0"/></ScalarVariable>
-    <ScalarVariable name="r" valueReference="4" causality="parameter" variability="fixed">
-      <Real start="0"/></ScalarVariable>
-    <ScalarVariable name="failTime" valueReference="5" causality="parameter" variability="fixed">
-      <Real start="1e300"/></ScalarVariable>
-    <ScalarVariable name="failStatus" valueReference="6" causality="parameter" variability="fixed">
-      <Integer start="3"/></ScalarVariable>
-    <ScalarVariable name="n" valueReference="7" causality="output" variability="discrete"
-      initial="calculated">
-      <Integer/></ScalarVariable>
-    <ScalarVariable name="label" valueReference="8" causality="parameter" variability="fixed">
-      <String start="none"/></ScalarVariable>
-    <ScalarVariable name="enabled" valueReference="9" causality="parameter" variability="fixed">
-      <Boolean start="true"/></ScalarVariable>"""
+# name, causality, variability, type, start (None: initial="calculated"); the value reference is
+# the position, as testblock.c numbers them
+_VARIABLE_TABLE = (
+    ("u", "input", "continuous", "Real", "0"),
+    ("y", "output", "continuous", "Real", None),
+    ("k", "parameter", "fixed", "Real", "1"),
+    ("c", "parameter", "fixed", "Real", "0"),
+    ("r", "parameter", "fixed", "Real", "0"),
+    ("failTime", "parameter", "fixed", "Real", "1e300"),
+    ("failStatus", "parameter", "fixed", "Integer", "3"),
+    ("n", "output", "discrete", "Integer", None),
+    ("label", "parameter", "fixed", "String", "none"),
+    ("enabled", "parameter", "fixed", "Boolean", "true"),
+)
+
+
+def _variable(vr: int, name: str, causality: str, variability: str, kind: str, start: str | None) -> str:
+    initial = ' initial="calculated"' if start is None else ""
+    value = f"<{kind}/>" if start is None else f'<{kind} start="{start}"/>'
+    return (f'    <ScalarVariable name="{name}" valueReference="{vr}" causality="{causality}" '
+            f'variability="{variability}"{initial}>\n      {value}</ScalarVariable>')
+
+
+_VARIABLES = "\n".join(_variable(vr, *v) for vr, v in enumerate(_VARIABLE_TABLE))
 
 
 def _model_description(name: str, feedthrough: bool, interface: str) -> str:
