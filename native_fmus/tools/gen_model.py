@@ -60,6 +60,11 @@ DIAGNOSTICS: list[dict[str, Any]] = [
         "name": "maxNoiseBits",
         "description": "bits of the largest centred noisy integer c mod p seen at decryption",
     },
+    {
+        "name": "unclassifiedDecryptions",
+        "description": "decryptions not checked for overflow (verdict unknown: diagnose = false, "
+        "or a plaintext past its shadow) (cumulative)",
+    },
 ]
 
 UNITS: dict[str, dict[str, int]] = {
