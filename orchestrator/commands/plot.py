@@ -13,10 +13,11 @@ from orchestrator.sweep import spec as specs
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
-        "plot", help="draw a sweep's pass/fail, error and cycle-time maps",
+        "plot", help="redraw a sweep's figures (maps, curves, series) without running it",
         description="Reads DIR/results.csv and the spec named in DIR/sweep.json (or --spec) and "
-        "writes DIR/figures/*.png: pass/fail by failure kind with the prediction of eq. (1), "
-        "the paper's lines and security contours; error and cycle-time maps.",
+        "writes DIR/figures/*.png as the spec's [plot] tables ask: pass/fail by failure kind with "
+        "the prediction of eq. (1), the paper's lines and security contours, error and cycle-time "
+        "maps; curves; saved time series. Legends and axes use the spec's labels (docs/sweeps.md).",
     )
     p.add_argument("dir", type=Path, help="a sweep output directory")
     p.add_argument("--spec", type=Path, help="the sweep spec (default: the one in DIR/sweep.json)")
