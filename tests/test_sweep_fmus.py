@@ -56,6 +56,7 @@ def test_real_fmu_sweep_with_a_crashing_point(built_fmu_dir, tmp_path):
         assert (r["overflow_first"] or None) == failure, key
     good = by[(256, 35)]
     assert float(good["error_l2_percent"]) < 1.0
+    assert good["unclassified_decryptions"] == "0"  # diagnosis on: every decryption was classified
     assert int(good["modulus_bits"]) == 256 * 256 // 36  # floor(lambda^2 / rho')
 
 

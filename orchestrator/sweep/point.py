@@ -87,6 +87,7 @@ def summary_row(s: dict[str, Any]) -> dict[str, Any]:
         "overflow_total": ov.get("total"),
         "max_plaintext_bits": s.get("max_plaintext_bits"),
         "max_noise_bits": s.get("max_noise_bits"),
+        "unclassified_decryptions": s.get("unclassified_decryptions"),
         "tau_median_us": tau.get("median"),
         "tau_p99_us": tau.get("p99"),
         "tau_max_us": tau.get("max"),

@@ -19,7 +19,7 @@ from orchestrator.errors import UserError
 RESULT_COLUMNS = (
     "pass", "failure", "reason", "error_l2_percent",
     "overflow_plaintext", "overflow_noise", "overflow_total", "overflow_first",
-    "max_plaintext_bits", "max_noise_bits",
+    "max_plaintext_bits", "max_noise_bits", "unclassified_decryptions",
     "tau_median_us", "tau_p99_us", "tau_max_us",
     "modulus_bits", "security_bits", "elapsed_s",
 )
