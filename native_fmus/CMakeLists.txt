@@ -60,6 +60,9 @@ target_link_libraries(fmu_driver PRIVATE ${CMAKE_DL_LIBS} m)
 foreach(name IN LISTS ENCDYN_FMUS)
   add_test(NAME fmu_cycles_${name}
            COMMAND fmu_driver $<TARGET_FILE:${name}> - --cycles 3 --steps 100 --h 0.02)
-  set_tests_properties(fmu_cycles_${name} PROPERTIES
+  # Each of the first 12 allocations failing in turn: a clean NULL or error, never a crash.
+  add_test(NAME fmu_fail_alloc_${name}
+           COMMAND fmu_driver $<TARGET_FILE:${name}> - --fail-alloc 12 --steps 2 --h 0.02)
+  set_tests_properties(fmu_cycles_${name} fmu_fail_alloc_${name} PROPERTIES
     ENVIRONMENT "LD_LIBRARY_PATH=${CMAKE_LIBRARY_OUTPUT_DIRECTORY}")
 endforeach()

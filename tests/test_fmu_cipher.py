@@ -3,6 +3,7 @@ errors, key reuse across fmi2Reset, independent instances, and no leaks over man
 
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
 import zipfile
@@ -10,6 +11,7 @@ from pathlib import Path
 
 import pytest
 from fmpy import read_model_description
+from fmu_helpers import ENCRYPTED, MODELS
 from test_fmu_duffing import P, quantized
 from test_fmu_support import Instance, call_fails, extracted
 
@@ -141,25 +143,40 @@ LEAK_RUNS = [
 @pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind is not installed")
 @pytest.mark.parametrize(("name", "cycles", "params"), LEAK_RUNS)
 def test_instantiate_free_cycles_leak_nothing(built_fmu_dir, built_lib_dir, repo_root, name, cycles, params):
+    md = read_model_description(str(built_fmu_dir / f"{name}.fmu"))
+    args = ["--cycles", str(cycles), "--steps", "3", "--h", str(md.defaultExperiment.stepSize)]
+    out = valgrind_driver(built_fmu_dir, built_lib_dir, repo_root, name, params, *args)
+    assert out.strip() == f'{{"cycles": {cycles}}}'
+
+
+def valgrind_driver(
+    built_fmu_dir: Path,
+    built_lib_dir: Path,
+    repo_root: Path,
+    name: str,
+    params: dict[str, object],
+    *args: str,
+) -> str:
+    """fmu_driver over the named FMU with `params` set, under valgrind (leaks are errors); its stdout."""
     driver = built_lib_dir.parent / "bin" / "fmu_driver"
     supp = repo_root / "native_fmus" / "bench" / "valgrind.supp"
-    md = read_model_description(str(built_fmu_dir / f"{name}.fmu"))
-    step = md.defaultExperiment.stepSize
-    cmd = [
-        "valgrind",
-        "--leak-check=full",
-        "--error-exitcode=1",
-        "-q",
-        f"--suppressions={supp}",
-        str(driver),
-        *driver_args(extracted(built_fmu_dir / f"{name}.fmu"), params),
-        "--cycles",
-        str(cycles),
-        "--steps",
-        "3",
-        "--h",
-        str(step),
-    ]
+    cmd = ["valgrind", "--leak-check=full", "--error-exitcode=1", "-q", f"--suppressions={supp}", str(driver)]
+    cmd += [*driver_args(extracted(built_fmu_dir / f"{name}.fmu"), params), *args]
     run = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr
-    assert run.stdout.strip() == f'{{"cycles": {cycles}}}'
+    return run.stdout
+
+
+@pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind is not installed")
+@pytest.mark.parametrize("name", MODELS)
+def test_instantiate_returns_null_when_any_of_its_allocations_fails(
+    built_fmu_dir, built_lib_dir, repo_root, name
+):
+    # Each of the first 12 allocations of a life cycle fails in turn; instantiation must return NULL
+    # exactly when one of its own allocations failed, and nothing may crash or leak.
+    params = {"cipher": "plain"} if name in ENCRYPTED else {}
+    args = ["--fail-alloc", "12", "--steps", "2", "--h", "0.02"]
+    out = json.loads(valgrind_driver(built_fmu_dir, built_lib_dir, repo_root, name, params, *args))
+    n = out["instantiate_allocations"]
+    assert n >= 3  # the instance, its name, the variable block, ...
+    assert out["null_instances"] == list(range(1, min(n, 12) + 1))

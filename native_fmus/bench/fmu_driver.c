@@ -2,7 +2,7 @@
  * fmu_driver - drive one FMU binary from C, without an importer in between.
  *
  *   fmu_driver LIB.so GUID [--real VR=X] [--int VR=N] [--string VR=S]
- *              [--cycles N] [--steps N] [--h H]
+ *              [--cycles N] [--steps N] [--h H] [--fail-alloc N]
  *
  * GUID "-" reads it from the modelDescription.xml next to LIB.so (the build
  * tree) or two directories up (an extracted FMU).
@@ -12,6 +12,12 @@
  * per doStep in microseconds as JSON; with more it only exercises the life
  * cycle (leak checks under valgrind). Exit status 0 only if every call
  * returned fmi2OK.
+ *
+ * --fail-alloc N instead runs N+1 life cycles, the first with an allocator
+ * that never fails, the k-th after it with one whose k-th call fails (calloc
+ * returns NULL), and prints which of them got a NULL instance, e.g.
+ * {"instantiate_allocations": 5, "null_instances": [1, 2, 3, 4, 5]}. A cycle
+ * with an instance runs as above, errors allowed: the FMU must fail cleanly.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <dlfcn.h>
@@ -43,6 +49,13 @@ typedef struct {
     fmi2Status (*do_step)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
     fmi2Status (*terminate)(fmi2Component);
 } Api;
+
+/* The allocator of --fail-alloc: fails on call number fail_at (0: never). */
+static long alloc_calls, fail_at;
+
+static void *failing_calloc(size_t n, size_t size) {
+    return ++alloc_calls == fail_at ? NULL : calloc(n, size);
+}
 
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
                    fmi2String message, ...) {
@@ -110,6 +123,56 @@ static int cmp_double(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
+/* One life cycle: 0 when every call returned fmi2OK, -1 when instantiation
+ * returned NULL, 1 when a later call failed. `times` (steps entries, or
+ * NULL) receives the microseconds of each doStep. */
+static int cycle(const Api *api, const char *guid, const fmi2CallbackFunctions *cb, const Setting *sets, int nsets,
+                 long steps, double h, double *times) {
+    fmi2Component c = api->instantiate("driver", fmi2CoSimulation, guid, "", cb, fmi2False, fmi2False);
+    if (c == NULL) return -1;
+    int failed = 0;
+    for (int i = 0; i < nsets && !failed; i++) failed = apply(api, c, &sets[i]) != fmi2OK;
+    failed = failed || api->setup(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) != fmi2OK ||
+             api->enter_init(c) != fmi2OK || api->exit_init(c) != fmi2OK;
+    for (long s = 0; s < steps && !failed; s++) {
+        struct timespec t0, t1;
+        clock_gettime(CLOCK_MONOTONIC, &t0);
+        failed = api->do_step(c, (double)s * h, h, fmi2True) != fmi2OK;
+        clock_gettime(CLOCK_MONOTONIC, &t1);
+        if (times != NULL)
+            times[s] = (double)(t1.tv_sec - t0.tv_sec) * 1e6 + (double)(t1.tv_nsec - t0.tv_nsec) * 1e-3;
+    }
+    if (!failed) failed = api->terminate(c) != fmi2OK;
+    api->free_instance(c);
+    return failed;
+}
+
+/* --fail-alloc: see the top of the file. Exit status 0 unless the
+ * unfailing cycle fails (a crash or leak is for the sanitizer/valgrind). */
+static int fail_alloc_cycles(const Api *api, const char *guid, const Setting *sets, int nsets, long n, long steps,
+                             double h) {
+    const fmi2CallbackFunctions cb = {logger, failing_calloc, free, NULL, NULL};
+    fail_at = 0;
+    alloc_calls = 0;
+    fmi2Component c = api->instantiate("driver", fmi2CoSimulation, guid, "", &cb, fmi2False, fmi2False);
+    long needed = alloc_calls;
+    if (c == NULL) return 1;
+    api->free_instance(c);
+    if (cycle(api, guid, &cb, sets, nsets, steps, h, NULL) != 0) return 1;
+    printf("{\"instantiate_allocations\": %ld, \"null_instances\": [", needed);
+    const char *sep = "";
+    for (long k = 1; k <= n; k++) {
+        fail_at = k;
+        alloc_calls = 0;
+        if (cycle(api, guid, &cb, sets, nsets, steps, h, NULL) == -1) {
+            printf("%s%ld", sep, k);
+            sep = ", ";
+        }
+    }
+    printf("]}\n");
+    return 0;
+}
+
 int main(int argc, char **argv) {
     if (argc < 3) {
         fprintf(stderr, "usage: fmu_driver LIB.so GUID [--real VR=X] [--int VR=N] [--string VR=S] "
@@ -118,7 +181,7 @@ int main(int argc, char **argv) {
     }
     Setting sets[MAX_SETS];
     int nsets = 0;
-    long cycles = 1, steps = 10;
+    long cycles = 1, steps = 10, fail_allocs = -1;
     double h = 0.01;
     for (int i = 3; i + 1 < argc; i += 2) {
         const char *opt = argv[i], *arg = argv[i + 1];
@@ -126,6 +189,8 @@ int main(int argc, char **argv) {
             cycles = strtol(arg, NULL, 10);
         } else if (strcmp(opt, "--steps") == 0) {
             steps = strtol(arg, NULL, 10);
+        } else if (strcmp(opt, "--fail-alloc") == 0) {
+            fail_allocs = strtol(arg, NULL, 10);
         } else if (strcmp(opt, "--h") == 0) {
             h = strtod(arg, NULL);
         } else if (nsets < MAX_SETS && strchr(arg, '=') != NULL &&
@@ -151,28 +216,15 @@ int main(int argc, char **argv) {
         dlclose(lib);
         return 1;
     }
+    if (fail_allocs >= 0) {
+        int rc = fail_alloc_cycles(&api, guid, sets, nsets, fail_allocs, steps, h);
+        dlclose(lib);
+        return rc;
+    }
     const fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
     double *times = calloc((size_t)(steps > 0 ? steps : 1), sizeof *times);
     int failed = times == NULL;
-    for (long k = 0; k < cycles && !failed; k++) {
-        fmi2Component c = api.instantiate("driver", fmi2CoSimulation, guid, "", &cb, fmi2False, fmi2False);
-        if (c == NULL) {
-            failed = 1;
-            break;
-        }
-        for (int i = 0; i < nsets && !failed; i++) failed = apply(&api, c, &sets[i]) != fmi2OK;
-        failed = failed || api.setup(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) != fmi2OK ||
-                 api.enter_init(c) != fmi2OK || api.exit_init(c) != fmi2OK;
-        for (long s = 0; s < steps && !failed; s++) {
-            struct timespec t0, t1;
-            clock_gettime(CLOCK_MONOTONIC, &t0);
-            failed = api.do_step(c, (double)s * h, h, fmi2True) != fmi2OK;
-            clock_gettime(CLOCK_MONOTONIC, &t1);
-            times[s] = (double)(t1.tv_sec - t0.tv_sec) * 1e6 + (double)(t1.tv_nsec - t0.tv_nsec) * 1e-3;
-        }
-        if (!failed) failed = api.terminate(c) != fmi2OK;
-        api.free_instance(c);
-    }
+    for (long k = 0; k < cycles && !failed; k++) failed = cycle(&api, guid, &cb, sets, nsets, steps, h, times) != 0;
     if (!failed && cycles == 1 && steps > 0) {
         double mean = 0.0;
         for (long s = 0; s < steps; s++) mean += times[s] / (double)steps;

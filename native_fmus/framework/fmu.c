@@ -285,7 +285,8 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nC
 void fmi2FreeInstance(fmi2Component c) {
     FmuInstance *fmu = c;
     if (fmu == NULL) return;
-    if (fmu->model->release != NULL) fmu->model->release(fmu);
+    /* Without a private block (instantiation ran out of memory) there is nothing to release. */
+    if (fmu->model->release != NULL && fmu->priv != NULL) fmu->model->release(fmu);
     if (fmu->vars != NULL) free_strings(fmu, fmu->vars);
     fmu_free(fmu, fmu->vars);
     fmu_free(fmu, fmu->priv);
