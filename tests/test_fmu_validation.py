@@ -119,6 +119,19 @@ def test_call_order_and_variable_access_are_checked(built_fmu_dir):
         inst.close()
 
 
+@pytest.mark.parametrize("name", ["DuffingPlain", "DuffingEncrypted", "TeleopControllerPlain"])
+def test_step_needing_too_many_updates_is_an_error_naming_ts_and_h(built_fmu_dir, name):
+    # h / Ts = 1e298 updates: beyond the documented 1e9 per doStep (and beyond a long).
+    inst = Instance(built_fmu_dir / f"{name}.fmu")
+    try:
+        inst.init(Ts=1e-300, **({"cipher": "plain"} if name in ENCRYPTED else {}))
+        assert call_fails(inst.step, 0.01)
+        log = inst.messages()
+        assert "h = 0.01" in log and "Ts = 1e-300" in log and "more than the 1000000000 allowed" in log, log
+    finally:
+        inst.close()
+
+
 def test_bad_plant_parameter_is_named(built_fmu_dir):
     inst = Instance(built_fmu_dir / "TeleopRemotePlant.fmu")
     try:

@@ -62,6 +62,14 @@ long fmu_sample_count(const FmuInstance *fmu, double h, double Ts) {
         return -1;
     }
     double n = h / Ts;
+    /* Bounded before the conversion to long, which is undefined beyond LONG_MAX. */
+    if (!(n <= FMU_MAX_UPDATES + 0.5)) {
+        fmu_log(fmu, fmi2Error,
+                "fmi2DoStep: communication step size h = %.15g at the sample time Ts = %.15g needs %.3g updates, "
+                "more than the %ld allowed in one doStep",
+                h, Ts, n, FMU_MAX_UPDATES);
+        return -1;
+    }
     double k = nearbyint(n);
     if (k < 1.0 || fabs(h - k * Ts) > 1e-9 * h) {
         fmu_log(fmu, fmi2Error,

@@ -84,8 +84,13 @@ void fmu_log(const FmuInstance *fmu, fmi2Status status, const char *fmt, ...)
 void *fmu_calloc(const FmuInstance *fmu, size_t n, size_t size);
 void fmu_free(const FmuInstance *fmu, void *p);
 
+/* The most updates (sampled models) or internal steps (plants) one doStep
+ * performs; a step that needs more is an fmi2Error naming the parameter. */
+#define FMU_MAX_UPDATES 1000000000L
+
 /* For sampled models: the number of updates in a step of h at sample time
- * Ts, or -1 (logged, naming Ts and h) when h is not a whole multiple. */
+ * Ts, or -1 (logged, naming Ts and h) when h is not a whole multiple or
+ * needs more than FMU_MAX_UPDATES updates. */
 long fmu_sample_count(const FmuInstance *fmu, double h, double Ts);
 /* For sampled models in fmi2ExitInitializationMode: fmi2Error (logged,
  * naming Ts) unless Ts > 0. */
