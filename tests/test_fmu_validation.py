@@ -141,6 +141,19 @@ def test_bad_plant_parameter_is_named(built_fmu_dir):
         inst.close()
 
 
+@pytest.mark.parametrize("name", ["TeleopLocalPlant", "TeleopRemotePlant"])
+def test_step_needing_too_many_internal_steps_is_an_error_naming_hint(built_fmu_dir, name):
+    # h / hInt = 1e297 RK4 steps: beyond the documented 1e9 per doStep (it ran one RK4 step).
+    inst = Instance(built_fmu_dir / f"{name}.fmu")
+    try:
+        inst.init(hInt=1e-300)
+        assert call_fails(inst.step, 0.001)
+        log = inst.messages()
+        assert "parameter hInt = 1e-300" in log and "h = 0.001" in log and "1000000000" in log, log
+    finally:
+        inst.close()
+
+
 @pytest.mark.parametrize(
     "name", ["DuffingPlain", "TeleopLocalPlant", "TeleopRemotePlant", "TeleopControllerPlain"]
 )

@@ -24,7 +24,7 @@ static fmi2Status exit_init(FmuInstance *fmu) {
 static fmi2Status do_step(FmuInstance *fmu, double t, double h) {
     ModelVars *m = fmu->vars;
     Plant p = plant(m);
-    plant_step(&p, t, h, m->tau, &m->x, &m->v, &m->a);
+    if (plant_step(fmu, &p, t, h, m->tau, &m->x, &m->v, &m->a) != fmi2OK) return fmi2Error;
     m->f_m = operator_force(m, t + h, m->x, m->v);
     return fmi2OK;
 }

@@ -91,9 +91,7 @@ static double advance_once(const Plant *p, double t, double dt, double tau, doub
     return used;
 }
 
-static void advance(const Plant *p, double t, double h, double tau, double *x, double *v) {
-    long n = (long)ceil(h / p->hInt - 1e-9);
-    if (n < 1) n = 1;
+static void advance(const Plant *p, double t, double h, double tau, double *x, double *v, long n) {
     double dt = h / (double)n;
     for (long j = 0; j < n; j++) {
         double tj = t + (double)j * dt, done = 0.0;
@@ -109,7 +107,18 @@ void plant_start(const Plant *p, double t, double tau, double x0, double v0, dou
     *a = acceleration(p, t, tau, *x, *v);
 }
 
-void plant_step(const Plant *p, double t, double h, double tau, double *x, double *v, double *a) {
-    advance(p, t, h, tau, x, v);
+fmi2Status plant_step(const FmuInstance *fmu, const Plant *p, double t, double h, double tau, double *x, double *v,
+                      double *a) {
+    double steps = ceil(h / p->hInt - 1e-9);
+    /* Bounded before the conversion to long, which is undefined beyond LONG_MAX. */
+    if (!(steps <= (double)FMU_MAX_UPDATES)) {
+        fmu_log(fmu, fmi2Error,
+                "fmi2DoStep: parameter hInt = %g: a communication step of h = %.15g needs %.3g internal steps, more "
+                "than the %ld allowed in one doStep",
+                p->hInt, h, steps, FMU_MAX_UPDATES);
+        return fmi2Error;
+    }
+    advance(p, t, h, tau, x, v, steps < 1.0 ? 1 : (long)steps);
     *a = acceleration(p, t + h, tau, *x, *v);
+    return fmi2OK;
 }

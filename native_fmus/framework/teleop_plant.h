@@ -38,7 +38,9 @@ fmi2Status plant_check(const FmuInstance *fmu, const Plant *p);
 /* Every arm outputs its state (x, v) and the acceleration a of the ODE at
  * (t, x, v) with tau (0 while sticking). At the start of a run: (x0, v0) at t. */
 void plant_start(const Plant *p, double t, double tau, double x0, double v0, double *x, double *v, double *a);
-/* Advance (x, v) from t over h with tau held (ceil(h/hInt) equal RK4 steps); a at t + h. */
-void plant_step(const Plant *p, double t, double h, double tau, double *x, double *v, double *a);
+/* Advance (x, v) from t over h with tau held (ceil(h/hInt) equal RK4 steps); a at t + h.
+ * fmi2Error (logged, naming hInt and h) when that is more than FMU_MAX_UPDATES steps. */
+fmi2Status plant_step(const FmuInstance *fmu, const Plant *p, double t, double h, double tau, double *x, double *v,
+                      double *a);
 
 #endif
