@@ -191,6 +191,29 @@ def test_fmu_state_round_trips(built_fmu_dir, name):
         inst.close()
 
 
+def test_deserialize_refuses_a_state_field_that_is_not_one_known_state(built_fmu_dir):
+    # The serialized header starts {uint32 magic, uint32 state}; the state is one bit of FmuState
+    # (1 instantiated ... 32 error). A blob claiming several states would let every call pass.
+    inst = Instance(built_fmu_dir / "DuffingPlain.fmu")
+    try:
+        inst.init()
+        saved = inst.slave.getFMUstate()
+        blob = bytes(inst.slave.serializeFMUstate(saved))
+        assert int.from_bytes(blob[4:8], "little") == 4  # step complete
+        for bad in (0, 3, 0x24, 0x3F, 0x40, 0x80000004):
+            crafted = blob[:4] + bad.to_bytes(4, "little") + blob[8:]
+            assert call_fails(inst.slave.deSerializeFMUstate, crafted), hex(bad)
+            assert "are not a serialized state of DuffingPlain" in inst.messages()
+        restored = inst.slave.deSerializeFMUstate(blob[:4] + (16).to_bytes(4, "little") + blob[8:])
+        inst.slave.setFMUstate(restored)  # a single known state is accepted: now terminated
+        assert call_fails(inst.step, 0.01)
+        assert "fmi2DoStep must not be called in state 'terminated'" in inst.messages()
+        inst.slave.freeFMUstate(saved)
+        inst.slave.freeFMUstate(restored)
+    finally:
+        inst.close()
+
+
 def test_encrypted_fmu_refuses_state(built_fmu_dir):
     inst = Instance(built_fmu_dir / "DuffingEncrypted.fmu")
     try:

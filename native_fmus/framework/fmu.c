@@ -594,6 +594,12 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state, fmi2Byte o
     return fmi2OK;
 }
 
+/* Exactly one FmuState bit: allowed() tests bits, so a state with several
+ * would pass every call-order check. */
+static int one_known_state(uint32_t state) {
+    return state != 0 && (state & (state - 1)) == 0 && (state & ~(uint32_t)ANY_STATE) == 0;
+}
+
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte in[], size_t size, fmi2FMUstate *state) {
     FmuInstance *fmu = c;
     if (!allowed(fmu, "fmi2DeSerializeFMUstate", ANY_STATE) || !state_supported(fmu, "fmi2DeSerializeFMUstate"))
@@ -604,7 +610,7 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte in[], size_t 
     if (size >= sizeof h) memcpy(&h, in, sizeof h);
     if (size < fixed || h.magic != SNAPSHOT_MAGIC || h.guid_len != strlen(m->guid) || h.vars_size != m->vars_size ||
         h.priv_size != m->private_size || memcmp(in + sizeof h, m->guid, h.guid_len) != 0 ||
-        (h.state & (unsigned)ANY_STATE) == 0) {
+        !one_known_state(h.state)) {
         fmu_log(fmu, fmi2Error, "fmi2DeSerializeFMUstate: the %zu bytes are not a serialized state of %s", size,
                 m->name);
         return fmi2Error;
