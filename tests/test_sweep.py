@@ -175,6 +175,17 @@ def test_json_spec_and_cli(sweep_dir, capsys):
     assert table.read(sweep_dir / "out" / "results.csv")[0]["pass"] == "true"
 
 
+
+@pytest.mark.parametrize("limit", ["0", "-1"])
+def test_a_limit_below_one_is_refused(sweep_dir, capsys, limit):
+    # --limit -1 ran all points but the last (a Python slice) and 0 none, both with exit 0
+    path = sweep_dir / "s.json"
+    grid = {"c.lambda": [64, 128], "c.nu": [10]}
+    path.write_text(json.dumps({"graph": "g.json", "point_function": FAKE, "grid": grid}))
+    assert main(["sweep", str(path), "--out", str(sweep_dir / "out"), "--quiet", "--limit", limit]) == 2
+    assert f"--limit: expected an integer >= 1, got {limit}" in capsys.readouterr().err
+    assert not (sweep_dir / "out").exists() and calls(sweep_dir) == []
+
 def test_a_worker_that_cannot_start_fails_its_points(sweep_dir):
     spec = make_spec(sweep_dir, point_function="no_such_module_xyz:point", grid={"c.lambda": [64, 128]})
     out = engine.run_sweep(spec, sweep_dir / "out", workers=1, progress=False)

@@ -39,6 +39,8 @@ def default_out(spec: specs.SweepSpec) -> Path:
 def _run(args: argparse.Namespace) -> int:
     if args.workers < 1:
         raise UserError(f"--workers: expected an integer >= 1, got {args.workers}")
+    if args.limit is not None and args.limit < 1:  # a slice [:-1] would silently drop the last point
+        raise UserError(f"--limit: expected an integer >= 1, got {args.limit}")
     spec = specs.load(args.spec)
     out = args.out or default_out(spec)
 
