@@ -4,11 +4,13 @@ worked out by hand from the scheme's bounds (comments), not taken from a previou
 from __future__ import annotations
 
 import ctypes
+import json
 import math
 
 import pytest
 
 from orchestrator import predict
+from orchestrator.cli import main
 from orchestrator.paths import REPO_ROOT
 from orchestrator.sweep import engine, point, table
 from orchestrator.sweep import spec as specs
@@ -101,3 +103,24 @@ def test_prepared_graph_records_counters_and_whole_periods(built_fmu_dir):
     assert g["experiment"]["stop"] == pytest.approx(6.0, abs=1e-12)
     assert {"duffing.overflowPlaintext", "duffing.overflowNoise"} <= set(g["record"])
     assert g["components"]["duffing"]["fmu"].startswith("/")
+
+
+@pytest.mark.parametrize("params, message", [
+    ({"duffing.lamda": [128]},
+     "parameter 'duffing.lamda': 'lamda' is not a parameter of component 'duffing'"),
+    ({"osc.lambda": [128]}, "parameter 'osc.lambda': no component 'osc'"),
+    ({"duffing.lambda": ["a", 192]}, "parameter 'duffing.lambda': lambda is an Integer parameter, got 'a'"),
+    ({"duffing.nu": [24.5]}, "parameter 'duffing.nu': nu = rho' - rho is an integer, got 24.5"),
+    ({"duffing.x": [1.0]}, "'x' is not a parameter of component 'duffing'"),
+])
+def test_a_bad_grid_parameter_fails_the_sweep_before_any_point(built_fmu_dir, tmp_path, capsys,
+                                                               params, message):
+    # before: every point ran into the same error row, then the figures died on the missing column
+    grid = {"duffing.lambda": [128], "duffing.nu": [24], **params}
+    spec = tmp_path / "s.json"
+    spec.write_text(json.dumps({"graph": str(GRAPH), "stop_time": 0.1, "grid": grid,
+                                "plot": {"x": "duffing.nu", "y": "duffing.lambda"}}))
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert message in err and str(spec) in err and "Traceback" not in err
+    assert not (tmp_path / "out").exists()

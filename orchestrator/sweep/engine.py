@@ -21,6 +21,7 @@ from typing import Any
 from tqdm import tqdm
 
 from orchestrator.errors import UserError
+from orchestrator.sweep.check import check_parameters
 from orchestrator.sweep.grid import Point, expand, overrides
 from orchestrator.sweep.spec import SweepSpec
 from orchestrator.sweep.table import RESULT_COLUMNS, ResultsTable
@@ -78,8 +79,9 @@ class _Run:
     def __init__(self, spec: SweepSpec, out_dir: Path, resume: bool, progress: bool,
                  limit: int | None) -> None:
         self.spec, self.out_dir = spec, out_dir
-        self.table = ResultsTable(out_dir / TABLE_NAME, columns(spec))
         points = expand(spec)[:limit]
+        check_parameters(spec, points)  # before the table: a bad parameter writes nothing
+        self.table = ResultsTable(out_dir / TABLE_NAME, columns(spec))
         self.done = self.table.open(resume)
         self.total = len(points)
         todo = [p for p in points if p.id not in self.done]

@@ -1,0 +1,52 @@
+"""Before any point runs: every parameter a spec sets names a parameter of its graph, with a value
+of that parameter's type. Otherwise a typo ran every point into the same error row and then
+broke the figures on the missing column with a traceback."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from orchestrator.errors import UserError
+from orchestrator.graph import Graph, convert_value, load_graph, variables_of
+from orchestrator.sweep.grid import Point
+from orchestrator.sweep.spec import DEFAULT_POINT_FUNCTION, SweepSpec
+
+# The point functions that pass a point's parameters to the graph's FMUs; another point function
+# gives its parameters its own meaning, so its points are not checked here.
+FMU_POINT_FUNCTIONS = (DEFAULT_POINT_FUNCTION, "orchestrator.sweep.point:run_model_point")
+VIRTUAL_NU = "nu"  # comp.nu sets comp.rhoPrime = nu + rho (grid.overrides)
+
+
+def check_parameters(spec: SweepSpec, points: list[Point]) -> None:
+    """Raise a UserError naming the spec, the parameter and what was expected."""
+    graphs: dict[str, Graph] = {}
+    seen: set[tuple[str, str, str]] = set()
+    for p in points:
+        if (p.function or spec.point_function) not in FMU_POINT_FUNCTIONS:
+            continue
+        if p.graph not in graphs:
+            graphs[p.graph] = load_graph(Path(p.graph))
+        for name, value in p.params.items():
+            if (p.graph, name, repr(value)) not in seen:
+                seen.add((p.graph, name, repr(value)))
+                _check(spec, graphs[p.graph], name, value)
+
+
+def _check(spec: SweepSpec, g: Graph, name: str, value: object) -> None:
+    where = f"{spec.path}: parameter '{name}'"
+    comp_name, _, pname = name.partition(".")
+    comp = g.components.get(comp_name)
+    if comp is None:
+        raise UserError(f"{where}: no component '{comp_name}' in {g.name} "
+                        f"(components: {', '.join(g.components)})")
+    variables = variables_of(comp.md)
+    params = [n for n, v in variables.items() if v.causality == "parameter"]
+    if pname == VIRTUAL_NU and "rhoPrime" in params:
+        if isinstance(value, bool) or not isinstance(value, int | float) or value != int(value):
+            raise UserError(f"{where}: nu = rho' - rho is an integer, got {value!r}")
+        return
+    v = variables.get(pname)
+    if v is None or v.causality != "parameter":
+        raise UserError(f"{where}: '{pname}' is not a parameter of component '{comp_name}' "
+                        f"({comp.md.modelName} has: {', '.join(params) or 'none'})")
+    convert_value(v, value, where, from_text=True)
