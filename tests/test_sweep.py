@@ -176,15 +176,30 @@ def test_json_spec_and_cli(sweep_dir, capsys):
 
 
 
+def json_spec(d: Path, grid: dict[str, list[int]]) -> Path:
+    path = d / "s.json"
+    path.write_text(json.dumps({"graph": "g.json", "point_function": FAKE, "grid": grid}))
+    return path
+
 @pytest.mark.parametrize("limit", ["0", "-1"])
 def test_a_limit_below_one_is_refused(sweep_dir, capsys, limit):
     # --limit -1 ran all points but the last (a Python slice) and 0 none, both with exit 0
-    path = sweep_dir / "s.json"
-    grid = {"c.lambda": [64, 128], "c.nu": [10]}
-    path.write_text(json.dumps({"graph": "g.json", "point_function": FAKE, "grid": grid}))
+    path = json_spec(sweep_dir, {"c.lambda": [64, 128], "c.nu": [10]})
     assert main(["sweep", str(path), "--out", str(sweep_dir / "out"), "--quiet", "--limit", limit]) == 2
     assert f"--limit: expected an integer >= 1, got {limit}" in capsys.readouterr().err
     assert not (sweep_dir / "out").exists() and calls(sweep_dir) == []
+
+
+@pytest.mark.parametrize("below", ["", "sub"])
+def test_an_out_that_is_a_file_is_refused(sweep_dir, capsys, below):
+    # it was a FileExistsError traceback from the results table's mkdir
+    path = json_spec(sweep_dir, {"c.lambda": [64], "c.nu": [10]})
+    (sweep_dir / "f").write_text("keep")
+    out = sweep_dir / "f" / below if below else sweep_dir / "f"
+    assert main(["sweep", str(path), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert f"--out {out}:" in err and "not a directory" in err and "Traceback" not in err
+    assert (sweep_dir / "f").read_text() == "keep" and calls(sweep_dir) == []
 
 def test_a_worker_that_cannot_start_fails_its_points(sweep_dir):
     spec = make_spec(sweep_dir, point_function="no_such_module_xyz:point", grid={"c.lambda": [64, 128]})

@@ -8,6 +8,7 @@ import os
 from pathlib import Path
 
 from orchestrator import atomic
+from orchestrator.commands.run import check_out_dir
 from orchestrator.errors import UserError
 from orchestrator.paths import REPO_ROOT
 from orchestrator.sweep import engine
@@ -43,6 +44,7 @@ def _run(args: argparse.Namespace) -> int:
         raise UserError(f"--limit: expected an integer >= 1, got {args.limit}")
     spec = specs.load(args.spec)
     out = args.out or default_out(spec)
+    check_out_dir(out)
 
     def started(total: int, skipped: int) -> None:
         where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{args.workers} local worker(s)"
