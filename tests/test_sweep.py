@@ -152,6 +152,10 @@ def test_dask_local_cluster(sweep_dir):
     ('graph = "g.json"\ngrid = [', "not valid TOML"),
     ('graph = "g.json"\n[labels]\n"graph=g, =x" = "a"',
      "key 'labels.graph=g, =x': expected a column name, or 'column=value' terms"),
+    ('graph = "g.json"\ngrid = {"c.nu" = [1]}\n[plot]\nx = "c.nu"\ny = "c.lamda"',
+     "key 'plot.y': expected a column of the results table (c.nu, graph, algorithm"),
+    ('graph = "g.json"\ngrid = {"c.nu" = [1]}\n[[plot]]\nkind = "curve"\nx = "c.nu"\ny = "pass"\n'
+     'where = {"c.Ts" = [1]}', "key 'plot[0].where.c.Ts': expected a column of the results table"),
     ('graph = "g.json"\n[plot]\nx = "c.a"\ny = "c.b"\nlabels = { "c.a" = 1 }',
      "key 'plot.labels.c.a': expected a string (the label), got 1"),
 ])

@@ -86,7 +86,8 @@ def test_legend_labels_from_the_spec():
 
 def test_plot_labels_add_to_the_spec_labels(tmp_path):
     (tmp_path / "g.json").write_text("{}")
-    raw = {"graph": "g.json", "grid": {"c.a": [1]}, "labels": {"c.a": "a", "algorithm = jacobi": "J"},
+    raw = {"graph": "g.json", "grid": {"c.a": [1], "c.b": [2]},
+           "labels": {"c.a": "a", "algorithm = jacobi": "J"},
            "plot": [{"kind": "curve", "x": "c.a", "y": "c.b", "labels": {"c.a": "A", "c.b": "B"}}]}
     assert specs.parse(raw, tmp_path / "s.toml").plots[0].labels == {"c.a": "A", "algorithm=jacobi": "J",
                                                                       "c.b": "B"}

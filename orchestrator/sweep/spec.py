@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from orchestrator.errors import UserError
+from orchestrator.sweep.table import RESULT_COLUMNS
 
 ALGORITHMS = ("jacobi", "gauss-seidel")
 METRIC_OPS = ("maxabs", "rms", "final", "amplitude")
@@ -266,7 +267,7 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
     labels = _labels(c, "labels", raw.get("labels", {}))
     plots = tuple(_plot(c, "plot" if one else f"plot[{i}]", t, labels)
                   for i, t in enumerate([plots_raw] if one else _list(c, "plot", plots_raw)))
-    return SweepSpec(
+    spec = SweepSpec(
         path=path.resolve(),
         name=c.string("name", raw.get("name", path.stem)),
         description=str(raw.get("description", "")),
@@ -287,9 +288,25 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
         plots=plots,
         point_function=c.string("point_function", raw.get("point_function", DEFAULT_POINT_FUNCTION)),
     )
+    _plot_columns(c, spec, "plot" if one else "plot[{}]")
+    return spec
 
 
 DEFAULT_POINT_FUNCTION = "orchestrator.sweep.point:run_point"
+
+
+def _plot_columns(c: _Checker, spec: SweepSpec, key: str) -> None:
+    """A figure's axes and `where` filters name columns of the results table; a typo there
+    surfaced only after every point had run, as a KeyError from the plotting code."""
+    cont = spec.continuation
+    known = [*spec.params, *SPECIAL_AXES, "function", "repeat", *(m.name for m in spec.metrics),
+             *(["direction", *(f"end:{v}" for v in cont.carry.values())] if cont else []), *RESULT_COLUMNS]
+    for i, plot in enumerate(spec.plots):
+        axes = {"x": plot.x, "y": plot.y} if plot.kind != "series" else {}
+        for name, column in [*axes.items(), *((f"where.{w}", w) for w in plot.where)]:
+            if column not in known:
+                raise c.fail(f"{key.format(i)}.{name}", f"a column of the results table ({', '.join(known)})",
+                             column)
 
 
 def _graph(c: _Checker, spec_path: Path, key: str, value: object) -> Path:
