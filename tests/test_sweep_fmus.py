@@ -124,3 +124,21 @@ def test_a_bad_grid_parameter_fails_the_sweep_before_any_point(built_fmu_dir, tm
     err = capsys.readouterr().err
     assert message in err and str(spec) in err and "Traceback" not in err
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("extra, key", [
+    ({"metrics": {"amp": {"var": "duffing.xx", "op": "rms"}}}, "metrics.amp.var"),
+    ({"continuation": {"param": "duffing.omega", "values": [1.0, 1.2], "carry": {"duffing.x0": "duffing.X"}}},
+     "continuation.carry.duffing.x0"),
+])
+def test_a_metric_of_an_unrecorded_variable_fails_the_sweep_before_any_point(built_fmu_dir, tmp_path, capsys,
+                                                                             extra, key):
+    # before: every point failed with "error: KeyError: 'duffing.xx'"
+    spec = tmp_path / "s.json"
+    grid = {"duffing.nu": [24]}
+    spec.write_text(json.dumps({"graph": str(GRAPH), "stop_time": 0.1, "grid": grid, **extra}))
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert f"{spec}: key '{key}': expected a variable" in err and "Traceback" not in err
+    assert "(duffing.overflowNoise, duffing.overflowPlaintext, duffing.v, duffing.x)" in err
+    assert not (tmp_path / "out").exists()

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from orchestrator.errors import UserError
 from orchestrator.graph import Graph, convert_value, load_graph, variables_of
+from orchestrator.metrics import COUNTERS
 from orchestrator.sweep.grid import Point
 from orchestrator.sweep.spec import DEFAULT_POINT_FUNCTION, SweepSpec
 
@@ -26,10 +27,27 @@ def check_parameters(spec: SweepSpec, points: list[Point]) -> None:
             continue
         if p.graph not in graphs:
             graphs[p.graph] = load_graph(Path(p.graph))
+            if (p.function or spec.point_function) == DEFAULT_POINT_FUNCTION:
+                _check_outputs(spec, graphs[p.graph])
         for name, value in p.params.items():
             if (p.graph, name, repr(value)) not in seen:
                 seen.add((p.graph, name, repr(value)))
                 _check(spec, graphs[p.graph], name, value)
+
+
+def _check_outputs(spec: SweepSpec, g: Graph) -> None:
+    """A metric's var and a continuation's carried outputs are read from the run's recorded
+    series: otherwise every point failed with a bare KeyError."""
+    recorded = {str(r) for r in g.record}
+    recorded |= {f"{name}.{c}" for name, comp in g.components.items() for c in COUNTERS
+                 if c in variables_of(comp.md)}  # point.prepared_graph records these too
+    wanted = [(f"metrics.{m.name}.var", m.var) for m in spec.metrics]
+    if spec.continuation is not None:
+        wanted += [(f"continuation.carry.{k}", v) for k, v in spec.continuation.carry.items()]
+    for key, var in wanted:
+        if var not in recorded:
+            raise UserError(f"{spec.path}: key '{key}': expected a variable {g.name} records "
+                            f"({', '.join(sorted(recorded))}), got '{var}'")
 
 
 def _check(spec: SweepSpec, g: Graph, name: str, value: object) -> None:
