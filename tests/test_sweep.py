@@ -152,6 +152,11 @@ def test_dask_local_cluster(sweep_dir):
     ('graph = "g.json"\ngrid = [', "not valid TOML"),
     ('graph = "g.json"\n[labels]\n"graph=g, =x" = "a"',
      "key 'labels.graph=g, =x': expected a column name, or 'column=value' terms"),
+    ('graph = "g.json"\nstep_from = "c.Tss"\ngrid = {"c.Ts" = [1]}',
+     "key 'step_from': expected a parameter the spec sets (c.Ts), got 'c.Tss'"),
+    ('graph = "g.json"\nstop_periods = {omega = "c.w", periods = 2}\n'
+     '[[points]]\n"c.w" = 1\n[[points]]\n"c.a" = 1',
+     "key 'stop_periods.omega': expected a parameter every point sets"),
     ('graph = "g.json"\ngrid = {"c.nu" = [1]}\n[plot]\nx = "c.nu"\ny = "c.lamda"',
      "key 'plot.y': expected a column of the results table (c.nu, graph, algorithm"),
     ('graph = "g.json"\ngrid = {"c.nu" = [1]}\n[[plot]]\nkind = "curve"\nx = "c.nu"\ny = "pass"\n'

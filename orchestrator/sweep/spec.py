@@ -289,7 +289,22 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
         point_function=c.string("point_function", raw.get("point_function", DEFAULT_POINT_FUNCTION)),
     )
     _plot_columns(c, spec, "plot" if one else "plot[{}]")
+    _parameter_refs(c, spec)
     return spec
+
+
+def _parameter_refs(c: _Checker, spec: SweepSpec) -> None:
+    """step_from and stop_periods.omega read a point's parameter: step_from naming none was
+    silently ignored (the graph's step), stop_periods.omega a KeyError traceback mid-sweep."""
+    everywhere = [*spec.fixed, *spec.grid, *([spec.continuation.param] if spec.continuation else [])]
+    if spec.step_from is not None and spec.step_from not in spec.params:
+        raise c.fail("step_from", f"a parameter the spec sets ({', '.join(spec.params) or 'none'})",
+                     spec.step_from)
+    omega = spec.stop_periods[0] if spec.stop_periods else None
+    if omega is not None and omega not in everywhere and not (
+            spec.points and all(omega in v.params for v in spec.points)):
+        raise c.fail("stop_periods.omega", "a parameter every point sets ([fixed], [grid], "
+                     f"[continuation] or each [[points]] entry: {', '.join(spec.params) or 'none'})", omega)
 
 
 DEFAULT_POINT_FUNCTION = "orchestrator.sweep.point:run_point"
