@@ -178,7 +178,8 @@ def test_json_spec_and_cli(sweep_dir, capsys):
     path = sweep_dir / "s.json"
     raw = {"graph": "g.json", "point_function": FAKE, "grid": {"c.lambda": [64], "c.nu": [10]}}
     path.write_text(json.dumps(raw))
-    assert main(["sweep", str(path), "--out", str(sweep_dir / "out"), "--quiet", "--workers", "1"]) == 0
+    assert main(["sweep", str(path), "--out", str(sweep_dir / "out"), "--workers", "1"]) == 0
+    assert "point/s" not in capsys.readouterr().err  # a progress bar only on a terminal, as encdyn run's
     meta = json.loads((sweep_dir / "out" / "sweep.json").read_text())
     assert (meta["points"], meta["ran"]) == (1, 1)
     assert table.read(sweep_dir / "out" / "results.csv")[0]["pass"] == "true"

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
 from pathlib import Path
 
 from orchestrator import atomic
@@ -51,7 +52,8 @@ def _run(args: argparse.Namespace) -> int:
         print(f"sweep {spec.name}: {total} points, {skipped} already finished, on {where}")
 
     outcome = engine.run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler,
-                               resume=args.resume, progress=not args.quiet, on_start=started,
+                               resume=args.resume, progress=not args.quiet and sys.stderr.isatty(),
+                               on_start=started,
                                limit=args.limit)
     meta = {
         "spec": str(spec.path), "name": spec.name, "table": engine.TABLE_NAME,
