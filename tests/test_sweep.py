@@ -159,6 +159,8 @@ def test_dask_local_cluster(sweep_dir):
      "key 'stop_periods.omega': expected a parameter every point sets"),
     ('graph = "g.json"\ngrid = {"c.nu" = [1]}\n[plot]\nx = "c.nu"\ny = "c.lamda"',
      "key 'plot.y': expected a column of the results table (c.nu, graph, algorithm"),
+    ('graph = "g.json"\ngrid = {"c.nu" = [1], "c.lamda" = [2]}\n[plot]\nx = "c.nu"\ny = "c.lambda"',
+     "elapsed_s; closest: 'c.lamda'), got 'c.lambda'"),
     ('graph = "g.json"\ngrid = {"c.nu" = [1]}\n[[plot]]\nkind = "curve"\nx = "c.nu"\ny = "pass"\n'
      'where = {"c.Ts" = [1]}', "key 'plot[0].where.c.Ts': expected a column of the results table"),
     ('graph = "g.json"\n[plot]\nx = "c.a"\ny = "c.b"\nlabels = { "c.a" = 1 }',

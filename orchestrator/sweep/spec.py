@@ -6,6 +6,7 @@ The format is documented in docs/sweeps.md; `SweepSpec` is the validated form.
 
 from __future__ import annotations
 
+import difflib
 import json
 import math
 import tomllib
@@ -320,8 +321,11 @@ def _plot_columns(c: _Checker, spec: SweepSpec, key: str) -> None:
         axes = {"x": plot.x, "y": plot.y} if plot.kind != "series" else {}
         for name, column in [*axes.items(), *((f"where.{w}", w) for w in plot.where)]:
             if column not in known:
-                raise c.fail(f"{key.format(i)}.{name}", f"a column of the results table ({', '.join(known)})",
-                             column)
+                # the typo may be in the grid instead ("duffing.lamda" there, "duffing.lambda" here)
+                near = difflib.get_close_matches(column, known, 1)
+                hint = f"; closest: '{near[0]}'" if near else ""
+                raise c.fail(f"{key.format(i)}.{name}",
+                             f"a column of the results table ({', '.join(known)}{hint})", column)
 
 
 def _graph(c: _Checker, spec_path: Path, key: str, value: object) -> Path:
