@@ -1,17 +1,8 @@
 /* Exact overflow diagnosis: constructed cases on both sides of eq. (1),
  * checked against the key (CIPHER_EXPOSE_KEY) and arithmetic done here. */
-#include <gmp.h>
-
-#include "check.h"
+#include "check_gmp.h"
 
 #define N_MAX 200
-
-static void secret(cipher_ctx *ctx, const char *which, mpz_t out)
-{
-    char buf[2048];
-    CHECK_OK(ctx, cipher_secret_export(ctx, which, buf, sizeof buf));
-    mpz_set_str(out, buf, 10);
-}
 
 /* r = x reduced into (-m/2, m/2]. */
 static void centred(mpz_t r, const mpz_t x, const mpz_t m)
@@ -78,7 +69,7 @@ static void test_plaintext_overflow(void)
                                                    CIPHER_DIAGNOSE | CIPHER_EXPOSE_KEY));
     mpz_t kappa, m, want, got;
     mpz_inits(kappa, m, want, got, NULL);
-    secret(ctx, "kappa", kappa); /* 31 bits */
+    key_value(ctx, "kappa", 1, kappa); /* 31 bits */
     int32_t a[N_MAX], b[N_MAX], r[N_MAX];
     char dec[256];
     CHECK_OK(ctx, cipher_encrypt_integer(ctx, "1048577", 0, a, N_MAX));  /* 2^20 + 1 */
@@ -114,7 +105,7 @@ static void test_noise_overflow(void)
                                                    CIPHER_DIAGNOSE | CIPHER_EXPOSE_KEY));
     mpz_t p, v, t;
     mpz_inits(p, v, t, NULL);
-    secret(ctx, "p", p);
+    key_value(ctx, "p", 1, p);
     int32_t x[N_MAX], r[N_MAX];
     char dec[256];
     CHECK_OK(ctx, cipher_encrypt_integer(ctx, "2", 0, x, N_MAX));

@@ -1,17 +1,6 @@
 /* Key generation: exact sizes, probable primes, N = p q, seeded
  * reproducibility pinned by a golden value, parameter validation. */
-#include <gmp.h>
-
-#include "check.h"
-
-static void export_mpz(cipher_ctx *ctx, const char *which, int secret, mpz_t out)
-{
-    char buf[4096];
-    int rc = secret ? cipher_secret_export(ctx, which, buf, sizeof buf)
-                    : cipher_public_export(ctx, which, buf, sizeof buf);
-    CHECK_OK(ctx, rc);
-    mpz_set_str(out, rc == CIPHER_OK ? buf : "0", 10);
-}
+#include "check_gmp.h"
 
 static void test_dyer_key(int lambda, int rho, int rho_prime, uint64_t seed)
 {
@@ -20,10 +9,10 @@ static void test_dyer_key(int lambda, int rho, int rho_prime, uint64_t seed)
     int nu = rho_prime - rho, eta = lambda * lambda / rho_prime - lambda;
     mpz_t p, kappa, q, N, pq;
     mpz_inits(p, kappa, q, N, pq, NULL);
-    export_mpz(ctx, "p", 1, p);
-    export_mpz(ctx, "kappa", 1, kappa);
-    export_mpz(ctx, "q", 1, q);
-    export_mpz(ctx, "N", 0, N);
+    key_value(ctx, "p", 1, p);
+    key_value(ctx, "kappa", 1, kappa);
+    key_value(ctx, "q", 1, q);
+    key_value(ctx, "N", 0, N);
     CHECK(mpz_sizeinbase(p, 2) == (size_t)lambda);
     CHECK(mpz_sizeinbase(kappa, 2) == (size_t)nu);
     CHECK(mpz_sizeinbase(q, 2) == (size_t)eta);

@@ -1,19 +1,8 @@
 /* Paillier: key sizes, homomorphic add/sub/mul_int against int64, centred
  * decoding of negatives, unsupported ct x ct, bounds and verdicts. */
-#include <gmp.h>
-
-#include "check.h"
+#include "check_gmp.h"
 
 #define N_MAX 600
-
-static void secret(cipher_ctx *ctx, const char *which, int is_secret, mpz_t out)
-{
-    char buf[4096];
-    int rc = is_secret ? cipher_secret_export(ctx, which, buf, sizeof buf)
-                       : cipher_public_export(ctx, which, buf, sizeof buf);
-    CHECK_OK(ctx, rc);
-    mpz_set_str(out, rc == CIPHER_OK ? buf : "0", 10);
-}
 
 static void test_key(int bits)
 {
@@ -21,12 +10,12 @@ static void test_key(int bits)
                                                        CIPHER_EXPOSE_KEY));
     mpz_t p, q, N, N2, t, lambda, mu;
     mpz_inits(p, q, N, N2, t, lambda, mu, NULL);
-    secret(ctx, "p", 1, p);
-    secret(ctx, "q", 1, q);
-    secret(ctx, "lambda", 1, lambda);
-    secret(ctx, "mu", 1, mu);
-    secret(ctx, "N", 0, N);
-    secret(ctx, "N2", 0, N2);
+    key_value(ctx, "p", 1, p);
+    key_value(ctx, "q", 1, q);
+    key_value(ctx, "lambda", 1, lambda);
+    key_value(ctx, "mu", 1, mu);
+    key_value(ctx, "N", 0, N);
+    key_value(ctx, "N2", 0, N2);
     CHECK(mpz_sizeinbase(N, 2) == (size_t)bits);
     CHECK(mpz_sizeinbase(p, 2) == (size_t)bits / 2 && mpz_sizeinbase(q, 2) == (size_t)bits / 2);
     CHECK(mpz_probab_prime_p(p, 30) > 0 && mpz_probab_prime_p(q, 30) > 0);
@@ -57,10 +46,10 @@ static void textbook_decrypt(cipher_ctx *ctx, const int32_t *ct, mpz_t m)
 {
     mpz_t N, N2, lambda, mu, c;
     mpz_inits(N, N2, lambda, mu, c, NULL);
-    secret(ctx, "N", 0, N);
-    secret(ctx, "N2", 0, N2);
-    secret(ctx, "lambda", 1, lambda);
-    secret(ctx, "mu", 1, mu);
+    key_value(ctx, "N", 0, N);
+    key_value(ctx, "N2", 0, N2);
+    key_value(ctx, "lambda", 1, lambda);
+    key_value(ctx, "mu", 1, mu);
     int V = cipher_value_limbs(ctx);
     uint32_t limbs[N_MAX];
     for (int i = 0; i < V; i++)
@@ -132,7 +121,7 @@ static void test_operations(void)
     CHECK(memcmp(a, r, sizeof(int32_t) * (size_t)cipher_ct_limbs(ctx)) != 0);
     mpz_t N, m;
     mpz_inits(N, m, NULL);
-    secret(ctx, "N", 0, N);
+    key_value(ctx, "N", 0, N);
     mpz_fdiv_q_2exp(m, N, 1); /* (N-1)/2: the largest that fits */
     CHECK_OK(ctx, cipher_encrypt_integer(ctx, mpz_get_str(buf, 10, m), 0, r, N_MAX));
     CHECK(dec_int(ctx, r, NULL, &verdict) != 0 && verdict == CIPHER_VERDICT_EXACT);
