@@ -10,7 +10,8 @@ A macro step from t to t+h:
   Gauss-Seidel  in order, set one component's inputs from the freshest outputs (already at
                 t+h for components earlier in the order), step it, read it.
 The values of the FMU calls travel in preallocated ctypes arrays and the raw FMI functions are
-called directly, so the master adds little to each doStep (benchmarks/bench_master.py).
+called directly (orchestrator/fmi2raw.py), so the master adds little to each doStep
+(benchmarks/bench_master.py).
 """
 
 from __future__ import annotations
@@ -21,10 +22,11 @@ from ctypes import Array, c_char_p, c_double, c_int, c_uint
 from dataclasses import dataclass, field
 from typing import Any
 
+from orchestrator.fmi2raw import Fmi2Raw
 from orchestrator.fmucache import STATUS_NAMES, FmuCache, Instance
-from orchestrator.graph import Component, Graph, VarRef, dependency_order, variables_of
+from orchestrator.graph import Component, Graph, VarRef, dependency_order
+from orchestrator.modeldesc import variables_of
 
-TYPES = ("Real", "Integer", "Boolean")
 _CTYPE = {"Real": c_double, "Integer": c_int, "Boolean": c_int}
 _OK_UP_TO = 1  # fmi2Warning: the step went through
 
@@ -72,11 +74,8 @@ class _Slot:
 
     def __init__(self, comp: Component, inst: Instance) -> None:
         self.comp, self.inst, self.name = comp, inst, comp.name
-        self.handle = inst.fmu.component
-        fns = inst.fmu._functions
-        self.do_step = fns["fmi2DoStep"]
-        self.get = {k: fns[f"fmi2Get{k}"] for k in TYPES}
-        self.set = {k: fns[f"fmi2Set{k}"] for k in TYPES}
+        self.raw = raw = Fmi2Raw.of(inst.fmu)
+        self.handle, self.do_step, self.get, self.set = raw.handle, raw.do_step, raw.get, raw.set
         self.reads: dict[str, _Group] = {}
         self.writes: dict[str, _Group] = {}
         self.links: list[tuple[Array[Any], int, Array[Any], int]] = []  # dst, i, src, j
@@ -138,7 +137,7 @@ class _Slot:
             vr = (c_uint * 1)(v.valueReference)
             if v.type == "String":
                 kind, arr = "String", (c_char_p * 1)(str(value).encode("utf-8"))
-                fn = self.inst.fmu._functions["fmi2SetString"]
+                fn = self.raw.set_string
             else:
                 kind = kind_of(v.type)
                 arr = (_CTYPE[kind] * 1)(value)
@@ -242,7 +241,7 @@ def simulate(
         for r in final_vars or []:
             trace.final[str(r)] = slots[r.comp].read_now([r.var], t)[r.var]
         for s in slots.values():
-            s.check(s.inst.fmu._functions["fmi2Terminate"](s.handle), "fmi2Terminate", t)
+            s.check(s.raw.terminate(s.handle), "fmi2Terminate", t)
         healthy = True
     except FmuError as exc:
         trace.error = exc
@@ -280,16 +279,14 @@ def _initialize(graph: Graph, slots: dict[str, _Slot]) -> None:
     t = graph.start
     for s in slots.values():
         s.set_parameters(t)
-        fmu = s.inst.fmu._functions
-        s.check(fmu["fmi2SetupExperiment"](s.handle, 0, 0.0, t, 1, graph.stop), "fmi2SetupExperiment", t)
-        s.check(fmu["fmi2EnterInitializationMode"](s.handle), "fmi2EnterInitializationMode", t)
+        s.check(s.raw.setup_experiment(s.handle, 0, 0.0, t, 1, graph.stop), "fmi2SetupExperiment", t)
+        s.check(s.raw.enter_initialization_mode(s.handle), "fmi2EnterInitializationMode", t)
     for s in slots.values():
         s.pull(t)
     for name in dependency_order(list(graph.components), graph.connections):
         s = slots[name]
         s.push(t)
-        exit_init = s.inst.fmu._functions["fmi2ExitInitializationMode"]
-        s.check(exit_init(s.handle), "fmi2ExitInitializationMode", t)
+        s.check(s.raw.exit_initialization_mode(s.handle), "fmi2ExitInitializationMode", t)
         s.pull(t)
 
 

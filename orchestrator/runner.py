@@ -19,8 +19,9 @@ import numpy as np
 from orchestrator import metrics
 from orchestrator.errors import UserError
 from orchestrator.fmucache import FmuCache
-from orchestrator.graph import Graph, VarRef, load_graph, variables_of
+from orchestrator.graph import Graph, VarRef, load_graph
 from orchestrator.master import Trace, simulate
+from orchestrator.modeldesc import variables_of
 from orchestrator.references.models import model_reference
 
 REF_SUFFIX = ":ref"

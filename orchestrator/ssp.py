@@ -23,7 +23,8 @@ from lxml import etree
 
 from orchestrator import atomic
 from orchestrator.errors import UserError
-from orchestrator.graph import Graph, load_graph, variables_of
+from orchestrator.graph import Graph, load_graph
+from orchestrator.modeldesc import variables_of
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",

@@ -9,7 +9,8 @@ from pathlib import Path
 from typing import Any
 
 from orchestrator.errors import UserError
-from orchestrator.graph import Graph, describe_fmu, feedthrough, load_graph, start_value
+from orchestrator.graph import Graph, load_graph
+from orchestrator.modeldesc import describe_fmu, feedthrough, start_value
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

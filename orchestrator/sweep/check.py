@@ -7,8 +7,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from orchestrator.errors import UserError
-from orchestrator.graph import Graph, convert_value, load_graph, variables_of
+from orchestrator.graph import Graph, load_graph
 from orchestrator.metrics import COUNTERS
+from orchestrator.modeldesc import convert_value, variables_of
 from orchestrator.sweep.grid import Point
 from orchestrator.sweep.spec import DEFAULT_POINT_FUNCTION, SweepSpec
 

@@ -17,8 +17,9 @@ import numpy as np
 
 from orchestrator import atomic, results, security
 from orchestrator.fmucache import FmuCache
-from orchestrator.graph import describe_fmu, read_json
+from orchestrator.graph import read_json
 from orchestrator.metrics import COUNTERS
+from orchestrator.modeldesc import describe_fmu
 
 _cache: FmuCache | None = None
 
