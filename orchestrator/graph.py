@@ -10,6 +10,7 @@ from __future__ import annotations
 import copy
 import json
 import math
+import re
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -32,6 +33,8 @@ if TYPE_CHECKING:  # fmpy and jsonschema are imported where used: `encdyn --help
 ALGORITHMS = ("jacobi", "gauss-seidel")
 SAMPLE_TIME = "Ts"  # the parameter of the sampled models (docs/fmu_contract.md)
 EXCHANGED_TYPES = ("Real", "Integer", "Boolean", "Enumeration")  # what connections and records carry
+LIMB_BYTES = 4  # a ciphertext limb is an fmi2Integer
+_ELEMENT = re.compile(r"^(.+)\[([1-9][0-9]*)\]$")
 
 
 @dataclass(frozen=True)
@@ -50,8 +53,31 @@ class VarRef:
 
 @dataclass(frozen=True)
 class Connection:
+    """src -> dst; with `limbs` > 0 both are ciphertexts and every limb name[i] is connected."""
+
     src: VarRef
     dst: VarRef
+    limbs: int = 0
+
+
+@dataclass(frozen=True)
+class ScalarLink:
+    """One FMU variable into another: what a connection means to a master."""
+
+    src: VarRef
+    dst: VarRef
+    src_vr: int
+    dst_vr: int
+
+
+@dataclass(frozen=True)
+class Ciphertext:
+    """A ciphertext variable of an FMU: the Integer variables name[1]..name[n] holding its packed
+    limb array (header and value limbs, docs/graph.md)."""
+
+    name: str
+    causality: str
+    limbs: tuple[ModelVariable, ...]  # limbs[i - 1] is name[i]
 
 
 @dataclass
@@ -60,6 +86,7 @@ class Component:
     fmu: Path
     md: ModelDescription
     parameters: dict[str, Any]  # values set on the FMU (graph values and overrides), typed
+    ciphertexts: dict[str, Ciphertext] = field(default_factory=dict)
 
     def variable(self, name: str) -> ModelVariable:
         return variables_of(self.md)[name]
@@ -98,6 +125,60 @@ class Graph:
 
     def times(self) -> list[float]:
         return [self.start + k * self.step for k in range(self.n_steps() + 1)]
+
+    def scalar_links(self) -> list[ScalarLink]:
+        return [link for c in self.connections for link in expand_connection(self.components, c)]
+
+    def ciphertext_bytes_per_step(self) -> int:
+        """Bytes of ciphertext limbs crossing FMU boundaries in one macro step (every connection
+        moves its value once per step, whatever the algorithm)."""
+        return LIMB_BYTES * sum(c.limbs for c in self.connections)
+
+
+def expand_connection(components: dict[str, Component], c: Connection) -> list[ScalarLink]:
+    """A connection as the scalar variables it moves: one link, or one per ciphertext limb."""
+    src, dst = components[c.src.comp], components[c.dst.comp]
+    if not c.limbs:
+        return [ScalarLink(c.src, c.dst, src.variable(c.src.var).valueReference,
+                           dst.variable(c.dst.var).valueReference)]
+    pairs = zip(src.ciphertexts[c.src.var].limbs, dst.ciphertexts[c.dst.var].limbs, strict=True)
+    return [ScalarLink(VarRef(c.src.comp, a.name), VarRef(c.dst.comp, b.name), a.valueReference,
+                       b.valueReference) for a, b in pairs]
+
+
+def ciphertexts_of(md: ModelDescription) -> dict[str, Ciphertext]:
+    """The Integer arrays name[1]..name[n] of one causality, complete, as ciphertext variables."""
+    found: dict[str, dict[int, ModelVariable]] = {}
+    for v in md.modelVariables:
+        m = _ELEMENT.match(v.name)
+        if m and v.type == "Integer":
+            found.setdefault(m.group(1), {})[int(m.group(2))] = v
+    out = {}
+    for name, elements in found.items():
+        limbs = tuple(elements.get(i) for i in range(1, len(elements) + 1))
+        if all(limbs) and len({v.causality for v in elements.values()}) == 1 and name not in variables_of(md):
+            out[name] = Ciphertext(name, limbs[0].causality, limbs)  # type: ignore[union-attr, arg-type]
+    return out
+
+
+def limb_of(ciphertexts: dict[str, Ciphertext], var: str) -> tuple[Ciphertext, int] | None:
+    """(ciphertext, 1-based index) when `var` is one limb of one of these ciphertext variables."""
+    m = _ELEMENT.match(var)
+    ct = ciphertexts.get(m.group(1)) if m else None
+    return (ct, int(m.group(2))) if ct and m else None
+
+
+def variable_names(comp_md: ModelDescription) -> list[str]:
+    """An FMU's variable names with each ciphertext as one entry, name[1..n]."""
+    cts = ciphertexts_of(comp_md)
+    out = []
+    for v in comp_md.modelVariables:
+        limb = limb_of(cts, v.name)
+        if limb is None:
+            out.append(v.name)
+        elif limb[1] == 1:
+            out.append(f"{limb[0].name}[1..{len(limb[0].limbs)}]")
+    return out
 
 
 def schema() -> dict[str, Any]:
@@ -242,7 +323,7 @@ class _Loader:
             where = f"{self.name}: $.components.{name}.fmu"
             path = (self.base / spec["fmu"]).resolve()
             md = describe_fmu(path, where)
-            comp = Component(name=name, fmu=path, md=md, parameters={})
+            comp = Component(name=name, fmu=path, md=md, parameters={}, ciphertexts=ciphertexts_of(md))
             for pname, value in spec.get("parameters", {}).items():
                 ppath = f"$.components.{name}.parameters.{pname}"
                 comp.parameters[pname] = self._parameter_value(comp, pname, value, ppath)
@@ -303,8 +384,12 @@ class _Loader:
             raise self.fail(where, f"unknown component '{ref.comp}' (components: {', '.join(comps)})")
         v = variables_of(comp.md).get(ref.var)
         if v is None:
-            raise self.fail(where, f"unknown variable '{ref.var}' of component '{ref.comp}' "
-                            f"({comp.md.modelName} has: {', '.join(variables_of(comp.md))})")
+            ct = comp.ciphertexts.get(ref.var)
+            what = (f"'{ref}' is a ciphertext of {len(ct.limbs)} Integer limbs (expected a scalar "
+                    f"variable here, e.g. its limb '{ref}[1]')" if ct else
+                    f"unknown variable '{ref.var}' of component '{ref.comp}' "
+                    f"({comp.md.modelName} has: {', '.join(variable_names(comp.md))})")
+            raise self.fail(where, what)
         return ref, v
 
     def _varrefs(self, comps: dict[str, Component], texts: list[str], where: str) -> list[VarRef]:
@@ -317,28 +402,69 @@ class _Loader:
             out.append(ref)
         return out
 
+    def _endpoint(self, comps: dict[str, Component], text: str, where: str) -> tuple[VarRef, str, str, int]:
+        """(ref, type, causality, limbs): limbs > 0 for a whole ciphertext variable."""
+        ref = VarRef.parse(text)
+        ct = comps[ref.comp].ciphertexts.get(ref.var) if ref.comp in comps else None
+        if ct is not None:
+            return ref, "Integer", ct.causality, len(ct.limbs)
+        ref, v = self._varref(comps, text, where)
+        return ref, v.type, v.causality or "variable", 0
+
     def _connections(self, comps: dict[str, Component]) -> list[Connection]:
-        conns, fed = [], {}
+        conns, fed, limbs = [], {}, {}
         for i, c in enumerate(self.data.get("connections", [])):
             where = f"$.connections[{i}]"
-            src, sv = self._varref(comps, c["from"], where + ".from")
-            dst, dv = self._varref(comps, c["to"], where + ".to")
-            if sv.causality != "output":
-                raise self.fail(where + ".from", f"'{src}' is {article(sv.causality)} (expected an output)")
-            if dv.causality != "input":
-                raise self.fail(where + ".to", f"'{dst}' is {article(dv.causality)} (expected an input)")
-            if sv.type not in EXCHANGED_TYPES:
-                raise self.fail(where + ".from", f"'{src}' is {article(sv.type)} (expected a Real, Integer, "
+            src, stype, scaus, sn = self._endpoint(comps, c["from"], where + ".from")
+            dst, dtype, dcaus, dn = self._endpoint(comps, c["to"], where + ".to")
+            if scaus != "output":
+                raise self.fail(where + ".from", f"'{src}' is {article(scaus)} (expected an output)")
+            if dcaus != "input":
+                raise self.fail(where + ".to", f"'{dst}' is {article(dcaus)} (expected an input)")
+            if stype not in EXCHANGED_TYPES:
+                raise self.fail(where + ".from", f"'{src}' is {article(stype)} (expected a Real, Integer, "
                                 "Boolean or Enumeration variable)")
-            if sv.type != dv.type:
-                raise self.fail(where, f"'{src}' is {sv.type} but '{dst}' is {dv.type} "
+            if sn != dn:
+                raise self.fail(where, _mismatch(src, sn, stype, dst, dn, dtype))
+            if stype != dtype:
+                raise self.fail(where, f"'{src}' is {stype} but '{dst}' is {dtype} "
                                 "(expected the same type on both ends)")
-            if dst in fed:
-                raise self.fail(where + ".to", f"input '{dst}' is already fed by $.connections[{fed[dst]}] "
-                                "(expected at most one connection into each input)")
-            fed[dst] = i
-            conns.append(Connection(src, dst))
-        return conns
+            conn = Connection(src, dst, sn)
+            for link in expand_connection(comps, conn):
+                if link.dst in fed:
+                    raise self.fail(where + ".to", f"input '{link.dst}' is already fed by "
+                                    f"$.connections[{fed[link.dst]}] (expected at most one connection "
+                                    "into each input)")
+                fed[link.dst] = i
+            if not sn and (limb_of(comps[src.comp].ciphertexts, src.var)
+                           or limb_of(comps[dst.comp].ciphertexts, dst.var)):
+                limbs[i] = conn
+            else:
+                conns.append(conn)
+        return conns + self._whole_ciphertexts(comps, limbs)
+
+    def _whole_ciphertexts(self, comps: dict[str, Component],
+                           limbs: dict[int, Connection]) -> list[Connection]:
+        """Connections given limb by limb must connect every limb of one ciphertext to the same
+        limb of another (what an SSP file, which has no arrays, holds): they become one connection."""
+        groups: dict[tuple[VarRef, VarRef], list[int]] = {}
+        for i, c in limbs.items():
+            s = limb_of(comps[c.src.comp].ciphertexts, c.src.var)
+            d = limb_of(comps[c.dst.comp].ciphertexts, c.dst.var)
+            whole = (VarRef(c.src.comp, s[0].name) if s else c.src,
+                     VarRef(c.dst.comp, d[0].name) if d else c.dst)
+            if not (s and d and s[1] == d[1] and len(s[0].limbs) == len(d[0].limbs)):
+                raise self.fail(f"$.connections[{i}]", _partial(c, whole, s, d))
+            groups.setdefault(whole, []).append(i)
+        out = []
+        for (src, dst), where in groups.items():
+            n = len(comps[src.comp].ciphertexts[src.var].limbs)
+            if len(where) != n:
+                raise self.fail(f"$.connections[{where[0]}]", f"'{src}' -> '{dst}' is connected in "
+                                f"{len(where)} of its {n} limbs (expected every limb, best as one "
+                                f"connection: \"from\": \"{src}\", \"to\": \"{dst}\")")
+            out.append(Connection(src, dst, n))
+        return out
 
     def _order(self, comps: dict[str, Component], conns: list[Connection], algo: str) -> list[str]:
         given = self.data["experiment"].get("order")
@@ -350,7 +476,8 @@ class _Loader:
         else:
             order = dependency_order(list(comps), conns)
         if algo == "gauss-seidel":
-            cycle = feedthrough_cycle(comps, conns)
+            links = [link for c in conns for link in expand_connection(comps, c)]
+            cycle = feedthrough_cycle(comps, links)
             if cycle:
                 raise self.fail("$.experiment.algorithm", "Gauss-Seidel cannot order a direct-feedthrough "
                                 f"cycle (an algebraic loop): {' -> '.join(cycle)}")
@@ -398,6 +525,31 @@ class _Loader:
         return typed[0]
 
 
+def _describe(ref: VarRef, limbs: int, kind: str) -> str:
+    return f"'{ref}' is a ciphertext of {limbs} Integer limbs" if limbs else f"'{ref}' is {article(kind)}"
+
+
+def _mismatch(src: VarRef, sn: int, stype: str, dst: VarRef, dn: int, dtype: str) -> str:
+    if sn and dn:
+        return (f"'{src}' is a ciphertext of {sn} Integer limbs but '{dst}' one of {dn} (expected "
+                "ciphertexts of the same length: the FMUs were built for different key sizes)")
+    return (f"{_describe(src, sn, stype)} but {_describe(dst, dn, dtype)} (expected a ciphertext on "
+            "both ends or on neither)")
+
+
+def _partial(c: Connection, whole: tuple[VarRef, VarRef], s: tuple[Ciphertext, int] | None,
+             d: tuple[Ciphertext, int] | None) -> str:
+    """Why a connection of single limbs is not part of a whole ciphertext connection."""
+    head = f"'{c.src}' -> '{c.dst}'"
+    if not (s and d):
+        return (f"{head} connects one limb of a ciphertext ('{whole[0] if s else whole[1]}') with a scalar "
+                "(expected ciphertext to ciphertext, every limb: \"from\": \"comp.name\" without [i])")
+    if len(s[0].limbs) != len(d[0].limbs):
+        return (f"{head}: '{whole[0]}' is a ciphertext of {len(s[0].limbs)} Integer limbs but '{whole[1]}' "
+                f"one of {len(d[0].limbs)} (expected ciphertexts of the same length)")
+    return f"{head} connects limb {s[1]} to limb {d[1]} (expected each limb to the same limb)"
+
+
 def dependency_order(names: list[str], conns: list[Connection]) -> list[str]:
     """Producers before consumers. A cycle is broken at the remaining component with the fewest
     connections from components not yet placed (ties: declaration order), so in the
@@ -411,7 +563,7 @@ def dependency_order(names: list[str], conns: list[Connection]) -> list[str]:
     return order
 
 
-def feedthrough_cycle(comps: dict[str, Component], conns: list[Connection]) -> list[str] | None:
+def feedthrough_cycle(comps: dict[str, Component], conns: list[ScalarLink]) -> list[str] | None:
     """A cycle of variables through connections and direct feedthrough, named, or None."""
     edges: dict[str, set[str]] = {}
     for c in conns:

@@ -18,13 +18,13 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from ctypes import Array, c_char_p, c_double, c_int, c_uint
+from ctypes import Array, addressof, c_char_p, c_double, c_int, c_uint, memmove, sizeof
 from dataclasses import dataclass, field
 from typing import Any
 
 from orchestrator.fmi2raw import Fmi2Raw
 from orchestrator.fmucache import STATUS_NAMES, FmuCache, Instance
-from orchestrator.graph import Component, Graph, VarRef, dependency_order
+from orchestrator.graph import Component, Graph, VarRef, dependency_order, expand_connection
 from orchestrator.modeldesc import variables_of
 
 _CTYPE = {"Real": c_double, "Integer": c_int, "Boolean": c_int}
@@ -79,6 +79,7 @@ class _Slot:
         self.reads: dict[str, _Group] = {}
         self.writes: dict[str, _Group] = {}
         self.links: list[tuple[Array[Any], int, Array[Any], int]] = []  # dst, i, src, j
+        self.runs: list[tuple[int, int, int]] = []  # dst address, src address, bytes: ciphertext limbs
         self.step_ns: list[int] = []
         self.watch: _Group | None = None  # Integer counters still at zero, read every point
         self.watch_keys: list[str] = []
@@ -93,6 +94,8 @@ class _Slot:
     def push(self, t: float) -> None:
         for dst, i, src, j in self.links:
             dst[i] = src[j]
+        for dst_addr, src_addr, size in self.runs:
+            memmove(dst_addr, src_addr, size)
         for g in self.writes.values():
             status = self.set[g.kind](self.handle, g.vr, g.n, g.values)
             if status > _OK_UP_TO:  # inline: this runs every step
@@ -183,25 +186,32 @@ def _index(comp: Component, groups: dict[str, _Group], names: list[str]) -> dict
 
 def _wire(graph: Graph, slots: dict[str, _Slot]) -> list[tuple[Array[Any], int, str]]:
     """Build the read/write groups and links; return where each recorded column is read."""
-    reads = {n: [] for n in slots}
-    writes = {n: [] for n in slots}
-    for c in graph.connections:
-        if c.src.var not in reads[c.src.comp]:
-            reads[c.src.comp].append(c.src.var)
-        writes[c.dst.comp].append(c.dst.var)
+    reads: dict[str, dict[str, None]] = {n: {} for n in slots}  # ordered sets: limbs stay adjacent
+    writes: dict[str, dict[str, None]] = {n: {} for n in slots}
+    links = graph.scalar_links()
+    for c in links:
+        reads[c.src.comp][c.src.var] = None
+        writes[c.dst.comp][c.dst.var] = None
     for r in graph.record:
-        if r.var not in reads[r.comp]:
-            reads[r.comp].append(r.var)
+        reads[r.comp][r.var] = None
     read_pos, write_pos = {}, {}
     for n, s in slots.items():
-        s.reads = _groups(s.comp, reads[n])
-        s.writes = _groups(s.comp, writes[n])
-        read_pos[n] = _index(s.comp, s.reads, reads[n])
-        write_pos[n] = _index(s.comp, s.writes, writes[n])
+        s.reads = _groups(s.comp, list(reads[n]))
+        s.writes = _groups(s.comp, list(writes[n]))
+        read_pos[n] = _index(s.comp, s.reads, list(reads[n]))
+        write_pos[n] = _index(s.comp, s.writes, list(writes[n]))
     for c in graph.connections:
-        src_g, j = read_pos[c.src.comp][c.src.var]
-        dst_g, i = write_pos[c.dst.comp][c.dst.var]
-        slots[c.dst.comp].links.append((dst_g.values, i, src_g.values, j))
+        scalars = [(write_pos[x.dst.comp][x.dst.var], read_pos[x.src.comp][x.src.var])
+                   for x in expand_connection(graph.components, c)]
+        (dst_g, i), (src_g, j) = scalars[0]
+        if not c.limbs:
+            slots[c.dst.comp].links.append((dst_g.values, i, src_g.values, j))
+            continue
+        # A ciphertext's limbs are adjacent in both arrays: one memmove moves them all.
+        assert [(d[1] - i, s[1] - j) for d, s in scalars] == [(k, k) for k in range(c.limbs)]
+        width = sizeof(dst_g.values) // dst_g.n
+        slots[c.dst.comp].runs.append((addressof(dst_g.values) + i * width,
+                                       addressof(src_g.values) + j * width, c.limbs * width))
     cols = []
     for r in graph.record:
         g, j = read_pos[r.comp][r.var]

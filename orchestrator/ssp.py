@@ -91,8 +91,9 @@ def build_ssd(g: Graph, sources: dict[Path, str]) -> etree._Element:
                 etree.SubElement(c, _q("ssc", v.type if v.type in _TYPES else "Integer"))
         if comp.parameters:
             _bindings(el, name, comp.parameters, variables)
-    conns_el = etree.SubElement(system, _q("ssd", "Connections")) if g.connections else None
-    for c in g.connections:
+    links = g.scalar_links()  # SSP 1.0 connects scalars: a ciphertext limb by limb
+    conns_el = etree.SubElement(system, _q("ssd", "Connections")) if links else None
+    for c in links:
         etree.SubElement(conns_el, _q("ssd", "Connection"), startElement=c.src.comp, startConnector=c.src.var,
                          endElement=c.dst.comp, endConnector=c.dst.var)
     etree.SubElement(root, _q("ssd", "DefaultExperiment"), startTime=repr(g.start), stopTime=repr(g.stop))
@@ -105,7 +106,8 @@ def build_ssd(g: Graph, sources: dict[Path, str]) -> etree._Element:
 
 def _connector_names(g: Graph) -> dict[str, list[str]]:
     out: dict[str, list[str]] = {n: [] for n in g.components}
-    refs = [*(c.src for c in g.connections), *(c.dst for c in g.connections), *g.record]
+    links = g.scalar_links()
+    refs = [*(c.src for c in links), *(c.dst for c in links), *g.record]
     for r in refs:
         v = g.components[r.comp].variable(r.var)
         if v.causality in _CONNECTOR_KINDS and r.var not in out[r.comp]:

@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from orchestrator.errors import UserError
-from orchestrator.graph import Graph, load_graph
+from orchestrator.graph import Graph, ciphertexts_of, limb_of, load_graph
 from orchestrator.modeldesc import describe_fmu, feedthrough, start_value
 
 
@@ -25,6 +25,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def fmu_info(path: Path) -> dict[str, Any]:
     md = describe_fmu(path)
     direct = feedthrough(md)
+    cts = ciphertexts_of(md)
     return {
         "fmu": str(path),
         "model": md.modelName,
@@ -35,9 +36,12 @@ def fmu_info(path: Path) -> dict[str, Any]:
             {"name": v.name, "causality": v.causality, "variability": v.variability, "type": v.type,
              "start": start_value(v), "unit": v.unit, "description": v.description,
              **({"direct_feedthrough": sorted(direct.get(v.name, ()))} if v.causality == "output" else {})}
-            for v in md.modelVariables
+            for v in md.modelVariables if not limb_of(cts, v.name)
         ],
+        "ciphertexts": [{"name": c.name, "causality": c.causality, "limbs": len(c.limbs),
+                         "description": c.limbs[0].description} for c in cts.values()],
     }
+
 
 
 def graph_info(g: Graph) -> dict[str, Any]:
@@ -52,7 +56,8 @@ def graph_info(g: Graph) -> dict[str, Any]:
                                for k, v in c.resolved_parameters().items()}}
             for n, c in g.components.items()
         },
-        "connections": [{"from": str(c.src), "to": str(c.dst)} for c in g.connections],
+        "connections": [{"from": str(c.src), "to": str(c.dst), **({"limbs": c.limbs} if c.limbs else {})}
+                        for c in g.connections],
         "experiment": {"start": g.start, "stop": g.stop, "step": g.step, "steps": g.n_steps(),
                        "algorithm": g.algorithm, "order": g.order},
         "record": [str(r) for r in g.record],
@@ -78,6 +83,11 @@ def _text_fmu(info: dict[str, Any]) -> str:
                 ft = f" (direct feedthrough from {', '.join(v['direct_feedthrough'])})"
             desc = f"  -- {v['description']}" if v["description"] else ""
             lines.append(f"  {v['name']}: {v['type']}{start}{unit}{ft}{desc}")
+        for c in info["ciphertexts"]:
+            if c["causality"] == causality:
+                desc = f"  -- {c['description']}" if c["description"] else ""
+                lines.append(f"  {c['name']}: ciphertext, {c['limbs']} Integer limbs "
+                             f"{c['name']}[1]..{c['name']}[{c['limbs']}]{desc}")
     return "\n".join(lines)
 
 
@@ -90,7 +100,8 @@ def _text_graph(info: dict[str, Any]) -> str:
             mark = "" if p["set"] else "  (default)"
             lines.append(f"    {k} = {json.dumps(p['value'])}{mark}")
     lines.append("connections:")
-    lines += [f"  {c['from']} -> {c['to']}" for c in info["connections"]] or ["  (none)"]
+    lines += [f"  {c['from']} -> {c['to']}" + (f" (ciphertext, {c['limbs']} limbs)" if "limbs" in c else "")
+              for c in info["connections"]] or ["  (none)"]
     lines.append(f"experiment: {e['start']:g} .. {e['stop']:g} s, step {e['step']:g} s ({e['steps']} steps), "
                  f"{e['algorithm']}, order {' -> '.join(e['order'])}")
     lines.append(f"record: {', '.join(info['record'])}")

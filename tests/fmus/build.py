@@ -1,6 +1,8 @@
 """Builds the test FMUs of tests/fmus/testblock.c with gcc into a directory (test fixture helper).
 
 TestHold and TestGain share the C source; TestGain declares that y depends on u directly.
+TestLimbs4 and TestLimbs3 are TestHold with Integer arrays w[1..L] in and z[1..L] out (L = 4, 3),
+shaped as ciphertexts cross FMU boundaries.
 `write_model_exchange_only` makes an archive that is an FMU but not Co-Simulation.
 """
 
@@ -38,36 +40,46 @@ def _variable(vr: int, name: str, causality: str, variability: str, kind: str, s
             f'variability="{variability}"{initial}>\n      {value}</ScalarVariable>')
 
 
-_VARIABLES = "\n".join(_variable(vr, *v) for vr, v in enumerate(_VARIABLE_TABLE))
+def _limb_table(limbs: int) -> tuple[tuple[str, str, str, str, str | None], ...]:
+    ins = tuple((f"w[{i}]", "input", "discrete", "Integer", "0") for i in range(1, limbs + 1))
+    outs = tuple((f"z[{i}]", "output", "discrete", "Integer", None) for i in range(1, limbs + 1))
+    return ins + outs
 
 
-def _model_description(name: str, feedthrough: bool, interface: str) -> str:
+def _model_description(name: str, feedthrough: bool, interface: str, limbs: int = 0) -> str:
     deps = "1" if feedthrough else ""
+    table = _VARIABLE_TABLE + _limb_table(limbs)
+    variables = "\n".join(_variable(vr, *v) for vr, v in enumerate(table))
+    # ModelStructure indices are 1-based positions in ModelVariables
+    limb_outputs = [len(_VARIABLE_TABLE) + limbs + i for i in range(1, limbs + 1)]
+    unknowns = "".join(f'\n      <Unknown index="{i}" dependencies=""/>' for i in limb_outputs)
+    initial = "".join(f'\n      <Unknown index="{i}"/>' for i in limb_outputs)
     return f"""<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="{name}" guid="{{encdyn-test-{name}}}"
-    variableNamingConvention="flat" numberOfEventIndicators="0">
+    variableNamingConvention="structured" numberOfEventIndicators="0">
   {interface}
   <ModelVariables>
-{_VARIABLES}
+{variables}
   </ModelVariables>
   <ModelStructure>
     <Outputs>
       <Unknown index="2" dependencies="{deps}"/>
-      <Unknown index="8" dependencies=""/>
+      <Unknown index="8" dependencies=""/>{unknowns}
     </Outputs>
     <InitialUnknowns>
       <Unknown index="2"/>
-      <Unknown index="8"/>
+      <Unknown index="8"/>{initial}
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
 """
 
 
-def build_block(out_dir: Path, name: str, feedthrough: bool) -> Path:
+def build_block(out_dir: Path, name: str, feedthrough: bool, limbs: int = 0) -> Path:
     out_dir.mkdir(parents=True, exist_ok=True)
     so = out_dir / f"{name}.so"
     flags = ["-DFEEDTHROUGH"] if feedthrough else []
+    flags += [f"-DLIMBS={limbs}"] if limbs else []
     subprocess.run(
         ["gcc", "-std=c11", "-Wall", "-Wextra", "-Werror", "-O2", "-shared", "-fPIC",
          f"-I{FMI_HEADERS}", *flags, str(HERE / "testblock.c"), "-o", str(so)],
@@ -77,7 +89,7 @@ def build_block(out_dir: Path, name: str, feedthrough: bool) -> Path:
                  'canBeInstantiatedOnlyOncePerProcess="false"/>')
     fmu = out_dir / f"{name}.fmu"
     with zipfile.ZipFile(fmu, "w") as z:
-        z.writestr("modelDescription.xml", _model_description(name, feedthrough, interface))
+        z.writestr("modelDescription.xml", _model_description(name, feedthrough, interface, limbs))
         z.write(so, f"binaries/linux64/{name}.so")
     so.unlink()
     return fmu
@@ -95,5 +107,7 @@ def build_all(out_dir: Path) -> dict[str, Path]:
     return {
         "TestHold": build_block(out_dir, "TestHold", feedthrough=False),
         "TestGain": build_block(out_dir, "TestGain", feedthrough=True),
+        "TestLimbs4": build_block(out_dir, "TestLimbs4", feedthrough=False, limbs=4),
+        "TestLimbs3": build_block(out_dir, "TestLimbs3", feedthrough=False, limbs=3),
         "OnlyME": write_model_exchange_only(out_dir),
     }

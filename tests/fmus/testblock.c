@@ -10,6 +10,8 @@
  *   TestGain  (-DFEEDTHROUGH): y follows u and the current time at once (direct feedthrough).
  * A doStep that ends after failTime returns failStatus (2 Discard, 3 Error) and logs why.
  * `label` (String) and `enabled` (Boolean, y = 0 when false) exercise typed parameters.
+ * TestLimbs* (-DLIMBS=L) also have Integer arrays w[1..L] (input) and z[1..L] (output), held like
+ * y: z = w + n, so array connections (ciphertexts) can be tested without the cipher library.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,7 +19,12 @@
 
 #include "fmi2Functions.h"
 
-enum { VR_U, VR_Y, VR_K, VR_C, VR_R, VR_FAIL_TIME, VR_FAIL_STATUS, VR_N, VR_LABEL, VR_ENABLED };
+#ifndef LIMBS
+#define LIMBS 1 /* the arrays are declared by TestLimbs* only; the others never reach them */
+#endif
+
+/* w[i] has value reference VR_W + i, z[i] VR_W + LIMBS + i (i from 0) */
+enum { VR_U, VR_Y, VR_K, VR_C, VR_R, VR_FAIL_TIME, VR_FAIL_STATUS, VR_N, VR_LABEL, VR_ENABLED, VR_W };
 
 typedef struct {
     fmi2CallbackFunctions cb;
@@ -25,6 +32,7 @@ typedef struct {
     double u, y, k, c, r, fail_time, t;
     int fail_status, n, enabled;
     char label[64];
+    int w[LIMBS], z[LIMBS];
 } Block;
 
 static void block_defaults(Block *b) {
@@ -39,6 +47,12 @@ static void block_defaults(Block *b) {
     b->n = 0;
     b->enabled = 1;
     strcpy(b->label, "none");
+    memset(b->w, 0, sizeof b->w);
+    memset(b->z, 0, sizeof b->z);
+}
+
+static void block_limbs(Block *b) {
+    for (int i = 0; i < LIMBS; i++) b->z[i] = b->w[i] + b->n;
 }
 
 static double block_eval(const Block *b, double t) {
@@ -85,6 +99,7 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component c) { (void)c; return fmi2OK
 fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     Block *b = c;
     b->y = block_eval(b, b->t);
+    block_limbs(b);
     return fmi2OK;
 }
 
@@ -104,6 +119,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noPri
     }
     b->t = t + h;
     b->n += 1;
+    block_limbs(b);
 #ifndef FEEDTHROUGH
     b->y = block_eval(b, b->t);
 #endif
@@ -150,6 +166,8 @@ fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
     for (size_t i = 0; i < n; i++) {
         if (vr[i] == VR_N) v[i] = b->n;
         else if (vr[i] == VR_FAIL_STATUS) v[i] = b->fail_status;
+        else if (vr[i] >= VR_W && vr[i] < VR_W + LIMBS) v[i] = b->w[vr[i] - VR_W];
+        else if (vr[i] >= VR_W + LIMBS && vr[i] < VR_W + 2 * LIMBS) v[i] = b->z[vr[i] - VR_W - LIMBS];
         else return fmi2Error;
     }
     return fmi2OK;
@@ -158,8 +176,9 @@ fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
 fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {
     Block *b = c;
     for (size_t i = 0; i < n; i++) {
-        if (vr[i] != VR_FAIL_STATUS) return fmi2Error;
-        b->fail_status = v[i];
+        if (vr[i] == VR_FAIL_STATUS) b->fail_status = v[i];
+        else if (vr[i] >= VR_W && vr[i] < VR_W + LIMBS) b->w[vr[i] - VR_W] = v[i];
+        else return fmi2Error;
     }
     return fmi2OK;
 }
