@@ -25,6 +25,7 @@ from typing import Any
 from orchestrator.fmi2raw import Fmi2Raw
 from orchestrator.fmucache import STATUS_NAMES, FmuCache, Instance
 from orchestrator.graph import Component, Graph, VarRef, dependency_order, expand_connection
+from orchestrator.limbs import DIAGNOSTIC, FLAGS_LIMB
 from orchestrator.modeldesc import variables_of
 
 _CTYPE = {"Real": c_double, "Integer": c_int, "Boolean": c_int}
@@ -48,7 +49,9 @@ class FmuError(Exception):
 class Trace:
     """What a run produced: recorded values at every communication point reached, timings,
     final values of the requested variables, where each watched counter first became positive
-    ({"comp.var": index into `times`}, in the order found), and the error that stopped the run."""
+    ({"comp.var": index into `times`}, in the order found), whether a ciphertext crossing a
+    connection carried the diagnostic flag (its shadow: plaintext on the wire), and the error
+    that stopped the run."""
 
     columns: list[str]
     times: list[float] = field(default_factory=list)
@@ -57,6 +60,7 @@ class Trace:
     component_ns: dict[str, list[int]] = field(default_factory=dict)
     final: dict[str, Any] = field(default_factory=dict)
     first_positive: dict[str, int] = field(default_factory=dict)
+    diagnostic_ciphertexts: bool = False
     error: FmuError | None = None
 
 
@@ -184,8 +188,13 @@ def _index(comp: Component, groups: dict[str, _Group], names: list[str]) -> dict
     return pos
 
 
-def _wire(graph: Graph, slots: dict[str, _Slot]) -> list[tuple[Array[Any], int, str]]:
-    """Build the read/write groups and links; return where each recorded column is read."""
+_Columns = list[tuple[Array[Any], int, str]]
+_Flags = list[tuple[Array[Any], int]]
+
+
+def _wire(graph: Graph, slots: dict[str, _Slot]) -> tuple[_Columns, _Flags]:
+    """Build the read/write groups and links; return where each recorded column is read, and
+    where the flags limb of each ciphertext leaving a component is."""
     reads: dict[str, dict[str, None]] = {n: {} for n in slots}  # ordered sets: limbs stay adjacent
     writes: dict[str, dict[str, None]] = {n: {} for n in slots}
     links = graph.scalar_links()
@@ -194,7 +203,7 @@ def _wire(graph: Graph, slots: dict[str, _Slot]) -> list[tuple[Array[Any], int, 
         writes[c.dst.comp][c.dst.var] = None
     for r in graph.record:
         reads[r.comp][r.var] = None
-    read_pos, write_pos = {}, {}
+    read_pos, write_pos, flags = {}, {}, []
     for n, s in slots.items():
         s.reads = _groups(s.comp, list(reads[n]))
         s.writes = _groups(s.comp, list(writes[n]))
@@ -212,11 +221,16 @@ def _wire(graph: Graph, slots: dict[str, _Slot]) -> list[tuple[Array[Any], int, 
         width = sizeof(dst_g.values) // dst_g.n
         slots[c.dst.comp].runs.append((addressof(dst_g.values) + i * width,
                                        addressof(src_g.values) + j * width, c.limbs * width))
+        flags.append((src_g.values, j + FLAGS_LIMB))
     cols = []
     for r in graph.record:
         g, j = read_pos[r.comp][r.var]
         cols.append((g.values, j, g.kind))
-    return cols
+    return cols, flags
+
+
+def _diagnostic(flags: _Flags) -> bool:
+    return any(arr[i] & DIAGNOSTIC for arr, i in flags)
 
 
 def simulate(
@@ -241,12 +255,13 @@ def simulate(
             except Exception as exc:
                 raise FmuError(name, comp.md.modelName, "fmi2Instantiate", t, "failure", [str(exc)]) from exc
             slots[name] = _Slot(comp, inst)
-        cols = _wire(graph, slots)
+        cols, flags = _wire(graph, slots)
         _watch(slots, watch or [])
         _initialize(graph, slots)
         trace.times.append(t)
         trace.rows.append(tuple(arr[j] for arr, j, _ in cols))
-        _run_steps(graph, slots, cols, trace, progress)
+        trace.diagnostic_ciphertexts = _diagnostic(flags)
+        _run_steps(graph, slots, cols, flags, trace, progress)
         t = graph.stop
         for r in final_vars or []:
             trace.final[str(r)] = slots[r.comp].read_now([r.var], t)[r.var]
@@ -300,8 +315,8 @@ def _initialize(graph: Graph, slots: dict[str, _Slot]) -> None:
         s.pull(t)
 
 
-def _run_steps(graph: Graph, slots: dict[str, _Slot], cols: list[tuple[Array[Any], int, str]],
-               trace: Trace, progress: Callable[[int], None] | None) -> None:
+def _run_steps(graph: Graph, slots: dict[str, _Slot], cols: _Columns, flags: _Flags, trace: Trace,
+               progress: Callable[[int], None] | None) -> None:
     h, n = graph.step, graph.n_steps()
     jacobi = graph.algorithm == "jacobi"
     everyone = list(slots.values())
@@ -330,5 +345,7 @@ def _run_steps(graph: Graph, slots: dict[str, _Slot], cols: list[tuple[Array[Any
         trace.times.append(graph.start + (k + 1) * h)
         if watching:
             watching = [s for s in watching if s.look(k + 1, trace.times[-1], first)]
+        if flags and not trace.diagnostic_ciphertexts:  # outside the timed step, until seen once
+            trace.diagnostic_ciphertexts = _diagnostic(flags)
         if progress is not None and (k + 1) % tick == 0:
             progress(k + 1)

@@ -148,6 +148,8 @@ def _result(g: Graph, trace: Trace, ref: dict[str, np.ndarray] | None) -> RunRes
         "max_plaintext_bits": pt_bits,
         "max_noise_bits": noise_bits,
         "unclassified_decryptions": metrics.unclassified_decryptions(trace.final),
+        "ciphertext_bytes_per_step": g.ciphertext_bytes_per_step(),
+        "diagnostic_ciphertexts": trace.diagnostic_ciphertexts,
         "cycle_time_us": cycle,
         "component_step_us": {n: metrics.time_stats_us(ns) for n, ns in trace.component_ns.items()},
         "criteria": {k: float(v) for k, v in g.criteria.items()},

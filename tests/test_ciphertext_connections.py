@@ -142,3 +142,20 @@ def test_ssp_round_trip_keeps_a_ciphertext_connection(blocks, tmp_path):
     g = load_graph(back)
     assert [(str(c.src), str(c.dst), c.limbs) for c in g.connections] == [("a.z", "b.w", 4)]
     assert np.array_equal(run_graph(back).table["b.z[4]"], run_graph(path).table["b.z[4]"])
+
+
+@pytest.mark.parametrize("stride, flagged", [(1, True), (4, False)])
+def test_run_reports_ciphertext_bytes_and_diagnostic_flags(blocks, tmp_path, capsys, stride, flagged):
+    # a.z[4] is the flags limb (cipher.h ct[3]) and equals stride * steps: with stride 1 its low
+    # bit, CIPHER_CT_SHADOW, is set after the first step; with stride 4 bits 0 and 1 never are
+    g = limb_graph(blocks, WHOLE)
+    g["components"]["a"]["parameters"] = {"stride": stride}
+    path = write_graph(tmp_path / "graph.json", g)
+    out = tmp_path / "out"
+    assert cli.main(["run", str(path), "--out", str(out)]) == 0
+    line = capsys.readouterr().out
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["ciphertext_bytes_per_step"] == 16  # 4 limbs of 4 bytes, one connection
+    assert summary["diagnostic_ciphertexts"] is flagged
+    assert ", ciphertexts 16 B/step" in line
+    assert ("shadows carried plaintext" in line) is flagged

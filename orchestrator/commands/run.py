@@ -74,7 +74,16 @@ def one_line(result: RunResult, out_dir: Path) -> str:
     tau = s["cycle_time_us"]["median"]
     tau_text = "" if tau is None else f", cycle {tau:.1f} us (<= {s['criteria']['cycle_time_us']:g})"
     return (f"{verdict} {result.graph.name}: {err_text}, overflow events {s['overflow_events']['total']}"
-            f"{unclassified_text(s)}{tau_text}; {out_dir / SUMMARY}")
+            f"{unclassified_text(s)}{tau_text}{ciphertext_text(s)}; {out_dir / SUMMARY}")
+
+
+def ciphertext_text(s: dict[str, Any]) -> str:
+    """What crossed FMU boundaries as ciphertexts, and whether their shadows showed plaintext."""
+    n = s["ciphertext_bytes_per_step"]
+    if n == 0:
+        return ""
+    shown = " (diagnostic: the shadows carried plaintext across)" if s["diagnostic_ciphertexts"] else ""
+    return f", ciphertexts {n} B/step{shown}"
 
 
 def unclassified_text(s: dict[str, Any]) -> str:

@@ -2,7 +2,7 @@
 
 TestHold and TestGain share the C source; TestGain declares that y depends on u directly.
 TestLimbs4 and TestLimbs3 are TestHold with Integer arrays w[1..L] in and z[1..L] out (L = 4, 3),
-shaped as ciphertexts cross FMU boundaries.
+shaped as ciphertexts cross FMU boundaries, and an Integer parameter stride (z = w + stride n).
 `write_model_exchange_only` makes an archive that is an FMU but not Co-Simulation.
 """
 
@@ -43,7 +43,7 @@ def _variable(vr: int, name: str, causality: str, variability: str, kind: str, s
 def _limb_table(limbs: int) -> tuple[tuple[str, str, str, str, str | None], ...]:
     ins = tuple((f"w[{i}]", "input", "discrete", "Integer", "0") for i in range(1, limbs + 1))
     outs = tuple((f"z[{i}]", "output", "discrete", "Integer", None) for i in range(1, limbs + 1))
-    return ins + outs
+    return (*ins, *outs, ("stride", "parameter", "fixed", "Integer", "1"))
 
 
 def _model_description(name: str, feedthrough: bool, interface: str, limbs: int = 0) -> str:

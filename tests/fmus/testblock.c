@@ -11,7 +11,8 @@
  * A doStep that ends after failTime returns failStatus (2 Discard, 3 Error) and logs why.
  * `label` (String) and `enabled` (Boolean, y = 0 when false) exercise typed parameters.
  * TestLimbs* (-DLIMBS=L) also have Integer arrays w[1..L] (input) and z[1..L] (output), held like
- * y: z = w + n, so array connections (ciphertexts) can be tested without the cipher library.
+ * y: z = w + stride*n (Integer parameter stride, default 1), so array connections (ciphertexts)
+ * can be tested without the cipher library.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,14 +24,14 @@
 #define LIMBS 1 /* the arrays are declared by TestLimbs* only; the others never reach them */
 #endif
 
-/* w[i] has value reference VR_W + i, z[i] VR_W + LIMBS + i (i from 0) */
+/* w[i] has value reference VR_W + i, z[i] VR_W + LIMBS + i (i from 0), stride VR_W + 2 LIMBS */
 enum { VR_U, VR_Y, VR_K, VR_C, VR_R, VR_FAIL_TIME, VR_FAIL_STATUS, VR_N, VR_LABEL, VR_ENABLED, VR_W };
 
 typedef struct {
     fmi2CallbackFunctions cb;
     char *name;
     double u, y, k, c, r, fail_time, t;
-    int fail_status, n, enabled;
+    int fail_status, n, enabled, stride;
     char label[64];
     int w[LIMBS], z[LIMBS];
 } Block;
@@ -49,10 +50,11 @@ static void block_defaults(Block *b) {
     strcpy(b->label, "none");
     memset(b->w, 0, sizeof b->w);
     memset(b->z, 0, sizeof b->z);
+    b->stride = 1;
 }
 
 static void block_limbs(Block *b) {
-    for (int i = 0; i < LIMBS; i++) b->z[i] = b->w[i] + b->n;
+    for (int i = 0; i < LIMBS; i++) b->z[i] = b->w[i] + b->stride * b->n;
 }
 
 static double block_eval(const Block *b, double t) {
@@ -168,6 +170,7 @@ fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
         else if (vr[i] == VR_FAIL_STATUS) v[i] = b->fail_status;
         else if (vr[i] >= VR_W && vr[i] < VR_W + LIMBS) v[i] = b->w[vr[i] - VR_W];
         else if (vr[i] >= VR_W + LIMBS && vr[i] < VR_W + 2 * LIMBS) v[i] = b->z[vr[i] - VR_W - LIMBS];
+        else if (vr[i] == VR_W + 2 * LIMBS) v[i] = b->stride;
         else return fmi2Error;
     }
     return fmi2OK;
@@ -178,6 +181,7 @@ fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
     for (size_t i = 0; i < n; i++) {
         if (vr[i] == VR_FAIL_STATUS) b->fail_status = v[i];
         else if (vr[i] >= VR_W && vr[i] < VR_W + LIMBS) b->w[vr[i] - VR_W] = v[i];
+        else if (vr[i] == VR_W + 2 * LIMBS) b->stride = v[i];
         else return fmi2Error;
     }
     return fmi2OK;
