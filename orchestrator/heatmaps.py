@@ -125,6 +125,8 @@ def _maps(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], predictor
         grid = _Grid(plot, frows)
         for method, got in _passfail(spec, grid, predictor, fig_dir / f"{stem}-passfail.png", report).items():
             pairs[method] += got
+        if spec.replicate is not None:
+            _pass_probability(spec, grid, stem, fig_dir / f"{stem}-passprob.png", report)
         _value_map(grid, "error_l2_percent", "L2 error (%)", stem, fig_dir / f"{stem}-error.png", report,
                    log=True)
         _value_map(grid, "tau_median_us", "median cycle time τ (µs)", stem, fig_dir / f"{stem}-tau.png",
@@ -339,6 +341,29 @@ def _passfail(spec: SweepSpec, grid: _Grid, predictor: Any, path: Path, report: 
     plt.close(fig)
     report.figures.append(str(path))
     return pairs
+
+
+def _pass_probability(spec: SweepSpec, grid: _Grid, stem: str, path: Path, report: PlotReport) -> None:
+    """The pass fraction of each cell over its seeds; cells whose seeds disagree show k/n."""
+    assert spec.replicate is not None
+    frac = grid.array(lambda rows: sum(r["pass"] == "true" for r in rows) / len(rows))
+    fig, ax = plt.subplots(figsize=(7.5, 5.2))
+    im = ax.imshow(frac, origin="lower", cmap="RdYlGn", vmin=0, vmax=1, aspect="auto",
+                   interpolation="nearest")
+    fig.colorbar(im, ax=ax, label="pass fraction over the cell's seeds")
+    for (x, y), rows in grid.cells.items():
+        k = sum(r["pass"] == "true" for r in rows)
+        if 0 < k < len(rows):
+            ax.text(grid.xs.index(x), grid.ys.index(y), f"{k}/{len(rows)}", ha="center", va="center",
+                    fontsize=5.5)
+    grid.axes(ax)
+    rep = spec.replicate
+    ax.set_title(f"{stem}: pass probability ({rep.seeds} seeds at the edge, {rep.first} elsewhere)",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI, bbox_inches="tight")
+    plt.close(fig)
+    report.figures.append(str(path))
 
 
 # prediction methods (orchestrator.predict): label and line style of their boundary

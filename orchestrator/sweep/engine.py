@@ -21,6 +21,7 @@ from typing import Any
 from tqdm import tqdm
 
 from orchestrator.errors import UserError
+from orchestrator.sweep import replicate
 from orchestrator.sweep.check import check_parameters
 from orchestrator.sweep.grid import Point, expand, overrides
 from orchestrator.sweep.spec import SweepSpec
@@ -77,12 +78,11 @@ class _Run:
     """Bookkeeping shared by both schedulers: readiness of chained points, rows, progress."""
 
     def __init__(self, spec: SweepSpec, out_dir: Path, resume: bool, progress: bool,
-                 limit: int | None) -> None:
+                 limit: int | None, points: list[Point]) -> None:
         self.spec, self.out_dir = spec, out_dir
-        points = expand(spec)[:limit]
-        check_parameters(spec, points)  # before the table: a bad parameter writes nothing
         self.table = ResultsTable(out_dir / TABLE_NAME, columns(spec))
         self.done = self.table.open(resume)
+        points = points[:limit]
         self.total = len(points)
         todo = [p for p in points if p.id not in self.done]
         self.skipped = self.total - len(todo)
@@ -212,30 +212,27 @@ def _connect(address: str) -> Any:
 def _run_dask(run: _Run, client: Any) -> None:
     from distributed import as_completed
 
-    try:
-        futures: dict[Any, Point] = {}
+    futures: dict[Any, Point] = {}
 
-        def submit(points: Iterable[Point]) -> list[Any]:
-            new = []
-            for p in points:
-                f = client.submit(dask_point, run.payload(p), sys.path, run.spec.timeout,
-                                  key=f"encdyn-point-{p.id}", pure=False, retries=0)
-                futures[f] = p
-                new.append(f)
-            return new
+    def submit(points: Iterable[Point]) -> list[Any]:
+        new = []
+        for p in points:
+            f = client.submit(dask_point, run.payload(p), sys.path, run.spec.timeout,
+                              key=f"encdyn-point-{p.id}", pure=False, retries=0)
+            futures[f] = p
+            new.append(f)
+        return new
 
-        ac = as_completed(submit(list(run.ready)))
-        run.ready.clear()
-        for fut in ac:
-            p = futures.pop(fut)
-            try:
-                result = fut.result()
-            except Exception as exc:  # the Dask worker itself died or the task was lost
-                result = _failed(f"crash: the Dask task failed: {type(exc).__name__}: {exc}")
-            for f in submit(run.finish(p, result)):
-                ac.add(f)
-    finally:
-        client.close()
+    ac = as_completed(submit(list(run.ready)))
+    run.ready.clear()
+    for fut in ac:
+        p = futures.pop(fut)
+        try:
+            result = fut.result()
+        except Exception as exc:  # the Dask worker itself died or the task was lost
+            result = _failed(f"crash: the Dask task failed: {type(exc).__name__}: {exc}")
+        for f in submit(run.finish(p, result)):
+            ac.add(f)
 
 
 def run_sweep(
@@ -248,25 +245,35 @@ def run_sweep(
     on_start: Callable[[int, int], None] | None = None,
     limit: int | None = None,
 ) -> SweepOutcome:
-    """Run the spec's points (the first `limit` of them, in run order, when given)."""
+    """Run the spec's points (the first `limit` of them, in run order, when given). With
+    adaptive seed replication ([replicate]) in two waves: the first seeds of every cell, then
+    the remaining seeds of the edge cells (orchestrator.sweep.replicate)."""
     start = time.monotonic()
+    points = expand(spec)
+    check_parameters(spec, points)  # before the table: a bad parameter writes nothing
     client = _connect(scheduler) if scheduler else None  # before the table: a bad address writes nothing
+    total = skipped = ran = passed = 0
+    done: dict[str, dict[str, str]] = {}  # rows finished so far: the next wave chooses from them
     try:
-        run = _Run(spec, Path(out_dir), resume, progress, limit)
-    except BaseException:
+        for i, wave in enumerate(replicate.waves(spec)):
+            select = wave(points, done)
+            run = _Run(spec, Path(out_dir), resume or i > 0, progress, limit,
+                       [p for p in points if select(p)])
+            if on_start is not None:
+                on_start(run.total, run.skipped)
+            try:
+                if client is not None:
+                    _run_dask(run, client)
+                else:
+                    _run_local(run, workers or os.cpu_count() or 1)
+            finally:
+                run.close()
+            if run.waiting:  # only if a predecessor was never run, which expand() rules out
+                raise AssertionError(f"chained points never became ready: {sorted(run.waiting)}")
+            done = run.done
+            total, skipped = total + run.total, skipped + run.skipped
+            ran, passed = ran + run.ran, passed + run.passed
+    finally:
         if client is not None:
             client.close()
-        raise
-    if on_start is not None:
-        on_start(run.total, run.skipped)
-    try:
-        if client is not None:
-            _run_dask(run, client)
-        else:
-            _run_local(run, workers or os.cpu_count() or 1)
-    finally:
-        run.close()
-    if run.waiting:  # only if a predecessor was never run, which expand() rules out
-        raise AssertionError(f"chained points never became ready: {sorted(run.waiting)}")
-    return SweepOutcome(run.table.path, run.total, run.skipped, run.ran, run.passed,
-                        time.monotonic() - start)
+    return SweepOutcome(Path(out_dir) / TABLE_NAME, total, skipped, ran, passed, time.monotonic() - start)

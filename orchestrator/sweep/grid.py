@@ -65,14 +65,15 @@ def point_id(**what: object) -> str:
 
 
 def expand(spec: SweepSpec) -> list[Point]:
-    axes = list(spec.grid)
+    varied = spec.varied
+    axes = list(varied)
     points: list[Point] = []
     combos = [
         (v, graph, algo, combo, rep)
         for v in spec.points or (Variant(),)
         for graph, algo, combo, rep in itertools.product(
             (v.graph,) if v.graph else spec.graph, (v.algorithm,) if v.algorithm else spec.algorithm,
-            itertools.product(*spec.grid.values()), range(spec.repeats))
+            itertools.product(*varied.values()), range(spec.repeats))
     ]
     for v, graph, algo, combo, rep in combos:
         params = {**spec.fixed, **v.params, **dict(zip(axes, combo, strict=True))}

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from orchestrator.errors import UserError
+from orchestrator.sweep.replicate import Replication
 from orchestrator.sweep.table import RESULT_COLUMNS
 
 ALGORITHMS = ("jacobi", "gauss-seidel")
@@ -23,8 +24,10 @@ _TOP_KEYS = {
     "name", "description", "graph", "algorithm", "timeout", "repeats", "grid", "fixed",
     "criteria", "stop_time", "stop_periods", "step_from", "points", "continuation", "metrics",
     "save_series", "plot", "labels",
-    "point_function",
+    "point_function", "replicate",
 }
+_REPLICATE_KEYS = {"param", "seeds", "first", "level"}
+MAX_SEEDS = 1000  # a user-controlled size: bounded before any point runs
 _CRITERIA_KEYS = {"error_percent", "cycle_time_us"}
 _PLOT_KEYS = {"kind", "x", "y", "degree", "terms", "lines", "title", "log_x", "log_y", "vars", "where",
               "name", "labels"}
@@ -104,13 +107,21 @@ class SweepSpec:
     save_series: bool
     plots: tuple[PlotSpec, ...]
     point_function: str
+    replicate: Replication | None = None  # seeds per cell, adaptive at the edge ([replicate])
 
     @property
     def params(self) -> list[str]:
         """Every parameter column, in table order."""
         cont = [self.continuation.param] if self.continuation else []
         variants = [k for v in self.points for k in v.params]
-        return list(dict.fromkeys([*self.fixed, *variants, *self.grid, *cont]))
+        seed = [self.replicate.param] if self.replicate else []
+        return list(dict.fromkeys([*self.fixed, *variants, *self.grid, *cont, *seed]))
+
+    @property
+    def varied(self) -> dict[str, tuple[object, ...]]:
+        """The grid axes, with the replicated seed as the last one."""
+        seed = {self.replicate.param: self.replicate.values} if self.replicate else {}
+        return {**self.grid, **seed}
 
     @property
     def axes(self) -> list[str]:
@@ -288,6 +299,8 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
         save_series=save_series,
         plots=plots,
         point_function=c.string("point_function", raw.get("point_function", DEFAULT_POINT_FUNCTION)),
+        replicate=(_replicate(c, raw["replicate"], grid, fixed, points, continuation is not None)
+                   if "replicate" in raw else None),
     )
     _plot_columns(c, spec, "plot" if one else "plot[{}]")
     _parameter_refs(c, spec)
@@ -371,6 +384,31 @@ def _continuation(c: _Checker, raw: object, grid: dict[str, Any], fixed: dict[st
     if not isinstance(dirs, list) or not dirs or any(d not in ("up", "down") for d in dirs):
         raise c.fail("continuation.directions", "a list of 'up' and/or 'down'", dirs)
     return Continuation(param, c.values("continuation.values", t["values"]), carry, tuple(dirs))
+
+
+def _count(c: _Checker, key: str, value: object, low: int, high: int) -> int:
+    if not isinstance(value, int) or isinstance(value, bool) or not low <= value <= high:
+        raise c.fail(key, f"an integer in [{low}, {high}]", value)
+    return value
+
+
+def _replicate(c: _Checker, raw: object, grid: dict[str, Any], fixed: dict[str, Any],
+               points: tuple[Variant, ...], chained: bool) -> Replication:
+    t = c.table("replicate", raw, _REPLICATE_KEYS)
+    if "param" not in t or "seeds" not in t:
+        raise c.fail("replicate", "a table { param = 'comp.seed', seeds = N } (first, level optional)")
+    param = c.param_name(c.string("replicate.param", t["param"]), "replicate.param")
+    if param in grid or param in fixed or any(param in v.params for v in points):
+        raise c.fail("replicate.param", "a parameter the spec does not also set ([grid], [fixed], "
+                     "[[points]])", param)
+    seeds = _count(c, "replicate.seeds", t["seeds"], 1, MAX_SEEDS)
+    first = _count(c, "replicate.first", t.get("first", seeds), 1, seeds)
+    level = c.number("replicate.level", t.get("level", 0.8))
+    if not level < 1:
+        raise c.fail("replicate.level", "a pass probability in (0, 1)", t.get("level"))
+    if chained and first < seeds:  # the edge wave would cut continuation chains apart
+        raise c.fail("replicate.first", f"= seeds ({seeds}) in a spec with [continuation]", first)
+    return Replication(param, seeds, first, level)
 
 
 def _metric(c: _Checker, name: str, raw: object) -> Metric:
