@@ -27,9 +27,11 @@ from orchestrator.fmucache import STATUS_NAMES, FmuCache, Instance
 from orchestrator.graph import Component, Graph, VarRef, dependency_order, expand_connection
 from orchestrator.limbs import DIAGNOSTIC, FLAGS_LIMB
 from orchestrator.modeldesc import variables_of
+from orchestrator.termination import RunEnd, termination_requested
 
 _CTYPE = {"Real": c_double, "Integer": c_int, "Boolean": c_int}
 _OK_UP_TO = 1  # fmi2Warning: the step went through
+_DISCARD = 2
 
 
 class FmuError(Exception):
@@ -45,13 +47,21 @@ class FmuError(Exception):
         super().__init__(text)
 
 
+class _Ended(Exception):
+    """A component ended the simulation (Discard + fmi2Terminated): the run stops, cleanly."""
+
+    def __init__(self, end: RunEnd) -> None:
+        super().__init__(end.component)
+        self.end = end
+
+
 @dataclass
 class Trace:
     """What a run produced: recorded values at every communication point reached, timings,
     final values of the requested variables, where each watched counter first became positive
     ({"comp.var": index into `times`}, in the order found), whether a ciphertext crossing a
-    connection carried the diagnostic flag (its shadow: plaintext on the wire), and the error
-    that stopped the run."""
+    connection carried the diagnostic flag (its shadow: plaintext on the wire), the error that
+    stopped the run, and the component that ended it early (FMI 2.0's fmi2Terminated), if one did."""
 
     columns: list[str]
     times: list[float] = field(default_factory=list)
@@ -62,6 +72,7 @@ class Trace:
     first_positive: dict[str, int] = field(default_factory=dict)
     diagnostic_ciphertexts: bool = False
     error: FmuError | None = None
+    ended: RunEnd | None = None
 
 
 class _Group:
@@ -116,6 +127,10 @@ class _Slot:
         status = self.do_step(self.handle, t, h, 1)
         self.step_ns.append(time.perf_counter_ns() - t0)
         if status > _OK_UP_TO:
+            if status == _DISCARD:
+                ends, reached = termination_requested(self.inst.fmu)
+                if ends:
+                    raise _Ended(RunEnd(self.name, self.comp.md.modelName, reached, t))
             raise self.fail("fmi2DoStep", t, status)
 
     def look(self, k: int, t: float, first: dict[str, int]) -> bool:
@@ -241,7 +256,10 @@ def simulate(
     watch: list[VarRef] | None = None,
 ) -> Trace:
     """Run the graph. An FMU failure does not raise: the trace holds the values up to the last
-    communication point reached and `error` says which component failed, when and why.
+    communication point reached and `error` says which component failed, when and why. A
+    component that ends the simulation (Discard + fmi2Terminated) ends the run there: the trace
+    stops at the last complete communication point, `ended` says who and when, and every
+    instance is terminated as after a full run.
     `watch`: Integer variables (the overflow counters) read at every communication point, outside
     the timed macro step, to find where each first becomes positive (Trace.first_positive)."""
     trace = Trace(columns=[str(r) for r in graph.record])
@@ -261,8 +279,8 @@ def simulate(
         trace.times.append(t)
         trace.rows.append(tuple(arr[j] for arr, j, _ in cols))
         trace.diagnostic_ciphertexts = _diagnostic(flags)
-        _run_steps(graph, slots, cols, flags, trace, progress)
-        t = graph.stop
+        trace.ended = _run_steps(graph, slots, cols, flags, trace, progress)
+        t = trace.times[-1]
         for r in final_vars or []:
             trace.final[str(r)] = slots[r.comp].read_now([r.var], t)[r.var]
         for s in slots.values():
@@ -316,7 +334,18 @@ def _initialize(graph: Graph, slots: dict[str, _Slot]) -> None:
 
 
 def _run_steps(graph: Graph, slots: dict[str, _Slot], cols: _Columns, flags: _Flags, trace: Trace,
-               progress: Callable[[int], None] | None) -> None:
+               progress: Callable[[int], None] | None) -> RunEnd | None:
+    """Every macro step up to the stop time, or up to a component's end of the simulation
+    (returned)."""
+    try:
+        _steps(graph, slots, cols, flags, trace, progress)
+    except _Ended as end:
+        return end.end
+    return None
+
+
+def _steps(graph: Graph, slots: dict[str, _Slot], cols: _Columns, flags: _Flags, trace: Trace,
+           progress: Callable[[int], None] | None) -> None:
     h, n = graph.step, graph.n_steps()
     jacobi = graph.algorithm == "jacobi"
     everyone = list(slots.values())

@@ -46,7 +46,8 @@ def run_graph(
     progress: Callable[[int], None] | None = None,
 ) -> RunResult:
     """Run one graph. UserError for bad input (nothing has run then); an FMU failure is a
-    result with failure "fmu_error", not an exception."""
+    result with failure "fmu_error", not an exception. A run a component ended early (FMI 2.0's
+    fmi2Terminated) is judged on what ran: the reference is compared over the same span."""
     g = load_graph(graph, overrides, algorithm)
     own = cache is None
     cache = cache or FmuCache()
@@ -115,13 +116,18 @@ def _has_parameter(g: Graph, key: str) -> bool:
 
 
 def _result(g: Graph, trace: Trace, ref: dict[str, np.ndarray] | None) -> RunResult:
+    done = len(trace.times)
     table: dict[str, np.ndarray] = {"time": np.asarray(trace.times, float)}
+    # A reference graph a component ended early covers fewer points: compared where it has them.
+    span = min([done, *(len(v) for v in (ref or {}).values())])
     for i, col in enumerate(trace.columns):
         table[col] = np.array([row[i] for row in trace.rows], float)
         if ref is not None and col in ref:
-            table[col + REF_SUFFIX] = np.asarray(ref[col], float)
-    if ref is not None and len(trace.times) > 1:
-        y = {k: table[k] for k in ref}
+            table[col + REF_SUFFIX] = np.pad(np.asarray(ref[col], float), (0, done - len(ref[col])),
+                                             constant_values=np.nan)
+    if ref is not None and span > 1:
+        ref = {k: v[:span] for k, v in ref.items()}
+        y = {k: table[k][:span] for k in ref}
         error: float | None = metrics.l2_error_percent(y, ref)
         max_abs: dict[str, float] = metrics.max_abs_errors(y, ref)
     else:
@@ -141,6 +147,7 @@ def _result(g: Graph, trace: Trace, ref: dict[str, np.ndarray] | None) -> RunRes
         "stop": g.stop,
         "step": g.step,
         "steps_done": len(trace.macro_ns),
+        "ended_by": None if trace.ended is None else trace.ended.as_json(),
         "error_l2_percent": _finite(error),
         "max_abs_error": {k: _finite(v) for k, v in max_abs.items()},
         "overflow_events": events,

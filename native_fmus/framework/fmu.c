@@ -80,6 +80,13 @@ long fmu_sample_count(const FmuInstance *fmu, double h, double Ts) {
     return (long)k;
 }
 
+fmi2Status fmu_end_simulation(FmuInstance *fmu, double t) {
+    fmu_log(fmu, fmi2OK, "the simulation ends at t = %.17g: the model asks to terminate", t);
+    fmu->terminated = 1;
+    fmu->time = t;
+    return fmi2Discard;
+}
+
 fmi2Status fmu_check_sample_time(const FmuInstance *fmu, double Ts) {
     if (Ts > 0.0) return fmi2OK;
     fmu_log(fmu, fmi2Error, "parameter Ts = %g: the sample time must be > 0", Ts);
@@ -414,6 +421,7 @@ fmi2Status fmi2Reset(fmi2Component c) {
     }
     fmu->start_time = 0.0;
     fmu->time = 0.0;
+    fmu->terminated = 0;
     fmu->state = FMU_INSTANTIATED;
     return fmi2OK;
 }
@@ -423,6 +431,7 @@ fmi2Status fmi2Reset(fmi2Component c) {
 typedef struct {
     uint32_t magic;
     FmuState state;
+    int terminated;
     double start_time;
     double time;
     void *vars; /* a ModelVars block with its own copies of the strings */
@@ -490,6 +499,7 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state) {
         return fmi2Error;
     }
     s->state = fmu->state;
+    s->terminated = fmu->terminated;
     s->start_time = fmu->start_time;
     s->time = fmu->time;
     *state = s;
@@ -507,6 +517,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state) {
         return fmi2Error;
     }
     fmu->state = s->state;
+    fmu->terminated = s->terminated;
     fmu->start_time = s->start_time;
     fmu->time = s->time;
     return fmi2OK;
@@ -523,12 +534,14 @@ fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state) {
     return fmi2OK;
 }
 
-/* Serialized layout: header {magic, state, start_time, time, guid length,
- * block sizes}, GUID, the variable block with string pointers zeroed, the
+/* Serialized layout: header {magic, state, terminated, start_time, time,
+ * guid length, block sizes}, GUID, the variable block with string pointers zeroed, the
  * private block, then each String variable as length + bytes. */
 typedef struct {
     uint32_t magic;
     uint32_t state;
+    uint32_t terminated;
+    uint32_t reserved; /* keeps the doubles aligned */
     double start_time;
     double time;
     uint64_t guid_len, vars_size, priv_size;
@@ -568,8 +581,8 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state, fmi2Byte o
                 serial_size(fmu, s));
         return fmi2Error;
     }
-    SerialHeader h = {SNAPSHOT_MAGIC, (uint32_t)s->state, s->start_time, s->time,
-                      strlen(m->guid), m->vars_size, m->private_size};
+    SerialHeader h = {SNAPSHOT_MAGIC, (uint32_t)s->state, (uint32_t)(s->terminated != 0), 0,
+                      s->start_time, s->time, strlen(m->guid), m->vars_size, m->private_size};
     char *p = out;
     memcpy(p, &h, sizeof h);
     p += sizeof h;
@@ -653,6 +666,7 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte in[], size_t 
         return fmi2Error;
     }
     s->state = (FmuState)h.state;
+    s->terminated = h.terminated != 0;
     s->start_time = h.start_time;
     s->time = h.time;
     if (*state != NULL) fmi2FreeFMUstate(c, state);
@@ -713,7 +727,7 @@ fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boo
     FmuInstance *fmu = c;
     if (fmu == NULL || s != fmi2Terminated)
         return unsupported(c, "fmi2GetBooleanStatus", "only fmi2Terminated is available");
-    *value = fmi2False;
+    *value = fmu->terminated ? fmi2True : fmi2False;
     return fmi2OK;
 }
 

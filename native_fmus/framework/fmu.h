@@ -68,6 +68,7 @@ struct FmuInstance {
     FmuState state;
     double start_time;
     double time;
+    int terminated; /* the model ended the simulation (fmu_end_simulation) */
     void *vars; /* the model's ModelVars */
     void *priv; /* the model's private block */
 };
@@ -83,6 +84,12 @@ void fmu_log(const FmuInstance *fmu, fmi2Status status, const char *fmt, ...)
 /* Allocate through the importer's allocator (zeroed) and free. */
 void *fmu_calloc(const FmuInstance *fmu, size_t n, size_t size);
 void fmu_free(const FmuInstance *fmu, void *p);
+
+/* For a model's do_step: end the simulation at time t, as FMI 2.0
+ * Co-Simulation lets a slave do. Returns fmi2Discard for do_step to return;
+ * fmi2GetBooleanStatus(fmi2Terminated) is then true and
+ * fmi2GetRealStatus(fmi2LastSuccessfulTime) is t. */
+fmi2Status fmu_end_simulation(FmuInstance *fmu, double t);
 
 /* The most updates (sampled models) or internal steps (plants) one doStep
  * performs; a step that needs more is an fmi2Error naming the parameter. */

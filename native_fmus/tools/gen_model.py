@@ -84,6 +84,7 @@ C_TYPES = {"Real": "double", "Integer": "int", "Boolean": "int", "String": "char
 FMU_TYPES = {"Real": "FMU_REAL", "Integer": "FMU_INTEGER", "Boolean": "FMU_BOOLEAN", "String": "FMU_STRING"}
 CAUSALITIES = {"parameter": "FMU_PARAMETER", "input": "FMU_INPUT", "output": "FMU_OUTPUT"}
 LOG_CATEGORIES = ["logStatusWarning", "logStatusError", "logAll"]
+FLAGS = ("canBeInstantiatedOnlyOncePerProcess", "needsExecutionTool")  # optional, false by default
 
 
 class DescriptionError(Exception):
@@ -152,13 +153,15 @@ def model_description(model: dict[str, Any]) -> str:
     q = html.escape
     index = {v["name"]: v["vr"] for v in model["variables"]}
     state = "true" if model["canGetAndSetFMUstate"] else "false"
+    # Capability flags a model may claim (tests/fmus builds FMUs that behave like other tools' ones).
+    flags = "".join(f' {k}="true"' for k in FLAGS if model.get(k))
     used_units = sorted({v["unit"] for v in model["variables"] if v.get("unit")})
     out = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f'<fmiModelDescription fmiVersion="2.0" modelName="{q(model["name"])}" guid="{model["guid"]}"',
         f'  description="{q(model["description"])}" generationTool="EncDyn native_fmus"',
         '  variableNamingConvention="flat" numberOfEventIndicators="0">',
-        f'  <CoSimulation modelIdentifier="{q(model["name"])}" canHandleVariableCommunicationStepSize="true"',
+        f'  <CoSimulation modelIdentifier="{q(model["name"])}" canHandleVariableCommunicationStepSize="true"{flags}',
         f'    canGetAndSetFMUstate="{state}" canSerializeFMUstate="{state}"'
         ' providesDirectionalDerivative="false"/>',
     ]

@@ -59,6 +59,7 @@ def check_out_dir(out_dir: Path) -> None:
 
 def one_line(result: RunResult, out_dir: Path) -> str:
     from orchestrator.results import SUMMARY
+    from orchestrator.termination import ended_text
 
     s = result.summary
     verdict = "PASS" if s["pass"] else f"FAIL ({s['failure']})"
@@ -73,8 +74,11 @@ def one_line(result: RunResult, out_dir: Path) -> str:
         err_text = f"error {err:.4g} % (<= {s['criteria']['error_percent']:g})"
     tau = s["cycle_time_us"]["median"]
     tau_text = "" if tau is None else f", cycle {tau:.1f} us (<= {s['criteria']['cycle_time_us']:g})"
-    return (f"{verdict} {result.graph.name}: {err_text}, overflow events {s['overflow_events']['total']}"
-            f"{unclassified_text(s)}{tau_text}{ciphertext_text(s)}; {out_dir / SUMMARY}")
+    ended = ended_text(s)
+    ended = "" if ended is None else f"{ended}; "
+    return (f"{verdict} {result.graph.name}: {ended}{err_text}, overflow events "
+            f"{s['overflow_events']['total']}{unclassified_text(s)}{tau_text}{ciphertext_text(s)}; "
+            f"{out_dir / SUMMARY}")
 
 
 def ciphertext_text(s: dict[str, Any]) -> str:

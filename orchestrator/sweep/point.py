@@ -20,6 +20,7 @@ from orchestrator.fmucache import FmuCache
 from orchestrator.graph import read_json
 from orchestrator.metrics import COUNTERS
 from orchestrator.modeldesc import describe_fmu
+from orchestrator.termination import ended_text
 
 _cache: FmuCache | None = None
 
@@ -81,7 +82,7 @@ def summary_row(s: dict[str, Any]) -> dict[str, Any]:
     return {
         "pass": bool(s.get("pass")),
         "failure": failure,
-        "reason": _reason(s) if failure else None,
+        "reason": "; ".join(filter(None, [_reason(s) if failure else None, ended_text(s)])) or None,
         "error_l2_percent": s.get("error_l2_percent"),
         "overflow_plaintext": ov.get("plaintext"),
         "overflow_noise": ov.get("noise"),

@@ -1,21 +1,32 @@
-"""Builds the test FMUs of tests/fmus/testblock.c with gcc into a directory (test fixture helper).
+"""Builds the test FMUs of tests/fmus with gcc into a directory (test fixture helper).
 
-TestHold and TestGain share the C source; TestGain declares that y depends on u directly.
-TestLimbs4 and TestLimbs3 are TestHold with Integer arrays w[1..L] in and z[1..L] out (L = 4, 3),
-shaped as ciphertexts cross FMU boundaries, and an Integer parameter stride (z = w + stride n).
-`write_model_exchange_only` makes an archive that is an FMU but not Co-Simulation.
+TestHold and TestGain (testblock.c) share the C source; TestGain declares that y depends on u
+directly. TestLimbs4 and TestLimbs3 are TestHold with Integer arrays w[1..L] in and z[1..L] out
+(L = 4, 3), shaped as ciphertexts cross FMU boundaries, and an Integer parameter stride
+(z = w + stride n). `write_model_exchange_only` makes an archive that is an FMU but not
+Co-Simulation. `build_interop` builds stair.c over the native framework (native_fmus/framework)
+under three names that behave like other tools' FMUs: TestStair ends its simulation through
+fmi2Discard + fmi2Terminated, TestOnce claims canBeInstantiatedOnlyOncePerProcess, TestTool
+needsExecutionTool.
 """
 
 from __future__ import annotations
 
+import json
 import subprocess
+import sys
 import zipfile
 from pathlib import Path
 
 import fmpy
 
+from orchestrator.paths import REPO_ROOT
+
 HERE = Path(__file__).resolve().parent
 FMI_HEADERS = Path(fmpy.__file__).parent / "c-code"
+FRAMEWORK = REPO_ROOT / "native_fmus" / "framework"
+GEN_MODEL = REPO_ROOT / "native_fmus" / "tools" / "gen_model.py"
+_GCC = ["gcc", "-std=c11", "-Wall", "-Wextra", "-Werror", "-O2", "-shared", "-fPIC"]
 
 # name, causality, variability, type, start (None: initial="calculated"); the value reference is
 # the position, as testblock.c numbers them
@@ -80,11 +91,8 @@ def build_block(out_dir: Path, name: str, feedthrough: bool, limbs: int = 0) -> 
     so = out_dir / f"{name}.so"
     flags = ["-DFEEDTHROUGH"] if feedthrough else []
     flags += [f"-DLIMBS={limbs}"] if limbs else []
-    subprocess.run(
-        ["gcc", "-std=c11", "-Wall", "-Wextra", "-Werror", "-O2", "-shared", "-fPIC",
-         f"-I{FMI_HEADERS}", *flags, str(HERE / "testblock.c"), "-o", str(so)],
-        check=True, capture_output=True, text=True,
-    )
+    subprocess.run([*_GCC, f"-I{FMI_HEADERS}", *flags, str(HERE / "testblock.c"), "-o", str(so)],
+                   check=True, capture_output=True, text=True)
     interface = (f'<CoSimulation modelIdentifier="{name}" canHandleVariableCommunicationStepSize="true" '
                  'canBeInstantiatedOnlyOncePerProcess="false"/>')
     fmu = out_dir / f"{name}.fmu"
@@ -110,4 +118,33 @@ def build_all(out_dir: Path) -> dict[str, Path]:
         "TestLimbs4": build_block(out_dir, "TestLimbs4", feedthrough=False, limbs=4),
         "TestLimbs3": build_block(out_dir, "TestLimbs3", feedthrough=False, limbs=3),
         "OnlyME": write_model_exchange_only(out_dir),
+    }
+
+
+def build_native(out_dir: Path, name: str, flags: tuple[str, ...] = ()) -> Path:
+    """stair.c as the FMU `name` with the given capability flags set to true, generated and
+    compiled as native_fmus/ builds its models (the model description from a model.json)."""
+    work = out_dir / name
+    work.mkdir(parents=True, exist_ok=True)
+    model = json.loads((HERE / "stair.json").read_text())
+    model.update(name=name, **dict.fromkeys(flags, True))
+    (work / "model.json").write_text(json.dumps(model))
+    subprocess.run([sys.executable, str(GEN_MODEL), "build", str(work / "model.json"), str(work)],
+                   check=True, capture_output=True, text=True)
+    so = work / f"{name}.so"
+    subprocess.run([*_GCC, f"-I{FRAMEWORK}", f"-I{work}", f'-DVARS_H="{name}_vars.h"',
+                    str(HERE / "stair.c"), str(FRAMEWORK / "fmu.c"), "-o", str(so), "-lm"],
+                   check=True, capture_output=True, text=True)
+    fmu = out_dir / f"{name}.fmu"
+    with zipfile.ZipFile(fmu, "w") as z:
+        z.write(work / "modelDescription.xml", "modelDescription.xml")
+        z.write(so, f"binaries/linux64/{name}.so")
+    return fmu
+
+
+def build_interop(out_dir: Path) -> dict[str, Path]:
+    return {
+        "TestStair": build_native(out_dir, "TestStair"),
+        "TestOnce": build_native(out_dir, "TestOnce", ("canBeInstantiatedOnlyOncePerProcess",)),
+        "TestTool": build_native(out_dir, "TestTool", ("needsExecutionTool",)),
     }

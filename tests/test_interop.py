@@ -1,0 +1,135 @@
+"""FMUs that behave like other tools' FMUs (tests/fmus/stair.c over the native framework): one
+that ends its simulation through fmi2Discard + fmi2Terminated, like the Reference-FMUs' Stair,
+and ones with capability flags. Each is compared with what `fmpy.simulate_fmu` does with it.
+
+The staircase by hand: counter = 1 + the whole seconds since the start, y = counter; at
+counter = stopCount (t = start + stopCount - 1) the FMU ends the simulation."""
+
+from __future__ import annotations
+
+import json
+
+import fmpy
+import numpy as np
+import pytest
+from fmus.build import build_all, build_interop
+
+from orchestrator import cli, fmucache
+from orchestrator.fmucache import FmuCache
+from orchestrator.runner import run_graph
+from orchestrator.sweep import engine, table
+from orchestrator.sweep import spec as specs
+
+
+@pytest.fixture(scope="module")
+def fmus(tmp_path_factory):
+    d = tmp_path_factory.mktemp("interop")
+    return {**build_interop(d), **build_all(d)}
+
+
+def stair_graph(fmus, step=0.2, stop=10.0, algorithm="jacobi", stop_count=None):
+    params = {} if stop_count is None else {"stopCount": stop_count}
+    return {
+        "components": {"stair": {"fmu": str(fmus["TestStair"]), "parameters": params}},
+        "experiment": {"start": 0.0, "stop": stop, "step": step, "algorithm": algorithm},
+        "record": ["stair.counter", "stair.y"],
+        "criteria": {"error_percent": 1.0, "cycle_time_us": 1e6},
+    }
+
+
+def fmpy_run(fmu, step, stop=10.0):
+    return fmpy.simulate_fmu(str(fmu), stop_time=stop, output_interval=step)
+
+
+@pytest.mark.parametrize("step, last", [(0.2, 8.8), (0.4, 8.8), (0.25, 8.75)])
+def test_an_fmu_that_terminates_ends_the_run_with_fmpys_results(fmus, step, last):
+    # counter reaches 10 at t = 9, inside the step from `last` (0.4, 0.25) or at its end (0.2)
+    result = run_graph(stair_graph(fmus, step))
+    s, t = result.summary, result.table["time"]
+    assert s["ended_by"] == {"component": "stair", "model": "TestStair", "time": 9.0, "last_point": last}
+    assert (s["pass"], s["failure"], s["message"]) == (True, None, None)
+    assert t[-1] == pytest.approx(last) and s["steps_done"] == len(t) - 1 == round(last / step)
+    assert np.array_equal(result.table["stair.counter"], 1 + np.floor(t + 1e-9))
+    assert not fmucache._sinks  # every instance freed
+    ref = fmpy_run(fmus["TestStair"], step)
+    # FMPy adds the point the FMU reached (t = 9, counter 10); up to `last` both are the same
+    assert (ref["time"][-1], ref["counter"][-1]) == (9.0, 10)
+    same = ref[ref["time"] <= last + 1e-9]
+    assert np.array_equal(same["time"], t)
+    assert np.array_equal(same["counter"], result.table["stair.counter"])
+    assert np.array_equal(same["y"], result.table["stair.y"])
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel"])
+def test_every_component_is_terminated_and_freed_when_one_ends_the_run(fmus, algorithm, monkeypatch):
+    freed = []
+    original = fmucache.Instance.free
+    monkeypatch.setattr(fmucache.Instance, "free", lambda self: (freed.append(self.name), original(self)))
+    g = stair_graph(fmus, algorithm=algorithm, stop_count=4)  # ends at t = 3
+    g["components"]["hold"] = {"fmu": str(fmus["TestHold"]), "parameters": {"k": 2.0}}
+    g["connections"] = [{"from": "stair.y", "to": "hold.u"}]
+    g["record"].append("hold.y")
+    with FmuCache(reuse_instances=True) as cache:
+        result = run_graph(g, cache=cache)
+        # pooled means released healthy: every fmi2Terminate (then fmi2Reset) returned OK
+        assert sorted(name for (_, name) in cache._pool) == ["hold", "stair"] and not freed
+    assert sorted(freed) == ["hold", "stair"] and not fmucache._sinks
+    s = result.summary
+    assert s["ended_by"]["component"] == "stair" and s["ended_by"]["last_point"] == pytest.approx(2.8)
+    # hold.y = 2 u: the staircase one step late (Jacobi) or at once (Gauss-Seidel, stair first)
+    y = result.table["stair.y"]
+    expected = 2 * (np.concatenate([[1.0], y[:-1]]) if algorithm == "jacobi" else y)
+    assert np.array_equal(result.table["hold.y"], expected)
+
+
+def test_a_graph_reference_is_compared_over_the_span_that_ran(fmus, tmp_path):
+    ref_path = tmp_path / "ref.json"
+    ref_path.write_text(json.dumps(stair_graph(fmus, stop_count=6)))  # ends at t = 5
+    g = stair_graph(fmus)
+    g["reference"] = {"graph": str(ref_path), "map": {"stair.y": "stair.y"}}
+    result = run_graph(g)
+    s, table_ = result.summary, result.table
+    # the reference has the points up to 4.8, where it equals the run exactly; after: nothing
+    assert s["error_l2_percent"] == 0.0 and s["pass"]
+    known = ~np.isnan(table_["stair.y:ref"])
+    assert known.sum() == 25 and np.all(known[:25]) and table_["time"][24] == pytest.approx(4.8)
+    g["components"]["stair"]["parameters"] = {"stopCount": 5}  # the run ends first (t = 4)
+    s = run_graph(g).summary
+    assert s["ended_by"]["last_point"] == pytest.approx(3.8) and s["error_l2_percent"] == 0.0
+
+
+def test_encdyn_run_says_who_ended_the_run_and_what_was_judged(fmus, tmp_path, capsys):
+    graph = tmp_path / "stair.json"
+    graph.write_text(json.dumps(stair_graph(fmus)))
+    out = tmp_path / "out"
+    assert cli.main(["run", str(graph), "--out", str(out)]) == 0
+    line = capsys.readouterr().out
+    assert line.startswith(f"PASS {graph}: ended by component 'stair' at t=9 (fmi2Terminated), "
+                           "judged over 0 .. 8.8 s; no reference")
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["ended_by"]["time"] == 9.0 and summary["steps_done"] == 44
+    rows = (out / "results.csv").read_text().splitlines()
+    assert len(rows) == 1 + 45 and float(rows[-1].split(",")[0]) == pytest.approx(8.8)
+
+
+def test_a_pooled_instance_runs_again_after_it_ended_a_run(fmus):
+    # sweeps keep instances through fmi2Reset: the second run must end at the same point
+    with FmuCache(reuse_instances=True) as cache:
+        first = run_graph(stair_graph(fmus), cache=cache)
+        again = run_graph(stair_graph(fmus, stop_count=3), cache=cache)
+        third = run_graph(stair_graph(fmus), cache=cache)
+        assert sum(len(p) for p in cache._pool.values()) == 1
+    assert again.summary["ended_by"]["time"] == 2.0
+    assert np.array_equal(first.table["stair.counter"], third.table["stair.counter"])
+
+
+def test_a_sweep_row_for_each_run_an_fmu_ended(fmus, tmp_path):
+    graph = tmp_path / "stair.json"
+    graph.write_text(json.dumps(stair_graph(fmus)))
+    spec = specs.parse({"graph": str(graph), "grid": {"stair.stopCount": [3, 10, 20]}}, tmp_path / "s.toml")
+    out = engine.run_sweep(spec, tmp_path / "out", workers=1, progress=False)
+    rows = {int(r["stair.stopCount"]): r for r in table.read(out.table)}
+    assert {k: r["pass"] for k, r in rows.items()} == {3: "true", 10: "true", 20: "true"}
+    assert "ended by component 'stair' at t=2" in rows[3]["reason"]
+    assert "at t=9" in rows[10]["reason"]
+    assert rows[20]["reason"] == ""  # counter 11 at t = 10: the run reached its stop time
