@@ -102,6 +102,15 @@ static cipher_ctx *make(const char *backend, int lambda, int rho_prime, unsigned
     return ctx;
 }
 
+/* Setup calls must succeed: a benchmark of failing calls measures nothing. */
+static void must(int rc, const char *what)
+{
+    if (rc != CIPHER_OK) {
+        fprintf(stderr, "bench_cipher: %s failed: %s\n", what, cipher_strerror(rc));
+        exit(1);
+    }
+}
+
 static void value_of(const int32_t *ct, int V, mpz_t z)
 {
     uint32_t limbs[N_MAX];
@@ -119,8 +128,8 @@ static void bench_config(const char *label, const char *backend, int lambda, int
     printf("sizes\t%s\t%d\t%d\t%d\t%d\t%d\n", label, cipher_key_bits(ctx, "p"),
            cipher_key_bits(ctx, "kappa"), cipher_key_bits(ctx, "q"),
            cipher_key_bits(ctx, "modulus"), cipher_key_bits(ctx, "N"));
-    cipher_encrypt(ctx, 1.5, 1, bm->a, N_MAX);
-    cipher_encrypt(ctx, -0.75, 1, bm->b, N_MAX);
+    must(cipher_encrypt(ctx, 1.5, 1, bm->a, N_MAX), "cipher_encrypt");
+    must(cipher_encrypt(ctx, -0.75, 1, bm->b, N_MAX), "cipher_encrypt");
     for (int op = OP_ENCRYPT; op <= OP_DECRYPT; op++) {
         if (op == OP_MUL && !(cipher_capabilities(ctx) & CIPHER_CAP_MUL))
             continue;
@@ -129,7 +138,7 @@ static void bench_config(const char *label, const char *backend, int lambda, int
     }
     /* the floor: the same two ciphertext values, multiplied and reduced */
     char dec[4096];
-    cipher_public_export(ctx, strcmp(backend, "paillier") == 0 ? "N2" : "N", dec, sizeof dec);
+    must(cipher_public_export(ctx, strcmp(backend, "paillier") == 0 ? "N2" : "N", dec, sizeof dec), "cipher_public_export");
     mpz_set_str(bm->M, dec, 10);
     value_of(bm->a, cipher_value_limbs(ctx), bm->x);
     value_of(bm->b, cipher_value_limbs(ctx), bm->y);
@@ -187,12 +196,12 @@ static void bench_duffing(int diag)
 {
     duffing *d = calloc(1, sizeof *d);
     d->ctx = make("dyer", 256, 36, diag ? CIPHER_DIAGNOSE : 0);
-    cipher_restart(d->ctx, 0.005);
-    cipher_encrypt(d->ctx, 0.3, 1, d->gamma, N_MAX);
-    cipher_encrypt(d->ctx, -0.2, 1, d->mdelta, N_MAX);
-    cipher_encrypt(d->ctx, 1.0, 1, d->malpha, N_MAX);
-    cipher_encrypt(d->ctx, -1.0, 1, d->mbeta, N_MAX);
-    cipher_encrypt(d->ctx, 0.01, 1, d->ts, N_MAX);
+    must(cipher_restart(d->ctx, 0.005), "cipher_restart");
+    must(cipher_encrypt(d->ctx, 0.3, 1, d->gamma, N_MAX), "cipher_encrypt");
+    must(cipher_encrypt(d->ctx, -0.2, 1, d->mdelta, N_MAX), "cipher_encrypt");
+    must(cipher_encrypt(d->ctx, 1.0, 1, d->malpha, N_MAX), "cipher_encrypt");
+    must(cipher_encrypt(d->ctx, -1.0, 1, d->mbeta, N_MAX), "cipher_encrypt");
+    must(cipher_encrypt(d->ctx, 0.01, 1, d->ts, N_MAX), "cipher_encrypt");
     d->x = 0.5;
     d->v = -0.25;
     printf("duffing\t%s\t%.1f\n", diag ? "on" : "off", median_ns(duffing_step, d));

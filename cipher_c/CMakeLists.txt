@@ -52,7 +52,7 @@ function(cipher_runpath target origin)
 endfunction()
 file(RELATIVE_PATH CIPHER_BIN_TO_LIB ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${CIPHER_LIB_DIR})
 
-add_library(cipher SHARED src/cipher.c src/rng.c)
+add_library(cipher SHARED src/cipher.c src/codec.c src/loader.c src/keyfile.c src/rng.c)
 target_include_directories(cipher
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${GMP_INCLUDE_DIR}
   PRIVATE ${SODIUM_INCLUDE_DIR})

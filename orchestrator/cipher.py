@@ -3,8 +3,14 @@
 A `Context` owns one library context (keys, noise stream, statistics); `Ciphertext` objects
 hold a limb array in the layout of cipher.h and the context they belong to, and support
 `+`, `-`, `*`. Every negative return of the library raises `CipherError` with the library's
-own message. Key material is reachable only through `Context.secret_export`, which the library
-allows only for contexts created with `expose_key=True` (tests of the key generator).
+own message. Key material is reachable only through `Context.secret_export` and
+`Context.key_text(secret=True)`, which the library allows only for contexts created with
+`expose_key=True` (the key generator and its tests).
+
+Keys as files: `Context.from_key_file` makes a key holder's context from a secret key file and a
+public context (add, multiply, multiply by an integer; decrypt refused with CIPHER_E_KEY) from a
+public one. `Context.pack` / `unpack` convert to and from the wire form, the Integer array that
+carries a ciphertext across an FMU boundary.
 """
 
 from __future__ import annotations
@@ -46,6 +52,8 @@ class Code(IntEnum):
     NOMEM = -8
     RANDOM = -9
     STATE = -10
+    KEY = -11
+    KEYFILE = -12
 
     @property
     def c_name(self) -> str:
@@ -69,6 +77,7 @@ class Capability(IntFlag):
     MUL = 0x08
     MUL_INT = 0x10
     DIAGNOSE = 0x20
+    PUBLIC_ENCRYPT = 0x40
 
 
 class CipherError(Exception):
@@ -141,7 +150,42 @@ _SIGNATURES: dict[str, tuple[Any, tuple[Any, ...]]] = {
     "cipher_stats_reset": (None, (_CTX,)),
     "cipher_public_export": (ctypes.c_int, (_CTX, ctypes.c_char_p, ctypes.c_char_p, ctypes.c_size_t)),
     "cipher_secret_export": (ctypes.c_int, (_CTX, ctypes.c_char_p, ctypes.c_char_p, ctypes.c_size_t)),
+    "cipher_key_export": (ctypes.c_int, (_CTX, ctypes.c_int, ctypes.c_char_p, ctypes.c_size_t)),
+    "cipher_key_text_bytes": (ctypes.c_int, (_CTX,)),
+    "cipher_key_load": (
+        ctypes.c_int,
+        (
+            ctypes.POINTER(_CTX),
+            ctypes.c_char_p,
+            ctypes.c_size_t,
+            ctypes.c_int,
+            ctypes.c_uint,
+            ctypes.c_char_p,
+            ctypes.c_char_p,
+            ctypes.c_size_t,
+        ),
+    ),
+    "cipher_key_load_file": (
+        ctypes.c_int,
+        (
+            ctypes.POINTER(_CTX),
+            ctypes.c_char_p,
+            ctypes.c_int,
+            ctypes.c_uint,
+            ctypes.c_char_p,
+            ctypes.c_size_t,
+        ),
+    ),
+    "cipher_key_id": (ctypes.c_int, (_CTX, ctypes.c_char_p, ctypes.c_size_t)),
+    "cipher_is_public": (ctypes.c_int, (_CTX,)),
+    "cipher_wire_limbs": (ctypes.c_int, (_CTX,)),
+    "cipher_pack": (ctypes.c_int, (_CTX, _I32P, ctypes.c_int, _I32P, ctypes.c_int)),
+    "cipher_unpack": (ctypes.c_int, (_CTX, _I32P, ctypes.c_int, _I32P, ctypes.c_int)),
 }
+
+KEY_PUBLIC = 1
+KEY_SECRET = 2
+KEY_ID_CHARS = 32
 
 
 def library_path() -> Path:
@@ -182,6 +226,7 @@ class Stats:
     max_plaintext_bits: int
     max_noise_bits: int
     unclassified: int
+    refused: int  # calls a public context refused with CIPHER_E_KEY
 
     @property
     def overflows(self) -> int:
@@ -193,6 +238,14 @@ _STAT_FIELDS = tuple(Stats.__dataclass_fields__)
 
 def _ptr(a: np.ndarray) -> Any:
     return a.ctypes.data_as(_I32P)
+
+
+def _flags(diagnose: bool, expose_key: bool) -> int:
+    return (_DIAGNOSE if diagnose else 0) | (_EXPOSE_KEY if expose_key else 0)
+
+
+def _want(kind: str | None) -> int:
+    return {None: 0, "public": KEY_PUBLIC, "secret": KEY_SECRET}[kind]
 
 
 class Context:
@@ -229,21 +282,67 @@ class Context:
             float(resolution),
             int(seed is not None),
             seed or 0,
-            (_DIAGNOSE if diagnose else 0) | (_EXPOSE_KEY if expose_key else 0),
+            _flags(diagnose, expose_key),
         )
         handle = _CTX()
         err = ctypes.create_string_buffer(ERROR_BYTES)
         rc = _lib().cipher_create(ctypes.byref(handle), str(backend).encode(), params, err, ERROR_BYTES)
         if rc < 0:
             raise CipherError(rc, err.value.decode() or strerror(rc), "cipher_create")
-        self._handle = handle.value
+        self._adopt(handle.value, diagnose)
+
+    def _adopt(self, handle: int, diagnose: bool) -> None:
+        self._handle = handle
         self.diagnose = diagnose
         self.value_limbs: int = _lib().cipher_value_limbs(self._handle)
         self.ct_limbs: int = _lib().cipher_ct_limbs(self._handle)
+        self.wire_limbs: int = _lib().cipher_wire_limbs(self._handle)
         self.decimal_bytes: int = _lib().cipher_decimal_bytes(self._handle)
         self.scheme: str = _lib().cipher_scheme_name(self._handle).decode()
         self.scheme_tag: int = _lib().cipher_scheme_tag(self._handle)
         self.capabilities = Capability(_lib().cipher_capabilities(self._handle))
+        self.is_public: bool = _lib().cipher_is_public(self._handle) == 1
+        buf = ctypes.create_string_buffer(KEY_ID_CHARS + 1)
+        _lib().cipher_key_id(self._handle, buf, len(buf))
+        self.key_id: str = buf.value.decode()
+
+    @classmethod
+    def from_key_file(
+        cls,
+        path: str | Path,
+        *,
+        want: str | None = None,
+        diagnose: bool = True,
+        expose_key: bool = False,
+    ) -> Context:
+        """A key holder's context from a secret key file, a public context from a public one.
+        `want` ("public" or "secret") requires that kind. The library checks the format, the
+        checksum, the key id and (secret files) that the mode is 0600 or 0400; CipherError
+        (CIPHER_E_KEYFILE) names the file and what is wrong."""
+        return cls._loaded(
+            "cipher_key_load_file", diagnose, str(path).encode(), _want(want), _flags(diagnose, expose_key)
+        )
+
+    @classmethod
+    def from_key_text(
+        cls, text: str, *, source: str = "key", want: str | None = None, diagnose: bool = True
+    ) -> Context:
+        """Like from_key_file, for key text held in memory (no mode to check)."""
+        data = text.encode()
+        flags = _flags(diagnose, False)
+        return cls._loaded("cipher_key_load", diagnose, data, len(data), _want(want), flags, source.encode())
+
+    @classmethod
+    def _loaded(cls, fn: str, diagnose: bool, *args: Any) -> Context:
+        handle = _CTX()
+        err = ctypes.create_string_buffer(ERROR_BYTES)
+        rc = getattr(_lib(), fn)(ctypes.byref(handle), *args, err, ERROR_BYTES)
+        if rc < 0:
+            raise CipherError(rc, err.value.decode() or strerror(rc), fn)
+        ctx = cls.__new__(cls)
+        ctx._lock = threading.Lock()
+        ctx._adopt(handle.value, diagnose)
+        return ctx
 
     # ---- lifecycle ----------------------------------------------------------
     def close(self) -> None:
@@ -319,6 +418,28 @@ class Context:
         """A secret key value; the library refuses (CIPHER_E_STATE) unless expose_key=True.
         For tests of the key generator only: never log or store the result."""
         return self._export("cipher_secret_export", which)
+
+    def key_text(self, *, secret: bool = False) -> str:
+        """The key file text: the public part, or (expose_key contexts only) the secret key.
+        Written only by `encdyn cipher keygen`, to a 0600 file; never log it."""
+        buf = ctypes.create_string_buffer(int(self._query("cipher_key_text_bytes")))
+        self._call("cipher_key_export", KEY_SECRET if secret else KEY_PUBLIC, buf, len(buf))
+        return buf.value.decode()
+
+    # ---- the wire form ------------------------------------------------------
+    def pack(self, ct: Ciphertext, wire_limbs: int) -> np.ndarray:
+        """The wire array of `wire_limbs` Integers that carries ct across an FMU boundary."""
+        out = np.zeros(wire_limbs, dtype=np.int32)
+        self._call("cipher_pack", _ptr(ct._ct), ct._n(), _ptr(out), out.size)
+        return out
+
+    def unpack(self, wire: Sequence[int] | np.ndarray) -> Ciphertext:
+        """The ciphertext a wire array carries; CipherError when it is not a well-formed
+        ciphertext of this key (header, lengths, nonzero padding, value range)."""
+        w = np.array(wire, dtype=np.int32)
+        out = self._new()
+        self._call("cipher_unpack", _ptr(w), w.size, _ptr(out), out.size)
+        return Ciphertext(self, out)
 
     # ---- encryption ---------------------------------------------------------
     def _new(self) -> np.ndarray:

@@ -22,6 +22,8 @@ JSON_KEYS = {
     "key_bits",
     "value_limbs",
     "ct_limbs",
+    "wire_limbs",
+    "key_id",
     "capabilities",
     "nu",
     "eta",
@@ -57,6 +59,7 @@ def test_json_values_match_the_twin(capsys, twin):
         "modulus": key.n.bit_length(),
     }
     assert (info["value_limbs"], info["ct_limbs"]) == (twin.value_limbs, twin.ct_limbs)
+    assert (info["wire_limbs"], info["key_id"]) == (4 + twin.value_limbs, twin.key_id)
     assert info["capabilities"] == ["encrypted", "add", "sub", "mul", "mul_int", "diagnose"]
     est = security.estimate(key.n.bit_length(), 256)
     sec = info["security"]

@@ -19,6 +19,7 @@ typedef struct dyer {
     mpz_t p, kappa, q, N;
     mpz_t half_p, half_kappa; /* (p-1)/2, floor(kappa/2): centring thresholds */
     mpz_t s, r, t;            /* scratch */
+    int has_secret;           /* 0: made from a public file, only N is known */
 } dyer;
 
 static void dyer_destroy(void *state)
@@ -95,6 +96,7 @@ static int dyer_create(void **state, const cipher_params *params, const cipher_s
     mpz_mul(d->N, d->p, d->q);
     mpz_fdiv_q_2exp(d->half_p, d->p, 1);
     mpz_fdiv_q_2exp(d->half_kappa, d->kappa, 1);
+    d->has_secret = 1;
     *state = d;
     return CIPHER_OK;
 }
@@ -165,11 +167,12 @@ static int dyer_mul_int(void *state, mpz_ptr out, mpz_srcptr a, int64_t v)
     return CIPHER_OK;
 }
 
-static mpz_srcptr dyer_named(dyer *d, const char *which, int secret)
+static mpz_srcptr dyer_key_value(void *state, const char *which, int secret)
 {
+    dyer *d = state;
     if (strcmp(which, "N") == 0)
         return d->N;
-    if (!secret)
+    if (!secret || !d->has_secret)
         return NULL;
     if (strcmp(which, "p") == 0)
         return d->p;
@@ -180,30 +183,69 @@ static mpz_srcptr dyer_named(dyer *d, const char *which, int secret)
     return NULL;
 }
 
-static int dyer_key_bits(void *state, const char *which)
+static int bits_are(mpz_srcptr z, int bits, const char *name, char *err, size_t errlen)
 {
-    mpz_srcptr z = dyer_named(state, which, 1);
-    return z ? (int)mpz_sizeinbase(z, 2) : -1;
+    if (mpz_sgn(z) > 0 && mpz_sizeinbase(z, 2) == (size_t)bits)
+        return 1;
+    snprintf(err, errlen, "%s has %d bits, the parameters give %d", name,
+             mpz_sgn(z) > 0 ? (int)mpz_sizeinbase(z, 2) : 0, bits);
+    return 0;
 }
 
-static int dyer_export(void *state, const char *which, mpz_ptr out, int secret)
+static int is_prime(mpz_srcptr z, const char *name, char *err, size_t errlen)
 {
-    mpz_srcptr z = dyer_named(state, which, secret);
-    if (!z)
+    if (mpz_probab_prime_p(z, 25))
+        return 1;
+    snprintf(err, errlen, "%s is not a prime", name);
+    return 0;
+}
+
+/* values: N, then (secret) p, kappa, q. */
+static int dyer_load(void **state, const cipher_params *params, const cipher_services *svc,
+                     mpz_srcptr const *values, int secret, char *err, size_t errlen)
+{
+    int nu = 0, eta = 0;
+    int rc = check_params(params, &nu, &eta, err, errlen);
+    if (rc != CIPHER_OK)
+        return rc;
+    size_t nbits = mpz_sgn(values[0]) > 0 ? mpz_sizeinbase(values[0], 2) : 0;
+    if (nbits + 1 < (size_t)(params->lambda + eta) || nbits > (size_t)(params->lambda + eta)) {
+        snprintf(err, errlen, "N has %zu bits, lambda + eta = %d", nbits, params->lambda + eta);
         return CIPHER_E_PARAM;
-    mpz_set(out, z);
+    }
+    if (secret && !(bits_are(values[1], params->lambda, "p", err, errlen) &&
+                    bits_are(values[2], nu, "kappa", err, errlen) &&
+                    bits_are(values[3], eta, "q", err, errlen) &&
+                    is_prime(values[1], "p", err, errlen) &&
+                    is_prime(values[2], "kappa", err, errlen) &&
+                    is_prime(values[3], "q", err, errlen)))
+        return CIPHER_E_PARAM;
+    dyer *d = calloc(1, sizeof *d);
+    if (!d)
+        return CIPHER_E_NOMEM;
+    mpz_inits(d->p, d->kappa, d->q, d->N, d->half_p, d->half_kappa, d->s, d->r, d->t, NULL);
+    d->svc = svc;
+    mpz_set(d->N, values[0]);
+    if (secret) {
+        mpz_set(d->p, values[1]);
+        mpz_set(d->kappa, values[2]);
+        mpz_set(d->q, values[3]);
+        mpz_mul(d->t, d->p, d->q);
+        if (mpz_cmp(d->t, d->N) != 0) {
+            snprintf(err, errlen, "N is not p q");
+            dyer_destroy(d);
+            return CIPHER_E_PARAM;
+        }
+        mpz_fdiv_q_2exp(d->half_p, d->p, 1);
+        mpz_fdiv_q_2exp(d->half_kappa, d->kappa, 1);
+        d->has_secret = 1;
+    }
+    *state = d;
     return CIPHER_OK;
 }
 
-static int dyer_public_export(void *state, const char *which, mpz_ptr out)
-{
-    return dyer_export(state, which, out, 0);
-}
-
-static int dyer_secret_export(void *state, const char *which, mpz_ptr out)
-{
-    return dyer_export(state, which, out, 1);
-}
+static const char *const dyer_public_names[] = {"N", NULL};
+static const char *const dyer_secret_names[] = {"p", "kappa", "q", NULL};
 
 static const cipher_backend dyer_backend = {
     .abi_version = CIPHER_BACKEND_ABI,
@@ -222,9 +264,10 @@ static const cipher_backend dyer_backend = {
     .sub = dyer_sub,
     .mul = dyer_mul,
     .mul_int = dyer_mul_int,
-    .key_bits = dyer_key_bits,
-    .public_export = dyer_public_export,
-    .secret_export = dyer_secret_export,
+    .public_names = dyer_public_names,
+    .secret_names = dyer_secret_names,
+    .key_value = dyer_key_value,
+    .load = dyer_load,
 };
 
 CIPHER_API const cipher_backend *encdyn_cipher_backend(void) { return &dyer_backend; }

@@ -19,6 +19,7 @@ typedef struct paillier {
     /* CRT: p^2, q^2, N mod p(p-1), N mod q(q-1), h_p, h_q, q^-1 mod p, q^-2 mod p^2 */
     mpz_t p2, q2, ep, eq, hp, hq, qinv, q2inv;
     mpz_t r, t, u; /* scratch */
+    int has_secret; /* 0: made from a public file, only N (and N^2) known */
 } paillier;
 
 static void paillier_destroy(void *state)
@@ -46,8 +47,26 @@ static int crt_setup(paillier *k, mpz_srcptr f, mpz_ptr f2, mpz_ptr e, mpz_ptr h
     return mpz_invert(h, k->u, f) != 0;
 }
 
+/* From p and q (distinct, N = p q already set): lambda = lcm(p-1, q-1),
+ * mu = lambda^-1 mod N, N^2 and the CRT values; 0 if they do not form a key
+ * (gcd(N, (p-1)(q-1)) != 1 or an inverse missing). */
+static int paillier_derive(paillier *k)
+{
+    mpz_sub_ui(k->r, k->p, 1);
+    mpz_sub_ui(k->t, k->q, 1);
+    mpz_lcm(k->lambda, k->r, k->t);
+    mpz_mul(k->r, k->r, k->t);
+    mpz_gcd(k->t, k->N, k->r);
+    if (mpz_cmp_ui(k->t, 1) != 0 || !mpz_invert(k->mu, k->lambda, k->N))
+        return 0;
+    mpz_mul(k->N2, k->N, k->N);
+    mpz_fdiv_q_2exp(k->half_N, k->N, 1);
+    return crt_setup(k, k->p, k->p2, k->ep, k->hp) && crt_setup(k, k->q, k->q2, k->eq, k->hq) &&
+           mpz_invert(k->qinv, k->q, k->p) && mpz_invert(k->q2inv, k->q2, k->p2);
+}
+
 /* Two distinct primes of lambda/2 bits whose product has exactly lambda bits
- * and gcd(N, (p-1)(q-1)) = 1; lambda = lcm(p-1, q-1), mu = lambda^-1 mod N. */
+ * and that form a key (paillier_derive). */
 static int paillier_keygen(paillier *k, int bits, cipher_rng *rng)
 {
     for (int attempt = 0; attempt < 100; attempt++) {
@@ -59,46 +78,84 @@ static int paillier_keygen(paillier *k, int bits, cipher_rng *rng)
         if (mpz_cmp(k->p, k->q) == 0)
             continue;
         mpz_mul(k->N, k->p, k->q);
-        if (mpz_sizeinbase(k->N, 2) != (size_t)bits)
-            continue;
-        mpz_sub_ui(k->r, k->p, 1);
-        mpz_sub_ui(k->t, k->q, 1);
-        mpz_lcm(k->lambda, k->r, k->t);
-        mpz_mul(k->r, k->r, k->t);
-        mpz_gcd(k->t, k->N, k->r);
-        if (mpz_cmp_ui(k->t, 1) != 0)
-            continue;
-        if (!mpz_invert(k->mu, k->lambda, k->N))
-            continue;
-        mpz_mul(k->N2, k->N, k->N);
-        mpz_fdiv_q_2exp(k->half_N, k->N, 1);
-        if (crt_setup(k, k->p, k->p2, k->ep, k->hp) && crt_setup(k, k->q, k->q2, k->eq, k->hq) &&
-            mpz_invert(k->qinv, k->q, k->p) && mpz_invert(k->q2inv, k->q2, k->p2))
+        if (mpz_sizeinbase(k->N, 2) == (size_t)bits && paillier_derive(k))
             return CIPHER_OK;
     }
     return CIPHER_E_RANDOM;
 }
 
-static int paillier_create(void **state, const cipher_params *params, const cipher_services *svc,
-                           cipher_rng *key_rng, char *err, size_t errlen)
+static int check_bits(int bits, char *err, size_t errlen)
 {
-    int bits = params->lambda;
     if (bits < PAILLIER_MIN_BITS || bits > PAILLIER_MAX_BITS || bits % 2) {
         snprintf(err, errlen, "lambda = %d (bits of N) must be even and in [%d, %d]", bits,
                  PAILLIER_MIN_BITS, PAILLIER_MAX_BITS);
         return CIPHER_E_PARAM;
     }
+    return CIPHER_OK;
+}
+
+static paillier *paillier_new(const cipher_services *svc)
+{
     paillier *k = calloc(1, sizeof *k);
     if (!k)
-        return CIPHER_E_NOMEM;
+        return NULL;
     mpz_inits(k->p, k->q, k->N, k->N2, k->lambda, k->mu, k->half_N, k->p2, k->q2, k->ep, k->eq,
               k->hp, k->hq, k->qinv, k->q2inv, k->r, k->t, k->u, NULL);
     k->svc = svc;
-    int rc = paillier_keygen(k, bits, key_rng);
+    return k;
+}
+
+static int paillier_create(void **state, const cipher_params *params, const cipher_services *svc,
+                           cipher_rng *key_rng, char *err, size_t errlen)
+{
+    int rc = check_bits(params->lambda, err, errlen);
+    if (rc != CIPHER_OK)
+        return rc;
+    paillier *k = paillier_new(svc);
+    if (!k)
+        return CIPHER_E_NOMEM;
+    rc = paillier_keygen(k, params->lambda, key_rng);
     if (rc != CIPHER_OK) {
         snprintf(err, errlen, "key generation failed");
         paillier_destroy(k);
         return rc;
+    }
+    k->has_secret = 1;
+    *state = k;
+    return CIPHER_OK;
+}
+
+/* values: N, then (secret) p, q. */
+static int paillier_load(void **state, const cipher_params *params, const cipher_services *svc,
+                         mpz_srcptr const *values, int secret, char *err, size_t errlen)
+{
+    int rc = check_bits(params->lambda, err, errlen);
+    if (rc != CIPHER_OK)
+        return rc;
+    if (mpz_sgn(values[0]) <= 0 || mpz_sizeinbase(values[0], 2) != (size_t)params->lambda ||
+        mpz_even_p(values[0])) {
+        snprintf(err, errlen, "N must be odd and have lambda = %d bits", params->lambda);
+        return CIPHER_E_PARAM;
+    }
+    paillier *k = paillier_new(svc);
+    if (!k)
+        return CIPHER_E_NOMEM;
+    mpz_set(k->N, values[0]);
+    mpz_mul(k->N2, k->N, k->N);
+    mpz_fdiv_q_2exp(k->half_N, k->N, 1);
+    if (secret) {
+        mpz_set(k->p, values[1]);
+        mpz_set(k->q, values[2]);
+        mpz_mul(k->t, k->p, k->q);
+        if (mpz_cmp(k->t, k->N) != 0 || mpz_cmp(k->p, k->q) == 0 ||
+            !mpz_probab_prime_p(k->p, 25) || !mpz_probab_prime_p(k->q, 25) ||
+            !paillier_derive(k)) {
+            snprintf(err, errlen, "p and q are not two distinct primes with N = p q that form a "
+                     "Paillier key");
+            paillier_destroy(k);
+            return CIPHER_E_PARAM;
+        }
+        k->has_secret = 1;
     }
     *state = k;
     return CIPHER_OK;
@@ -106,6 +163,25 @@ static int paillier_create(void **state, const cipher_params *params, const ciph
 
 static mpz_srcptr paillier_modulus(void *state) { return ((paillier *)state)->N2; }
 static mpz_srcptr paillier_plaintext_modulus(void *state) { return ((paillier *)state)->N; }
+
+/* k->r = r^N mod N^2: by the CRT from mod p^2 and mod q^2 when the factors
+ * are known, directly for a public key. */
+static void r_pow_n(paillier *k)
+{
+    if (!k->has_secret) {
+        mpz_powm(k->r, k->r, k->N, k->N2);
+        return;
+    }
+    mpz_mod(k->t, k->r, k->p2);
+    mpz_powm(k->t, k->t, k->ep, k->p2);
+    mpz_mod(k->u, k->r, k->q2);
+    mpz_powm(k->u, k->u, k->eq, k->q2);
+    mpz_sub(k->t, k->t, k->u);
+    mpz_mul(k->t, k->t, k->q2inv);
+    mpz_mod(k->t, k->t, k->p2);
+    mpz_mul(k->t, k->t, k->q2);
+    mpz_add(k->r, k->t, k->u);
+}
 
 static int paillier_encrypt(void *state, mpz_ptr c, mpz_srcptr m, cipher_rng *noise_rng)
 {
@@ -117,16 +193,7 @@ static int paillier_encrypt(void *state, mpz_ptr c, mpz_srcptr m, cipher_rng *no
             return rc;
         mpz_gcd(k->t, k->r, k->N);
     } while (mpz_sgn(k->r) == 0 || mpz_cmp_ui(k->t, 1) != 0);
-    /* r^N mod N^2 from r^N mod p^2 and mod q^2 */
-    mpz_mod(k->t, k->r, k->p2);
-    mpz_powm(k->t, k->t, k->ep, k->p2);
-    mpz_mod(k->u, k->r, k->q2);
-    mpz_powm(k->u, k->u, k->eq, k->q2);
-    mpz_sub(k->t, k->t, k->u);
-    mpz_mul(k->t, k->t, k->q2inv);
-    mpz_mod(k->t, k->t, k->p2);
-    mpz_mul(k->t, k->t, k->q2);
-    mpz_add(k->r, k->t, k->u);
+    r_pow_n(k);
     mpz_mod(k->t, m, k->N);
     mpz_mul(k->t, k->t, k->N);
     mpz_add_ui(k->t, k->t, 1); /* (1 + m N) < N^2 */
@@ -198,13 +265,14 @@ static int paillier_mul_int(void *state, mpz_ptr out, mpz_srcptr a, int64_t v)
     return CIPHER_OK;
 }
 
-static mpz_srcptr paillier_named(paillier *k, const char *which, int secret)
+static mpz_srcptr paillier_key_value(void *state, const char *which, int secret)
 {
+    paillier *k = state;
     if (strcmp(which, "N") == 0)
         return k->N;
     if (strcmp(which, "N2") == 0)
         return k->N2;
-    if (!secret)
+    if (!secret || !k->has_secret)
         return NULL;
     if (strcmp(which, "p") == 0)
         return k->p;
@@ -217,36 +285,15 @@ static mpz_srcptr paillier_named(paillier *k, const char *which, int secret)
     return NULL;
 }
 
-static int paillier_key_bits(void *state, const char *which)
-{
-    mpz_srcptr z = paillier_named(state, which, 1);
-    return z ? (int)mpz_sizeinbase(z, 2) : -1;
-}
-
-static int paillier_export(void *state, const char *which, mpz_ptr out, int secret)
-{
-    mpz_srcptr z = paillier_named(state, which, secret);
-    if (!z)
-        return CIPHER_E_PARAM;
-    mpz_set(out, z);
-    return CIPHER_OK;
-}
-
-static int paillier_public_export(void *state, const char *which, mpz_ptr out)
-{
-    return paillier_export(state, which, out, 0);
-}
-
-static int paillier_secret_export(void *state, const char *which, mpz_ptr out)
-{
-    return paillier_export(state, which, out, 1);
-}
+static const char *const paillier_public_names[] = {"N", NULL};
+static const char *const paillier_secret_names[] = {"p", "q", NULL};
 
 static const cipher_backend paillier_backend = {
     .abi_version = CIPHER_BACKEND_ABI,
     .name = "paillier",
     .scheme_tag = CIPHER_SCHEME_PAILLIER,
-    .capabilities = CIPHER_CAP_ENCRYPTED | CIPHER_CAP_ADD | CIPHER_CAP_SUB | CIPHER_CAP_MUL_INT,
+    .capabilities = CIPHER_CAP_ENCRYPTED | CIPHER_CAP_ADD | CIPHER_CAP_SUB | CIPHER_CAP_MUL_INT |
+                    CIPHER_CAP_PUBLIC_ENCRYPT,
     .signed_capacity_bits = 0,
     .create = paillier_create,
     .destroy = paillier_destroy,
@@ -258,9 +305,10 @@ static const cipher_backend paillier_backend = {
     .sub = paillier_sub,
     .mul = NULL,
     .mul_int = paillier_mul_int,
-    .key_bits = paillier_key_bits,
-    .public_export = paillier_public_export,
-    .secret_export = paillier_secret_export,
+    .public_names = paillier_public_names,
+    .secret_names = paillier_secret_names,
+    .key_value = paillier_key_value,
+    .load = paillier_load,
 };
 
 CIPHER_API const cipher_backend *encdyn_cipher_backend(void) { return &paillier_backend; }

@@ -75,11 +75,13 @@ static int plain_mul_int(void *state, mpz_ptr out, mpz_srcptr a, int64_t v)
     return CIPHER_OK;
 }
 
-static int plain_key_bits(void *state, const char *which)
+/* No key: a key file holds only the public parameters. */
+static int plain_load(void **state, const cipher_params *params, const cipher_services *svc,
+                      mpz_srcptr const *values, int secret, char *err, size_t errlen)
 {
-    (void)state;
-    (void)which;
-    return -1;
+    (void)values;
+    (void)secret;
+    return plain_create(state, params, svc, NULL, err, errlen);
 }
 
 static const cipher_backend plain_backend = {
@@ -98,7 +100,7 @@ static const cipher_backend plain_backend = {
     .sub = plain_sub,
     .mul = plain_mul,
     .mul_int = plain_mul_int,
-    .key_bits = plain_key_bits,
+    .load = plain_load,
 };
 
 CIPHER_API const cipher_backend *encdyn_cipher_backend(void) { return &plain_backend; }

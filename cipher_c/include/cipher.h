@@ -52,6 +52,12 @@ extern "C" {
 #else
 #define CIPHER_API __attribute__((visibility("default")))
 #endif
+/* On every function returning a code: ignoring a failure is a compile error under -Werror. */
+#if defined(__GNUC__)
+#define CIPHER_CHECK __attribute__((warn_unused_result))
+#else
+#define CIPHER_CHECK
+#endif
 
 /* ---- return codes ------------------------------------------------------ */
 #define CIPHER_OK 0
@@ -65,6 +71,9 @@ extern "C" {
 #define CIPHER_E_NOMEM (-8)
 #define CIPHER_E_RANDOM (-9)      /* the random source failed */
 #define CIPHER_E_STATE (-10)      /* key material not exportable from this context */
+#define CIPHER_E_KEY (-11)        /* needs the secret key, and this is a public context */
+#define CIPHER_E_KEYFILE (-12)    /* key text or file malformed: truncated, foreign, tampered,
+                                   * wrong version or kind, or a secret file others can read */
 
 CIPHER_API const char *cipher_strerror(int code);
 
@@ -80,7 +89,7 @@ CIPHER_API int cipher_header_limbs(void);
 CIPHER_API int cipher_error_bytes(void);
 
 /* flags in ct[3] */
-#define CIPHER_CT_SHADOW 0x01           /* the shadow plaintext is present */
+#define CIPHER_CT_SHADOW 0x01           /* diagnostic: the shadow plaintext is present */
 #define CIPHER_CT_SHADOW_SATURATED 0x02 /* |m| exceeded the shadow capacity */
 #define CIPHER_CT_NEGATIVE 0x04         /* value is negative (schemes without modulus) */
 
@@ -106,14 +115,14 @@ typedef struct cipher_params {
  * directory of ENCDYN_CIPHER_PATH (colon-separated), or a path containing
  * '/'. On failure *ctx is NULL and, when err is not NULL, a message naming
  * the parameter and the bound is written there (errlen bytes at most). */
-CIPHER_API int cipher_create(cipher_ctx **ctx, const char *backend, const cipher_params *params,
+CIPHER_API CIPHER_CHECK int cipher_create(cipher_ctx **ctx, const char *backend, const cipher_params *params,
                              char *err, size_t errlen);
 CIPHER_API void cipher_free(cipher_ctx *ctx);
 /* Reuse a context (and so its key) for a new run: restart the noise stream
  * and clear the statistics so that the context then behaves exactly like a
  * fresh one created with the same parameters and the given resolution.
  * Lets a sweep generate one key per distinct (lambda, rho, rho', seed). */
-CIPHER_API int cipher_restart(cipher_ctx *ctx, double resolution);
+CIPHER_API CIPHER_CHECK int cipher_restart(cipher_ctx *ctx, double resolution);
 
 CIPHER_API const char *cipher_last_error(const cipher_ctx *ctx);
 CIPHER_API const char *cipher_scheme_name(const cipher_ctx *ctx);
@@ -126,6 +135,7 @@ CIPHER_API int cipher_scheme_tag(const cipher_ctx *ctx);
 #define CIPHER_CAP_MUL 0x08     /* ciphertext x ciphertext */
 #define CIPHER_CAP_MUL_INT 0x10 /* ciphertext x plaintext integer */
 #define CIPHER_CAP_DIAGNOSE 0x20
+#define CIPHER_CAP_PUBLIC_ENCRYPT 0x40 /* a public context can encrypt (paillier) */
 CIPHER_API unsigned cipher_capabilities(const cipher_ctx *ctx);
 
 /* Key sizes in bits by name: dyer "p" "kappa" "q" "N"; paillier "N" "N2";
@@ -147,9 +157,9 @@ CIPHER_API double cipher_resolution(const cipher_ctx *ctx);
  * exactly round(x / pow(Delta, k)) in double; beyond, x / Delta^k is rounded
  * exactly. CIPHER_E_RANGE if |m| would reach both 2^1024 and the modulus
  * (plain: its capacity 2^CIPHER_PLAIN_CAPACITY_BITS). */
-CIPHER_API int cipher_encrypt(cipher_ctx *ctx, double x, int scale, int32_t *ct, int n);
+CIPHER_API CIPHER_CHECK int cipher_encrypt(cipher_ctx *ctx, double x, int scale, int32_t *ct, int n);
 /* Encrypt the integer m given in decimal (optionally signed) at scale k. */
-CIPHER_API int cipher_encrypt_integer(cipher_ctx *ctx, const char *m, int scale, int32_t *ct, int n);
+CIPHER_API CIPHER_CHECK int cipher_encrypt_integer(cipher_ctx *ctx, const char *m, int scale, int32_t *ct, int n);
 
 /* Verdicts of a decryption (DESIGN decision 3). */
 #define CIPHER_VERDICT_EXACT 0
@@ -169,20 +179,20 @@ CIPHER_API int cipher_encrypt_integer(cipher_ctx *ctx, const char *m, int scale,
  * right to double precision at every scale. CIPHER_E_RANGE (x and verdict
  * not written) if m * Delta^k is beyond the largest double or, m != 0, below
  * the smallest. verdict may be NULL. */
-CIPHER_API int cipher_decrypt(cipher_ctx *ctx, const int32_t *ct, int n, double *x, int *verdict);
+CIPHER_API CIPHER_CHECK int cipher_decrypt(cipher_ctx *ctx, const int32_t *ct, int n, double *x, int *verdict);
 /* Decrypt to the exact integer m in decimal; a buffer of
  * cipher_decimal_bytes(ctx) bytes always suffices. scale and verdict may be
  * NULL. */
-CIPHER_API int cipher_decrypt_integer(cipher_ctx *ctx, const int32_t *ct, int n, char *buf,
+CIPHER_API CIPHER_CHECK int cipher_decrypt_integer(cipher_ctx *ctx, const int32_t *ct, int n, char *buf,
                                       size_t buflen, int *scale, int *verdict);
 
 /* ---- homomorphic operations (out may alias a or b; all buffers n limbs) --- */
-CIPHER_API int cipher_add(cipher_ctx *ctx, const int32_t *a, const int32_t *b, int32_t *out, int n);
-CIPHER_API int cipher_sub(cipher_ctx *ctx, const int32_t *a, const int32_t *b, int32_t *out, int n);
+CIPHER_API CIPHER_CHECK int cipher_add(cipher_ctx *ctx, const int32_t *a, const int32_t *b, int32_t *out, int n);
+CIPHER_API CIPHER_CHECK int cipher_sub(cipher_ctx *ctx, const int32_t *a, const int32_t *b, int32_t *out, int n);
 /* ciphertext x ciphertext: scales add (CIPHER_E_RANGE past CIPHER_MAX_SCALE). */
-CIPHER_API int cipher_mul(cipher_ctx *ctx, const int32_t *a, const int32_t *b, int32_t *out, int n);
+CIPHER_API CIPHER_CHECK int cipher_mul(cipher_ctx *ctx, const int32_t *a, const int32_t *b, int32_t *out, int n);
 /* ciphertext x plaintext integer v: the scale is unchanged. */
-CIPHER_API int cipher_mul_int(cipher_ctx *ctx, const int32_t *a, int64_t v, int32_t *out, int n);
+CIPHER_API CIPHER_CHECK int cipher_mul_int(cipher_ctx *ctx, const int32_t *a, int64_t v, int32_t *out, int n);
 
 /* ---- statistics (per context) ------------------------------------------- */
 #define CIPHER_STAT_ENCRYPTIONS 0
@@ -199,18 +209,66 @@ CIPHER_API int cipher_mul_int(cipher_ctx *ctx, const int32_t *a, int64_t v, int3
 #define CIPHER_STAT_MAX_NOISE_BITS 9     /* largest |c mod p| (centred) seen at decryption, in bits */
 #define CIPHER_STAT_UNCLASSIFIED 10      /* decryptions with verdict UNKNOWN (appended last: the
                                           * indices above never change) */
-#define CIPHER_STAT_COUNT 11
+#define CIPHER_STAT_REFUSED 11          /* calls a public context refused with CIPHER_E_KEY */
+#define CIPHER_STAT_COUNT 12
 /* -1 for an unknown `which`. */
 CIPHER_API int64_t cipher_stat(const cipher_ctx *ctx, int which);
 CIPHER_API void cipher_stats_reset(cipher_ctx *ctx);
 
 /* ---- key material ------------------------------------------------------- */
 /* Public values by name in decimal ("N", and "N2" for paillier). */
-CIPHER_API int cipher_public_export(cipher_ctx *ctx, const char *which, char *buf, size_t buflen);
+CIPHER_API CIPHER_CHECK int cipher_public_export(cipher_ctx *ctx, const char *which, char *buf, size_t buflen);
 /* Secret values ("p", "kappa", "q", "lambda", "mu"): only for a context
  * created with CIPHER_EXPOSE_KEY, else CIPHER_E_STATE. For tests of the
  * key generator; never call it from an FMU or write its result anywhere. */
-CIPHER_API int cipher_secret_export(cipher_ctx *ctx, const char *which, char *buf, size_t buflen);
+CIPHER_API CIPHER_CHECK int cipher_secret_export(cipher_ctx *ctx, const char *which, char *buf, size_t buflen);
+
+/* ---- key files --------------------------------------------------------------
+ * A key is serialized as versioned text (docs/split.md, "Key files"): the
+ * public part (scheme, lambda, rho, rho', resolution, wire limbs and the
+ * scheme's public values), its key id (BLAKE2b-128 of the public part, hex),
+ * in a secret file the secret values, and a checksum over all of it. */
+#define CIPHER_KEY_PUBLIC 1
+#define CIPHER_KEY_SECRET 2
+#define CIPHER_KEY_VERSION 1
+#define CIPHER_KEY_ID_CHARS 32
+#define CIPHER_KEY_MAX_BYTES 65536 /* larger key texts and files are refused */
+/* The text of the public or secret key into buf (NUL-terminated); a secret
+ * one only from a context created with CIPHER_EXPOSE_KEY (else
+ * CIPHER_E_STATE), never from a public one (CIPHER_E_KEY). */
+CIPHER_API CIPHER_CHECK int cipher_key_export(cipher_ctx *ctx, int kind, char *buf, size_t buflen);
+/* Bytes of a buffer that always holds cipher_key_export's text. */
+CIPHER_API int cipher_key_text_bytes(const cipher_ctx *ctx);
+/* A context from key text (len bytes; `source` names it in messages): a
+ * secret text gives a key holder's context, a public one a public context.
+ * want: CIPHER_KEY_PUBLIC or CIPHER_KEY_SECRET to require that kind, 0 for
+ * either. flags: CIPHER_DIAGNOSE, CIPHER_EXPOSE_KEY; noise from OS entropy.
+ * CIPHER_E_KEYFILE with a message naming the source and what is wrong. */
+CIPHER_API CIPHER_CHECK int cipher_key_load(cipher_ctx **ctx, const char *text, size_t len, int want,
+                                            unsigned flags, const char *source, char *err,
+                                            size_t errlen);
+/* The same from a file; a secret file must not be readable by group or
+ * others (mode 0600 or 0400). */
+CIPHER_API CIPHER_CHECK int cipher_key_load_file(cipher_ctx **ctx, const char *path, int want,
+                                                 unsigned flags, char *err, size_t errlen);
+/* The key id in hex (CIPHER_KEY_ID_CHARS + 1 bytes), the same for a key's
+ * secret context, its public context and every context made from its files. */
+CIPHER_API CIPHER_CHECK int cipher_key_id(const cipher_ctx *ctx, char *buf, size_t buflen);
+/* 1 for a public context, 0 for a key holder's, -1 for NULL. */
+CIPHER_API int cipher_is_public(const cipher_ctx *ctx);
+
+/* ---- the wire form ----------------------------------------------------------
+ * What crosses an FMU boundary: the header, the L used value limbs, then only
+ * in test-bed mode (CIPHER_CT_SHADOW) the shadow count and its |count| limbs,
+ * then zeros up to the array's length wn. A diagnostic ciphertext whose
+ * shadow does not fit is sent saturated (m no longer known). */
+/* 4 + V: the shortest wire array that holds every ciphertext without shadow. */
+CIPHER_API int cipher_wire_limbs(const cipher_ctx *ctx);
+/* ct (n limbs, checked like any input) to wire (wn limbs); they may alias. */
+CIPHER_API CIPHER_CHECK int cipher_pack(cipher_ctx *ctx, const int32_t *ct, int n, int32_t *wire, int wn);
+/* wire to ct (n >= cipher_ct_limbs): checks the header, lengths, that limbs
+ * past the ciphertext are zero, and the value's range. */
+CIPHER_API CIPHER_CHECK int cipher_unpack(cipher_ctx *ctx, const int32_t *wire, int wn, int32_t *ct, int n);
 
 #ifdef __cplusplus
 }

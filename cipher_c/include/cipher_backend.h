@@ -38,7 +38,7 @@
 extern "C" {
 #endif
 
-#define CIPHER_BACKEND_ABI 1
+#define CIPHER_BACKEND_ABI 2 /* 2: key_value and load replace key_bits and the exports */
 #define CIPHER_BACKEND_SYMBOL "encdyn_cipher_backend"
 
 /* Scheme tags of the bundled backends (ct[0] low 16 bits). A new backend
@@ -100,13 +100,20 @@ typedef struct cipher_backend {
     int (*sub)(void *state, mpz_ptr out, mpz_srcptr a, mpz_srcptr b);
     int (*mul)(void *state, mpz_ptr out, mpz_srcptr a, mpz_srcptr b);
     int (*mul_int)(void *state, mpz_ptr out, mpz_srcptr a, int64_t v);
-    /* Bits of a named key quantity, -1 for an unknown name. The dispatcher
-     * answers "modulus" itself. */
-    int (*key_bits)(void *state, const char *which);
-    /* Named public / secret values; CIPHER_E_PARAM for an unknown name.
-     * secret_export is only called for CIPHER_EXPOSE_KEY contexts. */
-    int (*public_export)(void *state, const char *which, mpz_ptr out);
-    int (*secret_export)(void *state, const char *which, mpz_ptr out);
+    /* ---- key values and key files (NULL names: the scheme has no key values, as plain) ---- */
+    /* NULL-terminated names of the values a public / a secret key file holds, in file order. */
+    const char *const *public_names;
+    const char *const *secret_names;
+    /* The key value named `which`, or NULL for an unknown name, for a secret one when
+     * secret = 0, and for a secret one that a state made from a public file does not hold.
+     * The dispatcher answers key_bits, the exports and key files through it. */
+    mpz_srcptr (*key_value)(void *state, const char *which, int secret);
+    /* Make a state from the values of a key file: values[] holds the public_names' values,
+     * then (secret = 1) the secret_names'. Check that they form a key of params (CIPHER_E_PARAM,
+     * a message naming the value). A public state (secret = 0) is never asked to decrypt, nor
+     * to encrypt unless capabilities has CIPHER_CAP_PUBLIC_ENCRYPT. */
+    int (*load)(void **state, const cipher_params *params, const cipher_services *svc,
+                mpz_srcptr const *values, int secret, char *err, size_t errlen);
 } cipher_backend;
 
 typedef const cipher_backend *(*cipher_backend_entry)(void);

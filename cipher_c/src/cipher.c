@@ -16,44 +16,9 @@
 
 #include "internal.h"
 
-#define CT_FLAGS_KNOWN (CIPHER_CT_SHADOW | CIPHER_CT_SHADOW_SATURATED | CIPHER_CT_NEGATIVE)
-
-enum shadow_state { SH_NONE, SH_EXACT, SH_SATURATED };
-
-/* One decoded ciphertext: value, scale and (test-bed mode) shadow. */
-typedef struct operand {
-    mpz_t v;
-    int scale;
-    int sh; /* enum shadow_state */
-    mpz_t m;
-} operand;
-
-struct cipher_ctx {
-    void *dl;
-    const cipher_backend *be;
-    void *state;
-    cipher_params params;
-    unsigned caps;
-    int diag;
-    int V;        /* value limbs */
-    int nlimbs;   /* 5 + 2V */
-    int mod_bits; /* bits of the modulus, or the signed capacity */
-    int dec_bytes;
-    mpz_srcptr modulus; /* NULL: signed values (plain) */
-    mpz_srcptr ptmod;   /* NULL: always exact */
-    uint32_t fingerprint;
-    cipher_rng key_rng;
-    cipher_rng noise_rng;
-    int64_t stats[CIPHER_STAT_COUNT];
-    operand a, b, r;
-    char err[CIPHER_ERROR_BYTES];
-};
-
 /* ---- small helpers -------------------------------------------------------- */
 
-static int fail(cipher_ctx *ctx, int code, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static int fail(cipher_ctx *ctx, int code, const char *fmt, ...)
+int fail(cipher_ctx *ctx, int code, const char *fmt, ...)
 {
     int off = snprintf(ctx->err, sizeof ctx->err, "%s: ", ctx->be->name);
     if (off < 0 || (size_t)off >= sizeof ctx->err)
@@ -65,9 +30,7 @@ static int fail(cipher_ctx *ctx, int code, const char *fmt, ...)
     return code;
 }
 
-static void write_err(char *err, size_t errlen, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static void write_err(char *err, size_t errlen, const char *fmt, ...)
+void write_err(char *err, size_t errlen, const char *fmt, ...)
 {
     if (!err || errlen == 0)
         return;
@@ -77,183 +40,15 @@ static void write_err(char *err, size_t errlen, const char *fmt, ...)
     va_end(ap);
 }
 
-static int bits_of(mpz_srcptr z)
+int bits_of(mpz_srcptr z)
 {
     return mpz_sgn(z) == 0 ? 0 : (int)mpz_sizeinbase(z, 2);
 }
 
-static void note_max(cipher_ctx *ctx, int which, int64_t v)
+void note_max(cipher_ctx *ctx, int which, int64_t v)
 {
     if (v > ctx->stats[which])
         ctx->stats[which] = v;
-}
-
-/* z = the unsigned integer in L little-endian 32-bit limbs. */
-static void limbs_to_mpz(mpz_ptr z, const int32_t *src, int L)
-{
-    if (L == 0) {
-        mpz_set_ui(z, 0);
-        return;
-    }
-#if GMP_NUMB_BITS == 64 && GMP_NAIL_BITS == 0
-    int n = (L + 1) / 2;
-    mp_limb_t *d = mpz_limbs_write(z, n);
-    for (int i = 0; i < L / 2; i++)
-        d[i] = (mp_limb_t)(uint32_t)src[2 * i] | ((mp_limb_t)(uint32_t)src[2 * i + 1] << 32);
-    if (L % 2)
-        d[n - 1] = (mp_limb_t)(uint32_t)src[L - 1];
-    mpz_limbs_finish(z, n);
-#else
-    uint32_t tmp[L];
-    for (int i = 0; i < L; i++)
-        tmp[i] = (uint32_t)src[i];
-    mpz_import(z, (size_t)L, -1, sizeof tmp[0], 0, 0, tmp);
-#endif
-}
-
-/* dst[0..V) = |z| in 32-bit limbs, zero-filled; returns the used length.
- * The caller has checked that |z| < 2^(32 V). */
-static int mpz_to_limbs(int32_t *dst, int V, mpz_srcptr z)
-{
-    int L = (int)((mpz_sizeinbase(z, 2) + 31) / 32);
-    if (mpz_sgn(z) == 0)
-        L = 0;
-#if GMP_NUMB_BITS == 64 && GMP_NAIL_BITS == 0
-    const mp_limb_t *s = mpz_limbs_read(z);
-    for (int i = 0; i < L; i++)
-        dst[i] = (int32_t)(uint32_t)(s[i / 2] >> (32 * (i % 2)));
-#else
-    uint32_t tmp[V > 0 ? V : 1];
-    size_t cnt = 0;
-    mpz_export(tmp, &cnt, -1, sizeof tmp[0], 0, 0, z);
-    for (int i = 0; i < L; i++)
-        dst[i] = (int32_t)tmp[i];
-#endif
-    for (int i = L; i < V; i++)
-        dst[i] = 0;
-    return L;
-}
-
-/* ---- ciphertext checks ---------------------------------------------------- */
-
-/* Decode ct (named `what` in messages) into op; never reads past n. */
-static int load(cipher_ctx *ctx, const char *what, const int32_t *ct, int n, operand *op)
-{
-    if (!ct)
-        return fail(ctx, CIPHER_E_PARAM, "%s: NULL ciphertext", what);
-    if (n < ctx->nlimbs)
-        return fail(ctx, CIPHER_E_BUFFER, "%s: n = %d limbs, this key needs %d (cipher_ct_limbs)",
-                    what, n, ctx->nlimbs);
-    uint32_t h0 = (uint32_t)ct[0];
-    if ((h0 >> 16) != CIPHER_MAGIC)
-        return fail(ctx, CIPHER_E_HEADER, "%s: bad magic 0x%04x in ct[0] (expected 0x%04x)", what,
-                    (unsigned)(h0 >> 16), CIPHER_MAGIC);
-    if ((int)(h0 & 0xFFFF) != ctx->be->scheme_tag)
-        return fail(ctx, CIPHER_E_HEADER, "%s: foreign scheme tag %u in ct[0] (this context: %d)",
-                    what, (unsigned)(h0 & 0xFFFF), ctx->be->scheme_tag);
-    uint32_t h3 = (uint32_t)ct[3];
-    unsigned flags = h3 & 0xFF;
-    if ((h3 >> 8) != ctx->fingerprint)
-        return fail(ctx, CIPHER_E_HEADER,
-                    "%s: foreign key fingerprint 0x%06x in ct[3] (this key: 0x%06x)", what,
-                    (unsigned)(h3 >> 8), (unsigned)ctx->fingerprint);
-    if (flags & ~(unsigned)CT_FLAGS_KNOWN)
-        return fail(ctx, CIPHER_E_HEADER, "%s: unknown flags 0x%02x in ct[3]", what, flags);
-    if ((flags & CIPHER_CT_NEGATIVE) && ctx->modulus)
-        return fail(ctx, CIPHER_E_HEADER, "%s: negative flag on a scheme with a modulus", what);
-    if ((flags & CIPHER_CT_SHADOW_SATURATED) && !(flags & CIPHER_CT_SHADOW))
-        return fail(ctx, CIPHER_E_HEADER, "%s: shadow-saturated flag without the shadow flag", what);
-    int k = ct[1];
-    if (k < 0 || k > CIPHER_MAX_SCALE)
-        return fail(ctx, CIPHER_E_HEADER, "%s: scale %d in ct[1] outside [0, %d]", what, k,
-                    CIPHER_MAX_SCALE);
-    int L = ct[2];
-    if (L < 0 || L > ctx->V)
-        return fail(ctx, CIPHER_E_HEADER, "%s: used length %d in ct[2] outside [0, V = %d]", what,
-                    L, ctx->V);
-    limbs_to_mpz(op->v, ct + CIPHER_HEADER_LIMBS, L);
-    if (ctx->modulus) {
-        if (mpz_cmp(op->v, ctx->modulus) >= 0)
-            return fail(ctx, CIPHER_E_RANGE, "%s: value >= the %d-bit ciphertext modulus", what,
-                        ctx->mod_bits);
-    } else {
-        if (bits_of(op->v) > ctx->mod_bits)
-            return fail(ctx, CIPHER_E_RANGE, "%s: value exceeds the %d-bit capacity", what,
-                        ctx->mod_bits);
-        if (flags & CIPHER_CT_NEGATIVE)
-            mpz_neg(op->v, op->v);
-    }
-    op->scale = k;
-    op->sh = SH_NONE;
-    if (ctx->diag && (flags & CIPHER_CT_SHADOW)) {
-        if (flags & CIPHER_CT_SHADOW_SATURATED) {
-            op->sh = SH_SATURATED;
-        } else {
-            int cnt = ct[CIPHER_HEADER_LIMBS + ctx->V];
-            if (cnt < -ctx->V || cnt > ctx->V)
-                return fail(ctx, CIPHER_E_HEADER, "%s: shadow length %d outside [-V, V], V = %d",
-                            what, cnt, ctx->V);
-            limbs_to_mpz(op->m, ct + CIPHER_HEADER_LIMBS + ctx->V + 1, cnt < 0 ? -cnt : cnt);
-            if (cnt < 0)
-                mpz_neg(op->m, op->m);
-            op->sh = SH_EXACT;
-        }
-    }
-    return CIPHER_OK;
-}
-
-/* Write op to out (n already checked); nothing is written on failure. */
-static int store(cipher_ctx *ctx, const operand *op, int32_t *out)
-{
-    unsigned flags = 0;
-    if (ctx->modulus) {
-        if (mpz_sgn(op->v) < 0 || mpz_cmp(op->v, ctx->modulus) >= 0)
-            return fail(ctx, CIPHER_E_RANGE, "backend returned a value outside [0, modulus)");
-    } else {
-        if (bits_of(op->v) > ctx->mod_bits)
-            return fail(ctx, CIPHER_E_RANGE, "result exceeds the %d-bit capacity of this scheme",
-                        ctx->mod_bits);
-        if (mpz_sgn(op->v) < 0)
-            flags |= CIPHER_CT_NEGATIVE;
-    }
-    int sh = op->sh;
-    if (sh == SH_EXACT && bits_of(op->m) > 32 * ctx->V)
-        sh = SH_SATURATED;
-    if (sh != SH_NONE)
-        flags |= CIPHER_CT_SHADOW;
-    if (sh == SH_SATURATED)
-        flags |= CIPHER_CT_SHADOW_SATURATED;
-
-    int V = ctx->V;
-    out[0] = (int32_t)(((uint32_t)CIPHER_MAGIC << 16) | (uint32_t)ctx->be->scheme_tag);
-    out[1] = op->scale;
-    out[3] = (int32_t)((ctx->fingerprint << 8) | flags);
-    out[2] = mpz_to_limbs(out + CIPHER_HEADER_LIMBS, V, op->v);
-    int cnt = 0;
-    if (sh == SH_EXACT) {
-        cnt = mpz_to_limbs(out + CIPHER_HEADER_LIMBS + V + 1, V, op->m);
-        if (mpz_sgn(op->m) < 0)
-            cnt = -cnt;
-    } else {
-        memset(out + CIPHER_HEADER_LIMBS + V + 1, 0, sizeof(int32_t) * (size_t)V);
-    }
-    out[CIPHER_HEADER_LIMBS + V] = cnt;
-
-    if (sh == SH_EXACT)
-        note_max(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS, bits_of(op->m));
-    else if (sh == SH_SATURATED)
-        note_max(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS, 32 * (int64_t)V + 1);
-    return CIPHER_OK;
-}
-
-static int check_out(cipher_ctx *ctx, const int32_t *out, int n)
-{
-    if (!out)
-        return fail(ctx, CIPHER_E_PARAM, "out: NULL ciphertext");
-    if (n < ctx->nlimbs)
-        return fail(ctx, CIPHER_E_BUFFER, "out: n = %d limbs, this key needs %d (cipher_ct_limbs)",
-                    n, ctx->nlimbs);
-    return CIPHER_OK;
 }
 
 /* ---- encoding ------------------------------------------------------------- */
@@ -376,155 +171,6 @@ static int decode(cipher_ctx *ctx, mpz_srcptr m, int scale, double *x)
     return CIPHER_OK;
 }
 
-/* ---- backend loading ------------------------------------------------------ */
-
-static int valid_name(const char *s)
-{
-    if (!*s)
-        return 0;
-    for (; *s; s++)
-        if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || (*s >= '0' && *s <= '9') ||
-              *s == '_' || *s == '-'))
-            return 0;
-    return 1;
-}
-
-static int check_table(const cipher_backend *be, const char *path, char *err, size_t errlen)
-{
-    if (!be) {
-        write_err(err, errlen, "backend %s: %s() returned NULL", path, CIPHER_BACKEND_SYMBOL);
-        return CIPHER_E_BACKEND;
-    }
-    if (be->abi_version != CIPHER_BACKEND_ABI) {
-        write_err(err, errlen, "backend %s: ABI version %d, this library needs %d", path,
-                  be->abi_version, CIPHER_BACKEND_ABI);
-        return CIPHER_E_BACKEND;
-    }
-    const char *missing = !be->name               ? "name"
-                          : !be->create           ? "create"
-                          : !be->destroy          ? "destroy"
-                          : !be->modulus          ? "modulus"
-                          : !be->plaintext_modulus ? "plaintext_modulus"
-                          : !be->encrypt          ? "encrypt"
-                          : !be->decrypt          ? "decrypt"
-                          : !be->add              ? "add"
-                                                  : NULL;
-    if (missing) {
-        write_err(err, errlen, "backend %s: required member %s is NULL", path, missing);
-        return CIPHER_E_BACKEND;
-    }
-    unsigned caps = be->capabilities;
-    if (be->scheme_tag <= 0 || be->scheme_tag > 0xFFFF || be->signed_capacity_bits < 0 ||
-        be->signed_capacity_bits > CIPHER_RANDOM_MAX_BITS || !(caps & CIPHER_CAP_ADD) ||
-        !(caps & CIPHER_CAP_SUB) != !be->sub || !(caps & CIPHER_CAP_MUL) != !be->mul ||
-        !(caps & CIPHER_CAP_MUL_INT) != !be->mul_int) {
-        write_err(err, errlen,
-                  "backend %s: inconsistent table (scheme tag, capacity, or capabilities "
-                  "that do not match the members present)",
-                  path);
-        return CIPHER_E_BACKEND;
-    }
-    return CIPHER_OK;
-}
-
-static int open_path(const char *path, void **dl, const cipher_backend **be, char *err,
-                     size_t errlen)
-{
-    void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (!h) {
-        const char *why = dlerror();
-        write_err(err, errlen, "backend %s: cannot load: %s", path, why ? why : "unknown error");
-        return CIPHER_E_BACKEND;
-    }
-    cipher_backend_entry entry;
-    void *sym = dlsym(h, CIPHER_BACKEND_SYMBOL);
-    if (!sym) {
-        write_err(err, errlen, "backend %s: no symbol %s", path, CIPHER_BACKEND_SYMBOL);
-        dlclose(h);
-        return CIPHER_E_BACKEND;
-    }
-    memcpy(&entry, &sym, sizeof entry);
-    const cipher_backend *t = entry();
-    int rc = check_table(t, path, err, errlen);
-    if (rc != CIPHER_OK) {
-        dlclose(h);
-        return rc;
-    }
-    *dl = h;
-    *be = t;
-    return CIPHER_OK;
-}
-
-/* Directory holding libcipher.so itself (found through one of its objects),
- * canonical so that messages show a plain path. */
-static int self_dir(char *buf, size_t len)
-{
-    Dl_info info;
-    if (!dladdr(&cipher_services_table, &info) || !info.dli_fname)
-        return 0;
-    char *real = realpath(info.dli_fname, NULL);
-    if (!real)
-        return 0;
-    char *slash = strrchr(real, '/');
-    if (slash)
-        *(slash == real ? slash + 1 : slash) = '\0';
-    int ok = slash && strlen(real) < len;
-    if (ok)
-        memcpy(buf, real, strlen(real) + 1);
-    free(real);
-    return ok;
-}
-
-static int try_dir(const char *dir, size_t dirlen, const char *name, void **dl,
-                   const cipher_backend **be, char *err, size_t errlen, int *found)
-{
-    char path[4096];
-    int w = snprintf(path, sizeof path, "%.*s/libcipher_%s.so", (int)dirlen, dir, name);
-    if (w < 0 || (size_t)w >= sizeof path || access(path, F_OK) != 0)
-        return CIPHER_E_BACKEND;
-    *found = 1;
-    return open_path(path, dl, be, err, errlen);
-}
-
-static int open_backend(const char *spec, void **dl, const cipher_backend **be, char *err,
-                        size_t errlen)
-{
-    if (strchr(spec, '/')) {
-        if (access(spec, F_OK) != 0) {
-            write_err(err, errlen, "backend %s: no such file", spec);
-            return CIPHER_E_BACKEND;
-        }
-        return open_path(spec, dl, be, err, errlen);
-    }
-    if (!valid_name(spec)) {
-        write_err(err, errlen,
-                  "backend '%s': a name must be letters, digits, '_' or '-' (or give a path)",
-                  spec);
-        return CIPHER_E_BACKEND;
-    }
-    int found = 0;
-    char self[4096] = "(unknown)";
-    if (self_dir(self, sizeof self)) {
-        int rc = try_dir(self, strlen(self), spec, dl, be, err, errlen, &found);
-        if (found)
-            return rc;
-    }
-    const char *env = getenv("ENCDYN_CIPHER_PATH");
-    for (const char *p = env; p && *p;) {
-        const char *colon = strchr(p, ':');
-        size_t len = colon ? (size_t)(colon - p) : strlen(p);
-        if (len > 0) {
-            int rc = try_dir(p, len, spec, dl, be, err, errlen, &found);
-            if (found)
-                return rc;
-        }
-        p = colon ? colon + 1 : p + len;
-    }
-    write_err(err, errlen, "backend '%s': libcipher_%s.so not found in %s nor in "
-              "ENCDYN_CIPHER_PATH=%s", spec, spec, self, env ? env : "(unset)");
-    return CIPHER_E_BACKEND;
-}
-
 /* ---- context -------------------------------------------------------------- */
 
 static void operand_init(operand *op)
@@ -560,12 +206,72 @@ static uint32_t fingerprint_of(const cipher_backend *be, mpz_srcptr modulus)
     return (uint32_t)h[0] | ((uint32_t)h[1] << 8) | ((uint32_t)h[2] << 16);
 }
 
-static int check_resolution(double r, char *err, size_t errlen)
+/* The key id: BLAKE2b-128 of the public text, in hex. */
+static int make_key_id(cipher_ctx *ctx)
+{
+    char *text = NULL;
+    size_t len = 0;
+    int rc = public_text(ctx, &text, &len);
+    if (rc != CIPHER_OK)
+        return rc;
+    static const char label[] = "encdyn/cipher/v1/key-id\n";
+    unsigned char h[CIPHER_KEY_ID_CHARS / 2];
+    crypto_generichash_state st;
+    crypto_generichash_init(&st, NULL, 0, sizeof h);
+    crypto_generichash_update(&st, (const unsigned char *)label, sizeof label - 1);
+    crypto_generichash_update(&st, (const unsigned char *)text, len);
+    crypto_generichash_final(&st, h, sizeof h);
+    free(text);
+    sodium_bin2hex(ctx->key_id, sizeof ctx->key_id, h, sizeof h);
+    return CIPHER_OK;
+}
+
+int check_resolution(double r, char *err, size_t errlen)
 {
     if (!(isfinite(r) && r > 0.0)) {
         write_err(err, errlen, "resolution = %g: must be a finite number > 0", r);
         return CIPHER_E_PARAM;
     }
+    return CIPHER_OK;
+}
+
+void ctx_abort(cipher_ctx *ctx)
+{
+    if (ctx->state)
+        ctx->be->destroy(ctx->state);
+    rng_wipe(&ctx->key_rng);
+    rng_wipe(&ctx->noise_rng);
+    if (ctx->dl)
+        dlclose(ctx->dl);
+    free(ctx);
+}
+
+int ctx_finish(cipher_ctx *ctx, char *err, size_t errlen)
+{
+    ctx->diag = (ctx->params.flags & CIPHER_DIAGNOSE) != 0;
+    ctx->modulus = ctx->be->modulus(ctx->state);
+    ctx->ptmod = ctx->be->plaintext_modulus(ctx->state);
+    ctx->mod_bits = ctx->modulus ? bits_of(ctx->modulus) : ctx->be->signed_capacity_bits;
+    if ((ctx->modulus == NULL) == (ctx->be->signed_capacity_bits == 0) || ctx->mod_bits < 2) {
+        write_err(err, errlen, "%s: backend gives %s modulus and signed capacity %d bits",
+                  ctx->be->name, ctx->modulus ? "a" : "no", ctx->be->signed_capacity_bits);
+        return CIPHER_E_BACKEND;
+    }
+    ctx->V = (ctx->mod_bits + 31) / 32;
+    ctx->nlimbs = CIPHER_HEADER_LIMBS + 1 + 2 * ctx->V;
+    ctx->dec_bytes = ctx->mod_bits / 3 + 3;
+    ctx->caps = ctx->be->capabilities | CIPHER_CAP_DIAGNOSE;
+    ctx->fingerprint = fingerprint_of(ctx->be, ctx->modulus);
+    ctx->wire_tmp = calloc((size_t)ctx->nlimbs, sizeof(int32_t));
+    if (!ctx->wire_tmp || make_key_id(ctx) != CIPHER_OK) {
+        free(ctx->wire_tmp);
+        ctx->wire_tmp = NULL;
+        write_err(err, errlen, "out of memory");
+        return CIPHER_E_NOMEM;
+    }
+    operand_init(&ctx->a);
+    operand_init(&ctx->b);
+    operand_init(&ctx->r);
     return CIPHER_OK;
 }
 
@@ -604,14 +310,12 @@ int cipher_create(cipher_ctx **out, const char *backend, const cipher_params *pa
         return rc;
     }
     ctx->params = *params;
-    ctx->diag = (params->flags & CIPHER_DIAGNOSE) != 0;
     rc = rng_init(&ctx->key_rng, "encdyn/cipher/v1/keygen", params->has_seed, params->seed);
     if (rc == CIPHER_OK)
         rc = rng_init(&ctx->noise_rng, "encdyn/cipher/v1/noise", params->has_seed, params->seed);
     if (rc != CIPHER_OK) {
         write_err(err, errlen, "random source failed");
-        dlclose(ctx->dl);
-        free(ctx);
+        ctx_abort(ctx);
         return rc;
     }
     char msg[CIPHER_ERROR_BYTES] = "";
@@ -620,29 +324,15 @@ int cipher_create(cipher_ctx **out, const char *backend, const cipher_params *pa
     rng_wipe(&ctx->key_rng); /* the key is made; its stream is no longer needed */
     if (rc != CIPHER_OK) {
         write_err(err, errlen, "%s: %s", ctx->be->name, msg[0] ? msg : cipher_strerror(rc));
-        dlclose(ctx->dl);
-        free(ctx);
+        ctx->state = NULL;
+        ctx_abort(ctx);
         return rc;
     }
-    ctx->modulus = ctx->be->modulus(ctx->state);
-    ctx->ptmod = ctx->be->plaintext_modulus(ctx->state);
-    ctx->mod_bits = ctx->modulus ? bits_of(ctx->modulus) : ctx->be->signed_capacity_bits;
-    if ((ctx->modulus == NULL) == (ctx->be->signed_capacity_bits == 0) || ctx->mod_bits < 2) {
-        write_err(err, errlen, "%s: backend gives %s modulus and signed capacity %d bits",
-                  ctx->be->name, ctx->modulus ? "a" : "no", ctx->be->signed_capacity_bits);
-        ctx->be->destroy(ctx->state);
-        dlclose(ctx->dl);
-        free(ctx);
-        return CIPHER_E_BACKEND;
+    rc = ctx_finish(ctx, err, errlen);
+    if (rc != CIPHER_OK) {
+        ctx_abort(ctx);
+        return rc;
     }
-    ctx->V = (ctx->mod_bits + 31) / 32;
-    ctx->nlimbs = CIPHER_HEADER_LIMBS + 1 + 2 * ctx->V;
-    ctx->dec_bytes = ctx->mod_bits / 3 + 3;
-    ctx->caps = ctx->be->capabilities | CIPHER_CAP_DIAGNOSE;
-    ctx->fingerprint = fingerprint_of(ctx->be, ctx->modulus);
-    operand_init(&ctx->a);
-    operand_init(&ctx->b);
-    operand_init(&ctx->r);
     *out = ctx;
     return CIPHER_OK;
 }
@@ -655,6 +345,7 @@ void cipher_free(cipher_ctx *ctx)
     operand_clear(&ctx->a);
     operand_clear(&ctx->b);
     operand_clear(&ctx->r);
+    free(ctx->wire_tmp);
     void *dl = ctx->dl;
     sodium_memzero(ctx, sizeof *ctx);
     free(ctx);
@@ -695,6 +386,8 @@ const char *cipher_strerror(int code)
     case CIPHER_E_NOMEM: return "out of memory";
     case CIPHER_E_RANDOM: return "random source failed";
     case CIPHER_E_STATE: return "key material not exportable from this context";
+    case CIPHER_E_KEY: return "needs the secret key: this is a public context";
+    case CIPHER_E_KEYFILE: return "malformed key file";
     default: return "unknown error code";
     }
 }
@@ -721,7 +414,27 @@ int cipher_key_bits(const cipher_ctx *ctx, const char *which)
         return -1;
     if (strcmp(which, "modulus") == 0)
         return ctx->mod_bits;
-    return ctx->be->key_bits ? ctx->be->key_bits(ctx->state, which) : -1;
+    mpz_srcptr z = ctx->be->key_value ? ctx->be->key_value(ctx->state, which, 1) : NULL;
+    return z ? (int)mpz_sizeinbase(z, 2) : -1;
+}
+
+int cipher_is_public(const cipher_ctx *ctx) { return ctx ? ctx->is_public : -1; }
+
+int cipher_key_id(const cipher_ctx *ctx, char *buf, size_t buflen)
+{
+    if (!ctx)
+        return CIPHER_E_PARAM;
+    if (!buf || buflen < sizeof ctx->key_id)
+        return CIPHER_E_BUFFER;
+    memcpy(buf, ctx->key_id, sizeof ctx->key_id);
+    return CIPHER_OK;
+}
+
+int refuse(cipher_ctx *ctx, const char *op)
+{
+    ctx->stats[CIPHER_STAT_REFUSED]++;
+    return fail(ctx, CIPHER_E_KEY, "%s: refused, this is a public context (made from a public key "
+                "file, key id %.8s...): it holds no secret key", op, ctx->key_id);
 }
 
 int64_t cipher_stat(const cipher_ctx *ctx, int which)
@@ -735,6 +448,11 @@ void cipher_stats_reset(cipher_ctx *ctx)
 {
     if (ctx)
         memset(ctx->stats, 0, sizeof ctx->stats);
+}
+
+static int may_encrypt(cipher_ctx *ctx)
+{
+    return !ctx->is_public || (ctx->caps & CIPHER_CAP_PUBLIC_ENCRYPT);
 }
 
 /* ---- encryption and decryption -------------------------------------------- */
@@ -764,6 +482,8 @@ int cipher_encrypt(cipher_ctx *ctx, double x, int scale, int32_t *ct, int n)
 {
     if (!ctx)
         return CIPHER_E_PARAM;
+    if (!may_encrypt(ctx))
+        return refuse(ctx, "encrypt");
     int rc = encode(ctx, x, scale, ctx->r.m);
     return rc != CIPHER_OK ? rc : encrypt_m(ctx, scale, ct, n);
 }
@@ -789,6 +509,8 @@ int cipher_encrypt_integer(cipher_ctx *ctx, const char *m, int scale, int32_t *c
 {
     if (!ctx)
         return CIPHER_E_PARAM;
+    if (!may_encrypt(ctx))
+        return refuse(ctx, "encrypt_integer");
     if (!m || parse_decimal(ctx->r.m, m) != 0)
         return fail(ctx, CIPHER_E_PARAM, "m: expected a decimal integer (optional sign, digits)");
     if (scale < 0 || scale > CIPHER_MAX_SCALE)
@@ -797,8 +519,11 @@ int cipher_encrypt_integer(cipher_ctx *ctx, const char *m, int scale, int32_t *c
 }
 
 /* Decrypt ct into ctx->r.v (the decoded integer) and classify it. */
-static int decrypt_to(cipher_ctx *ctx, const int32_t *ct, int n, int *scale, int *verdict)
+static int decrypt_to(cipher_ctx *ctx, const char *decrypt_name, const int32_t *ct, int n, int *scale,
+                      int *verdict)
 {
+    if (ctx->is_public)
+        return refuse(ctx, decrypt_name);
     operand *a = &ctx->a;
     int rc = load(ctx, "ct", ct, n, a);
     if (rc != CIPHER_OK)
@@ -853,7 +578,7 @@ int cipher_decrypt(cipher_ctx *ctx, const int32_t *ct, int n, double *x, int *ve
     if (!x)
         return fail(ctx, CIPHER_E_PARAM, "x: NULL output pointer");
     int scale = 0, v = 0;
-    int rc = decrypt_to(ctx, ct, n, &scale, &v);
+    int rc = decrypt_to(ctx, "decrypt", ct, n, &scale, &v);
     if (rc == CIPHER_OK)
         rc = decode(ctx, ctx->r.v, scale, x);
     if (rc == CIPHER_OK && verdict)
@@ -861,7 +586,7 @@ int cipher_decrypt(cipher_ctx *ctx, const int32_t *ct, int n, double *x, int *ve
     return rc;
 }
 
-static int write_decimal(cipher_ctx *ctx, const char *what, mpz_srcptr z, char *buf,
+int write_decimal(cipher_ctx *ctx, const char *what, mpz_srcptr z, char *buf,
                          size_t buflen)
 {
     if (!buf)
@@ -894,7 +619,7 @@ int cipher_decrypt_integer(cipher_ctx *ctx, const int32_t *ct, int n, char *buf,
     if (!buf)
         return fail(ctx, CIPHER_E_PARAM, "buf: NULL buffer");
     int k = 0, v = 0;
-    int rc = decrypt_to(ctx, ct, n, &k, &v);
+    int rc = decrypt_to(ctx, "decrypt_integer", ct, n, &k, &v);
     if (rc != CIPHER_OK)
         return rc;
     rc = write_decimal(ctx, "buf", ctx->r.v, buf, buflen);
@@ -1042,27 +767,25 @@ int cipher_public_export(cipher_ctx *ctx, const char *which, char *buf, size_t b
         return CIPHER_E_PARAM;
     if (!which)
         return fail(ctx, CIPHER_E_PARAM, "which: NULL name");
-    int rc = ctx->be->public_export ? ctx->be->public_export(ctx->state, which, ctx->r.m)
-                                    : CIPHER_E_PARAM;
-    if (rc != CIPHER_OK)
-        return fail(ctx, rc, "public_export: no public value named '%s'", which);
-    return write_decimal(ctx, "buf", ctx->r.m, buf, buflen);
+    mpz_srcptr z = ctx->be->key_value ? ctx->be->key_value(ctx->state, which, 0) : NULL;
+    if (!z)
+        return fail(ctx, CIPHER_E_PARAM, "public_export: no public value named '%s'", which);
+    return write_decimal(ctx, "buf", z, buf, buflen);
 }
 
 int cipher_secret_export(cipher_ctx *ctx, const char *which, char *buf, size_t buflen)
 {
     if (!ctx)
         return CIPHER_E_PARAM;
+    if (ctx->is_public)
+        return refuse(ctx, "secret_export");
     if (!(ctx->params.flags & CIPHER_EXPOSE_KEY))
         return fail(ctx, CIPHER_E_STATE,
                     "secret_export: context was not created with CIPHER_EXPOSE_KEY");
     if (!which)
         return fail(ctx, CIPHER_E_PARAM, "which: NULL name");
-    int rc = ctx->be->secret_export ? ctx->be->secret_export(ctx->state, which, ctx->r.m)
-                                    : CIPHER_E_PARAM;
-    if (rc != CIPHER_OK)
-        return fail(ctx, rc, "secret_export: no secret value named '%s'", which);
-    rc = write_decimal(ctx, "buf", ctx->r.m, buf, buflen);
-    mpz_set_ui(ctx->r.m, 0);
-    return rc;
+    mpz_srcptr z = ctx->be->key_value ? ctx->be->key_value(ctx->state, which, 1) : NULL;
+    if (!z)
+        return fail(ctx, CIPHER_E_PARAM, "secret_export: no secret value named '%s'", which);
+    return write_decimal(ctx, "buf", z, buf, buflen);
 }

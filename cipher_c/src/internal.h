@@ -1,7 +1,10 @@
-/* internal.h - shared between the dispatcher's translation units. */
+/* internal.h - shared between the dispatcher's translation units: the
+ * context, the decoded operand, the random streams, the limb codec
+ * (codec.c), the backend loader (loader.c) and key files (keyfile.c). */
 #ifndef ENCDYN_CIPHER_INTERNAL_H
 #define ENCDYN_CIPHER_INTERNAL_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "cipher_backend.h"
@@ -23,5 +26,71 @@ int rng_below(cipher_rng *rng, mpz_ptr out, mpz_srcptr bound);
 int rng_prime(cipher_rng *rng, mpz_ptr out, int bits);
 
 extern const cipher_services cipher_services_table;
+
+#define CT_FLAGS_KNOWN (CIPHER_CT_SHADOW | CIPHER_CT_SHADOW_SATURATED | CIPHER_CT_NEGATIVE)
+
+enum shadow_state { SH_NONE, SH_EXACT, SH_SATURATED };
+
+/* One decoded ciphertext: value, scale and (test-bed mode) shadow. */
+typedef struct operand {
+    mpz_t v;
+    int scale;
+    int sh; /* enum shadow_state */
+    mpz_t m;
+} operand;
+
+struct cipher_ctx {
+    void *dl;
+    const cipher_backend *be;
+    void *state;
+    cipher_params params;
+    unsigned caps;
+    int diag;
+    int is_public; /* made from a public key: no secret, decrypt (and most encrypt) refused */
+    int V;        /* value limbs */
+    int nlimbs;   /* 5 + 2V */
+    int mod_bits; /* bits of the modulus, or the signed capacity */
+    int dec_bytes;
+    mpz_srcptr modulus; /* NULL: signed values (plain) */
+    mpz_srcptr ptmod;   /* NULL: always exact */
+    uint32_t fingerprint;
+    char key_id[CIPHER_KEY_ID_CHARS + 1];
+    cipher_rng key_rng;
+    cipher_rng noise_rng;
+    int64_t stats[CIPHER_STAT_COUNT];
+    operand a, b, r;
+    int32_t *wire_tmp; /* nlimbs: cipher_unpack's scratch */
+    char err[CIPHER_ERROR_BYTES];
+};
+
+/* cipher.c */
+int fail(cipher_ctx *ctx, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+void write_err(char *err, size_t errlen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+int bits_of(mpz_srcptr z);
+void note_max(cipher_ctx *ctx, int which, int64_t v);
+/* Count a call that a public context refuses and fail with CIPHER_E_KEY naming `op`. */
+int refuse(cipher_ctx *ctx, const char *op);
+/* Finish a context whose backend state exists: sizes, fingerprint, key id, operands. */
+int ctx_finish(cipher_ctx *ctx, char *err, size_t errlen);
+/* Undo everything cipher_create or cipher_key_load did before the failure. */
+void ctx_abort(cipher_ctx *ctx);
+int check_resolution(double r, char *err, size_t errlen);
+int write_decimal(cipher_ctx *ctx, const char *what, mpz_srcptr z, char *buf, size_t buflen);
+
+/* codec.c: limb arrays <-> operands */
+void limbs_to_mpz(mpz_ptr z, const int32_t *src, int L);
+int mpz_to_limbs(int32_t *dst, int V, mpz_srcptr z);
+/* Decode ct (named `what` in messages) into op; never reads past n. */
+int load(cipher_ctx *ctx, const char *what, const int32_t *ct, int n, operand *op);
+/* Write op to out (n already checked); nothing is written on failure. */
+int store(cipher_ctx *ctx, const operand *op, int32_t *out);
+int check_out(cipher_ctx *ctx, const int32_t *out, int n);
+
+/* loader.c: a backend by name or path */
+int open_backend(const char *spec, void **dl, const cipher_backend **be, char *err, size_t errlen);
+int valid_name(const char *s);
+
+/* keyfile.c: the canonical public text (what the key id hashes) */
+int public_text(cipher_ctx *ctx, char **out, size_t *len);
 
 #endif

@@ -34,7 +34,7 @@ static void test_encoding(const char *backend, cipher_params p)
             expect_plain(ctx, ct, llround(xs[i] / pow(p.resolution, k)), k);
         }
     /* ties round away from zero: 0.25 / 0.5 = 0.5 exactly */
-    cipher_restart(ctx, 0.5);
+    CHECK_OK(ctx, cipher_restart(ctx, 0.5));
     CHECK_OK(ctx, cipher_encrypt(ctx, 0.25, 1, ct, N_MAX));
     expect_plain(ctx, ct, 1, 1);
     CHECK_OK(ctx, cipher_encrypt(ctx, -0.25, 1, ct, N_MAX));

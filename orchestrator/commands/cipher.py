@@ -1,5 +1,6 @@
-"""`encdyn cipher info`: what a cipher configuration gives (derived parameters, key and ciphertext
-sizes, capabilities, a security estimate) without ever showing key material.
+"""`encdyn cipher info`: what a cipher configuration or a public key file gives (derived
+parameters, key and ciphertext sizes, capabilities, a security estimate) without ever showing
+secret key material; `encdyn cipher keygen`: a secret key file (mode 0600) and its public file.
 
 The binding (numpy, ctypes, the library) is imported where used, so that parsing the command
 line and `--help` cost only argparse."""
@@ -8,13 +9,15 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from orchestrator import security
 from orchestrator.errors import UserError
 
 if TYPE_CHECKING:
-    from orchestrator.cipher import Capability
+    from orchestrator.cipher import Capability, Context
 
 # Key values whose sizes the schemes report (cipher_key_bits); a name a scheme lacks is skipped.
 KEY_NAMES = ("p", "kappa", "q", "N", "N2", "modulus")
@@ -27,6 +30,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "info",
         help="sizes, capabilities and a security estimate of a cipher configuration",
         description="Create a context (no key material is shown) and report what it gives.",
+    )
+    info.add_argument(
+        "file", nargs="?", type=Path, default=None, help="a public key file (KEY.pub) to describe instead"
     )
     info.add_argument("--scheme", default="dyer", help="backend name (dyer, plain, paillier) or path")
     info.add_argument(
@@ -41,13 +47,31 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     info.add_argument("--json", action="store_true", help="print one JSON object")
     info.set_defaults(func=run_info)
 
+    keygen = sub.add_parser(
+        "keygen",
+        help="write a secret key file (mode 0600) and its public file KEY.pub",
+        description="Generate a key and write it as KEY (secret, mode 0600) and KEY.pub (public: "
+        "scheme, N, lambda, rho, rho', resolution, wire limbs, key id). Never overwrites a file.",
+    )
+    keygen.add_argument("--scheme", required=True, choices=("dyer", "paillier", "plain"), help="backend")
+    keygen.add_argument(
+        "--lambda", dest="lambda_", type=int, default=256, help="dyer: bits of p; paillier: bits of N"
+    )
+    keygen.add_argument("--rho", type=int, default=1, help="dyer: rho of Gen")
+    keygen.add_argument("--rho-prime", type=int, default=36, help="dyer: rho' of Gen (nu = rho' - rho)")
+    keygen.add_argument("--resolution", type=float, default=0.005, help="encoder resolution Delta")
+    keygen.add_argument("--seed", type=int, default=None, help="key generator seed (default: OS entropy)")
+    keygen.add_argument("--out", type=Path, required=True, help="the secret key file; KEY.pub goes beside it")
+    keygen.set_defaults(func=run_keygen)
 
-def describe(args: argparse.Namespace) -> dict[str, Any]:
-    """Everything `info` reports, as a JSON-ready dict."""
-    from orchestrator.cipher import Capability, CipherError, Context
+
+def _context(args: argparse.Namespace, *, expose_key: bool = False) -> Context:
+    from orchestrator.cipher import CipherError, Context
 
     try:
-        ctx = Context(
+        if getattr(args, "file", None) is not None:
+            return Context.from_key_file(args.file, want="public", diagnose=False)
+        return Context(
             args.scheme,
             lambda_=args.lambda_,
             rho=args.rho,
@@ -55,9 +79,26 @@ def describe(args: argparse.Namespace) -> dict[str, Any]:
             resolution=args.resolution,
             seed=args.seed,
             diagnose=False,
+            expose_key=expose_key,
         )
     except CipherError as exc:
         raise UserError(f"{exc.message} ({exc.code_name})") from None
+
+
+def _key_fields(text: str) -> dict[str, str]:
+    """The public file's lines as name -> value (the format of docs/split.md)."""
+    return dict(line.split(" ", 1) for line in text.splitlines() if " " in line)
+
+
+def describe(args: argparse.Namespace) -> dict[str, Any]:
+    """Everything `info` reports, as a JSON-ready dict."""
+    from orchestrator.cipher import Capability, CipherError
+
+    ctx = _context(args)
+    if args.file is not None:
+        fields = _key_fields(ctx.key_text())
+        args.lambda_, args.rho, args.rho_prime = (int(fields[k]) for k in ("lambda", "rho", "rho_prime"))
+        args.seed = None
     with ctx:
         bits = {}
         for name in KEY_NAMES:
@@ -71,15 +112,31 @@ def describe(args: argparse.Namespace) -> dict[str, Any]:
             "key_bits": bits,
             "value_limbs": ctx.value_limbs,
             "ct_limbs": ctx.ct_limbs,
+            "wire_limbs": ctx.wire_limbs,
+            "key_id": ctx.key_id,
             "capabilities": [c.name.lower() for c in Capability if c in ctx.capabilities],
         }
+        if args.file is not None:
+            out["file"] = str(args.file)
+            del out["parameters"]["seed"]
+            # the secret sizes follow from the parameters, as for a configuration
+            out["key_bits"] = _sizes(ctx.scheme, args) | bits
         if ctx.scheme == "dyer":
             out["parameters"] |= {"rho": args.rho, "rho_prime": args.rho_prime}
             # Eqs (10) and (11) of the seed's appendix.
             out["nu"] = args.rho_prime - args.rho
             out["eta"] = args.lambda_**2 // args.rho_prime - args.lambda_
-        out["security"] = _security(ctx.capabilities, bits)
+        out["security"] = _security(ctx.capabilities, out["key_bits"])
     return out
+
+
+def _sizes(scheme: str, args: argparse.Namespace) -> dict[str, int]:
+    if scheme == "dyer":
+        eta = args.lambda_**2 // args.rho_prime - args.lambda_
+        return {"p": args.lambda_, "kappa": args.rho_prime - args.rho, "q": eta}
+    if scheme == "paillier":
+        return {"p": args.lambda_ // 2, "q": args.lambda_ // 2}
+    return {}
 
 
 def _security(capabilities: Capability, bits: dict[str, int]) -> dict[str, Any]:
@@ -113,9 +170,15 @@ def _text(info: dict[str, Any]) -> str:
     rows += [(f"bits {k}", v) for k, v in info["key_bits"].items()]
     rows += [
         ("limbs", f"{info['ct_limbs']} per ciphertext ({info['value_limbs']} value limbs)"),
+        ("wire limbs", f"{info['wire_limbs']} per ciphertext without shadow"),
+        ("key id", info["key_id"]),
         ("capabilities", " ".join(info["capabilities"])),
         ("security", info["security"]["description"]),
     ]
+    if "file" in info:
+        rows.insert(0, ("file", info["file"]))
+        p = info["parameters"]
+        rows.insert(2, ("parameters", " ".join(f"{k} {v}" for k, v in p.items())))
     lines = [f"{k:<14}{v}" for k, v in rows]
     lines += [f"warning: {w}" for w in info["security"]["warnings"]]
     return "\n".join(lines)
@@ -124,4 +187,43 @@ def _text(info: dict[str, Any]) -> str:
 def run_info(args: argparse.Namespace) -> int:
     info = describe(args)
     print(json.dumps(info, indent=2) if args.json else _text(info))
+    return 0
+
+
+def _write_new(path: Path, text: str, mode: int) -> None:
+    """Write text to path atomically (a temporary file linked into place) with the given mode;
+    FileExistsError if path exists: a key file is never overwritten."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, mode)
+    try:
+        os.fchmod(fd, mode)
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.link(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def run_keygen(args: argparse.Namespace) -> int:
+    key: Path = args.out
+    pub = key.with_name(key.name + ".pub")
+    for path in (key, pub):
+        if os.path.lexists(path):
+            raise UserError(f"--out: {path} exists; keygen never overwrites a key file")
+    if not key.parent.is_dir():
+        raise UserError(f"--out: directory {key.parent} does not exist")
+    args.file = None
+    with _context(args, expose_key=True) as ctx:
+        public = ctx.key_text()
+        try:
+            _write_new(pub, public, 0o644)
+            _write_new(key, ctx.key_text(secret=True), 0o600)
+        except FileExistsError as exc:
+            raise UserError(f"--out: {exc.filename} appeared while writing; nothing overwritten") from None
+        except OSError as exc:
+            raise UserError(f"--out: cannot write {exc.filename}: {exc.strerror}") from None
+        print(f"wrote {key} (secret, mode 0600) and {pub} (public): scheme {ctx.scheme}, "
+              f"key id {ctx.key_id}")
     return 0

@@ -1,0 +1,46 @@
+"""The key-file format of docs/split.md ("Key files") read in Python: fields in order, the key
+id (BLAKE2b-128 over the public part) and the checksum (BLAKE2b-128 over everything before the
+check line), so the tests can check the C writer and reader against an independent reading and
+build foreign or tampered files with valid checksums."""
+
+from __future__ import annotations
+
+import hashlib
+
+KEY_ID_LABEL = b"encdyn/cipher/v1/key-id\n"
+CHECK_LABEL = b"encdyn/cipher/v1/key-check\n"
+PUBLIC_VALUES = {"dyer": ["N"], "paillier": ["N"], "plain": []}
+SECRET_VALUES = {"dyer": ["p", "kappa", "q"], "paillier": ["p", "q"], "plain": []}
+PUBLIC_FIELDS = ["scheme", "lambda", "rho", "rho_prime", "resolution", "limbs"]
+
+
+def _blake(label: bytes, data: bytes) -> str:
+    return hashlib.blake2b(label + data, digest_size=16).hexdigest()
+
+
+def fields(text: str) -> list[tuple[str, str]]:
+    return [tuple(line.split(" ", 1)) for line in text.splitlines()]  # type: ignore[misc]
+
+
+def public_part(text: str) -> str:
+    """The lines the key id hashes: scheme .. the public values."""
+    rows = fields(text)
+    scheme = dict(rows)["scheme"]
+    names = PUBLIC_FIELDS + PUBLIC_VALUES[scheme]
+    return "".join(f"{k} {v}\n" for k, v in rows if k in names)
+
+
+def key_id(text: str) -> str:
+    return _blake(KEY_ID_LABEL, public_part(text).encode())
+
+
+def checksum(text: str) -> str:
+    body = text[: text.index("check ")]
+    return _blake(CHECK_LABEL, body.encode())
+
+
+def with_field(text: str, name: str, value: str) -> str:
+    """text with field `name` set to value and the checksum recomputed (a consistent forgery)."""
+    rows = [(k, value if k == name else v) for k, v in fields(text) if k != "check"]
+    body = "".join(f"{k} {v}\n" for k, v in rows)
+    return body + f"check {_blake(CHECK_LABEL, body.encode())}\n"
