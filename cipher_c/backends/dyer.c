@@ -31,6 +31,16 @@ static void dyer_destroy(void *state)
     free(d);
 }
 
+static dyer *dyer_new(const cipher_services *svc)
+{
+    dyer *d = calloc(1, sizeof *d);
+    if (!d)
+        return NULL;
+    mpz_inits(d->p, d->kappa, d->q, d->N, d->half_p, d->half_kappa, d->s, d->r, d->t, NULL);
+    d->svc = svc;
+    return d;
+}
+
 static int check_params(const cipher_params *pr, int *nu, int *eta, char *err, size_t errlen)
 {
     if (pr->lambda < DYER_MIN_LAMBDA || pr->lambda > DYER_MAX_LAMBDA) {
@@ -75,11 +85,9 @@ static int dyer_create(void **state, const cipher_params *params, const cipher_s
     int rc = check_params(params, &nu, &eta, err, errlen);
     if (rc != CIPHER_OK)
         return rc;
-    dyer *d = calloc(1, sizeof *d);
+    dyer *d = dyer_new(svc);
     if (!d)
         return CIPHER_E_NOMEM;
-    mpz_inits(d->p, d->kappa, d->q, d->N, d->half_p, d->half_kappa, d->s, d->r, d->t, NULL);
-    d->svc = svc;
     rc = svc->random_prime(key_rng, d->p, params->lambda);
     if (rc == CIPHER_OK)
         rc = svc->random_prime(key_rng, d->kappa, nu);
@@ -220,11 +228,9 @@ static int dyer_load(void **state, const cipher_params *params, const cipher_ser
                     is_prime(values[2], "kappa", err, errlen) &&
                     is_prime(values[3], "q", err, errlen)))
         return CIPHER_E_PARAM;
-    dyer *d = calloc(1, sizeof *d);
+    dyer *d = dyer_new(svc);
     if (!d)
         return CIPHER_E_NOMEM;
-    mpz_inits(d->p, d->kappa, d->q, d->N, d->half_p, d->half_kappa, d->s, d->r, d->t, NULL);
-    d->svc = svc;
     mpz_set(d->N, values[0]);
     if (secret) {
         mpz_set(d->p, values[1]);

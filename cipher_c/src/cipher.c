@@ -214,15 +214,8 @@ static int make_key_id(cipher_ctx *ctx)
     int rc = public_text(ctx, &text, &len);
     if (rc != CIPHER_OK)
         return rc;
-    static const char label[] = "encdyn/cipher/v1/key-id\n";
-    unsigned char h[CIPHER_KEY_ID_CHARS / 2];
-    crypto_generichash_state st;
-    crypto_generichash_init(&st, NULL, 0, sizeof h);
-    crypto_generichash_update(&st, (const unsigned char *)label, sizeof label - 1);
-    crypto_generichash_update(&st, (const unsigned char *)text, len);
-    crypto_generichash_final(&st, h, sizeof h);
+    labelled_hash("encdyn/cipher/v1/key-id\n", text, len, ctx->key_id);
     free(text);
-    sodium_bin2hex(ctx->key_id, sizeof ctx->key_id, h, sizeof h);
     return CIPHER_OK;
 }
 

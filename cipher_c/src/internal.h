@@ -92,5 +92,7 @@ int valid_name(const char *s);
 
 /* keyfile.c: the canonical public text (what the key id hashes) */
 int public_text(cipher_ctx *ctx, char **out, size_t *len);
+/* hex of BLAKE2b-128 over label and text (key ids, checksums) */
+void labelled_hash(const char *label, const char *text, size_t len, char hex[CIPHER_KEY_ID_CHARS + 1]);
 
 #endif

@@ -95,15 +95,20 @@ int public_text(cipher_ctx *ctx, char **out, size_t *len)
     return CIPHER_OK;
 }
 
-static void checksum(const char *text, size_t len, char hex[CIPHER_KEY_ID_CHARS + 1])
+void labelled_hash(const char *label, const char *text, size_t len, char hex[CIPHER_KEY_ID_CHARS + 1])
 {
     unsigned char h[CIPHER_KEY_ID_CHARS / 2];
     crypto_generichash_state st;
     crypto_generichash_init(&st, NULL, 0, sizeof h);
-    crypto_generichash_update(&st, (const unsigned char *)check_label, sizeof check_label - 1);
+    crypto_generichash_update(&st, (const unsigned char *)label, strlen(label));
     crypto_generichash_update(&st, (const unsigned char *)text, len);
     crypto_generichash_final(&st, h, sizeof h);
     sodium_bin2hex(hex, CIPHER_KEY_ID_CHARS + 1, h, sizeof h);
+}
+
+static void checksum(const char *text, size_t len, char hex[CIPHER_KEY_ID_CHARS + 1])
+{
+    labelled_hash(check_label, text, len, hex);
 }
 
 int cipher_key_export(cipher_ctx *ctx, int kind, char *buf, size_t buflen)
