@@ -31,6 +31,7 @@ if TYPE_CHECKING:  # fmpy and jsonschema are imported where used: `encdyn --help
     from fmpy.model_description import ModelDescription, ModelVariable
 
 ALGORITHMS = ("jacobi", "gauss-seidel")
+ENGINES = ("local", "mosaik")  # the in-process master, or each component a mosaik simulator process
 SAMPLE_TIME = "Ts"  # the parameter of the sampled models (docs/fmu_contract.md)
 EXCHANGED_TYPES = ("Real", "Integer", "Boolean", "Enumeration")  # what connections and records carry
 LIMB_BYTES = 4  # a ciphertext limb is an fmi2Integer
@@ -119,6 +120,10 @@ class Graph:
     @property
     def name(self) -> str:
         return str(self.source) if self.source else "<graph>"
+
+    @property
+    def engine(self) -> str:
+        return str(self.data["experiment"].get("engine", "local"))
 
     def n_steps(self) -> int:
         return round((self.stop - self.start) / self.step)
@@ -210,7 +215,8 @@ def _schema_message(err: jsonschema.ValidationError) -> str:
     if v == "exclusiveMinimum":
         return f"{path}: expected a number > {err.validator_value}, got {json.dumps(err.instance)}"
     if v == "pattern":
-        return f"{path}: expected 'component.variable', got {json.dumps(err.instance)}"
+        what = "HOST:PORT" if list(err.absolute_path)[-1:] == ["at"] else "'component.variable'"
+        return f"{path}: expected {what}, got {json.dumps(err.instance)}"
     return f"{path}: {err.message}"
 
 
@@ -268,8 +274,10 @@ def load_graph(
     overrides: dict[str, Any] | None = None,
     algorithm: str | None = None,
     base_dir: Path | None = None,
+    engine: str | None = None,
 ) -> Graph:
-    """Load and fully validate a graph (a file, or a dict with FMU paths relative to base_dir)."""
+    """Load and fully validate a graph (a file, or a dict with FMU paths relative to base_dir);
+    `algorithm` and `engine` override the experiment's."""
     if isinstance(graph, dict):
         source, data = None, copy.deepcopy(graph)
         base = Path(base_dir) if base_dir else Path.cwd()
@@ -277,6 +285,8 @@ def load_graph(
         source = Path(graph)
         data = read_json(source)
         base = source.resolve().parent
+    if engine is not None and isinstance(data.get("experiment"), dict):
+        data["experiment"]["engine"] = engine
     return _Loader(source, base, data).load(overrides or {}, algorithm)
 
 

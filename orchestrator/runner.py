@@ -44,11 +44,14 @@ def run_graph(
     algorithm: str | None = None,
     cache: FmuCache | None = None,
     progress: Callable[[int], None] | None = None,
+    engine: str | None = None,
 ) -> RunResult:
     """Run one graph. UserError for bad input (nothing has run then); an FMU failure is a
     result with failure "fmu_error", not an exception. A run a component ended early (FMI 2.0's
-    fmi2Terminated) is judged on what ran: the reference is compared over the same span."""
-    g = load_graph(graph, overrides, algorithm)
+    fmi2Terminated) is judged on what ran: the reference is compared over the same span.
+    `engine` overrides the graph's: "local" (the in-process master) or "mosaik"
+    (orchestrator.distributed)."""
+    g = load_graph(graph, overrides, algorithm, engine=engine)
     own = cache is None
     cache = cache or FmuCache()
     try:
@@ -57,14 +60,27 @@ def run_graph(
         ref = reference_table(g, np.asarray(g.times()), overrides or {}, cache)
         diagnostics = diagnostics_of(g)
         counters = [r for r in diagnostics if r.var in metrics.COUNTERS]
-        trace = simulate(g, cache, diagnostics, progress, watch=counters)
+        trace = _engine(g)(g, cache, diagnostics, progress, watch=counters)
     finally:
         if own:
             cache.close()
     done = len(trace.times)
     if ref is not None:  # cut to the points reached; nothing to compare when the run stopped at once
         ref = {k: v[:done] for k, v in ref.items()} if done > 1 else None
-    return _result(g, trace, ref)
+    result = _result(g, trace, ref)
+    if g.engine == "mosaik":
+        from orchestrator.distributed.engine import engine_summary
+
+        result.summary["distributed"] = engine_summary(trace)  # type: ignore[arg-type]
+    return result
+
+
+def _engine(g: Graph) -> Callable[..., Trace]:
+    if g.engine == "mosaik":
+        from orchestrator.distributed.engine import simulate as distributed
+
+        return distributed
+    return simulate
 
 
 def diagnostics_of(g: Graph) -> list[VarRef]:

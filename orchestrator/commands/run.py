@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from orchestrator.errors import UserError
-from orchestrator.graph import ALGORITHMS, load_graph
+from orchestrator.graph import ALGORITHMS, ENGINES, load_graph
 
 if TYPE_CHECKING:
     from orchestrator.runner import RunResult
@@ -30,6 +30,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="override a parameter (repeatable)")
     p.add_argument("--out", type=Path, help="output directory (default: results/<graph name>)")
     p.add_argument("--algorithm", choices=ALGORITHMS, help="override the graph's master algorithm")
+    p.add_argument("--engine", choices=ENGINES, help="override the graph's engine: local (in-process, the "
+                   "default) or mosaik (each component a simulator process; docs/distributed.md)")
     p.add_argument("--plot", action="store_true", help="also write PNG figures")
     p.set_defaults(func=main)
 
@@ -107,7 +109,8 @@ def main(args: argparse.Namespace) -> int:
     from orchestrator.runner import run_graph
 
     overrides = parse_sets(args.sets)
-    graph = load_graph(args.graph, overrides, args.algorithm)  # every check before anything runs
+    # every check before anything runs
+    graph = load_graph(args.graph, overrides, args.algorithm, engine=args.engine)
     out_dir = args.out or Path("results") / args.graph.stem
     check_out_dir(out_dir)
     with tqdm(total=graph.n_steps(), file=sys.stderr, unit="step", delay=_LONG_RUN_S, leave=False,
@@ -115,7 +118,7 @@ def main(args: argparse.Namespace) -> int:
         def progress(done: int) -> None:
             bar.update(done - bar.n)
 
-        result = run_graph(args.graph, overrides, args.algorithm, progress=progress)
+        result = run_graph(args.graph, overrides, args.algorithm, progress=progress, engine=args.engine)
     write_run(out_dir, result.summary, result.table)
     if args.plot:
         from orchestrator.plots import plot_run

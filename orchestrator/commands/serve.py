@@ -1,0 +1,41 @@
+"""`encdyn serve`: a mosaik simulator process that runs FMUs for `encdyn run --engine mosaik`
+(docs/distributed.md). mosaik and FMPy are imported in the handler."""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+from pathlib import Path
+
+from orchestrator.errors import UserError
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser("serve", help="run FMUs as a mosaik simulator for distributed runs",
+                              description="Listen for mosaik connections from `encdyn run --engine mosaik` "
+                              "and run one FMU instance per connection: a model from --fmus DIR (the graph "
+                              "names it), or, without --fmus, the FMU path the run sends. The channel is "
+                              "unauthenticated plain TCP: listen on loopback or a private network only. "
+                              "SIGTERM stops it.")
+    p.add_argument("--listen", default="127.0.0.1:0", metavar="HOST:PORT",
+                   help="address to listen on (default 127.0.0.1:0, an ephemeral port; the chosen "
+                   "address is printed)")
+    p.add_argument("--fmus", type=Path, metavar="DIR", help="serve the models in this directory (by name) "
+                   "and refuse FMU paths")
+    p.add_argument("--once", action="store_true", help="exit when the first connection closes (how a run "
+                   "starts its own simulators)")
+    p.add_argument("--quiet", action="store_true", help="do not log connections and instantiations")
+    p.set_defaults(func=main)
+
+
+def main(args: argparse.Namespace) -> int:
+    from orchestrator.distributed.fmusim import FmuStore
+    from orchestrator.distributed.serve import parse_address, serve
+
+    host, port = parse_address(args.listen, "--listen")
+    if args.fmus is not None and not args.fmus.is_dir():
+        raise UserError(f"--fmus {args.fmus}: not a directory (expected a directory of .fmu files)")
+    store = FmuStore(args.fmus.resolve() if args.fmus is not None else None)
+    log = (lambda text: None) if args.quiet else None
+    asyncio.run(serve(host, port, store, once=args.once, log=log))
+    return 0

@@ -1,0 +1,163 @@
+"""The master's connection to one component's simulator: a mosaik Starter that connects to a
+running `encdyn serve`, and a proxy that bounds every call by a timeout, counts the bytes of the
+TCP stream both ways, and turns every way a simulator can fail (unreachable, connection lost,
+no answer in time, an FMU error) into one LinkFault naming the component and its address."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+from dataclasses import dataclass, field
+from typing import Any
+
+from mosaik.exceptions import ConnectionClosedError, SimulationError
+from mosaik.proxies import BaseProxy, RemoteProxy
+from mosaik.starters import Starter
+from mosaik_api_v3.connection import Channel, RemoteException
+
+
+@dataclass
+class Fault:
+    """Where and why a run stopped."""
+
+    component: str
+    address: str
+    function: str
+    reason: str
+    time: float
+    log: list[str] = field(default_factory=list)
+
+    def describe(self) -> dict[str, Any]:
+        return {"component": self.component, "address": self.address, "function": self.function,
+                "time": self.time, "reason": self.reason}
+
+
+class LinkFault(SimulationError):
+    """Raised through mosaik's scheduler so that the run stops at the first fault."""
+
+    def __init__(self, fault: Fault) -> None:
+        super().__init__(f"component '{fault.component}' at {fault.address}: {fault.function} {fault.reason}")
+        self.fault = fault
+
+
+@dataclass
+class Link:
+    component: str
+    host: str
+    port: int
+    timeout: float  # seconds, for connecting and for each call
+    start: float  # experiment start and step: the time of a failing step
+    step: float
+    faults: list[Fault]  # shared by the links of a run: the first one is why the run stopped
+    sent: int = 0
+    received: int = 0
+    steps: int = 0
+    proxy: RemoteProxy | None = None
+
+    @property
+    def address(self) -> str:
+        return f"{self.host}:{self.port}"
+
+    def now(self) -> float:
+        return self.start + self.steps * self.step
+
+    def fail(self, function: str, reason: str, t: float | None = None,
+             log: list[str] | None = None) -> LinkFault:
+        when = self.now() if t is None else t
+        fault = Fault(self.component, self.address, function, reason, when, log or [])
+        self.faults.append(fault)
+        return LinkFault(fault)
+
+    async def call(self, method: str, *args: Any) -> Any:
+        """An extra method of the simulator (initialization, termination)."""
+        assert self.proxy is not None
+        return await self.proxy.send([method, list(args), {}])
+
+
+class _CountingReader:
+    """The reading end of the stream as mosaik's Channel uses it, counting bytes."""
+
+    def __init__(self, reader: asyncio.StreamReader, link: Link) -> None:
+        self._reader, self._link = reader, link
+
+    async def readexactly(self, n: int) -> bytes:
+        data = await self._reader.readexactly(n)
+        self._link.received += len(data)
+        return data
+
+
+class _CountingWriter:
+    def __init__(self, writer: asyncio.StreamWriter, link: Link) -> None:
+        self._writer, self._link = writer, link
+
+    def write(self, data: bytes) -> None:
+        self._link.sent += len(data)
+        self._writer.write(data)
+
+    async def drain(self) -> None:
+        await self._writer.drain()
+
+    def close(self) -> None:
+        self._writer.close()
+
+    async def wait_closed(self) -> None:
+        try:
+            await self._writer.wait_closed()
+        except OSError:  # the peer is gone already: the connection is closed either way
+            pass
+
+
+class _TimedProxy(RemoteProxy):
+    def __init__(self, channel: Channel, mosaik_remote: Any, link: Link) -> None:
+        super().__init__(channel, mosaik_remote)
+        self.link = link
+
+    async def send(self, request: Any) -> Any:
+        link, method = self.link, request[0]
+        if method == "step":
+            link.steps = int(request[1][0])
+        function = "fmi2DoStep" if method == "step" else method
+        try:
+            return await asyncio.wait_for(super().send(request), link.timeout)
+        except TimeoutError:
+            raise link.fail(function, f"got no answer within {link.timeout:g} s (call timeout; the "
+                            "simulator hangs or is stopped)") from None
+        except ConnectionClosedError:
+            raise link.fail(function, "lost the connection (the simulator process died or closed it)") \
+                from None
+        except RemoteException as exc:
+            raise _remote_fault(link, function, exc) from None
+
+
+def _remote_fault(link: Link, function: str, exc: RemoteException) -> LinkFault:
+    try:  # a failure of orchestrator.distributed.fmusim: JSON with the FMU's own account
+        info = json.loads(exc.remote_msg)
+        return link.fail(info["function"], info["reason"], float(info["time"]), list(info["log"]))
+    except (ValueError, KeyError, TypeError):
+        return link.fail(function, f"failed in the simulator: {exc.remote_type}: {exc.remote_msg}")
+
+
+class LinkStarter(Starter):
+    """mosaik's ConnectStarter, with the timeout, the counting and the faults of a Link."""
+
+    def __init__(self, link: Link) -> None:
+        self.link = link
+        self.api_version = None
+
+    async def start(self, sim_id: str, mosaik_remote: Any, mosaik_config: Any) -> BaseProxy:
+        link = self.link
+        try:
+            opening = asyncio.open_connection(link.host, link.port)
+            reader, writer = await asyncio.wait_for(opening, link.timeout)
+        except (OSError, TimeoutError) as exc:
+            why = "timed out" if isinstance(exc, TimeoutError) else (exc.strerror or str(exc))
+            raise link.fail("connect", f"cannot reach the simulator: {why} (is `encdyn serve` running "
+                            "there?)") from None
+        channel = Channel(_CountingReader(reader, link), _CountingWriter(writer, link),  # type: ignore[arg-type]
+                          name=sim_id)
+        link.proxy = _TimedProxy(channel, mosaik_remote, link)
+        return link.proxy
+
+    @classmethod
+    def from_starter_config(cls, starter_config: Any) -> Starter | None:
+        return None

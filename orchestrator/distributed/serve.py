@@ -1,0 +1,83 @@
+"""The simulator server behind `encdyn serve`: every mosaik connection gets a fresh
+FmuSimulator (one FMU instance), so one serve can host several components of a run, and runs
+one after another. SIGTERM (or SIGINT) closes the listening socket and every connection, which
+frees their instances, and returns."""
+
+from __future__ import annotations
+
+import asyncio
+import ipaddress
+import signal
+import sys
+from collections.abc import Callable
+
+import mosaik_api_v3
+from mosaik_api_v3.connection import Channel
+
+from orchestrator.distributed.fmusim import FmuSimulator, FmuStore
+from orchestrator.errors import UserError
+
+READY = "encdyn serve: listening on "  # the line a starter waits for, then HOST:PORT
+
+
+def parse_address(text: str, where: str) -> tuple[str, int]:
+    host, sep, port = text.rpartition(":")
+    if not sep or not host or not port.isdigit() or not 0 <= int(port) <= 65535:
+        raise UserError(f"{where}: expected HOST:PORT (a port 0..65535), got '{text}'")
+    return host, int(port)
+
+
+def is_loopback(host: str) -> bool:
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return host == "localhost"
+
+
+async def serve(host: str, port: int, store: FmuStore, once: bool = False,
+                log: Callable[[str], None] | None = None) -> None:
+    say = log or (lambda text: print(f"encdyn serve: {text}", file=sys.stderr, flush=True))
+    stop = asyncio.Event()
+    sessions: set[asyncio.Task[None]] = set()
+
+    async def session(reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
+        peer = "{}:{}".format(*writer.get_extra_info("peername")[:2])
+        say(f"connection from {peer}")
+        sim = FmuSimulator(store, lambda text: say(f"{peer}: {text}"))
+        channel = Channel(reader, writer, name=peer)
+        task = asyncio.current_task()
+        assert task is not None
+        sessions.add(task)
+        try:
+            await mosaik_api_v3.run_simulator(channel, sim, api_compliant=True)
+        except Exception as exc:  # a broken connection ends this session, never the serve
+            say(f"{peer}: session ended: {type(exc).__name__}: {exc}")
+        finally:
+            sessions.discard(task)
+            writer.close()
+            say(f"connection from {peer} closed")
+            if once:
+                stop.set()
+
+    try:
+        server = await asyncio.start_server(session, host, port)
+    except OSError as exc:
+        raise UserError(f"--listen {host}:{port}: cannot listen there: {exc.strerror or exc}") from None
+    loop = asyncio.get_running_loop()
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        loop.add_signal_handler(sig, stop.set)
+    bound = "{}:{}".format(*server.sockets[0].getsockname()[:2])
+    where = f"FMUs from {store.directory}" if store.directory else "FMU paths from the master"
+    print(f"{READY}{bound} ({where})", flush=True)
+    if not is_loopback(host):
+        say("warning: mosaik's channel is unauthenticated plain TCP: anyone who reaches this port "
+            "can run these FMUs; listen only on loopback or a private network")
+    try:
+        await stop.wait()
+    finally:
+        server.close()
+        for task in list(sessions):
+            task.cancel()
+        await asyncio.gather(*sessions, return_exceptions=True)
+        await server.wait_closed()
+        say("stopped")
