@@ -123,6 +123,7 @@ class _Run:
                  final_vars: list[VarRef], watch: list[VarRef],
                  progress: Callable[[int], None] | None) -> None:
         self.g, self.links, self.trace, self.progress = graph, links, trace, progress
+        self.scalars = graph.scalar_links()  # a ciphertext connection is one per limb
         self.final_keys = [str(r) for r in final_vars]
         self.watching = [str(r) for r in watch]
         collected = [*graph.record, *final_vars, *watch]
@@ -133,7 +134,7 @@ class _Run:
     def reads(self, name: str) -> list[str]:
         """What a component's simulator reads after each step: its connected outputs and its
         collected variables."""
-        names = [c.src.var for c in self.g.connections if c.src.comp == name]
+        names = [c.src.var for c in self.scalars if c.src.comp == name]
         names += [r.var for r in self.collected if r.comp == name]
         return list(dict.fromkeys(names))
 
@@ -172,7 +173,7 @@ class _Run:
         g = self.g
         entities, outputs = {}, {}
         for name, comp in g.components.items():
-            inputs = [c.dst.var for c in g.connections if c.dst.comp == name]
+            inputs = [c.dst.var for c in self.scalars if c.dst.comp == name]
             factory = await world.start(LinkStarter(self.links[name]), name, component=name,
                                         fmu=str(comp.fmu), parameters=comp.parameters, start=g.start,
                                         stop=g.stop, step=g.step, inputs=inputs, outputs=self.reads(name))
@@ -180,11 +181,11 @@ class _Run:
         for name in g.components:
             outputs[name] = await self.links[name].call("outputs_now")
         for name in dependency_order(list(g.components), g.connections):
-            feed = {c.dst.var: outputs[c.src.comp][c.src.var] for c in g.connections if c.dst.comp == name}
+            feed = {c.dst.var: outputs[c.src.comp][c.src.var] for c in self.scalars if c.dst.comp == name}
             outputs[name] = await self.links[name].call("exit_init", feed)
         self.row(0, {str(r): outputs[r.comp][r.var] for r in self.collected})
         jacobi = g.algorithm == "jacobi"
-        for c in g.connections:
+        for c in self.scalars:
             shifted = jacobi or g.order.index(c.src.comp) >= g.order.index(c.dst.comp)
             world.connect_one(entities[c.src.comp], entities[c.dst.comp], c.src.var, c.dst.var,
                               time_shifted=shifted,
