@@ -55,6 +55,19 @@ class _Ended(Exception):
         self.end = end
 
 
+KEY_ID = "keyId"  # output of the split FMUs: the first 32 bits of their key's id (docs/fmu_contract.md)
+
+
+class KeyMismatch(FmuError):
+    """Two components of one system hold different keys: their ciphertexts cannot be combined."""
+
+    def __init__(self, first: str, second: str, ids: tuple[int, int], model: str, t: float) -> None:
+        super().__init__(second, model, "fmi2ExitInitializationMode", t, "a key mismatch", [])
+        Exception.__init__(self, f"components '{first}' and '{second}' hold different keys: {KEY_ID} "
+                           f"{ids[0] & 0xFFFFFFFF:08x} and {ids[1] & 0xFFFFFFFF:08x} (expected one key in a "
+                           "system: the key holders' key file or seed, the evaluator's public file of it)")
+
+
 @dataclass
 class Trace:
     """What a run produced: recorded values at every communication point reached, timings,
@@ -248,6 +261,18 @@ def _diagnostic(flags: _Flags) -> bool:
     return any(arr[i] & DIAGNOSTIC for arr, i in flags)
 
 
+def _check_one_key(s: _Slot, seen: dict[str, int], t: float) -> None:
+    """A component just initialized holds the key of those before it (when it shows its keyId)."""
+    v = variables_of(s.comp.md).get(KEY_ID)
+    if v is None or v.causality != "output":
+        return
+    key = s.read_now([KEY_ID], t)[KEY_ID]
+    for other, other_key in seen.items():
+        if other_key != key:
+            raise KeyMismatch(other, s.name, (other_key, key), s.comp.md.modelName, t)
+    seen[s.name] = key
+
+
 def simulate(
     graph: Graph,
     cache: FmuCache,
@@ -320,6 +345,7 @@ def _salvage(slots: dict[str, _Slot], final_vars: list[VarRef]) -> dict[str, Any
 
 def _initialize(graph: Graph, slots: dict[str, _Slot]) -> None:
     t = graph.start
+    keys: dict[str, int] = {}
     for s in slots.values():
         s.set_parameters(t)
         s.check(s.raw.setup_experiment(s.handle, 0, 0.0, t, 1, graph.stop), "fmi2SetupExperiment", t)
@@ -331,6 +357,7 @@ def _initialize(graph: Graph, slots: dict[str, _Slot]) -> None:
         s.push(t)
         s.check(s.raw.exit_initialization_mode(s.handle), "fmi2ExitInitializationMode", t)
         s.pull(t)
+        _check_one_key(s, keys, t)  # before a component combines ciphertexts of two keys
 
 
 def _run_steps(graph: Graph, slots: dict[str, _Slot], cols: _Columns, flags: _Flags, trace: Trace,

@@ -159,3 +159,18 @@ def test_run_reports_ciphertext_bytes_and_diagnostic_flags(blocks, tmp_path, cap
     assert summary["diagnostic_ciphertexts"] is flagged
     assert ", ciphertexts 16 B/step" in line
     assert ("shadows carried plaintext" in line) is flagged
+
+
+def test_components_showing_different_keys_fail_initialization_naming_both(blocks, tmp_path, capsys):
+    g = limb_graph(blocks, WHOLE)
+    g["components"]["a"]["parameters"] = {"key": 7}
+    g["components"]["b"]["parameters"] = {"key": -2}
+    path = write_graph(tmp_path / "graph.json", g)
+    out = tmp_path / "out"
+    assert cli.main(["run", str(path), "--out", str(out)]) == 1
+    summary = json.loads((out / "summary.json").read_text())
+    assert (summary["failure"], summary["steps_done"]) == ("fmu_error", 0)
+    assert summary["message"].startswith("components 'a' and 'b' hold different keys: keyId 00000007 and "
+                                         "fffffffe")
+    g["components"]["b"]["parameters"] = {"key": 7}
+    assert run_graph(g).summary["failure"] is None

@@ -52,9 +52,12 @@ def _variable(vr: int, name: str, causality: str, variability: str, kind: str, s
 
 
 def _limb_table(limbs: int) -> tuple[tuple[str, str, str, str, str | None], ...]:
+    if not limbs:
+        return ()
     ins = tuple((f"w[{i}]", "input", "discrete", "Integer", "0") for i in range(1, limbs + 1))
     outs = tuple((f"z[{i}]", "output", "discrete", "Integer", None) for i in range(1, limbs + 1))
-    return (*ins, *outs, ("stride", "parameter", "fixed", "Integer", "1"))
+    return (*ins, *outs, ("stride", "parameter", "fixed", "Integer", "1"),
+            ("key", "parameter", "fixed", "Integer", "0"), ("keyId", "output", "discrete", "Integer", None))
 
 
 def _model_description(name: str, feedthrough: bool, interface: str, limbs: int = 0) -> str:
@@ -63,6 +66,7 @@ def _model_description(name: str, feedthrough: bool, interface: str, limbs: int 
     variables = "\n".join(_variable(vr, *v) for vr, v in enumerate(table))
     # ModelStructure indices are 1-based positions in ModelVariables
     limb_outputs = [len(_VARIABLE_TABLE) + limbs + i for i in range(1, limbs + 1)]
+    limb_outputs += [len(_VARIABLE_TABLE) + 2 * limbs + 3] if limbs else []  # keyId
     unknowns = "".join(f'\n      <Unknown index="{i}" dependencies=""/>' for i in limb_outputs)
     initial = "".join(f'\n      <Unknown index="{i}"/>' for i in limb_outputs)
     return f"""<?xml version="1.0" encoding="UTF-8"?>

@@ -12,7 +12,8 @@
  * `label` (String) and `enabled` (Boolean, y = 0 when false) exercise typed parameters.
  * TestLimbs* (-DLIMBS=L) also have Integer arrays w[1..L] (input) and z[1..L] (output), held like
  * y: z = w + stride*n (Integer parameter stride, default 1), so array connections (ciphertexts)
- * can be tested without the cipher library.
+ * can be tested without the cipher library; and keyId, an Integer output equal to the Integer
+ * parameter key, as the split FMUs show their key.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,14 +25,14 @@
 #define LIMBS 1 /* the arrays are declared by TestLimbs* only; the others never reach them */
 #endif
 
-/* w[i] has value reference VR_W + i, z[i] VR_W + LIMBS + i (i from 0), stride VR_W + 2 LIMBS */
+/* w[i] has value reference VR_W + i, z[i] VR_W + LIMBS + i (i from 0), then stride, key, keyId */
 enum { VR_U, VR_Y, VR_K, VR_C, VR_R, VR_FAIL_TIME, VR_FAIL_STATUS, VR_N, VR_LABEL, VR_ENABLED, VR_W };
 
 typedef struct {
     fmi2CallbackFunctions cb;
     char *name;
     double u, y, k, c, r, fail_time, t;
-    int fail_status, n, enabled, stride;
+    int fail_status, n, enabled, stride, key;
     char label[64];
     int w[LIMBS], z[LIMBS];
 } Block;
@@ -51,6 +52,7 @@ static void block_defaults(Block *b) {
     memset(b->w, 0, sizeof b->w);
     memset(b->z, 0, sizeof b->z);
     b->stride = 1;
+    b->key = 0;
 }
 
 static void block_limbs(Block *b) {
@@ -171,6 +173,7 @@ fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
         else if (vr[i] >= VR_W && vr[i] < VR_W + LIMBS) v[i] = b->w[vr[i] - VR_W];
         else if (vr[i] >= VR_W + LIMBS && vr[i] < VR_W + 2 * LIMBS) v[i] = b->z[vr[i] - VR_W - LIMBS];
         else if (vr[i] == VR_W + 2 * LIMBS) v[i] = b->stride;
+        else if (vr[i] == VR_W + 2 * LIMBS + 1 || vr[i] == VR_W + 2 * LIMBS + 2) v[i] = b->key;
         else return fmi2Error;
     }
     return fmi2OK;
@@ -182,6 +185,7 @@ fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
         if (vr[i] == VR_FAIL_STATUS) b->fail_status = v[i];
         else if (vr[i] >= VR_W && vr[i] < VR_W + LIMBS) b->w[vr[i] - VR_W] = v[i];
         else if (vr[i] == VR_W + 2 * LIMBS) b->stride = v[i];
+        else if (vr[i] == VR_W + 2 * LIMBS + 1) b->key = v[i];
         else return fmi2Error;
     }
     return fmi2OK;
