@@ -38,13 +38,20 @@ ROLE = {
     "encdyn_mo_mul": "cipher_mul",
     "encdyn_mo_mul_int": "cipher_mul_int",
     "encdyn_mo_stat": "cipher_stat",
+    "encdyn_mo_pack": "cipher_pack",
+    "encdyn_mo_unpack": "cipher_unpack",
+    "encdyn_mo_public": "cipher_key_load_file",
 }
 # Wrappers of functions without a return code (cipher_free, cipher_stat).
 NO_RETURN_CODE = {"encdyn_mo_free", "encdyn_mo_stat"}
+# Wrappers that call their cipher.h function through a glue helper shared with another wrapper
+# (encdyn_mo_create loads a secret key file through it).
+VIA = {"encdyn_mo_public": "encdyn_mo_load"}
 
 # Modelica specification 12.9.1: scalar types, and arrays passed as pointers.
 SCALAR_C = {
     "Integer": "int", "Real": "double", "Boolean": "int", "String": "const char *", "Context": "void *",
+    "PublicContext": "void *",
 }
 ARRAY_C = {("input", "Integer"): "const int *", ("output", "Integer"): "int *"}
 
@@ -163,6 +170,9 @@ def test_external_declaration_matches_glue_prototype(decl: ExternalDecl) -> None
 def test_glue_wrapper_calls_cipher_h_in_order_and_checks_it(wrapper: str) -> None:
     body = GLUE_FUNCTIONS[wrapper][2]
     target = ROLE[wrapper]
+    if wrapper in VIA:
+        assert re.search(rf"\breturn {VIA[wrapper]}\(", body), f"{wrapper} must call {VIA[wrapper]}"
+        body = GLUE_FUNCTIONS[VIA[wrapper]][2]
     call = re.search(rf"\b{target}\s*\((.*?)\)\s*;", body, re.S)
     assert call, f"{wrapper} does not call {target}"
     # Strip casts and address-of: what remains names the variable passed.
@@ -222,9 +232,12 @@ const char *h_message(void) { return message; }
 #define TRY(stmt) do { message[0] = '\0'; if (setjmp(jump)) return -1; stmt; return 0; } while (0)
 
 int h_create(const char *name, int lambda, int rho, int rhoPrime, double res, int seed, int diag,
-             int cap, void **out) {
-    TRY(*out = encdyn_mo_create(name, lambda, rho, rhoPrime, res, seed, diag, cap));
+             const char *keyFile, int cap, void **out) {
+    TRY(*out = encdyn_mo_create(name, lambda, rho, rhoPrime, res, seed, diag, keyFile, cap));
 }
+int h_public(const char *publicFile, int cap, void **out) { TRY(*out = encdyn_mo_public(publicFile, cap)); }
+int h_pack(void *ctx, const int *ct, int n, int *wire, int wn) { TRY(encdyn_mo_pack(ctx, ct, n, wire, wn)); }
+int h_unpack(void *ctx, const int *wire, int wn, int *ct, int n) { TRY(encdyn_mo_unpack(ctx, wire, wn, ct, n)); }
 void h_free(void *ctx) { encdyn_mo_free(ctx); }
 int h_encrypt(void *ctx, double x, int scale, int *ct, int n) {
     TRY(encdyn_mo_encrypt(ctx, x, scale, ct, n));
@@ -254,7 +267,12 @@ class Glue:
         self.dll = ctypes.CDLL(str(path))
         self.dll.h_message.restype = ctypes.c_char_p
         self.dll.h_create.argtypes = [ctypes.c_char_p, *[ctypes.c_int] * 3, ctypes.c_double,
-                                      *[ctypes.c_int] * 3, ctypes.POINTER(ctypes.c_void_p)]
+                                      *[ctypes.c_int] * 2, ctypes.c_char_p, ctypes.c_int,
+                                      ctypes.POINTER(ctypes.c_void_p)]
+        self.dll.h_public.argtypes = [ctypes.c_char_p, ctypes.c_int, ctypes.POINTER(ctypes.c_void_p)]
+        for op in ("h_pack", "h_unpack"):
+            getattr(self.dll, op).argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p,
+                                              ctypes.c_int]
         self.dll.h_free.argtypes = [ctypes.c_void_p]
         self.dll.h_encrypt.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_int, Ct, ctypes.c_int]
         self.dll.h_decrypt.argtypes = [ctypes.c_void_p, Ct, ctypes.c_int, ctypes.POINTER(ctypes.c_double),
@@ -271,11 +289,26 @@ class Glue:
             raise GlueError(self.dll.h_message().decode())
 
     def create(self, name: str, lambda_: int = 128, rho: int = 1, rho_prime: int = 32, seed: int = 7,
-               capacity: int = N_LIMBS) -> int:
+               capacity: int = N_LIMBS, key_file: str = "", diagnose: bool = True) -> int:
         ctx = ctypes.c_void_p()
-        self.check(self.dll.h_create(name.encode(), lambda_, rho, rho_prime, DELTA, seed, 1, capacity,
-                                     ctypes.byref(ctx)))
+        self.check(self.dll.h_create(name.encode(), lambda_, rho, rho_prime, DELTA, seed, diagnose,
+                                     key_file.encode(), capacity, ctypes.byref(ctx)))
         return ctx.value
+
+    def public(self, path: str, capacity: int = N_LIMBS) -> int:
+        ctx = ctypes.c_void_p()
+        self.check(self.dll.h_public(path.encode(), capacity, ctypes.byref(ctx)))
+        return ctx.value
+
+    def pack(self, ctx: int, ct: ctypes.Array, wire_limbs: int) -> ctypes.Array:
+        wire = (ctypes.c_int * wire_limbs)()
+        self.check(self.dll.h_pack(ctx, ct, N_LIMBS, wire, wire_limbs))
+        return wire
+
+    def unpack(self, ctx: int, wire: ctypes.Array) -> ctypes.Array:
+        ct = Ct()
+        self.check(self.dll.h_unpack(ctx, wire, len(wire), ct, N_LIMBS))
+        return ct
 
     def encrypt(self, ctx: int, x: float, scale: int) -> ctypes.Array:
         ct = Ct()
@@ -312,10 +345,12 @@ def glue(built_lib_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> Glue:
     d = tmp_path_factory.mktemp("glue")
     (d / "ModelicaUtilities.h").write_text(STUB_HEADER)
     (d / "harness.c").write_text(HARNESS)
+    # The glue copied away from Resources/Include, which may hold an older cipher.h that its
+    # #include "cipher.h" would find first (the including file's directory comes before -I).
+    shutil.copy(GLUE, d / GLUE.name)
     so = d / "harness.so"
     cmd = ["gcc", "-std=c11", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC", "-o", str(so),
-           # cipher.h from cipher_c first: Resources/Include may hold an older copy.
-           str(d / "harness.c"), f"-I{d}", f"-I{CIPHER_H.parent}", f"-I{GLUE.parent}",
+           str(d / "harness.c"), f"-I{d}", f"-I{CIPHER_H.parent}",
            f"-L{built_lib_dir}", "-lcipher", f"-Wl,-rpath,{built_lib_dir}"]
     result = subprocess.run(cmd, capture_output=True, text=True, check=False)
     assert result.returncode == 0, f"the glue header does not compile cleanly:\n{result.stderr}"
@@ -394,3 +429,132 @@ def test_bare_backend_name_prefers_the_binary_directory(glue: Glue, built_lib_di
     shutil.copy(built_lib_dir / "libcipher_plain.so", here / "libcipher_plain.so")
     assert glue.dll.h_backend(b"plain", buf, len(buf)) == str(here / "libcipher_plain.so").encode()
     assert glue.dll.h_backend(b"./lib/x.so", buf, len(buf)) == b"./lib/x.so"
+
+
+# ---- split keys: key files, the public context and the wire form ------------------------------
+
+STAT_REFUSED = 11  # CIPHER_STAT_REFUSED (test_modelica_library checks the constant)
+
+
+@dataclass(frozen=True)
+class KeyFiles:
+    secret: Path
+    public: Path
+    wire_limbs: int  # the `limbs` line: 4 + value limbs, the wire array without shadow
+    value_limbs: int
+
+
+def write_key(directory: Path, backend: str, seed: int) -> KeyFiles:
+    """A seeded key written as encdyn cipher keygen does: KEY (0600) and KEY.pub."""
+    from orchestrator.cipher import Context
+
+    with Context(backend, lambda_=128, rho_prime=32, resolution=DELTA, seed=seed, expose_key=True) as ctx:
+        secret, public = directory / f"{backend}-{seed}.key", directory / f"{backend}-{seed}.key.pub"
+        secret.touch(mode=0o600)
+        secret.write_text(ctx.key_text(secret=True))
+        public.write_text(ctx.key_text())
+        return KeyFiles(secret, public, ctx.wire_limbs, ctx.value_limbs)
+
+
+@pytest.mark.parametrize(("backend", "diagnose"), [("plain", False), ("dyer", False), ("dyer", True)])
+def test_split_computation_through_the_wire_is_the_fixed_point_reference(
+        glue: Glue, tmp_path: Path, backend: str, diagnose: bool) -> None:
+    keys = write_key(tmp_path, backend, seed=5)
+    # A diagnostic ciphertext needs room for its shadow on the wire (1 + value limbs more).
+    wire_limbs = keys.wire_limbs + (1 + keys.value_limbs if diagnose else 0)
+    holder = glue.create(backend, seed=-1, key_file=str(keys.secret), diagnose=diagnose)
+    evaluator = glue.public(str(keys.public))
+    try:
+        a, b, c = 0.731, -1.25, 0.04
+        wires = [glue.pack(holder, glue.encrypt(holder, x, 1), wire_limbs) for x in (a, b)]
+        assert [bool(w[3] & 1) for w in wires] == [diagnose] * 2  # CIPHER_CT_SHADOW: plaintext on the wire
+        ca, cb = (glue.unpack(evaluator, w) for w in wires)
+        # a b + 3 c, with c encrypted at scale 2 by the key holder
+        cc = glue.unpack(evaluator, glue.pack(holder, glue.encrypt(holder, c, 2), wire_limbs))
+        result = glue.binop("add", evaluator, glue.binop("mul", evaluator, ca, cb), glue.mul_int(evaluator, cc, 3))
+        x, verdict = glue.decrypt(holder, glue.unpack(holder, glue.pack(evaluator, result, wire_limbs)))
+        m_c = int(abs(c) / DELTA**2 + 0.5)
+        assert x == pytest.approx((m_of(a) * m_of(b) + 3 * m_c) * DELTA**2, rel=1e-12)
+        # plain is exact by construction; dyer is classified only with its shadow on the wire
+        assert verdict == (0 if backend == "plain" or diagnose else 3)
+        assert glue.stat(evaluator, 3) == 1 and glue.stat(evaluator, 4) == 1  # one product, one by 3
+        assert glue.stat(evaluator, 0) == 0 and glue.stat(evaluator, 1) == 0  # it neither encrypted nor decrypted
+    finally:
+        glue.dll.h_free(holder)
+        glue.dll.h_free(evaluator)
+
+
+def test_public_context_refuses_decrypt_and_dyer_encrypt(glue: Glue, tmp_path: Path) -> None:
+    keys = write_key(tmp_path, "dyer", seed=6)
+    holder, evaluator = glue.create("dyer", key_file=str(keys.secret)), glue.public(str(keys.public))
+    try:
+        ct = glue.unpack(evaluator, glue.pack(holder, glue.encrypt(holder, 1.5, 1), keys.wire_limbs))
+        with pytest.raises(GlueError, match=r"^EncDyn\.Cipher\.decrypt: .*public context"):
+            glue.decrypt(evaluator, ct)
+        with pytest.raises(GlueError, match=r"^EncDyn\.Cipher\.encrypt: .*public context"):
+            glue.encrypt(evaluator, 1.5, 1)
+        assert glue.stat(evaluator, STAT_REFUSED) == 2
+    finally:
+        glue.dll.h_free(holder)
+        glue.dll.h_free(evaluator)
+
+
+def test_key_holders_of_one_key_file_share_the_key(glue: Glue, tmp_path: Path) -> None:
+    # Two key holders (local and remote site) load the same file: each decrypts the other's.
+    keys = write_key(tmp_path, "dyer", seed=8)
+    local, remote = (glue.create("dyer", seed=-1, key_file=str(keys.secret)) for _ in range(2))
+    try:
+        wire = glue.pack(local, glue.encrypt(local, -0.42, 1), keys.wire_limbs)
+        assert glue.decrypt(remote, glue.unpack(remote, wire))[0] == pytest.approx(m_of(-0.42) * DELTA, rel=1e-12)
+    finally:
+        glue.dll.h_free(local)
+        glue.dll.h_free(remote)
+
+
+def test_ciphertext_of_another_key_is_refused_on_unpack(glue: Glue, tmp_path: Path) -> None:
+    ours, theirs = write_key(tmp_path, "dyer", seed=9), write_key(tmp_path, "dyer", seed=10)
+    foreign, evaluator = glue.create("dyer", key_file=str(theirs.secret)), glue.public(str(ours.public))
+    try:
+        wire = glue.pack(foreign, glue.encrypt(foreign, 1.0, 1), theirs.wire_limbs)
+        with pytest.raises(GlueError, match=r"^EncDyn\.Cipher\.unpack: .*fingerprint"):
+            glue.unpack(evaluator, wire)
+    finally:
+        glue.dll.h_free(foreign)
+        glue.dll.h_free(evaluator)
+
+
+def test_wire_array_too_short_is_refused_on_pack(glue: Glue, tmp_path: Path) -> None:
+    keys = write_key(tmp_path, "dyer", seed=11)
+    holder = glue.create("dyer", key_file=str(keys.secret), diagnose=False)
+    try:
+        with pytest.raises(GlueError, match=r"^EncDyn\.Cipher\.pack: .*wn = 5"):
+            glue.pack(holder, glue.encrypt(holder, 1.0, 1), 5)
+    finally:
+        glue.dll.h_free(holder)
+
+
+@pytest.mark.parametrize(("which", "file", "expected"), [
+    ("Context", "public", "the secret key file is needed"),
+    ("PublicContext", "secret", "only the public file"),
+    ("Context", "missing", "cannot open"),
+    ("PublicContext", "missing", "cannot open"),
+    ("Context", "readable", "mode 0644"),
+])
+def test_key_file_failures_name_the_class_and_the_file(glue: Glue, tmp_path: Path, which: str, file: str,
+                                                       expected: str) -> None:
+    keys = write_key(tmp_path, "dyer", seed=12)
+    path = {"public": keys.public, "secret": keys.secret, "missing": tmp_path / "none.key",
+            "readable": keys.secret}[file]
+    if file == "readable":
+        path.chmod(0o644)
+    with pytest.raises(GlueError) as info:
+        glue.create("dyer", key_file=str(path)) if which == "Context" else glue.public(str(path))
+    message = str(info.value)
+    assert message.startswith(f"EncDyn.Cipher.{which}: ") and str(path) in message and expected in message
+
+
+def test_key_file_too_large_for_the_capacity_is_named(glue: Glue, tmp_path: Path) -> None:
+    keys = write_key(tmp_path, "dyer", seed=13)
+    with pytest.raises(GlueError, match=rf'^EncDyn\.Cipher\.PublicContext: key file "{re.escape(str(keys.public))}" '
+                                        r"needs \d+ limbs per ciphertext, EncDyn\.Cipher\.nLimbs is 10"):
+        glue.public(str(keys.public), capacity=10)

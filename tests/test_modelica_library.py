@@ -36,7 +36,7 @@ CLASS_RE = re.compile(
 # rumoca 0.10.2 flattens a model holding an ExternalObject parameter but cannot build its DAE.
 EXTERNAL_OBJECT_LIMIT = re.compile(
     r"failed in ToDae: unsupported Flat semantic owner `function value type`: "
-    r"`Context\.ctx` has unsupported type `Context`$")
+    r"`(Context\.ctx|PublicContext\.pub)` has unsupported type `(Context|PublicContext)`$")
 ENCRYPTED = {
     "EncDyn.Plants.DuffingEncrypted", "EncDyn.Controllers.TeleopEncrypted", "EncDyn.FMUs.DuffingEncrypted",
     "EncDyn.FMUs.TeleopControllerEncrypted", "EncDyn.Examples.DuffingComparison",
@@ -143,6 +143,19 @@ def test_purity_decisions() -> None:
     assert impure == {
         "constructor", "destructor", "encrypt", "decrypt", "add", "sub", "mul", "mulInt", "stat"}
     assert FUNCTIONS["EncDyn.Cipher.scaleOf"][0] == "pure"
+    # The wire conversions only check and copy limbs: no randomness, no statistics.
+    pure = {n for n in EXTERNAL if FUNCTIONS[n][0] == "pure"}
+    assert pure == {f"EncDyn.Cipher.{p}{f}" for p in ("", "Evaluator.") for f in ("pack", "unpack")}
+
+
+def test_evaluator_functions_take_only_the_public_context() -> None:
+    # A model holding only a PublicContext can call nothing that needs the secret key.
+    evaluator = {n: body for n, (_, body) in FUNCTIONS.items() if n.startswith("EncDyn.Cipher.Evaluator.")}
+    assert evaluator, "no functions in EncDyn.Cipher.Evaluator"
+    for name, body in evaluator.items():
+        contexts = re.findall(r"^\s*input\s+([\w.]*Context)\s+\w+", body, re.M)
+        assert contexts in ([], ["PublicContext"]), f"{name} takes {contexts}"
+        assert not re.search(r"\bencdyn_mo_(encrypt|decrypt|create)\b", body), name
 
 
 def test_functions_calling_impure_functions_are_impure() -> None:

@@ -2,7 +2,7 @@ within EncDyn.Cipher;
 class Context "Cipher context: backend, keys, random state and statistics (ExternalObject)"
   extends ExternalObject;
 
-  impure function constructor "Create the context (key generation)"
+  impure function constructor "Create the context (key generation, or the key from a secret key file)"
     input String cipherName "Backend name (dyer, plain, paillier) or path to a backend library";
     input Integer lambda "lambda: bits of the secret prime p (dyer), of N (paillier)";
     input Integer rho "rho of Gen (dyer)";
@@ -10,9 +10,11 @@ class Context "Cipher context: backend, keys, random state and statistics (Exter
     input Real resolution "Encoder resolution Delta > 0";
     input Integer seed "-1: keys and noise from OS entropy; >= 0: reproducible from this seed";
     input Boolean diagnose "Exact overflow diagnosis (test-bed mode)";
+    input String keyFile = "" "Secret key file (encdyn cipher keygen); \"\": generate the key from the inputs above";
     input Integer capacity = nLimbs "Limbs available per ciphertext";
     output Context ctx;
-  external "C" ctx = encdyn_mo_create(cipherName, lambda, rho, rhoPrime, resolution, seed, diagnose, capacity)
+  external "C" ctx = encdyn_mo_create(cipherName, lambda, rho, rhoPrime, resolution, seed, diagnose, keyFile,
+    capacity)
     annotation (Include="#include \"encdyn_modelica.h\"", Library={"cipher"},
       IncludeDirectory="modelica://EncDyn/Resources/Include",
       LibraryDirectory="modelica://EncDyn/Resources/Library");
@@ -34,6 +36,12 @@ the seeded or OS-entropy random stream and the per-context statistics. Two conte
   EncDyn.Cipher.Context(cipher, lambda, rho, rhoPrime, resolution, seed, diagnose);</pre>
 <p>A bad parameter stops the simulation with a message naming it (the library's range check), and so does a
 key whose ciphertexts would not fit into <code>nLimbs</code> limbs.</p>
+<p><b>Key file.</b> With <code>keyFile</code> set (a secret key file written by
+<code>encdyn cipher keygen</code>, mode 0600) the key and its lambda, rho, rhoPrime and resolution come from
+the file, the noise from OS entropy, and the other inputs except <code>diagnose</code> are not used. A file that is
+missing, readable by others, truncated, tampered with or public stops the simulation with the library's
+message naming the file. This is how the key holders of a split system share one key; an evaluator holds a
+<a href=\"modelica://EncDyn.Cipher.Evaluator.PublicContext\">PublicContext</a> instead.</p>
 <p><b>Called more than once.</b> A tool may construct the object more than once during initialization
 (OpenModelica does). Construction is self-contained (the specification forbids relying on other calls), takes
 milliseconds, and with <code>seed &gt;= 0</code> yields the same keys and noise stream each time, so the

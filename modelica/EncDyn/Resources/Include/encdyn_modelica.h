@@ -94,17 +94,62 @@ static inline const char *encdyn_mo_backend(const char *name, char *buf, size_t 
     return buf;
 }
 
-/* Constructor of EncDyn.Cipher.Context. capacity is EncDyn.Cipher.nLimbs:
- * a key whose ciphertexts need more limbs is refused here, by name. */
+/* A key whose ciphertexts need more than `capacity` limbs (EncDyn.Cipher.nLimbs)
+ * is refused by name: `what` is the Modelica class, `key` says where the key
+ * came from. Returns ctx, or NULL after the error. */
+static inline void *encdyn_mo_fits(cipher_ctx *ctx, const char *what, const char *key, int capacity)
+{
+    int needed = cipher_ct_limbs(ctx);
+    if (needed > capacity) {
+        cipher_free(ctx);
+        ModelicaFormatError("%s: %s needs %d limbs per ciphertext, EncDyn.Cipher.nLimbs is %d: lower "
+                            "lambda or raise rhoPrime",
+                            what, key, needed, capacity);
+        return NULL;
+    }
+    return ctx;
+}
+
+/* A context from a key file (cipher_key_load_file): want is CIPHER_KEY_SECRET
+ * for a key holder, CIPHER_KEY_PUBLIC for an evaluator. The library's message
+ * names the file and what is wrong with it (missing, readable by others, the
+ * wrong kind, truncated, tampered). */
+static inline void *encdyn_mo_load(const char *what, const char *path, int want, unsigned flags,
+                                   int capacity)
+{
+    char err[CIPHER_ERROR_BYTES];
+    const size_t errlen = sizeof err;
+    char key[ENCDYN_MO_PATH_BYTES + 16];
+    cipher_ctx *ctx = NULL;
+    err[0] = '\0';
+    int rc = cipher_key_load_file(&ctx, path, want, flags, err, errlen);
+    if (rc != CIPHER_OK) {
+        ModelicaFormatError("%s: %s (%s)", what, err, cipher_strerror(rc));
+        return NULL;
+    }
+    snprintf(key, sizeof key, "key file \"%s\"", path);
+    return encdyn_mo_fits(ctx, what, key, capacity);
+}
+
+/* Constructor of EncDyn.Cipher.Context. With a keyFile the key (and lambda,
+ * rho, rhoPrime, resolution) come from that secret key file and the noise from
+ * OS entropy; without, they are generated from the parameters (seeded when
+ * seed >= 0). capacity is EncDyn.Cipher.nLimbs. */
 static inline void *encdyn_mo_create(const char *cipherName, int lambda, int rho, int rhoPrime,
-                                     double resolution, int seed, int diagnose, int capacity)
+                                     double resolution, int seed, int diagnose, const char *keyFile,
+                                     int capacity)
 {
     char err[CIPHER_ERROR_BYTES];
     const size_t errlen = sizeof err;
     char path[ENCDYN_MO_PATH_BYTES];
+    char key[128];
     cipher_params params;
     cipher_ctx *ctx = NULL;
 
+    if (keyFile[0] != '\0') {
+        return encdyn_mo_load("EncDyn.Cipher.Context", keyFile, CIPHER_KEY_SECRET,
+                              diagnose ? CIPHER_DIAGNOSE : 0u, capacity);
+    }
     if (seed < -1) {
         ModelicaFormatError("EncDyn.Cipher.Context: parameter seed = %d, expected -1 (OS entropy) or >= 0",
                             seed);
@@ -127,15 +172,18 @@ static inline void *encdyn_mo_create(const char *cipherName, int lambda, int rho
                             cipherName, lambda, rho, rhoPrime, resolution, err, cipher_strerror(rc));
         return NULL;
     }
-    int needed = cipher_ct_limbs(ctx);
-    if (needed > capacity) {
-        cipher_free(ctx);
-        ModelicaFormatError("EncDyn.Cipher.Context: cipher \"%s\" with lambda=%d, rhoPrime=%d needs %d limbs "
-                            "per ciphertext, EncDyn.Cipher.nLimbs is %d: lower lambda or raise rhoPrime",
-                            cipherName, lambda, rhoPrime, needed, capacity);
-        return NULL;
-    }
-    return ctx;
+    snprintf(key, sizeof key, "cipher \"%.40s\" with lambda=%d, rhoPrime=%d", cipherName, lambda, rhoPrime);
+    return encdyn_mo_fits(ctx, "EncDyn.Cipher.Context", key, capacity);
+}
+
+/* Constructor of EncDyn.Cipher.PublicContext: only the public key file, so
+ * the context can add and multiply but never decrypt. Shadows of diagnostic
+ * ciphertexts are carried through (CIPHER_DIAGNOSE), so the key holder's
+ * diagnosis works across the split; ciphertexts without one stay without. */
+static inline void *encdyn_mo_public(const char *publicFile, int capacity)
+{
+    return encdyn_mo_load("EncDyn.Cipher.PublicContext", publicFile, CIPHER_KEY_PUBLIC, CIPHER_DIAGNOSE,
+                          capacity);
 }
 
 /* Destructor of EncDyn.Cipher.Context. */
@@ -198,6 +246,26 @@ static inline void encdyn_mo_mul_int(void *ctx, const int *a, int v, int *out, i
     int rc = cipher_mul_int((cipher_ctx *)ctx, (const int32_t *)a, (int64_t)v, (int32_t *)out, n);
     if (rc != CIPHER_OK) {
         encdyn_mo_fail(ctx, "mulInt", rc);
+    }
+}
+
+/* A ciphertext to its wire form: the n-limb array of EncDyn.Cipher to the
+ * wn-limb Integer array that crosses an FMU boundary (name[1]..name[wn]). */
+static inline void encdyn_mo_pack(void *ctx, const int *ct, int n, int *wire, int wn)
+{
+    int rc = cipher_pack((cipher_ctx *)ctx, (const int32_t *)ct, n, (int32_t *)wire, wn);
+    if (rc != CIPHER_OK) {
+        encdyn_mo_fail(ctx, "pack", rc);
+    }
+}
+
+/* A wire array received from another FMU back to a ciphertext; the library
+ * checks its header (scheme, key fingerprint), lengths and range. */
+static inline void encdyn_mo_unpack(void *ctx, const int *wire, int wn, int *ct, int n)
+{
+    int rc = cipher_unpack((cipher_ctx *)ctx, (const int32_t *)wire, wn, (int32_t *)ct, n);
+    if (rc != CIPHER_OK) {
+        encdyn_mo_fail(ctx, "unpack", rc);
     }
 }
 
