@@ -41,6 +41,7 @@ ROLE = {
     "encdyn_mo_pack": "cipher_pack",
     "encdyn_mo_unpack": "cipher_unpack",
     "encdyn_mo_public": "cipher_key_load_file",
+    "encdyn_mo_key_id": "cipher_key_id",
 }
 # Wrappers of functions without a return code (cipher_free, cipher_stat).
 NO_RETURN_CODE = {"encdyn_mo_free", "encdyn_mo_stat"}
@@ -238,6 +239,7 @@ int h_create(const char *name, int lambda, int rho, int rhoPrime, double res, in
 int h_public(const char *publicFile, int cap, void **out) { TRY(*out = encdyn_mo_public(publicFile, cap)); }
 int h_pack(void *ctx, const int *ct, int n, int *wire, int wn) { TRY(encdyn_mo_pack(ctx, ct, n, wire, wn)); }
 int h_unpack(void *ctx, const int *wire, int wn, int *ct, int n) { TRY(encdyn_mo_unpack(ctx, wire, wn, ct, n)); }
+int h_key_id(void *ctx, int *id) { TRY(*id = encdyn_mo_key_id(ctx)); }
 void h_free(void *ctx) { encdyn_mo_free(ctx); }
 int h_encrypt(void *ctx, double x, int scale, int *ct, int n) {
     TRY(encdyn_mo_encrypt(ctx, x, scale, ct, n));
@@ -270,6 +272,7 @@ class Glue:
                                       *[ctypes.c_int] * 2, ctypes.c_char_p, ctypes.c_int,
                                       ctypes.POINTER(ctypes.c_void_p)]
         self.dll.h_public.argtypes = [ctypes.c_char_p, ctypes.c_int, ctypes.POINTER(ctypes.c_void_p)]
+        self.dll.h_key_id.argtypes = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_int)]
         for op in ("h_pack", "h_unpack"):
             getattr(self.dll, op).argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p,
                                               ctypes.c_int]
@@ -299,6 +302,11 @@ class Glue:
         ctx = ctypes.c_void_p()
         self.check(self.dll.h_public(path.encode(), capacity, ctypes.byref(ctx)))
         return ctx.value
+
+    def key_id(self, ctx: int) -> int:
+        value = ctypes.c_int()
+        self.check(self.dll.h_key_id(ctx, ctypes.byref(value)))
+        return value.value
 
     def pack(self, ctx: int, ct: ctypes.Array, wire_limbs: int) -> ctypes.Array:
         wire = (ctypes.c_int * wire_limbs)()
@@ -442,6 +450,7 @@ class KeyFiles:
     public: Path
     wire_limbs: int  # the `limbs` line: 4 + value limbs, the wire array without shadow
     value_limbs: int
+    key_id: str  # hex
 
 
 def write_key(directory: Path, backend: str, seed: int) -> KeyFiles:
@@ -453,7 +462,7 @@ def write_key(directory: Path, backend: str, seed: int) -> KeyFiles:
         secret.touch(mode=0o600)
         secret.write_text(ctx.key_text(secret=True))
         public.write_text(ctx.key_text())
-        return KeyFiles(secret, public, ctx.wire_limbs, ctx.value_limbs)
+        return KeyFiles(secret, public, ctx.wire_limbs, ctx.value_limbs, ctx.key_id)
 
 
 @pytest.mark.parametrize(("backend", "diagnose"), [("plain", False), ("dyer", False), ("dyer", True)])
@@ -558,3 +567,19 @@ def test_key_file_too_large_for_the_capacity_is_named(glue: Glue, tmp_path: Path
     with pytest.raises(GlueError, match=rf'^EncDyn\.Cipher\.PublicContext: key file "{re.escape(str(keys.public))}" '
                                         r"needs \d+ limbs per ciphertext, EncDyn\.Cipher\.nLimbs is 10"):
         glue.public(str(keys.public), capacity=10)
+
+
+def test_key_id_is_the_first_32_bits_of_the_key_id_as_a_signed_integer(glue: Glue, tmp_path: Path) -> None:
+    ids = []
+    for seed in (14, 15, 16):
+        keys = write_key(tmp_path, "dyer", seed=seed)
+        holder, evaluator = glue.create("dyer", key_file=str(keys.secret)), glue.public(str(keys.public))
+        try:
+            first = int(keys.key_id[:8], 16)
+            expected = first - (1 << 32) if first >= 1 << 31 else first
+            assert glue.key_id(holder) == glue.key_id(evaluator) == expected
+            ids.append(expected)
+        finally:
+            glue.dll.h_free(holder)
+            glue.dll.h_free(evaluator)
+    assert len(set(ids)) == 3

@@ -143,9 +143,10 @@ def test_purity_decisions() -> None:
     assert impure == {
         "constructor", "destructor", "encrypt", "decrypt", "add", "sub", "mul", "mulInt", "stat"}
     assert FUNCTIONS["EncDyn.Cipher.scaleOf"][0] == "pure"
-    # The wire conversions only check and copy limbs: no randomness, no statistics.
+    # The wire conversions only check and copy limbs and the key id never changes: no randomness,
+    # no statistics.
     pure = {n for n in EXTERNAL if FUNCTIONS[n][0] == "pure"}
-    assert pure == {f"EncDyn.Cipher.{p}{f}" for p in ("", "Evaluator.") for f in ("pack", "unpack")}
+    assert pure == {f"EncDyn.Cipher.{p}{f}" for p in ("", "Evaluator.") for f in ("pack", "unpack", "keyId")}
 
 
 def test_evaluator_functions_take_only_the_public_context() -> None:

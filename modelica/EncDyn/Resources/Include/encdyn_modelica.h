@@ -26,6 +26,7 @@
 #include <limits.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "ModelicaUtilities.h"
@@ -267,6 +268,24 @@ static inline void encdyn_mo_unpack(void *ctx, const int *wire, int wn, int *ct,
     if (rc != CIPHER_OK) {
         encdyn_mo_fail(ctx, "unpack", rc);
     }
+}
+
+/* The first 32 bits of the key id (its first 8 hex digits) as a signed
+ * Integer: the keyId output by which the FMUs of one split system show that
+ * they hold the same key. */
+static inline int encdyn_mo_key_id(void *ctx)
+{
+    char buf[CIPHER_KEY_ID_CHARS + 1];
+    const size_t buflen = sizeof buf;
+    char first[9];
+    int rc = cipher_key_id((const cipher_ctx *)ctx, buf, buflen);
+    if (rc != CIPHER_OK) {
+        encdyn_mo_fail(ctx, "keyId", rc);
+        return 0;
+    }
+    memcpy(first, buf, 8);
+    first[8] = '\0';
+    return (int)(int32_t)(uint32_t)strtoul(first, NULL, 16);
 }
 
 /* Statistics are int64_t in C and Integer (int) in Modelica: clamped. */
