@@ -238,7 +238,9 @@ int h_create(const char *name, int lambda, int rho, int rhoPrime, double res, in
 }
 int h_public(const char *publicFile, int cap, void **out) { TRY(*out = encdyn_mo_public(publicFile, cap)); }
 int h_pack(void *ctx, const int *ct, int n, int *wire, int wn) { TRY(encdyn_mo_pack(ctx, ct, n, wire, wn)); }
-int h_unpack(void *ctx, const int *wire, int wn, int *ct, int n) { TRY(encdyn_mo_unpack(ctx, wire, wn, ct, n)); }
+int h_unpack(void *ctx, const int *wire, int wn, int *ct, int n) {
+    TRY(encdyn_mo_unpack(ctx, wire, wn, ct, n));
+}
 int h_key_id(void *ctx, int *id) { TRY(*id = encdyn_mo_key_id(ctx)); }
 void h_free(void *ctx) { encdyn_mo_free(ctx); }
 int h_encrypt(void *ctx, double x, int scale, int *ct, int n) {
@@ -480,14 +482,15 @@ def test_split_computation_through_the_wire_is_the_fixed_point_reference(
         ca, cb = (glue.unpack(evaluator, w) for w in wires)
         # a b + 3 c, with c encrypted at scale 2 by the key holder
         cc = glue.unpack(evaluator, glue.pack(holder, glue.encrypt(holder, c, 2), wire_limbs))
-        result = glue.binop("add", evaluator, glue.binop("mul", evaluator, ca, cb), glue.mul_int(evaluator, cc, 3))
+        product = glue.binop("mul", evaluator, ca, cb)
+        result = glue.binop("add", evaluator, product, glue.mul_int(evaluator, cc, 3))
         x, verdict = glue.decrypt(holder, glue.unpack(holder, glue.pack(evaluator, result, wire_limbs)))
         m_c = int(abs(c) / DELTA**2 + 0.5)
         assert x == pytest.approx((m_of(a) * m_of(b) + 3 * m_c) * DELTA**2, rel=1e-12)
         # plain is exact by construction; dyer is classified only with its shadow on the wire
         assert verdict == (0 if backend == "plain" or diagnose else 3)
         assert glue.stat(evaluator, 3) == 1 and glue.stat(evaluator, 4) == 1  # one product, one by 3
-        assert glue.stat(evaluator, 0) == 0 and glue.stat(evaluator, 1) == 0  # it neither encrypted nor decrypted
+        assert glue.stat(evaluator, 0) == glue.stat(evaluator, 1) == 0  # no encryption, no decryption
     finally:
         glue.dll.h_free(holder)
         glue.dll.h_free(evaluator)
@@ -514,7 +517,8 @@ def test_key_holders_of_one_key_file_share_the_key(glue: Glue, tmp_path: Path) -
     local, remote = (glue.create("dyer", seed=-1, key_file=str(keys.secret)) for _ in range(2))
     try:
         wire = glue.pack(local, glue.encrypt(local, -0.42, 1), keys.wire_limbs)
-        assert glue.decrypt(remote, glue.unpack(remote, wire))[0] == pytest.approx(m_of(-0.42) * DELTA, rel=1e-12)
+        x = glue.decrypt(remote, glue.unpack(remote, wire))[0]
+        assert x == pytest.approx(m_of(-0.42) * DELTA, rel=1e-12)
     finally:
         glue.dll.h_free(local)
         glue.dll.h_free(remote)
@@ -564,8 +568,9 @@ def test_key_file_failures_name_the_class_and_the_file(glue: Glue, tmp_path: Pat
 
 def test_key_file_too_large_for_the_capacity_is_named(glue: Glue, tmp_path: Path) -> None:
     keys = write_key(tmp_path, "dyer", seed=13)
-    with pytest.raises(GlueError, match=rf'^EncDyn\.Cipher\.PublicContext: key file "{re.escape(str(keys.public))}" '
-                                        r"needs \d+ limbs per ciphertext, EncDyn\.Cipher\.nLimbs is 10"):
+    expected = (rf'^EncDyn\.Cipher\.PublicContext: key file "{re.escape(str(keys.public))}" '
+                r"needs \d+ limbs per ciphertext, EncDyn\.Cipher\.nLimbs is 10")
+    with pytest.raises(GlueError, match=expected):
         glue.public(str(keys.public), capacity=10)
 
 
