@@ -294,9 +294,10 @@ class Glue:
             raise GlueError(self.dll.h_message().decode())
 
     def create(self, name: str, lambda_: int = 128, rho: int = 1, rho_prime: int = 32, seed: int = 7,
-               capacity: int = N_LIMBS, key_file: str = "", diagnose: bool = True) -> int:
+               capacity: int = N_LIMBS, key_file: str = "", diagnose: bool = True,
+               resolution: float = DELTA) -> int:
         ctx = ctypes.c_void_p()
-        self.check(self.dll.h_create(name.encode(), lambda_, rho, rho_prime, DELTA, seed, diagnose,
+        self.check(self.dll.h_create(name.encode(), lambda_, rho, rho_prime, resolution, seed, diagnose,
                                      key_file.encode(), capacity, ctypes.byref(ctx)))
         return ctx.value
 
@@ -588,3 +589,15 @@ def test_key_id_is_the_first_32_bits_of_the_key_id_as_a_signed_integer(glue: Glu
             glue.dll.h_free(holder)
             glue.dll.h_free(evaluator)
     assert len(set(ids)) == 3
+
+
+@pytest.mark.parametrize(("cipher", "resolution"), [("plain", DELTA), ("dyer", 0.01)])
+def test_key_file_must_match_the_cipher_and_resolution_parameters(glue: Glue, tmp_path: Path, cipher: str,
+                                                                  resolution: float) -> None:
+    # As the native key holders: the file decides the key, the parameters must say what it holds.
+    keys = write_key(tmp_path, "dyer", seed=17)
+    with pytest.raises(GlueError) as info:
+        glue.create(cipher, key_file=str(keys.secret), resolution=resolution)
+    assert str(info.value) == (
+        f"EncDyn.Cipher.Context: keyFile {keys.secret} holds a dyer key at resolution 0.0050000000000000001, "
+        f'but cipher = "{cipher}" and resolution = {resolution:.17g}: set them as in the key file')

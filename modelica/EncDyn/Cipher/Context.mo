@@ -38,7 +38,8 @@ the seeded or OS-entropy random stream and the per-context statistics. Two conte
 key whose ciphertexts would not fit into <code>nLimbs</code> limbs.</p>
 <p><b>Key file.</b> With <code>keyFile</code> set (a secret key file written by
 <code>encdyn cipher keygen</code>, mode 0600) the key and its lambda, rho, rhoPrime and resolution come from
-the file, the noise from OS entropy, and the other inputs except <code>diagnose</code> are not used. A file that is
+the file, the noise from OS entropy; <code>cipherName</code> and <code>resolution</code> must equal the file's
+scheme and resolution (else a message naming both), <code>diagnose</code> is used as given and the other inputs are not used. A file that is
 missing, readable by others, truncated, tampered with or public stops the simulation with the library's
 message naming the file. This is how the key holders of a split system share one key; an evaluator holds a
 <a href=\"modelica://EncDyn.Cipher.Evaluator.PublicContext\">PublicContext</a> instead.</p>

@@ -133,9 +133,10 @@ static inline void *encdyn_mo_load(const char *what, const char *path, int want,
 }
 
 /* Constructor of EncDyn.Cipher.Context. With a keyFile the key (and lambda,
- * rho, rhoPrime, resolution) come from that secret key file and the noise from
- * OS entropy; without, they are generated from the parameters (seeded when
- * seed >= 0). capacity is EncDyn.Cipher.nLimbs. */
+ * rho, rhoPrime) come from that secret key file, whose scheme and resolution
+ * must equal cipherName and resolution, and the noise from OS entropy;
+ * without, the key is generated from the parameters (seeded when seed >= 0).
+ * capacity is EncDyn.Cipher.nLimbs. */
 static inline void *encdyn_mo_create(const char *cipherName, int lambda, int rho, int rhoPrime,
                                      double resolution, int seed, int diagnose, const char *keyFile,
                                      int capacity)
@@ -148,8 +149,20 @@ static inline void *encdyn_mo_create(const char *cipherName, int lambda, int rho
     cipher_ctx *ctx = NULL;
 
     if (keyFile[0] != '\0') {
-        return encdyn_mo_load("EncDyn.Cipher.Context", keyFile, CIPHER_KEY_SECRET,
-                              diagnose ? CIPHER_DIAGNOSE : 0u, capacity);
+        ctx = encdyn_mo_load("EncDyn.Cipher.Context", keyFile, CIPHER_KEY_SECRET,
+                             diagnose ? CIPHER_DIAGNOSE : 0u, capacity);
+        /* As the native key holders: the model's cipher and resolution must say what the file holds. */
+        const char *scheme = cipher_scheme_name(ctx);
+        double delta = cipher_resolution(ctx);
+        if (strcmp(scheme, cipherName) != 0 || delta != resolution) {
+            snprintf(key, sizeof key, "%s", scheme);
+            cipher_free(ctx);
+            ModelicaFormatError("EncDyn.Cipher.Context: keyFile %s holds a %s key at resolution %.17g, but "
+                                "cipher = \"%s\" and resolution = %.17g: set them as in the key file",
+                                keyFile, key, delta, cipherName, resolution);
+            return NULL;
+        }
+        return ctx;
     }
     if (seed < -1) {
         ModelicaFormatError("EncDyn.Cipher.Context: parameter seed = %d, expected -1 (OS entropy) or >= 0",
