@@ -124,6 +124,8 @@ class FmuCache:
             inst.log.clear()
             return inst
         u = self.unpacked(path)
+        if u.md.coSimulation.canBeInstantiatedOnlyOncePerProcess:
+            self._drop_pooled(u.path)  # a pooled instance (another component name) would be a second
         key = next(_keys)
         log: deque[str] = deque(maxlen=_LOG_LINES)
         _sinks[key] = log
@@ -141,6 +143,11 @@ class FmuCache:
             fmu.freeLibrary()
             raise
         return inst
+
+    def _drop_pooled(self, path: Path) -> None:
+        for key in [k for k in self._pool if k[0] == path]:
+            for inst in self._pool.pop(key):
+                inst.free()
 
     def release(self, inst: Instance, healthy: bool) -> None:
         """Give an instance back: pooled after fmi2Reset when reuse is on and the run went well,

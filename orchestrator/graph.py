@@ -333,12 +333,32 @@ class _Loader:
             where = f"{self.name}: $.components.{name}.fmu"
             path = (self.base / spec["fmu"]).resolve()
             md = describe_fmu(path, where)
+            if md.coSimulation.needsExecutionTool:
+                raise UserError(f"{where}: {md.modelName} ('{path}') needs an execution tool "
+                                '(needsExecutionTool="true": it drives a simulator that must be '
+                                "installed and started beside it), which EncDyn does not provide "
+                                "(expected a standalone FMU, exported with its solver)")
             comp = Component(name=name, fmu=path, md=md, parameters={}, ciphertexts=ciphertexts_of(md))
             for pname, value in spec.get("parameters", {}).items():
                 ppath = f"$.components.{name}.parameters.{pname}"
                 comp.parameters[pname] = self._parameter_value(comp, pname, value, ppath)
             comps[name] = comp
+        self._once_per_process(comps)
         return comps
+
+    def _once_per_process(self, comps: dict[str, Component]) -> None:
+        """An FMU flagged canBeInstantiatedOnlyOncePerProcess (one copy of it or several: the same
+        GUID) cannot be two components of a run in one process."""
+        first: dict[str, str] = {}
+        for name, comp in comps.items():
+            if not comp.md.coSimulation.canBeInstantiatedOnlyOncePerProcess:
+                continue
+            other = first.setdefault(comp.md.guid, name)
+            if other != name:
+                raise self.fail(f"$.components.{name}.fmu", f"components '{other}' and '{name}' are both "
+                                f"{comp.md.modelName}, which can be instantiated only once per process "
+                                '(canBeInstantiatedOnlyOncePerProcess="true"); a local run has one process '
+                                "(expected at most one component of such an FMU)")
 
     def _parameter_value(self, comp: Component, pname: str, value: Any, where: str) -> Any:
         variables = variables_of(comp.md)

@@ -66,6 +66,18 @@ def describe_fmu(path: Path, where: str = "") -> ModelDescription:
     return md
 
 
+# The FMI 2.0 Co-Simulation capability flags `encdyn inspect` shows (docs/graph.md says what the
+# master does with each): the first two refuse a graph, the others change nothing in a fixed-step
+# run that never asks for FMU state and always passes memory callbacks.
+CAPABILITIES = ("needsExecutionTool", "canBeInstantiatedOnlyOncePerProcess",
+                "canHandleVariableCommunicationStepSize", "canGetAndSetFMUstate",
+                "canNotUseMemoryManagementFunctions")
+
+
+def capabilities(md: ModelDescription) -> dict[str, bool]:
+    return {flag: bool(getattr(md.coSimulation, flag)) for flag in CAPABILITIES}
+
+
 def feedthrough(md: ModelDescription) -> dict[str, set[str]]:
     """For each output, the inputs it depends on directly (FMI 2.0: no dependency list means all)."""
     inputs = {v.name for v in md.modelVariables if v.causality == "input"}

@@ -8,13 +8,15 @@ counter = stopCount (t = start + stopCount - 1) the FMU ends the simulation."""
 from __future__ import annotations
 
 import json
+import re
 
 import fmpy
 import numpy as np
 import pytest
-from fmus.build import build_all, build_interop
+from fmus.build import build_all, build_interop, write_other_version
 
 from orchestrator import cli, fmucache
+from orchestrator.errors import UserError
 from orchestrator.fmucache import FmuCache
 from orchestrator.runner import run_graph
 from orchestrator.sweep import engine, table
@@ -72,7 +74,7 @@ def test_every_component_is_terminated_and_freed_when_one_ends_the_run(fmus, alg
     with FmuCache(reuse_instances=True) as cache:
         result = run_graph(g, cache=cache)
         # pooled means released healthy: every fmi2Terminate (then fmi2Reset) returned OK
-        assert sorted(name for (_, name) in cache._pool) == ["hold", "stair"] and not freed
+        assert sorted(pooled(cache)) == ["hold", "stair"] and not freed
     assert sorted(freed) == ["hold", "stair"] and not fmucache._sinks
     s = result.summary
     assert s["ended_by"]["component"] == "stair" and s["ended_by"]["last_point"] == pytest.approx(2.8)
@@ -118,7 +120,7 @@ def test_a_pooled_instance_runs_again_after_it_ended_a_run(fmus):
         first = run_graph(stair_graph(fmus), cache=cache)
         again = run_graph(stair_graph(fmus, stop_count=3), cache=cache)
         third = run_graph(stair_graph(fmus), cache=cache)
-        assert sum(len(p) for p in cache._pool.values()) == 1
+        assert pooled(cache) == ["stair"]
     assert again.summary["ended_by"]["time"] == 2.0
     assert np.array_equal(first.table["stair.counter"], third.table["stair.counter"])
 
@@ -133,3 +135,108 @@ def test_a_sweep_row_for_each_run_an_fmu_ended(fmus, tmp_path):
     assert "ended by component 'stair' at t=2" in rows[3]["reason"]
     assert "at t=9" in rows[10]["reason"]
     assert rows[20]["reason"] == ""  # counter 11 at t = 10: the run reached its stop time
+
+
+def test_an_fmu_needing_an_execution_tool_is_refused(fmus, tmp_path, capsys):
+    # FMPy runs it (it does not look at the flag): the staircase, as TestStair's
+    ours = fmpy_run(fmus["TestTool"], 0.5, stop=3.0)
+    assert list(ours["counter"]) == [1, 1, 2, 2, 3, 3, 4]
+    g = stair_graph(fmus, step=0.5, stop=3.0)
+    g["components"]["stair"]["fmu"] = str(fmus["TestTool"])
+    graph = tmp_path / "tool.json"
+    graph.write_text(json.dumps(g))
+    assert cli.main(["run", str(graph), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert f"{graph}: $.components.stair.fmu: TestTool ('{fmus['TestTool']}') needs an execution tool " \
+           '(needsExecutionTool="true"' in err
+    assert len(err.strip().splitlines()) == 1 and not (tmp_path / "out").exists()
+
+
+def test_two_components_of_a_once_per_process_fmu_are_refused_naming_both(fmus, tmp_path, capsys):
+    g = stair_graph(fmus)
+    g["components"] = {"a": {"fmu": str(fmus["TestOnce"])}, "b": {"fmu": str(fmus["TestOnce"])}}
+    g["record"] = ["a.y", "b.y"]
+    graph = tmp_path / "once.json"
+    graph.write_text(json.dumps(g))
+    assert cli.main(["run", str(graph), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert ("$.components.b.fmu: components 'a' and 'b' are both TestOnce, which can be instantiated "
+            'only once per process (canBeInstantiatedOnlyOncePerProcess="true")') in err
+    assert not (tmp_path / "out").exists()
+    # a copy of the file is the same FMU (the same GUID)
+    copy = tmp_path / "copy.fmu"
+    copy.write_bytes(fmus["TestOnce"].read_bytes())
+    g["components"]["b"]["fmu"] = str(copy)
+    with pytest.raises(UserError, match="components 'a' and 'b' are both TestOnce"):
+        run_graph(g)
+
+
+def test_one_component_of_a_once_per_process_fmu_runs_as_under_fmpy(fmus):
+    g = stair_graph(fmus)
+    g["components"]["stair"]["fmu"] = str(fmus["TestOnce"])
+    g["components"]["hold"] = {"fmu": str(fmus["TestHold"])}  # other FMUs beside it are fine
+    g["connections"] = [{"from": "stair.y", "to": "hold.u"}]
+    result = run_graph(g)
+    ref = fmpy_run(fmus["TestOnce"], 0.2)
+    same = ref[ref["time"] <= result.table["time"][-1] + 1e-9]
+    assert np.array_equal(same["counter"], result.table["stair.counter"])
+    assert result.summary["ended_by"]["model"] == "TestOnce"
+
+
+def pooled(cache):
+    return [name for (_, name), insts in cache._pool.items() if insts]
+
+
+def test_a_sweep_frees_a_pooled_once_per_process_instance_before_another_name_needs_one(fmus, monkeypatch):
+    freed = []
+    original = fmucache.Instance.free
+    monkeypatch.setattr(fmucache.Instance, "free", lambda self: (freed.append(self.name), original(self)))
+    g = stair_graph(fmus, stop=2.0)
+    g["components"]["stair"]["fmu"] = str(fmus["TestOnce"])
+    other = {**g, "components": {"other": g["components"]["stair"]}, "record": ["other.y"]}
+    with FmuCache(reuse_instances=True) as cache:
+        run_graph(g, cache=cache)
+        assert pooled(cache) == ["stair"] and not freed
+        run_graph(other, cache=cache)  # 'stair' is freed before 'other' is instantiated
+        assert freed == ["stair"] and pooled(cache) == ["other"]
+
+
+@pytest.mark.parametrize("name, flags", [
+    ("TestStair", {"needsExecutionTool": False, "canBeInstantiatedOnlyOncePerProcess": False}),
+    ("TestOnce", {"needsExecutionTool": False, "canBeInstantiatedOnlyOncePerProcess": True}),
+    ("TestTool", {"needsExecutionTool": True, "canBeInstantiatedOnlyOncePerProcess": False}),
+])
+def test_inspect_shows_the_capability_flags(fmus, capsys, name, flags):
+    expected = {**flags, "canHandleVariableCommunicationStepSize": True, "canGetAndSetFMUstate": True,
+                "canNotUseMemoryManagementFunctions": False}  # what gen_model.py writes for stair.json
+    assert cli.main(["inspect", "--json", str(fmus[name])]) == 0
+    assert json.loads(capsys.readouterr().out)["capabilities"] == expected
+    assert cli.main(["inspect", str(fmus[name])]) == 0
+    text = capsys.readouterr().out
+    for flag, value in expected.items():
+        assert f"  {flag}: {json.dumps(value)}" in text
+    assert ("(a graph with it is refused)" in text) == flags["needsExecutionTool"]
+    once = flags["canBeInstantiatedOnlyOncePerProcess"]
+    assert ("(at most one component of it in a graph)" in text) == once
+
+
+def test_inspect_shows_flags_a_model_description_declares_false(fmus, capsys):
+    # TestHold's model description says canBeInstantiatedOnlyOncePerProcess="false" and nothing of
+    # FMU state: FMI 2.0's default is false
+    assert cli.main(["inspect", "--json", str(fmus["TestHold"])]) == 0
+    caps = json.loads(capsys.readouterr().out)["capabilities"]
+    assert caps == {"needsExecutionTool": False, "canBeInstantiatedOnlyOncePerProcess": False,
+                    "canHandleVariableCommunicationStepSize": True, "canGetAndSetFMUstate": False,
+                    "canNotUseMemoryManagementFunctions": False}
+
+
+@pytest.mark.parametrize("version", ["1.0", "3.0"])
+def test_fmi_1_and_3_fmus_stay_refused(fmus, tmp_path, capsys, version):
+    fmu = write_other_version(tmp_path, version)
+    expected = f"'{fmu}' is an FMI {version} FMU (expected FMI 2.0 Co-Simulation)"
+    assert cli.main(["inspect", str(fmu)]) == 2
+    assert expected in capsys.readouterr().err
+    g = stair_graph(fmus)
+    g["components"]["stair"]["fmu"] = str(fmu)
+    with pytest.raises(UserError, match=re.escape(expected)):
+        run_graph(g)

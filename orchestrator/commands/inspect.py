@@ -10,7 +10,13 @@ from typing import Any
 
 from orchestrator.errors import UserError
 from orchestrator.graph import Graph, ciphertexts_of, limb_of, load_graph
-from orchestrator.modeldesc import describe_fmu, feedthrough, start_value
+from orchestrator.modeldesc import capabilities, describe_fmu, feedthrough, start_value
+
+# What a capability flag that is true means for a graph (docs/graph.md, "Capability flags").
+_FLAG_NOTES = {
+    "needsExecutionTool": "a graph with it is refused",
+    "canBeInstantiatedOnlyOncePerProcess": "at most one component of it in a graph",
+}
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -32,6 +38,7 @@ def fmu_info(path: Path) -> dict[str, Any]:
         "fmiVersion": md.fmiVersion,
         "description": md.description,
         "generationTool": md.generationTool,
+        "capabilities": capabilities(md),
         "variables": [
             {"name": v.name, "causality": v.causality, "variability": v.variability, "type": v.type,
              "start": start_value(v), "unit": v.unit, "description": v.description,
@@ -70,6 +77,10 @@ def _text_fmu(info: dict[str, Any]) -> str:
     lines = [f"{info['model']} (FMI {info['fmiVersion']} Co-Simulation) {info['fmu']}"]
     if info["description"]:
         lines.append(f"  {info['description']}")
+    lines.append("capabilities:")
+    for flag, value in info["capabilities"].items():
+        note = f"  ({_FLAG_NOTES[flag]})" if value and flag in _FLAG_NOTES else ""
+        lines.append(f"  {flag}: {json.dumps(value)}{note}")
     for causality in ("parameter", "input", "output", "local"):
         vs = [v for v in info["variables"] if v["causality"] == causality]
         if not vs:

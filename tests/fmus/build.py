@@ -152,3 +152,30 @@ def build_interop(out_dir: Path) -> dict[str, Path]:
         "TestOnce": build_native(out_dir, "TestOnce", ("canBeInstantiatedOnlyOncePerProcess",)),
         "TestTool": build_native(out_dir, "TestTool", ("needsExecutionTool",)),
     }
+
+
+_XML_HEAD = '<?xml version="1.0" encoding="UTF-8"?>\n'
+_OTHER_VERSIONS = {
+    "1.0": """<fmiModelDescription fmiVersion="1.0" modelName="Fmi1" modelIdentifier="Fmi1"
+    guid="{encdyn-test-fmi1}" numberOfContinuousStates="0" numberOfEventIndicators="0">
+  <ModelVariables><ScalarVariable name="y" valueReference="0" causality="output"><Real/></ScalarVariable>
+  </ModelVariables>
+  <Implementation><CoSimulation_StandAlone><Capabilities/></CoSimulation_StandAlone></Implementation>
+</fmiModelDescription>""",
+    "3.0": """<fmiModelDescription fmiVersion="3.0" modelName="Fmi3" instantiationToken="{encdyn-test-fmi3}">
+  <CoSimulation modelIdentifier="Fmi3"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" causality="independent" variability="continuous"/>
+    <Float64 name="y" valueReference="1" causality="output"/>
+  </ModelVariables>
+  <ModelStructure><Output valueReference="1"/></ModelStructure>
+</fmiModelDescription>""",
+}
+
+
+def write_other_version(out_dir: Path, version: str) -> Path:
+    """A Co-Simulation FMU archive of FMI `version` (1.0 or 3.0): a model description only."""
+    fmu = out_dir / f"Fmi{version[0]}.fmu"
+    with zipfile.ZipFile(fmu, "w") as z:
+        z.writestr("modelDescription.xml", _XML_HEAD + _OTHER_VERSIONS[version])
+    return fmu
