@@ -6,6 +6,7 @@ on ephemeral loopback ports; readiness is the serve's "listening on" line."""
 from __future__ import annotations
 
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -13,9 +14,10 @@ import time
 from pathlib import Path
 
 import pytest
+from fmus.build import build_all, build_interop
 
 from orchestrator import cli
-from orchestrator.distributed.processes import readline_before
+from orchestrator.distributed.processes import Lines
 from orchestrator.distributed.serve import READY
 from orchestrator.results import table_csv
 from orchestrator.runner import run_graph
@@ -41,7 +43,7 @@ class Serve:
         cmd = [sys.executable, "-m", "orchestrator.cli", "serve", "--listen", "127.0.0.1:0", *args]
         self.proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
         assert self.proc.stdout is not None
-        line = readline_before(self.proc.stdout.fileno(), time.monotonic() + _READY_S)
+        line = Lines(self.proc.stdout.fileno()).next(time.monotonic() + _READY_S)
         if not line.startswith(READY):
             self.stop()
             pytest.fail(f"encdyn serve did not get ready: {line!r}")
@@ -149,3 +151,172 @@ def test_a_component_placed_at_a_running_serve(examples, tmp_path):
 def test_serve_refuses_a_bad_listen_address(capsys):
     assert cli.main(["serve", "--listen", "nowhere"]) == 2
     assert "--listen: expected HOST:PORT" in capsys.readouterr().err
+
+
+# --- faults: each stops the run naming the component and its address, exit 1, whole steps kept
+
+
+def free_port() -> int:
+    """A loopback port nothing listens on (bound, then released)."""
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def with_timeout(graph: Path, seconds: float) -> Path:
+    g = json.loads(graph.read_text())
+    g["experiment"]["call_timeout"] = seconds
+    graph.write_text(json.dumps(g))
+    return graph
+
+
+def assert_prefix_of_local(remote, local) -> int:
+    """The rows a stopped run kept are the local engine's first rows, exactly; their count."""
+    n = len(remote.table["time"])
+    assert remote.summary["steps_done"] == n - 1
+    for col, values in remote.table.items():
+        assert values.tolist() == local.table[col][:n].tolist(), col
+    return n
+
+
+def test_an_unreachable_simulator_stops_the_run_naming_it(examples, tmp_path, capsys):
+    before = children()
+    address = f"127.0.0.1:{free_port()}"
+    graph = placed(examples["teleop_encrypted"], tmp_path, {"controller": address})
+    out = tmp_path / "out"
+    assert cli.main(["run", str(graph), "--engine", "mosaik", "--out", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert (f"component 'controller' (TeleopControllerEncrypted) at {address}: connect cannot reach the "
+            "simulator") in err
+    s = json.loads((out / "summary.json").read_text())
+    assert s["failure"] == "fmu_error" and s["steps_done"] == 0
+    stopped = s["distributed"]["stopped"]
+    assert stopped == {**stopped, "component": "controller", "address": address, "function": "connect",
+                       "time": 0.0}
+    assert (out / "results.csv").read_text().splitlines()[0].startswith("time,")
+    assert children() == before
+
+
+def test_a_simulator_killed_mid_run_stops_it_after_the_last_whole_step(examples, tmp_path):
+    local = run_graph(examples["teleop_encrypted"])
+    with Serve() as serve:
+        graph = placed(examples["teleop_encrypted"], tmp_path, {"remote": serve.address})
+
+        def kill_at_step_40(done: int) -> None:
+            if done == 40:
+                os.kill(serve.proc.pid, signal.SIGKILL)
+
+        before = children() - {serve.proc.pid}
+        result = run_graph(graph, engine="mosaik", progress=kill_at_step_40)
+        serve.stop()
+    s = result.summary
+    assert s["failure"] == "fmu_error" and not s["pass"]
+    assert f"component 'remote' (TeleopRemotePlant) at {serve.address}: " in s["message"]
+    assert "lost the connection" in s["message"]
+    assert s["distributed"]["stopped"]["component"] == "remote"
+    assert assert_prefix_of_local(result, local) in (41, 42)  # step 40 recorded; 41 maybe in flight
+    assert children() - {serve.proc.pid} == before
+
+
+def test_a_hung_simulator_stops_the_run_at_the_call_timeout(examples, tmp_path):
+    local = run_graph(examples["teleop_plain"])
+    with Serve() as serve:
+        graph = with_timeout(placed(examples["teleop_plain"], tmp_path, {"controller": serve.address}), 1.0)
+
+        def stop_at_step_30(done: int) -> None:
+            if done == 30:
+                os.kill(serve.proc.pid, signal.SIGSTOP)
+
+        result = run_graph(graph, engine="mosaik", progress=stop_at_step_30)
+        rc, _ = serve.stop()
+    s = result.summary
+    assert f"component 'controller' (TeleopControllerPlain) at {serve.address}: " in s["message"]
+    assert "got no answer within 1 s (call timeout" in s["message"]
+    assert s["distributed"]["stopped"]["component"] == "controller" and s["failure"] == "fmu_error"
+    assert assert_prefix_of_local(result, local) in (31, 32)
+    assert rc == 0  # continued and stopped cleanly by SIGTERM
+
+
+def test_an_fmu_error_in_a_remote_simulator_carries_the_fmus_log(examples, tmp_path, capsys):
+    with Serve() as serve:
+        graph = placed(examples["teleop_plain"], tmp_path, {"remote": serve.address})
+        out = tmp_path / "out"
+        argv = ["run", str(graph), "--engine", "mosaik", "--out", str(out), "--set", "remote.hInt=1e-300"]
+        assert cli.main(argv) == 1
+        serve.stop()
+    err = capsys.readouterr().err
+    assert f"component 'remote' (TeleopRemotePlant) at {serve.address}: fmi2DoStep returned Error at t=0" \
+        in err
+    assert "FMU log:" in err and "hInt" in err  # the FMU's own reason, from the other process
+    s = json.loads((out / "summary.json").read_text())
+    assert s["steps_done"] == 0 and s["distributed"]["stopped"]["function"] == "fmi2DoStep"
+    assert len((out / "results.csv").read_text().splitlines()) == 2  # the header and t = 0
+
+
+def test_ctrl_c_stops_the_run_and_every_simulator_it_started(examples):
+    g = json.loads(examples["teleop_plain"].read_text())
+    g["experiment"]["stop"] = 1000.0  # far longer than the test: it is interrupted
+    path = examples["teleop_plain"].parent / "long.json"
+    path.write_text(json.dumps(g))
+    cmd = [sys.executable, "-m", "orchestrator.cli", "run", str(path), "--engine", "mosaik", "--out",
+           str(path.parent / "long")]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert proc.stderr is not None
+    pids, deadline, lines = [], time.monotonic() + _READY_S, Lines(proc.stderr.fileno())
+    while True:
+        line = lines.next(deadline)
+        assert line, "the run did not say it was stepping"
+        if "pid " in line:
+            pids.append(int(line.rpartition("pid ")[2].rstrip(")")))
+        if line.endswith("stepping"):
+            break
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and b"interrupted" in err
+    assert len(pids) == 3
+    for pid in pids:
+        assert not Path(f"/proc/{pid}").exists() or "Z" in Path(f"/proc/{pid}/stat").read_text().split()[2]
+
+
+# --- what the local master does beyond plain values, the mosaik engine does too
+
+
+@pytest.fixture(scope="module")
+def test_fmus(tmp_path_factory):
+    d = tmp_path_factory.mktemp("testfmus")
+    return {**build_interop(d), **build_all(d)}
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_a_ciphertext_connection_moves_every_limb_between_processes(test_fmus, algorithm):
+    graph = {
+        "components": {n: {"fmu": str(test_fmus["TestLimbs4"])} for n in ("a", "b")},
+        "connections": [{"from": "a.z", "to": "b.w"}],
+        "experiment": {"start": 0.0, "stop": 0.5, "step": 0.1, "algorithm": algorithm},
+        "record": ["a.z[1]", "b.z[1]", "b.z[2]", "b.z[3]", "b.z[4]"],
+        "criteria": {"error_percent": 1.0, "cycle_time_us": 1e6},
+    }
+    local, remote = run_graph(graph), run_graph(graph, engine="mosaik")
+    assert table_csv(remote.table) == table_csv(local.table)
+    k = [0, 1, 2, 3, 4, 5]  # b.z = a.z held (one step late under Jacobi) + b's own step count
+    delay = 1 if algorithm == "jacobi" else 0
+    assert remote.table["b.z[4]"].tolist() == [max(i - delay, 0) + i for i in k]
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_an_fmu_that_terminates_ends_the_mosaik_run_as_the_local_one(test_fmus, algorithm):
+    graph = {
+        "components": {"stair": {"fmu": str(test_fmus["TestStair"])}},
+        "experiment": {"start": 0.0, "stop": 10.0, "step": 0.4, "algorithm": algorithm},
+        "record": ["stair.counter", "stair.y"],
+        "criteria": {"error_percent": 1.0, "cycle_time_us": 1e6},
+    }
+    local, remote = run_graph(graph), run_graph(graph, engine="mosaik")
+    assert table_csv(remote.table) == table_csv(local.table)
+    end = {"component": "stair", "model": "TestStair", "time": 9.0, "last_point": 8.8}
+    assert remote.summary["ended_by"] == local.summary["ended_by"] == end
+    s = remote.summary
+    assert (s["pass"], s["failure"], s["message"]) == (True, None, None)
+    assert remote.summary["distributed"]["stopped"] is None

@@ -6,6 +6,7 @@ command line and `--help` cost only argparse."""
 from __future__ import annotations
 
 import argparse
+import logging
 import os
 import sys
 from pathlib import Path
@@ -102,6 +103,20 @@ def unclassified_text(s: dict[str, Any]) -> str:
     return f" ({n} decryptions unclassified: {'diagnosis off' if off else 'not checked for overflow'})"
 
 
+class _ToStderr(logging.Handler):
+    def emit(self, record: logging.LogRecord) -> None:
+        print(f"encdyn run: {record.getMessage()}", file=sys.stderr, flush=True)
+
+
+def show_placement() -> None:
+    """The mosaik engine says on stderr where each component runs (its address, the pid of a
+    simulator process the run started) and when all are up."""
+    logger = logging.getLogger("orchestrator.distributed")
+    if not any(isinstance(h, _ToStderr) for h in logger.handlers):
+        logger.addHandler(_ToStderr())
+    logger.setLevel(logging.INFO)
+
+
 def main(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
@@ -113,6 +128,8 @@ def main(args: argparse.Namespace) -> int:
     graph = load_graph(args.graph, overrides, args.algorithm, engine=args.engine)
     out_dir = args.out or Path("results") / args.graph.stem
     check_out_dir(out_dir)
+    if graph.engine == "mosaik":
+        show_placement()
     with tqdm(total=graph.n_steps(), file=sys.stderr, unit="step", delay=_LONG_RUN_S, leave=False,
               disable=not sys.stderr.isatty()) as bar:
         def progress(done: int) -> None:

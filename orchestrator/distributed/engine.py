@@ -21,6 +21,7 @@ and, after a fault, where and why the run stopped.
 from __future__ import annotations
 
 import asyncio
+import logging
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -35,10 +36,14 @@ from orchestrator.distributed.links import Fault, Link, LinkFault, LinkStarter
 from orchestrator.distributed.processes import Spawned
 from orchestrator.distributed.serve import parse_address
 from orchestrator.graph import Graph, VarRef, dependency_order
+from orchestrator.limbs import DIAGNOSTIC, FLAGS_LIMB
 from orchestrator.master import FmuError, Trace
+from orchestrator.termination import RunEnd
 
 DEFAULT_CALL_TIMEOUT_S = 30.0
+START_TIMEOUT_S = 60.0  # for a simulator process the run starts to listen (imports on a loaded host)
 _COLLECTOR = "collector"
+log = logging.getLogger(__name__)  # where each component runs; `encdyn run` shows it on stderr
 
 
 @dataclass
@@ -78,7 +83,7 @@ def simulate(graph: Graph, cache: object = None, final_vars: list[VarRef] | None
     try:
         where = placement(graph)
         spawned.start([n for n, at in where.items() if at is None])
-        ready = spawned.addresses(call_timeout(graph))
+        ready = spawned.addresses(START_TIMEOUT_S)
         faults: list[Fault] = []
         links = {}
         for name, at in where.items():
@@ -88,6 +93,8 @@ def simulate(graph: Graph, cache: object = None, final_vars: list[VarRef] | None
             trace.addresses[name], trace.spawned[name] = links[name].address, at is None
             if isinstance(got, str):
                 raise links[name].fail("start", got)
+            log.info("component '%s' at %s (%s)", name, links[name].address,
+                     f"started by this run, pid {spawned.pid(name)}" if at is None else "placed there")
         asyncio.run(_Run(graph, links, trace, final_vars or [], watch or [], progress).main())
     except LinkFault as exc:
         trace.stopped = exc.fault
@@ -126,7 +133,10 @@ class _Run:
         self.scalars = graph.scalar_links()  # a ciphertext connection is one per limb
         self.final_keys = [str(r) for r in final_vars]
         self.watching = [str(r) for r in watch]
-        collected = [*graph.record, *final_vars, *watch]
+        # the flags limb of each ciphertext on a wire: does it carry its shadow (plaintext)?
+        self.flags = [VarRef(c.src.comp, f"{c.src.var}[{FLAGS_LIMB + 1}]")
+                      for c in graph.connections if c.limbs]
+        collected = [*graph.record, *final_vars, *watch, *self.flags]
         self.collected = list(dict.fromkeys(collected))  # each once, in order
         self.tick = max(1, graph.n_steps() // 100)
         self.last_ns = 0
@@ -149,6 +159,8 @@ class _Run:
         tr.rows.append(tuple(values[c] for c in tr.columns))
         for key in self.final_keys:
             tr.final[key] = values[key]
+        if not tr.diagnostic_ciphertexts:
+            tr.diagnostic_ciphertexts = any(values[str(f)] & DIAGNOSTIC for f in self.flags)
         hit = [key for key in self.watching if values[key] > 0]
         for key in hit:
             tr.first_positive[key] = k
@@ -162,12 +174,21 @@ class _Run:
                            time_resolution=g.step, configure_logging=False, skip_greetings=True)
         try:
             await self._run(world)
+        except LinkFault as exc:
+            f = exc.fault
+            if not f.ended:
+                raise
+            model = g.components[f.component].md.modelName  # ended as the local master ends it
+            self.trace.ended = RunEnd(f.component, model, f.reached, self.trace.times[-1])
         finally:
             # the other simulators' step loops still wait on a failed one: end them, then the connections
             for task in asyncio.all_tasks():
                 if task.get_name().startswith("Runner for "):
                     task.cancel()
             await world.shutdown()
+            for link in self.links.values():  # those whose initialization failed too
+                if link.proxy is not None:
+                    await link.proxy.stop()
 
     async def _run(self, world: AsyncWorld) -> None:
         g = self.g
@@ -199,6 +220,7 @@ class _Run:
             if not mine:  # still a row only after this component's step
                 world.connect_one(entities[name], rows, PROGRESS, f"{name}.{PROGRESS}")
         setup = {n: (link.sent, link.received) for n, link in self.links.items()}
+        log.info("%d components connected and initialized; stepping", len(self.links))
         self.last_ns = time.perf_counter_ns()
         tr = self.trace
         try:

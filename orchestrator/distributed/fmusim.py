@@ -24,7 +24,7 @@ import mosaik_api_v3
 from orchestrator.errors import UserError
 from orchestrator.fmucache import FmuCache
 from orchestrator.graph import Component
-from orchestrator.master import FmuError, _groups, _index, _Slot
+from orchestrator.master import FmuError, _Ended, _groups, _index, _Slot
 from orchestrator.modeldesc import describe_fmu, variables_of
 
 MODEL = "FMU"
@@ -33,10 +33,13 @@ _MODEL_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
 
 
 class SimFailure(Exception):
-    """What the master needs to report a failure: the FMI function, why, when, the FMU log."""
+    """What the master needs to report a failure: the FMI function, why, when, the FMU log; or,
+    with `reached`, that the FMU ended the simulation (Discard + fmi2Terminated) at that time."""
 
-    def __init__(self, function: str, reason: str, t: float, log: list[str] | None = None) -> None:
-        super().__init__(json.dumps({"function": function, "reason": reason, "time": t, "log": log or []}))
+    def __init__(self, function: str, reason: str, t: float, log: list[str] | None = None,
+                 ended: bool = False, reached: float | None = None) -> None:
+        super().__init__(json.dumps({"function": function, "reason": reason, "time": t, "log": log or [],
+                                     "ended": ended, "reached": reached}))
 
 
 def _from_fmu_error(exc: FmuError) -> SimFailure:
@@ -83,6 +86,7 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         self.cache: FmuCache | None = None
         self.slot: _Slot | None = None
         self.steps = 0
+        self.terminated = False
 
     def init(self, sid: str, time_resolution: float = 1.0, **p: Any) -> dict[str, Any]:
         try:
@@ -165,6 +169,9 @@ class FmuSimulator(mosaik_api_v3.Simulator):
             s.pull(t + self.step_size)
         except FmuError as exc:
             raise _from_fmu_error(exc) from None
+        except _Ended as end:
+            raise SimFailure("fmi2DoStep", "ended the simulation (fmi2Terminated)", t, ended=True,
+                             reached=end.end.time) from None
         self.steps = time + 1
         return time + 1
 
@@ -176,6 +183,7 @@ class FmuSimulator(mosaik_api_v3.Simulator):
     def finish(self, t: float) -> list[int]:
         """fmi2Terminate; the doStep durations (ns) measured here, next to the FMU."""
         s = self.live()
+        self.terminated = True
         try:
             s.check(s.raw.terminate(s.handle), "fmi2Terminate", t)
         except FmuError as exc:
@@ -183,8 +191,12 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         return s.step_ns
 
     def finalize(self) -> None:
+        """The connection closed: terminate an instance the master could not terminate (a run
+        ended early or stopped on another component's fault), free it."""
         if self.cache is not None:
             if self.slot is not None:
+                if not self.terminated:
+                    self.slot.raw.terminate(self.slot.handle)  # its status changes nothing now
                 self.cache.release(self.slot.inst, healthy=False)
                 self.say(f"freed component '{self.slot.name}'")
             self.cache.close()

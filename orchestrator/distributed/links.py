@@ -6,6 +6,7 @@ no answer in time, an FMU error) into one LinkFault naming the component and its
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import json
 from dataclasses import dataclass, field
 from typing import Any
@@ -26,6 +27,8 @@ class Fault:
     reason: str
     time: float
     log: list[str] = field(default_factory=list)
+    ended: bool = False  # not a fault: the component ended the simulation (fmi2Terminated)
+    reached: float | None = None  # then: its last successful time, if it said
 
     def describe(self) -> dict[str, Any]:
         return {"component": self.component, "address": self.address, "function": self.function,
@@ -52,7 +55,8 @@ class Link:
     sent: int = 0
     received: int = 0
     steps: int = 0
-    proxy: RemoteProxy | None = None
+    closed: bool = False  # the peer closed the stream: a request sent now would get no answer
+    proxy: _TimedProxy | None = None
 
     @property
     def address(self) -> str:
@@ -62,9 +66,9 @@ class Link:
         return self.start + self.steps * self.step
 
     def fail(self, function: str, reason: str, t: float | None = None,
-             log: list[str] | None = None) -> LinkFault:
+             log: list[str] | None = None, ended: bool = False, reached: float | None = None) -> LinkFault:
         when = self.now() if t is None else t
-        fault = Fault(self.component, self.address, function, reason, when, log or [])
+        fault = Fault(self.component, self.address, function, reason, when, log or [], ended, reached)
         self.faults.append(fault)
         return LinkFault(fault)
 
@@ -75,13 +79,19 @@ class Link:
 
 
 class _CountingReader:
-    """The reading end of the stream as mosaik's Channel uses it, counting bytes."""
+    """The reading end of the stream as mosaik's Channel uses it, counting bytes. A reset
+    connection (a killed peer) reads as the end of the stream, which the Channel handles (a
+    ConnectionResetError would end its reader silently, leaving every call to time out)."""
 
     def __init__(self, reader: asyncio.StreamReader, link: Link) -> None:
         self._reader, self._link = reader, link
 
     async def readexactly(self, n: int) -> bytes:
-        data = await self._reader.readexactly(n)
+        try:
+            data = await self._reader.readexactly(n)
+        except (asyncio.IncompleteReadError, OSError) as exc:
+            self._link.closed = True
+            raise asyncio.IncompleteReadError(b"", n) from exc
         self._link.received += len(data)
         return data
 
@@ -111,6 +121,20 @@ class _TimedProxy(RemoteProxy):
     def __init__(self, channel: Channel, mosaik_remote: Any, link: Link) -> None:
         super().__init__(channel, mosaik_remote)
         self.link = link
+        self.stopped = False
+
+    async def stop(self) -> None:
+        """mosaik's RemoteProxy.stop, also when the peer is gone (a reset connection) or hangs
+        (then its request reader would wait for an end of requests that never comes)."""
+        if self.stopped:
+            return
+        self.stopped = True
+        with contextlib.suppress(TimeoutError, asyncio.IncompleteReadError, ConnectionError):
+            await asyncio.wait_for(self._channel.send(["stop", [], {}]), 0.1)  # no answer comes
+        await self._channel.close()
+        self._reader_task.cancel()
+        with contextlib.suppress(asyncio.CancelledError):
+            await self._reader_task
 
     async def send(self, request: Any) -> Any:
         link, method = self.link, request[0]
@@ -118,11 +142,13 @@ class _TimedProxy(RemoteProxy):
             link.steps = int(request[1][0])
         function = "fmi2DoStep" if method == "step" else method
         try:
+            if link.closed:
+                raise ConnectionResetError
             return await asyncio.wait_for(super().send(request), link.timeout)
         except TimeoutError:
             raise link.fail(function, f"got no answer within {link.timeout:g} s (call timeout; the "
                             "simulator hangs or is stopped)") from None
-        except ConnectionClosedError:
+        except (ConnectionClosedError, ConnectionError, asyncio.IncompleteReadError):
             raise link.fail(function, "lost the connection (the simulator process died or closed it)") \
                 from None
         except RemoteException as exc:
@@ -132,7 +158,8 @@ class _TimedProxy(RemoteProxy):
 def _remote_fault(link: Link, function: str, exc: RemoteException) -> LinkFault:
     try:  # a failure of orchestrator.distributed.fmusim: JSON with the FMU's own account
         info = json.loads(exc.remote_msg)
-        return link.fail(info["function"], info["reason"], float(info["time"]), list(info["log"]))
+        return link.fail(info["function"], info["reason"], float(info["time"]), list(info["log"]),
+                         bool(info["ended"]), info["reached"])
     except (ValueError, KeyError, TypeError):
         return link.fail(function, f"failed in the simulator: {exc.remote_type}: {exc.remote_msg}")
 

@@ -41,7 +41,7 @@ class Spawned:
         deadline = time.monotonic() + timeout
         for name, proc in self.procs.items():
             assert proc.stdout is not None
-            line = readline_before(proc.stdout.fileno(), deadline)
+            line = Lines(proc.stdout.fileno()).next(deadline)
             if line.startswith(READY):
                 out[name] = parse_address(line[len(READY):].split()[0], "serve")
             elif proc.poll() is not None:
@@ -69,17 +69,22 @@ class Spawned:
         self.procs.clear()
 
 
-def readline_before(fd: int, deadline: float) -> str:
-    """One line from a pipe, waiting at most until `deadline` (monotonic)."""
-    data = b""
-    with selectors.DefaultSelector() as sel:
-        sel.register(fd, selectors.EVENT_READ)
-        while b"\n" not in data:
-            left = deadline - time.monotonic()
-            if left <= 0 or not sel.select(left):
-                break
-            chunk = os.read(fd, 4096)
-            if not chunk:
-                break
-            data += chunk
-    return data.decode("utf-8", "replace").partition("\n")[0]
+class Lines:
+    """The lines of a pipe, each waited for until a deadline (no line then: "")."""
+
+    def __init__(self, fd: int) -> None:
+        self.fd, self.buffer = fd, b""
+
+    def next(self, deadline: float) -> str:
+        with selectors.DefaultSelector() as sel:
+            sel.register(self.fd, selectors.EVENT_READ)
+            while b"\n" not in self.buffer:
+                left = deadline - time.monotonic()
+                if left <= 0 or not sel.select(left):
+                    return ""
+                chunk = os.read(self.fd, 4096)
+                if not chunk:
+                    return ""
+                self.buffer += chunk
+        line, _, self.buffer = self.buffer.partition(b"\n")
+        return line.decode("utf-8", "replace")
