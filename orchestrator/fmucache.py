@@ -97,6 +97,8 @@ class FmuCache:
         self._unpacked: dict[Path, Unpacked] = {}
         self._pool: dict[tuple[Path, str], list[Instance]] = {}
         self.extractions = 0  # how many archives this cache unpacked (tests check "once")
+        self._poisoned: set[Path] = set()  # extraction directories of FMUs that returned fmi2Fatal
+        self._uncalled: list[Instance] = []  # their instances, kept (callbacks alive), never called
 
     def __enter__(self) -> FmuCache:
         return self
@@ -109,7 +111,7 @@ class FmuCache:
         got = self._unpacked.get(path)
         if got is None:
             md = describe_fmu(path)
-            target = self._tmp / f"{len(self._unpacked)}-{path.stem}"
+            target = self._tmp / f"{self.extractions}-{path.stem}"
             extract(str(path), str(target))
             self.extractions += 1
             got = self._unpacked[path] = Unpacked(path, md, target)
@@ -149,9 +151,32 @@ class FmuCache:
             for inst in self._pool.pop(key):
                 inst.free()
 
+    def poison(self, inst: Instance) -> None:
+        """`inst` returned fmi2Fatal: FMI 2.0 then allows no further call to any instance of its
+        FMU, fmi2FreeInstance included. Its instances (pooled ones now, the others as they are
+        released) stay uncalled until the process ends, and the next acquire extracts the FMU
+        again, so that a fresh copy of its library is loaded."""
+        u = inst.unpacked
+        self._poisoned.add(u.unzipdir)
+        self._unpacked.pop(u.path, None)
+        for key in [k for k in self._pool if k[0] == u.path]:
+            for other in self._pool.pop(key):
+                self._leave_uncalled(other)
+
+    def is_poisoned(self, inst: Instance) -> bool:
+        return inst.unpacked.unzipdir in self._poisoned
+
+    def _leave_uncalled(self, inst: Instance) -> None:
+        _sinks.pop(inst.key, None)
+        self._uncalled.append(inst)
+
     def release(self, inst: Instance, healthy: bool) -> None:
         """Give an instance back: pooled after fmi2Reset when reuse is on and the run went well,
-        freed otherwise (an instance that saw an error is never reused)."""
+        freed otherwise (an instance that saw an error is never reused), left uncalled after an
+        fmi2Fatal of its FMU (poison)."""
+        if self.is_poisoned(inst):
+            self._leave_uncalled(inst)
+            return
         if self.reuse_instances and healthy:
             try:
                 inst.fmu.reset()

@@ -47,11 +47,12 @@ class FmuError(Exception):
         super().__init__(text)
 
 
-class _Ended(Exception):
-    """A component ended the simulation (Discard + fmi2Terminated): the run stops, cleanly."""
+class SimulationEnded(FmuError):
+    """A component ended the simulation (doStep Discard + fmi2Terminated). An engine that honours
+    it ends the run cleanly (simulate, here); to one that does not, it is the Discard it was."""
 
-    def __init__(self, end: RunEnd) -> None:
-        super().__init__(end.component)
+    def __init__(self, end: RunEnd, log: list[str]) -> None:
+        super().__init__(end.component, end.model, "fmi2DoStep", end.last_point, _DISCARD, log)
         self.end = end
 
 
@@ -143,7 +144,8 @@ class _Slot:
             if status == _DISCARD:
                 ends, reached = termination_requested(self.inst.fmu)
                 if ends:
-                    raise _Ended(RunEnd(self.name, self.comp.md.modelName, reached, t))
+                    raise SimulationEnded(RunEnd(self.name, self.comp.md.modelName, reached, t),
+                                          list(self.inst.log))
             raise self.fail("fmi2DoStep", t, status)
 
     def look(self, k: int, t: float, first: dict[str, int]) -> bool:
@@ -313,8 +315,11 @@ def simulate(
         healthy = True
     except FmuError as exc:
         trace.error = exc
+        if exc.status == "Fatal":
+            cache.poison(slots[exc.component].inst)
         if final_vars:
-            trace.final.update(_salvage(slots, final_vars))
+            trace.final.update(_salvage({n: s for n, s in slots.items() if not cache.is_poisoned(s.inst)},
+                                        final_vars))
     finally:
         for s in slots.values():
             cache.release(s.inst, healthy)
@@ -366,8 +371,8 @@ def _run_steps(graph: Graph, slots: dict[str, _Slot], cols: _Columns, flags: _Fl
     (returned)."""
     try:
         _steps(graph, slots, cols, flags, trace, progress)
-    except _Ended as end:
-        return end.end
+    except SimulationEnded as ended:
+        return ended.end
     return None
 
 

@@ -188,3 +188,21 @@ def test_a_bad_reference_is_reported_before_anything_runs(blocks, tmp_path, refe
         run_graph(path, cache=cache, progress=steps.append)
     assert expected in str(err.value)
     assert cache.extractions == 0 and steps == []  # neither graph ran
+
+
+def test_after_fmi2fatal_no_instance_of_that_fmu_is_called_again(blocks, monkeypatch):
+    # FMI 2.0: after Fatal no function of any instance of the FMU may be called, not even
+    # fmi2FreeInstance; the other FMUs' instances are freed as usual
+    freed = []
+    original = fmucache.Instance.free
+    monkeypatch.setattr(fmucache.Instance, "free", lambda self: (freed.append(self.name), original(self)))
+    g = chain_graph(blocks, middle="TestGain")
+    g["components"]["b"]["parameters"] = {"failTime": 1.25, "failStatus": 4}
+    with FmuCache(reuse_instances=True) as cache:
+        s = run_graph(g, cache=cache).summary
+        assert s["failure"] == "fmu_error" and "fmi2DoStep returned Fatal at t=1.2" in s["message"]
+        assert sorted(freed) == ["c", "src"]  # the failed run's other instances: freed, not pooled
+        extractions = cache.extractions
+        again = run_graph(chain_graph(blocks, middle="TestGain"), cache=cache)  # a fresh copy of TestGain
+        assert cache.extractions == extractions + 1 and again.summary["pass"]
+    assert sorted(freed) == ["b", "c", "c", "src", "src"]  # b of the second run; never the first b
