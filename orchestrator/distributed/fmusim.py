@@ -24,7 +24,7 @@ import mosaik_api_v3
 from orchestrator.errors import UserError
 from orchestrator.fmucache import FmuCache
 from orchestrator.graph import Component
-from orchestrator.master import FmuError, _Ended, _groups, _index, _Slot
+from orchestrator.master import FmuError, SimulationEnded, _groups, _index, _Slot
 from orchestrator.modeldesc import describe_fmu, variables_of
 
 MODEL = "FMU"
@@ -167,11 +167,11 @@ class FmuSimulator(mosaik_api_v3.Simulator):
             s.push(t)
             s.step(t, self.step_size)
             s.pull(t + self.step_size)
-        except FmuError as exc:
-            raise _from_fmu_error(exc) from None
-        except _Ended as end:
+        except SimulationEnded as end:  # before FmuError: it is one, the Discard
             raise SimFailure("fmi2DoStep", "ended the simulation (fmi2Terminated)", t, ended=True,
                              reached=end.end.time) from None
+        except FmuError as exc:
+            raise _from_fmu_error(exc) from None
         self.steps = time + 1
         return time + 1
 
