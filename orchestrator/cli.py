@@ -9,7 +9,8 @@ import os
 import pkgutil
 import sys
 
-from orchestrator import commands
+from orchestrator import backends, commands
+from orchestrator.atomic import WriteError
 from orchestrator.errors import UserError
 
 
@@ -17,6 +18,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="encdyn", description="Simulate and evaluate encrypted dynamic systems with FMUs."
     )
+    parser.add_argument("--allow-backend", action="append", default=[], metavar="PATH",
+                        help="allow loading this cipher backend library by path (repeatable; "
+                        "data files select bundled backends by name only)")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
         module = importlib.import_module(f"{commands.__name__}.{info.name}")
@@ -38,10 +42,15 @@ def main(argv: list[str] | None = None) -> int:
     if extra:  # argparse reports them with the top-level usage; the subcommand's says more
         _chosen(parser, args).error(f"unrecognized arguments: {' '.join(extra)}")
     try:
+        for path in args.allow_backend:
+            backends.allow(path)
         return int(args.func(args))
     except UserError as exc:
         print(f"encdyn {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except WriteError as exc:
+        print(f"encdyn {args.command}: {exc}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print(f"encdyn {args.command}: interrupted", file=sys.stderr)
         return 130

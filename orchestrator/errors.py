@@ -4,3 +4,12 @@
 class UserError(Exception):
     """Bad input from the user. The message names the file, field, variable or parameter
     concerned and what was expected."""
+
+
+QUOTE_LIMIT = 200  # characters of a user's value a message repeats at most
+
+
+def quoted(value: object, limit: int = QUOTE_LIMIT) -> str:
+    """repr of a value for a message, cut to `limit` characters: a huge input is named, not echoed."""
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[:limit]}... ({len(text)} characters)"

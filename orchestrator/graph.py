@@ -16,6 +16,7 @@ from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from orchestrator import backends
 from orchestrator.errors import UserError
 from orchestrator.modeldesc import (
     article,
@@ -275,9 +276,11 @@ def load_graph(
     algorithm: str | None = None,
     base_dir: Path | None = None,
     engine: str | None = None,
+    name: str | None = None,
 ) -> Graph:
     """Load and fully validate a graph (a file, or a dict with FMU paths relative to base_dir);
-    `algorithm` and `engine` override the experiment's."""
+    `algorithm` and `engine` override the experiment's; `name` is the file a dict came from,
+    for messages."""
     if isinstance(graph, dict):
         source, data = None, copy.deepcopy(graph)
         base = Path(base_dir) if base_dir else Path.cwd()
@@ -287,13 +290,13 @@ def load_graph(
         base = source.resolve().parent
     if engine is not None and isinstance(data.get("experiment"), dict):
         data["experiment"]["engine"] = engine
-    return _Loader(source, base, data).load(overrides or {}, algorithm)
+    return _Loader(source, base, data, name).load(overrides or {}, algorithm)
 
 
 class _Loader:
-    def __init__(self, source: Path | None, base: Path, data: dict[str, Any]) -> None:
+    def __init__(self, source: Path | None, base: Path, data: dict[str, Any], name: str | None) -> None:
         self.source, self.base, self.data = source, base, data
-        self.name = str(source) if source else "<graph>"
+        self.name = name or (str(source) if source else "<graph>")
 
     def fail(self, path: str, what: str) -> UserError:
         return UserError(f"{self.name}: {path}: {what}")
@@ -308,6 +311,7 @@ class _Loader:
             self.data["experiment"]["algorithm"] = algorithm
         comps = self._components()
         self._apply_overrides(comps, overrides)
+        self._check_backends(comps, overrides)
         conns = self._connections(comps)
         exp = self.data["experiment"]
         start, stop, step = float(exp.get("start", 0.0)), float(exp["stop"]), float(exp["step"])
@@ -389,6 +393,23 @@ class _Loader:
                                 "(expected a parameter)")
             comp.parameters[ref.var] = convert_value(v, value, where, from_text=True)
             self.data["components"][ref.comp].setdefault("parameters", {})[ref.var] = comp.parameters[ref.var]
+
+    def _check_backends(self, comps: dict[str, Component], overrides: dict[str, Any]) -> None:
+        """Every backend a component would load, from the graph, --set or the FMU's own start
+        value, is a bundled name or a library the user allowed (orchestrator.backends)."""
+        for name, comp in comps.items():
+            v = variables_of(comp.md).get(backends.CIPHER_PARAMETER)
+            if v is None or v.type != "String" or v.causality != "parameter":
+                continue
+            value = comp.resolved_parameters()[v.name]
+            key = f"{name}.{v.name}"
+            if key in overrides:
+                where = f"--set {key}"
+            elif v.name in self.data["components"][name].get("parameters", {}):
+                where = f"{self.name}: $.components.{name}.parameters.{v.name}"
+            else:
+                where = f"{self.name}: $.components.{name}: the start value of {v.name} in {comp.fmu}"
+            backends.check(str(value or ""), where)
 
     def _check_sample_times(self, comps: dict[str, Component], step: float) -> None:
         """A sampled model (a parameter Ts) needs a step that is a whole multiple of Ts: the native

@@ -18,6 +18,7 @@ import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.patches import Patch
 
+from orchestrator.figfile import save_png
 from orchestrator.sweep import engine, table
 from orchestrator.sweep.grid import expand as grid_points
 from orchestrator.sweep.spec import PlotSpec, SweepSpec
@@ -217,8 +218,7 @@ def _curve(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], path: Pa
                   -0.14)
     ax.set_title(plot.title or f"{spec.name}: {plot.y} against {plot.x}", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=DPI, bbox_inches="tight")
-    plt.close(fig)
+    save_png(fig, path, dpi=DPI, bbox_inches="tight")
     report.figures.append(str(path))
 
 
@@ -251,8 +251,7 @@ def _series(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], series_
     axes[-1, 0].set_xlabel("time (s)")
     axes[0, 0].set_title(plot.title or f"{spec.name}: trajectories", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=DPI, bbox_inches="tight")
-    plt.close(fig)
+    save_png(fig, path, dpi=DPI, bbox_inches="tight")
     report.figures.append(str(path))
 
 
@@ -337,8 +336,7 @@ def _passfail(spec: SweepSpec, grid: _Grid, predictor: Any, path: Path, report: 
     ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title(plot.title or f"{spec.name}: pass/fail by failure kind", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=DPI, bbox_inches="tight")
-    plt.close(fig)
+    save_png(fig, path, dpi=DPI, bbox_inches="tight")
     report.figures.append(str(path))
     return pairs
 
@@ -447,6 +445,5 @@ def _value_map(grid: _Grid, column: str, label: str, stem: str, path: Path, repo
     grid.axes(ax)
     ax.set_title(f"{stem}: {label}", fontsize=10)  # which study, when shown beside the others
     fig.tight_layout()
-    fig.savefig(path, dpi=DPI, bbox_inches="tight")
-    plt.close(fig)
+    save_png(fig, path, dpi=DPI, bbox_inches="tight")
     report.figures.append(str(path))

@@ -3,7 +3,6 @@ reference, and phase plots (x against v of a component) against the reference.""
 
 from __future__ import annotations
 
-import io
 from pathlib import Path
 
 import matplotlib
@@ -12,16 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from orchestrator import atomic
+from orchestrator.figfile import save_png
 from orchestrator.runner import REF_SUFFIX
-
-
-def _save(fig: plt.Figure, path: Path) -> Path:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=120)
-    plt.close(fig)
-    atomic.write_bytes(path, buf.getvalue())
-    return path
 
 
 def time_series(table: dict[str, np.ndarray], title: str, path: Path) -> Path:
@@ -38,7 +29,7 @@ def time_series(table: dict[str, np.ndarray], title: str, path: Path) -> Path:
     axes[0, 0].legend(loc="upper right", fontsize="small")
     axes[-1, 0].set_xlabel("time [s]")
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png(fig, path, dpi=120)
 
 
 def phase_pairs(table: dict[str, np.ndarray]) -> list[tuple[str, str]]:
@@ -58,7 +49,7 @@ def phase(table: dict[str, np.ndarray], x: str, v: str, title: str, path: Path) 
     ax.grid(alpha=0.3)
     ax.legend(fontsize="small")
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png(fig, path, dpi=120)
 
 
 def plot_run(table: dict[str, np.ndarray], title: str, out_dir: Path) -> list[Path]:

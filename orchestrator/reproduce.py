@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -481,7 +480,7 @@ def _copy_figures(results: Path, figures: Path) -> dict[str, list[str]]:
     for study in STUDIES:
         for png in sorted((results / study / "figures").glob("*.png")):
             if png.stat().st_size < MAX_FIGURE_BYTES:
-                shutil.copyfile(png, figures / png.name)
+                atomic.copy_file(png, figures / png.name)
                 out.setdefault(study, []).append(png.name)
     return out
 

@@ -32,14 +32,11 @@ def summary_json(summary: dict[str, Any]) -> str:
 
 
 def write_run(out_dir: Path, summary: dict[str, Any], table: dict[str, np.ndarray]) -> list[Path]:
-    """Write both files; render both first so a problem in either writes neither."""
-    texts = {RESULTS: table_csv(table), SUMMARY: summary_json(summary)}
-    paths = []
-    for name, text in texts.items():
-        path = Path(out_dir) / name
-        atomic.write_text(path, text)
-        paths.append(path)
-    return paths
+    """Write both files or neither: both are rendered, then staged, before either replaces
+    an old one (a full disk leaves no results.csv of one run beside the summary of another)."""
+    texts = {Path(out_dir) / RESULTS: table_csv(table), Path(out_dir) / SUMMARY: summary_json(summary)}
+    atomic.write_all({path: text.encode("utf-8") for path, text in texts.items()})
+    return list(texts)
 
 
 def read_table(path: Path) -> dict[str, np.ndarray]:

@@ -197,7 +197,8 @@ def import_ssp(ssp: Path, out: Path, step: float | None = None) -> Path:
     shutil.rmtree(staging, ignore_errors=True)
     try:
         _unpack_fmus(ssp, graph, staging)
-        load_graph(_with_dir(graph, staging, fmu_dir), base_dir=out.parent)  # every check first
+        # every check first
+        load_graph(_with_dir(graph, staging, fmu_dir), base_dir=out.parent, name=str(ssp))
         shutil.rmtree(fmu_dir, ignore_errors=True)
         staging.rename(fmu_dir)
     finally:

@@ -59,9 +59,10 @@ def test_unknown_backend(built_lib_dir, backend):
     assert info.value.code == Code.BACKEND and backend in info.value.message
 
 
-def test_library_that_is_no_backend(built_lib_dir, tmp_path):
+def test_library_that_is_no_backend(built_lib_dir, tmp_path, monkeypatch):
     junk = tmp_path / "libcipher_junk.so"
     junk.write_text("not a shared library")
+    monkeypatch.setenv("ENCDYN_ALLOW_BACKENDS", str(junk))  # a path outside the library's directory
     gmp = next(built_lib_dir.glob("libgmp.so.*"))  # a real shared library, but no backend
     for path, why in ((gmp, "encdyn_cipher_backend"), (junk, "cannot load")):
         with pytest.raises(CipherError) as info:

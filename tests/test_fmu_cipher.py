@@ -28,11 +28,12 @@ def duffing_run(inst: Instance, steps: int = 20, **params) -> tuple[list[tuple[f
 
 
 @pytest.fixture
-def dyer_copy(built_fmu_dir, tmp_path) -> Path:
-    """The dyer backend under another name, outside the FMU."""
+def dyer_copy(built_fmu_dir, tmp_path, monkeypatch) -> Path:
+    """The dyer backend under another name, outside the FMU, allowed by the user to be loaded."""
     target = tmp_path / "libcipher_elsewhere.so"
     with zipfile.ZipFile(built_fmu_dir / DUFFING) as z:
         target.write_bytes(z.read("binaries/linux64/libcipher_dyer.so"))
+    monkeypatch.setenv("ENCDYN_ALLOW_BACKENDS", str(target))
     return target
 
 

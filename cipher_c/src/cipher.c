@@ -275,6 +275,7 @@ int cipher_create(cipher_ctx **out, const char *backend, const cipher_params *pa
         write_err(err, errlen, "ctx: NULL output pointer");
         return CIPHER_E_PARAM;
     }
+    const void *caller = __builtin_return_address(0); /* see open_backend */
     *out = NULL;
     if (!backend || !params) {
         write_err(err, errlen, "%s: NULL argument", !backend ? "backend" : "params");
@@ -297,7 +298,7 @@ int cipher_create(cipher_ctx **out, const char *backend, const cipher_params *pa
         write_err(err, errlen, "out of memory");
         return CIPHER_E_NOMEM;
     }
-    rc = open_backend(backend, &ctx->dl, &ctx->be, err, errlen);
+    rc = open_backend(backend, caller, &ctx->dl, &ctx->be, err, errlen);
     if (rc != CIPHER_OK) {
         free(ctx);
         return rc;

@@ -87,7 +87,10 @@ int store(cipher_ctx *ctx, const operand *op, int32_t *out);
 int check_out(cipher_ctx *ctx, const int32_t *out, int n);
 
 /* loader.c: a backend by name or path */
-int open_backend(const char *spec, void **dl, const cipher_backend **be, char *err, size_t errlen);
+/* caller: an address in the calling binary, whose directory's libcipher_<name>.so may be
+ * loaded by path (NULL: none) */
+int open_backend(const char *spec, const void *caller, void **dl, const cipher_backend **be,
+                 char *err, size_t errlen);
 int valid_name(const char *s);
 
 /* keyfile.c: the canonical public text (what the key id hashes) */

@@ -409,7 +409,7 @@ static int key_load(cipher_ctx **out, const char *text, size_t len, int want, un
     }
     if (rc == CIPHER_OK) {
         char why[CIPHER_ERROR_BYTES] = "";
-        rc = open_backend(k.scheme, &ctx->dl, &ctx->be, why, sizeof why);
+        rc = open_backend(k.scheme, NULL, &ctx->dl, &ctx->be, why, sizeof why);
         if (rc != CIPHER_OK)
             rc = bad(&in, "%s", why);
     }

@@ -117,14 +117,86 @@ static int try_dir(const char *dir, size_t dirlen, const char *name, void **dl,
     return open_path(path, dl, be, err, errlen);
 }
 
-int open_backend(const char *spec, void **dl, const cipher_backend **be, char *err,
-                        size_t errlen)
+/* Whether the canonical path `real` is listed, after canonicalization, in the
+ * colon-separated list `list`. */
+static int listed(const char *real, const char *list)
 {
-    if (strchr(spec, '/')) {
-        if (access(spec, F_OK) != 0) {
-            write_err(err, errlen, "backend %s: no such file", spec);
-            return CIPHER_E_BACKEND;
+    for (const char *p = list; p && *p;) {
+        const char *colon = strchr(p, ':');
+        size_t len = colon ? (size_t)(colon - p) : strlen(p);
+        char entry[4096];
+        if (len > 0 && len < sizeof entry && p[0] == '/') {
+            memcpy(entry, p, len);
+            entry[len] = '\0';
+            char *canon = realpath(entry, NULL);
+            int same = canon && strcmp(canon, real) == 0;
+            free(canon);
+            if (same)
+                return 1;
         }
+        p = colon ? colon + 1 : p + len;
+    }
+    return 0;
+}
+
+/* Whether `real` is a libcipher_<name>.so in the directory of the binary holding
+ * `caller`: an FMU resolves a bare name to the backend shipped beside it, even when the
+ * process loaded another libcipher.so first. */
+static int beside_caller(const char *real, const void *caller)
+{
+    Dl_info info;
+    if (!caller || !dladdr(caller, &info) || !info.dli_fname)
+        return 0;
+    char *dir = realpath(info.dli_fname, NULL);
+    if (!dir)
+        return 0;
+    char *slash = strrchr(dir, '/');
+    const char *base = strrchr(real, '/') + 1;
+    size_t dirlen = slash ? (size_t)(slash - dir) : 0;
+    size_t blen = strlen(base);
+    int ok = slash && (size_t)(base - 1 - real) == dirlen && strncmp(real, dir, dirlen) == 0 &&
+             strncmp(base, "libcipher_", 10) == 0 && blen > 13 && strcmp(base + blen - 3, ".so") == 0;
+    free(dir);
+    return ok;
+}
+
+/* A backend given by path is native code that the caller's data may have named: it is
+ * loaded only from libcipher.so's own directory (the bundled backends), as a
+ * libcipher_<name>.so beside the calling binary, or when the user listed it in
+ * ENCDYN_ALLOW_BACKENDS. A relative path is refused rather than resolved against
+ * whatever the current directory is. */
+static int path_allowed(const char *spec, const char *self, int have_self, const void *caller,
+                        char *err, size_t errlen)
+{
+    if (spec[0] != '/') {
+        write_err(err, errlen, "backend %s: a relative path is not resolved against the current "
+                  "directory (give a backend name, or an absolute path)", spec);
+        return 0;
+    }
+    char *real = realpath(spec, NULL);
+    if (!real) {
+        write_err(err, errlen, "backend %s: no such file", spec);
+        return 0;
+    }
+    char *slash = strrchr(real, '/');
+    size_t dirlen = slash == real ? 1 : (size_t)(slash - real);
+    int ok = (have_self && strlen(self) == dirlen && strncmp(real, self, dirlen) == 0) ||
+             beside_caller(real, caller) || listed(real, getenv("ENCDYN_ALLOW_BACKENDS"));
+    if (!ok)
+        write_err(err, errlen, "backend %s: not allowed: a library outside %s is loaded by path "
+                  "only when ENCDYN_ALLOW_BACKENDS lists it", spec, have_self ? self : "(unknown)");
+    free(real);
+    return ok;
+}
+
+int open_backend(const char *spec, const void *caller, void **dl, const cipher_backend **be,
+                 char *err, size_t errlen)
+{
+    char self[4096] = "(unknown)";
+    int have_self = self_dir(self, sizeof self);
+    if (strchr(spec, '/')) {
+        if (!path_allowed(spec, self, have_self, caller, err, errlen))
+            return CIPHER_E_BACKEND;
         return open_path(spec, dl, be, err, errlen);
     }
     if (!valid_name(spec)) {
@@ -134,8 +206,7 @@ int open_backend(const char *spec, void **dl, const cipher_backend **be, char *e
         return CIPHER_E_BACKEND;
     }
     int found = 0;
-    char self[4096] = "(unknown)";
-    if (self_dir(self, sizeof self)) {
+    if (have_self) {
         int rc = try_dir(self, strlen(self), spec, dl, be, err, errlen, &found);
         if (found)
             return rc;

@@ -72,7 +72,11 @@ int main(void)
     snprintf(path, sizeof path, "%s/libgmp.so.10", lib_dir);
     expect_backend_error(path, "encdyn_cipher_backend");
     snprintf(path, sizeof path, "%s/../bin", lib_dir);
-    expect_backend_error(path, "cannot load");
+    expect_backend_error(path, "not allowed"); /* outside the library's directory */
+    setenv("ENCDYN_ALLOW_BACKENDS", path, 1);
+    expect_backend_error(path, "cannot load"); /* allowed, then tried */
+    unsetenv("ENCDYN_ALLOW_BACKENDS");
+    expect_backend_error("./libcipher_dyer.so", "relative path");
 
     /* ENCDYN_CIPHER_PATH: a backend under a new name in a directory of its own */
     char dir[] = "/tmp/encdyn-cipher-test-XXXXXX";
@@ -94,6 +98,12 @@ int main(void)
         cipher_free(ctx);
     }
     expect_backend_error("nosuch", env);
+    /* a copy outside the library's directory loads by path only when allowed */
+    expect_backend_error(to, "ENCDYN_ALLOW_BACKENDS");
+    snprintf(env, sizeof env, "/nonexistent:%s", to);
+    setenv("ENCDYN_ALLOW_BACKENDS", env, 1);
+    CHECK(create_error(to, err, sizeof err) == CIPHER_OK);
+    unsetenv("ENCDYN_ALLOW_BACKENDS");
     unlink(to);
     rmdir(dir);
     unsetenv("ENCDYN_CIPHER_PATH");

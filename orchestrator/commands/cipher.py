@@ -13,7 +13,7 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from orchestrator import security
+from orchestrator import backends, security
 from orchestrator.errors import UserError
 
 if TYPE_CHECKING:
@@ -68,11 +68,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def _context(args: argparse.Namespace, *, expose_key: bool = False) -> Context:
     from orchestrator.cipher import CipherError, Context
 
+    # a path on this command line is the user's own choice: allowed, resolved against the cwd
+    scheme = str(backends.allow(args.scheme)) if "/" in args.scheme else args.scheme
     try:
         if getattr(args, "file", None) is not None:
             return Context.from_key_file(args.file, want="public", diagnose=False)
         return Context(
-            args.scheme,
+            scheme,
             lambda_=args.lambda_,
             rho=args.rho,
             rho_prime=args.rho_prime,

@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from orchestrator import atomic
 from orchestrator.errors import UserError
 from orchestrator.graph import ALGORITHMS, ENGINES, load_graph
 
@@ -48,7 +49,10 @@ def parse_sets(sets: list[str]) -> dict[str, Any]:
 
 
 def check_out_dir(out_dir: Path) -> None:
-    """Refuse, before the run rather than after it, an output directory that cannot be made."""
+    """Refuse, before the run rather than after it, an output directory that cannot be made
+    and result files that are not regular files."""
+    from orchestrator.results import RESULTS, SUMMARY
+
     if out_dir.exists() and not out_dir.is_dir():
         raise UserError(f"--out {out_dir}: exists and is not a directory (expected a directory)")
     existing = out_dir
@@ -58,6 +62,8 @@ def check_out_dir(out_dir: Path) -> None:
         raise UserError(f"--out {out_dir}: '{existing}' is not a directory (expected a directory path)")
     if not os.access(existing, os.W_OK | os.X_OK):
         raise UserError(f"--out {out_dir}: cannot create files in '{existing}' (permission denied)")
+    for name in (RESULTS, SUMMARY):
+        atomic.check_target(out_dir / name, "--out")
 
 
 def one_line(result: RunResult, out_dir: Path) -> str:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from orchestrator import atomic
 from orchestrator.errors import UserError
 
 
@@ -26,6 +27,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def _export(args: argparse.Namespace) -> int:
     from orchestrator.ssp import export_ssp
 
+    atomic.check_target(args.out, "OUT.ssp")  # before the archive is built, not after
     print(f"wrote {export_ssp(args.graph, args.out)}")
     return 0
 
@@ -35,6 +37,7 @@ def _import(args: argparse.Namespace) -> int:
 
     if not args.ssp.is_file():
         raise UserError(f"{args.ssp}: no such file (expected an .ssp archive)")
+    atomic.check_target(args.out, "OUT.json")
     if args.step is not None and not args.step > 0:
         raise UserError(f"--step: expected a number > 0, got {args.step}")
     print(f"wrote {import_ssp(args.ssp, args.out, args.step)}")

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from orchestrator import backends
 from orchestrator.errors import UserError
 from orchestrator.graph import Graph, load_graph
 from orchestrator.metrics import COUNTERS
@@ -68,4 +69,6 @@ def _check(spec: SweepSpec, g: Graph, name: str, value: object) -> None:
     if v is None or v.causality != "parameter":
         raise UserError(f"{where}: '{pname}' is not a parameter of component '{comp_name}' "
                         f"({comp.md.modelName} has: {', '.join(params) or 'none'})")
-    convert_value(v, value, where, from_text=True)
+    typed = convert_value(v, value, where, from_text=True)
+    if pname == backends.CIPHER_PARAMETER and v.type == "String":
+        backends.check(typed, where)

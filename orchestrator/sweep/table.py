@@ -13,6 +13,7 @@ import os
 from pathlib import Path
 from typing import Any
 
+from orchestrator import atomic
 from orchestrator.errors import UserError
 
 # Result columns after the parameter columns, in this order.
@@ -34,6 +35,7 @@ class ResultsTable:
 
     def open(self, resume: bool) -> dict[str, dict[str, str]]:
         """Open for appending; with resume, return the finished rows by point id."""
+        atomic.check_target(self.path)  # appending to a FIFO would block, to a symlink write elsewhere
         if self.path.exists() and resume:
             self._load()
         elif self.path.exists() and self.path.stat().st_size:

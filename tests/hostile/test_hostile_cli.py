@@ -1,0 +1,65 @@
+"""Every case of the hostile corpus through the real command line (`encdyn ...` in a child
+process): the expected exit status, a message naming the culprit, no traceback, a one-line
+message for a user error, and no file outside the case's directory created or changed
+(temporary folders too: the child's TMPDIR is inside the case directory, and must be empty
+when it ends)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from corpus import CASES, Case
+
+from orchestrator.paths import REPO_ROOT
+
+ENCDYN = str(Path(sys.executable).with_name("encdyn"))
+_SKIP = {".git", ".venv", "__pycache__", ".pytest_cache", ".hypothesis", ".ruff_cache", "asan"}
+MESSAGE_LIMIT = 1000  # characters of a user error's message
+
+
+def snapshot(root: Path) -> dict[str, tuple[int, int, int]]:
+    """(type and mode, size, mtime) of every file under root, but caches and the venv."""
+    out = {}
+    for dirpath, dirnames, filenames in os.walk(root):
+        dirnames[:] = [n for n in dirnames if n not in _SKIP]
+        for name in filenames + dirnames:
+            p = os.path.join(dirpath, name)
+            st = os.lstat(p)
+            out[p] = (st.st_mode, st.st_size if not os.path.isdir(p) else 0, st.st_mtime_ns if not
+                      os.path.isdir(p) else 0)
+    return out
+
+
+def run_case(c: Case, d: Path) -> subprocess.CompletedProcess[str]:
+    tmp = d / "tmp"
+    tmp.mkdir()
+    argv = c.setup(d)
+    env = {k: v for k, v in os.environ.items() if k != "ENCDYN_ALLOW_BACKENDS"}
+    env.update(TMPDIR=str(tmp), HOME=str(d), **c.env(d))
+    return subprocess.run([ENCDYN, *argv], cwd=d, env=env, capture_output=True, text=True, timeout=300)
+
+
+@pytest.mark.parametrize("c", CASES, ids=[c.id for c in CASES])
+def test_hostile_case(c: Case, tmp_path: Path) -> None:
+    if c.needs_root and os.geteuid() != 0:
+        pytest.skip("making a device node needs root")
+    d = tmp_path / "case"
+    d.mkdir()
+    before = snapshot(REPO_ROOT)
+    done = run_case(c, d)
+    err = done.stderr
+    assert done.returncode == c.code, f"exit {done.returncode}, stderr:\n{err[-3000:]}"
+    assert "Traceback" not in err, err[-3000:]
+    for name in c.names:
+        assert name in err, f"{name!r} not in the message: {err[-2000:]}"
+    if c.code == 2:
+        lines = err.strip().splitlines()
+        assert len(lines) == 1 and len(lines[0]) <= MESSAGE_LIMIT, err[:3000]
+    assert snapshot(REPO_ROOT) == before, "a file outside the case directory was created or changed"
+    assert list((d / "tmp").iterdir()) == [], "temporary files left behind"
+    if c.after:
+        c.after(d)
