@@ -200,16 +200,29 @@ static int settable(FmuInstance *fmu, const char *fn, const FmuVar *v) {
     return 0;
 }
 
-#define GETTER(fname, ctype, ftype, field_type)                                                    \
-    fmi2Status fname(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, ctype value[]) {  \
-        FmuInstance *fmu = c;                                                                      \
-        if (!allowed(fmu, #fname, GET_STATES)) return fmi2Error;                                   \
-        for (size_t i = 0; i < nvr; i++) {                                                         \
-            const FmuVar *v = lookup(fmu, #fname, vr[i], ftype);                                   \
-            if (v == NULL) return fmi2Error;                                                       \
-            value[i] = *(const field_type *)var_addr(fmu, v);                                      \
-        }                                                                                          \
-        return fmi2OK;                                                                             \
+/* A NULL pointer argument is a caller's error to report, not to dereference. */
+static int given(FmuInstance *fmu, const char *fn, const void *p, const char *what) {
+    if (p != NULL) return 1;
+    fmu_log(fmu, fmi2Error, "%s: %s is NULL", fn, what);
+    return 0;
+}
+
+/* FMI 2.0 lets nvr be 0 with NULL arrays, not more. */
+static int arrays_given(FmuInstance *fmu, const char *fn, const void *vr, const void *value, size_t nvr) {
+    return nvr == 0 || (given(fmu, fn, vr, "the value reference array (nvr > 0)") &&
+                        given(fmu, fn, value, "the value array (nvr > 0)"));
+}
+
+#define GETTER(fname, ctype, ftype, field_type)                                                      \
+    fmi2Status fname(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, ctype value[]) {    \
+        FmuInstance *fmu = c;                                                                        \
+        if (!allowed(fmu, #fname, GET_STATES) || !arrays_given(fmu, #fname, vr, value, nvr)) return fmi2Error; \
+        for (size_t i = 0; i < nvr; i++) {                                                           \
+            const FmuVar *v = lookup(fmu, #fname, vr[i], ftype);                                     \
+            if (v == NULL) return fmi2Error;                                                         \
+            value[i] = *(const field_type *)var_addr(fmu, v);                                        \
+        }                                                                                            \
+        return fmi2OK;                                                                               \
     }
 
 GETTER(fmi2GetReal, fmi2Real, FMU_REAL, double)
@@ -217,60 +230,55 @@ GETTER(fmi2GetInteger, fmi2Integer, FMU_INTEGER, int)
 GETTER(fmi2GetBoolean, fmi2Boolean, FMU_BOOLEAN, int)
 GETTER(fmi2GetString, fmi2String, FMU_STRING, char *)
 
-fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
-    FmuInstance *fmu = c;
-    if (!allowed(fmu, "fmi2SetReal", ANY_STATE)) return fmi2Error;
-    for (size_t i = 0; i < nvr; i++) {
-        const FmuVar *v = lookup(fmu, "fmi2SetReal", vr[i], FMU_REAL);
-        if (v == NULL || !settable(fmu, "fmi2SetReal", v)) return fmi2Error;
-        if (!isfinite(value[i])) {
-            fmu_log(fmu, fmi2Error, "fmi2SetReal: '%s' = %g is not a finite number", v->name, value[i]);
-            return fmi2Error;
-        }
-        *(double *)var_addr(fmu, v) = value[i];
+/* Store one value into its variable; 0 (after logging why) when the value is refused. */
+static int store_real(FmuInstance *fmu, const char *fn, const FmuVar *v, fmi2Real x) {
+    if (!isfinite(x)) {
+        fmu_log(fmu, fmi2Error, "%s: '%s' = %g is not a finite number", fn, v->name, x);
+        return 0;
     }
-    return fmi2OK;
+    *(double *)var_addr(fmu, v) = x;
+    return 1;
 }
 
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[]) {
-    FmuInstance *fmu = c;
-    if (!allowed(fmu, "fmi2SetInteger", ANY_STATE)) return fmi2Error;
-    for (size_t i = 0; i < nvr; i++) {
-        const FmuVar *v = lookup(fmu, "fmi2SetInteger", vr[i], FMU_INTEGER);
-        if (v == NULL || !settable(fmu, "fmi2SetInteger", v)) return fmi2Error;
-        *(int *)var_addr(fmu, v) = value[i];
-    }
-    return fmi2OK;
+static int store_integer(FmuInstance *fmu, const char *fn, const FmuVar *v, fmi2Integer x) {
+    (void)fn;
+    *(int *)var_addr(fmu, v) = x;
+    return 1;
 }
 
-fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[]) {
-    FmuInstance *fmu = c;
-    if (!allowed(fmu, "fmi2SetBoolean", ANY_STATE)) return fmi2Error;
-    for (size_t i = 0; i < nvr; i++) {
-        const FmuVar *v = lookup(fmu, "fmi2SetBoolean", vr[i], FMU_BOOLEAN);
-        if (v == NULL || !settable(fmu, "fmi2SetBoolean", v)) return fmi2Error;
-        *(int *)var_addr(fmu, v) = value[i] != fmi2False;
-    }
-    return fmi2OK;
+static int store_boolean(FmuInstance *fmu, const char *fn, const FmuVar *v, fmi2Boolean x) {
+    (void)fn;
+    *(int *)var_addr(fmu, v) = x != fmi2False;
+    return 1;
 }
 
-fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[]) {
-    FmuInstance *fmu = c;
-    if (!allowed(fmu, "fmi2SetString", ANY_STATE)) return fmi2Error;
-    for (size_t i = 0; i < nvr; i++) {
-        const FmuVar *v = lookup(fmu, "fmi2SetString", vr[i], FMU_STRING);
-        if (v == NULL || !settable(fmu, "fmi2SetString", v)) return fmi2Error;
-        char *copy = dup_string(fmu, value[i] != NULL ? value[i] : "");
-        if (copy == NULL) {
-            fmu_log(fmu, fmi2Error, "fmi2SetString: out of memory setting '%s'", v->name);
-            return fmi2Error;
-        }
-        char **p = var_addr(fmu, v);
-        fmu_free(fmu, *p);
-        *p = copy;
+static int store_string(FmuInstance *fmu, const char *fn, const FmuVar *v, fmi2String x) {
+    char *copy = dup_string(fmu, x != NULL ? x : "");
+    if (copy == NULL) {
+        fmu_log(fmu, fmi2Error, "%s: out of memory setting '%s'", fn, v->name);
+        return 0;
     }
-    return fmi2OK;
+    char **p = var_addr(fmu, v);
+    fmu_free(fmu, *p);
+    *p = copy;
+    return 1;
 }
+
+#define SETTER(fname, ctype, ftype, store)                                                                \
+    fmi2Status fname(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const ctype value[]) {   \
+        FmuInstance *fmu = c;                                                                             \
+        if (!allowed(fmu, #fname, ANY_STATE) || !arrays_given(fmu, #fname, vr, value, nvr)) return fmi2Error; \
+        for (size_t i = 0; i < nvr; i++) {                                                                \
+            const FmuVar *v = lookup(fmu, #fname, vr[i], ftype);                                          \
+            if (v == NULL || !settable(fmu, #fname, v) || !store(fmu, #fname, v, value[i])) return fmi2Error; \
+        }                                                                                                 \
+        return fmi2OK;                                                                                    \
+    }
+
+SETTER(fmi2SetReal, fmi2Real, FMU_REAL, store_real)
+SETTER(fmi2SetInteger, fmi2Integer, FMU_INTEGER, store_integer)
+SETTER(fmi2SetBoolean, fmi2Boolean, FMU_BOOLEAN, store_boolean)
+SETTER(fmi2SetString, fmi2String, FMU_STRING, store_string)
 
 /* ---- life cycle ------------------------------------------------------------ */
 
@@ -281,7 +289,10 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nC
                                const fmi2String categories[]) {
     FmuInstance *fmu = c;
     if (!allowed(fmu, "fmi2SetDebugLogging", ANY_STATE)) return fmi2Error;
+    if (nCategories > 0 && !given(fmu, "fmi2SetDebugLogging", categories, "categories (nCategories > 0)"))
+        return fmi2Error;
     for (size_t i = 0; i < nCategories; i++) {
+        if (!given(fmu, "fmi2SetDebugLogging", categories[i], "a category")) return fmi2Error;
         size_t k = 0;
         while (k < sizeof log_categories / sizeof log_categories[0] && strcmp(categories[i], log_categories[k]) != 0)
             k++;
@@ -388,7 +399,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
         fmu_log(fmu, fmi2Error, "fmi2DoStep: communicationStepSize = %g must be positive", h);
         return fmi2Error;
     }
-    if (fabs(t - fmu->time) > 1e-9 * fmax(1.0, fabs(fmu->time))) {
+    if (!isfinite(t) || fabs(t - fmu->time) > 1e-9 * fmax(1.0, fabs(fmu->time))) {
         fmu_log(fmu, fmi2Error, "fmi2DoStep: currentCommunicationPoint = %.17g, but the FMU is at time %.17g", t,
                 fmu->time);
         return fmi2Error;
@@ -491,7 +502,8 @@ static Snapshot *valid_snapshot(FmuInstance *fmu, const char *fn, fmi2FMUstate s
 
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state) {
     FmuInstance *fmu = c;
-    if (!allowed(fmu, "fmi2GetFMUstate", ANY_STATE & ~FMU_ERROR) || !state_supported(fmu, "fmi2GetFMUstate"))
+    if (!allowed(fmu, "fmi2GetFMUstate", ANY_STATE & ~FMU_ERROR) || !state_supported(fmu, "fmi2GetFMUstate") ||
+        !given(fmu, "fmi2GetFMUstate", state, "the state pointer"))
         return fmi2Error;
     Snapshot *s = *state != NULL ? valid_snapshot(fmu, "fmi2GetFMUstate", *state) : snapshot_alloc(fmu);
     if (s == NULL || snapshot_copy(fmu, s->vars, s->priv, fmu->vars, fmu->priv) != 0) {
@@ -564,7 +576,7 @@ fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_
         !state_supported(fmu, "fmi2SerializedFMUstateSize"))
         return fmi2Error;
     Snapshot *s = valid_snapshot(fmu, "fmi2SerializedFMUstateSize", state);
-    if (s == NULL) return fmi2Error;
+    if (s == NULL || !given(fmu, "fmi2SerializedFMUstateSize", size, "the size pointer")) return fmi2Error;
     *size = serial_size(fmu, s);
     return fmi2OK;
 }
@@ -574,7 +586,7 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state, fmi2Byte o
     if (!allowed(fmu, "fmi2SerializeFMUstate", ANY_STATE) || !state_supported(fmu, "fmi2SerializeFMUstate"))
         return fmi2Error;
     Snapshot *s = valid_snapshot(fmu, "fmi2SerializeFMUstate", state);
-    if (s == NULL) return fmi2Error;
+    if (s == NULL || !given(fmu, "fmi2SerializeFMUstate", out, "the buffer")) return fmi2Error;
     const FmuModel *m = fmu->model;
     if (size < serial_size(fmu, s)) {
         fmu_log(fmu, fmi2Error, "fmi2SerializeFMUstate: buffer of %zu bytes is too small (need %zu)", size,
@@ -616,6 +628,9 @@ static int one_known_state(uint32_t state) {
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte in[], size_t size, fmi2FMUstate *state) {
     FmuInstance *fmu = c;
     if (!allowed(fmu, "fmi2DeSerializeFMUstate", ANY_STATE) || !state_supported(fmu, "fmi2DeSerializeFMUstate"))
+        return fmi2Error;
+    if (!given(fmu, "fmi2DeSerializeFMUstate", state, "the state pointer") ||
+        (size > 0 && !given(fmu, "fmi2DeSerializeFMUstate", in, "the buffer (size > 0)")))
         return fmi2Error;
     const FmuModel *m = fmu->model;
     SerialHeader h;
@@ -714,6 +729,7 @@ fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *
     FmuInstance *fmu = c;
     if (fmu == NULL || s != fmi2LastSuccessfulTime)
         return unsupported(c, "fmi2GetRealStatus", "only fmi2LastSuccessfulTime is available");
+    if (!given(fmu, "fmi2GetRealStatus", value, "the value pointer")) return fmi2Error;
     *value = fmu->time;
     return fmi2OK;
 }
@@ -727,6 +743,7 @@ fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boo
     FmuInstance *fmu = c;
     if (fmu == NULL || s != fmi2Terminated)
         return unsupported(c, "fmi2GetBooleanStatus", "only fmi2Terminated is available");
+    if (!given(fmu, "fmi2GetBooleanStatus", value, "the value pointer")) return fmi2Error;
     *value = fmu->terminated ? fmi2True : fmi2False;
     return fmi2OK;
 }
