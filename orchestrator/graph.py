@@ -335,8 +335,14 @@ class _Loader:
         comps = {}
         for name, spec in self.data["components"].items():
             where = f"{self.name}: $.components.{name}.fmu"
-            path = (self.base / spec["fmu"]).resolve()
-            md = describe_fmu(path, where)
+            if "model" in spec:
+                path, md = self._served_model(name, spec)
+            elif "fmu" in spec:
+                path = (self.base / spec["fmu"]).resolve()
+                md = describe_fmu(path, where)
+            else:
+                raise self.fail(f"$.components.{name}", "missing field 'fmu' (or 'model' with 'at': a model "
+                                "of the encdyn serve there)")
             if md.coSimulation.needsExecutionTool:
                 raise UserError(f"{where}: {md.modelName} ('{path}') needs an execution tool "
                                 '(needsExecutionTool="true": it drives a simulator that must be '
@@ -350,14 +356,36 @@ class _Loader:
         self._once_per_process(comps)
         return comps
 
+    def _served_model(self, name: str, spec: dict[str, Any]) -> tuple[Path, ModelDescription]:
+        """A model of a serve's FMU directory: its description comes from that serve."""
+        where = f"$.components.{name}"
+        if "fmu" in spec:
+            raise self.fail(where, "both 'fmu' and 'model' (expected one: a file here, or a model of the "
+                            "encdyn serve at 'at')")
+        if "at" not in spec:
+            raise self.fail(where, f"model '{spec['model']}' without 'at' (expected the HOST:PORT of the "
+                            "encdyn serve whose directory has it)")
+        if self.data["experiment"].get("engine") != "mosaik":
+            raise self.fail(f"{where}.model", "a model of an encdyn serve runs only on the mosaik engine "
+                            "(expected experiment.engine \"mosaik\" or --engine mosaik)")
+        from orchestrator.distributed.describe import describe_served
+
+        md = describe_served(spec["at"], spec["model"], f"{self.name}: {where}.model")
+        return Path(f"{spec['model']}.fmu"), md
+
     def _once_per_process(self, comps: dict[str, Component]) -> None:
         """An FMU flagged canBeInstantiatedOnlyOncePerProcess (one copy of it or several: the same
-        GUID) cannot be two components of a run in one process."""
-        first: dict[str, str] = {}
+        GUID) cannot be two components of a run in one process. On the mosaik engine each
+        component has a process of its own, unless two are placed at the same serve."""
+        first: dict[tuple[str, str | None], str] = {}
+        mosaik = self.data["experiment"].get("engine") == "mosaik"
         for name, comp in comps.items():
             if not comp.md.coSimulation.canBeInstantiatedOnlyOncePerProcess:
                 continue
-            other = first.setdefault(comp.md.guid, name)
+            at = self.data["components"][name].get("at")
+            if mosaik and at is None:
+                continue
+            other = first.setdefault((comp.md.guid, at), name)
             if other != name:
                 raise self.fail(f"$.components.{name}.fmu", f"components '{other}' and '{name}' are both "
                                 f"{comp.md.modelName}, which can be instantiated only once per process "

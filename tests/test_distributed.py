@@ -320,3 +320,57 @@ def test_an_fmu_that_terminates_ends_the_mosaik_run_as_the_local_one(test_fmus, 
     s = remote.summary
     assert (s["pass"], s["failure"], s["message"]) == (True, None, None)
     assert remote.summary["distributed"]["stopped"] is None
+
+
+# --- a serve's own FMU directory: the graph names a model there, the FMU never travels
+
+
+def served(graph: Path, dest: Path, address: str, component: str, model: str) -> Path:
+    g = json.loads(graph.read_text())
+    spec = g["components"][component]
+    del spec["fmu"]
+    spec.update(model=model, at=address)
+    g["experiment"]["engine"] = "mosaik"
+    out = dest / graph.name
+    out.write_text(json.dumps(g))
+    for other in graph.parent.glob("*.json"):
+        if not (dest / other.name).exists():
+            (dest / other.name).write_text(other.read_text())
+    return out
+
+
+def test_a_serve_runs_a_model_from_its_own_fmu_directory(examples, built_fmu_dir, tmp_path):
+    fmus = tmp_path / "repository"
+    fmus.mkdir()
+    (fmus / "TeleopControllerEncrypted.fmu").write_bytes((built_fmu_dir / "TeleopControllerEncrypted.fmu")
+                                                         .read_bytes())
+    with Serve("--fmus", str(fmus)) as serve:
+        graph = served(examples["teleop_encrypted"], tmp_path, serve.address, "controller",
+                       "TeleopControllerEncrypted")
+        remote = run_graph(graph)
+        rc, log = serve.stop()
+    assert table_csv(remote.table) == table_csv(run_graph(examples["teleop_encrypted"]).table)
+    assert remote.summary["distributed"]["components"]["controller"]["address"] == serve.address
+    assert rc == 0 and f"from {fmus / 'TeleopControllerEncrypted.fmu'}" in log
+
+
+def test_a_model_the_serve_does_not_have_is_a_named_error(examples, built_fmu_dir, tmp_path, capsys):
+    with Serve("--fmus", str(built_fmu_dir)) as serve:
+        graph = served(examples["teleop_encrypted"], tmp_path, serve.address, "controller", "NoSuchModel")
+        assert cli.main(["run", str(graph), "--out", str(tmp_path / "out")]) == 2
+        # and an FMU path sent to a serve that runs only its own models is refused
+        (tmp_path / "p").mkdir()
+        plain = placed(examples["teleop_plain"], tmp_path / "p", {"controller": serve.address})
+        stopped = run_graph(plain, engine="mosaik").summary["distributed"]["stopped"]
+        assert stopped["reason"].startswith(f"refused: this serve runs only the models in {built_fmu_dir}")
+        serve.stop()
+    err = capsys.readouterr().err
+    assert f"$.components.controller.model: the encdyn serve at {serve.address}: refused: model " in err
+    assert f"'NoSuchModel' is not in {built_fmu_dir} (it has: DuffingEncrypted, " in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_served_model_needs_the_mosaik_engine(examples, tmp_path, capsys):
+    graph = served(examples["teleop_plain"], tmp_path, "127.0.0.1:1", "controller", "TeleopControllerPlain")
+    assert cli.main(["run", str(graph), "--engine", "local"]) == 2
+    assert "a model of an encdyn serve runs only on the mosaik engine" in capsys.readouterr().err

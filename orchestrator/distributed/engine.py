@@ -195,9 +195,11 @@ class _Run:
         entities, outputs = {}, {}
         for name, comp in g.components.items():
             inputs = [c.dst.var for c in self.scalars if c.dst.comp == name]
-            factory = await world.start(LinkStarter(self.links[name]), name, component=name,
-                                        fmu=str(comp.fmu), parameters=comp.parameters, start=g.start,
-                                        stop=g.stop, step=g.step, inputs=inputs, outputs=self.reads(name))
+            spec = g.data["components"][name]  # a model of the serve's directory, or this FMU file
+            source = {"model": spec["model"]} if "model" in spec else {"fmu": str(comp.fmu)}
+            factory = await world.start(LinkStarter(self.links[name]), name, component=name, **source,
+                                        parameters=comp.parameters, start=g.start, stop=g.stop, step=g.step,
+                                        inputs=inputs, outputs=self.reads(name))
             entities[name] = (await factory.FMU.create(1))[0]
         for name in g.components:
             outputs[name] = await self.links[name].call("outputs_now")

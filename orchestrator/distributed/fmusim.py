@@ -87,8 +87,19 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         self.slot: _Slot | None = None
         self.steps = 0
         self.terminated = False
+        self.failure: SimFailure | None = None
 
     def init(self, sid: str, time_resolution: float = 1.0, **p: Any) -> dict[str, Any]:
+        """mosaik_api_v3 answers no failure of `init` (the exception ends the connection), so a
+        failure here is kept and raised by `create`, which the master calls next."""
+        self.meta["models"] = {MODEL: {"public": True, "params": [], "attrs": [PROGRESS]}}
+        try:
+            return self._init(p)
+        except SimFailure as exc:
+            self.failure = exc
+            return {**self.meta, "refused": str(exc)} if p.get("describe") else self.meta
+
+    def _init(self, p: dict[str, Any]) -> dict[str, Any]:
         try:
             path = self.store.find(p.get("fmu"), p.get("model"))
             md = describe_fmu(path)
@@ -124,6 +135,8 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         return self.meta
 
     def create(self, num: int, model: str, **params: Any) -> list[dict[str, Any]]:
+        if self.failure is not None:
+            raise self.failure
         return [{"eid": self.live().name, "type": MODEL}]
 
     def live(self) -> _Slot:
