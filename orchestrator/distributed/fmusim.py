@@ -42,10 +42,6 @@ class SimFailure(Exception):
                                      "ended": ended, "reached": reached}))
 
 
-def _from_fmu_error(exc: FmuError) -> SimFailure:
-    return SimFailure(exc.function, f"returned {exc.status}", exc.time, exc.log)
-
-
 class FmuStore:
     """Where a serve finds FMUs: a directory of models (the graph names one; paths are refused),
     or, without a directory, the FMU paths the master sends."""
@@ -129,7 +125,7 @@ class FmuSimulator(mosaik_api_v3.Simulator):
                     "fmi2SetupExperiment", self.start)
             s.check(s.raw.enter_initialization_mode(s.handle), "fmi2EnterInitializationMode", self.start)
         except FmuError as exc:
-            raise _from_fmu_error(exc) from None
+            raise self._failure(exc) from None
         attrs = [*p["inputs"], *p["outputs"], PROGRESS]
         self.meta["models"] = {MODEL: {"public": True, "params": [], "attrs": attrs}}
         return self.meta
@@ -138,6 +134,11 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         if self.failure is not None:
             raise self.failure
         return [{"eid": self.live().name, "type": MODEL}]
+
+    def _failure(self, exc: FmuError) -> SimFailure:
+        if exc.status == "Fatal" and self.cache is not None and self.slot is not None:
+            self.cache.poison(self.slot.inst)  # FMI 2.0: no further call to it, not even a free
+        return SimFailure(exc.function, f"returned {exc.status}", exc.time, exc.log)
 
     def live(self) -> _Slot:
         if self.slot is None:
@@ -157,7 +158,7 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         try:
             s.pull(self.start)
         except FmuError as exc:
-            raise _from_fmu_error(exc) from None
+            raise self._failure(exc) from None
         return self._values()
 
     def exit_init(self, inputs: dict[str, Any]) -> dict[str, Any]:
@@ -168,7 +169,7 @@ class FmuSimulator(mosaik_api_v3.Simulator):
             s.check(s.raw.exit_initialization_mode(s.handle), "fmi2ExitInitializationMode", t)
             s.pull(t)
         except FmuError as exc:
-            raise _from_fmu_error(exc) from None
+            raise self._failure(exc) from None
         return self._values()
 
     def step(self, time: int, inputs: dict[str, Any], max_advance: int) -> int:
@@ -180,11 +181,11 @@ class FmuSimulator(mosaik_api_v3.Simulator):
             s.push(t)
             s.step(t, self.step_size)
             s.pull(t + self.step_size)
-        except SimulationEnded as end:  # before FmuError: it is one, the Discard
+        except SimulationEnded as end:
             raise SimFailure("fmi2DoStep", "ended the simulation (fmi2Terminated)", t, ended=True,
                              reached=end.end.time) from None
         except FmuError as exc:
-            raise _from_fmu_error(exc) from None
+            raise self._failure(exc) from None
         self.steps = time + 1
         return time + 1
 
@@ -200,7 +201,7 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         try:
             s.check(s.raw.terminate(s.handle), "fmi2Terminate", t)
         except FmuError as exc:
-            raise _from_fmu_error(exc) from None
+            raise self._failure(exc) from None
         return s.step_ns
 
     def finalize(self) -> None:
@@ -208,7 +209,7 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         ended early or stopped on another component's fault), free it."""
         if self.cache is not None:
             if self.slot is not None:
-                if not self.terminated:
+                if not self.terminated and not self.cache.is_poisoned(self.slot.inst):
                     self.slot.raw.terminate(self.slot.handle)  # its status changes nothing now
                 self.cache.release(self.slot.inst, healthy=False)
                 self.say(f"freed component '{self.slot.name}'")
