@@ -23,7 +23,7 @@ from pathlib import Path
 from orchestrator.paths import REPO_ROOT
 from orchestrator.sweep import engine, grid
 from orchestrator.sweep import spec as specs
-from orchestrator.sweep.point import prepared_graph
+from orchestrator.sweep.point import task_graph
 
 
 def serial_loop(spec, points, tmp):
@@ -31,10 +31,10 @@ def serial_loop(spec, points, tmp):
     tmp.mkdir(parents=True)
     start = time.perf_counter()
     for i, p in enumerate(points):
-        data = engine.payload(spec, p, tmp, {})
+        task = engine.task(spec, p, tmp, {})
         graph = tmp / f"graph-{i}.json"
-        graph.write_text(json.dumps(prepared_graph(data)))
-        sets = [f"--set={k}={v}" for k, v in data["overrides"].items()]
+        graph.write_text(json.dumps(task_graph(task)))
+        sets = [f"--set={k}={v}" for k, v in task.overrides.items()]
         algo = ["--algorithm", p.algorithm] if p.algorithm else []
         done = subprocess.run([sys.executable, "-m", "orchestrator.cli", "run", str(graph), *sets, *algo,
                                "--out", str(tmp / f"run-{i}")], check=False, capture_output=True, text=True)

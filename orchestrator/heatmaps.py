@@ -1,6 +1,9 @@
 """Figures of a sweep: pass/fail maps coloured by failure kind, with the predicted boundary
-(eq. (1), orchestrator.predict), the paper's empirical lines and security-level contours;
-error and cycle-time maps. matplotlib with the Agg backend; PNGs kept small (< 300 KB)."""
+(eq. (1), orchestrator.sweep.predict), the paper's empirical lines and security-level contours;
+error and cycle-time maps. matplotlib with the Agg backend; PNGs kept small (< 300 KB).
+
+This module only draws: the rows come from the results table, the predictor from the analysis
+(orchestrator.sweep.predict.analyse), and what a drawing cannot do is raised, not hidden."""
 
 from __future__ import annotations
 
@@ -19,8 +22,9 @@ from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.patches import Patch
 
 from orchestrator.figfile import save_png
-from orchestrator.sweep import engine, table
-from orchestrator.sweep.grid import expand as grid_points
+from orchestrator.sweep import engine
+from orchestrator.sweep.predict import METHODS, PointPredictor, predict_row, wants_prediction
+from orchestrator.sweep.row import NOT_RUN, Row, matches, number, same
 from orchestrator.sweep.spec import PlotSpec, SweepSpec
 
 # Cell categories: pass, the failure kinds of summary.json, then the engine's own.
@@ -48,26 +52,15 @@ def empirical_lines(degree: int | None) -> dict[str, Callable[[np.ndarray], np.n
 @dataclass
 class PlotReport:
     figures: list[str] = field(default_factory=list)
-    prediction: dict[str, Any] | None = None
     lines: list[str] = field(default_factory=list)
 
 
-def _num(text: str) -> float:
-    try:
-        return float(text)
-    except ValueError:
-        return math.nan
-
-
-def _cell_kind(rows: list[dict[str, str]]) -> str:
+def _cell_kind(rows: list[Row]) -> str:
     """A cell passes only if every repeat passed; else the first failure kind among them (for
     an overflow, the kind that came first: summary.json's overflow_first)."""
     for r in rows:
-        if r["pass"] != "true":
-            kind = r["failure"]
-            if kind in ("plaintext_overflow", "noise_overflow") and r.get("overflow_first"):
-                kind = r["overflow_first"]
-            return kind if kind in KINDS else "error"
+        if not r.passed:
+            return r.kind if r.kind in KINDS else "error"
     return "pass"
 
 
@@ -75,20 +68,18 @@ def _axis_kind(name: str) -> str:
     return name.rpartition(".")[2]
 
 
-def _nu_of(name: str, value: float, row: dict[str, str]) -> float:
+def _nu_of(name: str, value: float, row: Row) -> float:
     """nu of a row whose axis is nu itself or rho' (nu = rho' - rho, rho from the row or 1)."""
     if _axis_kind(name) == "nu":
         return value
     comp = name.rpartition(".")[0]
-    return value - _num(row.get(f"{comp}.rho", "1") or "1")
+    return value - number(row.get(f"{comp}.rho", "1") or "1")
 
 
-def plot_sweep(spec: SweepSpec, out_dir: Path, predictor: Any = None) -> PlotReport:
-    """Write the figures of a finished (or partial) sweep; returns what was written."""
-    # a table resumed under an edited spec holds others too; the spec's order groups the legends
-    order = {p.id: i for i, p in enumerate(grid_points(spec))}
-    rows = sorted((r for r in table.read(Path(out_dir) / engine.TABLE_NAME) if r["id"] in order),
-                  key=lambda r: order[r["id"]])
+def plot_sweep(spec: SweepSpec, out_dir: Path, predictor: PointPredictor | None = None) -> PlotReport:
+    """Write the figures of a finished (or partial) sweep, the predicted boundary on the maps
+    that ask for one when a predictor is given; returns what was written."""
+    rows = engine.finished_rows(spec, Path(out_dir))
     report = PlotReport()
     if not rows:
         report.lines.append("no finished points to plot")
@@ -96,10 +87,9 @@ def plot_sweep(spec: SweepSpec, out_dir: Path, predictor: Any = None) -> PlotRep
     fig_dir = Path(out_dir) / "figures"
     fig_dir.mkdir(parents=True, exist_ok=True)
     for plot in spec.plots:
-        chosen = [r for r in rows if _matches(r, plot.where)]
+        chosen = [r for r in rows if matches(r, plot.where)]
         if plot.kind == "map":
-            predictor = predictor or (_build_predictor(spec, report) if _wants_prediction(plot) else None)
-            _maps(spec, plot, chosen, predictor, fig_dir, report)
+            _maps(spec, plot, chosen, predictor if wants_prediction(plot) else None, fig_dir, report)
         elif plot.kind == "curve":
             _curve(spec, plot, chosen, fig_dir / f"{spec.name}-{plot.name}.png", report)
         else:
@@ -109,39 +99,18 @@ def plot_sweep(spec: SweepSpec, out_dir: Path, predictor: Any = None) -> PlotRep
     return report
 
 
-def _matches(row: dict[str, str], where: dict[str, tuple[str, ...]]) -> bool:
-    return all(any(_same(row.get(k, ""), v) for v in values) for k, values in where.items())
-
-
-def _same(a: str, b: str) -> bool:
-    fa, fb = _num(a), _num(b)
-    return a == b or (fa == fa and fb == fb and math.isclose(fa, fb, rel_tol=1e-9))
-
-
-def _maps(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], predictor: Any, fig_dir: Path,
+def _maps(spec: SweepSpec, plot: PlotSpec, rows: list[Row], predictor: PointPredictor | None, fig_dir: Path,
           report: PlotReport) -> None:
-    pairs: Pairs = {m: [] for m in METHODS}
     for label, frows in _facets(spec, plot, rows).items():
         stem = spec.name + (f"-{label}" if label else "")
         grid = _Grid(plot, frows)
-        for method, got in _passfail(spec, grid, predictor, fig_dir / f"{stem}-passfail.png", report).items():
-            pairs[method] += got
+        _passfail(spec, grid, predictor, fig_dir / f"{stem}-passfail.png", report)
         if spec.replicate is not None:
             _pass_probability(spec, grid, stem, fig_dir / f"{stem}-passprob.png", report)
         _value_map(grid, "error_l2_percent", "L2 error (%)", stem, fig_dir / f"{stem}-error.png", report,
                    log=True)
         _value_map(grid, "tau_median_us", "median cycle time τ (µs)", stem, fig_dir / f"{stem}-tau.png",
                    report)
-    if predictor is not None:
-        from orchestrator.predict import agreement
-
-        report.prediction = {"sources": predictor.sources}
-        for method, got in pairs.items():
-            share = agreement(got)
-            report.prediction[method] = {"agreement": share, "points": len(got)}
-            if share is not None:
-                report.lines.append(f"prediction ({METHODS[method][0]}) agrees with the measurement on "
-                                    f"{share:.0%} of {len(got)} grid points")
 
 
 def _shown(axis: str, row: dict[str, str]) -> str:
@@ -151,7 +120,7 @@ def _shown(axis: str, row: dict[str, str]) -> str:
     return Path(value).stem if axis == "graph" else value
 
 
-def _varying(spec: SweepSpec, rows: list[dict[str, str]], skip: tuple[str, ...]) -> list[str]:
+def _varying(spec: SweepSpec, rows: list[Row], skip: tuple[str, ...]) -> list[str]:
     """The axes that take more than one value among these rows (the others say nothing)."""
     return [a for a in spec.axes if a not in skip and a != "repeat" and len({r.get(a) for r in rows}) > 1]
 
@@ -174,14 +143,14 @@ def _column_of(term: str, row: dict[str, str]) -> str | None:
     """The column a 'column=value' term names (full or short name) if the row has that value."""
     col, _, value = term.partition("=")
     return next((c for c in dict.fromkeys([*row, "function"])
-                 if col in (c, c.rpartition(".")[2]) and _same(_shown(c, row), value)), None)
+                 if col in (c, c.rpartition(".")[2]) and same(_shown(c, row), value)), None)
 
 
 def _axis_label(plot: PlotSpec, column: str) -> str:
     return plot.labels.get(column) or plot.labels.get(column.rpartition(".")[2]) or column
 
 
-def _verdict(row: dict[str, str]) -> str:
+def _verdict(row: Row) -> str:
     kind = _cell_kind([row])
     return "pass" if kind == "pass" else f"fail: {LABELS[KINDS.index(kind)]}"
 
@@ -193,13 +162,13 @@ def _legend_below(ax: Any, handles: list[Any], offset: float) -> None:
               ncol=1 if wide else 2, frameon=False)
 
 
-def _curve(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], path: Path,
+def _curve(spec: SweepSpec, plot: PlotSpec, rows: list[Row], path: Path,
            report: PlotReport) -> None:
     lines: dict[str, list[tuple[float, float, bool]]] = {}
     axes = _varying(spec, rows, (plot.x,))
     for r in rows:
         lines.setdefault(legend_label(axes, r, plot.labels), []).append(
-            (_num(r[plot.x]), _num(r.get(plot.y, "")), r["pass"] == "true"))
+            (r.number(plot.x), r.number(plot.y), r.passed))
     fig, ax = plt.subplots(figsize=(7.5, 4.8))
     for i, (label, pts) in enumerate(lines.items()):
         pts.sort(key=lambda p: p[0])
@@ -214,7 +183,7 @@ def _curve(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], path: Pa
     ax.set_yscale("log" if plot.log_y else "linear")
     ax.grid(alpha=0.3)
     failed = [plt.Line2D([], [], ls="none", marker="x", ms=7, color="black", label="failed run")]
-    _legend_below(ax, ax.get_legend_handles_labels()[0] + failed * any(r["pass"] != "true" for r in rows),
+    _legend_below(ax, ax.get_legend_handles_labels()[0] + failed * any(not r.passed for r in rows),
                   -0.14)
     ax.set_title(plot.title or f"{spec.name}: {plot.y} against {plot.x}", fontsize=10)
     fig.tight_layout()
@@ -222,7 +191,7 @@ def _curve(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], path: Pa
     report.figures.append(str(path))
 
 
-def _series(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]], series_dir: Path, path: Path,
+def _series(spec: SweepSpec, plot: PlotSpec, rows: list[Row], series_dir: Path, path: Path,
             report: PlotReport) -> None:
     from orchestrator.results import read_table
 
@@ -263,30 +232,10 @@ def _robust_limits(arrays: list[np.ndarray]) -> tuple[float, float]:
     return low - pad, high + pad
 
 
-def _wants_prediction(plot: PlotSpec) -> bool:
-    return {_axis_kind(plot.x), _axis_kind(plot.y)} & {"lambda", "nu", "rhoPrime", "resolution"} != set()
-
-
-def _build_predictor(spec: SweepSpec, report: PlotReport) -> Any:
-    from orchestrator import predict
-
-    try:
-        p = predict.build(spec.graph[-1])
-    except Exception as exc:  # a prediction is an extra: the measured map is still drawn
-        report.lines.append(f"no prediction: {type(exc).__name__}: {exc}")
-        return None
-    if not p.components:
-        report.lines.append("no prediction: no encrypted component with a known polynomial")
-        return None
-    for name, text in p.sources.items():
-        report.lines.append(f"prediction for {name}: {text}")
-    return p
-
-
-def _facets(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]]) -> dict[str, list[dict[str, str]]]:
+def _facets(spec: SweepSpec, plot: PlotSpec, rows: list[Row]) -> dict[str, list[Row]]:
     """One figure per combination of the varying columns other than x, y and repeat."""
     others = [a for a in spec.axes if a not in (plot.x, plot.y, "repeat")]
-    out: dict[str, list[dict[str, str]]] = {}
+    out: dict[str, list[Row]] = {}
     for r in rows:
         label = "_".join(f"{a.rpartition('.')[2]}{_shown(a, r)}" for a in others)
         out.setdefault(label, []).append(r)
@@ -294,15 +243,15 @@ def _facets(spec: SweepSpec, plot: PlotSpec, rows: list[dict[str, str]]) -> dict
 
 
 class _Grid:
-    def __init__(self, plot: PlotSpec, rows: list[dict[str, str]]) -> None:
+    def __init__(self, plot: PlotSpec, rows: list[Row]) -> None:
         self.plot = plot
-        self.xs = sorted({_num(r[plot.x]) for r in rows})
-        self.ys = sorted({_num(r[plot.y]) for r in rows})
-        self.cells: dict[tuple[float, float], list[dict[str, str]]] = {}
+        self.xs = sorted({r.number(plot.x) for r in rows})
+        self.ys = sorted({r.number(plot.y) for r in rows})
+        self.cells: dict[tuple[float, float], list[Row]] = {}
         for r in rows:
-            self.cells.setdefault((_num(r[plot.x]), _num(r[plot.y])), []).append(r)
+            self.cells.setdefault((r.number(plot.x), r.number(plot.y)), []).append(r)
 
-    def array(self, fn: Callable[[list[dict[str, str]]], float]) -> np.ndarray:
+    def array(self, fn: Callable[[list[Row]], float]) -> np.ndarray:
         a = np.full((len(self.ys), len(self.xs)), np.nan)
         for (x, y), rows in self.cells.items():
             a[self.ys.index(y), self.xs.index(x)] = fn(rows)
@@ -320,7 +269,8 @@ class _Grid:
         return np.interp(v, values, np.arange(len(values)), left=np.nan, right=np.nan)
 
 
-def _passfail(spec: SweepSpec, grid: _Grid, predictor: Any, path: Path, report: PlotReport) -> Pairs:
+def _passfail(spec: SweepSpec, grid: _Grid, predictor: PointPredictor | None, path: Path,
+              report: PlotReport) -> None:
     plot = grid.plot
     kinds = grid.array(lambda rows: KINDS.index(_cell_kind(rows)))
     fig, ax = plt.subplots(figsize=(7.5, 5.2))
@@ -330,7 +280,7 @@ def _passfail(spec: SweepSpec, grid: _Grid, predictor: Any, path: Path, report: 
     grid.axes(ax)
     present = sorted({int(k) for k in kinds[np.isfinite(kinds)]})
     handles = [Patch(color=COLOURS[k], label=LABELS[k]) for k in present]
-    pairs = _overlay_prediction(grid, predictor, ax, handles)
+    _overlay_prediction(grid, predictor, ax, handles)
     _overlay_lines(spec, grid, ax, handles)
     _overlay_security(grid, ax, handles)
     ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
@@ -338,19 +288,18 @@ def _passfail(spec: SweepSpec, grid: _Grid, predictor: Any, path: Path, report: 
     fig.tight_layout()
     save_png(fig, path, dpi=DPI, bbox_inches="tight")
     report.figures.append(str(path))
-    return pairs
 
 
 def _pass_probability(spec: SweepSpec, grid: _Grid, stem: str, path: Path, report: PlotReport) -> None:
     """The pass fraction of each cell over its seeds; cells whose seeds disagree show k/n."""
     assert spec.replicate is not None
-    frac = grid.array(lambda rows: sum(r["pass"] == "true" for r in rows) / len(rows))
+    frac = grid.array(lambda rows: sum(r.passed for r in rows) / len(rows))
     fig, ax = plt.subplots(figsize=(7.5, 5.2))
     im = ax.imshow(frac, origin="lower", cmap="RdYlGn", vmin=0, vmax=1, aspect="auto",
                    interpolation="nearest")
     fig.colorbar(im, ax=ax, label="pass fraction over the cell's seeds")
     for (x, y), rows in grid.cells.items():
-        k = sum(r["pass"] == "true" for r in rows)
+        k = sum(r.passed for r in rows)
         if 0 < k < len(rows):
             ax.text(grid.xs.index(x), grid.ys.index(y), f"{k}/{len(rows)}", ha="center", va="center",
                     fontsize=5.5)
@@ -364,36 +313,32 @@ def _pass_probability(spec: SweepSpec, grid: _Grid, stem: str, path: Path, repor
     report.figures.append(str(path))
 
 
-# prediction methods (orchestrator.predict): label and line style of their boundary
-METHODS = {"eq1": ("eq. (1)", "--"), "bounds": ("decryption bounds", ":")}
-Pairs = dict[str, list[tuple[bool, bool]]]
+STYLE_OF_METHOD = {"eq1": "--", "bounds": ":"}  # the predicted boundaries' line styles
 
 
-def _overlay_prediction(grid: _Grid, predictor: Any, ax: Any, handles: list[Any]) -> Pairs:
-    """Draw each method's predicted boundary; return its (predicted, measured) pass pairs
-    (crashes, timeouts, point and FMU errors left out: the prediction is about overflows)."""
-    pairs: Pairs = {m: [] for m in METHODS}
+def _overlay_prediction(grid: _Grid, predictor: PointPredictor | None, ax: Any, handles: list[Any]) -> None:
+    """Draw each method's predicted boundary; in the legend when it predicts some point that ran
+    to a verdict (the agreement's points)."""
     if predictor is None:
-        return pairs
-    for method, (label, style) in METHODS.items():
+        return
+    for method, label in METHODS.items():
+        judged = False
 
-        def predicted(rows: list[dict[str, str]], method: str = method) -> float:
-            params = {k: _num(v) if k.count(".") == 1 and _num(v) == _num(v) else v
-                      for k, v in rows[0].items()}
-            pred = predictor.predict(params, method=method)
+        def predicted(rows: list[Row], method: str = method) -> float:
+            nonlocal judged
+            pred = predict_row(predictor, rows[0], method)
             if pred is None:
                 return math.nan
-            pairs[method] += [(pred.passed, r["pass"] == "true") for r in rows
-                              if r["failure"] not in ("crash", "timeout", "error", "fmu_error")]
+            judged = judged or any(r.failure not in NOT_RUN for r in rows)
             return 1.0 if pred.passed else 0.0
 
         pred = grid.array(predicted)
+        style = STYLE_OF_METHOD[method]
         if min(pred.shape) >= 2 and np.isfinite(pred).any() and 0 < np.nanmax(pred) and np.nanmin(pred) < 1:
             ax.contour(np.arange(len(grid.xs)), np.arange(len(grid.ys)), pred, levels=[0.5],
                        colors="black", linewidths=2.0, linestyles=style)
-        if pairs[method]:
+        if judged:
             handles.append(plt.Line2D([], [], color="black", lw=2, ls=style, label=f"predicted, {label}"))
-    return pairs
 
 
 def _overlay_lines(spec: SweepSpec, grid: _Grid, ax: Any, handles: list[Any]) -> None:
@@ -420,7 +365,7 @@ def _overlay_lines(spec: SweepSpec, grid: _Grid, ax: Any, handles: list[Any]) ->
 
 
 def _overlay_security(grid: _Grid, ax: Any, handles: list[Any]) -> None:
-    sec = grid.array(lambda rows: _num(rows[0].get("security_bits", "")))
+    sec = grid.array(lambda rows: rows[0].number("security_bits"))
     if min(sec.shape) < 2 or np.isfinite(sec).sum() < 4 or np.nanmax(sec) - np.nanmin(sec) < 1:
         return
     levels = np.unique(np.round(np.linspace(np.nanmin(sec), np.nanmax(sec), 6)[1:-1]))
@@ -433,7 +378,7 @@ def _overlay_security(grid: _Grid, ax: Any, handles: list[Any]) -> None:
 
 def _value_map(grid: _Grid, column: str, label: str, stem: str, path: Path, report: PlotReport,
                log: bool = False) -> None:
-    values = grid.array(lambda rows: float(np.nanmedian([_num(r.get(column, "")) for r in rows]))
+    values = grid.array(lambda rows: float(np.nanmedian([r.number(column) for r in rows]))
                         if any(r.get(column) for r in rows) else math.nan)
     finite = values[np.isfinite(values)]
     if finite.size == 0:

@@ -21,11 +21,12 @@ from orchestrator.bound import bound
 from orchestrator.paths import REPO_ROOT
 from orchestrator.results import read_table
 from orchestrator.sweep import table
+from orchestrator.sweep.row import Row
 
 STUDIES = ("fig4", "fig4_hardening", "fig5", "fig6", "fig7", "fig8", "fig9")
 MAX_FIGURE_BYTES = 300_000
 RESULTS = REPO_ROOT / "results" / "studies"
-Rows = list[dict[str, str]]
+Rows = list[Row]
 
 
 @dataclass(frozen=True)
@@ -39,16 +40,6 @@ class Claim:
 
 def _f(text: str) -> float:
     return float(text) if text not in ("", None) else float("nan")
-
-
-def _passed(r: dict[str, str]) -> bool:
-    return r["pass"] == "true"
-
-
-def _kind(r: dict[str, str]) -> str:
-    if r["failure"] in ("plaintext_overflow", "noise_overflow") and r.get("overflow_first"):
-        return r["overflow_first"]
-    return r["failure"] or "pass"
 
 
 def command(study: str) -> str:
@@ -85,7 +76,7 @@ def fig4_encrypted(rows: Rows, results: Path) -> tuple[str, str]:
     for d in ("up", "down"):
         plain, enc = _amplitudes(rows, "plain", d), _amplitudes(rows, "encrypted", d)
         gaps += [abs(enc[w] - plain[w]) / plain[w] for w in set(plain) & set(enc)]
-    failed = sum(not _passed(r) for r in rows if "encrypted" in r["graph"])
+    failed = sum(not r.passed for r in rows if "encrypted" in r["graph"])
     return (f"encrypted amplitudes within {100 * max(gaps):.2f} % of the plaintext ones; {failed} "
             "encrypted run(s) failed", "Agrees: at Delta = 0.005 the encoding error is small against "
             "amplitudes of about 0.1.")
@@ -111,7 +102,7 @@ def fig4_jumps(rows: Rows, results: Path) -> tuple[str, str]:
 
 # ---- Fig. 5 -----------------------------------------------------------------------------
 
-def _fig5(rows: Rows, resolution: str) -> dict[str, str]:
+def _fig5(rows: Rows, resolution: str) -> Row:
     return next(r for r in rows if r["graph"].endswith("duffing_encrypted.json")
                 and r["duffing.resolution"] == resolution)
 
@@ -119,7 +110,7 @@ def _fig5(rows: Rows, resolution: str) -> dict[str, str]:
 def fig5_error(rows: Rows, results: Path) -> tuple[str, str]:
     r = _fig5(rows, "0.005")
     cont = next(x for x in rows if "continuous" in x["graph"])
-    return (f"{_f(r['error_l2_percent']):.3f} % ({'pass' if _passed(r) else 'fail'}) against the same Euler "
+    return (f"{_f(r['error_l2_percent']):.3f} % ({'pass' if r.passed else 'fail'}) against the same Euler "
             f"update in floats; {_f(cont['error_l2_percent']):.2f} % against the continuous equation (2)",
             "EncDyn compares with the same Euler update in floating point, so the error is that of the "
             "encoding alone: x, v, x^3 and cos(omega t) quantized to 0.005, the parameters exact multiples "
@@ -142,12 +133,12 @@ def fig5_failure(rows: Rows, results: Path) -> tuple[str, str]:
 
 # ---- Figs. 6 and 8: lambda x nu ---------------------------------------------------------
 
-def _grid(rows: Rows, comp: str) -> dict[tuple[int, int], dict[str, str]]:
+def _grid(rows: Rows, comp: str) -> dict[tuple[int, int], Row]:
     return {(int(_f(r[f"{comp}.lambda"])), int(_f(r[f"{comp}.nu"]))): r for r in rows}
 
 
 def _smallest(rows: Rows, comp: str) -> str:
-    cells = [k for k, r in _grid(rows, comp).items() if _passed(r)]
+    cells = [k for k, r in _grid(rows, comp).items() if r.passed]
     if not cells:
         return "no working point in the grid"
     lam = min(cells)
@@ -164,7 +155,7 @@ def _slope(rows: Rows, comp: str) -> tuple[float, int]:
     step = lams[1] - lams[0] if len(lams) > 1 else 0
     ratios = []
     for nu in sorted({k[1] for k in g}):
-        noisy = [lam for (lam, n), r in g.items() if n == nu and _kind(r) == "noise_overflow"]
+        noisy = [lam for (lam, n), r in g.items() if n == nu and r.kind == "noise_overflow"]
         if noisy and max(noisy) < lams[-1]:
             ratios.append((max(noisy) + step) / nu)
     ratios.sort()
@@ -212,10 +203,10 @@ def fig6_monotone(rows: Rows, results: Path) -> tuple[str, str]:
     ok = total = 0
     for lam in sorted({k[0] for k in g}):
         row = [g[(lam, nu)] for nu in sorted(n for (l2, n) in g if l2 == lam)]
-        passes = [i for i, r in enumerate(row) if _passed(r)]
+        passes = [i for i, r in enumerate(row) if r.passed]
         if passes:
             total += 1
-            ok += all(not _passed(r) and _kind(r) == "noise_overflow" for r in row[passes[-1] + 1:])
+            ok += all(not r.passed and r.kind == "noise_overflow" for r in row[passes[-1] + 1:])
     return (f"{ok} of {total} values of lambda with a working nu fail by noise overflow above the largest "
             "working nu", "Agrees; the failure above the band is on the R side (noise), below it on the "
             "L side (plaintext overflow).")
@@ -277,8 +268,8 @@ def fig8_vs_fig6(rows: Rows, results: Path) -> tuple[str, str]:
     duffing = _rows(results, "fig6")
     if duffing is None:
         return "Fig. 6 study not run", ""
-    lam_t = min((k[0] for k, r in _grid(rows, "controller").items() if _passed(r)), default=None)
-    lam_d = min((k[0] for k, r in _grid(duffing, "duffing").items() if _passed(r)), default=None)
+    lam_t = min((k[0] for k, r in _grid(rows, "controller").items() if r.passed), default=None)
+    lam_d = min((k[0] for k, r in _grid(duffing, "duffing").items() if r.passed), default=None)
     if lam_t is None or lam_d is None:
         return "no working point in one of the grids", ""
     return (f"smallest working lambda {lam_t} (teleoperation) against {lam_d} (Duffing): "
@@ -290,7 +281,7 @@ def fig8_vs_fig6(rows: Rows, results: Path) -> tuple[str, str]:
 
 def _largest_ts(rows: Rows, function: str, graph: str, algorithm: str) -> float | None:
     """The largest Ts below which every Ts of the list works."""
-    mine = sorted((_f(r["controller.Ts"]), _passed(r)) for r in rows
+    mine = sorted((_f(r["controller.Ts"]), r.passed) for r in rows
                   if r["function"] == function and graph in r["graph"] and r["algorithm"] == algorithm)
     best = None
     for ts, ok in mine:
@@ -338,14 +329,14 @@ def fig7_delay(rows: Rows, results: Path) -> tuple[str, str]:
 
 
 def fig7_encrypted(rows: Rows, results: Path) -> tuple[str, str]:
-    def at(ts: str, algo: str) -> dict[str, str]:
+    def at(ts: str, algo: str) -> Row:
         return next(r for r in rows if "encrypted" in r["graph"] and r["algorithm"] == algo
                     and abs(_f(r["controller.Ts"]) - float(ts)) < 1e-12)
 
     a, b = at("0.004", "jacobi"), at("0.02", "jacobi")
     tau = _f(a["tau_median_us"])
-    return (f"Ts = 4 ms: {'works' if _passed(a) else 'fails'} ({_f(a['error_l2_percent']):.1f} %); "
-            f"Ts = 20 ms: {'works' if _passed(b) else 'fails: ' + _kind(b)}; largest working Ts "
+    return (f"Ts = 4 ms: {'works' if a.passed else 'fails'} ({_f(a['error_l2_percent']):.1f} %); "
+            f"Ts = 20 ms: {'works' if b.passed else 'fails: ' + b.kind}; largest working Ts "
             f"{_ms(_largest_ts(rows, '', 'teleop_encrypted', 'jacobi'))} (Jacobi), "
             f"{_ms(_largest_ts(rows, '', 'teleop_encrypted', 'gauss-seidel'))} (Gauss-Seidel); median "
             f"cycle {tau:.0f} us ({1e6 / tau:.0f} Hz)",
@@ -356,7 +347,7 @@ def fig7_encrypted(rows: Rows, results: Path) -> tuple[str, str]:
             "its effect is measured in its own row (seedSignDefect).")
 
 
-def _defect(r: dict[str, str]) -> bool:
+def _defect(r: Row) -> bool:
     return r.get("controller.seedSignDefect") == "true"
 
 
@@ -370,7 +361,7 @@ def _l2_percent(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def fig7_sign_defect(rows: Rows, results: Path) -> tuple[str, str]:
-    def at(defect: bool) -> dict[str, str]:
+    def at(defect: bool) -> Row:
         return next(r for r in rows if "encrypted" in r["graph"] and r["algorithm"] == "jacobi"
                     and _defect(r) == defect and abs(_f(r["controller.Ts"]) - 0.004) < 1e-12)
 
@@ -405,11 +396,11 @@ def fig9_sides(rows: Rows, results: Path) -> tuple[str, str]:
     switch = next((nu for nu in range(2, 128) if bound(256, nu, 2, 6).minimum == "R"), None)
     by_delta: dict[str, list[int]] = {}
     for r in rows:
-        if _passed(r):
+        if r.passed:
             by_delta.setdefault(r["controller.resolution"], []).append(int(_f(r["controller.nu"])))
     ranges = "; ".join(f"Delta {d}: nu {min(v)}-{max(v)}"
                        for d, v in sorted(by_delta.items(), key=lambda x: _f(x[0])))
-    noise = sorted({int(_f(r["controller.nu"])) for r in rows if _kind(r) == "noise_overflow"})
+    noise = sorted({int(_f(r["controller.nu"])) for r in rows if r.kind == "noise_overflow"})
     return (f"eq. (1) at lambda = 256, d = 2, n = 6: the minimum is L for nu < {switch} and R from nu = "
             f"{switch} on; measured working nu: {ranges or 'none'}; noise overflow from nu = "
             f"{noise[0] if noise else 'none'}",
@@ -424,7 +415,7 @@ def fig9_sides(rows: Rows, results: Path) -> tuple[str, str]:
 def summary_rule(rows: Rows, results: Path) -> tuple[str, str]:
     g = _grid(rows, "duffing")
     above = [r for (lam, nu), r in g.items() if nu >= lam / 6]
-    failed = sum(not _passed(r) for r in above)
+    failed = sum(not r.passed for r in above)
     return (f"Duffing (d = 3): {failed} of {len(above)} points with nu >= lambda/6 fail",
             "Agrees: nu >= lambda/(2d) is R < 0 in eq. (1) up to the log2(n+1) term.")
 

@@ -21,11 +21,11 @@ FAKE = f"{__name__}:fake_point"
 LOG_ENV = "ENCDYN_TEST_SWEEP_LOG"
 
 
-def fake_point(data):
+def fake_point(task):
     """lambda 11: segfault; 13: abort; 17: hang; else pass iff lambda >= 6 nu (nu from rhoPrime)."""
-    o = data["overrides"]
+    o = task.overrides
     with open(os.environ[LOG_ENV], "a") as f:
-        f.write(f"{os.getpid()} {data['id']}\n")
+        f.write(f"{os.getpid()} {task.id}\n")
     lam = o["c.lambda"]
     if lam == 11:
         ctypes.string_at(0)
@@ -33,7 +33,7 @@ def fake_point(data):
         os.abort()
     if lam == 17:
         threading.Event().wait()
-    if "c.x0" in o or data["end_vars"]:
+    if "c.x0" in o or task.end_vars:
         return {"pass": True, "end:c.x": o.get("c.x0", 0.0) + o["c.omega"]}
     nu = o["c.rhoPrime"] - o.get("c.rho", 1)
     ok = lam >= 6 * nu

@@ -9,10 +9,9 @@ import math
 
 import pytest
 
-from orchestrator import predict
 from orchestrator.cli import main
 from orchestrator.paths import REPO_ROOT
-from orchestrator.sweep import engine, point, table
+from orchestrator.sweep import engine, point, predict, table
 from orchestrator.sweep import spec as specs
 
 GRAPH = REPO_ROOT / "examples" / "studies" / "graphs" / "duffing_encrypted.json"
@@ -31,8 +30,8 @@ def crashing_point(data):
     ctypes.string_at(0)
 
 
-def counting_point(data):
-    row = point.run_point(data)
+def counting_point(task):
+    row = point.run_point(task)
     row["reason"] = f"extractions={point.worker_cache().extractions}"
     return row
 
@@ -99,7 +98,7 @@ def test_predictor_on_the_measured_grid(built_fmu_dir, tmp_path):
 
 def test_prepared_graph_records_counters_and_whole_periods(built_fmu_dir):
     # omega = pi: one period is 2 s, three are 6 s (600 steps of 10 ms)
-    g = point.prepared_graph({"graph": str(GRAPH), "stop_periods": (math.pi, 3.0)})
+    g = point.prepared_graph(GRAPH, stop_periods=(math.pi, 3.0))
     assert g["experiment"]["stop"] == pytest.approx(6.0, abs=1e-12)
     assert {"duffing.overflowPlaintext", "duffing.overflowNoise"} <= set(g["record"])
     assert g["components"]["duffing"]["fmu"].startswith("/")

@@ -9,9 +9,9 @@ from typing import ClassVar
 
 from test_sweep import FAKE, LOG_ENV
 
-from orchestrator import heatmaps, predict
+from orchestrator import heatmaps
 from orchestrator.bound import bound
-from orchestrator.sweep import engine, grid
+from orchestrator.sweep import engine, grid, predict
 from orchestrator.sweep import spec as specs
 
 
@@ -37,11 +37,13 @@ def test_map_overlay_and_agreement(tmp_path, monkeypatch):
                     {"kind": "curve", "name": "err", "x": "c.lambda", "y": "error_l2_percent"}]}
     spec = specs.parse(raw, tmp_path / "s.toml")
     engine.run_sweep(spec, tmp_path / "out", workers=1, progress=False)
-    report = heatmaps.plot_sweep(spec, tmp_path / "out", predictor=Eq1Predictor())
+    rows = engine.finished_rows(spec, tmp_path / "out")
+    prediction = predict.evaluate(spec, rows, Eq1Predictor())
     # measured (the fake): pass iff lambda >= 6 nu = 60, so all four pass. eq. (1): R > 0 iff
     # 2^(lambda-1) > (5 * 2^18)^3 = 2^(54 + log2 125), i.e. lambda - 1 > 60.97: only 62 and 63.
-    assert report.prediction["eq1"] == {"agreement": 0.5, "points": 4}
-    assert report.prediction["bounds"] == {"agreement": None, "points": 0}
+    assert prediction["eq1"] == {"agreement": 0.5, "points": 4}
+    assert prediction["bounds"] == {"agreement": None, "points": 0}
+    report = heatmaps.plot_sweep(spec, tmp_path / "out", predictor=Eq1Predictor())
     names = sorted(os.path.basename(f) for f in report.figures)
     assert names == ["s-err.png", "s-error.png", "s-passfail.png"]
     assert all(0 < os.path.getsize(f) < 300_000 for f in report.figures)
@@ -58,8 +60,8 @@ def test_points_variants_and_stop_periods(tmp_path):
     assert len(points) == 4
     assert {(os.path.basename(p.graph), p.function) for p in points} == {("h.json", "m:f"), ("g.json", None)}
     assert "c.gain" in spec.params and "function" in engine.columns(spec)
-    data = engine.payload(spec, points[0], tmp_path, {})
-    assert data["stop_periods"] == (float(points[0].params["c.omega"]), 3.0)
+    task = engine.task(spec, points[0], tmp_path, {})
+    assert task.stop_periods == (float(points[0].params["c.omega"]), 3.0)
 
 
 def test_legend_labels_from_the_spec():

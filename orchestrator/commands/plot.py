@@ -6,7 +6,6 @@ import argparse
 import json
 from pathlib import Path
 
-from orchestrator import atomic
 from orchestrator.errors import UserError
 from orchestrator.sweep import spec as specs
 
@@ -39,19 +38,17 @@ def spec_of(out_dir: Path, given: Path | None) -> specs.SweepSpec:
 
 def _run(args: argparse.Namespace) -> int:
     from orchestrator import heatmaps
-    from orchestrator.sweep.engine import TABLE_NAME
+    from orchestrator.sweep.engine import TABLE_NAME, finished_rows, record
+    from orchestrator.sweep.predict import analyse
 
     if not (args.dir / TABLE_NAME).is_file():
         raise UserError(f"{args.dir / TABLE_NAME}: not found (expected a sweep output directory)")
     spec = spec_of(args.dir, args.spec)
     if not spec.plots:
         raise UserError(f"{spec.path}: key 'plot': expected a [plot] table (or [[plot]] tables) to draw")
-    report = heatmaps.plot_sweep(spec, args.dir)
-    meta_path = args.dir / "sweep.json"
-    if meta_path.is_file():  # keep the sweep's record of its figures and prediction current
-        meta = json.loads(meta_path.read_text())
-        meta.update(figures=report.figures, prediction=report.prediction)
-        atomic.write_text(meta_path, json.dumps(meta, indent=2) + "\n")
-    for line in report.lines:
+    analysis = analyse(spec, finished_rows(spec, args.dir))
+    report = heatmaps.plot_sweep(spec, args.dir, analysis.predictor)
+    record(args.dir, figures=report.figures, prediction=analysis.prediction)  # keep sweep.json current
+    for line in [*analysis.lines, *report.lines]:
         print(line)
     return 0

@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 from pathlib import Path
 
-from orchestrator import reproduce
+from orchestrator import paths
+from orchestrator.commands.sweep import run_and_draw
 from orchestrator.errors import UserError
 from orchestrator.paths import REPO_ROOT
+from orchestrator.sweep import spec as specs
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -26,16 +29,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    if args.run:
-        from orchestrator.cli import main
+    from orchestrator import reproduce  # numpy and the engine: not for parsing the command line
+    from orchestrator.sweep.engine import META_NAME
 
+    if args.workers < 1:
+        raise UserError(f"--workers: expected an integer >= 1, got {args.workers}")
+    if args.run:
         for study in reproduce.STUDIES:
             out = reproduce.RESULTS / study
-            if not (out / "sweep.json").is_file():
-                spec = REPO_ROOT / "examples" / "studies" / f"{study}.toml"
-                rc = main(["sweep", str(spec), "--out", str(out), "--workers", str(args.workers), "--resume"])
-                if rc != 0:
-                    return rc
+            if not (out / META_NAME).is_file():
+                spec = specs.load(REPO_ROOT / "examples" / "studies" / f"{study}.toml")
+                paths.check_out_dir(out)
+                print("\n".join(run_and_draw(spec, out, workers=args.workers, resume=True,
+                                             progress=sys.stderr.isatty())))
     if not any((reproduce.RESULTS / study / "results.csv").is_file() for study in reproduce.STUDIES):
         raise UserError(f"{reproduce.RESULTS}: no study results (run `encdyn reproduce --run`, or the "
                         f"studies one by one); {args.out} is left as it is")

@@ -7,12 +7,11 @@ from __future__ import annotations
 
 import argparse
 import logging
-import os
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from orchestrator import atomic
+from orchestrator import paths
 from orchestrator.errors import UserError
 from orchestrator.graph import ALGORITHMS, ENGINES, load_graph
 
@@ -46,24 +45,6 @@ def parse_sets(sets: list[str]) -> dict[str, Any]:
             raise UserError(f"--set {item}: expected COMP.PARAM=VALUE")
         out[key.strip()] = value.strip()
     return out
-
-
-def check_out_dir(out_dir: Path) -> None:
-    """Refuse, before the run rather than after it, an output directory that cannot be made
-    and result files that are not regular files."""
-    from orchestrator.results import RESULTS, SUMMARY
-
-    if out_dir.exists() and not out_dir.is_dir():
-        raise UserError(f"--out {out_dir}: exists and is not a directory (expected a directory)")
-    existing = out_dir
-    while not existing.exists():  # ends: the current directory and / exist
-        existing = existing.parent
-    if not existing.is_dir():
-        raise UserError(f"--out {out_dir}: '{existing}' is not a directory (expected a directory path)")
-    if not os.access(existing, os.W_OK | os.X_OK):
-        raise UserError(f"--out {out_dir}: cannot create files in '{existing}' (permission denied)")
-    for name in (RESULTS, SUMMARY):
-        atomic.check_target(out_dir / name, "--out")
 
 
 def one_line(result: RunResult, out_dir: Path) -> str:
@@ -133,7 +114,9 @@ def main(args: argparse.Namespace) -> int:
     # every check before anything runs
     graph = load_graph(args.graph, overrides, args.algorithm, engine=args.engine)
     out_dir = args.out or Path("results") / args.graph.stem
-    check_out_dir(out_dir)
+    from orchestrator.results import RESULTS, SUMMARY
+
+    paths.check_out_dir(out_dir, (RESULTS, SUMMARY))
     if graph.engine == "mosaik":
         show_placement()
     with tqdm(total=graph.n_steps(), file=sys.stderr, unit="step", delay=_LONG_RUN_S, leave=False,

@@ -1,18 +1,19 @@
-"""`encdyn sweep SPEC`: run a sweep spec's grid, write the results table, plot, predict."""
+"""`encdyn sweep SPEC`: run a sweep spec's grid, write the results table, plot, predict.
+
+The engine (tqdm, numpy, lxml) is imported in the handler: parsing the command line costs only
+argparse."""
 
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 from pathlib import Path
+from typing import Any
 
-from orchestrator import atomic
-from orchestrator.commands.run import check_out_dir
+from orchestrator import paths
 from orchestrator.errors import UserError
 from orchestrator.paths import REPO_ROOT
-from orchestrator.sweep import engine
 from orchestrator.sweep import spec as specs
 
 
@@ -45,31 +46,31 @@ def _run(args: argparse.Namespace) -> int:
         raise UserError(f"--limit: expected an integer >= 1, got {args.limit}")
     spec = specs.load(args.spec)
     out = args.out or default_out(spec)
-    check_out_dir(out)
+    paths.check_out_dir(out)
 
     def started(total: int, skipped: int) -> None:
         where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{args.workers} local worker(s)"
         print(f"sweep {spec.name}: {total} points, {skipped} already finished, on {where}")
 
-    outcome = engine.run_sweep(spec, out, workers=args.workers, scheduler=args.scheduler,
-                               resume=args.resume, progress=not args.quiet and sys.stderr.isatty(),
-                               on_start=started,
-                               limit=args.limit)
-    meta = {
-        "spec": str(spec.path), "name": spec.name, "table": engine.TABLE_NAME,
-        "points": outcome.total, "skipped": outcome.skipped, "ran": outcome.ran,
-        "elapsed_s": round(outcome.elapsed_s, 3), "workers": None if args.scheduler else args.workers,
-        "scheduler": args.scheduler, "columns": engine.columns(spec),
-    }
-    lines = [f"sweep {spec.name}: ran {outcome.ran} point(s) in {outcome.elapsed_s:.1f} s; "
-             f"table {outcome.table}"]
-    if spec.plots and not args.no_plot:
-        from orchestrator import heatmaps
-
-        report = heatmaps.plot_sweep(spec, out)
-        meta["figures"] = report.figures
-        meta["prediction"] = report.prediction
-        lines += report.lines
-    atomic.write_text(out / "sweep.json", json.dumps(meta, indent=2) + "\n")  # before any output
+    lines = run_and_draw(spec, out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
+                         progress=not args.quiet and sys.stderr.isatty(), on_start=started,
+                         limit=args.limit, plot=not args.no_plot)
     print("\n".join(lines))
     return 0
+
+
+def run_and_draw(spec: specs.SweepSpec, out: Path, plot: bool = True, **run: Any) -> list[str]:
+    """Run the sweep (the engine writes the table and sweep.json), then draw its figures unless
+    told not to; returns the lines that report both."""
+    from orchestrator.sweep import engine
+
+    outcome = engine.run_sweep(spec, out, **run)
+    lines = [f"sweep {spec.name}: ran {outcome.ran} point(s) in {outcome.elapsed_s:.1f} s; "
+             f"table {outcome.table}", *outcome.analysis.lines]
+    if spec.plots and plot:
+        from orchestrator import heatmaps
+
+        report = heatmaps.plot_sweep(spec, out, outcome.analysis.predictor)
+        engine.record(out, figures=report.figures)
+        lines += report.lines
+    return lines

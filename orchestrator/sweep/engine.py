@@ -7,6 +7,7 @@ a hang fails that point (failure "crash" or "timeout", with the reason) and neve
 
 from __future__ import annotations
 
+import json
 import os
 import select
 import sys
@@ -20,15 +21,20 @@ from typing import Any
 
 from tqdm import tqdm
 
+from orchestrator import atomic
 from orchestrator.errors import UserError
-from orchestrator.sweep import replicate
+from orchestrator.sweep import replicate, table
 from orchestrator.sweep.check import check_parameters
 from orchestrator.sweep.grid import Point, expand, overrides
+from orchestrator.sweep.predict import Analysis, analyse
+from orchestrator.sweep.row import Row
 from orchestrator.sweep.spec import SweepSpec
 from orchestrator.sweep.table import RESULT_COLUMNS, ResultsTable
+from orchestrator.sweep.task import PointTask
 from orchestrator.sweep.worker import Worker, WorkerDied
 
 TABLE_NAME = "results.csv"
+META_NAME = "sweep.json"
 
 
 @dataclass
@@ -39,6 +45,15 @@ class SweepOutcome:
     ran: int
     passed: int
     elapsed_s: float
+    analysis: Analysis  # the prediction against the measured rows (also in sweep.json)
+
+
+def finished_rows(spec: SweepSpec, out_dir: Path) -> list[Row]:
+    """The table's rows of this spec's points, in the spec's order (a table resumed under an
+    edited spec holds others too; the spec's order groups the legends)."""
+    order = {p.id: i for i, p in enumerate(expand(spec))}
+    rows = [r for r in table.read(out_dir / TABLE_NAME) if r.id in order]
+    return sorted(rows, key=lambda r: order[r.id])
 
 
 def columns(spec: SweepSpec) -> list[str]:
@@ -50,23 +65,23 @@ def columns(spec: SweepSpec) -> list[str]:
     return cols + list(RESULT_COLUMNS)
 
 
-def payload(spec: SweepSpec, point: Point, out_dir: Path, carried: dict[str, object]) -> dict[str, Any]:
+def task(spec: SweepSpec, point: Point, out_dir: Path, carried: dict[str, object]) -> PointTask:
     """What a worker needs to run one point (plain data: it is pickled to the worker)."""
-    return {
-        "id": point.id,
-        "function": point.function or spec.point_function,
-        "graph": point.graph,
-        "algorithm": point.algorithm,
-        "overrides": {**overrides(point.params), **carried},
-        "criteria": dict(spec.criteria),
-        "stop_time": spec.stop_time,
-        "step": point.params.get(spec.step_from) if spec.step_from else None,
-        "stop_periods": ((float(point.params[spec.stop_periods[0]]), spec.stop_periods[1])  # type: ignore[arg-type]
-                         if spec.stop_periods else None),
-        "metrics": [vars(m) for m in spec.metrics],
-        "end_vars": sorted(set(spec.continuation.carry.values())) if spec.continuation else [],
-        "series_path": str(out_dir / "series" / f"{point.id}.csv") if spec.save_series else None,
-    }
+    return PointTask(
+        id=point.id,
+        function=point.function or spec.point_function,
+        graph=point.graph,
+        algorithm=point.algorithm,
+        overrides={**overrides(point.params), **carried},
+        criteria=dict(spec.criteria),
+        stop_time=spec.stop_time,
+        step=point.params.get(spec.step_from) if spec.step_from else None,
+        stop_periods=((float(point.params[spec.stop_periods[0]]), spec.stop_periods[1])  # type: ignore[arg-type]
+                      if spec.stop_periods else None),
+        metrics=tuple(spec.metrics),
+        end_vars=tuple(sorted(set(spec.continuation.carry.values()))) if spec.continuation else (),
+        series_path=str(out_dir / "series" / f"{point.id}.csv") if spec.save_series else None,
+    )
 
 
 def _failed(reason: str) -> dict[str, Any]:
@@ -108,8 +123,8 @@ class _Run:
                 out[param] = float(value)
         return out
 
-    def payload(self, p: Point) -> dict[str, Any]:
-        return payload(self.spec, p, self.out_dir, self.carried(p))
+    def task(self, p: Point) -> PointTask:
+        return task(self.spec, p, self.out_dir, self.carried(p))
 
     def finish(self, p: Point, result: dict[str, Any]) -> list[Point]:
         """Record a finished point; return the chained points it makes ready."""
@@ -144,7 +159,7 @@ def _run_local(run: _Run, n_workers: int) -> None:
                 if not w.busy and run.ready:
                     p = _take(run.ready, w.key, {o.key for o in workers if o.busy})
                     try:
-                        w.submit(run.payload(p), timeout, point=p, key=p.key_group())
+                        w.submit(run.task(p), timeout, point=p, key=p.key_group())
                     except WorkerDied as exc:  # the worker could not even start
                         run.ready.extend(run.finish(p, _failed(str(exc))))
             busy = [w for w in workers if w.busy]
@@ -186,14 +201,14 @@ def _take(ready: deque[Point], key: object, taken: set[object]) -> Point:
 _local = threading.local()
 
 
-def dask_point(data: dict[str, Any], sys_path: list[str], timeout: float) -> dict[str, Any]:
+def dask_point(point_task: PointTask, sys_path: list[str], timeout: float) -> dict[str, Any]:
     """Runs on a Dask worker: the point goes to this thread's own Worker subprocess."""
     worker = getattr(_local, "worker", None)
     if worker is None:
-        worker = _local.worker = Worker(sys_path, (data["function"],))
+        worker = _local.worker = Worker(sys_path, (point_task.function,))
     started = time.monotonic()
     try:
-        result = reply_row(worker.run(data, timeout))
+        result = reply_row(worker.run(point_task, timeout))
     except WorkerDied as exc:
         result = _failed(str(exc))
     result["elapsed_s"] = round(time.monotonic() - started, 3)
@@ -217,7 +232,7 @@ def _run_dask(run: _Run, client: Any) -> None:
     def submit(points: Iterable[Point]) -> list[Any]:
         new = []
         for p in points:
-            f = client.submit(dask_point, run.payload(p), sys.path, run.spec.timeout,
+            f = client.submit(dask_point, run.task(p), sys.path, run.spec.timeout,
                               key=f"encdyn-point-{p.id}", pure=False, retries=0)
             futures[f] = p
             new.append(f)
@@ -253,7 +268,7 @@ def run_sweep(
     check_parameters(spec, points)  # before the table: a bad parameter writes nothing
     client = _connect(scheduler) if scheduler else None  # before the table: a bad address writes nothing
     total = skipped = ran = passed = 0
-    done: dict[str, dict[str, str]] = {}  # rows finished so far: the next wave chooses from them
+    done: dict[str, Row] = {}  # rows finished so far: the next wave chooses from them
     try:
         for i, wave in enumerate(replicate.waves(spec)):
             select = wave(points, done)
@@ -276,4 +291,22 @@ def run_sweep(
     finally:
         if client is not None:
             client.close()
-    return SweepOutcome(Path(out_dir) / TABLE_NAME, total, skipped, ran, passed, time.monotonic() - start)
+    elapsed = time.monotonic() - start
+    analysis = analyse(spec, finished_rows(spec, Path(out_dir)))
+    meta = {
+        "spec": str(spec.path), "name": spec.name, "table": TABLE_NAME,
+        "points": total, "skipped": skipped, "ran": ran,
+        "elapsed_s": round(elapsed, 3), "workers": None if scheduler else workers or os.cpu_count() or 1,
+        "scheduler": scheduler, "columns": columns(spec), "prediction": analysis.prediction,
+    }
+    atomic.write_text(Path(out_dir) / META_NAME, json.dumps(meta, indent=2) + "\n")
+    return SweepOutcome(Path(out_dir) / TABLE_NAME, total, skipped, ran, passed, elapsed, analysis)
+
+
+def record(out_dir: Path, **entries: object) -> None:
+    """Update sweep.json with these entries (the figures drawn, a prediction made anew)."""
+    path = Path(out_dir) / META_NAME
+    if path.is_file():
+        meta = json.loads(path.read_text())
+        meta.update(entries)
+        atomic.write_text(path, json.dumps(meta, indent=2) + "\n")

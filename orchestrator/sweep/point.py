@@ -20,6 +20,7 @@ from orchestrator.fmucache import FmuCache
 from orchestrator.graph import read_json
 from orchestrator.metrics import COUNTERS
 from orchestrator.modeldesc import describe_fmu
+from orchestrator.sweep.task import PointTask
 from orchestrator.termination import ended_text
 
 _cache: FmuCache | None = None
@@ -33,29 +34,36 @@ def worker_cache() -> FmuCache:
     return _cache
 
 
-def prepared_graph(data: dict[str, Any]) -> dict[str, Any]:
+def prepared_graph(graph_file: str | Path, stop_time: float | None = None, step: object | None = None,
+                   stop_periods: tuple[float, float] | None = None,
+                   criteria: dict[str, float] | None = None) -> dict[str, Any]:
     """The base graph with the spec's stop time, step and criteria, FMU paths made absolute (a
     graph given as a dict has no file to be relative to), the overflow counters recorded."""
-    path = Path(data["graph"])
+    path = Path(graph_file)
     graph = read_json(path)
     for name, comp in graph.get("components", {}).items():
         comp["fmu"] = str((path.parent / comp["fmu"]).resolve())
         variables = {v.name for v in describe_fmu(Path(comp["fmu"])).modelVariables}
         graph["record"] += [f"{name}.{c}" for c in COUNTERS
                             if c in variables and f"{name}.{c}" not in graph["record"]]
-    if data.get("stop_time") is not None:
-        graph["experiment"]["stop"] = data["stop_time"]
-    if data.get("step") is not None:
-        graph["experiment"]["step"] = data["step"]
-    if data.get("stop_periods"):  # whole forcing periods: the next run of a chain starts in phase
-        omega, periods = data["stop_periods"]
-        step = float(graph["experiment"]["step"])
-        graph["experiment"]["stop"] = round(periods * 2 * math.pi / omega / step) * step
-    graph["criteria"] = {**graph.get("criteria", {}), **data.get("criteria", {})}
+    if stop_time is not None:
+        graph["experiment"]["stop"] = stop_time
+    if step is not None:
+        graph["experiment"]["step"] = step
+    if stop_periods:  # whole forcing periods: the next run of a chain starts in phase
+        omega, periods = stop_periods
+        h = float(graph["experiment"]["step"])
+        graph["experiment"]["stop"] = round(periods * 2 * math.pi / omega / h) * h
+    graph["criteria"] = {**graph.get("criteria", {}), **(criteria or {})}
     ref = graph.get("reference")
     if isinstance(ref, dict) and "graph" in ref:
         ref["graph"] = str((path.parent / ref["graph"]).resolve())
     return graph
+
+
+def task_graph(task: PointTask) -> dict[str, Any]:
+    """The graph a point runs."""
+    return prepared_graph(task.graph, task.stop_time, task.step, task.stop_periods, task.criteria)
 
 
 def key_sizes(parameters: dict[str, Any]) -> tuple[int | None, float | None]:
@@ -126,26 +134,26 @@ def metric(cols: dict[str, np.ndarray], var: str, op: str, after: float) -> floa
     return float(y[-1])  # "final"
 
 
-def run_point(data: dict[str, Any]) -> dict[str, Any]:
+def run_point(task: PointTask) -> dict[str, Any]:
     from orchestrator.runner import run_graph
 
-    result = run_graph(prepared_graph(data), overrides=data["overrides"], algorithm=data["algorithm"],
+    result = run_graph(task_graph(task), overrides=task.overrides, algorithm=task.algorithm,
                        cache=worker_cache())
     row = summary_row(result.summary)
     row["overflow_first"] = (result.summary["overflow_first"] or {}).get("kind")
-    if data["metrics"] or data["end_vars"] or data["series_path"]:
+    if task.metrics or task.end_vars or task.series_path:
         cols = result.table
-        for m in data["metrics"]:
-            row[m["name"]] = metric(cols, m["var"], m["op"], m["after"])
-        for var in data["end_vars"]:
+        for m in task.metrics:
+            row[m.name] = metric(cols, m.var, m.op, m.after)
+        for var in task.end_vars:
             value = float(cols[var][-1])
             row[f"end:{var}"] = value if math.isfinite(value) else None
-        if data["series_path"]:
-            atomic.write_text(Path(data["series_path"]), results.table_csv(cols))
+        if task.series_path:
+            atomic.write_text(Path(task.series_path), results.table_csv(cols))
     return row
 
 
-def run_model_point(data: dict[str, Any]) -> dict[str, Any]:
+def run_model_point(task: PointTask) -> dict[str, Any]:
     """A point without FMUs: the graph's model reference at the point's parameters (e.g. the
     monolithic teleoperation loop at its Ts, the paper's "plaintext Simulink" model) against the
     same reference with the reference's own `parameters` on top (e.g. Ts = 1 ms: the truth)."""
@@ -153,20 +161,20 @@ def run_model_point(data: dict[str, Any]) -> dict[str, Any]:
     from orchestrator.metrics import l2_error_percent, verdict
     from orchestrator.references.models import model_reference
 
-    graph = prepared_graph(data)
-    g = load_graph(graph, data["overrides"], data["algorithm"])
+    graph = task_graph(task)
+    g = load_graph(graph, task.overrides, task.algorithm)
     times = np.asarray(g.times())
     truth = model_reference(g, times)
     graph["reference"].pop("parameters", None)
-    model = model_reference(load_graph(graph, data["overrides"], data["algorithm"]), times)
+    model = model_reference(load_graph(graph, task.overrides, task.algorithm), times)
     mapping = g.reference["map"] if g.reference else {}
     error = l2_error_percent({k: model[v] for k, v in mapping.items()},
                              {k: truth[v] for k, v in mapping.items()})
     ok, failure = verdict(error, {"plaintext": 0, "noise": 0, "total": 0}, None, g.criteria)
-    if data["series_path"]:
+    if task.series_path:
         cols = {"time": times, **{k: model[v] for k, v in mapping.items()},
                 **{f"{k}:ref": truth[v] for k, v in mapping.items()}}
-        atomic.write_text(Path(data["series_path"]), results.table_csv(cols))
+        atomic.write_text(Path(task.series_path), results.table_csv(cols))
     summary = {"error_l2_percent": error if math.isfinite(error) else None, "criteria": g.criteria,
                "pass": ok, "failure": failure}
     return {"pass": ok, "failure": failure, "reason": _reason(summary) if failure else None,

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # spec.py imports Replication from here
     from orchestrator.sweep.grid import Point
+    from orchestrator.sweep.row import Row
     from orchestrator.sweep.spec import SweepSpec
 
 # z of a two-sided 95 % interval: the 0.975 quantile of the standard normal
@@ -117,7 +118,7 @@ def _seed(spec: SweepSpec, point: Point) -> int:
     return int(point.params[spec.replicate.param])  # type: ignore[call-overload]
 
 
-Done = Mapping[str, Mapping[str, str]]  # finished rows by point id
+Done = Mapping[str, "Row"]  # finished rows by point id
 Wave = Callable[[list["Point"], Done], Callable[["Point"], bool]]
 
 
@@ -135,7 +136,7 @@ def waves(spec: SweepSpec) -> list[Wave]:
         results: dict[Coord, list[bool]] = {}
         for p in points:
             if _seed(spec, p) <= rep.first and p.id in done:
-                results.setdefault(coord(spec, p), []).append(done[p.id]["pass"] == "true")
+                results.setdefault(coord(spec, p), []).append(done[p.id].passed)
         edges = edge_cells(results)
         return lambda p: coord(spec, p) in edges
 

@@ -15,6 +15,7 @@ from typing import Any
 
 from orchestrator import atomic
 from orchestrator.errors import UserError
+from orchestrator.sweep.row import Row
 
 # Result columns after the parameter columns, in this order.
 RESULT_COLUMNS = (
@@ -30,10 +31,10 @@ class ResultsTable:
     def __init__(self, path: Path, columns: list[str]) -> None:
         self.path = Path(path)
         self.columns = columns
-        self.rows: dict[str, dict[str, str]] = {}
+        self.rows: dict[str, Row] = {}
         self._f: io.TextIOWrapper | None = None
 
-    def open(self, resume: bool) -> dict[str, dict[str, str]]:
+    def open(self, resume: bool) -> dict[str, Row]:
         """Open for appending; with resume, return the finished rows by point id."""
         atomic.check_target(self.path)  # appending to a FIFO would block, to a symlink write elsewhere
         if self.path.exists() and resume:
@@ -65,8 +66,8 @@ class ResultsTable:
             )
         for line in reader:
             if len(line) == len(header):
-                row = dict(zip(header, line, strict=True))
-                self.rows[row["id"]] = row
+                row = Row(dict(zip(header, line, strict=True)))
+                self.rows[row.id] = row
 
     def _write_line(self, values: list[Any]) -> None:
         assert self._f is not None
@@ -78,7 +79,7 @@ class ResultsTable:
 
     def append(self, row: dict[str, Any]) -> None:
         self._write_line([_cell(row.get(c)) for c in self.columns])
-        self.rows[str(row["id"])] = {c: _cell(row.get(c)) for c in self.columns}
+        self.rows[str(row["id"])] = Row({c: _cell(row.get(c)) for c in self.columns})
 
     def close(self) -> None:
         if self._f is not None:
@@ -96,8 +97,8 @@ def _cell(value: object) -> str:
     return str(value)
 
 
-def read(path: Path) -> list[dict[str, str]]:
+def read(path: Path) -> list[Row]:
     """All complete rows of a results table."""
     data = Path(path).read_bytes()
     complete = data[: data.rfind(b"\n") + 1].decode("utf-8")
-    return [row for row in csv.DictReader(io.StringIO(complete)) if None not in row.values()]
+    return [Row(row) for row in csv.DictReader(io.StringIO(complete)) if None not in row.values()]

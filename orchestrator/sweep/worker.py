@@ -7,7 +7,7 @@ A worker lives across points, so the FMU cache of the point function (one extrac
 instances and keys) lives across points too. A plain subprocess (not multiprocessing) can also
 be started from inside a daemonic Dask worker.
 
-Each point's payload names its point function ("module:function"), resolved once per worker.
+Each point's PointTask names its point function ("module:function"), resolved once per worker.
 Parent side: `Worker`. Child side: `python -m orchestrator.sweep.worker READ_FD WRITE_FD`.
 """
 
@@ -27,9 +27,11 @@ import traceback
 from collections.abc import Callable
 from typing import Any
 
+from orchestrator.sweep.task import PointTask
+
 _LEN = struct.Struct(">Q")
 STARTUP_TIMEOUT_S = 120.0
-PointFunction = Callable[[dict[str, Any]], dict[str, Any]]
+PointFunction = Callable[[PointTask], dict[str, Any]]
 
 
 class WorkerDied(Exception):
@@ -110,15 +112,15 @@ class Worker:
         except (EOFError, OSError):
             raise WorkerDied(self._death_reason(starting=True)) from None
 
-    def submit(self, payload: dict[str, Any], timeout: float, point: object, key: object) -> None:
+    def submit(self, task: PointTask, timeout: float, point: object, key: object) -> None:
         if self.proc is None:
             self._start()
         try:
-            _send(self._wfd, payload)
+            _send(self._wfd, task)
         except OSError:  # died between points: start afresh and send again
             self.kill()
             self._start()
-            _send(self._wfd, payload)
+            _send(self._wfd, task)
         self.deadline = time.monotonic() + timeout
         self.point, self.key = point, key
 
@@ -138,9 +140,9 @@ class Worker:
         self.kill()
         return f"timeout: the point ran longer than {timeout:g} s and was killed"
 
-    def run(self, payload: dict[str, Any], timeout: float) -> dict[str, Any]:
+    def run(self, task: PointTask, timeout: float) -> dict[str, Any]:
         """Run one point and wait for it (the Dask path: one point at a time per worker)."""
-        self.submit(payload, timeout, point=True, key=None)
+        self.submit(task, timeout, point=True, key=None)
         ready, _, _ = select.select([self._rfd], [], [], max(0.0, self.deadline - time.monotonic()))
         if not ready:
             raise WorkerDied(self.expire(timeout))
@@ -196,16 +198,16 @@ def _child(rfd: int, wfd: int) -> None:
     _send(wfd, "ready")
     while True:
         try:
-            payload = _recv(rfd)
+            task = _recv(rfd)
         except EOFError:
             return
-        if payload is None:
+        if task is None:
             return
-        assert isinstance(payload, dict)
+        assert isinstance(task, PointTask)
         try:
-            name = payload["function"]
+            name = task.function
             function = functions.get(name) or functions.setdefault(name, resolve(name))
-            reply = {"ok": True, "row": function(payload)}
+            reply = {"ok": True, "row": function(task)}
         except Exception as exc:  # a failing point, not a failing worker
             reply = {"ok": False, "reason": f"error: {type(exc).__name__}: {exc}",
                      "traceback": traceback.format_exc(limit=8)}

@@ -23,14 +23,17 @@ from __future__ import annotations
 import math
 import zipfile
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 from lxml import etree
 
 from orchestrator.bound import bound
+from orchestrator.errors import UserError
+from orchestrator.sweep.row import NOT_RUN, Row, matches, number
+from orchestrator.sweep.spec import PlotSpec, SweepSpec
 
 Factors = Callable[[Mapping[str, float], Mapping[str, float]], list[float]]
 
@@ -210,7 +213,7 @@ def build(graph_path: Path) -> Predictor:
     from orchestrator.graph import load_graph
     from orchestrator.sweep.point import prepared_graph
 
-    data = prepared_graph({"graph": str(graph_path)})
+    data = prepared_graph(graph_path)
     g = load_graph(data)
     enc = {n: c for n, c in g.components.items() if "lambda" in c.resolved_parameters()}
     outputs = {n: [v.name for v in c.md.modelVariables if v.causality == "output" and v.type == "Real"]
@@ -231,3 +234,69 @@ def build(graph_path: Path) -> Predictor:
 def agreement(pairs: list[tuple[bool, bool]]) -> float | None:
     """Share of (predicted, measured) pairs that agree."""
     return sum(p == m for p, m in pairs) / len(pairs) if pairs else None
+
+
+# prediction methods of Predictor.predict, and how results and figures name them
+METHODS = {"eq1": "eq. (1)", "bounds": "decryption bounds"}
+BOUND_AXES = ("lambda", "nu", "rhoPrime", "resolution")  # a map over one of these gets a prediction
+
+
+class PointPredictor(Protocol):
+    """What the analysis and the figures need of a predictor (tests give their own)."""
+
+    sources: dict[str, str]
+
+    def predict(self, overrides: Mapping[str, object], method: str = "eq1") -> Prediction | None: ...
+
+
+def wants_prediction(plot: PlotSpec) -> bool:
+    return plot.kind == "map" and {a.rpartition(".")[2] for a in (plot.x, plot.y)} & set(BOUND_AXES) != set()
+
+
+def predict_row(predictor: PointPredictor, row: Row, method: str) -> Prediction | None:
+    """The prediction at a table row's parameters ("comp.param" columns, numbers where numeric)."""
+    params = {k: number(v) if k.count(".") == 1 and number(v) == number(v) else v for k, v in row.items()}
+    return predictor.predict(params, method=method)
+
+
+def evaluate(spec: SweepSpec, rows: list[Row], predictor: PointPredictor) -> dict[str, Any]:
+    """sweep.json's prediction: per method, the share of the rows drawn in the spec's
+    prediction maps where the prediction agrees with the measurement (points that crashed,
+    timed out or failed on an error are left out: the prediction is about overflows)."""
+    out: dict[str, Any] = {"sources": predictor.sources}
+    shown = [r for r in rows if any(matches(r, plot.where) for plot in spec.plots if wants_prediction(plot))]
+    for method in METHODS:
+        pairs = []
+        for r in shown:
+            pred = predict_row(predictor, r, method)
+            if pred is not None and r.failure not in NOT_RUN:
+                pairs.append((pred.passed, r.passed))
+        out[method] = {"agreement": agreement(pairs), "points": len(pairs)}
+    return out
+
+
+@dataclass
+class Analysis:
+    predictor: PointPredictor | None = None
+    prediction: dict[str, Any] | None = None  # what sweep.json records
+    lines: list[str] = field(default_factory=list)  # what the command prints
+
+
+def analyse(spec: SweepSpec, rows: list[Row]) -> Analysis:
+    """The prediction of a sweep whose figures include a prediction map, against its rows."""
+    if not rows or not any(wants_prediction(plot) for plot in spec.plots):
+        return Analysis()
+    try:
+        predictor = build(spec.graph[-1])
+    except UserError as exc:  # a graph the predictor cannot run: the measured map stands alone
+        return Analysis(lines=[f"no prediction: {exc}"])
+    if not predictor.components:
+        return Analysis(lines=["no prediction: no encrypted component with a known polynomial"])
+    result = Analysis(predictor, evaluate(spec, rows, predictor))
+    result.lines += [f"prediction for {name}: {text}" for name, text in predictor.sources.items()]
+    for method, label in METHODS.items():
+        got = result.prediction[method]
+        if got["agreement"] is not None:
+            result.lines.append(f"prediction ({label}) agrees with the measurement on "
+                                f"{got['agreement']:.0%} of {got['points']} grid points")
+    return result
