@@ -191,16 +191,21 @@ def test_declaration_reader_agrees_with_rumoca(model: str) -> None:
 
 # ---- behaviour: the plain Modelica models (simulated by rumoca) against the native FMUs ------
 
-# (model, modifiers, stop time, tolerance on each output): the same equations, integrated by
-# rumoca's solver with events against the native fixed-step RK4 (hInt = 1 ms); the wall contact
-# (k_wall = 2000 N/m) is the stiffest part.
+# (model, modifiers, stop time, tolerance on each output): the same equations, rumoca's variable-
+# step solver at rtol = atol = 1e-10 against the native FMUs. Duffing and the controller are
+# discrete (the same floating-point operations: measured 0); the plants integrate with a fixed-step
+# RK4 (hInt = 1 ms), whose error the tolerances bound: measured 1.3e-9 m, 1.6e-9 m/s, 2.0e-9 m/s^2
+# for the local plant; 2.2e-9, 4.5e-8, 1.5e-6 and 4.5e-6 N into the wall (k_wall = 2000 N/m, the
+# stiffest part); in free motion with a stick-slip switch of the friction, the RK4 step's timing of
+# the switch dominates (2.2e-5, 1.3e-4, 2.9e-3).
+RUMOCA = rumoca.SimConfig(rtol=1e-10, atol=1e-10)
 BEHAVIOUR = [
-    ("DuffingPlain", {"omega": 2.0, "x0": 0.5}, 5.0, {"x": 1e-12, "v": 1e-12}),
+    ("DuffingPlain", {"omega": 2.0, "x0": 0.5}, 5.0, {"x": 1e-15, "v": 1e-15}),
     ("TeleopControllerPlain", {"xm": 0.1, "vm": 0.2, "am": 1.5, "xs": 0.05, "vs": -0.1, "as": -2.0}, 0.1,
      {"tau_m": 1e-12, "tau_s": 1e-12}),
-    ("TeleopLocalPlant", {"tau": 0.0}, 6.0, {"x": 1e-4, "v": 1e-4}),
-    ("TeleopRemotePlant", {"tau": 10.0}, 4.0, {"x": 2e-3, "v": 5e-2, "f_s": 5.0}),
-    ("TeleopRemotePlant", {"tau": 0.3, "v0": 0.5}, 4.0, {"x": 2e-4, "v": 2e-3}),
+    ("TeleopLocalPlant", {"tau": 0.0}, 6.0, {"x": 1e-8, "v": 1e-8, "a": 1e-8}),
+    ("TeleopRemotePlant", {"tau": 10.0}, 4.0, {"x": 1e-8, "v": 1e-7, "a": 5e-6, "f_s": 1e-5}),
+    ("TeleopRemotePlant", {"tau": 0.3, "v0": 0.5}, 4.0, {"x": 5e-5, "v": 3e-4, "a": 6e-3}),
 ]
 
 
@@ -211,7 +216,8 @@ def test_plain_model_follows_the_native_fmu(model: str, values: dict[str, float]
     mods = ", ".join(f"{k}={v!r}" for k, v in values.items())
     step = 0.01 if model.startswith("Duffing") else 0.004
     ours = rumoca.Session(roots=[str(MODELICA)]).loads(
-        f"model W EncDyn.FMUs.{model} m({mods}); end W;", model="W").simulate(t=(0, stop), dt=step)
+        f"model W EncDyn.FMUs.{model} m({mods}); end W;", model="W").simulate(t=(0, stop), dt=step,
+                                                                             config=RUMOCA)
     native = simulate_fmu(str(built_fmu_dir / f"{model}.fmu"), stop_time=stop, output_interval=step,
                           start_values=values, output=list(tolerances))
     times = np.asarray(ours.time)
@@ -220,6 +226,25 @@ def test_plain_model_follows_the_native_fmu(model: str, values: dict[str, float]
     for var, tol in tolerances.items():
         np.testing.assert_allclose(np.asarray(ours[f"m.{var}"])[last], native[var], rtol=0, atol=tol,
                                    err_msg=f"{model}.{var}")
+
+
+# What rumoca 0.10.2 cannot run, with its own message (docs/modelica.md lists the same): the
+# closed plain loop is compared with the plain co-simulation only once rumoca can simulate it.
+NOT_RUN_BY_RUMOCA = {
+    "EncDyn.Examples.TeleoperationPlain": "unsupported checked DAE semantics: a discrete initial value "
+    "reads a coordinate (Algebraic) whose initialization value is not proven independent of discrete "
+    "values",
+}
+
+
+@pytest.mark.parametrize("model", sorted(NOT_RUN_BY_RUMOCA))
+def test_what_rumoca_cannot_simulate_is_what_the_docs_list(model: str) -> None:
+    session = rumoca.Session(roots=[str(MODELICA)]).loads(f"model W {model} p; end W;", model="W")
+    with pytest.raises(rumoca.SimulationError) as refused:
+        session.simulate(t=(0, 0.1), dt=0.004)
+    assert NOT_RUN_BY_RUMOCA[model] in str(refused.value)
+    docs = " ".join((REPO_ROOT / "docs" / "modelica.md").read_text(encoding="utf-8").split())
+    assert model in docs and NOT_RUN_BY_RUMOCA[model] in docs
 
 
 # ---- the encrypted formulation: scales and structure against the native FMUs -----------------
