@@ -1,17 +1,16 @@
-"""The native FMUs by name, for the FMU tests and benchmarks/bench_fmus.py: one list, so a model
-added to native_fmus/ is added to both."""
+"""The native FMUs by name, for the FMU tests and benchmarks/bench_fmus.py, read from the models'
+own model.json files: a model added to native_fmus/ is in both without being listed anywhere."""
 
 from __future__ import annotations
 
-# Each plaintext model comes before its encrypted twin (the benchmark compares against the twin).
-MODELS = [
-    "DuffingPlain",
-    "DuffingEncrypted",
-    "TeleopLocalPlant",
-    "TeleopRemotePlant",
-    "TeleopControllerPlain",
-    "TeleopControllerEncrypted",
-]
+import json
+from pathlib import Path
+
+_MODELS = Path(__file__).resolve().parents[1] / "native_fmus"
+_DESCRIPTIONS = {p.parent.name: json.loads(p.read_text()) for p in sorted(_MODELS.glob("*/model.json"))}
+
 # Each encrypted FMU and the plaintext model whose equations it computes in ciphertext.
-PLAIN_TWIN = {"DuffingEncrypted": "DuffingPlain", "TeleopControllerEncrypted": "TeleopControllerPlain"}
-ENCRYPTED = frozenset(PLAIN_TWIN)
+PLAIN_TWIN = {name: d["plainTwin"] for name, d in _DESCRIPTIONS.items() if "plainTwin" in d}
+ENCRYPTED = frozenset(name for name, d in _DESCRIPTIONS.items() if "cipher" in d)
+# Each plaintext model comes before its encrypted twin (the benchmark compares against the twin).
+MODELS = sorted(_DESCRIPTIONS, key=lambda n: (PLAIN_TWIN.get(n, n), n in ENCRYPTED))

@@ -68,19 +68,34 @@ def test_model_structure_has_no_direct_feedthrough(built_fmu_dir, name):
     assert md.coSimulation.canGetAndSetFMUstate is state and md.coSimulation.canSerializeFMUstate is state
 
 
-def test_encrypted_outputs_are_annotated(built_fmu_dir):
-    expected = {
-        "DuffingEncrypted": {"v": (3, 3, 5), "x": (2, 2, 2)},
-        "TeleopControllerEncrypted": {"tau_m": (2, 2, 6), "tau_s": (2, 2, 6)},
-    }
-    for name, outputs in expected.items():
-        with zipfile.ZipFile(built_fmu_dir / f"{name}.fmu") as z:
-            root = ET.fromstring(z.read("modelDescription.xml"))
-        found = {
-            o.get("name"): (int(o.get("degree")), int(o.get("scale")), int(o.get("terms")))
-            for o in root.findall("./VendorAnnotations/Tool[@name='EncDyn']/EncryptedOutputs/Output")
-        }
-        assert found == outputs
+# Inputs held at values that exercise every term of the controller (the plants leave them at 0).
+HELD_INPUTS = {"TeleopControllerEncrypted": {"xm": 0.1, "vm": 0.2, "am": 1.5, "xs": 0.05, "vs": -0.1, "as": -2.0}}
+
+
+def _largest_bits(fmu, values):
+    r = simulate_fmu(str(fmu), stop_time=0.2, start_values={"seed": 1, **values},
+                     output=["maxPlaintextBits", "maxNoiseBits"])
+    return int(r["maxPlaintextBits"][-1]), int(r["maxNoiseBits"][-1])
+
+
+@pytest.mark.parametrize("name", sorted(ENCRYPTED))
+def test_annotated_scale_and_degree_are_what_the_model_computes(built_fmu_dir, name):
+    """The largest scale and degree the annotation declares, measured on the running model: with
+    the plain backend, halving the resolution adds `scale` bits to the largest decrypted integer
+    (|y| / Delta^scale); with dyer, one more bit of nu adds 2 * degree bits of noise (a degree-d
+    product of fresh ciphertexts carries about kappa^(2d))."""
+    fmu = built_fmu_dir / f"{name}.fmu"
+    with zipfile.ZipFile(fmu) as z:
+        root = ET.fromstring(z.read("modelDescription.xml"))
+    outputs = root.findall("./VendorAnnotations/Tool[@name='EncDyn']/EncryptedOutputs/Output")
+    assert outputs
+    held = HELD_INPUTS.get(name, {})
+    coarse = _largest_bits(fmu, {**held, "cipher": "plain", "resolution": 0.01})[0]
+    fine = _largest_bits(fmu, {**held, "cipher": "plain", "resolution": 0.01 / 2**4})[0]
+    assert fine - coarse == 4 * max(int(o.get("scale")) for o in outputs)
+    low = _largest_bits(fmu, {**held, "cipher": "dyer", "lambda": 256, "rhoPrime": 25})[1]
+    high = _largest_bits(fmu, {**held, "cipher": "dyer", "lambda": 256, "rhoPrime": 37})[1]
+    assert round((high - low) / (2 * 12)) == max(int(o.get("degree")) for o in outputs)
 
 
 def test_encrypted_fmus_carry_the_cipher_library(built_fmu_dir):

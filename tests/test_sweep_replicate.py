@@ -50,11 +50,11 @@ def test_edge_cells_of_a_synthetic_map():
     assert edges == boundary | {("g", (1, 1))} | {("g", (0, 1)), ("g", (1, 0)), ("g", (1, 2)), ("g", (2, 1))}
 
 
-def seeded_point(data):
+def seeded_point(task):
     """Pass iff lambda >= 6 nu; at (lambda, nu) = (60, 10) only the odd seeds pass."""
-    o = data["overrides"]
+    o = task.overrides
     with open(os.environ[LOG_ENV], "a") as f:
-        f.write(f"{os.getpid()} {data['id']}\n")
+        f.write(f"{os.getpid()} {task.id}\n")
     lam, nu, seed = o["c.lambda"], o["c.rhoPrime"] - 1, o["c.seed"]
     ok = bool(seed % 2) if (lam, nu) == (60, 10) else lam >= 6 * nu
     return {"pass": ok, "failure": None if ok else "noise_overflow"}

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import html
 import json
+import re
 import sys
 import uuid
 from pathlib import Path
@@ -91,6 +92,14 @@ class DescriptionError(Exception):
     pass
 
 
+# encryptedFactors: what eq. (1) bounds, as data (no code is run): sums of products of numbers
+# and variable names, e.g. "mm - mms", "cf*mu_m", "x*x*x".
+FACTOR_TOKEN = re.compile(r"[A-Za-z_]\w*|\d+(?:\.\d+)?")
+_ATOM = r"\s*(?:[A-Za-z_]\w*|\d+(?:\.\d+)?)\s*"
+_PRODUCT = rf"{_ATOM}(?:\*{_ATOM})*"
+FACTOR_SYNTAX = re.compile(rf"\s*-?{_PRODUCT}(?:[+-]{_PRODUCT})*")
+
+
 def load(path: Path) -> dict[str, Any]:
     """Read a model description, expand the cipher block, number the variables."""
     model = json.loads(path.read_text())
@@ -124,6 +133,14 @@ def load(path: Path) -> dict[str, Any]:
             if dep not in names or variables[names.index(dep)]["causality"] == "output":
                 raise DescriptionError(f"{where}: initial dependency '{dep}' is not a parameter or input")
     model["variables"] = variables
+    for factor in model.get("encryptedFactors", []):
+        unknown = [t for t in FACTOR_TOKEN.findall(factor) if t[0].isalpha() and t not in names]
+        if FACTOR_SYNTAX.fullmatch(factor) is None or unknown:
+            raise DescriptionError(f"{path}: encryptedFactors: '{factor}' is not a sum of products of "
+                                   f"numbers and variables of the model (unknown: {unknown})")
+    twin = model.get("plainTwin")
+    if twin is not None and not (path.parent.parent / twin / "model.json").is_file():
+        raise DescriptionError(f"{path}: plainTwin '{twin}' is not a model in {path.parent.parent}")
     canonical = json.dumps(model, sort_keys=True)
     model["guid"] = "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, "encdyn:native_fmus:" + canonical)) + "}"
     model.setdefault("canGetAndSetFMUstate", "cipher" not in model)
@@ -180,13 +197,16 @@ def model_description(model: dict[str, Any]) -> str:
         f' stepSize="{exp["stepSize"]}"/>'
     )
     if "encryptedOutputs" in model:
-        out += ["  <VendorAnnotations>", '    <Tool name="EncDyn">', "      <EncryptedOutputs>"]
+        twin = f' plainTwin="{q(model["plainTwin"])}"' if "plainTwin" in model else ""
+        out += ["  <VendorAnnotations>", '    <Tool name="EncDyn">', f"      <EncryptedOutputs{twin}>"]
         for e in model["encryptedOutputs"]:
             out.append(
                 f'        <Output name="{q(e["name"])}" degree="{e["degree"]}" scale="{e["scale"]}"'
                 f' terms="{e["terms"]}" products="{e["products"]}"'
                 f' expression="{q(e["expression"])}"/>'
             )
+        # FMI 2.0 allows one element in a Tool annotation: the factors go inside it too
+        out += [f'        <Factor expression="{q(f)}"/>' for f in model.get("encryptedFactors", [])]
         out += ["      </EncryptedOutputs>", "    </Tool>", "  </VendorAnnotations>"]
     out.append("  <ModelVariables>")
     for v in model["variables"]:

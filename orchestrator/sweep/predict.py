@@ -3,13 +3,14 @@
 In the appendix, M bounds the plaintext integers m_1..m_n fed to a polynomial of degree d with
 n terms (eqs (12), (13)): every encrypted factor, encoded at scale 1, must stay below M. So for
 each encrypted component the predictor takes
-  - d and n of its polynomial: from the FMU's modelDescription.xml, an element with attributes
-    `degree` and `terms` under <VendorAnnotations><Tool name="EncDyn">, or, when the FMU has
-    none, from DEFAULT_POLYNOMIALS below (the paper's own values: d=3 for Duffing, d=2 for
-    the teleoperation controller), and says which source it used;
-  - the largest factor |value|: its encrypted parameters (from the point, else the graph,
-    else the FMU default) and signals (largest |value| over one plaintext run, with the
-    `plain` cipher backend: the same encoding, no encryption);
+  - d and n of its polynomial: from the FMU's modelDescription.xml, the outputs with attributes
+    `degree` and `terms` under <VendorAnnotations><Tool name="EncDyn"> (written there from the
+    model's model.json);
+  - the largest factor |value| among the model's encrypted factors, listed in the same
+    annotation (EncryptedOutputs/Factor, sums of products of its variables such as "mm - mms"),
+    evaluated on its parameters (from the point, else the graph, else the FMU default) and
+    signals (largest |value| over one plaintext run, with the `plain` cipher backend: the same
+    encoding, no encryption);
 and predicts, with F = max|factor| / Delta (the encoded magnitude) and M from `bound`:
   R <= 0            fail, noise_overflow (no value can be evaluated: the R side)
   F >= M            fail, plaintext_overflow when L is the minimum, noise_overflow when R is
@@ -21,8 +22,9 @@ that changes the trajectory itself (Ts, omega).
 from __future__ import annotations
 
 import math
+import re
 import zipfile
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
@@ -34,8 +36,6 @@ from orchestrator.bound import bound
 from orchestrator.errors import UserError
 from orchestrator.sweep.row import NOT_RUN, Row, matches, number
 from orchestrator.sweep.spec import PlotSpec, SweepSpec
-
-Factors = Callable[[Mapping[str, float], Mapping[str, float]], list[float]]
 
 
 @dataclass(frozen=True)
@@ -53,48 +53,41 @@ class Output:
 class Polynomial:
     degree: int
     terms: int
-    source: str  # "modelDescription.xml" or "default table"
+    source: str  # where d and n come from ("modelDescription.xml")
     outputs: tuple[Output, ...] = ()
+    factors: tuple[str, ...] = ()  # the encrypted factors, as annotated
 
 
-def _duffing_factors(p: Mapping[str, float], s: Mapping[str, float]) -> list[float]:
-    # eq. (3)-(5): gamma*cos, -delta*v, -alpha*x, -beta*x^3 (x^3 encoded as one value), Ts*a, Ts*v
-    return [p["alpha"], p["beta"], p["gamma"], p["delta"], p["Ts"], 1.0, s["x"], s["v"], s["x"] ** 3]
+def factor_value(expression: str, values: Mapping[str, float]) -> float:
+    """An annotated factor ("mm - mms", "cf*mu_m", "x*x*x", "1") at these variable values: the
+    annotation is data, read by this small grammar (signed sums of products), never run as code."""
+    total = 0.0
+    for sign, term in re.findall(r"([+-]?)\s*([^+-]+)", expression):
+        product = 1.0
+        for atom in term.split("*"):
+            atom = atom.strip()
+            product *= float(values[atom]) if atom[0].isalpha() or atom[0] == "_" else float(atom)
+        total += -product if sign == "-" else product
+    return total
 
 
-def _teleop_factors(p: Mapping[str, float], s: Mapping[str, float]) -> list[float]:
-    # eqs (8)-(9): (m - mms)*a, kp*(x - x'), kd*(v - v'), 0.9*mu*sign
-    gains = [p["mm"] - p["mms"], p["ms"] - p["mms"], p["kp"], p["kd"],
-             p["cf"] * p["mu_m"], p["cf"] * p["mu_s"], 1.0]
-    return gains + [s[k] for k in ("xm", "vm", "am", "xs", "vs", "as")]
-
-
-# model name -> (the paper's d, n, the encrypted factors). n counts the products summed in one
-# output: 4 in eq. (3); 6 in eq. (8) once the differences are expanded.
-DEFAULT_POLYNOMIALS: dict[str, tuple[int, int, Factors]] = {
-    "DuffingEncrypted": (3, 4, _duffing_factors),
-    "TeleopControllerEncrypted": (2, 6, _teleop_factors),
-}
-
-
-def read_polynomial(fmu: Path, model: str) -> Polynomial | None:
-    """The largest degree (and its term count) that the FMU's EncDyn annotation declares."""
+def read_polynomial(fmu: Path) -> Polynomial | None:
+    """The largest degree (and its term count) that the FMU's EncDyn annotation declares, with
+    every annotated output and the encrypted factors; None without an annotation."""
     with zipfile.ZipFile(fmu) as z:
         root = etree.fromstring(z.read("modelDescription.xml"))
-    found = []
+    found, factors = [], []
     for tool in root.iterfind("VendorAnnotations/Tool[@name='EncDyn']"):
         for el in tool.iter():
             a = el.attrib
             if "degree" in a and "terms" in a:
                 found.append(Output(a.get("name", ""), int(a["degree"]), int(a.get("scale", a["degree"])),
                                     int(a["terms"])))
-    if found:
-        top = max(found, key=lambda o: (o.degree, o.terms))
-        return Polynomial(top.degree, top.terms, "modelDescription.xml", tuple(found))
-    if model in DEFAULT_POLYNOMIALS:
-        d, n, _ = DEFAULT_POLYNOMIALS[model]
-        return Polynomial(d, n, "default table")
-    return None
+        factors += [f.get("expression", "") for f in tool.iterfind("EncryptedOutputs/Factor")]
+    if not found:
+        return None
+    top = max(found, key=lambda o: (o.degree, o.terms))
+    return Polynomial(top.degree, top.terms, "modelDescription.xml", tuple(found), tuple(factors))
 
 
 @dataclass(frozen=True)
@@ -112,7 +105,6 @@ class _Encrypted:
     name: str
     model: str
     poly: Polynomial
-    factors: Factors
     params: dict[str, Any]  # resolved parameter values of the base graph
     signals: dict[str, float]  # largest |value| of each input/output of the component
 
@@ -144,7 +136,8 @@ class Predictor:
             rho = int(p.get("rho", 1))
             nu = int(p["nu"]) if "nu" in p else int(p["rhoPrime"]) - rho
             delta = float(p["resolution"])
-            factor = max(abs(float(v)) for v in c.factors(p, c.signals)) / delta
+            values = {**p, **c.signals}
+            factor = max(abs(factor_value(f, values)) for f in c.poly.factors) / delta
             b = bound(int(p["lambda"]), nu, c.poly.degree, c.poly.terms)
             if method == "bounds":
                 pred = self._bounds(c, int(p["lambda"]), nu, delta, b)
@@ -221,13 +214,11 @@ def build(graph_path: Path) -> Predictor:
     mags = _plain_run_magnitudes(data, outputs)
     comps = []
     for name, c in enc.items():
-        model = c.md.modelName
-        poly = read_polynomial(c.fmu, model)
-        if poly is None or model not in DEFAULT_POLYNOMIALS:
-            continue  # no factor table for this model: it is left out of the prediction
+        poly = read_polynomial(c.fmu)
+        if poly is None or not poly.factors:
+            continue  # no annotated polynomial and factors: left out of the prediction
         signals = {k.partition(".")[2]: v for k, v in mags.items() if k.partition(".")[0] == name}
-        comps.append(_Encrypted(name, model, poly, DEFAULT_POLYNOMIALS[model][2],
-                                c.resolved_parameters(), signals))
+        comps.append(_Encrypted(name, c.md.modelName, poly, c.resolved_parameters(), signals))
     return Predictor(comps)
 
 
