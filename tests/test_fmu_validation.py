@@ -69,7 +69,9 @@ def test_model_structure_has_no_direct_feedthrough(built_fmu_dir, name):
 
 
 # Inputs held at values that exercise every term of the controller (the plants leave them at 0).
-HELD_INPUTS = {"TeleopControllerEncrypted": {"xm": 0.1, "vm": 0.2, "am": 1.5, "xs": 0.05, "vs": -0.1, "as": -2.0}}
+HELD_INPUTS = {
+    "TeleopControllerEncrypted": {"xm": 0.1, "vm": 0.2, "am": 1.5, "xs": 0.05, "vs": -0.1, "as": -2.0},
+}
 
 
 def _largest_bits(fmu, values):
