@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from sweep_helpers import LOG_ENV
 
 from orchestrator.paths import REPO_ROOT, fmu_dir, lib_dir
 
@@ -29,3 +30,11 @@ def built_fmu_dir() -> Path:
     if not any(d.glob("*.fmu")):
         pytest.fail(f"no FMUs in {d}: run ./build_fmus.sh (scripts/test.sh does)")
     return d
+
+
+@pytest.fixture
+def sweep_dir(tmp_path, monkeypatch):
+    """A directory with an empty graph file, where the fake point function logs its points."""
+    (tmp_path / "g.json").write_text("{}")
+    monkeypatch.setenv(LOG_ENV, str(tmp_path / "calls.log"))
+    return tmp_path

@@ -81,3 +81,28 @@ def test_cli_text_warns_on_negative_R(capsys):
 def test_cli_bad_value_exits_2(capsys):
     assert main(["bound", "--lambda", "1", "--nu", "31", "--degree", "3", "--terms", "1"]) == 2
     assert "lambda must be an integer >= 2" in capsys.readouterr().err
+
+
+def test_cli_reads_degree_and_terms_from_the_fmu(capsys, built_fmu_dir):
+    # DuffingEncrypted's v_next = Ts a + v with a a sum of 4 products of scale-1 ciphertexts:
+    # degree 3 (Ts x factor x signal), 4 + 1 = 5 monomials (docs/fmus.md derives the same)
+    fmu = str(built_fmu_dir / "DuffingEncrypted.fmu")
+    assert main(["bound", "--lambda", "256", "--nu", "35", "--fmu", fmu, "--output", "v", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert (out["degree"], out["terms"]) == (3, 5)
+    assert out["log2_L"] == pytest.approx(34 / 3 - math.log2(6))
+
+
+@pytest.mark.parametrize(("extra", "message"), [
+    (["--fmu", "{dir}/DuffingEncrypted.fmu", "--output", "a"], "'a' is not an encrypted output of this FMU "
+     "(annotated: v, x)"),
+    (["--fmu", "{dir}/DuffingPlain.fmu", "--output", "x"], "the FMU has no EncDyn annotation"),
+    (["--fmu", "{dir}/DuffingEncrypted.fmu"], "expected --output NAME"),
+    (["--fmu", "{dir}/DuffingEncrypted.fmu", "--output", "v", "--degree", "3"], "not both"),
+    (["--output", "v"], "--output: needs --fmu"),
+    ([], "expected --degree and --terms, or --fmu FMU --output NAME"),
+])
+def test_cli_fmu_mistakes_exit_2(capsys, built_fmu_dir, extra, message):
+    args = [a.format(dir=built_fmu_dir) for a in extra]
+    assert main(["bound", "--lambda", "256", "--nu", "35", *args]) == 2
+    assert message in capsys.readouterr().err

@@ -10,10 +10,10 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from duffing_reference import P, quantized
 from fmpy import read_model_description
 from fmu_helpers import ENCRYPTED, MODELS
-from test_fmu_duffing import P, quantized
-from test_fmu_support import Instance, call_fails, extracted
+from fmu_support import Instance, call_fails, extracted
 
 DUFFING = "DuffingEncrypted.fmu"
 

@@ -7,8 +7,8 @@ import math
 
 import numpy as np
 import pytest
+from fmu_support import Instance, rms, teleop_loop
 from scipy.integrate import solve_ivp
-from test_fmu_support import Instance, rms, teleop_loop
 
 
 def plant_run(fmu, params: dict, taus: list[float], h: float) -> np.ndarray:

@@ -14,7 +14,7 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 from fmu_helpers import ENCRYPTED, MODELS, PLAIN_TWIN
-from test_fmu_support import Instance, call_fails
+from fmu_support import Instance, call_fails
 
 CIPHER_PARAMS = {"cipher", "lambda", "rho", "rhoPrime", "resolution", "seed", "diagnose"}
 DIAGNOSTICS = {"overflowPlaintext", "overflowNoise", "overflowEvents", "maxPlaintextBits", "maxNoiseBits",

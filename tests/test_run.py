@@ -50,10 +50,10 @@ def examples(built_fmu_dir, repo_root, tmp_path_factory):
 def test_each_example_runs(examples, name):
     s = run_graph(examples[name]).summary
     assert SUMMARY_KEYS <= set(s)
-    assert s["failure"] in (None, "error_above_tolerance") and s["message"] is None
+    # every example passes its own criteria against its reference (teleoperation included)
+    assert s["pass"] and s["failure"] is None and s["message"] is None, s
     assert s["error_l2_percent"] is not None and s["overflow_events"]["total"] == 0
-    if name.startswith("duffing"):
-        assert s["pass"], s
+    assert s["error_l2_percent"] <= s["criteria"]["error_percent"]
 
 
 def test_the_examples_run_as_shipped_from_the_repository(built_fmu_dir, repo_root):

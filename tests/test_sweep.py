@@ -3,59 +3,17 @@ Dask) and the spec validation. The fake's expected rows are worked out here by h
 
 from __future__ import annotations
 
-import ctypes
 import json
-import os
-import threading
 from collections import deque
 from pathlib import Path
 
 import pytest
+from sweep_helpers import FAKE, calls, make_spec
 
 from orchestrator.cli import main
 from orchestrator.errors import UserError
 from orchestrator.sweep import engine, grid, table
 from orchestrator.sweep import spec as specs
-
-FAKE = f"{__name__}:fake_point"
-LOG_ENV = "ENCDYN_TEST_SWEEP_LOG"
-
-
-def fake_point(task):
-    """lambda 11: segfault; 13: abort; 17: hang; else pass iff lambda >= 6 nu (nu from rhoPrime)."""
-    o = task.overrides
-    with open(os.environ[LOG_ENV], "a") as f:
-        f.write(f"{os.getpid()} {task.id}\n")
-    lam = o["c.lambda"]
-    if lam == 11:
-        ctypes.string_at(0)
-    if lam == 13:
-        os.abort()
-    if lam == 17:
-        threading.Event().wait()
-    if "c.x0" in o or task.end_vars:
-        return {"pass": True, "end:c.x": o.get("c.x0", 0.0) + o["c.omega"]}
-    nu = o["c.rhoPrime"] - o.get("c.rho", 1)
-    ok = lam >= 6 * nu
-    return {"pass": ok, "failure": None if ok else "noise_overflow", "error_l2_percent": 0.5 if ok else 80.0}
-
-
-@pytest.fixture
-def sweep_dir(tmp_path, monkeypatch):
-    (tmp_path / "g.json").write_text("{}")
-    monkeypatch.setenv(LOG_ENV, str(tmp_path / "calls.log"))
-    return tmp_path
-
-
-def calls(d: Path) -> list[str]:
-    log = d / "calls.log"
-    return [line.split()[1] for line in log.read_text().splitlines()] if log.exists() else []
-
-
-def make_spec(d: Path, **raw):
-    raw = {"graph": "g.json", "point_function": FAKE, "timeout": 5, **raw}
-    return specs.parse(raw, d / "s.toml")
-
 
 CORNERS = [(64, 10), (64, 31), (192, 10), (192, 31)]
 

@@ -7,7 +7,7 @@ import os
 from pathlib import Path
 from typing import ClassVar
 
-from test_sweep import FAKE, LOG_ENV
+from sweep_helpers import FAKE, LOG_ENV
 
 from orchestrator import heatmaps
 from orchestrator.bound import bound

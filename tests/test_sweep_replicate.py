@@ -7,7 +7,7 @@ import json
 import os
 
 import pytest
-from test_sweep import LOG_ENV, calls, make_spec, sweep_dir  # noqa: F401 (fixture)
+from sweep_helpers import LOG_ENV, calls, make_spec
 
 from orchestrator import heatmaps
 from orchestrator.cli import main
@@ -71,7 +71,7 @@ def _cell(row):
     return int(row["c.lambda"]), int(row["c.nu"])
 
 
-def test_adaptive_sweep_gives_the_full_count_only_to_edge_cells(sweep_dir):  # noqa: F811
+def test_adaptive_sweep_gives_the_full_count_only_to_edge_cells(sweep_dir):
     out = sweep_dir / "out"
     outcome = engine.run_sweep(_spec(sweep_dir, 1), out, workers=2, progress=False)
     rows = table.read(out / "results.csv")
@@ -104,7 +104,7 @@ def test_adaptive_sweep_gives_the_full_count_only_to_edge_cells(sweep_dir):  # n
     assert again.ran == 0 and len(calls(sweep_dir)) == before
 
 
-def test_first_seeds_that_disagree_make_an_edge_cell(sweep_dir):  # noqa: F811
+def test_first_seeds_that_disagree_make_an_edge_cell(sweep_dir):
     out = sweep_dir / "out"
     engine.run_sweep(_spec(sweep_dir, 2), out, workers=2, progress=False)
     counts: dict[tuple[int, int], int] = {}
@@ -114,7 +114,7 @@ def test_first_seeds_that_disagree_make_an_edge_cell(sweep_dir):  # noqa: F811
     assert counts[(80, 6)] == counts[(40, 14)] == 2  # far from the edge: the first two seeds only
 
 
-def test_replicated_points_have_their_seed_in_the_table_and_ids(sweep_dir):  # noqa: F811
+def test_replicated_points_have_their_seed_in_the_table_and_ids(sweep_dir):
     spec = _spec(sweep_dir, 6)
     points = grid.expand(spec)
     assert len(points) == 25 * 6 and len({p.id for p in points}) == len(points)
@@ -129,7 +129,7 @@ def test_replicated_points_have_their_seed_in_the_table_and_ids(sweep_dir):  # n
     ({"param": "c.seed", "seeds": 5, "level": 1.0}, "key 'replicate.level'"),
     ({"param": "c.lambda", "seeds": 5}, "key 'replicate.param'"),
 ])
-def test_replicate_errors_exit_2(sweep_dir, capsys, rep, message):  # noqa: F811
+def test_replicate_errors_exit_2(sweep_dir, capsys, rep, message):
     path = sweep_dir / "bad.json"
     path.write_text(json.dumps({"graph": "g.json", "point_function": FAKE,
                                 "grid": {"c.lambda": [40]}, "replicate": rep}))

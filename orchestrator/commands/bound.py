@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 
+from orchestrator.annotation import read_annotation
 from orchestrator.bound import Bound, bound
+from orchestrator.errors import UserError
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -17,8 +20,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--lambda", dest="lam", type=int, required=True, help="bits of the prime p")
     p.add_argument("--nu", type=int, required=True, help="bits of the prime kappa (nu = rho' - rho)")
-    p.add_argument("--degree", type=int, required=True, help="multiplicative degree d of the polynomial")
-    p.add_argument("--terms", type=int, required=True, help="number of terms n of the polynomial")
+    p.add_argument("--degree", type=int, help="multiplicative degree d of the polynomial")
+    p.add_argument("--terms", type=int, help="number of terms n of the polynomial")
+    p.add_argument("--fmu", type=Path, help="take d and n from this encrypted FMU's annotation "
+                   "(with --output), instead of --degree and --terms")
+    p.add_argument("--output", help="the encrypted output of --fmu whose polynomial to bound")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(func=_run)
 
@@ -46,7 +52,30 @@ def render(b: Bound) -> str:
     return "\n".join(lines)
 
 
+def _polynomial(args: argparse.Namespace) -> tuple[int, int]:
+    """d and n: given, or read from the FMU's annotation (model.json's encryptedOutputs)."""
+    if args.fmu is None:
+        if args.output is not None:
+            raise UserError("--output: needs --fmu (the FMU whose output it names)")
+        if args.degree is None or args.terms is None:
+            raise UserError("expected --degree and --terms, or --fmu FMU --output NAME")
+        return args.degree, args.terms
+    if args.degree is not None or args.terms is not None:
+        raise UserError("--fmu: give either --fmu with --output, or --degree and --terms, not both")
+    if args.output is None:
+        raise UserError(f"--fmu {args.fmu}: expected --output NAME, the encrypted output to bound")
+    if not args.fmu.is_file():
+        raise UserError(f"--fmu {args.fmu}: no such file (expected an encrypted FMU)")
+    found = read_annotation(args.fmu)
+    if found is None:
+        raise UserError(f"--fmu {args.fmu}: the FMU has no EncDyn annotation of encrypted outputs "
+                        "(expected an encrypted FMU built from a model.json with encryptedOutputs)")
+    out = found.output(args.output, f"--output of {args.fmu}")
+    return out.degree, out.terms
+
+
 def _run(args: argparse.Namespace) -> int:
-    b = bound(args.lam, args.nu, args.degree, args.terms)
+    degree, terms = _polynomial(args)
+    b = bound(args.lam, args.nu, degree, terms)
     print(json.dumps(b.as_dict(), indent=2) if args.json else render(b))
     return 0

@@ -23,30 +23,18 @@ from __future__ import annotations
 
 import math
 import re
-import zipfile
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
-from lxml import etree
 
+from orchestrator.annotation import Output, read_annotation
 from orchestrator.bound import bound
 from orchestrator.errors import UserError
 from orchestrator.sweep.row import NOT_RUN, Row, matches, number
 from orchestrator.sweep.spec import PlotSpec, SweepSpec
-
-
-@dataclass(frozen=True)
-class Output:
-    """One encrypted output as the FMU annotates it: decrypted at `scale`, a polynomial of
-    `degree` with `terms` monomials."""
-
-    name: str
-    degree: int
-    scale: int
-    terms: int
 
 
 @dataclass(frozen=True)
@@ -74,20 +62,11 @@ def factor_value(expression: str, values: Mapping[str, float]) -> float:
 def read_polynomial(fmu: Path) -> Polynomial | None:
     """The largest degree (and its term count) that the FMU's EncDyn annotation declares, with
     every annotated output and the encrypted factors; None without an annotation."""
-    with zipfile.ZipFile(fmu) as z:
-        root = etree.fromstring(z.read("modelDescription.xml"))
-    found, factors = [], []
-    for tool in root.iterfind("VendorAnnotations/Tool[@name='EncDyn']"):
-        for el in tool.iter():
-            a = el.attrib
-            if "degree" in a and "terms" in a:
-                found.append(Output(a.get("name", ""), int(a["degree"]), int(a.get("scale", a["degree"])),
-                                    int(a["terms"])))
-        factors += [f.get("expression", "") for f in tool.iterfind("EncryptedOutputs/Factor")]
-    if not found:
+    found = read_annotation(fmu)
+    if found is None or not found.outputs:
         return None
-    top = max(found, key=lambda o: (o.degree, o.terms))
-    return Polynomial(top.degree, top.terms, "modelDescription.xml", tuple(found), tuple(factors))
+    top = max(found.outputs, key=lambda o: (o.degree, o.terms))
+    return Polynomial(top.degree, top.terms, "modelDescription.xml", found.outputs, found.factors)
 
 
 @dataclass(frozen=True)
