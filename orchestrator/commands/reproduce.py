@@ -30,24 +30,25 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def _run(args: argparse.Namespace) -> int:
     from orchestrator import reproduce  # numpy and the engine: not for parsing the command line
+    from orchestrator.claims import CLAIMS, STUDIES
     from orchestrator.sweep.engine import META_NAME
 
     if args.workers < 1:
         raise UserError(f"--workers: expected an integer >= 1, got {args.workers}")
     if args.run:
-        for study in reproduce.STUDIES:
+        for study in STUDIES:
             out = reproduce.RESULTS / study
             if not (out / META_NAME).is_file():
                 spec = specs.load(REPO_ROOT / "examples" / "studies" / f"{study}.toml")
                 paths.check_out_dir(out)
                 print("\n".join(run_and_draw(spec, out, workers=args.workers, resume=True,
                                              progress=sys.stderr.isatty())))
-    if not any((reproduce.RESULTS / study / "results.csv").is_file() for study in reproduce.STUDIES):
+    if not any((reproduce.RESULTS / study / "results.csv").is_file() for study in STUDIES):
         raise UserError(f"{reproduce.RESULTS}: no study results (run `encdyn reproduce --run`, or the "
                         f"studies one by one); {args.out} is left as it is")
     missing = reproduce.generate(args.out, args.figures)
-    done = len(reproduce.CLAIMS) - len(missing)
-    print(f"wrote {args.out} ({done} of {len(reproduce.CLAIMS)} claims evaluated)")
+    done = len(CLAIMS) - len(missing)
+    print(f"wrote {args.out} ({done} of {len(CLAIMS)} claims evaluated)")
     for m in missing:
         print(f"  not reproduced yet: {m}")
     return 0
