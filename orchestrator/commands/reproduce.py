@@ -40,7 +40,7 @@ def _run(args: argparse.Namespace) -> int:
             out = reproduce.RESULTS / study
             if not (out / META_NAME).is_file():
                 spec = specs.load(REPO_ROOT / "examples" / "studies" / f"{study}.toml")
-                paths.check_out_dir(out)
+                paths.check_out_dir(out, (META_NAME,))
                 print("\n".join(run_and_draw(spec, out, workers=args.workers, resume=True,
                                              progress=sys.stderr.isatty())))
     if not any((reproduce.RESULTS / study / "results.csv").is_file() for study in STUDIES):

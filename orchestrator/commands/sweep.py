@@ -46,7 +46,9 @@ def _run(args: argparse.Namespace) -> int:
         raise UserError(f"--limit: expected an integer >= 1, got {args.limit}")
     spec = specs.load(args.spec)
     out = args.out or default_out(spec)
-    paths.check_out_dir(out)
+    from orchestrator.sweep.engine import META_NAME, TABLE_NAME
+
+    paths.check_out_dir(out, (TABLE_NAME, META_NAME))
 
     def started(total: int, skipped: int) -> None:
         where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{args.workers} local worker(s)"
