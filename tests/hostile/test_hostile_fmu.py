@@ -9,7 +9,7 @@ import math
 import pytest
 from fmpy.fmi2 import fmi2Error
 from fmu_helpers import MODELS
-from test_fmu_support import Instance
+from fmu_support import Instance
 
 CALLS = {
     # name: (call on the raw C functions, words its message must contain)
