@@ -385,12 +385,14 @@ class _Loader:
             at = self.data["components"][name].get("at")
             if mosaik and at is None:
                 continue
-            other = first.setdefault((comp.md.guid, at), name)
+            other = first.setdefault((comp.md.guid, at if mosaik else None), name)
             if other != name:
+                shared = (f"both would run in the serve at {at} (expected different addresses)" if mosaik
+                          else "a local run has one process (expected at most one component of such an "
+                          'FMU, or experiment.engine "mosaik", which runs each in a process of its own)')
                 raise self.fail(f"$.components.{name}.fmu", f"components '{other}' and '{name}' are both "
                                 f"{comp.md.modelName}, which can be instantiated only once per process "
-                                '(canBeInstantiatedOnlyOncePerProcess="true"); a local run has one process '
-                                "(expected at most one component of such an FMU)")
+                                f'(canBeInstantiatedOnlyOncePerProcess="true"); {shared}')
 
     def _parameter_value(self, comp: Component, pname: str, value: Any, where: str) -> Any:
         variables = variables_of(comp.md)

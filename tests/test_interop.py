@@ -171,6 +171,23 @@ def test_two_components_of_a_once_per_process_fmu_are_refused_naming_both(fmus, 
         run_graph(g)
 
 
+def test_the_mosaik_engine_runs_each_once_per_process_component_in_a_process_of_its_own(fmus):
+    g = stair_graph(fmus)
+    g["components"] = {"a": {"fmu": str(fmus["TestOnce"])},
+                       "b": {"fmu": str(fmus["TestOnce"]), "parameters": {"stopCount": 5}}}
+    g["record"] = ["a.counter", "b.counter"]
+    result = run_graph(g, engine="mosaik")
+    s, t = result.summary, result.table["time"]
+    assert s["ended_by"]["component"] == "b" and s["ended_by"]["time"] == 4.0  # b stops first
+    ref = fmpy_run(fmus["TestOnce"], 0.2)
+    same = ref[ref["time"] <= t[-1] + 1e-9]
+    assert np.array_equal(same["counter"], result.table["a.counter"])
+    assert np.array_equal(same["counter"], result.table["b.counter"])  # equal up to 3.8
+    g["components"]["a"]["at"] = g["components"]["b"]["at"] = "127.0.0.1:1"  # one serve: refused
+    with pytest.raises(UserError, match=re.escape("both would run in the serve at 127.0.0.1:1")):
+        run_graph(g, engine="mosaik")
+
+
 def test_one_component_of_a_once_per_process_fmu_runs_as_under_fmpy(fmus):
     g = stair_graph(fmus)
     g["components"]["stair"]["fmu"] = str(fmus["TestOnce"])
@@ -217,7 +234,7 @@ def test_inspect_shows_the_capability_flags(fmus, capsys, name, flags):
         assert f"  {flag}: {json.dumps(value)}" in text
     assert ("(a graph with it is refused)" in text) == flags["needsExecutionTool"]
     once = flags["canBeInstantiatedOnlyOncePerProcess"]
-    assert ("(at most one component of it in a graph)" in text) == once
+    assert ("(at most one component of it per process)" in text) == once
 
 
 def test_inspect_shows_flags_a_model_description_declares_false(fmus, capsys):

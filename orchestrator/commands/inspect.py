@@ -15,7 +15,7 @@ from orchestrator.modeldesc import capabilities, describe_fmu, feedthrough, star
 # What a capability flag that is true means for a graph (docs/graph.md, "Capability flags").
 _FLAG_NOTES = {
     "needsExecutionTool": "a graph with it is refused",
-    "canBeInstantiatedOnlyOncePerProcess": "at most one component of it in a graph",
+    "canBeInstantiatedOnlyOncePerProcess": "at most one component of it per process",
 }
 
 
