@@ -13,17 +13,26 @@ from __future__ import annotations
 import json
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from orchestrator.annotation import read_annotation
 from orchestrator.bound import bound
+from orchestrator.errors import UserError
+from orchestrator.paths import REPO_ROOT
 from orchestrator.results import read_table
 from orchestrator.sweep import table
 from orchestrator.sweep.row import Row
 
+if TYPE_CHECKING:
+    from orchestrator.graph import Component
+
 STUDIES = ("fig4", "fig4_hardening", "fig5", "fig6", "fig7", "fig8", "fig9")
 Rows = list[Row]
+STUDY_SPECS = REPO_ROOT / "examples" / "studies"
 
 
 @dataclass(frozen=True)
@@ -62,11 +71,12 @@ def fig4_overhang(rows: Rows, results: Path) -> tuple[str, str]:
     gap = max(abs(up[w] - down[w]) for w in common)
     w_peak = max(up, key=up.get)  # type: ignore[arg-type]
     a = up[w_peak]
-    shift = 3 * 0.04 * a**2 / 8  # harmonic balance: omega(A) ~ omega0 + 3 beta A^2 / (8 omega0)
+    beta = float(_component("fig4", "duffing").resolved_parameters()["beta"])
+    shift = 3 * beta * a**2 / 8  # harmonic balance: omega(A) ~ omega0 + 3 beta A^2 / (8 omega0)
     value = (f"no overhang and no jump: the up and down sweeps agree within {gap:.1e} (peak amplitude "
              f"{a:.3f} at omega = {w_peak:g} rad/s, on both branches)")
     why = (f"With delta = 1 the oscillator is heavily damped and with gamma = 0.1 its amplitude stays near "
-           f"{a:.2f}, where beta x^3 is {0.04 * a**2:.0e} of alpha x: the hardening shift of the resonance, "
+           f"{a:.2f}, where beta x^3 is {beta * a**2:.0e} of alpha x: the hardening shift of the resonance, "
            f"3 beta A^2 / (8 omega0) ~ {shift:.0e} rad/s, is far below the grid step, and a jump needs the "
            "forcing to be much larger than the damping. The parameters in the caption of Fig. 4 cannot "
            "produce the overhang it shows; the continuation (each omega starts from the previous end "
@@ -165,6 +175,41 @@ def _slope(rows: Rows, comp: str) -> tuple[float, int]:
     return (ratios[len(ratios) // 2] if ratios else float("nan")), len(ratios)
 
 
+@dataclass(frozen=True)
+class StudyModel:
+    """The model facts of a study's encrypted component, read, not restated: d and n from its FMU's
+    annotation (the largest degree, model.json's encryptedOutputs), the parameter values from the
+    study's graph with the spec's [fixed] values on top."""
+
+    degree: int
+    terms: int
+    params: dict[str, Any]
+
+    def encoded(self, name: str) -> float:
+        """A parameter's encoded magnitude |value| / Delta (a factor of eq. (1) at scale 1)."""
+        return abs(float(self.params[name])) / float(self.params["resolution"])
+
+
+def _component(study: str, comp: str) -> Component:
+    """A study's component as its runs start: the spec's graph with its [fixed] values."""
+    from orchestrator.graph import load_graph
+    from orchestrator.sweep import spec as specs
+
+    spec = specs.load(STUDY_SPECS / f"{study}.toml")
+    fixed = {k: v for k, v in spec.fixed.items() if k.rpartition(".")[0] == comp}
+    return load_graph(spec.graph[-1], overrides=fixed).components[comp]
+
+
+@cache
+def study_model(study: str, comp: str) -> StudyModel:
+    c = _component(study, comp)
+    found = read_annotation(c.fmu)
+    if found is None or not found.outputs:
+        raise UserError(f"{c.fmu}: no EncDyn annotation of encrypted outputs (study {study}, {comp})")
+    top = max(found.outputs, key=lambda o: (o.degree, o.terms))
+    return StudyModel(top.degree, top.terms, c.resolved_parameters())
+
+
 def eq1_smallest(d: int, n: int, factor: float) -> tuple[int, int]:
     """The smallest (lambda, nu) that eq. (1) admits for a largest encoded factor: the smallest nu
     with L > factor, then the smallest lambda with M > factor at that nu."""
@@ -175,12 +220,15 @@ def eq1_smallest(d: int, n: int, factor: float) -> tuple[int, int]:
 
 
 def fig6_smallest(rows: Rows, results: Path) -> tuple[str, str]:
-    lam, nu = eq1_smallest(3, 5, 1 / 0.005)
+    m = study_model("fig6", "duffing")
+    lam, nu = eq1_smallest(m.degree, m.terms, m.encoded("alpha"))
     return (_smallest(rows, "duffing"),
-            f"Eq. (1) itself, with this FMU's d = 3, n = 5 and its largest encoded factor alpha/Delta = "
-            f"200, admits (lambda, nu) from ({lam}, {nu}) on: the paper's point. The runs work further "
+            f"Eq. (1) itself, with this FMU's d = {m.degree}, n = {m.terms} and its largest encoded factor "
+            f"alpha/Delta = {m.encoded('alpha'):g}, admits (lambda, nu) from ({lam}, {nu}) on: the paper's "
+            "point. The runs work further "
             "down. Their lower nu limit is the plaintext bound on the decrypted output: v leaves the FMU "
-            "at scale 3 (Ts x a), |v| / 0.005^3 ~ 2^22, which must stay below kappa/2 ~ 2^(nu-2), so "
+            f"at scale 3 (Ts x a), |v| / {m.params['resolution']:g}^3 ~ 2^22, which must stay below "
+            "kappa/2 ~ 2^(nu-2), so "
             "nu >= 24; the lower lambda limit then follows from the noise line lambda ~ 6 nu. If the "
             "paper's boundary is measured, candidate causes of its 8 extra bits of nu: the seed decodes "
             "through a 32-bit int, draws its noise from a non-cryptographic generator (if it is C's "
@@ -198,7 +246,7 @@ def _line(rows: Rows, comp: str, d: int) -> tuple[str, str]:
 
 
 def fig6_line(rows: Rows, results: Path) -> tuple[str, str]:
-    return _line(rows, "duffing", 3)
+    return _line(rows, "duffing", study_model("fig6", "duffing").degree)
 
 
 def fig6_monotone(rows: Rows, results: Path) -> tuple[str, str]:
@@ -243,28 +291,33 @@ def prediction(study: str) -> Callable[[Rows, Path], tuple[str, str]]:
 
 
 def fig6_sides(rows: Rows, results: Path) -> tuple[str, str]:
-    b = bound(192, 32, 3, 5)
+    m = study_model("fig6", "duffing")
+    b = bound(192, 32, m.degree, m.terms)
     return (f"at (192, 32): L = {b.L:.0f}, R {'< 0' if b.R_negative else '> 0'}, minimum {b.minimum}",
             "At the paper's own smallest point R is negative, so eq. (1) as written says no value can be "
             "evaluated there, while the run works: (1) is a sufficient bound built from worst cases "
             f"(every noise term at its maximum). Its L side asks the largest encoded factor (alpha/Delta "
-            f"= 200) to stay below kappa^(1/3)/(n+1), i.e. nu >= {eq1_smallest(3, 5, 200)[1]}, while the "
+            f"= {m.encoded('alpha'):g}) to stay below kappa^(1/{m.degree})/(n+1), i.e. nu >= "
+            f"{eq1_smallest(m.degree, m.terms, m.encoded('alpha'))[1]}, while the "
             "measured bound is on the decrypted output at its own scale (nu >= 24): that is where the "
             "prediction and the map differ.")
 
 
 def fig8_smallest(rows: Rows, results: Path) -> tuple[str, str]:
-    lam, nu = eq1_smallest(2, 6, 300 / 0.01)
+    m = study_model("fig8", "controller")
+    p, d, n = m.params, m.degree, m.terms
+    lam, nu = eq1_smallest(d, n, m.encoded("kp"))
     return (_smallest(rows, "controller"),
-            "Same structure as Fig. 6 with d = 2: the plaintext side is set by tau at scale 2 (Delta = "
-            "0.01), the noise side by lambda ~ 4 nu. Eq. (1) with d = 2, n = 6 and the largest encoded "
-            f"factor kp/Delta = 300/0.01 admits ({lam}, {nu}) on. The paper does not give its gains; "
-            "EncDyn's (kp = 300 N/m, kd = 12 N s/m, docs/fmu_contract.md) set the encoded magnitudes, so "
-            "the paper's (125, 31) is not expected exactly.")
+            f"Same structure as Fig. 6 with d = {d}: the plaintext side is set by tau at scale 2 (Delta = "
+            f"{p['resolution']:g}), the noise side by lambda ~ {2 * d} nu. Eq. (1) with d = {d}, n = {n} and "
+            f"the largest encoded factor kp/Delta = {p['kp']:g}/{p['resolution']:g} admits ({lam}, {nu}) "
+            f"on. The paper does not give its gains; EncDyn's (kp = {p['kp']:g} N/m, kd = {p['kd']:g} N s/m, "
+            "docs/fmu_contract.md) set the encoded magnitudes, so the paper's (125, 31) is not expected "
+            "exactly.")
 
 
 def fig8_line(rows: Rows, results: Path) -> tuple[str, str]:
-    return _line(rows, "controller", 2)
+    return _line(rows, "controller", study_model("fig8", "controller").degree)
 
 
 def fig8_vs_fig6(rows: Rows, results: Path) -> tuple[str, str]:
@@ -396,7 +449,8 @@ def fig7_sign_defect(rows: Rows, results: Path) -> tuple[str, str]:
 # ---- Fig. 9 -----------------------------------------------------------------------------
 
 def fig9_sides(rows: Rows, results: Path) -> tuple[str, str]:
-    switch = next((nu for nu in range(2, 128) if bound(256, nu, 2, 6).minimum == "R"), None)
+    m = study_model("fig9", "controller")
+    switch = next((nu for nu in range(2, 128) if bound(256, nu, m.degree, m.terms).minimum == "R"), None)
     by_delta: dict[str, list[int]] = {}
     for r in rows:
         if r.passed:
@@ -404,7 +458,8 @@ def fig9_sides(rows: Rows, results: Path) -> tuple[str, str]:
     ranges = "; ".join(f"Delta {d}: nu {min(v)}-{max(v)}"
                        for d, v in sorted(by_delta.items(), key=lambda x: _f(x[0])))
     noise = sorted({int(_f(r["controller.nu"])) for r in rows if r.kind == "noise_overflow"})
-    return (f"eq. (1) at lambda = 256, d = 2, n = 6: the minimum is L for nu < {switch} and R from nu = "
+    return (f"eq. (1) at lambda = 256, d = {m.degree}, n = {m.terms}: the minimum is L for nu < {switch} "
+            "and R from nu = "
             f"{switch} on; measured working nu: {ranges or 'none'}; noise overflow from nu = "
             f"{noise[0] if noise else 'none'}",
             "The paper says R dominates below nu = 36 and L above; eq. (1) as written gives the opposite "
@@ -416,10 +471,11 @@ def fig9_sides(rows: Rows, results: Path) -> tuple[str, str]:
 
 
 def summary_rule(rows: Rows, results: Path) -> tuple[str, str]:
+    d = study_model("fig6", "duffing").degree
     g = _grid(rows, "duffing")
-    above = [r for (lam, nu), r in g.items() if nu >= lam / 6]
+    above = [r for (lam, nu), r in g.items() if nu >= lam / (2 * d)]
     failed = sum(not r.passed for r in above)
-    return (f"Duffing (d = 3): {failed} of {len(above)} points with nu >= lambda/6 fail",
+    return (f"Duffing (d = {d}): {failed} of {len(above)} points with nu >= lambda/{2 * d} fail",
             "Agrees: nu >= lambda/(2d) is R < 0 in eq. (1) up to the log2(n+1) term.")
 
 
