@@ -289,10 +289,12 @@ def test_fmus(tmp_path_factory):
     return {**build_interop(d), **build_all(d)}
 
 
-@pytest.mark.parametrize("algorithm", ALGORITHMS)
-def test_a_ciphertext_connection_moves_every_limb_between_processes(test_fmus, algorithm):
+@pytest.mark.parametrize("algorithm, stride, flagged", [("jacobi", 1, True), ("gauss-seidel", 4, False)])
+def test_a_ciphertext_connection_moves_every_limb_between_processes(test_fmus, algorithm, stride, flagged):
+    # a.z[4] is the flags limb: stride 1 sets its shadow bit after one step, stride 4 never
     graph = {
-        "components": {n: {"fmu": str(test_fmus["TestLimbs4"])} for n in ("a", "b")},
+        "components": {"a": {"fmu": str(test_fmus["TestLimbs4"]), "parameters": {"stride": stride}},
+                       "b": {"fmu": str(test_fmus["TestLimbs4"])}},
         "connections": [{"from": "a.z", "to": "b.w"}],
         "experiment": {"start": 0.0, "stop": 0.5, "step": 0.1, "algorithm": algorithm},
         "record": ["a.z[1]", "b.z[1]", "b.z[2]", "b.z[3]", "b.z[4]"],
@@ -300,9 +302,10 @@ def test_a_ciphertext_connection_moves_every_limb_between_processes(test_fmus, a
     }
     local, remote = run_graph(graph), run_graph(graph, engine="mosaik")
     assert table_csv(remote.table) == table_csv(local.table)
-    k = [0, 1, 2, 3, 4, 5]  # b.z = a.z held (one step late under Jacobi) + b's own step count
-    delay = 1 if algorithm == "jacobi" else 0
-    assert remote.table["b.z[4]"].tolist() == [max(i - delay, 0) + i for i in k]
+    k = [0, 1, 2, 3, 4, 5]  # b.z[1] = a.z[1] = stride * a's steps, held (one step late under
+    delay = 1 if algorithm == "jacobi" else 0  # Jacobi), + b's own step count
+    assert remote.table["b.z[1]"].tolist() == [stride * max(i - delay, 0) + i for i in k]
+    assert remote.summary["diagnostic_ciphertexts"] is local.summary["diagnostic_ciphertexts"] is flagged
 
 
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
@@ -374,3 +377,19 @@ def test_a_served_model_needs_the_mosaik_engine(examples, tmp_path, capsys):
     graph = served(examples["teleop_plain"], tmp_path, "127.0.0.1:1", "controller", "TeleopControllerPlain")
     assert cli.main(["run", str(graph), "--engine", "local"]) == 2
     assert "a model of an encdyn serve runs only on the mosaik engine" in capsys.readouterr().err
+
+
+def test_components_showing_different_keys_stop_a_mosaik_run_naming_both(test_fmus):
+    graph = {
+        "components": {"a": {"fmu": str(test_fmus["TestLimbs4"]), "parameters": {"key": 7}},
+                       "b": {"fmu": str(test_fmus["TestLimbs4"]), "parameters": {"key": -2}}},
+        "connections": [{"from": "a.z", "to": "b.w"}],
+        "experiment": {"start": 0.0, "stop": 0.5, "step": 0.1},
+        "record": ["b.z[1]"],
+        "criteria": {"error_percent": 1.0, "cycle_time_us": 1e6},
+    }
+    s = run_graph(graph, engine="mosaik").summary
+    assert (s["failure"], s["steps_done"]) == ("fmu_error", 0)
+    assert s["message"].startswith("components 'a' and 'b' hold different keys: keyId 00000007 and fffffffe")
+    graph["components"]["b"]["parameters"] = {"key": 7}
+    assert run_graph(graph, engine="mosaik").summary["failure"] is None

@@ -37,7 +37,8 @@ from orchestrator.distributed.processes import Spawned
 from orchestrator.distributed.serve import parse_address
 from orchestrator.graph import Graph, VarRef, dependency_order
 from orchestrator.limbs import DIAGNOSTIC, FLAGS_LIMB
-from orchestrator.master import FmuError, Trace
+from orchestrator.master import KEY_ID, FmuError, KeyMismatch, Trace
+from orchestrator.modeldesc import variables_of
 from orchestrator.termination import RunEnd
 
 DEFAULT_CALL_TIMEOUT_S = 30.0
@@ -98,6 +99,8 @@ def simulate(graph: Graph, cache: object = None, final_vars: list[VarRef] | None
         asyncio.run(_Run(graph, links, trace, final_vars or [], watch or [], progress).main())
     except LinkFault as exc:
         trace.stopped = exc.fault
+    except FmuError as exc:  # found by this master (a key mismatch), not by a simulator
+        trace.error = exc
     finally:
         spawned.stop()
     if trace.stopped is not None:
@@ -146,7 +149,13 @@ class _Run:
         collected variables."""
         names = [c.src.var for c in self.scalars if c.src.comp == name]
         names += [r.var for r in self.collected if r.comp == name]
+        if self.shows_key(name):
+            names.append(KEY_ID)
         return list(dict.fromkeys(names))
+
+    def shows_key(self, name: str) -> bool:
+        v = variables_of(self.g.components[name].md).get(KEY_ID)
+        return v is not None and v.causality == "output"
 
     def row(self, k: int, values: dict[str, Any]) -> None:
         """Communication point k (0: after initialization) with the collected values."""
@@ -203,9 +212,17 @@ class _Run:
             entities[name] = (await factory.FMU.create(1))[0]
         for name in g.components:
             outputs[name] = await self.links[name].call("outputs_now")
+        keys: dict[str, int] = {}
         for name in dependency_order(list(g.components), g.connections):
             feed = {c.dst.var: outputs[c.src.comp][c.src.var] for c in self.scalars if c.dst.comp == name}
             outputs[name] = await self.links[name].call("exit_init", feed)
+            if self.shows_key(name):  # one key in a system, checked as the local master checks it
+                key = outputs[name][KEY_ID]
+                for other, other_key in keys.items():
+                    if other_key != key:
+                        model = g.components[name].md.modelName
+                        raise KeyMismatch(other, name, (other_key, key), model, g.start)
+                keys[name] = key
         self.row(0, {str(r): outputs[r.comp][r.var] for r in self.collected})
         jacobi = g.algorithm == "jacobi"
         for c in self.scalars:
