@@ -393,3 +393,37 @@ def test_components_showing_different_keys_stop_a_mosaik_run_naming_both(test_fm
     assert s["message"].startswith("components 'a' and 'b' hold different keys: keyId 00000007 and fffffffe")
     graph["components"]["b"]["parameters"] = {"key": 7}
     assert run_graph(graph, engine="mosaik").summary["failure"] is None
+
+
+# --- sweeps on the mosaik engine
+
+
+def test_a_sweep_runs_its_points_on_mosaik_and_a_failing_simulator_is_a_failed_row(examples, tmp_path):
+    from orchestrator.sweep import engine, table
+    from orchestrator.sweep import spec as specs
+
+    unreachable = f"127.0.0.1:{free_port()}"
+    (tmp_path / "far").mkdir()
+    placed(examples["duffing_plain"], tmp_path / "far", {"osc": unreachable})
+    raw = {"graph": [str(examples["duffing_plain"]), str(tmp_path / "far" / "duffing_plain.json")],
+           "stop_time": 1.0, "timeout": 120, "points": [{"osc.x0": 1.0}, {"osc.x0": 0.5}]}
+    rows = {}
+    for name in ("local", "mosaik"):
+        spec = specs.parse({**raw, "engine": name}, tmp_path / f"{name}.toml")
+        out = engine.run_sweep(spec, tmp_path / name, workers=1, progress=False)
+        rows[name] = {(r["graph"], r["osc.x0"]): r for r in table.read(out.table)}
+    near = os.path.relpath(examples["duffing_plain"], tmp_path)
+    for x0 in ("1.0", "0.5"):
+        assert rows["mosaik"][(near, x0)]["error_l2_percent"] == rows["local"][(near, x0)]["error_l2_percent"]
+        assert rows["mosaik"][(near, x0)]["pass"] == "true"
+        far = rows["mosaik"][("far/duffing_plain.json", x0)]
+        assert (far["pass"], far["failure"]) == ("false", "fmu_error")
+        assert f"component 'osc' (DuffingPlain) at {unreachable}: connect cannot reach" in far["reason"]
+
+
+def test_a_sweep_engine_must_be_known(examples, tmp_path):
+    from orchestrator.errors import UserError
+    from orchestrator.sweep import spec as specs
+
+    with pytest.raises(UserError, match="key 'engine': expected one of local, mosaik, got 'dask'"):
+        specs.parse({"graph": str(examples["duffing_plain"]), "engine": "dask"}, tmp_path / "s.toml")

@@ -72,6 +72,7 @@ def task(spec: SweepSpec, point: Point, out_dir: Path, carried: dict[str, object
         function=point.function or spec.point_function,
         graph=point.graph,
         algorithm=point.algorithm,
+        engine=spec.engine,
         overrides={**overrides(point.params), **carried},
         criteria=dict(spec.criteria),
         stop_time=spec.stop_time,

@@ -138,7 +138,7 @@ def run_point(task: PointTask) -> dict[str, Any]:
     from orchestrator.runner import run_graph
 
     result = run_graph(task_graph(task), overrides=task.overrides, algorithm=task.algorithm,
-                       cache=worker_cache())
+                       cache=worker_cache(), engine=task.engine)
     row = summary_row(result.summary)
     row["overflow_first"] = (result.summary["overflow_first"] or {}).get("kind")
     if task.metrics or task.end_vars or task.series_path:

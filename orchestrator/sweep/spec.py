@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from orchestrator.errors import UserError
+from orchestrator.graph import ENGINES
 from orchestrator.sweep.replicate import Replication
 from orchestrator.sweep.table import RESULT_COLUMNS
 
@@ -24,7 +25,7 @@ _TOP_KEYS = {
     "name", "description", "graph", "algorithm", "timeout", "repeats", "grid", "fixed",
     "criteria", "stop_time", "stop_periods", "step_from", "points", "continuation", "metrics",
     "save_series", "plot", "labels",
-    "point_function", "replicate",
+    "point_function", "replicate", "engine",
 }
 _REPLICATE_KEYS = {"param", "seeds", "first", "level"}
 MAX_SEEDS = 1000  # a user-controlled size: bounded before any point runs
@@ -108,6 +109,7 @@ class SweepSpec:
     plots: tuple[PlotSpec, ...]
     point_function: str
     replicate: Replication | None = None  # seeds per cell, adaptive at the edge ([replicate])
+    engine: str | None = None  # run every point on this engine ("local", "mosaik"); None: the graph's
 
     @property
     def params(self) -> list[str]:
@@ -230,6 +232,12 @@ def load(path: Path) -> SweepSpec:
     return parse(raw, path)
 
 
+def _engine(c: _Checker, engine: object) -> str | None:
+    if engine is not None and engine not in ENGINES:
+        raise c.fail("engine", f"one of {', '.join(ENGINES)}", engine)
+    return engine  # type: ignore[return-value]
+
+
 def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
     c = _Checker(path)
     c.table("(top level)", raw, _TOP_KEYS)
@@ -289,6 +297,7 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
         fixed=fixed,
         points=points,
         timeout=c.number("timeout", raw.get("timeout", 120)),
+        engine=_engine(c, raw.get("engine")),
         repeats=repeats,
         criteria=criteria,
         stop_time=None if stop_time is None else c.number("stop_time", stop_time),

@@ -22,3 +22,4 @@ class PointTask:
     metrics: tuple[Metric, ...] = ()
     end_vars: tuple[str, ...] = ()  # recorded outputs whose final values the row carries
     series_path: str | None = None  # where to save the run's time series, if at all
+    engine: str | None = None  # "local" or "mosaik" for every point; None: the graph's
