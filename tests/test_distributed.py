@@ -74,6 +74,7 @@ def copy_examples(repo_root: Path, fmu_dir: Path, dest: Path) -> dict[str, Path]
             c["fmu"] = str(fmu_dir / Path(c["fmu"]).name)
         g["experiment"]["stop"] = g["experiment"].get("start", 0.0) + 100 * g["experiment"]["step"] * (
             2 if name.startswith("duffing") else 1)
+        g["criteria"]["cycle_time_us"] = 1e6  # verdicts on the error alone: timings are not asserted
         out[name] = dest / f"{name}.json"
         out[name].write_text(json.dumps(g))
     return out
@@ -406,7 +407,8 @@ def test_a_sweep_runs_its_points_on_mosaik_and_a_failing_simulator_is_a_failed_r
     (tmp_path / "far").mkdir()
     placed(examples["duffing_plain"], tmp_path / "far", {"osc": unreachable})
     raw = {"graph": [str(examples["duffing_plain"]), str(tmp_path / "far" / "duffing_plain.json")],
-           "stop_time": 1.0, "timeout": 120, "points": [{"osc.x0": 1.0}, {"osc.x0": 0.5}]}
+           "stop_time": 1.0, "timeout": 120, "points": [{"osc.x0": 1.0}, {"osc.x0": 0.5}],
+           "criteria": {"cycle_time_us": 1e6}}  # judged on the error: timings are not asserted
     rows = {}
     for name in ("local", "mosaik"):
         spec = specs.parse({**raw, "engine": name}, tmp_path / f"{name}.toml")
