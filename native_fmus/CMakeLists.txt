@@ -13,6 +13,10 @@ foreach(json IN LISTS model_jsons)
   set(out ${CMAKE_BINARY_DIR}/native_fmus/${name})
   file(READ ${json} description)
   string(JSON encrypted ERROR_VARIABLE no_cipher GET ${description} cipher)
+  if(no_cipher)
+    # an evaluator of the split has no cipher parameters, but links the library
+    string(JSON encrypted ERROR_VARIABLE no_cipher GET ${description} split)
+  endif()
   string(JSON sources ERROR_VARIABLE no_sources GET ${description} sources)
   if(no_cipher)
     set(encrypted "")
@@ -47,7 +51,10 @@ foreach(json IN LISTS model_jsons)
     # In the FMU, libcipher.so and its backends sit next to the model binary.
     BUILD_WITH_INSTALL_RPATH ON
     INSTALL_RPATH "$ORIGIN")
-  list(APPEND ENCDYN_FMUS ${name})
+  string(JSON split ERROR_VARIABLE no_split GET ${description} split)
+  if(no_split)
+    list(APPEND ENCDYN_FMUS ${name})
+  endif()
 endforeach()
 
 # A C loop driver over one extracted FMU binary: benchmarks and leak checks.
@@ -56,7 +63,9 @@ target_include_directories(fmu_driver PRIVATE ${ENCDYN_FW})
 target_link_libraries(fmu_driver PRIVATE ${CMAKE_DL_LIBS} m)
 
 # Life cycles and steps of every FMU binary from the build tree, so that CI
-# runs the framework and models under AddressSanitizer and UBSan too.
+# runs the framework and models under AddressSanitizer and UBSan too. The
+# split-key FMUs need a key file and a peer to step: tests/test_fmu_split.py
+# drives their life cycles (under valgrind) with both.
 foreach(name IN LISTS ENCDYN_FMUS)
   add_test(NAME fmu_cycles_${name}
            COMMAND fmu_driver $<TARGET_FILE:${name}> - --cycles 3 --steps 100 --h 0.02)

@@ -3,10 +3,7 @@
 #include <math.h>
 
 #include "DuffingEncrypted_vars.h"
-#include "encrypted.h"
-
-/* Ciphertext buffers: parameters (encrypted once per run), then per-update values. */
-enum { C_TS, C_GAMMA, C_NDELTA, C_NALPHA, C_NBETA, C_X, C_V, C_X3, C_COS, C_A, C_TMP, C_V3, C_X2, C_VN, C_XN, N_CT };
+#include "duffing_cipher.h"
 
 typedef struct {
     EncCipher enc; /* first, for enc_release_private */
@@ -42,21 +39,12 @@ static fmi2Status update(FmuInstance *fmu, ModelVars *m, Private *p, double t) {
     TRY(cipher_encrypt(c, m->v, 1, B(C_V), n), "encrypting v");
     TRY(cipher_encrypt(c, m->x * m->x * m->x, 1, B(C_X3), n), "encrypting x^3");
     TRY(cipher_encrypt(c, cos(m->omega * t), 1, B(C_COS), n), "encrypting cos(omega t)");
-    /* a = gamma cos + (-delta) v + (-alpha) x + (-beta) x^3, scale 2 */
-    TRY(cipher_mul(c, B(C_GAMMA), B(C_COS), B(C_A), n), "a: gamma * cos(omega t)");
-    TRY(cipher_mul(c, B(C_NDELTA), B(C_V), B(C_TMP), n), "a: -delta * v");
-    TRY(cipher_add(c, B(C_A), B(C_TMP), B(C_A), n), "a: + (-delta v)");
-    TRY(cipher_mul(c, B(C_NALPHA), B(C_X), B(C_TMP), n), "a: -alpha * x");
-    TRY(cipher_add(c, B(C_A), B(C_TMP), B(C_A), n), "a: + (-alpha x)");
-    TRY(cipher_mul(c, B(C_NBETA), B(C_X3), B(C_TMP), n), "a: -beta * x^3");
-    TRY(cipher_add(c, B(C_A), B(C_TMP), B(C_A), n), "a: + (-beta x^3)");
-    /* v_next = Ts a + v (scale 3); x_next = Ts v + x (scale 2) */
+    /* the polynomial DuffingCloudUpdate evaluates too; the encryptions between in this order */
+    if (duffing_acceleration(fmu, &p->enc) != fmi2OK) return fmi2Error;
     TRY(cipher_encrypt(c, m->v, 3, B(C_V3), n), "encrypting v at scale 3");
-    TRY(cipher_mul(c, B(C_TS), B(C_A), B(C_VN), n), "v: Ts * a");
-    TRY(cipher_add(c, B(C_VN), B(C_V3), B(C_VN), n), "v: + v");
+    if (duffing_next_v(fmu, &p->enc) != fmi2OK) return fmi2Error;
     TRY(cipher_encrypt(c, m->x, 2, B(C_X2), n), "encrypting x at scale 2");
-    TRY(cipher_mul(c, B(C_TS), B(C_V), B(C_XN), n), "x: Ts * v");
-    TRY(cipher_add(c, B(C_XN), B(C_X2), B(C_XN), n), "x: + x");
+    if (duffing_next_x(fmu, &p->enc) != fmi2OK) return fmi2Error;
     double v, x;
     TRY(cipher_decrypt(c, B(C_VN), n, &v, NULL), "decrypting v");
     TRY(cipher_decrypt(c, B(C_XN), n, &x, NULL), "decrypting x");

@@ -1,42 +1,20 @@
 /* TeleopControllerEncrypted: eqs (8)-(9) in ciphertext, sampled at Ts
  * (scales and degrees in model.json and docs/fmus.md). */
 #include "TeleopControllerEncrypted_vars.h"
-#include "encrypted.h"
-
-enum {
-    /* gains, encrypted once per run */
-    C_GM, C_GS, C_KP, C_KD, C_FM, C_FS,
-    /* signals, encrypted at every evaluation */
-    C_XM, C_VM, C_AM, C_XS, C_VS, C_AS, C_SM, C_SS,
-    /* differences, products, results */
-    C_EX, C_EV, C_TMP, C_TAU,
-    N_CT
-};
+#include "teleop_cipher.h"
 
 typedef struct {
     EncCipher enc; /* first, for enc_release_private */
 } Private;
 
-#define TRY(call, what) ENC_TRY(fmu, &p->enc, call, what)
-#define B(i) enc_buf(&p->enc, (i))
-
 static double sign(double v) { return (v > 0.0) - (v < 0.0); }
 
-/* tau = gain * acc + kp (x_other - x_own) + kd (v_other - v_own) + friction * sign, scale 2. */
+/* One side's tau (the polynomial TeleopControllerCloud evaluates too), decrypted. */
 static fmi2Status side(FmuInstance *fmu, Private *p, int gain, int acc, int x_own, int x_other, int v_own,
                        int v_other, int friction, int sgn, double *tau, const char *name) {
-    cipher_ctx *c = p->enc.ctx;
-    int n = p->enc.limbs;
-    TRY(cipher_mul(c, B(gain), B(acc), B(C_TAU), n), name);
-    TRY(cipher_sub(c, B(x_other), B(x_own), B(C_EX), n), name);
-    TRY(cipher_mul(c, B(C_KP), B(C_EX), B(C_TMP), n), name);
-    TRY(cipher_add(c, B(C_TAU), B(C_TMP), B(C_TAU), n), name);
-    TRY(cipher_sub(c, B(v_other), B(v_own), B(C_EV), n), name);
-    TRY(cipher_mul(c, B(C_KD), B(C_EV), B(C_TMP), n), name);
-    TRY(cipher_add(c, B(C_TAU), B(C_TMP), B(C_TAU), n), name);
-    TRY(cipher_mul(c, B(friction), B(sgn), B(C_TMP), n), name);
-    TRY(cipher_add(c, B(C_TAU), B(C_TMP), B(C_TAU), n), name);
-    TRY(cipher_decrypt(c, B(C_TAU), n, tau, NULL), name);
+    if (teleop_tau(fmu, &p->enc, gain, acc, x_own, x_other, v_own, v_other, friction, sgn, name) != fmi2OK)
+        return fmi2Error;
+    ENC_TRY(fmu, &p->enc, cipher_decrypt(p->enc.ctx, enc_buf(&p->enc, C_TAU), p->enc.limbs, tau, NULL), name);
     return fmi2OK;
 }
 

@@ -24,7 +24,8 @@ static void resolve_backend(const char *cipher, char *out, size_t outlen) {
 }
 
 static int same_key(const EncCipher *e, const EncParams *p, const char *backend) {
-    return e->ctx != NULL && p->seed >= 0 && strcmp(e->backend, backend) == 0 && e->key.lambda == p->lambda &&
+    /* a context from a key file has no backend string and is never reused for a seed */
+    return e->ctx != NULL && e->backend != NULL && p->seed >= 0 && strcmp(e->backend, backend) == 0 && e->key.lambda == p->lambda &&
            e->key.rho == p->rho && e->key.rho_prime == p->rho_prime && e->key.seed == p->seed &&
            e->key.diagnose == p->diagnose;
 }
@@ -87,19 +88,26 @@ fmi2Status enc_start(FmuInstance *fmu, EncCipher *e, const EncParams *p, int n_b
         drop_context(fmu, e);
         return start_error(fmu, p, msg);
     }
+    if (enc_pool(fmu, e, n_buffers) != fmi2OK) {
+        drop_context(fmu, e);
+        return start_error(fmu, p, "out of memory for ciphertexts");
+    }
+    return fmi2OK;
+}
+
+fmi2Status enc_pool(FmuInstance *fmu, EncCipher *e, int n_buffers) {
     int limbs = cipher_ct_limbs(e->ctx);
     if (e->pool == NULL || limbs != e->limbs || n_buffers != e->n_buffers) {
         fmu_free(fmu, e->pool);
         e->pool = fmu_calloc(fmu, (size_t)limbs * (size_t)n_buffers, sizeof(int32_t));
-        if (e->pool == NULL) {
-            drop_context(fmu, e);
-            return start_error(fmu, p, "out of memory for ciphertexts");
-        }
+        if (e->pool == NULL) return fmi2Error;
         e->limbs = limbs;
         e->n_buffers = n_buffers;
     }
     return fmi2OK;
 }
+
+void enc_drop(FmuInstance *fmu, EncCipher *e) { drop_context(fmu, e); }
 
 int32_t *enc_buf(EncCipher *e, int i) { return e->pool + (size_t)i * (size_t)e->limbs; }
 

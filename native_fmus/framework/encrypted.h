@@ -42,6 +42,11 @@ typedef struct {
  * Refuses schemes that cannot multiply ciphertexts. Logs naming the
  * parameters on failure. */
 fmi2Status enc_start(FmuInstance *fmu, EncCipher *e, const EncParams *p, int n_buffers);
+/* n_buffers ciphertext buffers for e->ctx (kept when the sizes are unchanged); fmi2Error when
+ * out of memory, with nothing logged. */
+fmi2Status enc_pool(FmuInstance *fmu, EncCipher *e, int n_buffers);
+/* Free the context (and its backend string), keeping the pool. */
+void enc_drop(FmuInstance *fmu, EncCipher *e);
 int32_t *enc_buf(EncCipher *e, int i);
 /* Log a failed cipher call (rc < 0) with the library's message and return fmi2Error. */
 fmi2Status enc_fail(FmuInstance *fmu, const EncCipher *e, const char *what, int rc);

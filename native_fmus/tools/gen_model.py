@@ -68,6 +68,41 @@ DIAGNOSTICS: list[dict[str, Any]] = [
     },
 ]
 
+# What the split-key FMUs add (docs/split.md): a key holder takes its secret key from a file
+# (or, with no file, derives it from the cipher parameters as the FMUs above do); an evaluator
+# has only the public file. Both show the key id; an evaluator counts the calls its public
+# context refused.
+SPLIT_PARAMETERS: dict[str, list[dict[str, Any]]] = {
+    "keyHolder": [
+        {
+            "name": "keyFile",
+            "type": "String",
+            "start": "",
+            "description": "secret key file (encdyn cipher keygen, mode 0600); empty: derive the key "
+            "from cipher, lambda, rho, rhoPrime and seed",
+        }
+    ],
+    "evaluator": [
+        {
+            "name": "publicFile",
+            "type": "String",
+            "start": "",
+            "description": "public key file KEY.pub (encdyn cipher keygen): the only key material",
+        }
+    ],
+}
+SPLIT_OUTPUTS: dict[str, list[dict[str, Any]]] = {
+    "keyHolder": [{"name": "keyId", "description": "the first 32 bits of the key id, as a signed Integer"}],
+    "evaluator": [
+        {"name": "keyId", "description": "the first 32 bits of the public file's key id, as a signed Integer"},
+        {
+            "name": "refusedCalls",
+            "description": "calls the public context refused (decrypt, encrypt): 0 unless something "
+            "tried to use a secret the evaluator does not have (cumulative)",
+        },
+    ],
+}
+
 UNITS: dict[str, dict[str, int]] = {
     "s": {"s": 1},
     "m": {"m": 1},
@@ -104,7 +139,7 @@ def load(path: Path) -> dict[str, Any]:
     """Read a model description, expand the cipher block, number the variables."""
     model = json.loads(path.read_text())
     name = model["name"]
-    variables = [dict(v) for v in model["variables"]]
+    variables = expand_ciphertexts(path, model, [dict(v) for v in model["variables"]])
     if "cipher" in model:
         defaults = model["cipher"]
         params = [dict(v, start=defaults.get(v["name"], v.get("start"))) for v in CIPHER_PARAMETERS]
@@ -115,6 +150,17 @@ def load(path: Path) -> dict[str, Any]:
         variables += [
             dict(v, type="Integer", causality="output", variability="discrete", initialDependencies=knowns)
             for v in DIAGNOSTICS
+        ]
+    role = model.get("split")
+    if role is not None:
+        if role not in SPLIT_PARAMETERS:
+            raise DescriptionError(f"{path}: split must be one of {sorted(SPLIT_PARAMETERS)}")
+        first_output = next(i for i, v in enumerate(variables) if v["causality"] == "output")
+        variables[first_output:first_output] = [dict(v, causality="parameter") for v in SPLIT_PARAMETERS[role]]
+        knowns = [v["name"] for v in variables if v["causality"] == "parameter"]
+        variables += [
+            dict(v, type="Integer", causality="output", variability="discrete", initialDependencies=knowns)
+            for v in SPLIT_OUTPUTS[role]
         ]
     names = [v["name"] for v in variables]
     for i, v in enumerate(variables):
@@ -143,10 +189,33 @@ def load(path: Path) -> dict[str, Any]:
         raise DescriptionError(f"{path}: plainTwin '{twin}' is not a model in {path.parent.parent}")
     canonical = json.dumps(model, sort_keys=True)
     model["guid"] = "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, "encdyn:native_fmus:" + canonical)) + "}"
-    model.setdefault("canGetAndSetFMUstate", "cipher" not in model)
+    model.setdefault("canGetAndSetFMUstate", "cipher" not in model and "split" not in model)
     if name != path.parent.name:
         raise DescriptionError(f"{path}: name '{name}' must equal its folder name")
     return model
+
+
+def expand_ciphertexts(
+    path: Path, model: dict[str, Any], variables: list[dict[str, Any]]
+) -> list[dict[str, Any]]:
+    """A variable of type Ciphertext becomes the Integer array name[1]..name[wireLimbs] that
+    carries one packed ciphertext (docs/ciphers.md, "The wire form"); inputs start at 0."""
+    if not any(v.get("type") == "Ciphertext" for v in variables):
+        return variables
+    n = model.get("wireLimbs")
+    if not isinstance(n, int) or n < 5:
+        raise DescriptionError(f"{path}: Ciphertext variables need an integer 'wireLimbs' >= 5")
+    out = []
+    for v in variables:
+        if v.get("type") != "Ciphertext":
+            out.append(v)
+            continue
+        for i in range(1, n + 1):
+            element = dict(v, name=f"{v['name']}[{i}]", type="Integer", array=v["name"], index=i)
+            if v["causality"] == "input":
+                element["start"] = 0
+            out.append(element)
+    return out
 
 
 def fmt_start(v: dict[str, Any]) -> str:
@@ -258,17 +327,28 @@ def c_header(model: dict[str, Any]) -> str:
         "",
         "typedef struct ModelVars {",
     ]
-    out += [f"    {C_TYPES[v['type']]} {v['name']};" for v in model["variables"]]
-    out += ["} ModelVars;", "", "enum {"]
-    out += [f"    VR_{v['name']} = {v['vr']}," for v in model["variables"]]
+    wire = model.get("wireLimbs", 0)
+    out += [
+        f"    int {v['array']}[{wire}];" if "array" in v else f"    {C_TYPES[v['type']]} {v['name']};"
+        for v in model["variables"]
+        if v.get("index", 1) == 1
+    ]
+    out += ["} ModelVars;", "", f"#define WIRE_LIMBS {wire}", "", "enum {"]
+    firsts = [v for v in model["variables"] if v.get("index", 1) == 1]
+    out += [f"    VR_{v.get('array', v['name'])} = {v['vr']}," for v in firsts]
     out += ["};", "", "static const FmuVar model_variables[] = {"]
     for v in model["variables"]:
         real = fmt_start(v) if v["type"] == "Real" and "start" in v else "0.0"
         integer = int(v["start"]) if v["type"] in ("Integer", "Boolean") and "start" in v else 0
         string = c_string(v["start"]) if v["type"] == "String" else "NULL"
+        offset = (
+            f"offsetof(ModelVars, {v['array']}) + {v['index'] - 1} * sizeof(int)"
+            if "array" in v
+            else f"offsetof(ModelVars, {v['name']})"
+        )
         out.append(
             f"    {{{c_string(v['name'])}, {v['vr']}, {FMU_TYPES[v['type']]}, "
-            f"{CAUSALITIES[v['causality']]}, offsetof(ModelVars, {v['name']}), "
+            f"{CAUSALITIES[v['causality']]}, {offset}, "
             f"{real}, {integer}, {string}}},"
         )
     out += [
@@ -287,13 +367,20 @@ def c_header(model: dict[str, Any]) -> str:
 
 
 def variable_rows(model: dict[str, Any]) -> list[list[str]]:
+    """One row per variable; a ciphertext array as one row name[1..n] with its vr range."""
     rows = []
+    wire = model.get("wireLimbs", 0)
     for v in model["variables"]:
+        if v.get("index", 1) != 1:
+            continue
         start = fmt_start(v) if v["causality"] != "output" else ""
+        name, vr = v["name"], str(v["vr"])
+        if "array" in v:
+            name, vr = f"{v['array']}[1..{wire}]", f"{v['vr']}..{v['vr'] + wire - 1}"
         rows.append(
             [
-                f"`{v['name']}`",
-                str(v["vr"]),
+                f"`{name}`",
+                vr,
                 v["causality"],
                 variability(v, model),
                 v["type"],

@@ -41,7 +41,7 @@ def package(model_json: Path, build: Path, out: Path) -> str:
         f"binaries/linux64/{name}.so": made / f"{name}.so",
         "documentation/index.html": made / "index.html",
     }
-    if "cipher" in model:
+    if "cipher" in model or "split" in model:
         libs = sorted({p for pattern in CIPHER_LIBS for p in (build / "lib").glob(pattern)})
         backends = [p for p in libs if p.name.startswith("libcipher_")]
         if not (build / "lib" / "libcipher.so").exists() or not backends:

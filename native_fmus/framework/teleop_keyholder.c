@@ -1,0 +1,41 @@
+/* teleop_keyholder.c - evaluation of both teleoperation key holders. */
+#include "teleop_keyholder.h"
+
+static void diagnostics(const EncCipher *e, const TeleopSide *s) {
+    int *const *d = s->diagnostics;
+    enc_diagnostics(e, d[0], d[1], d[2], d[3], d[4], d[5]);
+}
+
+/* Decrypt the command (unless `initial` and none has arrived yet) and send the measurements. */
+static fmi2Status exchange(FmuInstance *fmu, EncCipher *e, const TeleopSide *s, int initial) {
+    if (!(initial && split_unset(s->ctau, s->wire_limbs))) {
+        double tau;
+        if (split_decrypt(fmu, e, s->ctau, s->wire_limbs, "decrypting ctau", &tau) != fmi2OK) return fmi2Error;
+        *s->tau = tau;
+    }
+    return split_encrypt_all(fmu, e, s->values, s->n_values, s->wire_limbs);
+}
+
+fmi2Status teleop_keyholder_exit_init(FmuInstance *fmu) {
+    EncCipher *e = fmu->priv;
+    TeleopSide s;
+    teleop_side(fmu, &s);
+    if (fmu_check_sample_time(fmu, s.Ts) != fmi2OK) return fmi2Error;
+    if (split_holder_start(fmu, e, &s.params, s.key_file, 1, s.wire_limbs) != fmi2OK) return fmi2Error;
+    *s.key_id = split_key_id(e);
+    *s.tau = 0.0;
+    fmi2Status st = exchange(fmu, e, &s, 1);
+    diagnostics(e, &s);
+    return st;
+}
+
+fmi2Status teleop_keyholder_do_step(FmuInstance *fmu, double t, double h) {
+    (void)t;
+    EncCipher *e = fmu->priv;
+    TeleopSide s;
+    teleop_side(fmu, &s);
+    if (fmu_sample_count(fmu, h, s.Ts) < 0) return fmi2Error;
+    fmi2Status st = exchange(fmu, e, &s, 0);
+    diagnostics(e, &s);
+    return st;
+}

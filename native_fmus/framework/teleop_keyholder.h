@@ -1,0 +1,48 @@
+/*
+ * teleop_keyholder.h - the key holders of the split teleoperation (one per
+ * site, docs/split.md): at each evaluation decrypt the force command from the
+ * evaluator and encrypt the site's measurements and gains for it. The two
+ * models differ only in their variables, which they describe in a TeleopSide.
+ */
+#ifndef ENCDYN_TELEOP_KEYHOLDER_H
+#define ENCDYN_TELEOP_KEYHOLDER_H
+
+#include "split.h"
+
+#define TELEOP_MAX_VALUES 8
+
+typedef struct {
+    EncParams params;
+    const char *key_file;
+    double Ts;
+    const int *ctau; /* the command's wire array */
+    int wire_limbs;
+    double *tau;     /* where the decrypted command goes */
+    int *key_id;
+    int *diagnostics[6]; /* overflowPlaintext .. unclassifiedDecryptions, as ENC_DIAGNOSTICS */
+    SplitValue values[TELEOP_MAX_VALUES];
+    size_t n_values;
+} TeleopSide;
+
+/* Each key holder's model.c: its variables as a TeleopSide. */
+void teleop_side(FmuInstance *fmu, TeleopSide *side);
+
+/* FmuModel.exit_init and .do_step of both key holders (private block: one EncCipher). */
+fmi2Status teleop_keyholder_exit_init(FmuInstance *fmu);
+fmi2Status teleop_keyholder_do_step(FmuInstance *fmu, double t, double h);
+
+/* The fields of a TeleopSide both key holders fill alike (their model.json names them alike). */
+#define TELEOP_SIDE_COMMON(m)                                                                        \
+    .params = ENC_PARAMS(m), .key_file = (m)->keyFile, .Ts = (m)->Ts, .ctau = (m)->ctau,              \
+    .wire_limbs = WIRE_LIMBS, .tau = &(m)->tau, .key_id = &(m)->keyId,                                \
+    .diagnostics = {&(m)->overflowPlaintext, &(m)->overflowNoise, &(m)->overflowEvents,              \
+                    &(m)->maxPlaintextBits, &(m)->maxNoiseBits, &(m)->unclassifiedDecryptions}
+
+/* A key holder's FmuModel. */
+#define TELEOP_KEYHOLDER_MODEL                                                                        \
+    const FmuModel fmu_model = {FMU_MODEL_DESCRIPTION, .private_size = sizeof(EncCipher),             \
+                                .exit_init = teleop_keyholder_exit_init,                               \
+                                .do_step = teleop_keyholder_do_step, .release = enc_release_private}
+
+#define TELEOP_SIGN(v) (double)(((v) > 0.0) - ((v) < 0.0))
+#endif
