@@ -33,11 +33,11 @@ def test_validates(built_fmu_dir, name):
 
 
 def contract_rows(repo_root: Path) -> dict[str, dict[str, set[str]]]:
-    """docs/fmu_contract.md's Models rows of the split FMUs: `name[]` is a ciphertext array; every
+    """docs/fmu_contract.md's table of split-key models: `name[]` is a ciphertext array; every
     backticked group of a cell counts ("+ cipher parameters" and "+ diagnostics" are left out)."""
     text = (repo_root / "docs" / "fmu_contract.md").read_text()
     rows = {}
-    for line in text.split("\n## Models\n", 1)[1].split("\n#", 1)[0].splitlines():
+    for line in text.split("\n## Split-key models\n", 1)[1].split("\n#", 1)[0].splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
         if len(cells) == 5 and cells[0].strip("`") in SPLIT_MODELS:
             sets = [{n for group in re.findall(r"`([^`]+)`", c) for n in group.split()} for c in cells[2:]]

@@ -565,14 +565,22 @@ static int decrypt_to(cipher_ctx *ctx, const char *decrypt_name, const int32_t *
     return CIPHER_OK;
 }
 
-int cipher_decrypt(cipher_ctx *ctx, const int32_t *ct, int n, double *x, int *verdict)
+/* The checks both decrypt entry points share (the context, their output `out`, whose absence
+ * `missing` describes), then decrypt_to. */
+static int checked_decrypt(cipher_ctx *ctx, const char *name, const void *out, const char *missing,
+                           const int32_t *ct, int n, int *scale, int *verdict)
 {
     if (!ctx)
         return CIPHER_E_PARAM;
-    if (!x)
-        return fail(ctx, CIPHER_E_PARAM, "x: NULL output pointer");
+    if (!out)
+        return fail(ctx, CIPHER_E_PARAM, "%s", missing);
+    return decrypt_to(ctx, name, ct, n, scale, verdict);
+}
+
+int cipher_decrypt(cipher_ctx *ctx, const int32_t *ct, int n, double *x, int *verdict)
+{
     int scale = 0, v = 0;
-    int rc = decrypt_to(ctx, "decrypt", ct, n, &scale, &v);
+    int rc = checked_decrypt(ctx, "decrypt", x, "x: NULL output pointer", ct, n, &scale, &v);
     if (rc == CIPHER_OK)
         rc = decode(ctx, ctx->r.v, scale, x);
     if (rc == CIPHER_OK && verdict)
@@ -580,8 +588,7 @@ int cipher_decrypt(cipher_ctx *ctx, const int32_t *ct, int n, double *x, int *ve
     return rc;
 }
 
-int write_decimal(cipher_ctx *ctx, const char *what, mpz_srcptr z, char *buf,
-                         size_t buflen)
+int write_decimal(cipher_ctx *ctx, const char *what, mpz_srcptr z, char *buf, size_t buflen)
 {
     if (!buf)
         return fail(ctx, CIPHER_E_PARAM, "%s: NULL buffer", what);
@@ -608,12 +615,8 @@ int write_decimal(cipher_ctx *ctx, const char *what, mpz_srcptr z, char *buf,
 int cipher_decrypt_integer(cipher_ctx *ctx, const int32_t *ct, int n, char *buf, size_t buflen,
                            int *scale, int *verdict)
 {
-    if (!ctx)
-        return CIPHER_E_PARAM;
-    if (!buf)
-        return fail(ctx, CIPHER_E_PARAM, "buf: NULL buffer");
     int k = 0, v = 0;
-    int rc = decrypt_to(ctx, "decrypt_integer", ct, n, &k, &v);
+    int rc = checked_decrypt(ctx, "decrypt_integer", buf, "buf: NULL buffer", ct, n, &k, &v);
     if (rc != CIPHER_OK)
         return rc;
     rc = write_decimal(ctx, "buf", ctx->r.v, buf, buflen);
@@ -755,16 +758,21 @@ int cipher_mul_int(cipher_ctx *ctx, const int32_t *pa, int64_t v, int32_t *out, 
 
 /* ---- key material --------------------------------------------------------- */
 
-int cipher_public_export(cipher_ctx *ctx, const char *which, char *buf, size_t buflen)
+/* The named key value in decimal; `secret` also admits the secret values. */
+static int export_value(cipher_ctx *ctx, const char *which, int secret, char *buf, size_t buflen)
 {
-    if (!ctx)
-        return CIPHER_E_PARAM;
     if (!which)
         return fail(ctx, CIPHER_E_PARAM, "which: NULL name");
-    mpz_srcptr z = ctx->be->key_value ? ctx->be->key_value(ctx->state, which, 0) : NULL;
+    mpz_srcptr z = ctx->be->key_value ? ctx->be->key_value(ctx->state, which, secret) : NULL;
     if (!z)
-        return fail(ctx, CIPHER_E_PARAM, "public_export: no public value named '%s'", which);
+        return fail(ctx, CIPHER_E_PARAM, "%s_export: no %s value named '%s'", secret ? "secret" : "public",
+                    secret ? "secret" : "public", which);
     return write_decimal(ctx, "buf", z, buf, buflen);
+}
+
+int cipher_public_export(cipher_ctx *ctx, const char *which, char *buf, size_t buflen)
+{
+    return ctx ? export_value(ctx, which, 0, buf, buflen) : CIPHER_E_PARAM;
 }
 
 int cipher_secret_export(cipher_ctx *ctx, const char *which, char *buf, size_t buflen)
@@ -776,10 +784,5 @@ int cipher_secret_export(cipher_ctx *ctx, const char *which, char *buf, size_t b
     if (!(ctx->params.flags & CIPHER_EXPOSE_KEY))
         return fail(ctx, CIPHER_E_STATE,
                     "secret_export: context was not created with CIPHER_EXPOSE_KEY");
-    if (!which)
-        return fail(ctx, CIPHER_E_PARAM, "which: NULL name");
-    mpz_srcptr z = ctx->be->key_value ? ctx->be->key_value(ctx->state, which, 1) : NULL;
-    if (!z)
-        return fail(ctx, CIPHER_E_PARAM, "secret_export: no secret value named '%s'", which);
-    return write_decimal(ctx, "buf", z, buf, buflen);
+    return export_value(ctx, which, 1, buf, buflen);
 }
