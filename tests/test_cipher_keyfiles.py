@@ -71,6 +71,13 @@ def test_round_trips_give_the_same_key(dyer_files):
         assert back.decrypt() == -4.5
 
 
+def _swap_lines(text: str, a: str, b: str) -> str:
+    lines = text.splitlines(keepends=True)
+    i, j = (next(n for n, line in enumerate(lines) if line.startswith(p)) for p in (a, b))
+    lines[i], lines[j] = lines[j], lines[i]
+    return "".join(lines)
+
+
 def _load_error(path, **kw) -> CipherError:
     with pytest.raises(CipherError) as exc:
         Context.from_key_file(path, **kw)
@@ -95,11 +102,15 @@ def test_bad_files_get_named_errors(dyer_files, tmp_path):
         "foreign": (write("foreign", keyfile.with_field(text, "key_id", "0" * 32)), "does not match"),
         # a changed p with the checksum recomputed: no longer a key of N
         "forged_p": (write("forged_p", keyfile.with_field(text, "p", "7")), "not a valid dyer key"),
+        # secret lines out of order: the message names the field found, never its value
+        "reordered": (write("reordered", _swap_lines(text, "p ", "kappa ")), "expected 'p', found 'kappa'"),
     }
+    secrets = [v for k, v in keyfile.fields(text) if k in keyfile.SECRET_VALUES["dyer"]]
     for name, (path, words) in cases.items():
         err = _load_error(path)
         assert err.code == Code.KEYFILE, name
         assert str(path) in err.message and words in err.message, (name, err.message)
+        assert not any(v[:8] in err.message for v in secrets), name
     assert "public file" in _load_error(key, want="public").message
     assert "secret key file is needed" in _load_error(pub, want="secret").message
 

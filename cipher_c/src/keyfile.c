@@ -178,8 +178,10 @@ static int field(text_in *in, const char *name, const char **value, const char *
     size_t n = strlen(name);
     const char *p = in->pos;
     if ((size_t)(nl - p) <= n || memcmp(p, name, n) != 0 || p[n] != ' ') {
-        int shown = (int)(nl - p) > 24 ? 24 : (int)(nl - p);
-        return bad(in, "line %d: expected '%s', found '%.*s'", in->line, name, shown, p);
+        /* only the name found: the value may be a secret */
+        const char *sp = memchr(p, ' ', (size_t)(nl - p));
+        int shown = (int)((sp ? sp : nl) - p);
+        return bad(in, "line %d: expected '%s', found '%.*s'", in->line, name, shown > 24 ? 24 : shown, p);
     }
     *value = p + n + 1;
     *vend = nl;
