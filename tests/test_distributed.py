@@ -370,7 +370,8 @@ def test_a_model_the_serve_does_not_have_is_a_named_error(examples, built_fmu_di
         serve.stop()
     err = capsys.readouterr().err
     assert f"$.components.controller.model: the encdyn serve at {serve.address}: refused: model " in err
-    assert f"'NoSuchModel' is not in {built_fmu_dir} (it has: DuffingEncrypted, " in err
+    has = sorted(p.stem for p in built_fmu_dir.glob("*.fmu"))
+    assert f"'NoSuchModel' is not in {built_fmu_dir} (it has: {has[0]}, {has[1]}, " in err
     assert not (tmp_path / "out").exists()
 
 
