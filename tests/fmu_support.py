@@ -1,11 +1,13 @@
 """Helpers shared by the tests of the native FMUs (tests/test_fmu_*.py): one FMU instance
-driven by name through FMPy, with the FMU's log captured, and the teleoperation loop.
+driven by name through FMPy, with the FMU's log captured, the teleoperation loop, and fmu_driver
+under valgrind.
 This module holds no tests."""
 
 from __future__ import annotations
 
 import atexit
 import shutil
+import subprocess
 from collections.abc import Iterable
 from ctypes import byref
 from pathlib import Path
@@ -165,3 +167,31 @@ def teleop_loop(
 def rms(values: Iterable[float]) -> float:
     v = np.asarray(list(values), dtype=float)
     return float(np.sqrt(np.mean(v**2)))
+
+
+def driver_args(unzipdir: str, params: dict[str, object]) -> list[str]:
+    md = read_model_description(unzipdir)
+    vrs = {v.name: v for v in md.modelVariables}
+    args = [str(Path(unzipdir, "binaries", "linux64", f"{md.coSimulation.modelIdentifier}.so")), md.guid]
+    for name, value in params.items():
+        kind = {"Real": "--real", "Integer": "--int", "String": "--string"}[vrs[name].type]
+        args += [kind, f"{vrs[name].valueReference}={value}"]
+    return args
+
+
+def valgrind_driver(
+    built_fmu_dir: Path,
+    built_lib_dir: Path,
+    repo_root: Path,
+    name: str,
+    params: dict[str, object],
+    *args: str,
+) -> str:
+    """fmu_driver over the named FMU with `params` set, under valgrind (leaks are errors); its stdout."""
+    driver = built_lib_dir.parent / "bin" / "fmu_driver"
+    supp = repo_root / "native_fmus" / "bench" / "valgrind.supp"
+    cmd = ["valgrind", "--leak-check=full", "--error-exitcode=1", "-q", f"--suppressions={supp}", str(driver)]
+    cmd += [*driver_args(extracted(built_fmu_dir / f"{name}.fmu"), params), *args]
+    run = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    return run.stdout

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import shutil
-import subprocess
 import zipfile
 from pathlib import Path
 
@@ -13,7 +12,7 @@ import pytest
 from duffing_reference import P, quantized
 from fmpy import read_model_description
 from fmu_helpers import ENCRYPTED, MODELS
-from fmu_support import Instance, call_fails, extracted
+from fmu_support import Instance, call_fails, valgrind_driver
 
 DUFFING = "DuffingEncrypted.fmu"
 
@@ -119,16 +118,6 @@ def test_two_instances_in_one_process_are_independent(built_fmu_dir):
     assert got_a == quantized(pa, 50, 0.005) and got_b == quantized(pb, 50, 0.005)
 
 
-def driver_args(unzipdir: str, params: dict[str, object]) -> list[str]:
-    md = read_model_description(unzipdir)
-    vrs = {v.name: v for v in md.modelVariables}
-    args = [str(Path(unzipdir, "binaries", "linux64", f"{md.coSimulation.modelIdentifier}.so")), md.guid]
-    for name, value in params.items():
-        kind = {"Real": "--real", "Integer": "--int", "String": "--string"}[vrs[name].type]
-        args += [kind, f"{vrs[name].valueReference}={value}"]
-    return args
-
-
 # 1,000 cycles of every plain model and of DuffingEncrypted (plain backend: the FMU's own context and
 # buffer handling); the dyer cycles (key generation each time) fewer and at lambda = 64 to stay fast.
 LEAK_RUNS = [
@@ -148,24 +137,6 @@ def test_instantiate_free_cycles_leak_nothing(built_fmu_dir, built_lib_dir, repo
     args = ["--cycles", str(cycles), "--steps", "3", "--h", str(md.defaultExperiment.stepSize)]
     out = valgrind_driver(built_fmu_dir, built_lib_dir, repo_root, name, params, *args)
     assert out.strip() == f'{{"cycles": {cycles}}}'
-
-
-def valgrind_driver(
-    built_fmu_dir: Path,
-    built_lib_dir: Path,
-    repo_root: Path,
-    name: str,
-    params: dict[str, object],
-    *args: str,
-) -> str:
-    """fmu_driver over the named FMU with `params` set, under valgrind (leaks are errors); its stdout."""
-    driver = built_lib_dir.parent / "bin" / "fmu_driver"
-    supp = repo_root / "native_fmus" / "bench" / "valgrind.supp"
-    cmd = ["valgrind", "--leak-check=full", "--error-exitcode=1", "-q", f"--suppressions={supp}", str(driver)]
-    cmd += [*driver_args(extracted(built_fmu_dir / f"{name}.fmu"), params), *args]
-    run = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-    assert run.returncode == 0, run.stderr
-    return run.stdout
 
 
 @pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind is not installed")

@@ -15,7 +15,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 from fmu_helpers import SPLIT_MODELS
-from test_fmu_cipher import valgrind_driver
+from fmu_support import valgrind_driver
 
 from orchestrator.cli import main
 
