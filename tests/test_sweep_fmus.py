@@ -141,3 +141,21 @@ def test_a_metric_of_an_unrecorded_variable_fails_the_sweep_before_any_point(bui
     assert f"{spec}: key '{key}': expected a variable" in err and "Traceback" not in err
     assert "(duffing.overflowNoise, duffing.overflowPlaintext, duffing.v, duffing.x)" in err
     assert not (tmp_path / "out").exists()
+
+
+def test_no_plot_keeps_the_prediction(built_fmu_dir, tmp_path):
+    """The engine records the prediction in sweep.json; --no-plot only leaves out the figures."""
+    from orchestrator.cli import main
+
+    raw = {"graph": str(GRAPH), "stop_time": 2.0, "timeout": 60,
+           "points": [{"duffing.lambda": lam, "duffing.nu": nu} for lam, nu in EXPECTED],
+           "plot": {"x": "duffing.nu", "y": "duffing.lambda"}}
+    spec = tmp_path / "s.json"
+    spec.write_text(json.dumps(raw))
+    out = tmp_path / "out"
+    assert main(["sweep", str(spec), "--out", str(out), "--workers", "1", "--no-plot", "--quiet"]) == 0
+    meta = json.loads((out / "sweep.json").read_text())
+    # both methods predict all three measured verdicts (test_predictor_on_the_measured_grid)
+    assert meta["prediction"]["eq1"] == {"agreement": 1.0, "points": 3}
+    assert meta["prediction"]["bounds"] == {"agreement": 1.0, "points": 3}
+    assert "figures" not in meta and not (out / "figures").exists()
