@@ -181,6 +181,33 @@ def test_teleop_split_equals_monolithic(tmp_path, built_fmu_dir, repo_root, keys
     assert len({r["controller.tau_m"] for r in mono}) > 100
 
 
+def test_an_overflow_is_found_by_the_key_holder_as_by_the_monolithic_fmu(tmp_path, built_fmu_dir):
+    # nu = 20: v at scale 3 (about 8e6 v) passes kappa/2 within the first steps. A plaintext overflow
+    # depends on the plaintexts only, so both find it at the same step, and (Dec gives m mod kappa)
+    # the trajectories stay equal past it.
+    key = tmp_path / "small.key"
+    args = ["--lambda", "128", "--rho", "1", "--rho-prime", "21", "--seed", "1", "--out", str(key)]
+    assert main(["cipher", "keygen", "--scheme", "dyer", *args]) == 0
+    params = key_params("duffing", "dyer", **{"lambda": 128, "rhoPrime": 21})
+    split_graph = duffing_split(built_fmu_dir, key.with_name("small.key.pub"), params, stop=2.0)
+    split_graph["record"] += ["sensor.overflowPlaintext", "sensor.overflowNoise"]
+    mono_graph = duffing_mono(built_fmu_dir, params, stop=2.0)
+    mono_graph["record"] += ["osc.overflowPlaintext", "osc.overflowNoise"]
+    for name, graph in (("split", split_graph), ("mono", mono_graph)):
+        (tmp_path / f"{name}.json").write_text(json.dumps(graph))
+        assert main(["run", str(tmp_path / f"{name}.json"), "--out", str(tmp_path / name)]) == 1
+    rows = {}
+    for name, comp in (("split", "sensor"), ("mono", "osc")):
+        with open(tmp_path / name / "results.csv") as f:
+            rows[name] = [(r[f"{comp}.x"], r[f"{comp}.v"], r[f"{comp}.overflowPlaintext"],
+                           r[f"{comp}.overflowNoise"]) for r in csv.DictReader(f)]
+    assert rows["split"] == rows["mono"]
+    assert float(rows["mono"][-1][2]) > 0 and float(rows["mono"][-1][3]) == 0
+    for name in ("split", "mono"):
+        summary = json.loads((tmp_path / name / "summary.json").read_text())
+        assert summary["failure"] == "plaintext_overflow"
+
+
 def test_key_file_holds_the_seed_key(tmp_path, built_fmu_dir, keys):
     key = keys["duffing", "dyer"]
     pub = key.with_name(key.name + ".pub")
