@@ -18,9 +18,9 @@ from fmus.build import build_all, build_interop, write_other_version
 from orchestrator import cli, fmucache
 from orchestrator.errors import UserError
 from orchestrator.fmucache import FmuCache
+from orchestrator.results import read_table
 from orchestrator.runner import run_graph
-from orchestrator.sweep import engine, table
-from orchestrator.sweep import spec as specs
+from orchestrator.sweep import table
 
 
 @pytest.fixture(scope="module")
@@ -128,13 +128,23 @@ def test_a_pooled_instance_runs_again_after_it_ended_a_run(fmus):
 def test_a_sweep_row_for_each_run_an_fmu_ended(fmus, tmp_path):
     graph = tmp_path / "stair.json"
     graph.write_text(json.dumps(stair_graph(fmus)))
-    spec = specs.parse({"graph": str(graph), "grid": {"stair.stopCount": [3, 10, 20]}}, tmp_path / "s.toml")
-    out = engine.run_sweep(spec, tmp_path / "out", workers=1, progress=False)
-    rows = {int(r["stair.stopCount"]): r for r in table.read(out.table)}
+    spec = tmp_path / "s.json"
+    spec.write_text(json.dumps({"graph": str(graph), "grid": {"stair.stopCount": [3, 10, 20]},
+                                "save_series": True}))
+    out = tmp_path / "out"
+    assert cli.main(["sweep", str(spec), "--out", str(out), "--workers", "1", "--quiet", "--no-plot"]) == 0
+    rows = {int(r["stair.stopCount"]): r for r in table.read(out / "results.csv")}
     assert {k: r["pass"] for k, r in rows.items()} == {3: "true", 10: "true", 20: "true"}
-    assert "ended by component 'stair' at t=2" in rows[3]["reason"]
+    assert "ended by component 'stair' at t=2 (fmi2Terminated), judged over 0 .. 1.8 s" in rows[3]["reason"]
     assert "at t=9" in rows[10]["reason"]
     assert rows[20]["reason"] == ""  # counter 11 at t = 10: the run reached its stop time
+    for count, row in rows.items():  # each point's series is FMPy's over the span that ran
+        series = read_table(out / "series" / f"{row['id']}.csv")
+        ref = fmpy.simulate_fmu(str(fmus["TestStair"]), stop_time=10.0, output_interval=0.2,
+                                start_values={"stopCount": count})
+        same = ref[ref["time"] <= series["time"][-1] + 1e-9]
+        assert np.array_equal(same["time"], series["time"])
+        assert np.array_equal(same["counter"], series["stair.counter"])
 
 
 def test_an_fmu_needing_an_execution_tool_is_refused(fmus, tmp_path, capsys):
