@@ -29,7 +29,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from orchestrator.distributed.fmusim import FmuStore
+    from orchestrator.distributed.fmusim import FmuSimulator, FmuStore
     from orchestrator.distributed.serve import parse_address, serve
 
     host, port = parse_address(args.listen, "--listen")
@@ -37,5 +37,6 @@ def main(args: argparse.Namespace) -> int:
         raise UserError(f"--fmus {args.fmus}: not a directory (expected a directory of .fmu files)")
     store = FmuStore(args.fmus.resolve() if args.fmus is not None else None)
     log = (lambda text: None) if args.quiet else None
-    asyncio.run(serve(host, port, store, once=args.once, log=log))
+    what = f"FMUs from {store.directory}" if store.directory else "FMU paths from the master"
+    asyncio.run(serve(host, port, lambda say: FmuSimulator(store, say), what, once=args.once, log=log))
     return 0

@@ -1,5 +1,5 @@
-"""The simulator server behind `encdyn serve`: every mosaik connection gets a fresh
-FmuSimulator (one FMU instance), so one serve can host several components of a run, and runs
+"""The simulator server behind `encdyn serve`: every mosaik connection gets a fresh simulator
+(an FmuSimulator: one FMU instance), so one serve can host several components of a run, and runs
 one after another. SIGTERM (or SIGINT) closes the listening socket and every connection, which
 frees their instances, and returns."""
 
@@ -14,7 +14,6 @@ from collections.abc import Callable
 import mosaik_api_v3
 from mosaik_api_v3.connection import Channel
 
-from orchestrator.distributed.fmusim import FmuSimulator, FmuStore
 from orchestrator.errors import UserError
 
 READY = "encdyn serve: listening on "  # the line a starter waits for, then HOST:PORT
@@ -34,8 +33,13 @@ def is_loopback(host: str) -> bool:
         return host == "localhost"
 
 
-async def serve(host: str, port: int, store: FmuStore, once: bool = False,
-                log: Callable[[str], None] | None = None) -> None:
+Log = Callable[[str], None]
+
+
+async def serve(host: str, port: int, simulator: Callable[[Log], mosaik_api_v3.Simulator], what: str = "",
+                once: bool = False, log: Log | None = None) -> None:
+    """Serve `simulator(log)` per connection until SIGTERM/SIGINT (or, `once`, the first
+    connection's end); the ready line says where and `what`."""
     say = log or (lambda text: print(f"encdyn serve: {text}", file=sys.stderr, flush=True))
     stop = asyncio.Event()
     sessions: set[asyncio.Task[None]] = set()
@@ -43,7 +47,7 @@ async def serve(host: str, port: int, store: FmuStore, once: bool = False,
     async def session(reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
         peer = "{}:{}".format(*writer.get_extra_info("peername")[:2])
         say(f"connection from {peer}")
-        sim = FmuSimulator(store, lambda text: say(f"{peer}: {text}"))
+        sim = simulator(lambda text: say(f"{peer}: {text}"))
         channel = Channel(reader, writer, name=peer)
         task = asyncio.current_task()
         assert task is not None
@@ -67,8 +71,7 @@ async def serve(host: str, port: int, store: FmuStore, once: bool = False,
     for sig in (signal.SIGTERM, signal.SIGINT):
         loop.add_signal_handler(sig, stop.set)
     bound = "{}:{}".format(*server.sockets[0].getsockname()[:2])
-    where = f"FMUs from {store.directory}" if store.directory else "FMU paths from the master"
-    print(f"{READY}{bound} ({where})", flush=True)
+    print(f"{READY}{bound}" + (f" ({what})" if what else ""), flush=True)
     if not is_loopback(host):
         say("warning: mosaik's channel is unauthenticated plain TCP: anyone who reaches this port "
             "can run these FMUs; listen only on loopback or a private network")

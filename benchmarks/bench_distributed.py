@@ -1,0 +1,151 @@
+"""The macro step on the mosaik engine against the local engine and against mosaik's own floor,
+all measured in the same run (docs/distributed.md, README "Performance").
+
+  local   `encdyn run` on the same graph (the in-process master)
+  mosaik  --engine mosaik: each of the three components in its own simulator process on loopback
+  floor   the same scenario (topology, connections, collector, initialization) with no-op
+          simulators that answer every call at once with the same number of values: what mosaik
+          and the engine's bookkeeping cost without any FMU
+
+The graph is examples/teleop_split.json when it exists, else teleop_encrypted.json. Each engine
+runs ROUNDS times, interleaved; the medians of the runs' median macro steps are printed with the
+ratios (targets: mosaik <= 1.3 x floor, and >= 1 kHz on loopback).
+
+    .venv/bin/python benchmarks/bench_distributed.py [--rounds N] [--stop SECONDS]
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import json
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import mosaik_api_v3
+
+from orchestrator.distributed.fmusim import MODEL, PROGRESS
+from orchestrator.distributed.processes import Lines
+from orchestrator.distributed.serve import READY, serve
+from orchestrator.paths import REPO_ROOT
+from orchestrator.runner import run_graph
+
+_EXAMPLES = REPO_ROOT / "examples"
+
+
+class NoopSimulator(mosaik_api_v3.Simulator):
+    """FmuSimulator's protocol without an FMU: the same attributes, constant values (a double
+    of full length, or 0 for a ciphertext limb, an Integer on the wire)."""
+
+    def __init__(self, log: Any = None) -> None:
+        super().__init__({"models": {}, "extra_methods": ["outputs_now", "exit_init", "finish"]})
+
+    def init(self, sid: str, time_resolution: float = 1.0, **p: Any) -> dict[str, Any]:
+        self.name, self.outputs = p["component"], list(p["outputs"])
+        attrs = [*p["inputs"], *self.outputs, PROGRESS]
+        self.meta["models"] = {MODEL: {"public": True, "params": [], "attrs": attrs}}
+        return self.meta
+
+    @staticmethod
+    def value(name: str) -> float | int:
+        return 0 if name.endswith("]") or name == PROGRESS else 1 / 3
+
+    def create(self, num: int, model: str, **params: Any) -> list[dict[str, Any]]:
+        return [{"eid": self.name, "type": MODEL}]
+
+    def outputs_now(self) -> dict[str, Any]:
+        return {n: self.value(n) for n in self.outputs}
+
+    def exit_init(self, inputs: dict[str, Any]) -> dict[str, Any]:
+        return self.outputs_now()
+
+    def step(self, time: int, inputs: dict[str, Any], max_advance: int) -> int:
+        return time + 1
+
+    def get_data(self, outputs: dict[str, list[str]]) -> dict[str, dict[str, Any]]:
+        return {eid: {a: self.value(a) for a in attrs} for eid, attrs in outputs.items()}
+
+    def finish(self, t: float) -> list[int]:
+        return []
+
+
+def the_graph() -> Path:
+    split = _EXAMPLES / "teleop_split.json"
+    return split if split.exists() else _EXAMPLES / "teleop_encrypted.json"
+
+
+def shortened(graph: Path, stop: float, dest: Path, at: dict[str, str] | None = None) -> Path:
+    g = json.loads(graph.read_text())
+    g["experiment"]["stop"] = g["experiment"].get("start", 0.0) + stop
+    for comp in g["components"].values():
+        comp["fmu"] = str((graph.parent / comp["fmu"]).resolve())
+    for name, address in (at or {}).items():
+        g["components"][name]["at"] = address
+    ref = g.get("reference", {})
+    if "graph" in ref:
+        ref["graph"] = str((graph.parent / ref["graph"]).resolve())
+    out = dest / f"{graph.stem}{'_floor' if at else ''}.json"
+    out.write_text(json.dumps(g))
+    return out
+
+
+def median_step_us(graph: Path, engine: str) -> float:
+    return float(run_graph(graph, engine=engine).summary["cycle_time_us"]["median"])
+
+
+def start_noop_servers(names: list[str]) -> tuple[list[subprocess.Popen[bytes]], dict[str, str]]:
+    procs, at = [], {}
+    for name in names:
+        p = subprocess.Popen([sys.executable, __file__, "--noop-serve"], stdout=subprocess.PIPE)
+        assert p.stdout is not None
+        line = Lines(p.stdout.fileno()).next(time.monotonic() + 60)
+        if not line.startswith(READY):
+            raise SystemExit(f"a no-op simulator did not start: {line!r}")
+        procs.append(p)
+        at[name] = line[len(READY):].split()[0]
+    return procs, at
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--stop", type=float, default=2.0, help="simulated seconds per run")
+    ap.add_argument("--noop-serve", action="store_true", help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.noop_serve:
+        asyncio.run(serve("127.0.0.1", 0, NoopSimulator, log=lambda text: None))
+        return
+    source = the_graph()
+    with tempfile.TemporaryDirectory() as tmp:
+        names = list(json.loads(source.read_text())["components"])
+        procs, at = start_noop_servers(names)
+        try:
+            graphs = {"local": shortened(source, args.stop, Path(tmp)), "floor": shortened(source, args.stop,
+                                                                                        Path(tmp), at)}
+            graphs["mosaik"] = graphs["local"]
+            runs: dict[str, list[float]] = {k: [] for k in ("local", "mosaik", "floor")}
+            for _ in range(args.rounds):
+                for kind in runs:
+                    runs[kind].append(median_step_us(graphs[kind], "local" if kind == "local" else "mosaik"))
+        finally:
+            for p in procs:
+                p.terminate()
+                p.wait(10)
+    med = {k: statistics.median(v) for k, v in runs.items()}
+    steps = round(args.stop / json.loads(source.read_text())["experiment"]["step"])
+    print(f"{source.name}: {len(names)} components, {steps} macro steps per run, {args.rounds} rounds")
+    print(f"{'engine':<8} {'macro step (us)':>16} {'rate (kHz)':>11}")
+    for k in ("local", "mosaik", "floor"):
+        print(f"{k:<8} {med[k]:>16.1f} {1e3 / med[k]:>11.2f}")
+    print(f"mosaik / floor = {med['mosaik'] / med['floor']:.2f} (target <= 1.3); "
+          f"mosaik / local = {med['mosaik'] / med['local']:.1f}; "
+          f"mosaik rate {1e3 / med['mosaik']:.2f} kHz (target >= 1)")
+
+
+if __name__ == "__main__":
+    main()
