@@ -430,3 +430,114 @@ def test_a_sweep_engine_must_be_known(examples, tmp_path):
 
     with pytest.raises(UserError, match="key 'engine': expected one of local, mosaik, got 'dask'"):
         specs.parse({"graph": str(examples["duffing_plain"]), "engine": "dask"}, tmp_path / "s.toml")
+
+
+# --- the evaluator in a network namespace of its own: only the mosaik connection reaches it
+
+
+def _ip(*args: str) -> None:
+    subprocess.run(["ip", *args], check=True, capture_output=True, timeout=30)
+
+
+@pytest.fixture
+def namespace():
+    """A network namespace with its own address, joined to this one by a veth pair; removed after."""
+    pid = os.getpid() % 100000
+    name, here, there = f"encdyn-{pid}", f"ed{pid}a", f"ed{pid}b"
+    subnet = f"10.{200 + pid % 50}.{pid // 50 % 250}"
+    try:
+        _ip("netns", "add", name)
+    except (OSError, subprocess.CalledProcessError) as exc:
+        pytest.skip(f"network namespaces are not permitted here ({exc})")
+    try:
+        _ip("link", "add", here, "type", "veth", "peer", "name", there)
+        _ip("link", "set", there, "netns", name)
+        _ip("addr", "add", f"{subnet}.1/30", "dev", here)
+        _ip("link", "set", here, "up")
+        _ip("-n", name, "addr", "add", f"{subnet}.2/30", "dev", there)
+        _ip("-n", name, "link", "set", there, "up")
+        _ip("-n", name, "link", "set", "lo", "up")
+        yield name, f"{subnet}.2", there
+    finally:
+        subprocess.run(["ip", "link", "del", here], capture_output=True, timeout=30)
+        subprocess.run(["ip", "netns", "del", name], capture_output=True, timeout=30)
+
+
+def _bytes(ns: str, dev: str) -> int:
+    out = subprocess.run(["ip", "netns", "exec", ns, "cat", f"/sys/class/net/{dev}/statistics/rx_bytes",
+                          f"/sys/class/net/{dev}/statistics/tx_bytes"], capture_output=True, text=True,
+                         check=True, timeout=30).stdout.split()
+    return int(out[0]) + int(out[1])
+
+
+def test_a_component_served_from_its_own_network_namespace(examples, tmp_path, namespace):
+    ns, address, dev = namespace
+    cmd = ["ip", "netns", "exec", ns, sys.executable, "-m", "orchestrator.cli", "serve", "--listen",
+           f"{address}:0", "--quiet"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    try:
+        assert proc.stdout is not None
+        line = Lines(proc.stdout.fileno()).next(time.monotonic() + _READY_S)
+        assert line.startswith(READY + address + ":"), line
+        at = line[len(READY):].split()[0]
+        before = _bytes(ns, dev)
+        graph = placed(examples["teleop_encrypted"], tmp_path, {"controller": at})
+        remote = run_graph(graph, engine="mosaik")
+        crossed = _bytes(ns, dev) - before
+    finally:
+        proc.terminate()
+        proc.communicate(timeout=30)
+    assert table_csv(remote.table) == table_csv(run_graph(examples["teleop_encrypted"]).table)
+    comp = remote.summary["distributed"]["components"]["controller"]
+    assert comp["address"] == at
+    # everything that crossed into the namespace is that one TCP connection: its mosaik frames
+    # (counted by the run) plus TCP/IP headers, no other traffic
+    steps = remote.summary["steps_done"]
+    frames = (comp["bytes_sent_per_step"] + comp["bytes_received_per_step"]) * steps
+    assert frames < crossed < 3 * frames + 200_000
+
+
+# --- the split-key examples: the keyless evaluator in its own serve, the key holders in the run
+
+SPLIT = ("teleop_split", "duffing_split")
+
+
+def evaluator_of(graph: dict) -> str:
+    """The split system's keyless evaluator: the component whose model runs in the cloud."""
+    from orchestrator.modeldesc import describe_fmu
+
+    cloud = [n for n, c in graph["components"].items() if "Cloud" in describe_fmu(Path(c["fmu"])).modelName]
+    assert len(cloud) == 1, graph["components"]
+    return cloud[0]
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+@pytest.mark.parametrize("name", SPLIT)
+def test_a_split_example_runs_with_its_evaluator_in_a_serve_of_its_own(repo_root, built_fmu_dir, tmp_path,
+                                                                      name, algorithm):
+    source = repo_root / "examples" / f"{name}.json"
+    if not source.exists():
+        pytest.skip(f"examples/{name}.json is not in this checkout (issue 9 adds it)")
+    g = json.loads(source.read_text())
+    for c in g["components"].values():
+        c["fmu"] = str((source.parent / c["fmu"]).resolve())
+        for key, value in c.get("parameters", {}).items():  # key files beside the example
+            if isinstance(value, str) and (source.parent / value).exists():
+                c["parameters"][key] = str((source.parent / value).resolve())
+    g["experiment"]["stop"] = g["experiment"].get("start", 0.0) + 100 * g["experiment"]["step"]
+    g["criteria"]["cycle_time_us"] = 1e6
+    if "graph" in g.get("reference", {}):
+        g["reference"]["graph"] = str((source.parent / g["reference"]["graph"]).resolve())
+    path = tmp_path / source.name
+    path.write_text(json.dumps(g))
+    local = run_graph(path, algorithm=algorithm)
+    with Serve() as serve:
+        evaluator = evaluator_of(g)
+        g["components"][evaluator]["at"] = serve.address
+        path.write_text(json.dumps(g))
+        remote = run_graph(path, algorithm=algorithm, engine="mosaik")
+        serve.stop()
+    assert table_csv(remote.table) == table_csv(local.table)
+    comps = remote.summary["distributed"]["components"]
+    assert comps[evaluator]["address"] == serve.address and not comps[evaluator]["started_by_run"]
+    assert all(c["started_by_run"] for n, c in comps.items() if n != evaluator)  # the key holders
