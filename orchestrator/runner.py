@@ -102,7 +102,8 @@ def reference_table(g: Graph, times: np.ndarray, overrides: dict[str, object],
         keep = {k: v for k, v in overrides.items() if _has_parameter(twin, k)}
         data = twin.data
         data["experiment"].update(start=g.start, stop=g.stop, step=g.step)
-        twin = load_graph(data, keep, g.algorithm, base_dir=twin.base_dir, name=str(ref["graph"]))
+        twin = load_graph(data, keep, ref.get("algorithm", g.algorithm), base_dir=twin.base_dir,
+                          name=str(ref["graph"]))
         mapping = ref.get("map") or {str(r): str(r) for r in g.record if r in twin.record}
         recorded = [str(r) for r in twin.record]
         missing = [v for v in mapping.values() if v not in recorded]

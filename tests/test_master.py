@@ -37,6 +37,20 @@ def test_jacobi_delays_each_connection_by_one_step(blocks):
     assert summary["pass"] and summary["failure"] is None
 
 
+@pytest.mark.parametrize("own", [None, "jacobi"])
+def test_a_graph_reference_runs_with_its_own_algorithm_when_it_names_one(blocks, tmp_path, own):
+    twin = write_graph(tmp_path / "twin.json", chain_graph(blocks, "jacobi"))
+    g = chain_graph(blocks, "gauss-seidel")
+    g["reference"] = {"graph": str(twin), "map": {"c.y": "c.y"}, **({"algorithm": own} if own else {})}
+    table, _ = _run(g)
+    t = table["time"]
+    # Gauss-Seidel in the order src, b, c passes each value on within the step: c.y = 2 t + 0.5;
+    # the Jacobi twin delays it by two steps (as above); by default the twin runs Gauss-Seidel too
+    assert np.allclose(table["c.y"], 2 * t + 0.5)
+    jacobi = 2 * np.array([1.0, 1.0, *t[:-2]]) + 0.5
+    assert np.allclose(table["c.y:ref"], jacobi if own else 2 * t + 0.5)
+
+
 def test_initial_outputs_propagate_in_dependency_order(blocks):
     # declared consumer-first: the master still initializes src, then b, then c
     g = chain_graph(blocks)
