@@ -36,6 +36,7 @@ ENGINES = ("local", "mosaik")  # the in-process master, or each component a mosa
 SAMPLE_TIME = "Ts"  # the parameter of the sampled models (docs/fmu_contract.md)
 EXCHANGED_TYPES = ("Real", "Integer", "Boolean", "Enumeration")  # what connections and records carry
 LIMB_BYTES = 4  # a ciphertext limb is an fmi2Integer
+FILE_SUFFIX = "File"  # a String parameter named *File is a path, relative to the graph file (keyFile)
 _ELEMENT = re.compile(r"^(.+)\[([1-9][0-9]*)\]$")
 
 
@@ -351,7 +352,8 @@ class _Loader:
             comp = Component(name=name, fmu=path, md=md, parameters={}, ciphertexts=ciphertexts_of(md))
             for pname, value in spec.get("parameters", {}).items():
                 ppath = f"$.components.{name}.parameters.{pname}"
-                comp.parameters[pname] = self._parameter_value(comp, pname, value, ppath)
+                comp.parameters[pname] = _as_path(pname, self._parameter_value(comp, pname, value, ppath),
+                                                  self.base)
             comps[name] = comp
         self._once_per_process(comps)
         return comps
@@ -421,7 +423,8 @@ class _Loader:
                 what = "not a variable" if v is None else f"{article(v.causality)}"
                 raise UserError(f"{where}: '{ref.var}' of component '{ref.comp}' is {what} "
                                 "(expected a parameter)")
-            comp.parameters[ref.var] = convert_value(v, value, where, from_text=True)
+            comp.parameters[ref.var] = _as_path(ref.var, convert_value(v, value, where, from_text=True),
+                                                Path.cwd())
             self.data["components"][ref.comp].setdefault("parameters", {})[ref.var] = comp.parameters[ref.var]
 
     def _check_backends(self, comps: dict[str, Component], overrides: dict[str, Any]) -> None:
@@ -604,6 +607,14 @@ class _Loader:
                             "'param' naming an FMU parameter)")
         typed = [convert_value(v, value, f"{self.name}: {where}") for v in found]  # each must accept it
         return typed[0]
+
+
+def _as_path(pname: str, value: Any, base: Path) -> Any:
+    """A String parameter named *File is a path: made absolute against base (the graph's folder,
+    or the working directory for --set), since the FMU does not run where the graph is."""
+    if pname.endswith(FILE_SUFFIX) and isinstance(value, str) and value:
+        return str((base / value).resolve())
+    return value
 
 
 def _describe(ref: VarRef, limbs: int, kind: str) -> str:
