@@ -246,17 +246,25 @@ def _wire(graph: Graph, slots: dict[str, _Slot]) -> tuple[_Columns, _Flags]:
         if not c.limbs:
             slots[c.dst.comp].links.append((dst_g.values, i, src_g.values, j))
             continue
-        # A ciphertext's limbs are adjacent in both arrays: one memmove moves them all.
+        # A ciphertext's limbs are adjacent in both arrays: one memmove moves them all, and the
+        # next ciphertext between the same two components continues both runs (one memmove).
         assert [(d[1] - i, s[1] - j) for d, s in scalars] == [(k, k) for k in range(c.limbs)]
         width = sizeof(dst_g.values) // dst_g.n
-        slots[c.dst.comp].runs.append((addressof(dst_g.values) + i * width,
-                                       addressof(src_g.values) + j * width, c.limbs * width))
+        _add_run(slots[c.dst.comp].runs, addressof(dst_g.values) + i * width,
+                 addressof(src_g.values) + j * width, c.limbs * width)
         flags.append((src_g.values, j + FLAGS_LIMB))
     cols = []
     for r in graph.record:
         g, j = read_pos[r.comp][r.var]
         cols.append((g.values, j, g.kind))
     return cols, flags
+
+
+def _add_run(runs: list[tuple[int, int, int]], dst: int, src: int, size: int) -> None:
+    if runs and runs[-1][0] + runs[-1][2] == dst and runs[-1][1] + runs[-1][2] == src:
+        runs[-1] = (runs[-1][0], runs[-1][1], runs[-1][2] + size)
+    else:
+        runs.append((dst, src, size))
 
 
 def _diagnostic(flags: _Flags) -> bool:
