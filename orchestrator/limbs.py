@@ -16,12 +16,12 @@ def unsigned(limb: int) -> int:
     return int(limb) & 0xFFFFFFFF
 
 
+def has_magic(ct: Sequence[int]) -> bool:
+    return unsigned(ct[0]) >> 16 == MAGIC
+
+
 def is_diagnostic(ct: Sequence[int]) -> bool:
     return bool(unsigned(ct[FLAGS_LIMB]) & DIAGNOSTIC)
-
-
-def fingerprint(ct: Sequence[int]) -> int:
-    return unsigned(ct[FLAGS_LIMB]) >> 8
 
 
 def value(ct: Sequence[int]) -> int:
@@ -33,11 +33,10 @@ def value(ct: Sequence[int]) -> int:
 def defect(ct: Sequence[int], modulus: int, tag: int | None = None) -> str | None:
     """Why these limbs are not a well-formed ciphertext without diagnosis whose value is below
     `modulus` (and carries nothing else: every limb past the value is 0), or None."""
-    head = unsigned(ct[0])
-    if head >> 16 != MAGIC:
+    if not has_magic(ct):
         return f"limb 1 is {int(ct[0])}, not the ciphertext magic 0x{MAGIC:04x}"
-    if tag is not None and head & 0xFFFF != tag:
-        return f"scheme tag {head & 0xFFFF} (expected {tag}, the public file's scheme)"
+    if tag is not None and unsigned(ct[0]) & 0xFFFF != tag:
+        return f"scheme tag {unsigned(ct[0]) & 0xFFFF} (expected {tag}, the public file's scheme)"
     used = int(ct[USED_LIMB])
     if not 0 <= used <= len(ct) - HEADER_LIMBS:
         return f"{used} used value limbs in an array of {len(ct)} limbs"

@@ -57,7 +57,8 @@ def _limb_table(limbs: int) -> tuple[tuple[str, str, str, str, str | None], ...]
     ins = tuple((f"w[{i}]", "input", "discrete", "Integer", "0") for i in range(1, limbs + 1))
     outs = tuple((f"z[{i}]", "output", "discrete", "Integer", None) for i in range(1, limbs + 1))
     return (*ins, *outs, ("stride", "parameter", "fixed", "Integer", "1"),
-            ("key", "parameter", "fixed", "Integer", "0"), ("keyId", "output", "discrete", "Integer", None))
+            ("key", "parameter", "fixed", "Integer", "0"), ("keyId", "output", "discrete", "Integer", None),
+            ("publicFile", "parameter", "fixed", "String", ""))
 
 
 def _model_description(name: str, feedthrough: bool, interface: str, limbs: int = 0) -> str:

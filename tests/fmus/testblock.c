@@ -12,8 +12,9 @@
  * `label` (String) and `enabled` (Boolean, y = 0 when false) exercise typed parameters.
  * TestLimbs* (-DLIMBS=L) also have Integer arrays w[1..L] (input) and z[1..L] (output), held like
  * y: z = w + stride*n (Integer parameter stride, default 1), so array connections (ciphertexts)
- * can be tested without the cipher library; and keyId, an Integer output equal to the Integer
- * parameter key, as the split FMUs show their key.
+ * can be tested without the cipher library; keyId, an Integer output equal to the Integer
+ * parameter key, as the split FMUs show their key; and a String parameter publicFile (kept, not
+ * read), so that one can stand in for an evaluator.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,7 +26,8 @@
 #define LIMBS 1 /* the arrays are declared by TestLimbs* only; the others never reach them */
 #endif
 
-/* w[i] has value reference VR_W + i, z[i] VR_W + LIMBS + i (i from 0), then stride, key, keyId */
+/* w[i] has value reference VR_W + i, z[i] VR_W + LIMBS + i (i from 0), then stride, key, keyId,
+ * publicFile */
 enum { VR_U, VR_Y, VR_K, VR_C, VR_R, VR_FAIL_TIME, VR_FAIL_STATUS, VR_N, VR_LABEL, VR_ENABLED, VR_W };
 
 typedef struct {
@@ -33,7 +35,7 @@ typedef struct {
     char *name;
     double u, y, k, c, r, fail_time, t;
     int fail_status, n, enabled, stride, key;
-    char label[64];
+    char label[64], file[256];
     int w[LIMBS], z[LIMBS];
 } Block;
 
@@ -49,6 +51,7 @@ static void block_defaults(Block *b) {
     b->n = 0;
     b->enabled = 1;
     strcpy(b->label, "none");
+    b->file[0] = '\0';
     memset(b->w, 0, sizeof b->w);
     memset(b->z, 0, sizeof b->z);
     b->stride = 1;
@@ -212,8 +215,9 @@ fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[]) {
     Block *b = c;
     for (size_t i = 0; i < n; i++) {
-        if (vr[i] != VR_LABEL) return fmi2Error;
-        v[i] = b->label;
+        if (vr[i] == VR_LABEL) v[i] = b->label;
+        else if (vr[i] == VR_W + 2 * LIMBS + 3) v[i] = b->file;
+        else return fmi2Error;
     }
     return fmi2OK;
 }
@@ -221,8 +225,9 @@ fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[]) {
     Block *b = c;
     for (size_t i = 0; i < n; i++) {
-        if (vr[i] != VR_LABEL) return fmi2Error;
-        snprintf(b->label, sizeof b->label, "%s", v[i]);
+        if (vr[i] == VR_LABEL) snprintf(b->label, sizeof b->label, "%s", v[i]);
+        else if (vr[i] == VR_W + 2 * LIMBS + 3) snprintf(b->file, sizeof b->file, "%s", v[i]);
+        else return fmi2Error;
     }
     return fmi2OK;
 }
