@@ -5,6 +5,9 @@
 2. The encrypted teleoperation macro step (3 FMUs) at lambda=128, rho'=32 against 60 us.
 3. A single-FMU run (DuffingPlain, 2000 steps) against fmpy.simulate_fmu on the same unpacked
    FMU, whole run wall time (ratio).
+4. The split systems (docs/split.md): the teleop_split macro step against teleop_encrypted's,
+   measured in alternation here (target: at most 1.5x), and each split system's ciphertext bytes
+   per macro step against the floor, ciphertexts per step x ceil(bits(N)/8) (target: 1.15x).
 Every figure is a median over the steps of a run, then over repeated runs, all measured here.
 """
 
@@ -24,6 +27,8 @@ from orchestrator.paths import REPO_ROOT
 
 EXAMPLES = REPO_ROOT / "examples"
 TARGET_US = 60.0
+SPLIT_TARGET = 1.5  # teleop_split / teleop_encrypted macro step
+BYTES_TARGET = 1.15  # wire bytes / the floor
 
 
 def step_profile(name: str, cache: FmuCache, repeats: int) -> dict[str, float]:
@@ -39,6 +44,34 @@ def step_profile(name: str, cache: FmuCache, repeats: int) -> dict[str, float]:
     m, o, over = (statistics.median(x) for x in (macro, own, overhead))
     return {"components": len(graph.components), "macro_us": m, "dostep_us": o, "overhead_us": over,
             "ratio": over / o}
+
+
+def split_versus_monolithic(cache: FmuCache, repeats: int) -> dict[str, tuple[float, float]]:
+    """{"split", "mono"}: median macro step and sum of the median doSteps (us) of teleop_split
+    and teleop_encrypted, their runs alternating."""
+    split, mono = load_graph(EXAMPLES / "teleop_split.json"), load_graph(EXAMPLES / "teleop_encrypted.json")
+    runs: dict[str, list[tuple[float, float]]] = {"split": [], "mono": []}
+    for _ in range(repeats):
+        for key, graph in (("split", split), ("mono", mono)):
+            tr = simulate(graph, cache)
+            own = sum(float(np.median(ns)) for ns in tr.component_ns.values())
+            runs[key].append((float(np.median(tr.macro_ns)) / 1e3, own / 1e3))
+    return {k: (statistics.median([m for m, _ in v]), statistics.median([o for _, o in v]))
+            for k, v in runs.items()}
+
+
+def bytes_versus_floor(name: str) -> tuple[int, int]:
+    """(bytes per macro step on the wire, the floor): the floor counts each ciphertext as
+    ceil(bits(N)/8) bytes, N read from the evaluator's public file."""
+    from orchestrator.audit import PUBLIC_FILE, evaluator_of
+    from orchestrator.cipher import Context
+
+    graph = load_graph(EXAMPLES / f"{name}.json")
+    comp = graph.components[evaluator_of(graph, None)]
+    with Context.from_key_file(comp.parameters[PUBLIC_FILE], want="public") as ctx:
+        n_bytes = -(-ctx.key_bits("N") // 8)
+    ciphertexts = sum(1 for c in graph.connections if c.limbs)
+    return graph.ciphertext_bytes_per_step(), ciphertexts * n_bytes
 
 
 def versus_fmpy(cache: FmuCache, repeats: int) -> tuple[float, float]:
@@ -66,7 +99,8 @@ def main() -> None:
               "overhead per component (us) | overhead / doStep |")
         print("| --- | --- | --- | --- | --- | --- |")
         rows = {}
-        for name in ("duffing_plain", "duffing_encrypted", "teleop_plain", "teleop_encrypted"):
+        for name in ("duffing_plain", "duffing_encrypted", "duffing_split", "teleop_plain", "teleop_encrypted",
+                     "teleop_split"):
             r = rows[name] = step_profile(name, cache, args.repeats)
             print(f"| {name} | {r['components']} | {r['macro_us']:.2f} | {r['dostep_us']:.2f} | "
                   f"{r['overhead_us']:.2f} | {r['ratio']:.2f} |")
@@ -77,6 +111,18 @@ def main() -> None:
         ours, theirs = versus_fmpy(cache, args.repeats)
         print(f"DuffingPlain 2000 steps: encdyn master {ours:.1f} ms, fmpy.simulate_fmu {theirs:.1f} ms, "
               f"ratio {ours / theirs:.2f}")
+        r = split_versus_monolithic(cache, args.repeats)
+        (split, split_own), (mono, mono_own) = r["split"], r["mono"]
+        met = "met" if split / mono <= SPLIT_TARGET else "missed"
+        print(f"\nteleop_split macro step {split:.1f} us, teleop_encrypted {mono:.1f} us (same run): "
+              f"ratio {split / mono:.2f}, target {SPLIT_TARGET} ({met}); the doSteps alone "
+              f"{split_own:.1f} us (5 FMUs) and {mono_own:.1f} us (3 FMUs), ratio {split_own / mono_own:.2f}")
+        print("| split system | ciphertext bytes per macro step | floor | ratio |")
+        print("| --- | --- | --- | --- |")
+        for name in ("teleop_split", "duffing_split"):
+            wire, floor = bytes_versus_floor(name)
+            print(f"| {name} | {wire} | {floor} | {wire / floor:.3f} "
+                  f"({'met' if wire / floor <= BYTES_TARGET else 'missed'} {BYTES_TARGET}) |")
 
 
 if __name__ == "__main__":
