@@ -92,3 +92,11 @@ def test_two_keys_in_one_system_fail_initialization_naming_both_holders(repo_roo
     assert "components 'site_m' and 'site_s' hold different keys: keyId" in err
     summary = json.loads((elsewhere / "out" / "summary.json").read_text())
     assert (summary["failure"], summary["steps_done"]) == ("fmu_error", 0)
+
+
+def test_inspect_lists_an_evaluator_whose_inputs_are_all_ciphertexts(built_fmu_dir, capsys):
+    assert cli.main(["inspect", str(built_fmu_dir / "TeleopControllerCloud.fmu")]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    inputs = lines.index("inputs:")
+    cts = lines[inputs + 1:lines.index("outputs:")]
+    assert len(cts) == 14 and all(": ciphertext, 22 Integer limbs " in line for line in cts)

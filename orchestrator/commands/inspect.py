@@ -83,7 +83,8 @@ def _text_fmu(info: dict[str, Any]) -> str:
         lines.append(f"  {flag}: {json.dumps(value)}{note}")
     for causality in ("parameter", "input", "output", "local"):
         vs = [v for v in info["variables"] if v["causality"] == causality]
-        if not vs:
+        cts = [c for c in info["ciphertexts"] if c["causality"] == causality]
+        if not vs and not cts:
             continue
         lines.append(f"{causality}s:")
         for v in vs:
@@ -94,11 +95,10 @@ def _text_fmu(info: dict[str, Any]) -> str:
                 ft = f" (direct feedthrough from {', '.join(v['direct_feedthrough'])})"
             desc = f"  -- {v['description']}" if v["description"] else ""
             lines.append(f"  {v['name']}: {v['type']}{start}{unit}{ft}{desc}")
-        for c in info["ciphertexts"]:
-            if c["causality"] == causality:
-                desc = f"  -- {c['description']}" if c["description"] else ""
-                lines.append(f"  {c['name']}: ciphertext, {c['limbs']} Integer limbs "
-                             f"{c['name']}[1]..{c['name']}[{c['limbs']}]{desc}")
+        for c in cts:
+            desc = f"  -- {c['description']}" if c["description"] else ""
+            lines.append(f"  {c['name']}: ciphertext, {c['limbs']} Integer limbs "
+                         f"{c['name']}[1]..{c['name']}[{c['limbs']}]{desc}")
     return "\n".join(lines)
 
 
