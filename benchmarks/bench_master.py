@@ -99,8 +99,9 @@ def main() -> None:
               "overhead per component (us) | overhead / doStep |")
         print("| --- | --- | --- | --- | --- | --- |")
         rows = {}
-        for name in ("duffing_plain", "duffing_encrypted", "duffing_split", "teleop_plain", "teleop_encrypted",
-                     "teleop_split"):
+        systems = ("duffing_plain", "duffing_encrypted", "duffing_split", "teleop_plain", "teleop_encrypted",
+                   "teleop_split")
+        for name in systems:
             r = rows[name] = step_profile(name, cache, args.repeats)
             print(f"| {name} | {r['components']} | {r['macro_us']:.2f} | {r['dostep_us']:.2f} | "
                   f"{r['overhead_us']:.2f} | {r['ratio']:.2f} |")
