@@ -34,7 +34,7 @@ LIB = MODELICA / "EncDyn"
 CONTRACT = (LIB / "FMUs" / "package.order").read_text().split()
 SECTION_END = re.compile(r"^\s*(protected|equation|algorithm|initial\s+equation|annotation)\b", re.M)
 DECL = re.compile(
-    r'^(parameter|input|output)\s+(Real|Integer|Boolean|String)\s+(\w+)\s*(?:\((.*)\))?\s*'
+    r'^(parameter|input|output)\s+(Real|Integer|Boolean|String)\s+(\w+)\s*(?:\[([\w.]+)\])?\s*(?:\((.*)\))?\s*'
     r'(?:=\s*(.*?))?\s*(?:"[^"]*")?$', re.S)
 EXTENDS = re.compile(r"^extends\s+([\w.]+)\s*(?:\((.*)\))?$", re.S)
 
@@ -69,8 +69,9 @@ def modifiers(text: str | None) -> dict[str, str]:
     out = {}
     for item in split_top(text or "", ","):
         name, _, value = item.partition("=")
-        out[name.strip()] = value.strip()
+        out[name.strip().removeprefix("each ")] = value.strip()
     return out
+
 
 
 def literal(text: str, type_: str) -> object:
@@ -96,30 +97,47 @@ def when_assigned(text: str) -> set[str]:
     return names
 
 
+def base_name(name: str, base: str) -> str:
+    return base if base.startswith("EncDyn.") else f"{name.rsplit('.', 1)[0]}.{base}"
+
+
+def constants(name: str) -> dict[str, int]:
+    """Integer constants of class `name` and its base classes: the sizes of its ciphertext arrays."""
+    text = class_file(name).read_text(encoding="utf-8")
+    found = {}
+    for base in re.findall(r"^\s*extends\s+([\w.]+)", text, re.M):
+        found.update(constants(base_name(name, base)))
+    own = re.finditer(r"^\s*constant Integer (\w+) = (\d+)", text, re.M)
+    found.update((m.group(1), int(m.group(2))) for m in own)
+    return found
+
+
 def declared(name: str, mods: dict[str, str] | None = None) -> tuple[dict[str, Var], set[str]]:
     """Public parameters/inputs/outputs of class `name` and the names its equations assign in
     when-clauses, with `extends` followed and modifiers applied."""
     text = class_file(name).read_text(encoding="utf-8")
-    package = name.rsplit(".", 1)[0]
     body = text.split("\n", 2)[2]  # after `within ...;` and the class header
     public = body[: SECTION_END.search(body).start()]
     found: dict[str, Var] = {}
     discrete = when_assigned(text)
     for stmt in split_top(public, ";"):
         if m := EXTENDS.match(stmt):
-            base = m.group(1) if m.group(1).startswith("EncDyn.") else f"{package}.{m.group(1)}"
-            inherited, assigned = declared(base, modifiers(m.group(2)))
+            inherited, assigned = declared(base_name(name, m.group(1)), modifiers(m.group(2)))
             found.update(inherited)
             discrete |= assigned
             continue
         m = DECL.match(stmt)
         assert m, f"{class_file(name)}: cannot read the declaration '{stmt}'"
-        causality, type_, var, attrs, binding = m.groups()
+        causality, type_, var, size, attrs, binding = m.groups()
         attrs_ = modifiers(attrs)
         # Outputs are calculated (FMI initial="calculated"): their start is not part of the contract.
         value = {"parameter": binding, "input": attrs_.get("start"), "output": None}[causality]
-        found[var] = Var(causality, "", type_, None if value is None else literal(value, type_),
-                         literal(attrs_["unit"], "String") if "unit" in attrs_ else None)
+        decl = Var(causality, "", type_, None if value is None else literal(value, type_),
+                   literal(attrs_["unit"], "String") if "unit" in attrs_ else None)
+        # An array c[n] is exported as the scalar variables c[1]..c[n] (a ciphertext on a wire).
+        n = None if size is None else constants(name)[size]
+        names = [var] if n is None else [f"{var}[{i}]" for i in range(1, n + 1)]
+        found.update(dict.fromkeys(names, decl))
     for var, value in (mods or {}).items():
         assert found[var].causality == "parameter", f"{name}: modifier {var} is not a parameter"
         found[var] = Var("parameter", "", found[var].type, literal(value, found[var].type), found[var].unit)
@@ -132,7 +150,7 @@ def modelica_interface(model: str) -> dict[str, Var]:
     for var, v in found.items():
         if v.causality == "parameter":
             variability = "fixed"
-        elif v.type != "Real" or var in discrete:
+        elif v.type != "Real" or var.split("[")[0] in discrete:
             variability = "discrete"
         else:
             variability = "continuous"
@@ -151,11 +169,13 @@ def native_interface(fmu: Path) -> dict[str, Var]:
     return out
 
 
-def test_contract_models_are_the_six_of_the_contract() -> None:
+def test_contract_models_are_the_models_of_the_contract() -> None:
     table = (REPO_ROOT / "docs" / "fmu_contract.md").read_text()
     models = table[table.index("## Models"):].split("\n\n")[0]  # the table under the heading
     names = re.findall(r"^\| `(\w+)` \|", models, re.M)
-    assert sorted(CONTRACT) == sorted(names) and len(names) == 6
+    assert sorted(CONTRACT) == sorted(names)
+    assert {"TeleopKeyHolderLocal", "TeleopKeyHolderRemote", "TeleopControllerCloud", "DuffingSensor",
+            "DuffingCloudUpdate"} < set(names)
 
 
 @pytest.mark.parametrize("model", CONTRACT)
@@ -269,9 +289,15 @@ def evaluate(expr: str, env: dict[str, Enc]) -> Enc:
     """Follow encrypt/add/sub/mul through an expression, checking that add and sub see equal scales."""
     if re.fullmatch(r"\s*\w+\s*", expr):
         return env[expr.strip()]
+    if m := re.fullmatch(r"\s*if\s+\w+\s+then\s+(\w+)\s+else\s+(\w+)\s*", expr):
+        either = {env[m.group(1)], env[m.group(2)]}
+        assert len(either) == 1, f"the branches of {expr} differ: {either}"
+        return either.pop()
     name, args = call_parts(expr)
     if name == "encrypt":
         return Enc(int(args[2]), 1, 1, 0)
+    if name == "unpack":  # a ciphertext received from a key holder
+        return evaluate(args[1], env)
     a, b = evaluate(args[1], env), evaluate(args[2], env)
     if name == "mul":
         return Enc(a.scale + b.scale, a.degree + b.degree, a.terms * b.terms, a.products + b.products + 1)
@@ -314,3 +340,62 @@ def test_encrypted_formulation_matches_the_native_fmu(model: str, function: str,
     native = native_encrypted_outputs(built_fmu_dir / f"{model}.fmu")
     ours = decrypted(function)
     assert {out: ours[var] for out, var in outputs.items()} == native
+
+
+# ---- the split systems: what the key holders send, what the evaluators compute -----------------
+
+def sent(model: str) -> dict[str, Enc]:
+    """Wire variable -> the fresh ciphertext a key holder sends there (encryptToWire at its scale)."""
+    text = class_file(f"EncDyn.Split.{model}").read_text(encoding="utf-8")
+    found = re.findall(r"^\s*(\w+) := EncDyn\.Cipher\.encryptToWire\(ctx, .*, (\d+), [\w.]+\);", text, re.M)
+    assert found, f"{model} sends nothing"
+    return {wire: Enc(int(scale), 1, 1, 0) for wire, scale in found}
+
+
+def packed(function: str, env: dict[str, Enc]) -> dict[str, Enc]:
+    """Output wire -> what an evaluator function packs into it, from the ciphertexts it receives."""
+    text = class_file(function).read_text(encoding="utf-8")
+    env = dict(env)
+    for name, expr in re.findall(r'^\s*Integer (\w+)\[nLimbs\] = (.*?)\s*(?:"[^"]*")?;', text, re.M | re.S):
+        env[name] = evaluate(expr, env)
+    body = text[text.index("\nalgorithm\n"):text.index("  annotation (")]
+    out = {}
+    for stmt in split_top(body.replace("algorithm", "", 1), ";"):
+        lhs, _, rhs = stmt.partition(":=")
+        name, args = call_parts(rhs)
+        if name == "pack":
+            out[lhs.strip()] = evaluate(args[1], env)
+        else:
+            env[lhs.strip()] = evaluate(rhs, env)
+    return out
+
+
+@pytest.mark.parametrize(("evaluator", "function", "holders"), [
+    ("TeleopControllerCloud", "EncDyn.Split.teleopControllerCloud",
+     ["TeleopKeyHolderLocal", "TeleopKeyHolderRemote"]),
+    ("DuffingCloudUpdate", "EncDyn.Split.duffingUpdateCloud", ["DuffingSensor"]),
+])
+def test_split_formulation_matches_the_native_fmu(evaluator: str, function: str, holders: list[str],
+                                                  built_fmu_dir: Path) -> None:
+    # The evaluator computes, from what the key holders send at their scales, outputs of the scale,
+    # degree, terms and products the native evaluator declares; every ciphertext sent is used.
+    received = {wire: enc for holder in holders for wire, enc in sent(holder).items()}
+    inputs = {v.split("[")[0] for v, d in modelica_interface(evaluator).items() if d.causality == "input"}
+    assert set(received) == inputs, f"{evaluator}: inputs vs what the key holders send"
+    assert packed(function, received) == native_encrypted_outputs(built_fmu_dir / f"{evaluator}.fmu")
+
+
+@pytest.mark.parametrize("model", ["TeleopControllerCloud", "DuffingCloudUpdate"])
+def test_evaluator_holds_no_key_no_seed_and_no_option_that_needs_one(model: str) -> None:
+    params = {n: v for n, v in modelica_interface(model).items() if v.causality == "parameter"}
+    key_options = {"cipher", "lambda", "rho", "rhoPrime", "resolution", "seed", "diagnose", "keyFile"}
+    assert not key_options & set(params), f"{model} has {sorted(key_options & set(params))}"
+    assert [n for n, v in params.items() if v.type == "String"] == ["publicFile"]
+    # No Context (the key holder's type) anywhere in it or in what it extends or calls.
+    text = class_file(f"EncDyn.Split.{model}").read_text(encoding="utf-8")
+    assert "extends EncDyn.Cipher.Evaluator.PartialEvaluator;" in text
+    for name in [f"EncDyn.Split.{model}", "EncDyn.Cipher.Evaluator.PartialEvaluator",
+                 "EncDyn.Split.teleopControllerCloud", "EncDyn.Split.duffingUpdateCloud"]:
+        source = class_file(name).read_text(encoding="utf-8")
+        assert not re.search(r"\bCipher\.(Context|encrypt|decrypt|encryptToWire|decryptFromWire)\b|\bctx\b",
+                             source), name

@@ -42,9 +42,10 @@ ROLE = {
     "encdyn_mo_unpack": "cipher_unpack",
     "encdyn_mo_public": "cipher_key_load_file",
     "encdyn_mo_key_id": "cipher_key_id",
+    "encdyn_mo_refused": "cipher_stat",
 }
 # Wrappers of functions without a return code (cipher_free, cipher_stat).
-NO_RETURN_CODE = {"encdyn_mo_free", "encdyn_mo_stat"}
+NO_RETURN_CODE = {"encdyn_mo_free", "encdyn_mo_stat", "encdyn_mo_refused"}
 # Wrappers that call their cipher.h function through a glue helper shared with another wrapper
 # (encdyn_mo_create loads a secret key file through it).
 VIA = {"encdyn_mo_public": "encdyn_mo_load"}
@@ -242,6 +243,7 @@ int h_unpack(void *ctx, const int *wire, int wn, int *ct, int n) {
     TRY(encdyn_mo_unpack(ctx, wire, wn, ct, n));
 }
 int h_key_id(void *ctx, int *id) { TRY(*id = encdyn_mo_key_id(ctx)); }
+int h_refused(void *ctx) { return encdyn_mo_refused(ctx); }
 void h_free(void *ctx) { encdyn_mo_free(ctx); }
 int h_encrypt(void *ctx, double x, int scale, int *ct, int n) {
     TRY(encdyn_mo_encrypt(ctx, x, scale, ct, n));
@@ -275,6 +277,7 @@ class Glue:
                                       ctypes.POINTER(ctypes.c_void_p)]
         self.dll.h_public.argtypes = [ctypes.c_char_p, ctypes.c_int, ctypes.POINTER(ctypes.c_void_p)]
         self.dll.h_key_id.argtypes = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_int)]
+        self.dll.h_refused.argtypes = [ctypes.c_void_p]
         for op in ("h_pack", "h_unpack"):
             getattr(self.dll, op).argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p,
                                               ctypes.c_int]
@@ -506,7 +509,8 @@ def test_public_context_refuses_decrypt_and_dyer_encrypt(glue: Glue, tmp_path: P
             glue.decrypt(evaluator, ct)
         with pytest.raises(GlueError, match=r"^EncDyn\.Cipher\.encrypt: .*public context"):
             glue.encrypt(evaluator, 1.5, 1)
-        assert glue.stat(evaluator, STAT_REFUSED) == 2
+        assert glue.stat(evaluator, STAT_REFUSED) == glue.dll.h_refused(evaluator) == 2
+        assert glue.dll.h_refused(holder) == 0
     finally:
         glue.dll.h_free(holder)
         glue.dll.h_free(evaluator)
@@ -549,16 +553,17 @@ def test_wire_array_too_short_is_refused_on_pack(glue: Glue, tmp_path: Path) -> 
 
 @pytest.mark.parametrize(("which", "file", "expected"), [
     ("Context", "public", "the secret key file is needed"),
-    ("PublicContext", "secret", "only the public file"),
+    ("Evaluator.PublicContext", "secret", "only the public file"),
     ("Context", "missing", "cannot open"),
-    ("PublicContext", "missing", "cannot open"),
+    ("Evaluator.PublicContext", "missing", "cannot open"),
+    ("Evaluator.PublicContext", "empty", "publicFile is empty"),
     ("Context", "readable", "mode 0644"),
 ])
 def test_key_file_failures_name_the_class_and_the_file(glue: Glue, tmp_path: Path, which: str, file: str,
                                                        expected: str) -> None:
     keys = write_key(tmp_path, "dyer", seed=12)
     path = {"public": keys.public, "secret": keys.secret, "missing": tmp_path / "none.key",
-            "readable": keys.secret}[file]
+            "readable": keys.secret, "empty": ""}[file]
     if file == "readable":
         path.chmod(0o644)
     with pytest.raises(GlueError) as info:
@@ -569,7 +574,7 @@ def test_key_file_failures_name_the_class_and_the_file(glue: Glue, tmp_path: Pat
 
 def test_key_file_too_large_for_the_capacity_is_named(glue: Glue, tmp_path: Path) -> None:
     keys = write_key(tmp_path, "dyer", seed=13)
-    expected = (rf'^EncDyn\.Cipher\.PublicContext: key file "{re.escape(str(keys.public))}" '
+    expected = (rf'^EncDyn\.Cipher\.Evaluator\.PublicContext: key file "{re.escape(str(keys.public))}" '
                 r"needs \d+ limbs per ciphertext, EncDyn\.Cipher\.nLimbs is 10")
     with pytest.raises(GlueError, match=expected):
         glue.public(str(keys.public), capacity=10)

@@ -41,6 +41,9 @@ ENCRYPTED = {
     "EncDyn.Plants.DuffingEncrypted", "EncDyn.Controllers.TeleopEncrypted", "EncDyn.FMUs.DuffingEncrypted",
     "EncDyn.FMUs.TeleopControllerEncrypted", "EncDyn.Examples.DuffingComparison",
     "EncDyn.Examples.TeleoperationEncrypted",
+    *(f"EncDyn.{package}.{model}" for package in ("Split", "FMUs") for model in (
+        "TeleopKeyHolderLocal", "TeleopKeyHolderRemote", "TeleopControllerCloud", "DuffingSensor",
+        "DuffingCloudUpdate")),
 }
 
 
@@ -144,9 +147,12 @@ def test_purity_decisions() -> None:
         "constructor", "destructor", "encrypt", "decrypt", "add", "sub", "mul", "mulInt", "stat"}
     assert FUNCTIONS["EncDyn.Cipher.scaleOf"][0] == "pure"
     # The wire conversions only check and copy limbs and the key id never changes: no randomness,
-    # no statistics.
+    # no statistics. The evaluator's operations are deterministic and change only statistics no
+    # model reports (the one it reports, refusals, none of them can cause).
     pure = {n for n in EXTERNAL if FUNCTIONS[n][0] == "pure"}
-    assert pure == {f"EncDyn.Cipher.{p}{f}" for p in ("", "Evaluator.") for f in ("pack", "unpack", "keyId")}
+    wire = {f"EncDyn.Cipher.{p}{f}" for p in ("", "Evaluator.") for f in ("pack", "unpack", "keyId")}
+    evaluator = {f"EncDyn.Cipher.Evaluator.{f}" for f in ("add", "sub", "mul", "mulInt", "refusedCalls")}
+    assert pure == wire | evaluator
 
 
 def test_evaluator_functions_take_only_the_public_context() -> None:
@@ -159,10 +165,22 @@ def test_evaluator_functions_take_only_the_public_context() -> None:
         assert not re.search(r"\bencdyn_mo_(encrypt|decrypt|create)\b", body), name
 
 
+def called(owner: str, body: str) -> set[str]:
+    """The library functions a function body calls, by qualified name: through its imports, written
+    out (EncDyn....), or else in its own package."""
+    imports = {n.strip(): f"{package}.{n.strip()}" for package, names in
+               re.findall(r"^\s*import\s+([\w.]+)\.\{([^}]*)\}\s*;", body, re.M) for n in names.split(",")}
+    package = owner.rsplit(".", 1)[0]
+    refs = re.findall(r"\b([\w.]+)\s*\(", body)
+    qualified = {imports.get(r, r if r.startswith("EncDyn.") else f"{package}.{r}") for r in refs}
+    return qualified & set(FUNCTIONS)
+
+
 def test_functions_calling_impure_functions_are_impure() -> None:
-    impure = {n.split(".")[-1] for n, (purity, _) in FUNCTIONS.items() if purity == "impure"}
+    assert called("EncDyn.Split.duffingUpdateCloud", FUNCTIONS["EncDyn.Split.duffingUpdateCloud"][1]) >= {
+        "EncDyn.Cipher.Evaluator.add", "EncDyn.Cipher.Evaluator.mul", "EncDyn.Cipher.Evaluator.unpack"}
     for name, (purity, body) in FUNCTIONS.items():
-        calls = {c for c in re.findall(r"\b(\w+)\s*\(", body) if c in impure}
+        calls = {c for c in called(name, body) if FUNCTIONS[c][0] == "impure"}
         if calls and name not in EXTERNAL:
             assert purity == "impure", f"{name} calls impure {sorted(calls)} but is not declared impure"
 

@@ -28,7 +28,8 @@ from orchestrator.paths import REPO_ROOT
 
 LIB = REPO_ROOT / "modelica" / "EncDyn"
 CONTRACT = ["DuffingPlain", "DuffingEncrypted", "TeleopLocalPlant", "TeleopRemotePlant",
-            "TeleopControllerPlain", "TeleopControllerEncrypted"]
+            "TeleopControllerPlain", "TeleopControllerEncrypted", "TeleopKeyHolderLocal", "TeleopKeyHolderRemote",
+            "TeleopControllerCloud", "DuffingSensor", "DuffingCloudUpdate"]
 
 
 def build_call(model: str) -> str:
@@ -186,7 +187,7 @@ def test_export_bundles_what_omc_made_into_out(tmp_path: Path, built_fmu_dir: Pa
 def test_export_refuses_a_missing_fmu(tmp_path: Path, built_fmu_dir: Path) -> None:
     body = f"cp {built_fmu_dir}/DuffingPlain.fmu .\n"
     result = run_export_with_stub_omc(tmp_path, body)
-    assert result.returncode == 1 and "omc made 1 FMUs, expected 6" in result.stderr
+    assert result.returncode == 1 and "omc made 1 FMUs, expected 11" in result.stderr
 
 
 # ---- cross-check with OpenModelica -------------------------------------------------------------

@@ -14,7 +14,9 @@ plants and controllers whose sensitive arithmetic runs inside a homomorphic ciph
 and the two teleoperation plants.</li>
 <li><a href=\"modelica://EncDyn.Controllers\">EncDyn.Controllers</a>: the teleoperation controller
 of eqs. (8)-(9), plain and encrypted.</li>
-<li><a href=\"modelica://EncDyn.FMUs\">EncDyn.FMUs</a>: the six models of the FMU contract, exported by
+<li><a href=\"modelica://EncDyn.Split\">EncDyn.Split</a>: split-key encrypted control, key holders at the
+plants and keyless evaluators, with ciphertexts as Integer arrays on every wire.</li>
+<li><a href=\"modelica://EncDyn.FMUs\">EncDyn.FMUs</a>: the models of the FMU contract, exported by
 <code>./build_fmus.sh --exporter omc</code>.</li>
 <li><a href=\"modelica://EncDyn.Examples\">EncDyn.Examples</a>: closed-loop systems to simulate in OMEdit.</li>
 </ul>

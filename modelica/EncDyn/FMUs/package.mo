@@ -1,5 +1,5 @@
 within EncDyn;
-package FMUs "The six models of the FMU contract (docs/fmu_contract.md), for FMI 2.0 co-simulation export"
+package FMUs "The models of the FMU contract (docs/fmu_contract.md), for FMI 2.0 co-simulation export"
   annotation (Documentation(info="<html>
 <p>Each model here is exported by <code>./build_fmus.sh --exporter omc</code> with
 <code>buildModelFMU(EncDyn.FMUs.&lt;Name&gt;, version=\"2.0\", fmuType=\"cs\", fileNamePrefix=\"&lt;Name&gt;\")</code>
@@ -14,6 +14,11 @@ test compares these declarations with the native model descriptions.</p>
 <tr><td>TeleopRemotePlant</td><td><a href=\"modelica://EncDyn.Plants.TeleopRemote\">Plants.TeleopRemote</a></td></tr>
 <tr><td>TeleopControllerPlain</td><td><a href=\"modelica://EncDyn.Controllers.Teleop\">Controllers.Teleop</a></td></tr>
 <tr><td>TeleopControllerEncrypted</td><td><a href=\"modelica://EncDyn.Controllers.TeleopEncrypted\">Controllers.TeleopEncrypted</a></td></tr>
+<tr><td>TeleopKeyHolderLocal</td><td><a href=\"modelica://EncDyn.Split.TeleopKeyHolderLocal\">Split.TeleopKeyHolderLocal</a></td></tr>
+<tr><td>TeleopKeyHolderRemote</td><td><a href=\"modelica://EncDyn.Split.TeleopKeyHolderRemote\">Split.TeleopKeyHolderRemote</a></td></tr>
+<tr><td>TeleopControllerCloud</td><td><a href=\"modelica://EncDyn.Split.TeleopControllerCloud\">Split.TeleopControllerCloud</a></td></tr>
+<tr><td>DuffingSensor</td><td><a href=\"modelica://EncDyn.Split.DuffingSensor\">Split.DuffingSensor</a></td></tr>
+<tr><td>DuffingCloudUpdate</td><td><a href=\"modelica://EncDyn.Split.DuffingCloudUpdate\">Split.DuffingCloudUpdate</a></td></tr>
 </table>
 <p>Timing on a co-simulation master: see <a href=\"modelica://EncDyn.UsersGuide.Timing\">UsersGuide.Timing</a>.</p>
 </html>"));

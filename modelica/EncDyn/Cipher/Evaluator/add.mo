@@ -1,5 +1,5 @@
 within EncDyn.Cipher.Evaluator;
-impure function add "Homomorphic sum a + b (equal scales), on a public context"
+pure function add "Homomorphic sum a + b (equal scales), on a public context"
   input PublicContext pub;
   input Integer a[EncDyn.Cipher.nLimbs];
   input Integer b[EncDyn.Cipher.nLimbs];
@@ -11,6 +11,6 @@ external "C" encdyn_mo_add(pub, a, b, c, size(c, 1))
   annotation (Documentation(info="<html>
 <p>cipher_add on the evaluator's context, as <a href=\"modelica://EncDyn.Cipher.add\">EncDyn.Cipher.add</a> on a key
 holder's. Both operands must carry the same scale.</p>
-<p>Impure: it updates the context statistics; see <a href=\"modelica://EncDyn.Cipher\">EncDyn.Cipher</a> (Purity).</p>
+<p>Pure, unlike its key-holder counterpart: see <a href=\"modelica://EncDyn.Cipher.Evaluator\">Evaluator</a> (Purity).</p>
 </html>"));
 end add;

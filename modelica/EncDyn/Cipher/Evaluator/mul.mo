@@ -1,5 +1,5 @@
 within EncDyn.Cipher.Evaluator;
-impure function mul "Homomorphic product a * b (scales add), on a public context"
+pure function mul "Homomorphic product a * b (scales add), on a public context"
   input PublicContext pub;
   input Integer a[EncDyn.Cipher.nLimbs];
   input Integer b[EncDyn.Cipher.nLimbs];
@@ -11,6 +11,6 @@ external "C" encdyn_mo_mul(pub, a, b, c, size(c, 1))
   annotation (Documentation(info="<html>
 <p>cipher_mul on the evaluator's context, as <a href=\"modelica://EncDyn.Cipher.mul\">EncDyn.Cipher.mul</a> on a key
 holder's. The scale of the result is the sum of the scales.</p>
-<p>Impure: it updates the context statistics; see <a href=\"modelica://EncDyn.Cipher\">EncDyn.Cipher</a> (Purity).</p>
+<p>Pure, unlike its key-holder counterpart: see <a href=\"modelica://EncDyn.Cipher.Evaluator\">Evaluator</a> (Purity).</p>
 </html>"));
 end mul;

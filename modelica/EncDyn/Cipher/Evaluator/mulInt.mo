@@ -1,5 +1,5 @@
 within EncDyn.Cipher.Evaluator;
-impure function mulInt "Product of a ciphertext and a plaintext integer (scale unchanged), on a public context"
+pure function mulInt "Product of a ciphertext and a plaintext integer (scale unchanged), on a public context"
   input PublicContext pub;
   input Integer a[EncDyn.Cipher.nLimbs];
   input Integer v "Plaintext integer factor";
@@ -10,6 +10,6 @@ external "C" encdyn_mo_mul_int(pub, a, v, c, size(c, 1))
       LibraryDirectory="modelica://EncDyn/Resources/Library");
   annotation (Documentation(info="<html>
 <p>cipher_mul_int on the evaluator's context, as <a href=\"modelica://EncDyn.Cipher.mulInt\">EncDyn.Cipher.mulInt</a>.</p>
-<p>Impure: it updates the context statistics; see <a href=\"modelica://EncDyn.Cipher\">EncDyn.Cipher</a> (Purity).</p>
+<p>Pure, unlike its key-holder counterpart: see <a href=\"modelica://EncDyn.Cipher.Evaluator\">Evaluator</a> (Purity).</p>
 </html>"));
 end mulInt;

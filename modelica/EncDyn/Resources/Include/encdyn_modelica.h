@@ -196,8 +196,13 @@ static inline void *encdyn_mo_create(const char *cipherName, int lambda, int rho
  * diagnosis works across the split; ciphertexts without one stay without. */
 static inline void *encdyn_mo_public(const char *publicFile, int capacity)
 {
-    return encdyn_mo_load("EncDyn.Cipher.PublicContext", publicFile, CIPHER_KEY_PUBLIC, CIPHER_DIAGNOSE,
-                          capacity);
+    if (publicFile[0] == '\0') {
+        ModelicaFormatError("EncDyn.Cipher.Evaluator.PublicContext: publicFile is empty: the evaluator needs "
+                            "the public key file (KEY.pub of encdyn cipher keygen)");
+        return NULL;
+    }
+    return encdyn_mo_load("EncDyn.Cipher.Evaluator.PublicContext", publicFile, CIPHER_KEY_PUBLIC,
+                          CIPHER_DIAGNOSE, capacity);
 }
 
 /* Destructor of EncDyn.Cipher.Context. */
@@ -281,6 +286,15 @@ static inline void encdyn_mo_unpack(void *ctx, const int *wire, int wn, int *ct,
     if (rc != CIPHER_OK) {
         encdyn_mo_fail(ctx, "unpack", rc);
     }
+}
+
+/* Calls a public context refused (CIPHER_STAT_REFUSED), clamped to int: the
+ * refusedCalls output of the split evaluators. */
+static inline int encdyn_mo_refused(void *ctx)
+{
+    const int which = CIPHER_STAT_REFUSED;
+    int64_t v = cipher_stat((const cipher_ctx *)ctx, which);
+    return v > INT_MAX ? INT_MAX : (int)v;
 }
 
 /* The first 32 bits of the key id (its first 8 hex digits) as a signed
