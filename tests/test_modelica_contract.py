@@ -169,13 +169,18 @@ def native_interface(fmu: Path) -> dict[str, Var]:
     return out
 
 
+def contract_table(heading: str) -> list[str]:
+    """The model names of the table under `heading` in docs/fmu_contract.md."""
+    text = (REPO_ROOT / "docs" / "fmu_contract.md").read_text()
+    section = text[text.index(f"\n{heading}\n"):]
+    table = re.search(r"^\| FMU \|.*?\n(?:\|.*\n)*", section, re.M).group(0)
+    return re.findall(r"^\| `(\w+)` \|", table, re.M)
+
+
 def test_contract_models_are_the_models_of_the_contract() -> None:
-    table = (REPO_ROOT / "docs" / "fmu_contract.md").read_text()
-    models = table[table.index("## Models"):].split("\n\n")[0]  # the table under the heading
-    names = re.findall(r"^\| `(\w+)` \|", models, re.M)
-    assert sorted(CONTRACT) == sorted(names)
-    assert {"TeleopKeyHolderLocal", "TeleopKeyHolderRemote", "TeleopControllerCloud", "DuffingSensor",
-            "DuffingCloudUpdate"} < set(names)
+    monolithic, split = contract_table("## Models"), contract_table("## Split-key models")
+    assert len(monolithic) == 6 and len(split) == 5
+    assert sorted(CONTRACT) == sorted(monolithic + split)
 
 
 @pytest.mark.parametrize("model", CONTRACT)

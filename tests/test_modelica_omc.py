@@ -28,8 +28,8 @@ from orchestrator.paths import REPO_ROOT
 
 LIB = REPO_ROOT / "modelica" / "EncDyn"
 CONTRACT = ["DuffingPlain", "DuffingEncrypted", "TeleopLocalPlant", "TeleopRemotePlant",
-            "TeleopControllerPlain", "TeleopControllerEncrypted", "TeleopKeyHolderLocal", "TeleopKeyHolderRemote",
-            "TeleopControllerCloud", "DuffingSensor", "DuffingCloudUpdate"]
+            "TeleopControllerPlain", "TeleopControllerEncrypted", "TeleopKeyHolderLocal",
+            "TeleopKeyHolderRemote", "TeleopControllerCloud", "DuffingSensor", "DuffingCloudUpdate"]
 
 
 def build_call(model: str) -> str:
