@@ -151,6 +151,9 @@ static inline void *encdyn_mo_create(const char *cipherName, int lambda, int rho
     if (keyFile[0] != '\0') {
         ctx = encdyn_mo_load("EncDyn.Cipher.Context", keyFile, CIPHER_KEY_SECRET,
                              diagnose ? CIPHER_DIAGNOSE : 0u, capacity);
+        if (ctx == NULL) {
+            return NULL; /* reported; ModelicaFormatError does not return */
+        }
         /* As the native key holders: the model's cipher and resolution must say what the file holds. */
         const char *scheme = cipher_scheme_name(ctx);
         double delta = cipher_resolution(ctx);
