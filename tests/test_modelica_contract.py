@@ -311,18 +311,20 @@ def evaluate(expr: str, env: dict[str, Enc]) -> Enc:
     return Enc(a.scale, max(a.degree, b.degree), a.terms + b.terms, a.products + b.products)
 
 
-def decrypted(function: str) -> dict[str, Enc]:
-    """Output name -> what was decrypted into it, for an encrypted update function."""
+def computed(function: str, final: str, received: dict[str, Enc] | None = None) -> dict[str, Enc]:
+    """Output name -> what a ciphertext function hands to `final` (decrypt, or pack for an
+    evaluator) for it, from the ciphertexts it encrypts or `received`."""
     text = class_file(function).read_text(encoding="utf-8")
-    env: dict[str, Enc] = {}
-    for name, expr in re.findall(r"^\s*Integer (\w+)\[nLimbs\] = (.*?);", text, re.M | re.S):
+    env = dict(received or {})
+    for name, expr in re.findall(r'^\s*Integer (\w+)\[nLimbs\] = (.*?)\s*(?:"[^"]*")?;', text, re.M | re.S):
         env[name] = evaluate(expr, env)
     body = text[text.index("\nalgorithm\n"):text.index("  annotation (")]
     out = {}
     for stmt in split_top(body.replace("algorithm", "", 1), ";"):
         lhs, _, rhs = stmt.partition(":=")
-        if rhs.strip().startswith("decrypt("):
-            out[re.findall(r"\w+", lhs)[0]] = evaluate(call_parts(rhs)[1][1], env)
+        name, args = call_parts(rhs)
+        if name == final:
+            out[re.findall(r"\w+", lhs)[0]] = evaluate(args[1], env)
         else:
             env[lhs.strip()] = evaluate(rhs, env)
     return out
@@ -343,7 +345,7 @@ def native_encrypted_outputs(fmu: Path) -> dict[str, Enc]:
 def test_encrypted_formulation_matches_the_native_fmu(model: str, function: str, outputs: dict[str, str],
                                                       built_fmu_dir: Path) -> None:
     native = native_encrypted_outputs(built_fmu_dir / f"{model}.fmu")
-    ours = decrypted(function)
+    ours = computed(function, "decrypt")
     assert {out: ours[var] for out, var in outputs.items()} == native
 
 
@@ -355,24 +357,6 @@ def sent(model: str) -> dict[str, Enc]:
     found = re.findall(r"^\s*(\w+) := EncDyn\.Cipher\.encryptToWire\(ctx, .*, (\d+), [\w.]+\);", text, re.M)
     assert found, f"{model} sends nothing"
     return {wire: Enc(int(scale), 1, 1, 0) for wire, scale in found}
-
-
-def packed(function: str, env: dict[str, Enc]) -> dict[str, Enc]:
-    """Output wire -> what an evaluator function packs into it, from the ciphertexts it receives."""
-    text = class_file(function).read_text(encoding="utf-8")
-    env = dict(env)
-    for name, expr in re.findall(r'^\s*Integer (\w+)\[nLimbs\] = (.*?)\s*(?:"[^"]*")?;', text, re.M | re.S):
-        env[name] = evaluate(expr, env)
-    body = text[text.index("\nalgorithm\n"):text.index("  annotation (")]
-    out = {}
-    for stmt in split_top(body.replace("algorithm", "", 1), ";"):
-        lhs, _, rhs = stmt.partition(":=")
-        name, args = call_parts(rhs)
-        if name == "pack":
-            out[lhs.strip()] = evaluate(args[1], env)
-        else:
-            env[lhs.strip()] = evaluate(rhs, env)
-    return out
 
 
 @pytest.mark.parametrize(("evaluator", "function", "holders"), [
@@ -387,7 +371,8 @@ def test_split_formulation_matches_the_native_fmu(evaluator: str, function: str,
     received = {wire: enc for holder in holders for wire, enc in sent(holder).items()}
     inputs = {v.split("[")[0] for v, d in modelica_interface(evaluator).items() if d.causality == "input"}
     assert set(received) == inputs, f"{evaluator}: inputs vs what the key holders send"
-    assert packed(function, received) == native_encrypted_outputs(built_fmu_dir / f"{evaluator}.fmu")
+    native = native_encrypted_outputs(built_fmu_dir / f"{evaluator}.fmu")
+    assert computed(function, "pack", received) == native
 
 
 @pytest.mark.parametrize("model", ["TeleopControllerCloud", "DuffingCloudUpdate"])
