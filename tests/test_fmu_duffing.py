@@ -138,3 +138,72 @@ def test_non_positive_ts_is_refused_at_initialization(built_fmu_dir, name, param
     assert call_fails(inst.init, Ts=0.0, **params)
     assert "parameter Ts = 0: the sample time must be > 0" in inst.messages()
     inst.close()
+
+
+def seed_step(p: dict[str, float], n: int, res: float) -> list[tuple[float, float]]:
+    """The seed authors' step with exact integers: Ts at scale 2, v at scale 4, x at scale 3, the
+    forcing gamma sin(omega t + omega pi/2) quantized in plaintext and multiplied by Enc(1)."""
+    nd, na, nb = (encode(c, 1, res) for c in (-p["delta"], -p["alpha"], -p["beta"]))
+    ts, one = encode(p["Ts"], 2, res), encode(1.0, 1, res)
+    x, v, out = p["x0"], p["v0"], []
+    for k in range(n):
+        t = k * p["Ts"]
+        f = encode(p["gamma"] * math.sin(p["omega"] * t + p["omega"] * math.pi / 2), 1, res)
+        a = f * one + nd * encode(v, 1, res) + na * encode(x, 1, res) + nb * encode(x * x * x, 1, res)
+        v_next = ts * a + encode(v, 4, res)  # scale 4
+        x_next = ts * encode(v, 1, res) + encode(x, 3, res)  # scale 3
+        x, v = x_next * res**3, v_next * res**4
+        out.append((x, v))
+    return out
+
+
+@pytest.mark.parametrize("res, ts", [(0.005, 0.01), (0.0043, 0.01)])
+def test_seed_profile_with_plain_backend_is_the_seed_step(built_fmu_dir, res, ts):
+    got, inst = run(built_fmu_dir / "DuffingEncrypted.fmu", 800, ts, cipher="plain", seedProfile=True,
+                    resolution=res, Ts=ts)
+    inst.close()
+    want = seed_step(dict(P, Ts=ts), 800, res)
+    assert got == want and got != quantized(dict(P, Ts=ts), 800, res)  # exact, and really another step
+
+
+def test_seed_profile_with_dyer_decrypts_the_seed_step(built_fmu_dir):
+    got, inst = run(built_fmu_dir / "DuffingEncrypted.fmu", 200, 0.01, seed=4, seedProfile=True)
+    events = inst.get("overflowEvents")
+    inst.close()
+    assert events == [0] and got == seed_step(P, 200, 0.005)
+
+
+def test_seed_profile_plain_fmu_follows_the_sine_forcing(built_fmu_dir):
+    got, inst = run(built_fmu_dir / "DuffingPlain.fmu", 300, 0.01, seedProfile=True)
+    inst.close()
+    x, v = P["x0"], P["v0"]
+    for k, (gx, gv) in enumerate(got):
+        t = k * P["Ts"]
+        a = P["gamma"] * math.sin(P["omega"] * t + P["omega"] * math.pi / 2) - P["delta"] * v \
+            - P["alpha"] * x - P["beta"] * x * x * x
+        x, v = x + P["Ts"] * v, v + P["Ts"] * a
+        assert (gx, gv) == (x, v)
+
+
+@pytest.mark.parametrize("params, ok", [({"rhoPrime": 32}, True), ({"rhoPrime": 31}, False),
+                                        ({"rho": 2, "rhoPrime": 32}, False),
+                                        ({"lambda": 30, "rhoPrime": 29}, False)])
+def test_seed_profile_refuses_keys_below_the_seed_table(built_fmu_dir, params, ok):
+    inst = Instance(built_fmu_dir / "DuffingEncrypted.fmu")
+    failed = call_fails(inst.init, seed=2, seedProfile=True, **params)
+    assert failed != ok
+    if not ok:
+        assert "must both be >= 31" in inst.messages()
+    inst.close()
+
+
+@pytest.mark.parametrize("profile", [False, True])
+def test_reencrypted_parameters_decrypt_to_the_same_step(built_fmu_dir, profile):
+    # fresh encryptions of exact parameter encodings change the noise, never the decrypted value
+    steps = 150
+    got, inst = run(built_fmu_dir / "DuffingEncrypted.fmu", steps, 0.01, seed=6, seedProfile=profile,
+                    reencryptParameters=True)
+    events = inst.get("overflowEvents")
+    inst.close()
+    want = seed_step(P, steps, 0.005) if profile else quantized(P, steps, 0.005)
+    assert events == [0] and got == want

@@ -49,8 +49,9 @@ def contract_table(repo_root: Path) -> dict[str, dict[str, set[str]]]:
 @pytest.mark.parametrize("name", MODELS)
 def test_variables_are_the_contract(built_fmu_dir, repo_root, name):
     expected = contract_table(repo_root)[name]
-    if name in PLAIN_TWIN:  # "+ cipher parameters": the plain twin's parameters plus the cipher block
-        expected["parameter"] = contract_table(repo_root)[PLAIN_TWIN[name]]["parameter"] | CIPHER_PARAMS
+    if name in PLAIN_TWIN:  # "+ [own] + cipher parameters": the twin's, its own, the cipher block
+        twin = contract_table(repo_root)[PLAIN_TWIN[name]]["parameter"]
+        expected["parameter"] = twin | expected["parameter"] | CIPHER_PARAMS
         expected["output"] |= DIAGNOSTICS
     md = read_model_description(str(built_fmu_dir / f"{name}.fmu"))
     for causality, names in expected.items():

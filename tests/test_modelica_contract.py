@@ -316,6 +316,10 @@ def computed(function: str, final: str, received: dict[str, Enc] | None = None) 
     evaluator) for it, from the ciphertexts it encrypts or `received`."""
     text = class_file(function).read_text(encoding="utf-8")
     env = dict(received or {})
+    # ciphertext inputs documented at scale 1 are the parameters, fresh encryptions
+    env.update({name: Enc(1, 1, 1, 0) for name in
+                re.findall(r"^\s*input Integer (\w+)\[nLimbs\] \"[^\"]*scale 1\";", text, re.M)
+                if name not in env})
     for name, expr in re.findall(r'^\s*Integer (\w+)\[nLimbs\] = (.*?)\s*(?:"[^"]*")?;', text, re.M | re.S):
         env[name] = evaluate(expr, env)
     body = text[text.index("\nalgorithm\n"):text.index("  annotation (")]

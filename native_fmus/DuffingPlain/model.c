@@ -25,7 +25,10 @@ static fmi2Status do_step(FmuInstance *fmu, double t, double h) {
     if (n < 0) return fmi2Error;
     for (long i = 0; i < n; i++, p->k++) {
         double tk = fmu->start_time + (double)p->k * m->Ts;
-        double a = m->gamma * cos(m->omega * tk) - m->delta * m->v - m->alpha * m->x - m->beta * m->x * m->x * m->x;
+        /* the seed profile's forcing is a Simulink sine block with phase omega pi/2 */
+        double f = m->seedProfile ? m->gamma * sin(m->omega * tk + m->omega * 3.14159265358979323846 / 2)
+                                  : m->gamma * cos(m->omega * tk);
+        double a = f - m->delta * m->v - m->alpha * m->x - m->beta * m->x * m->x * m->x;
         double v = m->v;
         m->v = v + m->Ts * a;
         m->x = m->x + m->Ts * v;

@@ -8,6 +8,12 @@ fmi2Status duffing_acceleration(FmuInstance *fmu, EncCipher *e) {
     cipher_ctx *c = e->ctx;
     int n = e->limbs;
     TRY(cipher_mul(c, B(C_GAMMA), B(C_COS), B(C_A), n), "a: gamma * cos(omega t)");
+    return duffing_add_restoring(fmu, e);
+}
+
+fmi2Status duffing_add_restoring(FmuInstance *fmu, EncCipher *e) {
+    cipher_ctx *c = e->ctx;
+    int n = e->limbs;
     TRY(cipher_mul(c, B(C_NDELTA), B(C_V), B(C_TMP), n), "a: -delta * v");
     TRY(cipher_add(c, B(C_A), B(C_TMP), B(C_A), n), "a: + (-delta v)");
     TRY(cipher_mul(c, B(C_NALPHA), B(C_X), B(C_TMP), n), "a: -alpha * x");

@@ -14,6 +14,9 @@ enum { C_TS, C_GAMMA, C_NDELTA, C_NALPHA, C_NBETA, C_X, C_V, C_X3, C_COS, C_A, C
 
 /* a = gamma cos + (-delta) v + (-alpha) x + (-beta) x^3 into C_A, scale 2. */
 fmi2Status duffing_acceleration(FmuInstance *fmu, EncCipher *e);
+/* C_A += (-delta) v + (-alpha) x + (-beta) x^3: the part of a after the forcing term (the seed
+ * profile of DuffingEncrypted puts its own forcing term into C_A first). */
+fmi2Status duffing_add_restoring(FmuInstance *fmu, EncCipher *e);
 /* v_next = Ts a + v into C_VN (scale 3), from C_A and C_V3. */
 fmi2Status duffing_next_v(FmuInstance *fmu, EncCipher *e);
 /* x_next = Ts v + x into C_XN (scale 2), from C_V and C_X2. */

@@ -275,7 +275,7 @@ def run_sweep(
             select = wave(points, done)
             run = _Run(spec, Path(out_dir), resume or i > 0, progress, limit,
                        [p for p in points if select(p)])
-            if on_start is not None:
+            if on_start is not None and (i == 0 or run.total):
                 on_start(run.total, run.skipped)
             try:
                 if client is not None:
