@@ -135,3 +135,19 @@ def test_monolithic_loop_samples_the_controller_at_ts_whatever_the_recording_ste
         assert np.allclose(finer[var][::2], at_ts[var], rtol=0, atol=1e-9)
         assert np.allclose(coarser[var], at_ts[var][::2], rtol=0, atol=1e-9)
     assert np.array_equal(finer["tau_m"][1::2], finer["tau_m"][::2][:-1])  # held between samples
+
+
+def test_lag_feeds_the_chosen_paths_the_previous_sample():
+    ctrl = {"mm": 1.0, "ms": 2.0, "mms": 0.5, "kp": 300.0, "kd": 12.0, "cf": 0.9, "mu_m": 0.2, "mu_s": 0.3}
+    ym, ys = {"x": 0.1, "v": 0.2, "a": 1.5}, {"x": 0.05, "v": -0.1, "a": -2.0}
+    ym0, ys0 = {"x": 0.09, "v": 0.3, "a": 1.0}, {"x": 0.04, "v": 0.1, "a": -1.0}
+    # tau_m = (mm - mms) am + kp (xs - xm) + kd (vs - vm) + cf mu_m sign(vm), by hand:
+    # cross lag: own (m) fresh, other (s) old: 0.5*1.5 + 300*(0.04 - 0.1) + 12*(0.1 - 0.2) + 0.18
+    tau_m, tau_s = teleop.lagged(ctrl, (ym, ys), (ym0, ys0), "cross")
+    assert tau_m == pytest.approx(0.75 - 18.0 - 1.2 + 0.18)
+    # tau_s with its own (s) fresh, the other (m) old: 1.5*(-2) + 300*(0.09 - 0.05) + 12*(0.3 + 0.1) - 0.27
+    assert tau_s == pytest.approx(-3.0 + 12.0 + 4.8 - 0.27)
+    assert teleop.lagged(ctrl, (ym, ys), (ym0, ys0), "none") == teleop.controller(ctrl, ym, ys)
+    assert teleop.lagged(ctrl, (ym, ys), (ym0, ys0), "both") == teleop.controller(ctrl, ym0, ys0)
+    own = teleop.lagged(ctrl, (ym, ys), (ym0, ys0), "own")
+    assert own == (teleop.controller(ctrl, ym0, ys)[0], teleop.controller(ctrl, ym, ys0)[1])

@@ -4,6 +4,7 @@
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import numpy as np
@@ -58,8 +59,25 @@ def parameters(graph: Graph, comp: str, needed: tuple[str, ...]) -> dict[str, An
     return values
 
 
-_CONTROLLER = ("mm", "ms", "mms", "mu_m", "mu_s", "kp", "kd", "cf", "Ts")
+_CONTROLLER = ("mm", "ms", "mms", "mu_m", "mu_s", "kp", "kd", "cf", "Ts", "seedSignDefect")
 _PLANT = ("m", "b", "mu", "x0", "v0")
+_LOCAL = (*_PLANT, "f_amp", "f_start", "f_stop")
+_REMOTE = (*_PLANT, "x_wall", "k_wall", "b_wall")
+
+
+def _teleop(local: tuple, remote: tuple, ctrl: tuple, times: tuple[float, ...], delays: str | None,
+            order: tuple[str, ...], lag: str) -> dict[str, np.ndarray]:
+    return teleop.closed_loop(dict(local), dict(remote), dict(ctrl), np.asarray(times), delays=delays,
+                              order=order, lag=lag)
+
+
+# A sweep's points share one teleoperation reference (the Fig. 8 and 9 grids vary only the
+# cipher): computing it once per worker instead of once per point (seconds each, scipy events).
+_teleop_cached = functools.lru_cache(maxsize=8)(_teleop)
+
+
+def _key(values: dict[str, Any], names: tuple[str, ...]) -> tuple[tuple[str, Any], ...]:
+    return tuple((k, values.get(k)) for k in names)
 
 
 def model_reference(graph: Graph, times: np.ndarray) -> dict[str, np.ndarray]:
@@ -71,11 +89,13 @@ def model_reference(graph: Graph, times: np.ndarray) -> dict[str, np.ndarray]:
         p = parameters(graph, osc, need)
         return duffing.continuous(p, times) if model == "duffing-continuous" else duffing.euler(p, times)
     r = roles(graph, "teleop")
-    local = parameters(graph, r["local"], (*_PLANT, "f_amp", "f_start", "f_stop"))
-    remote = parameters(graph, r["remote"], (*_PLANT, "x_wall", "k_wall", "b_wall"))
-    ctrl = parameters(graph, r["controller"], _CONTROLLER)
-    if model == "teleop-monolithic":
-        return teleop.closed_loop(local, remote, ctrl, times)
+    local = _key(parameters(graph, r["local"], _LOCAL), _LOCAL)
+    remote = _key(parameters(graph, r["remote"], _REMOTE), _REMOTE)
+    ctrl = _key(parameters(graph, r["controller"], _CONTROLLER[:-1]), _CONTROLLER)
     by_comp = {c: role for role, c in r.items()}
-    order = [by_comp[c] for c in graph.order if c in by_comp]
-    return teleop.closed_loop(local, remote, ctrl, times, delays=graph.algorithm, order=order)
+    order = tuple(by_comp[c] for c in graph.order if c in by_comp)
+    monolithic = model == "teleop-monolithic"
+    got = _teleop_cached(local, remote, ctrl, tuple(float(t) for t in times),
+                         None if monolithic else graph.algorithm, order,
+                         graph.reference.get("lag", "none") if monolithic else "none")
+    return {k: v.copy() for k, v in got.items()}  # the cached arrays stay as computed

@@ -9,7 +9,11 @@ controller parameter seedSignDefect true, tau_s's friction term takes sign(vm) a
 code does (docs/fmu_contract.md).
 
 `delays=None` is the sampled loop without co-simulation: every Ts the controller reads both
-plants at that instant and its torques act at once. `delays="jacobi"` or "gauss-seidel" (with
+plants at that instant and its torques act at once. `lag` ("cross", "own" or "both") delays
+some of its inputs by one sample there, to tell the co-simulation's delays apart: "cross" gives
+each torque the other plant's outputs of the previous sample (the path local -> controller ->
+remote and back), "own" its own plant's (each plant's loop through the controller), "both" all.
+`delays="jacobi"` or "gauss-seidel" (with
 an order of the roles "local", "controller", "remote") adds exactly the delays of that
 co-simulation schedule under the timing of docs/fmu_contract.md: a component steps on the
 outputs it was given; the controller shows the torques computed from the inputs held over a
@@ -160,12 +164,14 @@ def closed_loop(
     times: np.ndarray,
     delays: str | None = None,
     order: Sequence[str] = ("local", "controller", "remote"),
+    lag: str = "none",
 ) -> dict[str, np.ndarray]:
-    """The loop sampled at `times` (equally spaced, h); see the module docstring for `delays`."""
+    """The loop sampled at `times` (equally spaced, h); see the module docstring for `delays`
+    and `lag` (monolithic loop only)."""
     pm, ps = make_plant(local, False), make_plant(remote, True)
     out: dict[str, list[float]] = {k: [] for k in VARIABLES}
     if delays is None:
-        _monolithic(ctrl, pm, ps, [float(t) for t in times], out)
+        _monolithic(ctrl, pm, ps, [float(t) for t in times], out, lag)
         return {k: np.array(v) for k, v in out.items()}
     h = float(times[1] - times[0])
     # initial outputs: the plants' accelerations with their inputs' start value 0
@@ -191,16 +197,33 @@ def _sample(out: dict[str, list[float]], pm: Plant, ps: Plant, t: float, held: t
     out["tau_s"].append(tau[1])
 
 
+LAGS = ("none", "cross", "own", "both")
+
+
+def lagged(ctrl: Mapping[str, float], fresh: tuple[Mapping[str, float], Mapping[str, float]],
+           old: tuple[Mapping[str, float], Mapping[str, float]], lag: str) -> tuple[float, float]:
+    """Eqs (8)-(9) with the cross path, the own loops or both fed the previous sample's outputs."""
+    own, cross = lag in ("own", "both"), lag in ("cross", "both")
+    (ym, ys), (ym_old, ys_old) = fresh, old
+    tau_m = controller(ctrl, ym_old if own else ym, ys_old if cross else ys)[0]
+    tau_s = controller(ctrl, ym_old if cross else ym, ys_old if own else ys)[1]
+    return tau_m, tau_s
+
+
 def _monolithic(ctrl: Mapping[str, float], pm: Plant, ps: Plant, times: list[float],
-                out: dict[str, list[float]]) -> None:
+                out: dict[str, list[float]], lag: str = "none") -> None:
     """Controller samples at t0 + j Ts, whatever the recording step; torques act at once and are
     held to the next sample; `tau_*` recorded at t are the torques acting from t on."""
     t0, ts = times[0], float(ctrl["Ts"])
     held = (0.0, 0.0)  # the plants' inputs start at 0
     tau = held
+    previous: list[tuple[dict[str, float], dict[str, float]]] = []  # the last sample's outputs
 
     def sample(t: float) -> tuple[float, float]:
-        return controller(ctrl, pm.outputs(t, held[0]), ps.outputs(t, held[1]))
+        fresh = (pm.outputs(t, held[0]), ps.outputs(t, held[1]))
+        old = previous[0] if previous else fresh
+        previous[:] = [fresh]
+        return lagged(ctrl, fresh, old, lag)
 
     for k, t in enumerate(times):
         if abs(t0 + round((t - t0) / ts) * ts - t) <= 1e-9 * ts:

@@ -156,16 +156,20 @@ def run_point(task: PointTask) -> dict[str, Any]:
 def run_model_point(task: PointTask) -> dict[str, Any]:
     """A point without FMUs: the graph's model reference at the point's parameters (e.g. the
     monolithic teleoperation loop at its Ts, the paper's "plaintext Simulink" model) against the
-    same reference with the reference's own `parameters` on top (e.g. Ts = 1 ms: the truth)."""
+    same reference with the reference's own `parameters` on top (e.g. Ts = 1 ms: the truth). A
+    reference `lag` applies to the model, never to the truth."""
     from orchestrator.graph import load_graph
     from orchestrator.metrics import l2_error_percent, verdict
     from orchestrator.references.models import model_reference
 
     graph = task_graph(task)
+    lag = graph["reference"].pop("lag", None)
     g = load_graph(graph, task.overrides, task.algorithm)
     times = np.asarray(g.times())
     truth = model_reference(g, times)
     graph["reference"].pop("parameters", None)
+    if lag is not None:
+        graph["reference"]["lag"] = lag
     model = model_reference(load_graph(graph, task.overrides, task.algorithm), times)
     mapping = g.reference["map"] if g.reference else {}
     error = l2_error_percent({k: model[v] for k, v in mapping.items()},
