@@ -16,6 +16,7 @@ from __future__ import annotations
 import itertools
 import json
 import math
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,10 +26,11 @@ import numpy as np
 
 from orchestrator.bound import bound
 from orchestrator.metrics import l2_error_percent
-from orchestrator.reproduce_facts import PAPER, SEED, encoded, outputs, spec, study_params
+from orchestrator.reproduce_facts import PAPER, SEED, encoded, model, outputs, spec, study_params
 from orchestrator.reproduce_facts import graph as graph_json
 from orchestrator.results import read_table
 from orchestrator.sweep import replicate, table
+from orchestrator.sweep.predict import factor_value
 from orchestrator.sweep.row import Row
 
 STUDIES = ("fig4", "fig4_hardening", "fig5", "fig5_seed", "fig6", "fig6_seed", "fig6_reencrypt", "fig7",
@@ -305,11 +307,14 @@ def eq1_smallest(d: int, n: int, factor: float) -> tuple[int, int]:
 
 
 def _factors(name: str, p: dict[str, Any]) -> dict[str, float]:
-    """The parameters a model encrypts once per run (its model.json documentation)."""
-    if name.startswith("Duffing"):
-        return {k: float(p[k]) for k in ("alpha", "beta", "delta", "gamma", "Ts")}
-    return {"mm - mms": p["mm"] - p["mms"], "ms - mms": p["ms"] - p["mms"], "kp": p["kp"], "kd": p["kd"],
-            "cf mu_m": p["cf"] * p["mu_m"], "cf mu_s": p["cf"] * p["mu_s"]}
+    """The model's encrypted factors (model.json encryptedFactors) that are expressions of its
+    parameters alone, at these parameter values."""
+    out = {}
+    for f in model(name).get("encryptedFactors", []):
+        names = [a.strip() for a in re.split(r"[+\-*]", f) if a.strip() and not a.strip()[0].isdigit()]
+        if names and all(n in p for n in names):
+            out[f] = factor_value(f, p)
+    return out
 
 
 def _largest_factor(study: str, comp: str) -> tuple[str, float, float, dict[str, Any]]:
