@@ -26,7 +26,7 @@ import numpy as np
 
 from orchestrator.bound import bound
 from orchestrator.metrics import l2_error_percent
-from orchestrator.reproduce_facts import PAPER, SEED, encoded, model, outputs, spec, study_params
+from orchestrator.reproduce_facts import PAPER, SEED, component, encoded, model, outputs, spec, study_params
 from orchestrator.reproduce_facts import graph as graph_json
 from orchestrator.results import read_table
 from orchestrator.sweep import replicate, table
@@ -46,6 +46,11 @@ class Claim:
     study: str
     measure: Callable[[Rows, Path], tuple[str, str]]  # (rows, studies dir) -> (value, explanation)
     formula: str = ""  # the formula the row evaluates, named in its command column
+
+
+def _pct(x: float) -> str:
+    """A percentage to three significant figures (a diverged run's error can be 1e7 %)."""
+    return f"{x:.3g} %"
 
 
 def _f(text: str) -> float:
@@ -154,8 +159,10 @@ def fig5_error(rows: Rows, results: Path) -> tuple[str, str]:
     return (f"{_f(r['error_l2_percent']):.3f} % ({'pass' if _passed(r) else 'fail'}) against the same Euler "
             f"update in floats; {_f(cont['error_l2_percent']):.2f} % against the continuous equation (2)",
             "EncDyn compares with the same Euler update in floating point, so the error is that of the "
-            f"encoding alone: x, v, x^3 and cos(omega t) quantized to {res:g}, and of the parameters "
-            f"{', '.join(exact) or 'none'} {'are' if len(exact) != 1 else 'is'} an exact multiple of it. "
+            f"encoding alone: x, v, x^3 and cos(omega t) quantized to {res:g}; of the parameters, "
+            f"{', '.join(exact) or 'none'} "
+            f"{'are exact multiples' if len(exact) != 1 else 'is an exact multiple'} "
+            "of it. "
             f"Against the continuous equation the Euler discretization at Ts = {1000 * p['Ts']:g} ms is "
             f"added, still below the paper's {PAPER['fig5_error_percent']} %. The largest decrypted integer "
             f"of this run has {bits} bits, so a decode through a {SEED['decode_bits']}-bit int would "
@@ -199,17 +206,28 @@ def fig5_seed(rows: Rows, results: Path) -> tuple[str, str]:
     wsp = _duffing("fig5_seed", 0)
     value = (f"paper's settings: {_f(euler['error_l2_percent']):.3f} % against the Euler update with "
              f"the same forcing; against eq. (2) with gamma cos(omega t): {windows}. Seed workspace: "
-             f"{_f(ws['error_l2_percent']):.3f} % ({'pass' if _passed(ws) else 'fail: ' + _kind(ws)}) "
-             f"against its Euler update, {_f(ws_cos['error_l2_percent']):.2f} % against eq. (2) with cos")
+             f"{_pct(_f(ws['error_l2_percent']))} ({'pass' if _passed(ws) else 'fail: ' + _kind(ws)}) "
+             f"against its Euler update, {_pct(_f(ws_cos['error_l2_percent']))} against eq. (2) with cos")
+    base = study_rows(results, "fig5")
+    ours = None if base is None else _f(_fig5(base, _resolutions(base)[0])["error_l2_percent"])
+    own = "" if ours is None else f", against {ours:.3f} % for eqs (3)-(5) (Fig. 5b row)"
     why = ("The seed profile (DuffingEncrypted seedProfile) computes the seed code's step: Ts at scale "
            f"{SEED['ts_scale']}, v at scale {SEED['v_scale']}, the forcing gamma sin(omega t + omega "
            f"pi/2) quantized in plaintext and "
            "multiplied into "
-           "Enc(1). Its encoding error against its own Euler update is of the size of EncDyn's; what moves "
+           "Enc(1). Its encoding error against its own Euler update is "
+           f"{_f(euler['error_l2_percent']):.3f} %{own}; what moves "
            "the error towards the paper's number is the reference: the phase-shifted sine against the "
            f"paper's cos(omega t) (omega = {wsp['omega']:g} rad/s, phase omega pi/2 = "
            f"{wsp['omega'] * math.pi / 2:.2f} rad). None of these run lengths gives "
            f"{PAPER['fig5_error_percent']} % exactly, so the paper's reference and run length stay open.")
+    wg = next(v.graph for v in s.points if v.graph and v.graph.stem == "duffing_seed_workspace")
+    w = component(wg, "duffing")[1]
+    nu = int(w["rhoPrime"]) - int(w["rho"])
+    why += (f" The workspace's key (lambda = {w['lambda']}, rho' = {w['rhoPrime']}, so nu = {nu}) has "
+            f"lambda/nu = {int(w['lambda']) / nu:.2f}, against the noise boundary lambda ~ "
+            f"{2 * _degree('fig6', 'duffing')} nu of a degree-{_degree('fig6', 'duffing')} update: "
+            f"{'it fails on the noise side' if not _passed(ws) else 'it works'} here.")
     return value, why
 
 

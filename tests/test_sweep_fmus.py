@@ -10,6 +10,7 @@ import math
 import pytest
 
 from orchestrator.cli import main
+from orchestrator.errors import UserError
 from orchestrator.paths import REPO_ROOT
 from orchestrator.sweep import engine, point, predict, table
 from orchestrator.sweep import spec as specs
@@ -102,6 +103,18 @@ def test_prepared_graph_records_counters_and_whole_periods(built_fmu_dir):
     assert g["experiment"]["stop"] == pytest.approx(6.0, abs=1e-12)
     assert {"duffing.overflowPlaintext", "duffing.overflowNoise"} <= set(g["record"])
     assert g["components"]["duffing"]["fmu"].startswith("/")
+
+
+def test_whole_steps_round_the_stop_time_to_the_step(built_fmu_dir):
+    # the graph runs 20 s: the nearest whole number of steps is 667 of 0.03 s (20.01 s), 286 of 0.07 s
+    for step, n in ((0.03, 667), (0.07, 286)):
+        g = point.prepared_graph(GRAPH, step=step, whole_steps=True)
+        assert g["experiment"]["stop"] == pytest.approx(n * step, abs=1e-12)
+    assert point.prepared_graph(GRAPH, step=0.03)["experiment"]["stop"] == 20.0  # not asked: unchanged
+    raw = {"graph": str(GRAPH), "whole_steps": True}
+    assert specs.parse(raw, REPO_ROOT / "s.toml").whole_steps
+    with pytest.raises(UserError, match="key 'whole_steps': expected true or false"):
+        specs.parse({**raw, "whole_steps": 1}, REPO_ROOT / "s.toml")
 
 
 @pytest.mark.parametrize("params, message", [

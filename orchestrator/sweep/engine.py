@@ -82,6 +82,7 @@ def task(spec: SweepSpec, point: Point, out_dir: Path, carried: dict[str, object
         metrics=tuple(spec.metrics),
         end_vars=tuple(sorted(set(spec.continuation.carry.values()))) if spec.continuation else (),
         series_path=str(out_dir / "series" / f"{point.id}.csv") if spec.save_series else None,
+        whole_steps=spec.whole_steps,
     )
 
 

@@ -36,9 +36,10 @@ def worker_cache() -> FmuCache:
 
 def prepared_graph(graph_file: str | Path, stop_time: float | None = None, step: object | None = None,
                    stop_periods: tuple[float, float] | None = None,
-                   criteria: dict[str, float] | None = None) -> dict[str, Any]:
+                   criteria: dict[str, float] | None = None, whole_steps: bool = False) -> dict[str, Any]:
     """The base graph with the spec's stop time, step and criteria, FMU paths made absolute (a
-    graph given as a dict has no file to be relative to), the overflow counters recorded."""
+    graph given as a dict has no file to be relative to), the overflow counters recorded; with
+    whole_steps the stop time is rounded to a whole number of steps."""
     path = Path(graph_file)
     graph = read_json(path)
     for name, comp in graph.get("components", {}).items():
@@ -54,6 +55,9 @@ def prepared_graph(graph_file: str | Path, stop_time: float | None = None, step:
         omega, periods = stop_periods
         h = float(graph["experiment"]["step"])
         graph["experiment"]["stop"] = round(periods * 2 * math.pi / omega / h) * h
+    if whole_steps:  # a Ts sweep whose steps do not all divide the stop time
+        h = float(graph["experiment"]["step"])
+        graph["experiment"]["stop"] = round(float(graph["experiment"]["stop"]) / h) * h
     graph["criteria"] = {**graph.get("criteria", {}), **(criteria or {})}
     ref = graph.get("reference")
     if isinstance(ref, dict) and "graph" in ref:
@@ -63,7 +67,8 @@ def prepared_graph(graph_file: str | Path, stop_time: float | None = None, step:
 
 def task_graph(task: PointTask) -> dict[str, Any]:
     """The graph a point runs."""
-    return prepared_graph(task.graph, task.stop_time, task.step, task.stop_periods, task.criteria)
+    return prepared_graph(task.graph, task.stop_time, task.step, task.stop_periods, task.criteria,
+                          task.whole_steps)
 
 
 def key_sizes(parameters: dict[str, Any]) -> tuple[int | None, float | None]:

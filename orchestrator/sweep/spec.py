@@ -25,7 +25,7 @@ _TOP_KEYS = {
     "name", "description", "graph", "algorithm", "timeout", "repeats", "grid", "fixed",
     "criteria", "stop_time", "stop_periods", "step_from", "points", "continuation", "metrics",
     "save_series", "plot", "labels",
-    "point_function", "replicate", "engine",
+    "point_function", "replicate", "engine", "whole_steps",
 }
 _REPLICATE_KEYS = {"param", "seeds", "first", "level"}
 MAX_SEEDS = 1000  # a user-controlled size: bounded before any point runs
@@ -110,6 +110,7 @@ class SweepSpec:
     point_function: str
     replicate: Replication | None = None  # seeds per cell, adaptive at the edge ([replicate])
     engine: str | None = None  # run every point on this engine ("local", "mosaik"); None: the graph's
+    whole_steps: bool = False  # the stop time rounded to a whole number of steps (Ts sweeps)
 
     @property
     def params(self) -> list[str]:
@@ -282,6 +283,9 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
     save_series = raw.get("save_series", False)
     if not isinstance(save_series, bool):
         raise c.fail("save_series", "true or false", save_series)
+    whole_steps = raw.get("whole_steps", False)
+    if not isinstance(whole_steps, bool):
+        raise c.fail("whole_steps", "true or false", whole_steps)
     plots_raw = raw.get("plot", [])
     one = isinstance(plots_raw, dict)
     labels = _labels(c, "labels", raw.get("labels", {}))
@@ -308,6 +312,7 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
         save_series=save_series,
         plots=plots,
         point_function=c.string("point_function", raw.get("point_function", DEFAULT_POINT_FUNCTION)),
+        whole_steps=whole_steps,
         replicate=(_replicate(c, raw["replicate"], grid, fixed, points, continuation is not None)
                    if "replicate" in raw else None),
     )

@@ -23,3 +23,4 @@ class PointTask:
     end_vars: tuple[str, ...] = ()  # recorded outputs whose final values the row carries
     series_path: str | None = None  # where to save the run's time series, if at all
     engine: str | None = None  # "local" or "mosaik" for every point; None: the graph's
+    whole_steps: bool = False  # round the stop time to a whole number of steps
