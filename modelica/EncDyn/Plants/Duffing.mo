@@ -1,6 +1,8 @@
 within EncDyn.Plants;
 block Duffing "Duffing oscillator, eqs. (3)-(5) stepped at Ts in floating point"
   extends PartialDuffing;
+  parameter Boolean seedProfile = false
+    "true: the seed authors' choices (forcing gamma sin(omega t + omega pi/2); encrypted: Ts at scale 2, v at scale 4, x at scale 3, nu and lambda >= 31); false: eqs. (2)-(5)";
 equation
   when sample(0.5*Ts, Ts) then
     k = pre(k) + 1;

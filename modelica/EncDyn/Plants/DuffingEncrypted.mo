@@ -1,6 +1,8 @@
 within EncDyn.Plants;
 block DuffingEncrypted "Duffing oscillator, eqs. (3)-(5) computed in ciphertext"
   extends PartialDuffing;
+  parameter Boolean seedProfile = false
+    "true: the seed authors' choices (forcing gamma sin(omega t + omega pi/2); encrypted: Ts at scale 2, v at scale 4, x at scale 3, nu and lambda >= 31); false: eqs. (2)-(5)";
   extends EncDyn.Cipher.PartialEncrypted(lambda=256, rhoPrime=36);
   parameter Boolean reencryptParameters = false
     "true: the parameters are encrypted afresh at every update, as a deployment streaming them would; false: once per run";

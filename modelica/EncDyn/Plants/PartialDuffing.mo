@@ -8,8 +8,6 @@ partial block PartialDuffing "Parameters, outputs and sample counter shared by t
   parameter Real x0 = 1 "Initial position x_0";
   parameter Real v0 = 0 "Initial velocity v_0";
   parameter Real Ts(unit="s", min=0) = 0.01 "Sample time T_s";
-  parameter Boolean seedProfile = false
-    "true: the seed authors' choices (forcing gamma sin(omega t + omega pi/2); encrypted: Ts at scale 2, v at scale 4, x at scale 3, nu and lambda >= 31); false: eqs. (2)-(5)";
   output Real x(start=x0, fixed=true) "Position x_k, held between samples";
   output Real v(start=v0, fixed=true) "Velocity v_k, held between samples";
 protected
@@ -25,7 +23,7 @@ not read from the clock. Between events the outputs are held, so at every commun
 outputs are x_j, v_j: exactly j updates have happened, as the FMU contract requires, whether the tool
 handles an event at the end of one step or at the start of the next (there is none at a communication
 point). See <a href=\"modelica://EncDyn.UsersGuide.Timing\">UsersGuide.Timing</a>.</p>
-<p>The forcing F(t) is gamma cos(omega t), eq. (2), or with <code>seedProfile</code> gamma sin(omega t + omega pi/2),
-the Simulink sine block of the seed authors' model.</p>
+<p>The forcing of eq. (2) is gamma cos(omega t); Duffing and DuffingEncrypted have a <code>seedProfile</code> whose
+forcing is gamma sin(omega t + omega pi/2), the Simulink sine block of the seed authors' model.</p>
 </html>"));
 end PartialDuffing;
