@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
+from orchestrator import limits
 from orchestrator.errors import UserError
 
 
@@ -90,6 +91,9 @@ def bound(lam: int, nu: int, degree: int, terms: int) -> Bound:
     for name, value, low in (("lambda", lam, 2), ("nu", nu, 2), ("degree", degree, 1), ("terms", terms, 1)):
         if not isinstance(value, int) or isinstance(value, bool) or value < low:
             raise UserError(f"{name} must be an integer >= {low}, not {value!r}")
+    for name, value, key in (("--lambda", lam, "BOUND_BITS"), ("--nu", nu, "BOUND_BITS"),
+                             ("--degree", degree, "BOUND_DEGREE"), ("--terms", terms, "BOUND_TERMS")):
+        limits.at_most(key, value, name)
     log2_kappa, log2_p = float(nu - 1), float(lam - 1)
     log2_n1 = math.log2(terms + 1)
     log2_L = log2_kappa / degree - log2_n1

@@ -16,7 +16,7 @@ from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from orchestrator import backends
+from orchestrator import backends, limits
 from orchestrator.errors import UserError
 from orchestrator.modeldesc import (
     article,
@@ -253,22 +253,27 @@ def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
 
 
 def read_json(path: Path) -> dict[str, Any]:
+    text = limits.text_file(path, "a graph JSON file")
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise UserError(f"cannot read graph '{path}': {exc.strerror}") from exc
-    except UnicodeDecodeError as exc:  # e.g. an .fmu passed where the graph goes
-        raise UserError(f"{path}: byte {exc.start} is not UTF-8 text (expected a graph JSON file)") from None
-    try:
-        data = json.loads(text, object_pairs_hook=_unique_keys)
+        data = json.loads(text, object_pairs_hook=_unique_keys, parse_constant=_no_constant)
     except json.JSONDecodeError as exc:
         raise UserError(f"{path}: line {exc.lineno} column {exc.colno}: invalid JSON: {exc.msg}") from exc
+    except RecursionError:
+        raise UserError(f"{path}: nested too deeply (at most {limits.limit('DEPTH')} levels)") from None
+    except ValueError as exc:  # an integer of more digits than Python converts
+        raise UserError(f"{path}: {str(exc)[:160]}") from None
     except _DuplicateKey as exc:
         raise UserError(f"{path}: duplicate key '{exc.args[0]}' in one JSON object (expected each key "
                         "once: JSON would keep only the last, e.g. one of two components)") from None
     if not isinstance(data, dict):
         raise UserError(f"{path}: $: expected a JSON object")
+    limits.depth(data, str(path))
     return data
+
+
+def _no_constant(name: str) -> float:
+    """NaN and Infinity are no JSON: Python's reader accepts them, a graph does not."""
+    raise ValueError(f"{name} is not a JSON number (expected a finite number)")
 
 
 def load_graph(
@@ -316,9 +321,16 @@ class _Loader:
         conns = self._connections(comps)
         exp = self.data["experiment"]
         start, stop, step = float(exp.get("start", 0.0)), float(exp["stop"]), float(exp["step"])
+        for key, value in (("start", start), ("stop", stop), ("step", step)):
+            if not math.isfinite(value):
+                raise self.fail(f"$.experiment.{key}", f"expected a finite number, got {value}")
         if stop <= start:
             raise self.fail("$.experiment.stop", f"expected a stop time > start ({start}), got {stop}")
+        if step > stop - start:
+            raise self.fail("$.experiment.step", f"step {step:.6g} is longer than the run (stop - start = "
+                            f"{stop - start:.6g}): expected a step that divides it")
         n = (stop - start) / step
+        limits.at_most("STEPS", n, f"{self.name}: $.experiment: communication steps (stop - start)/step")
         if abs(n - round(n)) > 1e-9 * max(1.0, n):
             raise self.fail("$.experiment.step", f"expected a step that divides stop - start, got {step}")
         self._check_sample_times(comps, step)
@@ -329,8 +341,15 @@ class _Loader:
         return Graph(
             source=self.source, base_dir=self.base, components=comps, connections=conns,
             start=start, stop=stop, step=step, algorithm=algo, order=order, record=record,
-            reference=reference, criteria=dict(self.data["criteria"]), data=self.data,
+            reference=reference, criteria=self._criteria(), data=self.data,
         )
+
+    def _criteria(self) -> dict[str, float]:
+        out = dict(self.data["criteria"])
+        for key, value in out.items():
+            if isinstance(value, int | float) and not math.isfinite(value):
+                raise self.fail(f"$.criteria.{key}", f"expected a finite number, got {value}")
+        return out
 
     def _components(self) -> dict[str, Component]:
         comps = {}

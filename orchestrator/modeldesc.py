@@ -14,7 +14,8 @@ from functools import cache
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from orchestrator.errors import UserError
+from orchestrator import limits
+from orchestrator.errors import UserError, quoted
 
 if TYPE_CHECKING:  # fmpy is imported where used: `encdyn --help` does not need it
     from fmpy.model_description import ModelDescription, ModelVariable
@@ -50,15 +51,18 @@ def _describe_cached(path: str, mtime_ns: int, size: int) -> ModelDescription:
 def describe_fmu(path: Path, where: str = "") -> ModelDescription:
     """The model description of an FMI 2.0 Co-Simulation FMU, or a UserError saying why not."""
     prefix = f"{where}: " if where else ""
-    if not path.is_file():
+    if not path.exists():
         raise UserError(f"{prefix}FMU file '{path}' does not exist (expected a path to an .fmu file)")
+    if not path.is_file():
+        raise UserError(f"{prefix}'{path}' is not a regular file (expected a path to an .fmu file)")
     if not zipfile.is_zipfile(path):
         raise UserError(f"{prefix}'{path}' is not an FMU (expected a zip archive with modelDescription.xml)")
+    limits.archive(path, where)  # a zip bomb is refused before anything is extracted
     st = path.stat()
     try:
         md = _describe_cached(str(path.resolve()), st.st_mtime_ns, st.st_size)
     except Exception as exc:
-        raise UserError(f"{prefix}cannot read the model description of '{path}': {exc}") from exc
+        raise UserError(f"{prefix}cannot read the model description of '{path}': {str(exc)[:300]}") from None
     if md.fmiVersion != "2.0":
         raise UserError(f"{prefix}'{path}' is an FMI {md.fmiVersion} FMU (expected FMI 2.0 Co-Simulation)")
     if md.coSimulation is None:
@@ -108,6 +112,8 @@ def convert_value(v: ModelVariable, value: Any, where: str, from_text: bool = Fa
         value = float(value)
         if not math.isfinite(value):
             raise UserError(f"{where}: {v.name} must be a finite number, got {value}")
+    elif kind == "String" and any(ord(ch) < 32 or ord(ch) == 127 for ch in value):
+        raise UserError(f"{where}: {v.name} must be text without control characters, got {quoted(value)}")
     elif kind in ("Integer", "Enumeration") and not FMI_INT_MIN <= value <= FMI_INT_MAX:
         # ctypes would silently keep the low 32 bits, so the FMU would run with another value
         raise UserError(f"{where}: {v.name} is a 32-bit {kind} parameter (expected {FMI_INT_MIN} .. "

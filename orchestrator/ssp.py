@@ -9,10 +9,12 @@ org.encdyn.graph as JSON, so a round trip reproduces the same run; other tools i
 
 from __future__ import annotations
 
+import filecmp
 import io
 import json
 import os
 import shutil
+import tempfile
 import zipfile
 from pathlib import Path
 from typing import Any
@@ -21,8 +23,8 @@ import fmpy
 from fmpy.ssp.ssd import read_ssd
 from lxml import etree
 
-from orchestrator import atomic
-from orchestrator.errors import UserError
+from orchestrator import atomic, limits
+from orchestrator.errors import UserError, quoted
 from orchestrator.graph import Graph, load_graph
 from orchestrator.modeldesc import variables_of
 
@@ -58,18 +60,23 @@ def validate_ssd(root: etree._Element) -> None:
         raise RuntimeError(f"exported SystemStructure.ssd is not valid SSP 1.0: {errors}")
 
 
+def _unique_stem(stem: str, taken: set[str]) -> str:
+    """stem, or stem_2, stem_3, ...: the first not taken (two FMU files of one name stay two)."""
+    name, n = stem, 1
+    while name in taken:
+        n += 1
+        name = f"{stem}_{n}"
+    taken.add(name)
+    return name
+
+
 def _sources(g: Graph) -> dict[Path, str]:
     """One resources/<name>.fmu per distinct FMU file."""
     out: dict[Path, str] = {}
+    taken: set[str] = set()
     for comp in g.components.values():
         if comp.fmu not in out:
-            stem, n = comp.fmu.stem, 1
-            taken = set(out.values())
-            name = f"resources/{stem}.fmu"
-            while name in taken:
-                n += 1
-                name = f"resources/{stem}_{n}.fmu"
-            out[comp.fmu] = name
+            out[comp.fmu] = f"resources/{_unique_stem(comp.fmu.stem, taken)}.fmu"
     return out
 
 
@@ -157,25 +164,48 @@ def export_ssp(graph_path: Path, out: Path) -> Path:
     return out
 
 
-def _read_extras(ssp: Path) -> tuple[dict[str, Any], dict[str, str]]:
+# key: (its types, what the message says is expected); a graph without a reference has null
+_EXTRA_TYPES = {"experiment": (dict, "an object"), "record": (list, "a list"),
+                "criteria": (dict, "an object"), "reference": ((dict, type(None)), "an object or null"),
+                "description": (str, "a string")}
+
+
+def _read_extras(ssp: Path, text: bytes) -> tuple[dict[str, Any], dict[str, str]]:
     """The EncDyn annotation and the DefaultExperiment attributes (FMPy's reader skips both)."""
-    with zipfile.ZipFile(ssp) as z:
-        root = etree.fromstring(z.read("SystemStructure.ssd"))
+    root = etree.fromstring(text, etree.XMLParser(resolve_entities=False, no_network=True))
     de = root.find("ssd:DefaultExperiment", NS)
     times = dict(de.attrib) if de is not None else {}
     for ann in root.findall("ssd:Annotations/ssc:Annotation", NS):
         if ann.get("type") == ANNOTATION:
             el = ann.find(f"{{{_ENCDYN_NS}}}graph")
             if el is not None and el.text:
-                return json.loads(el.text), times
+                return _annotation(ssp, el.text), times
     return {}, times
 
 
-def _typed(kind: str | None, text: str) -> Any:
-    if kind == "Real":
-        return float(text)
-    if kind in ("Integer", "Enumeration"):
-        return int(text)
+def _annotation(ssp: Path, text: str) -> dict[str, Any]:
+    where = f"{ssp}: SystemStructure.ssd: the {ANNOTATION} annotation"
+    try:
+        data = json.loads(text)
+    except (json.JSONDecodeError, RecursionError) as exc:
+        raise UserError(f"{where} is not JSON: {str(exc)[:100]}") from None
+    if not isinstance(data, dict):
+        raise UserError(f"{where}: expected a JSON object, got {type(data).__name__}")
+    limits.depth(data, where)
+    for key, (kinds, expected) in _EXTRA_TYPES.items():
+        if key in data and not isinstance(data[key], kinds):
+            raise UserError(f"{where}: '{key}': expected {expected}, got {quoted(data[key])}")
+    return data
+
+
+def _typed(kind: str | None, text: str, where: str) -> Any:
+    try:
+        if kind == "Real":
+            return float(text)
+        if kind in ("Integer", "Enumeration"):
+            return int(text)
+    except ValueError:
+        raise UserError(f"{where}: expected {kind}, got {quoted(text)}") from None
     if kind == "Boolean":
         return text in ("true", "1")
     return text
@@ -186,28 +216,61 @@ def import_ssp(ssp: Path, out: Path, step: float | None = None) -> Path:
     as a graph before anything is kept."""
     if not zipfile.is_zipfile(ssp):
         raise UserError(f"{ssp}: expected an .ssp archive (a zip with SystemStructure.ssd)")
+    limits.archive(ssp)
+    with zipfile.ZipFile(ssp) as z:
+        try:
+            text = limits.member(z, "SystemStructure.ssd", "XML_BYTES", str(ssp))
+        except KeyError:
+            raise UserError(f"{ssp}: no SystemStructure.ssd in the archive (expected an .ssp)") from None
     try:
         ssd = read_ssd(str(ssp))
+        extras, times = _read_extras(ssp, text)
+    except UserError:
+        raise
     except Exception as exc:
-        raise UserError(f"{ssp}: SystemStructure.ssd is not valid SSP 1.0: {exc}") from exc
-    extras, times = _read_extras(ssp)
+        why = " ".join(str(exc).split())  # one line: the schema's report spans several
+        raise UserError(f"{ssp}: SystemStructure.ssd is not valid SSP 1.0: {why[:300]}") from None
     fmu_dir = out.parent / f"{out.stem}_fmus"
     graph = _graph_from_ssd(ssp, ssd, extras, times, fmu_dir, out, step)
-    staging = out.parent / f".{out.stem}_fmus.tmp"
-    shutil.rmtree(staging, ignore_errors=True)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{out.stem}_fmus.", dir=out.parent))
+    placed: list[Path] = []
+    made_dir = not fmu_dir.exists()
     try:
         _unpack_fmus(ssp, graph, staging)
         # every check first
-        load_graph(_with_dir(graph, staging, fmu_dir), base_dir=out.parent, name=str(ssp))
-        shutil.rmtree(fmu_dir, ignore_errors=True)
-        staging.rename(fmu_dir)
+        load_graph(_with_dir(graph, staging), base_dir=out.parent, name=str(ssp))
+        _place(ssp, staging, fmu_dir, placed)
+        atomic.write_text(out, json.dumps(graph, indent=2) + "\n")
+    except BaseException:
+        for path in placed:  # only what this import added: nothing that was there is touched
+            path.unlink(missing_ok=True)
+        if made_dir and fmu_dir.is_dir() and not any(fmu_dir.iterdir()):
+            fmu_dir.rmdir()
+        raise
     finally:
         shutil.rmtree(staging, ignore_errors=True)
-    atomic.write_text(out, json.dumps(graph, indent=2) + "\n")
     return out
 
 
-def _with_dir(graph: dict[str, Any], staging: Path, final: Path) -> dict[str, Any]:
+def _place(ssp: Path, staging: Path, fmu_dir: Path, placed: list[Path]) -> None:
+    """Move the unpacked FMUs into fmu_dir without replacing any file there: one with the same
+    bytes is kept as it is, one with other bytes is refused before anything moves."""
+    for f in staging.iterdir():
+        dest = fmu_dir / f.name
+        if os.path.lexists(dest) and not (dest.is_file() and not dest.is_symlink()
+                                          and filecmp.cmp(f, dest, shallow=False)):
+            raise UserError(f"{ssp}: {dest} exists and is not this archive's {f.name} (an import never "
+                            "replaces a file: remove it or choose another OUT.json)")
+    fmu_dir.mkdir(exist_ok=True)
+    for f in sorted(staging.iterdir()):
+        dest = fmu_dir / f.name
+        if not os.path.lexists(dest):
+            os.link(f, dest)  # unlike a rename, fails rather than replace a file that appeared since
+            placed.append(dest)
+
+
+def _with_dir(graph: dict[str, Any], staging: Path) -> dict[str, Any]:
     g = json.loads(json.dumps(graph))
     for c in g["components"].values():
         c["fmu"] = str(staging / Path(c["fmu"]).name)
@@ -215,7 +278,6 @@ def _with_dir(graph: dict[str, Any], staging: Path, final: Path) -> dict[str, An
 
 
 def _unpack_fmus(ssp: Path, graph: dict[str, Any], target: Path) -> None:
-    target.mkdir(parents=True)
     with zipfile.ZipFile(ssp) as z:
         for c in graph["components"].values():
             member = c.pop("_source")
@@ -231,6 +293,8 @@ def _graph_from_ssd(ssp: Path, ssd: Any, extras: dict[str, Any], times: dict[str
                     out: Path, step: float | None) -> dict[str, Any]:
     system = ssd.system
     components: dict[str, Any] = {}
+    names: dict[str, str] = {}  # source in the archive -> its file in fmu_dir, distinct per source
+    taken: set[str] = set()
     for el in system.elements:
         if not hasattr(el, "source") or el.source is None:
             raise UserError(f"{ssp}: element '{el.name}' is not an FMU component "
@@ -240,8 +304,11 @@ def _graph_from_ssd(ssp: Path, ssd: Any, extras: dict[str, Any], times: dict[str
         for binding in el.parameterBindings:
             for pset in binding.parameterValues:
                 for p in pset.parameters:
-                    params[p.name] = _typed(kinds.get(p.name, p.type), p.value)
-        rel = f"{fmu_dir.name}/{Path(el.source).name}"
+                    where = f"{ssp}: component '{el.name}': parameter '{p.name}'"
+                    params[p.name] = _typed(kinds.get(p.name, p.type), p.value, where)
+        if el.source not in names:
+            names[el.source] = f"{_unique_stem(Path(el.source).stem, taken)}.fmu"
+        rel = f"{fmu_dir.name}/{names[el.source]}"
         components[el.name] = {"fmu": rel, "parameters": params, "_source": el.source}
     connections = []
     for c in system.connections:
@@ -255,8 +322,9 @@ def _graph_from_ssd(ssp: Path, ssd: Any, extras: dict[str, Any], times: dict[str
         exp["step"] = step
     if "step" not in exp:
         raise UserError(f"{ssp}: no communication step (it has no EncDyn annotation): pass --step")
-    start = float(times.get("startTime", 0.0))
-    stop = float(times["stopTime"]) if "stopTime" in times else None
+    start = _typed("Real", times.get("startTime", "0.0"), f"{ssp}: DefaultExperiment startTime")
+    stop = _typed("Real", times["stopTime"], f"{ssp}: DefaultExperiment stopTime") if "stopTime" in times \
+        else None
     if stop is None:
         raise UserError(f"{ssp}: no DefaultExperiment stopTime (expected the end of the experiment)")
     record = extras.get("record") or [f"{e.name}.{c.name}" for e in system.elements for c in e.connectors
@@ -285,5 +353,9 @@ def _parameter_kinds(ssp: Path, source: str) -> dict[str, str]:
             data = z.read(source)
         except KeyError:
             raise UserError(f"{ssp}: component source '{source}' is not in the archive") from None
-    md = fmpy.read_model_description(io.BytesIO(data))
+    try:
+        md = fmpy.read_model_description(io.BytesIO(data))
+    except Exception as exc:
+        raise UserError(f"{ssp}: component source '{source}': cannot read its model description: "
+                        f"{str(exc)[:200]}") from None
     return {v.name: v.type for v in md.modelVariables}

@@ -211,7 +211,7 @@ def test_output_directory_must_be_a_directory(blocks, tmp_path, capsys):
     assert cli.main(["run", str(path), "--out", str(sub)]) == 2
     assert f"--out {sub}: '{sub.parent}' is not a directory" in capsys.readouterr().err
     assert cli.main(["run", str(tmp_path / "missing.json")]) == 2
-    assert "cannot read graph" in capsys.readouterr().err
+    assert "missing.json: cannot read it: No such file" in capsys.readouterr().err
 
 
 def test_fmu_paths_are_relative_to_the_graph_file(blocks, tmp_path):

@@ -6,12 +6,15 @@ argparse."""
 from __future__ import annotations
 
 import argparse
+import contextlib
+import fcntl
 import os
 import sys
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
-from orchestrator import paths
+from orchestrator import atomic, paths
 from orchestrator.errors import UserError
 from orchestrator.paths import REPO_ROOT
 from orchestrator.sweep import spec as specs
@@ -54,9 +57,10 @@ def _run(args: argparse.Namespace) -> int:
         where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{args.workers} local worker(s)"
         print(f"sweep {spec.name}: {total} points, {skipped} already finished, on {where}")
 
-    lines = run_and_draw(spec, out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
-                         progress=not args.quiet and sys.stderr.isatty(), on_start=started,
-                         limit=args.limit, plot=not args.no_plot)
+    with _locked(out):  # a second sweep on this --out is refused while this one runs
+        lines = run_and_draw(spec, out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
+                             progress=not args.quiet and sys.stderr.isatty(), on_start=started,
+                             limit=args.limit, plot=not args.no_plot)
     print("\n".join(lines))
     return 0
 
@@ -76,3 +80,43 @@ def run_and_draw(spec: specs.SweepSpec, out: Path, plot: bool = True, **run: Any
         engine.record(out, figures=report.figures)
         lines += report.lines
     return lines
+
+
+LOCK_NAME = ".lock"
+
+
+@contextlib.contextmanager
+def _locked(out: Path) -> Iterator[None]:
+    """Hold DIR/.lock for the block; a DIR made only for it (the sweep was refused before any
+    point) is removed again."""
+    made = not out.exists()
+    f = _lock(out)
+    try:
+        yield
+    finally:
+        if made and [p.name for p in out.iterdir()] == [LOCK_NAME]:
+            (out / LOCK_NAME).unlink()
+            out.rmdir()
+        f.close()
+
+
+def _lock(out: Path) -> IO[str]:
+    """An exclusive lock on DIR/.lock (flock: released however the holder ends), holding the
+    holder's pid; a second sweep, resumed or not, is a UserError naming the holder."""
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / LOCK_NAME
+    atomic.check_target(path, "--out")
+    f = open(path, "a+", encoding="utf-8")  # noqa: SIM115 - held for the whole sweep
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        f.seek(0)
+        holder = f.read(100).strip() or "a process that wrote no pid"
+        f.close()
+        raise UserError(f"--out {out}: another sweep is running there ({path} is held by {holder}); "
+                        "wait for it to end, or use another --out") from None
+    f.seek(0)
+    f.truncate()
+    f.write(f"pid {os.getpid()}\n")
+    f.flush()
+    return f

@@ -11,8 +11,10 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import math
 from dataclasses import dataclass, field
 
+from orchestrator import limits
 from orchestrator.sweep.spec import SweepSpec, Variant
 
 # Parameters that select a key: points that share them can share one key generation.
@@ -64,7 +66,35 @@ def point_id(**what: object) -> str:
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
+def run_settings(spec: SweepSpec) -> dict[str, object]:
+    """What else a point's result depends on: part of its id, so that a resumed sweep whose spec
+    changed any of it runs the point again instead of keeping a stale row."""
+    return {"stop_time": spec.stop_time, "stop_periods": spec.stop_periods, "step_from": spec.step_from,
+            "criteria": spec.criteria, "timeout": spec.timeout, "point_function": spec.point_function,
+            "metrics": [repr(m) for m in spec.metrics]}
+
+
+def graph_digest(path: object) -> str:
+    """sha256 of a graph file's bytes (its content, not only its name, defines the point)."""
+    try:
+        with open(str(path), "rb") as f:
+            return hashlib.sha256(f.read()).hexdigest()
+    except OSError:
+        return ""  # the graph check reports the missing file, naming the spec's key
+
+
+def count(spec: SweepSpec) -> int:
+    """The number of points expand(spec) gives, without building them."""
+    varied = spec.varied
+    per_chain = len(spec.continuation.directions) * len(spec.continuation.values) if spec.continuation else 1
+    combos = math.prod(len(v) for v in varied.values()) * spec.repeats * per_chain
+    variants = spec.points or (Variant(),)
+    return sum((1 if v.graph else len(spec.graph)) * (1 if v.algorithm else len(spec.algorithm))
+               for v in variants) * combos
+
+
 def expand(spec: SweepSpec) -> list[Point]:
+    limits.at_most("GRID_POINTS", count(spec), f"{spec.path}: number of points of the grid")
     varied = spec.varied
     axes = list(varied)
     points: list[Point] = []
@@ -75,10 +105,12 @@ def expand(spec: SweepSpec) -> list[Point]:
             (v.graph,) if v.graph else spec.graph, (v.algorithm,) if v.algorithm else spec.algorithm,
             itertools.product(*varied.values()), range(spec.repeats))
     ]
+    settings = run_settings(spec)
+    contents = {str(g): graph_digest(g) for g in {*spec.graph, *(v.graph for v in spec.points if v.graph)}}
     for v, graph, algo, combo, rep in combos:
         params = {**spec.fixed, **v.params, **dict(zip(axes, combo, strict=True))}
         base = {"graph": str(graph), "algorithm": algo, "params": params, "repeat": rep,
-                "function": v.function}
+                "function": v.function, "graph_sha256": contents[str(graph)], **settings}
         if spec.continuation is None:
             points.append(Point(point_id(**base), str(graph), algo, params, rep, v.function))
             continue

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from orchestrator import limits
 from orchestrator.errors import UserError
 from orchestrator.graph import ENGINES
 from orchestrator.sweep.replicate import Replication
@@ -202,6 +203,7 @@ class _Checker:
             num = value["num"]
             if not isinstance(num, int) or isinstance(num, bool) or num < 1:
                 raise self.fail(f"{key}.num", "an integer >= 1", num)
+            limits.at_most("GRID_POINTS", num, f"{self.path}: {key}.num: values of one axis")
             if num == 1:
                 return (value["start"],)
             vals = [start + (stop - start) * i / (num - 1) for i in range(num)]
@@ -211,6 +213,7 @@ class _Checker:
             if stop < start:
                 raise self.fail(f"{key}.stop", f"a value >= start ({start:g})", value["stop"])
             count = math.floor((stop - start) / step + 1e-9) + 1
+            limits.at_most("GRID_POINTS", count, f"{self.path}: {key}: values of one axis")
             vals = [start + i * step for i in range(count)]
         return tuple(round(v) if ints else round(v, 12) for v in vals)
 
@@ -218,9 +221,9 @@ class _Checker:
 def load(path: Path) -> SweepSpec:
     """Read and validate a sweep spec; relative graph paths are relative to the spec file."""
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise UserError(f"{path}: sweep spec not found")
-    text = path.read_text(encoding="utf-8")
+    text = limits.text_file(path, "a sweep spec (TOML or JSON)")
     try:
         if path.suffix == ".toml":
             raw = tomllib.loads(text)
@@ -229,7 +232,14 @@ def load(path: Path) -> SweepSpec:
         else:
             raise UserError(f"{path}: expected a .toml or .json sweep spec")
     except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
-        raise UserError(f"{path}: not valid {path.suffix[1:].upper()}: {exc}") from None
+        raise UserError(f"{path}: not valid {path.suffix[1:].upper()}: {str(exc)[:200]}") from None
+    except RecursionError:
+        raise UserError(f"{path}: nested too deeply (at most {limits.limit('DEPTH')} levels)") from None
+    except ValueError as exc:  # an integer of more digits than Python converts
+        raise UserError(f"{path}: {str(exc)[:160]}") from None
+    if not isinstance(raw, dict):
+        raise UserError(f"{path}: expected a table (a JSON object) at the top level")
+    limits.depth(raw, str(path))
     return parse(raw, path)
 
 

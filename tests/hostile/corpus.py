@@ -202,3 +202,289 @@ def _full_disk_run(d: Path) -> list[str]:
 
 case("run-disk-full-at-second-file", _full_disk_run, 1, ("summary.json", "No space left on device", "ENOSPC"),
      after=_absent("out/results.csv", "out/summary.json"), env=lambda d: {"LD_PRELOAD": str(d / "full.so")})
+
+
+# ---- 5./6. graph and spec inputs: limits, non-finite numbers, encodings ---------------------
+def _graph_edit(edit: Callable[[dict], None], example: str = "duffing_plain") -> Callable[[Path], list[str]]:
+    def setup(d: Path) -> list[str]:
+        return ["run", str(mk.graph(d, example, edit=edit)), "--out", str(d / "out")]
+    return setup
+
+
+def _exp(**values: object) -> Callable[[dict], None]:
+    def edit(g: dict) -> None:
+        g["experiment"].update(values)
+    return edit
+
+
+def _raw_graph(text_of: Callable[[str], str]) -> Callable[[Path], list[str]]:
+    """A graph whose JSON text is rewritten (NaN, Infinity, huge integers are no json.dumps output)."""
+    def setup(d: Path) -> list[str]:
+        g = mk.graph(d)
+        g.write_text(text_of(g.read_text()))
+        return ["run", str(g), "--out", str(d / "out")]
+    return setup
+
+
+for _example in ("duffing_plain", "duffing_encrypted"):
+    case(f"run-step-longer-than-the-run-{_example}", _graph_edit(_exp(step=1e300), _example), 2,
+         ("$.experiment.step", "longer than the run"), after=_absent("out"))
+case("run-too-many-steps", _graph_edit(_exp(stop=1e12)), 2, ("$.experiment", "number of communication steps",
+                                                             "ENCDYN_MAX_STEPS"), after=_absent("out"))
+case("run-nan-step", _raw_graph(lambda t: t.replace('"step": 0.01', '"step": NaN')), 2, ("g.json", "NaN"))
+case("run-infinity-stop", _raw_graph(lambda t: t.replace('"stop": 0.1', '"stop": Infinity')), 2,
+     ("g.json", "Infinity"))
+case("run-5000-digit-integer", _raw_graph(lambda t: t.replace('"stop": 0.1', '"stop": 1' + "0" * 5000)), 2,
+     ("g.json",))
+case("run-nan-criterion", _raw_graph(lambda t: t.replace('"error_percent": 5.0', '"error_percent": NaN')), 2,
+     ("g.json", "NaN"), after=_absent("out"))
+case("run-deep-json", lambda d: (d.joinpath("g.json").write_text("[" * 100_000 + "]" * 100_000),
+                                 ["run", str(d / "g.json")])[1], 2, ("g.json", "nested"))
+case("run-65-levels-json", lambda d: (d.joinpath("g.json").write_text('{"a": ' * 65 + "1" + "}" * 65),
+                                      ["run", str(d / "g.json")])[1], 2, ("g.json", "nested"))
+case("run-graph-not-utf8", lambda d: (d.joinpath("g.json").write_bytes(b'{"a": "\xff"}'),
+                                      ["run", str(d / "g.json")])[1], 2, ("g.json", "UTF-8"))
+case("run-graph-too-large", lambda d: (d.joinpath("g.json").write_text(" " * (17 << 20) + "{}"),
+                                       ["run", str(d / "g.json")])[1], 2, ("g.json", "ENCDYN_MAX_DATA_BYTES"))
+case("run-graph-is-a-directory", lambda d: (d.joinpath("g.json").mkdir(), ["run", str(d / "g.json")])[1], 2,
+     ("g.json", "not a regular file"))
+case("run-control-character-in-string", lambda d: _set_run(d, "osc.cipher=dy\x01er", "duffing_encrypted"), 2,
+     ("--set osc.cipher", "control characters"))
+
+
+def _set_run(d: Path, assignment: str, example: str = "duffing_plain") -> list[str]:
+    return ["run", str(mk.graph(d, example)), "--out", str(d / "out"), "--set", assignment]
+
+
+def _fmu_path(value: Callable[[Path], str]) -> Callable[[Path], list[str]]:
+    def setup(d: Path) -> list[str]:
+        def edit(g: dict) -> None:
+            g["components"]["osc"]["fmu"] = value(d)
+        return ["run", str(mk.graph(d, edit=edit)), "--out", str(d / "out")]
+    return setup
+
+
+case("run-fmu-is-a-directory", _fmu_path(lambda d: (d.joinpath("x.fmu").mkdir(), str(d / "x.fmu"))[1]), 2,
+     ("$.components.osc.fmu", "not a regular file"))
+case("run-fmu-is-a-device", _fmu_path(lambda d: "/dev/null"), 2,
+     ("$.components.osc.fmu", "not a regular file"))
+
+
+def _bomb(d: Path) -> str:
+    """An FMU whose archive holds a member of 2 GiB of zeros (a few MB compressed)."""
+    import zipfile
+    fmu = d / "bomb.fmu"
+    with zipfile.ZipFile(fmu, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("modelDescription.xml", "<x/>")
+        with z.open("binaries/linux64/big.bin", "w", force_zip64=True) as f:
+            chunk = bytes(1 << 24)
+            for _ in range(65):
+                f.write(chunk)
+    return str(fmu)
+
+
+case("run-fmu-zip-bomb", _fmu_path(_bomb), 2, ("bomb.fmu", "uncompressed size", "ENCDYN_MAX_ARCHIVE_BYTES"))
+
+
+def _many_entries(d: Path) -> str:
+    import zipfile
+    fmu = d / "many.fmu"
+    with zipfile.ZipFile(fmu, "w") as z:
+        for i in range(10_001):
+            z.writestr(f"e{i}", b"")
+    return str(fmu)
+
+
+case("run-fmu-too-many-entries", _fmu_path(_many_entries), 2, ("many.fmu", "number of archive entries"))
+
+
+def _spec(text: str, name: str = "s.toml") -> Callable[[Path], list[str]]:
+    def setup(d: Path) -> list[str]:
+        mk.graph(d)
+        (d / name).write_text(text)
+        return ["sweep", str(d / name), "--out", str(d / "out"), "--workers", "1", "--no-plot"]
+    return setup
+
+
+case("sweep-axis-of-a-billion-values",
+     _spec('graph = "g.json"\n[grid]\n"osc.x0" = {start = 0, stop = 1, num = 1000000000}\n'),
+     2, ("s.toml", "grid.osc.x0", "ENCDYN_MAX_GRID_POINTS"))
+case("sweep-grid-product-too-large",
+     _spec('graph = "g.json"\n[grid]\n"osc.x0" = {start = 0, stop = 1, num = 1000}\n'
+                                            '"osc.v0" = {start = 0, stop = 1, num = 1000}\n'),
+     2, ("s.toml", "number of points", "ENCDYN_MAX_GRID_POINTS"))
+case("sweep-spec-not-utf8", lambda d: (d.joinpath("s.toml").write_bytes(b'graph = "\xff"\n'),
+                                       ["sweep", str(d / "s.toml")])[1], 2, ("s.toml", "UTF-8"))
+case("sweep-spec-deep-json", lambda d: (d.joinpath("s.json").write_text("[" * 100_000 + "]" * 100_000),
+                                        ["sweep", str(d / "s.json")])[1], 2, ("s.json", "nested"))
+case("sweep-spec-deep-toml", lambda d: (d.joinpath("s.toml").write_text("a = " + "[" * 10**5 + "]" * 10**5),
+                                        ["sweep", str(d / "s.toml")])[1], 2, ("s.toml", "nested"))
+
+
+def _locked_sweep(d: Path) -> list[str]:
+    """A second sweep on an --out whose lock another process holds (here: the test itself)."""
+    import fcntl
+    argv = _spec('graph = "g.json"\nstop_time = 0.05\n[grid]\n"osc.x0" = [1.0, 2.0]\n')(d)
+    (d / "out").mkdir()
+    holder = open(d / "out" / ".lock", "a+")
+    holder.write("pid 4242\n")
+    holder.flush()
+    fcntl.flock(holder, fcntl.LOCK_EX)
+    _HELD.append(holder)
+    return [*argv, "--resume"]
+
+
+_HELD: list = []
+case("sweep-second-on-one-out", _locked_sweep, 2, ("out", "another sweep", "pid 4242"),
+     after=lambda d: (_absent("out/results.csv")(d), [h.close() for h in _HELD]))
+
+# ---- bound ------------------------------------------------------------------------------
+for _opt, _value, _key in (("--degree", "1000000000", "BOUND_DEGREE"), ("--lambda", "10000000", "BOUND_BITS"),
+                           ("--nu", "10000000", "BOUND_BITS"), ("--terms", str(10**15), "BOUND_TERMS")):
+    def _bound(d: Path, opt: str = _opt, value: str = _value) -> list[str]:
+        args = {"--lambda": "256", "--nu": "35", "--degree": "3", "--terms": "2", opt: value}
+        return ["bound", *[x for kv in args.items() for x in kv]]
+    case(f"bound-huge{_opt}", _bound, 2, (_opt, f"ENCDYN_MAX_{_key}"))
+
+
+# ---- 3. SSP import ----------------------------------------------------------------------
+def _two_sources(d: Path) -> list[str]:
+    """An .ssp whose two components come from a/Duffing.fmu and b/Duffing.fmu (other FMUs)."""
+    import zipfile
+
+    from orchestrator.paths import fmu_dir
+    from orchestrator.ssp import export_ssp
+    enc = mk.encrypted(d)
+    export_ssp(enc, d / "x.ssp")
+    mk.rewrite_zip_member(d / "x.ssp", "SystemStructure.ssd",
+                          lambda t: t.replace("resources/DuffingEncrypted.fmu", "a/Duffing.fmu"))
+    with zipfile.ZipFile(d / "x.ssp", "a") as z:
+        z.write(fmu_dir() / "DuffingEncrypted.fmu", "a/Duffing.fmu")
+        z.write(fmu_dir() / "DuffingPlain.fmu", "b/Duffing.fmu")
+    return ["ssp", "import", str(d / "x.ssp"), str(d / "y.json")]
+
+
+def _keeps_encrypted(d: Path) -> None:
+    import json
+    import zipfile
+    g = json.loads((d / "y.json").read_text())
+    fmu = d / g["components"]["osc"]["fmu"]
+    with zipfile.ZipFile(fmu) as z:
+        assert 'modelName="DuffingEncrypted"' in z.read("modelDescription.xml").decode()
+
+
+case("ssp-import-two-sources-one-name", _two_sources, 0, ("",), after=_keeps_encrypted)
+
+
+def _existing_kept(d: Path) -> list[str]:
+    from orchestrator.ssp import export_ssp
+    export_ssp(mk.graph(d), d / "x.ssp")
+    (d / "y_fmus").mkdir()
+    (d / "y_fmus" / "mine.txt").write_text("keep me\n")
+    (d / "y_fmus" / "DuffingPlain.fmu").write_text("not this archive's\n")
+    return ["ssp", "import", str(d / "x.ssp"), str(d / "y.json")]
+
+
+def _mine_intact(d: Path) -> None:
+    assert (d / "y_fmus" / "mine.txt").read_text() == "keep me\n"
+    assert (d / "y_fmus" / "DuffingPlain.fmu").read_text() == "not this archive's\n"
+    assert sorted(p.name for p in d.iterdir() if p.name.startswith(".")) == []
+    _absent("y.json")(d)
+
+
+case("ssp-import-never-replaces-existing-files", _existing_kept, 2,
+     ("y_fmus/DuffingPlain.fmu", "never replaces"),
+     after=_mine_intact)
+
+
+def _bad_annotation(text: str) -> Callable[[Path], list[str]]:
+    def setup(d: Path) -> list[str]:
+        import re
+
+        from orchestrator.ssp import export_ssp
+        export_ssp(mk.graph(d), d / "x.ssp")
+        mk.rewrite_zip_member(d / "x.ssp", "SystemStructure.ssd",
+                              lambda t: re.sub(r"(<encdyn:graph[^>]*>)[^<]*(</encdyn:graph>)",
+                                               rf"\g<1>{text}\g<2>", t))
+        return ["ssp", "import", str(d / "x.ssp"), str(d / "y.json")]
+    return setup
+
+
+def _nothing_left(d: Path) -> None:
+    _absent("y.json", "y_fmus")(d)
+    assert [p.name for p in d.iterdir() if p.name.startswith(".")] == []
+
+
+for _label, _text in (("a-list", "[1, 2]"), ("not-json", "{oops"), ("a-number", "42"),
+                      ("experiment-a-string", '{"experiment": "fast"}'),
+                      ("record-an-object", '{"record": {}}')):
+    case(f"ssp-import-annotation-{_label}", _bad_annotation(_text), 2, ("x.ssp", "annotation"),
+         after=_nothing_left)
+
+
+def _bad_fmu_inside(d: Path) -> list[str]:
+    from orchestrator.ssp import export_ssp
+    export_ssp(mk.graph(d), d / "x.ssp")
+    import zipfile
+    mk.rewrite_zip_member(d / "x.ssp", "SystemStructure.ssd",
+                          lambda t: t.replace("resources/DuffingPlain.fmu", "resources/junk.fmu"))
+    with zipfile.ZipFile(d / "x.ssp", "a") as z:
+        z.writestr("resources/junk.fmu", b"not a zip")
+    return ["ssp", "import", str(d / "x.ssp"), str(d / "y.json")]
+
+
+case("ssp-import-component-that-is-no-fmu", _bad_fmu_inside, 2, ("x.ssp", "junk.fmu"), after=_nothing_left)
+
+
+def _bad_stop(d: Path) -> list[str]:
+    from orchestrator.ssp import export_ssp
+    export_ssp(mk.graph(d), d / "x.ssp")
+    mk.rewrite_zip_member(d / "x.ssp", "SystemStructure.ssd",
+                          lambda t: t.replace('stopTime="0.1"', 'stopTime="soon"'))
+    return ["ssp", "import", str(d / "x.ssp"), str(d / "y.json")]
+
+
+case("ssp-import-stop-time-not-a-number", _bad_stop, 2, ("x.ssp", "stopTime"), after=_nothing_left)
+
+
+def _resumed_with(change: str) -> Callable[[Path], list[str]]:
+    """A finished two-point sweep, resumed with a spec that differs in `change` only."""
+    def setup(d: Path) -> list[str]:
+        import subprocess
+        import sys
+        spec = 'graph = "g.json"\nstop_time = 0.05\ntimeout = 60\n[grid]\n"osc.x0" = [1.0, 2.0]\n'
+        argv = _spec(spec)(d)
+        first = subprocess.run([str(Path(sys.executable).with_name("encdyn")), *argv], cwd=d,
+                               capture_output=True, text=True, env={**_env(), "TMPDIR": str(d / "tmp")})
+        assert first.returncode == 0, first.stderr
+        old, new = change.split(" -> ")
+        (d / "s.toml").write_text(spec.replace(old, new))
+        return [*argv, "--resume"]
+    return setup
+
+
+def _env() -> dict[str, str]:
+    import os
+    return {k: v for k, v in os.environ.items() if k != "ENCDYN_ALLOW_BACKENDS"}
+
+
+def _rows_run_twice(d: Path) -> None:
+    from orchestrator.sweep import table
+    rows = table.read(d / "out" / "results.csv")
+    assert len(rows) == 4, rows  # two stale rows kept, two new ones: nothing reused
+
+
+for _what, _change in (("stop-time", "stop_time = 0.05 -> stop_time = 0.1"),
+                       ("timeout", "timeout = 60 -> timeout = 61"),
+                       ("criteria", "[grid] -> [criteria]\nerror_percent = 1.0\n[grid]")):
+    case(f"sweep-resume-with-changed-{_what}", _resumed_with(_change), 0, ("",), after=_rows_run_twice)
+
+
+def _resumed_graph_changed(d: Path) -> list[str]:
+    argv = _resumed_with("osc.x0 -> osc.x0")(d)
+    data = (d / "g.json").read_text()
+    (d / "g.json").write_text(data.replace('"gamma": 0.1', '"gamma": 0.2'))
+    return argv
+
+
+case("sweep-resume-with-changed-graph-content", _resumed_graph_changed, 0, ("",), after=_rows_run_twice)
