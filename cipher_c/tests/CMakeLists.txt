@@ -1,6 +1,6 @@
 # C tests of the cipher library, one executable per concern, run by CTest
 # (scripts/test.sh runs them under AddressSanitizer + UBSan).
-foreach(t IN ITEMS keys ops malformed diagnose threads loading paillier keyfile)
+foreach(t IN ITEMS keys ops malformed diagnose threads loading paillier keyfile fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.c)
     add_executable(test_cipher_${t} test_${t}.c)
     target_link_libraries(test_cipher_${t} PRIVATE cipher ${GMP_LIBRARY} Threads::Threads m)

@@ -6,6 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
+from orchestrator import limits
 from orchestrator.errors import UserError
 from orchestrator.sweep import spec as specs
 
@@ -30,7 +31,7 @@ def spec_of(out_dir: Path, given: Path | None) -> specs.SweepSpec:
     if not meta_path.is_file():
         raise UserError(f"{meta_path}: not found (expected a sweep directory, or pass --spec)")
     try:
-        meta = json.loads(meta_path.read_text())
+        meta = json.loads(limits.text_file(meta_path, "a sweep's sweep.json"))
         return specs.load(Path(meta["spec"]))
     except (json.JSONDecodeError, KeyError, TypeError):
         raise UserError(f"{meta_path}: expected a JSON object with key 'spec'") from None

@@ -107,12 +107,14 @@ def show_placement() -> None:
 def main(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
+    from orchestrator import keycheck
     from orchestrator.results import write_run
     from orchestrator.runner import run_graph
 
     overrides = parse_sets(args.sets)
     # every check before anything runs
     graph = load_graph(args.graph, overrides, args.algorithm, engine=args.engine)
+    keycheck.check(graph)
     out_dir = args.out or Path("results") / args.graph.stem
     from orchestrator.results import RESULTS, SUMMARY
 

@@ -55,7 +55,7 @@ class ResultsTable:
             with open(self.path, "r+b") as f:
                 f.truncate(len(complete))
                 os.fsync(f.fileno())
-        reader = csv.reader(io.StringIO(complete.decode("utf-8")))
+        reader = csv.reader(io.StringIO(_text(self.path, complete)))
         header = next(reader, None)
         if header is None:
             return
@@ -87,6 +87,13 @@ class ResultsTable:
             self._f = None
 
 
+def _text(path: Path, data: bytes) -> str:
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise UserError(f"{path}: byte {exc.start} is not UTF-8 text (expected a results table)") from None
+
+
 def _cell(value: object) -> str:
     if value is None:
         return ""
@@ -100,5 +107,5 @@ def _cell(value: object) -> str:
 def read(path: Path) -> list[Row]:
     """All complete rows of a results table."""
     data = Path(path).read_bytes()
-    complete = data[: data.rfind(b"\n") + 1].decode("utf-8")
+    complete = _text(path, data[: data.rfind(b"\n") + 1])
     return [Row(row) for row in csv.DictReader(io.StringIO(complete)) if None not in row.values()]

@@ -17,6 +17,7 @@ import importlib
 import os
 import pickle
 import select
+import shutil
 import signal
 import struct
 import subprocess
@@ -81,6 +82,7 @@ class Worker:
         self.point: Any = None  # what the worker is running (opaque to the worker handle)
         self.key: object = None  # key group of the last point (for affinity)
         self._stderr: Any = None
+        self._tmpdir = ""
 
     @property
     def fileno(self) -> int:
@@ -94,10 +96,14 @@ class Worker:
         p2c_r, p2c_w = os.pipe()
         c2p_r, c2p_w = os.pipe()
         self._stderr = tempfile.TemporaryFile()
+        # the worker's temporary files (its FMU extractions) live in a folder of the parent's,
+        # removed in kill(): a worker killed at a timeout, or by a crash, cannot clean up itself
+        self._tmpdir = tempfile.mkdtemp(prefix="encdyn-worker-")
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "orchestrator.sweep.worker", str(p2c_r), str(c2p_w)],
             pass_fds=(p2c_r, c2p_w), stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-            stderr=self._stderr, env={**os.environ, "PYTHONPATH": os.pathsep.join(self.sys_path)},
+            stderr=self._stderr, env={**os.environ, "PYTHONPATH": os.pathsep.join(self.sys_path),
+                                      "TMPDIR": self._tmpdir},
         )
         os.close(p2c_r)
         os.close(c2p_w)
@@ -177,6 +183,7 @@ class Worker:
                 except OSError:
                     pass
             self._stderr.close()
+            shutil.rmtree(self._tmpdir, ignore_errors=True)
             self.proc = None
 
     def close(self) -> None:

@@ -229,7 +229,7 @@ def _raw_graph(text_of: Callable[[str], str]) -> Callable[[Path], list[str]]:
 for _example in ("duffing_plain", "duffing_encrypted"):
     case(f"run-step-longer-than-the-run-{_example}", _graph_edit(_exp(step=1e300), _example), 2,
          ("$.experiment.step", "longer than the run"), after=_absent("out"))
-case("run-too-many-steps", _graph_edit(_exp(stop=1e12)), 2, ("$.experiment", "number of communication steps",
+case("run-too-many-steps", _graph_edit(_exp(stop=1e12)), 2, ("$.experiment", "communication steps",
                                                              "ENCDYN_MAX_STEPS"), after=_absent("out"))
 case("run-nan-step", _raw_graph(lambda t: t.replace('"step": 0.01', '"step": NaN')), 2, ("g.json", "NaN"))
 case("run-infinity-stop", _raw_graph(lambda t: t.replace('"stop": 0.1', '"stop": Infinity')), 2,
@@ -488,3 +488,127 @@ def _resumed_graph_changed(d: Path) -> list[str]:
 
 
 case("sweep-resume-with-changed-graph-content", _resumed_graph_changed, 0, ("",), after=_rows_run_twice)
+
+
+# ---- 11. cipher parameters the library refuses: exit 2 before any FMU starts ---------------
+for _assign, _word in (("osc.lambda=30", "rho' = 36 outside"), ("osc.rhoPrime=2", "nu"),
+                       ("osc.resolution=0", "resolution"), ("osc.cipher=nosuch", "nosuch")):
+    case(f"run-cipher-parameters-refused-{_assign.split('.')[1].split('=')[0]}",
+         lambda d, a=_assign: _set_run(d, a, "duffing_encrypted"), 2,
+         ("component 'osc'", "cipher parameters", _word), after=_absent("out"))
+
+
+# ---- plot ---------------------------------------------------------------------------------
+_PLOT_SPEC = ('graph = "g.json"\nstop_time = 0.05\n[grid]\n"osc.x0" = [1.0, 2.0]\n'
+              '[plot]\nkind = "curve"\nx = "osc.x0"\ny = "error_l2_percent"\n')
+
+
+def _swept(d: Path) -> None:
+    """A finished two-point sweep in d/out, with its figure."""
+    import subprocess
+    import sys
+    argv = _spec(_PLOT_SPEC)(d)
+    argv.remove("--no-plot")
+    done = subprocess.run([str(Path(sys.executable).with_name("encdyn")), *argv], cwd=d, capture_output=True,
+                          text=True, env={**_env(), "TMPDIR": str(d / "tmp")})
+    assert done.returncode == 0, done.stderr
+
+
+def _plot_over(kind: str) -> Callable[[Path], list[str]]:
+    def setup(d: Path) -> list[str]:
+        _swept(d)
+        fig = d / "out" / "figures" / "s-curve.png"
+        fig.unlink()
+        _target(d, "out/figures/s-curve.png", kind)
+        return ["plot", str(d / "out")]
+    return setup
+
+
+for _kind in _KINDS:
+    case(f"plot-figure-is-{_kind}", _plot_over(_kind), 2, ("s-curve.png", "expected a regular file"),
+         after=_after_target("out/figures/s-curve.png", _kind), needs_root=_kind == "device")
+
+
+def _plot_table(data: bytes) -> Callable[[Path], list[str]]:
+    def setup(d: Path) -> list[str]:
+        _swept(d)
+        (d / "out" / "results.csv").write_bytes(data)
+        return ["plot", str(d / "out")]
+    return setup
+
+
+case("plot-table-not-utf8", _plot_table(b"id,graph\n\xff\xfe,x\n"), 2, ("results.csv", "UTF-8"))
+
+
+def _plot_meta(data: bytes) -> Callable[[Path], list[str]]:
+    def setup(d: Path) -> list[str]:
+        _swept(d)
+        (d / "out" / "sweep.json").write_bytes(data)
+        return ["plot", str(d / "out")]
+    return setup
+
+
+case("plot-sweep-json-not-utf8", _plot_meta(b'{"spec": "\xff"}'), 2, ("sweep.json", "UTF-8"))
+case("plot-sweep-json-a-list", _plot_meta(b'["s.toml"]'), 2, ("sweep.json", "'spec'"))
+case("plot-no-sweep-dir", lambda d: ["plot", str(d / "nowhere")], 2, ("nowhere",))
+
+# ---- inspect ------------------------------------------------------------------------------
+case("inspect-directory", lambda d: ["inspect", str(d)], 2, ("expected an .fmu file",))
+case("inspect-device", lambda d: ["inspect", "/dev/null"], 2, ("/dev/null",))
+case("inspect-zip-bomb", lambda d: ["inspect", _bomb(d)], 2, ("bomb.fmu", "ENCDYN_MAX_ARCHIVE_BYTES"))
+case("inspect-too-many-entries", lambda d: ["inspect", _many_entries(d)], 2, ("many.fmu", "archive entries"))
+case("inspect-deep-graph", lambda d: (d.joinpath("g.json").write_text("[" * 100_000 + "]" * 100_000),
+                                      ["inspect", str(d / "g.json")])[1], 2, ("g.json", "nested"))
+case("inspect-graph-not-utf8", lambda d: (d.joinpath("g.json").write_bytes(b'{"\xff": 1}'),
+                                          ["inspect", str(d / "g.json")])[1], 2, ("g.json", "UTF-8"))
+case("inspect-backend-path-in-graph",
+     lambda d: ["inspect", str(mk.encrypted(d, cipher=str(mk.evil_library(d))))], 2,
+     ("$.components.osc.parameters.cipher", "not allowed"), after=_evil_mark_absent)
+
+# ---- cipher info and keygen ---------------------------------------------------------------
+for _args, _word in ((["--lambda", "30"], "rho'"), (["--rho-prime", "2"], "nu"),
+                     (["--resolution", "nan"], "resolution"),
+                     (["--seed", "-1"], "seed"), (["--lambda", str(10**30)], "lambda"),
+                     (["--scheme", "nosuch"], "nosuch"), (["--scheme", "bad name"], "bad name")):
+    case(f"cipher-info-{'-'.join(a.strip('-') for a in _args)[:40]}",
+         lambda d, a=_args: ["cipher", "info", *a], 2, (_word,))
+
+
+def _keygen_to(kind: str) -> Callable[[Path], list[str]]:
+    def setup(d: Path) -> list[str]:
+        _target(d, "k.key", kind)
+        return ["cipher", "keygen", "--scheme", "dyer", "--seed", "1", "--out", str(d / "k.key")]
+    return setup
+
+
+for _kind in _KINDS:
+    case(f"keygen-to-{_kind}", _keygen_to(_kind), 2, ("k.key",), after=_after_target("k.key", _kind),
+         needs_root=_kind == "device")
+
+
+def _keygen_existing_pub(d: Path) -> list[str]:
+    _victim(d).rename(d / "k.key.pub")
+    return ["cipher", "keygen", "--scheme", "dyer", "--seed", "1", "--out", str(d / "k.key")]
+
+
+case("keygen-public-file-exists", _keygen_existing_pub, 2, ("k.key",),
+     after=lambda d: (_absent("k.key")(d), _still("k.key.pub", "file")(d)))
+case("keygen-bad-parameters", lambda d: ["cipher", "keygen", "--scheme", "dyer", "--lambda", "30", "--out",
+                                         str(d / "k.key")], 2, ("rho'",), after=_absent("k.key", "k.key.pub"))
+
+
+# ---- 9. a worker killed at its timeout leaves no temporary folder (the harness checks TMPDIR) --
+def _timed_out_rows(d: Path) -> None:
+    from orchestrator.sweep import table
+    rows = table.read(d / "out" / "results.csv")
+    assert [r["failure"] for r in rows] == ["timeout"], rows
+
+
+def _long_point(d: Path) -> list[str]:
+    """One point that outlives its timeout while running its FMU (no reference to compute first)."""
+    argv = _spec('graph = "g.json"\nstop_time = 20000.0\ntimeout = 4\n[grid]\n"osc.x0" = [1.0]\n')(d)
+    mk.graph(d, edit=lambda g: g.pop("reference"))
+    return argv
+
+
+case("sweep-worker-killed-at-timeout", _long_point, 0, ("",), after=_timed_out_rows)
