@@ -98,7 +98,7 @@ def convert_value(v: ModelVariable, value: Any, where: str, from_text: bool = Fa
     """Check a value for variable v; with from_text (--set), parse a string by v's type."""
     kind = v.type
     if from_text and isinstance(value, str) and kind != "String":
-        value = _parse_text(kind, value, where, v.name)
+        value = parse_text(kind, value, where, v.name)
     ok = {
         "Real": isinstance(value, int | float) and not isinstance(value, bool),
         "Integer": isinstance(value, int) and not isinstance(value, bool),
@@ -121,7 +121,8 @@ def convert_value(v: ModelVariable, value: Any, where: str, from_text: bool = Fa
     return value
 
 
-def _parse_text(kind: str, text: str, where: str, name: str) -> Any:
+def parse_text(kind: str, text: str, where: str, name: str) -> Any:
+    """A value given as text (--set, an SSP attribute), parsed by its variable's type."""
     try:
         if kind == "Real":
             return float(text)

@@ -26,7 +26,7 @@ from lxml import etree
 from orchestrator import atomic, limits
 from orchestrator.errors import UserError, quoted
 from orchestrator.graph import Graph, load_graph
-from orchestrator.modeldesc import variables_of
+from orchestrator.modeldesc import parse_text, variables_of
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -198,17 +198,8 @@ def _annotation(ssp: Path, text: str) -> dict[str, Any]:
     return data
 
 
-def _typed(kind: str | None, text: str, where: str) -> Any:
-    try:
-        if kind == "Real":
-            return float(text)
-        if kind in ("Integer", "Enumeration"):
-            return int(text)
-    except ValueError:
-        raise UserError(f"{where}: expected {kind}, got {quoted(text)}") from None
-    if kind == "Boolean":
-        return text in ("true", "1")
-    return text
+def _typed(kind: str | None, text: str, where: str, name: str) -> Any:
+    return text if kind in (None, "String") else parse_text(kind, text, where, name)
 
 
 def import_ssp(ssp: Path, out: Path, step: float | None = None) -> Path:
@@ -304,8 +295,8 @@ def _graph_from_ssd(ssp: Path, ssd: Any, extras: dict[str, Any], times: dict[str
         for binding in el.parameterBindings:
             for pset in binding.parameterValues:
                 for p in pset.parameters:
-                    where = f"{ssp}: component '{el.name}': parameter '{p.name}'"
-                    params[p.name] = _typed(kinds.get(p.name, p.type), p.value, where)
+                    where = f"{ssp}: component '{el.name}'"
+                    params[p.name] = _typed(kinds.get(p.name, p.type), p.value, where, p.name)
         if el.source not in names:
             names[el.source] = f"{_unique_stem(Path(el.source).stem, taken)}.fmu"
         rel = f"{fmu_dir.name}/{names[el.source]}"
@@ -322,9 +313,9 @@ def _graph_from_ssd(ssp: Path, ssd: Any, extras: dict[str, Any], times: dict[str
         exp["step"] = step
     if "step" not in exp:
         raise UserError(f"{ssp}: no communication step (it has no EncDyn annotation): pass --step")
-    start = _typed("Real", times.get("startTime", "0.0"), f"{ssp}: DefaultExperiment startTime")
-    stop = _typed("Real", times["stopTime"], f"{ssp}: DefaultExperiment stopTime") if "stopTime" in times \
-        else None
+    where = f"{ssp}: DefaultExperiment"
+    start = _typed("Real", times.get("startTime", "0.0"), where, "startTime")
+    stop = _typed("Real", times["stopTime"], where, "stopTime") if "stopTime" in times else None
     if stop is None:
         raise UserError(f"{ssp}: no DefaultExperiment stopTime (expected the end of the experiment)")
     record = extras.get("record") or [f"{e.name}.{c.name}" for e in system.elements for c in e.connectors

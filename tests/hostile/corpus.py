@@ -529,27 +529,18 @@ for _kind in _KINDS:
          after=_after_target("out/figures/s-curve.png", _kind), needs_root=_kind == "device")
 
 
-def _plot_table(data: bytes) -> Callable[[Path], list[str]]:
+def _plot_with(name: str, data: bytes) -> Callable[[Path], list[str]]:
+    """A finished sweep whose file `name` was then replaced by `data`, redrawn."""
     def setup(d: Path) -> list[str]:
         _swept(d)
-        (d / "out" / "results.csv").write_bytes(data)
+        (d / "out" / name).write_bytes(data)
         return ["plot", str(d / "out")]
     return setup
 
 
-case("plot-table-not-utf8", _plot_table(b"id,graph\n\xff\xfe,x\n"), 2, ("results.csv", "UTF-8"))
-
-
-def _plot_meta(data: bytes) -> Callable[[Path], list[str]]:
-    def setup(d: Path) -> list[str]:
-        _swept(d)
-        (d / "out" / "sweep.json").write_bytes(data)
-        return ["plot", str(d / "out")]
-    return setup
-
-
-case("plot-sweep-json-not-utf8", _plot_meta(b'{"spec": "\xff"}'), 2, ("sweep.json", "UTF-8"))
-case("plot-sweep-json-a-list", _plot_meta(b'["s.toml"]'), 2, ("sweep.json", "'spec'"))
+case("plot-table-not-utf8", _plot_with("results.csv", b"id,graph\n\xff\xfe,x\n"), 2, ("results.csv", "UTF-8"))
+case("plot-sweep-json-not-utf8", _plot_with("sweep.json", b'{"spec": "\xff"}'), 2, ("sweep.json", "UTF-8"))
+case("plot-sweep-json-a-list", _plot_with("sweep.json", b'["s.toml"]'), 2, ("sweep.json", "'spec'"))
 case("plot-no-sweep-dir", lambda d: ["plot", str(d / "nowhere")], 2, ("nowhere",))
 
 # ---- inspect ------------------------------------------------------------------------------
