@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from orchestrator import backends, limits
-from orchestrator.errors import UserError
+from orchestrator.errors import QUOTE_LIMIT, UserError
 from orchestrator.modeldesc import (
     article,
     convert_value,
@@ -210,16 +210,32 @@ def _schema_message(err: jsonschema.ValidationError) -> str:
         unknown = sorted(set(err.instance) - set(allowed))
         return f"{path}: unknown field '{unknown[0]}' (expected one of: {', '.join(allowed)})"
     if v == "type":
-        return f"{path}: expected {err.validator_value}, got {json.dumps(err.instance)}"
+        return f"{path}: expected {err.validator_value}, got {_shown(err.instance)}"
     if v == "enum":
         allowed = ", ".join(map(str, err.validator_value))
-        return f"{path}: expected one of {allowed}, got {json.dumps(err.instance)}"
+        return f"{path}: expected one of {allowed}, got {_shown(err.instance)}"
     if v == "exclusiveMinimum":
-        return f"{path}: expected a number > {err.validator_value}, got {json.dumps(err.instance)}"
+        return f"{path}: expected a number > {err.validator_value}, got {_shown(err.instance)}"
     if v == "pattern":
-        what = "HOST:PORT" if list(err.absolute_path)[-1:] == ["at"] else "'component.variable'"
-        return f"{path}: expected {what}, got {json.dumps(err.instance)}"
-    return f"{path}: {err.message}"
+        what = "HOST:PORT" if list(err.absolute_path)[-1:] == ["at"] else _PATTERNS.get(
+            err.validator_value, f"text matching {err.validator_value}")
+        return f"{path}: expected {what}, got {_shown(err.instance)}"
+    return f"{path}: {_cut(err.message)}"
+
+
+_PATTERNS = {  # what the schema's patterns mean, in words
+    r"^[A-Za-z_][A-Za-z0-9_]*\.[^.\s][^\s]*$": "'component.variable'",
+    r"^[A-Za-z_][A-Za-z0-9_]*$": "a name of letters, digits and '_' (not starting with a digit)",
+}
+
+
+def _shown(value: Any) -> str:
+    """A JSON value in a message, cut to a bounded length (a 500k-entry list is not echoed)."""
+    return _cut(json.dumps(value))
+
+
+def _cut(text: str) -> str:
+    return text if len(text) <= QUOTE_LIMIT else f"{text[:QUOTE_LIMIT]}... ({len(text)} characters)"
 
 
 def _first_schema_error(data: dict[str, Any]) -> str | None:

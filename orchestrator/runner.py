@@ -116,7 +116,10 @@ def reference_table(g: Graph, times: np.ndarray, overrides: dict[str, object],
                             f"{tr.error}")
         cols = {c: np.array([row[i] for row in tr.rows], float) for i, c in enumerate(tr.columns)}
         return {k: cols[v][: len(times)] for k, v in mapping.items()}
-    values = model_reference(g, times)
+    try:
+        values = model_reference(g, times)
+    except UserError as exc:  # e.g. parameters the continuous equation cannot be integrated with
+        raise UserError(f"{g.name}: $.reference: {exc}") from None
     out = {}
     for key, var in ref["map"].items():
         if var not in values:

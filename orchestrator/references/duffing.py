@@ -10,6 +10,8 @@ from collections.abc import Callable, Mapping
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from orchestrator.errors import UserError
+
 PARAMETERS = ("alpha", "beta", "delta", "gamma", "omega", "x0", "v0")
 
 
@@ -31,10 +33,12 @@ def continuous(p: Mapping[str, float], times: np.ndarray) -> dict[str, np.ndarra
         x, v = s
         return [v, f(t) - delta * v - alpha * x - beta * x**3]
 
-    sol = solve_ivp(rhs, (times[0], times[-1]), [float(p["x0"]), float(p["v0"])], method="DOP853",
-                    t_eval=times, rtol=1e-10, atol=1e-12)
+    with np.errstate(over="ignore", invalid="ignore"):  # a diverging start fails below, by name
+        sol = solve_ivp(rhs, (times[0], times[-1]), [float(p["x0"]), float(p["v0"])], method="DOP853",
+                        t_eval=times, rtol=1e-10, atol=1e-12)
     if not sol.success:
-        raise RuntimeError(f"duffing-continuous reference: solve_ivp failed: {sol.message}")
+        raise UserError(f"duffing-continuous reference: solve_ivp failed: {sol.message} (parameters "
+                        "with which the continuous equation cannot be integrated)")
     return {"x": sol.y[0], "v": sol.y[1]}
 
 

@@ -30,6 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from orchestrator.errors import UserError
+
 VARIABLES = ("xm", "vm", "am", "f_m", "xs", "vs", "as", "f_s", "tau_m", "tau_s")
 _MAX_EVENTS = 10_000  # per step: a guard against an event loop, never reached in sane models
 
@@ -118,7 +120,8 @@ class Plant:
             sol = solve_ivp(rhs, (t, t_end), [self.x, self.v], method="DOP853", rtol=1e-10, atol=1e-12,
                             events=events)
             if not sol.success:
-                raise RuntimeError(f"teleop reference: solve_ivp failed: {sol.message}")
+                raise UserError(f"teleop reference: solve_ivp failed: {sol.message} (parameters with which "
+                                "the continuous loop cannot be integrated)")
             self.x, self.v = float(sol.y[0, -1]), float(sol.y[1, -1])
             t = float(sol.t[-1])
             if sol.status != 1:

@@ -603,3 +603,14 @@ def _long_point(d: Path) -> list[str]:
 
 
 case("sweep-worker-killed-at-timeout", _long_point, 0, ("",), after=_timed_out_rows)
+
+
+# ---- 7./11. more user errors with bounded messages naming the culprit ----------------------
+case("run-reference-cannot-be-integrated", lambda d: _set_run(d, "osc.x0=1e200"), 2,
+     ("g.json", "$.reference", "solve_ivp failed"), after=_absent("out"))
+case("run-record-of-500k-entries-not-echoed",
+     _graph_edit(lambda g: g.update(record=["osc.x", 5] * 250_000)), 2,
+     ("g.json", "$.record", "characters)"))
+case("run-component-name-with-a-space",
+     _graph_edit(lambda g: g.update(components={"my osc": g["components"]["osc"]})), 2,
+     ("$.components", "a name of letters", "my osc"))
