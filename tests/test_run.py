@@ -114,12 +114,14 @@ def test_unclassified_decryptions_with_diagnosis_on_are_named_unchecked():
     assert run_cmd.unclassified_text(dict(s, unclassified_decryptions=0)) == ""
 
 
-@pytest.mark.parametrize("name, setting", [("duffing_encrypted", "osc.cipher=nosuch"),
-                                           ("teleop_encrypted", "controller.cipher=nosuch")])
+@pytest.mark.parametrize("name, setting", [("duffing_encrypted", "osc.cipher=paillier"),
+                                           ("teleop_encrypted", "controller.cipher=paillier")])
 def test_an_fmu_error_is_reported_with_the_fmus_log(examples, tmp_path, capsys, name, setting):
     # the FMU fails at initialization: no step completes, so there is nothing to compare with the
     # reference (a model reference, a reference graph), and the FMU failure is what is reported.
-    # (A step that is not a multiple of Ts no longer gets this far: the graph check refuses it.)
+    # (A step that is not a multiple of Ts no longer gets this far: the graph check refuses it; nor
+    # does a backend the library refuses, cipher = 'nosuch': the orchestrator checks the cipher
+    # parameters first. Paillier passes that check and the FMU refuses it: it cannot multiply.)
     comp = setting.split(".")[0]
     model = {"osc": "DuffingEncrypted", "controller": "TeleopControllerEncrypted"}[comp]
     out = tmp_path / "err"
@@ -127,7 +129,7 @@ def test_an_fmu_error_is_reported_with_the_fmus_log(examples, tmp_path, capsys, 
     captured = capsys.readouterr()
     head = f"component '{comp}' ({model}): fmi2ExitInitializationMode returned Error at t=0"
     assert captured.err.startswith(f"encdyn run: {head}\nFMU log:\n")
-    assert "backend 'nosuch'" in captured.err.split("FMU log:")[1]
+    assert "cannot multiply ciphertexts" in captured.err.split("FMU log:")[1]
     assert "is not a variable" not in captured.err
     assert captured.out.startswith("FAIL (fmu_error) ")
     assert "no step completed, nothing compared" in captured.out
@@ -135,7 +137,7 @@ def test_an_fmu_error_is_reported_with_the_fmus_log(examples, tmp_path, capsys, 
     assert sorted(p.name for p in out.iterdir()) == ["results.csv", "summary.json"]
     s = json.loads((out / "summary.json").read_text())
     assert (s["pass"], s["failure"], s["steps_done"]) == (False, "fmu_error", 0)
-    assert s["message"].startswith(head) and "backend 'nosuch'" in s["message"].split("FMU log:")[1]
+    assert s["message"].startswith(head) and "cannot multiply" in s["message"].split("FMU log:")[1]
     assert s["error_l2_percent"] is None and s["max_abs_error"] == {} and s["overflow_first"] is None
     assert all(len(col) == 0 for col in read_table(out / "results.csv").values())
 
