@@ -106,7 +106,7 @@ def _lock(out: Path) -> IO[str]:
     out.mkdir(parents=True, exist_ok=True)
     path = out / LOCK_NAME
     atomic.check_target(path, "--out")
-    f = open(path, "a+", encoding="utf-8")  # noqa: SIM115 - held for the whole sweep
+    f = open(path, "a+", encoding="utf-8")  # held for the whole sweep, closed by _locked
     try:
         fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
