@@ -12,6 +12,7 @@ import sys
 from orchestrator import backends, commands
 from orchestrator.atomic import WriteError
 from orchestrator.errors import UserError
+from orchestrator.sweep import functions
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -21,6 +22,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--allow-backend", action="append", default=[], metavar="PATH",
                         help="allow loading this cipher backend library by path (repeatable; "
                         "data files select bundled backends by name only)")
+    parser.add_argument("--allow-point-function", action="append", default=[], metavar="MODULE:FUNCTION",
+                        help="allow a sweep spec to run this point function (repeatable; specs name "
+                        "bundled point functions only)")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
         module = importlib.import_module(f"{commands.__name__}.{info.name}")
@@ -44,6 +48,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         for path in args.allow_backend:
             backends.allow(path)
+        for name in args.allow_point_function:
+            functions.allow(name)
         return int(args.func(args))
     except UserError as exc:
         print(f"encdyn {args.command}: error: {exc}", file=sys.stderr)

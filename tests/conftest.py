@@ -6,9 +6,17 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from sweep_helpers import LOG_ENV
+from sweep_helpers import LOG_ENV, TEST_POINT_FUNCTIONS
 
 from orchestrator.paths import REPO_ROOT, fmu_dir, lib_dir
+from orchestrator.sweep import functions
+
+
+@pytest.fixture(autouse=True)
+def allow_test_point_functions(monkeypatch):
+    """The sweep tests' own point functions are code chosen by the person running the tests, as a
+    user allows theirs with --allow-point-function; data files still name nothing else."""
+    monkeypatch.setenv(functions.ALLOW_ENV, ",".join(TEST_POINT_FUNCTIONS))
 
 
 @pytest.fixture(scope="session")

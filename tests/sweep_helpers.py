@@ -12,6 +12,9 @@ from orchestrator.sweep import spec as specs
 
 FAKE = "sweep_helpers:fake_point"
 LOG_ENV = "ENCDYN_TEST_SWEEP_LOG"
+# Every point function the tests name: allowed for each test by conftest (and nothing else is)
+TEST_POINT_FUNCTIONS = (FAKE, "test_sweep_replicate:seeded_point", "test_sweep_fmus:counting_point",
+                        "no_such_module_xyz:point", "m:f")
 
 
 def fake_point(task):

@@ -192,3 +192,34 @@ def test_a_free_worker_takes_a_key_no_other_worker_holds():
     assert engine._take(ready, None, {held}).id == "256-0.01"
     # a worker whose last key was 128 keeps it
     assert engine._take(ready, held, set()).id == "128-0.02"
+
+
+@pytest.mark.parametrize("where", ["top", "points"])
+def test_a_spec_names_no_code_of_its_own(sweep_dir, capsys, monkeypatch, where):
+    # a spec is data: point_function = "os:system" imported os and called system(task) in every worker
+    monkeypatch.delenv("ENCDYN_ALLOW_POINT_FUNCTIONS")
+    raw = {"graph": "g.json", "grid": {"c.lambda": [64]}}
+    if where == "top":
+        raw["point_function"] = "os:system"
+    else:
+        raw["points"] = [{"point_function": "os:system"}]
+    path = sweep_dir / "s.json"
+    path.write_text(json.dumps(raw))
+    assert main(["sweep", str(path), "--out", str(sweep_dir / "out"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    key = "point_function" if where == "top" else "points[0].point_function"
+    assert f"s.json: key '{key}'" in err and "'os:system' is not allowed" in err
+    assert "--allow-point-function" in err and "Traceback" not in err
+    assert not (sweep_dir / "out").exists()
+
+
+def test_allow_point_function_lets_the_person_running_the_command_choose(sweep_dir, capsys, monkeypatch):
+    monkeypatch.delenv("ENCDYN_ALLOW_POINT_FUNCTIONS")
+    path = sweep_dir / "s.json"
+    path.write_text(json.dumps({"graph": "g.json", "point_function": FAKE,
+                                "grid": {"c.lambda": [64], "c.nu": [10]}}))
+    assert main(["--allow-point-function", FAKE, "sweep", str(path), "--out", str(sweep_dir / "out"),
+                 "--quiet", "--no-plot"]) == 0
+    rows = table.read(sweep_dir / "out" / "results.csv")
+    assert [r["pass"] for r in rows] == ["true"]  # 64 >= 6 * 10: the fake point's own verdict
+    assert calls(sweep_dir) != []

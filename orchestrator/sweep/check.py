@@ -11,12 +11,13 @@ from orchestrator.errors import UserError
 from orchestrator.graph import Graph, load_graph
 from orchestrator.metrics import COUNTERS
 from orchestrator.modeldesc import convert_value, variables_of
+from orchestrator.sweep.functions import BUNDLED
 from orchestrator.sweep.grid import Point
 from orchestrator.sweep.spec import DEFAULT_POINT_FUNCTION, SweepSpec
 
 # The point functions that pass a point's parameters to the graph's FMUs; another point function
 # gives its parameters its own meaning, so its points are not checked here.
-FMU_POINT_FUNCTIONS = (DEFAULT_POINT_FUNCTION, "orchestrator.sweep.point:run_model_point")
+FMU_POINT_FUNCTIONS = BUNDLED
 VIRTUAL_NU = "nu"  # comp.nu sets comp.rhoPrime = nu + rho (grid.overrides)
 
 

@@ -17,6 +17,7 @@ from typing import Any
 from orchestrator import limits
 from orchestrator.errors import UserError
 from orchestrator.graph import ENGINES
+from orchestrator.sweep import functions
 from orchestrator.sweep.replicate import Replication
 from orchestrator.sweep.table import RESULT_COLUMNS
 
@@ -321,7 +322,9 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
         metrics=metrics,
         save_series=save_series,
         plots=plots,
-        point_function=c.string("point_function", raw.get("point_function", DEFAULT_POINT_FUNCTION)),
+        point_function=functions.check(
+            c.string("point_function", raw.get("point_function", DEFAULT_POINT_FUNCTION)),
+            f"{path}: key 'point_function'"),
         whole_steps=whole_steps,
         replicate=(_replicate(c, raw["replicate"], grid, fixed, points, continuation is not None)
                    if "replicate" in raw else None),
@@ -345,7 +348,7 @@ def _parameter_refs(c: _Checker, spec: SweepSpec) -> None:
                      f"[continuation] or each [[points]] entry: {', '.join(spec.params) or 'none'})", omega)
 
 
-DEFAULT_POINT_FUNCTION = "orchestrator.sweep.point:run_point"
+DEFAULT_POINT_FUNCTION = functions.DEFAULT
 
 
 def _plot_columns(c: _Checker, spec: SweepSpec, key: str) -> None:
@@ -387,7 +390,9 @@ def _variant(c: _Checker, spec_path: Path, i: int, raw: object) -> Variant:
     if algo is not None and algo not in ALGORITHMS:
         raise c.fail(f"{key}.algorithm", f"one of {ALGORITHMS}", algo)
     graph = _graph(c, spec_path, f"{key}.graph", t["graph"]) if "graph" in t else None
-    function = c.string(f"{key}.point_function", t["point_function"]) if "point_function" in t else None
+    function = (functions.check(c.string(f"{key}.point_function", t["point_function"]),
+                                f"{spec_path}: key '{key}.point_function'")
+                if "point_function" in t else None)
     return Variant(params, graph, algo, function)
 
 

@@ -313,6 +313,9 @@ case("sweep-grid-product-too-large",
      _spec('graph = "g.json"\n[grid]\n"osc.x0" = {start = 0, stop = 1, num = 1000}\n'
                                             '"osc.v0" = {start = 0, stop = 1, num = 1000}\n'),
      2, ("s.toml", "number of points", "ENCDYN_MAX_GRID_POINTS"))
+case("sweep-point-function-from-the-spec",  # it imported os and called os.system(task) in every worker
+     _spec('graph = "g.json"\npoint_function = "os:system"\n[grid]\n"osc.x0" = [1.0]\n'),
+     2, ("s.toml", "point_function", "not allowed", "--allow-point-function"), after=_absent("out"))
 case("sweep-spec-not-utf8", lambda d: (d.joinpath("s.toml").write_bytes(b'graph = "\xff"\n'),
                                        ["sweep", str(d / "s.toml")])[1], 2, ("s.toml", "UTF-8"))
 case("sweep-spec-deep-json", lambda d: (d.joinpath("s.json").write_text("[" * 100_000 + "]" * 100_000),
