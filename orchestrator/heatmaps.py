@@ -29,10 +29,12 @@ from orchestrator.sweep.spec import PlotSpec, SweepSpec
 
 # Cell categories: pass, the failure kinds of summary.json, then the engine's own.
 KINDS = ("pass", "plaintext_overflow", "noise_overflow", "error_above_tolerance",
-         "cycle_time_above_tolerance", "fmu_error", "crash", "timeout", "error")
-COLOURS = ("#4caf50", "#ff9800", "#d32f2f", "#7b1fa2", "#1976d2", "#616161", "#212121", "#9e9e9e", "#bdbdbd")
+         "cycle_time_above_tolerance", "nothing_compared", "fmu_error", "crash", "timeout", "error")
+COLOURS = ("#4caf50", "#ff9800", "#d32f2f", "#7b1fa2", "#1976d2", "#00838f", "#616161", "#212121", "#9e9e9e",
+           "#bdbdbd")
 LABELS = ("pass", "plaintext overflow (L side)", "noise overflow (R side)", "error above tolerance",
-          "cycle time above tolerance", "FMU error", "worker crash", "timeout", "point error")
+          "cycle time above tolerance", "nothing compared", "FMU error", "worker crash", "timeout",
+          "point error")
 DPI = 90
 STYLES = ("-", "--", "-.", ":")  # lines that coincide stay visible
 

@@ -20,8 +20,8 @@ DIAGNOSTICS = ("overflowPlaintext", "overflowNoise", "maxPlaintextBits", "maxNoi
 # The cumulative overflow counters among them, and the failure kind each one stands for.
 COUNTERS = {"overflowPlaintext": "plaintext_overflow", "overflowNoise": "noise_overflow"}
 
-FAILURES = ("fmu_error", "plaintext_overflow", "noise_overflow", "error_above_tolerance",
-            "cycle_time_above_tolerance")
+FAILURES = ("fmu_error", "plaintext_overflow", "noise_overflow", "nothing_compared",
+            "error_above_tolerance", "cycle_time_above_tolerance")
 
 
 def l2_error_percent(y: Mapping[str, np.ndarray], y_ref: Mapping[str, np.ndarray]) -> float:
@@ -103,6 +103,7 @@ def verdict(
     criteria: Mapping[str, float],
     fmu_failed: bool = False,
     first_kind: str | None = None,
+    compared: bool = True,
 ) -> tuple[bool, str | None]:
     """(pass, failure kind). The first failing check wins, in this order: an FMU error, an
     overflow (it fails the run even when the error is small: the result is wrong by
@@ -110,13 +111,17 @@ def verdict(
     one that occurred first (first_overflow), when known; else plaintext before noise.
     Unclassified decryptions are no check of their own: diagnosis off is a legitimate way to run
     (the deployed mode, or a timing measurement), so the error still judges such a run; the
-    summary and `encdyn run` say how many decryptions went unchecked."""
+    summary and `encdyn run` say how many decryptions went unchecked. A run with a reference
+    that reached no communication point past t0 (`compared` false: a component ended it in its
+    first step) fails with nothing_compared: a pass there would vouch for values never checked."""
     if fmu_failed:
         return False, "fmu_error"
     if events.get("plaintext", 0) > 0 or events.get("noise", 0) > 0:
         if first_kind is not None:
             return False, first_kind
         return False, "plaintext_overflow" if events.get("plaintext", 0) > 0 else "noise_overflow"
+    if not compared:
+        return False, "nothing_compared"
     if error_percent is not None and not error_percent <= criteria["error_percent"]:
         return False, "error_above_tolerance"
     if cycle_median_us is not None and cycle_median_us > criteria["cycle_time_us"]:

@@ -156,7 +156,7 @@ def _result(g: Graph, trace: Trace, ref: dict[str, np.ndarray] | None) -> RunRes
     first = metrics.first_overflow(trace.first_positive, trace.times)
     cycle = metrics.time_stats_us(trace.macro_ns)
     ok, failure = metrics.verdict(error, events, cycle["median"], g.criteria, trace.error is not None,
-                                  first["kind"] if first else None)
+                                  first["kind"] if first else None, compared=g.reference is None or span > 1)
     summary = {
         "graph": g.name,
         "algorithm": g.algorithm,

@@ -267,3 +267,19 @@ def test_fmi_1_and_3_fmus_stay_refused(fmus, tmp_path, capsys, version):
     g["components"]["stair"]["fmu"] = str(fmu)
     with pytest.raises(UserError, match=re.escape(expected)):
         run_graph(g)
+
+
+def test_a_run_ended_in_its_first_step_has_nothing_compared_and_does_not_pass(fmus, tmp_path):
+    # stopCount 2 ends the run at t = 1, inside the first step (0 .. 2): only t0 was recorded,
+    # so the reference checked nothing; this was a PASS with error 0
+    ref_path = tmp_path / "ref.json"
+    ref_path.write_text(json.dumps(stair_graph(fmus, step=2.0)))
+    g = stair_graph(fmus, step=2.0, stop_count=2)
+    g["reference"] = {"graph": str(ref_path), "map": {"stair.y": "stair.y"}}
+    s = run_graph(g).summary
+    assert s["ended_by"]["last_point"] == 0.0 and s["steps_done"] == 0
+    assert (s["pass"], s["failure"], s["error_l2_percent"]) == (False, "nothing_compared", None)
+    g["components"]["stair"]["parameters"] = {"stopCount": 4}  # ends at t = 3: t0 and t = 2 compared
+    s = run_graph(g).summary
+    assert s["ended_by"]["last_point"] == 2.0
+    assert (s["pass"], s["failure"], s["error_l2_percent"]) == (True, None, 0.0)
