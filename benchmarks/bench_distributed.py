@@ -84,6 +84,9 @@ def shortened(graph: Path, stop: float, dest: Path, at: dict[str, str] | None = 
     g["experiment"]["stop"] = g["experiment"].get("start", 0.0) + stop
     for comp in g["components"].values():
         comp["fmu"] = str((graph.parent / comp["fmu"]).resolve())
+        for k, v in comp.get("parameters", {}).items():  # key and public files are graph-relative
+            if k.endswith("File") and v:
+                comp["parameters"][k] = str((graph.parent / v).resolve())
     for name, address in (at or {}).items():
         g["components"][name]["at"] = address
     ref = g.get("reference", {})
