@@ -20,6 +20,7 @@ from orchestrator import backends, limits
 from orchestrator.errors import QUOTE_LIMIT, UserError
 from orchestrator.modeldesc import (
     article,
+    check_binary,
     convert_value,
     describe_fmu,
     feedthrough,
@@ -384,6 +385,8 @@ class _Loader:
                                 '(needsExecutionTool="true": it drives a simulator that must be '
                                 "installed and started beside it), which EncDyn does not provide "
                                 "(expected a standalone FMU, exported with its solver)")
+            if "at" not in spec:  # a serve elsewhere runs it on its own platform
+                check_binary(path, md, where)
             comp = Component(name=name, fmu=path, md=md, parameters={}, ciphertexts=ciphertexts_of(md))
             for pname, value in spec.get("parameters", {}).items():
                 ppath = f"$.components.{name}.parameters.{pname}"

@@ -70,6 +70,24 @@ def describe_fmu(path: Path, where: str = "") -> ModelDescription:
     return md
 
 
+def check_binary(path: Path, md: ModelDescription, where: str) -> None:
+    """An FMU without a binary for this platform cannot run here: say so, naming the platforms it
+    has, before anything is extracted (it was an fmi2Instantiate failure, exit 1, after the run
+    had begun). `encdyn inspect` does not ask: describing another platform's FMU is fine."""
+    import fmpy
+
+    member = f"binaries/{fmpy.platform}/{md.coSimulation.modelIdentifier}{fmpy.sharedLibraryExtension}"
+    with zipfile.ZipFile(path) as z:
+        names = z.namelist()
+    if member in names:
+        return
+    platforms = sorted({n.split("/")[1] for n in names if n.startswith("binaries/") and n.count("/") >= 2
+                        and n.split("/")[1]})
+    has = f"it has binaries for: {', '.join(platforms)}" if platforms else "it has no binaries at all"
+    raise UserError(f"{where}: '{path}' has no binary for this platform (expected {member} in the archive; "
+                    f"{has})")
+
+
 # The FMI 2.0 Co-Simulation capability flags `encdyn inspect` shows (docs/graph.md says what the
 # master does with each): the first two refuse a graph, the others change nothing in a fixed-step
 # run that never asks for FMU state and always passes memory callbacks.

@@ -295,6 +295,19 @@ def _many_entries(d: Path) -> str:
     return str(fmu)
 
 
+def _no_binary_here(d: Path) -> str:
+    """DuffingPlain with its binaries moved to another platform's folder (an FMU built on Windows)."""
+    import zipfile
+    src, fmu = mk.fmu_dir() / "DuffingPlain.fmu", d / "win.fmu"
+    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(fmu, "w") as zout:
+        for item in zin.infolist():
+            name = item.filename.replace("binaries/linux64/", "binaries/win64/")
+            zout.writestr(name, zin.read(item.filename))
+    return str(fmu)
+
+
+case("run-fmu-without-a-binary-for-this-platform", _fmu_path(_no_binary_here), 2,
+     ("$.components.osc.fmu", "win.fmu", "no binary for this platform", "win64"), after=_absent("out"))
 case("run-fmu-too-many-entries", _fmu_path(_many_entries), 2, ("many.fmu", "number of archive entries"))
 
 
