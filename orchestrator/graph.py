@@ -361,6 +361,16 @@ class _Loader:
             reference=reference, criteria=self._criteria(), data=self.data,
         )
 
+    @staticmethod
+    def _finite_defaults(comp: Component, where: str) -> None:
+        """A Real parameter the graph leaves at the FMU's start value needs a finite one: a start of
+        1e999 reached the reference integration as inf and ended in scipy's traceback."""
+        for pname, value in comp.resolved_parameters().items():
+            if isinstance(value, float) and not math.isfinite(value) and pname not in comp.parameters:
+                raise UserError(f"{where}: the model description of '{comp.fmu}' gives parameter "
+                                f"'{pname}' the start value {value}, which is not a finite number "
+                                f"(set $.components.{comp.name}.parameters.{pname} to a finite value)")
+
     def _criteria(self) -> dict[str, float]:
         out = dict(self.data["criteria"])
         for key, value in out.items():
@@ -392,6 +402,7 @@ class _Loader:
                 ppath = f"$.components.{name}.parameters.{pname}"
                 comp.parameters[pname] = _as_path(pname, self._parameter_value(comp, pname, value, ppath),
                                                   self.base)
+            self._finite_defaults(comp, where)
             comps[name] = comp
         self._once_per_process(comps)
         return comps

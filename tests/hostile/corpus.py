@@ -295,6 +295,24 @@ def _many_entries(d: Path) -> str:
     return str(fmu)
 
 
+def _infinite_default(d: Path) -> list[str]:
+    """DuffingPlain whose model description gives x0 the start value 1e999 (inf), left unset."""
+    import zipfile
+    fmu = mk.fmu_with(d, "DuffingPlain.fmu", "Inf.fmu", lambda xml: xml.replace(
+        'description="initial position">\n      <Real start="1.0"/>',
+        'description="initial position">\n      <Real start="1e999"/>'))
+    assert b"1e999" in zipfile.ZipFile(fmu).read("modelDescription.xml")
+
+    def edit(g: dict) -> None:
+        g["components"]["osc"]["fmu"] = str(fmu)
+        g["components"]["osc"]["parameters"].pop("x0")
+    return ["run", str(mk.graph(d, edit=edit)), "--out", str(d / "out")]
+
+
+case("run-fmu-start-value-not-finite", _infinite_default, 2,  # it was scipy's traceback, exit 1
+     ("Inf.fmu", "parameter 'x0'", "not a finite number"), after=_absent("out"))
+
+
 def _no_binary_here(d: Path) -> str:
     """DuffingPlain with its binaries moved to another platform's folder (an FMU built on Windows)."""
     import zipfile
