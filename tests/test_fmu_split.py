@@ -18,6 +18,7 @@ from fmu_helpers import SPLIT_MODELS
 from fmu_support import valgrind_driver
 
 from orchestrator.cli import main
+from orchestrator.runner import run_graph
 
 DUFFING_CT = ["cx", "cv", "cx3", "ccos", "cv3", "cx2", "cTs", "cGamma", "cNegDelta", "cNegAlpha", "cNegBeta"]
 LOCAL_CT = ["cxm", "cvm", "cam", "csm", "cgm", "ckp", "ckd", "cfm"]
@@ -283,3 +284,23 @@ def test_life_cycles_leak_nothing(built_fmu_dir, built_lib_dir, repo_root, keys,
     args = ["--cycles", str(cycles), "--steps", steps, "--h", str(md.defaultExperiment.stepSize)]
     out = valgrind_driver(built_fmu_dir, built_lib_dir, repo_root, name, params, *args)
     assert out.strip() == f'{{"cycles": {cycles}}}'
+
+
+@pytest.mark.parametrize("system", ["duffing", "teleop"])
+def test_a_key_holder_refuses_a_step_of_several_sample_times(tmp_path, built_fmu_dir, keys, system):
+    # each update needs a round trip through the evaluator; the teleop key holders accepted h = 2 Ts
+    # and silently made one update where the monolithic controller makes two
+    pub = keys[system, "dyer"].with_name(keys[system, "dyer"].name + ".pub")
+    params = key_params(system, "dyer")
+    if system == "duffing":
+        graph, holder, ts = duffing_split(built_fmu_dir, pub, params, stop=0.1), "sensor", 0.01
+    else:
+        graph, holder, ts = teleop_split(built_fmu_dir, pub, params), "lk", params.get("Ts", 0.004)
+        graph["experiment"]["stop"] = 0.096
+    graph["experiment"]["step"] = 2 * ts
+    path = tmp_path / "g.json"
+    path.write_text(json.dumps(graph))
+    result = run_graph(path)
+    assert result.summary["failure"] == "fmu_error" and result.summary["steps_done"] == 0
+    message = result.summary["message"]
+    assert f"'{holder}'" in message and "is 2 sample times" in message and "h must equal Ts" in message

@@ -61,15 +61,7 @@ static fmi2Status do_step(FmuInstance *fmu, double t, double h) {
     (void)t;
     ModelVars *m = fmu->vars;
     Private *p = fmu->priv;
-    long n = fmu_sample_count(fmu, h, m->Ts);
-    if (n < 0) return fmi2Error;
-    if (n != 1) {
-        fmu_log(fmu, fmi2Error,
-                "fmi2DoStep: h = %g is %ld sample times Ts = %g: the split system makes one update per step "
-                "(each needs a round trip through the evaluator), so h must equal Ts",
-                h, n, m->Ts);
-        return fmi2Error;
-    }
+    if (fmu_one_sample(fmu, h, m->Ts) != fmi2OK) return fmi2Error;
     fmi2Status s = receive(fmu, m, p);
     if (s == fmi2OK) {
         p->k++;

@@ -80,6 +80,19 @@ long fmu_sample_count(const FmuInstance *fmu, double h, double Ts) {
     return (long)k;
 }
 
+fmi2Status fmu_one_sample(const FmuInstance *fmu, double h, double Ts) {
+    long n = fmu_sample_count(fmu, h, Ts);
+    if (n < 0) return fmi2Error;
+    if (n != 1) {
+        fmu_log(fmu, fmi2Error,
+                "fmi2DoStep: h = %g is %ld sample times Ts = %g: the split system makes one update per step "
+                "(each needs a round trip through the evaluator), so h must equal Ts",
+                h, n, Ts);
+        return fmi2Error;
+    }
+    return fmi2OK;
+}
+
 fmi2Status fmu_end_simulation(FmuInstance *fmu, double t) {
     fmu_log(fmu, fmi2OK, "the simulation ends at t = %.17g: the model asks to terminate", t);
     fmu->terminated = 1;

@@ -99,6 +99,11 @@ fmi2Status fmu_end_simulation(FmuInstance *fmu, double t);
  * Ts, or -1 (logged, naming Ts and h) when h is not a whole multiple or
  * needs more than FMU_MAX_UPDATES updates. */
 long fmu_sample_count(const FmuInstance *fmu, double h, double Ts);
+
+/* For the split key holders: h must be exactly one sample time, since each
+ * update needs a round trip through the evaluator (fmi2Error naming h and Ts
+ * otherwise). */
+fmi2Status fmu_one_sample(const FmuInstance *fmu, double h, double Ts);
 /* For sampled models in fmi2ExitInitializationMode: fmi2Error (logged,
  * naming Ts) unless Ts > 0. */
 fmi2Status fmu_check_sample_time(const FmuInstance *fmu, double Ts);

@@ -34,7 +34,7 @@ fmi2Status teleop_keyholder_do_step(FmuInstance *fmu, double t, double h) {
     EncCipher *e = fmu->priv;
     TeleopSide s;
     teleop_side(fmu, &s);
-    if (fmu_sample_count(fmu, h, s.Ts) < 0) return fmi2Error;
+    if (fmu_one_sample(fmu, h, s.Ts) != fmi2OK) return fmi2Error; /* it made one update for any n */
     fmi2Status st = exchange(fmu, e, &s, 0);
     diagnostics(e, &s);
     return st;
