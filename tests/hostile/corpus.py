@@ -313,6 +313,19 @@ case("run-fmu-start-value-not-finite", _infinite_default, 2,  # it was scipy's t
      ("Inf.fmu", "parameter 'x0'", "not a finite number"), after=_absent("out"))
 
 
+def _split_step_of_two_samples(d: Path) -> list[str]:
+    """teleop_split stepped at 2 Ts: a key holder makes one round trip per step, so it must refuse."""
+    def edit(g: dict) -> None:
+        g["experiment"].update(step=0.008, stop=0.096)
+        g["reference"]["graph"] = str(mk.EXAMPLES / g["reference"]["graph"])
+        g["components"]["cloud"]["parameters"]["publicFile"] = str(mk.EXAMPLES / "keys" / "teleop_split.pub")
+    return ["run", str(mk.graph(d, "teleop_split", edit=edit)), "--out", str(d / "out")]
+
+
+case("run-split-key-holder-step-of-two-sample-times", _split_step_of_two_samples, 1,
+     ("component 'site_m'", "is 2 sample times", "h must equal Ts"))
+
+
 def _no_binary_here(d: Path) -> str:
     """DuffingPlain with its binaries moved to another platform's folder (an FMU built on Windows)."""
     import zipfile
