@@ -200,9 +200,6 @@ def _sample(out: dict[str, list[float]], pm: Plant, ps: Plant, t: float, held: t
     out["tau_s"].append(tau[1])
 
 
-LAGS = ("none", "cross", "own", "both")
-
-
 def lagged(ctrl: Mapping[str, float], fresh: tuple[Mapping[str, float], Mapping[str, float]],
            old: tuple[Mapping[str, float], Mapping[str, float]], lag: str) -> tuple[float, float]:
     """Eqs (8)-(9) with the cross path, the own loops or both fed the previous sample's outputs."""

@@ -63,10 +63,6 @@ class CellStat:
     runs: int
 
     @property
-    def fraction(self) -> float:
-        return self.passes / self.runs
-
-    @property
     def interval(self) -> tuple[float, float]:
         return wilson(self.passes, self.runs)
 
