@@ -61,7 +61,7 @@ class Code(IntEnum):
 
 
 class Verdict(IntEnum):
-    """How a decryption relates to the exact plaintext (DESIGN decision 3); UNKNOWN when the
+    """How a decryption relates to the exact plaintext (docs/architecture.md, decision 3); UNKNOWN when the
     plaintext is not known (diagnosis off, no shadow, or a saturated shadow)."""
 
     EXACT = 0

@@ -30,7 +30,7 @@
  *
  * V = cipher_value_limbs(ctx). The shadow is the exact plaintext integer m
  * the ciphertext should decrypt to; it exists only in test-bed mode
- * (CIPHER_DIAGNOSE) and lets decryptions be classified exactly (DESIGN
+ * (CIPHER_DIAGNOSE) and lets decryptions be classified exactly (docs/architecture.md,
  * decision 3) while every intermediate |m| fits the shadow's V limbs. Once
  * |m| outgrows them, CIPHER_CT_SHADOW_SATURATED is set and m is no longer
  * known (a later x - x may well bring it back to 0): a decryption of a
@@ -161,7 +161,7 @@ CIPHER_API CIPHER_CHECK int cipher_encrypt(cipher_ctx *ctx, double x, int scale,
 /* Encrypt the integer m given in decimal (optionally signed) at scale k. */
 CIPHER_API CIPHER_CHECK int cipher_encrypt_integer(cipher_ctx *ctx, const char *m, int scale, int32_t *ct, int n);
 
-/* Verdicts of a decryption (DESIGN decision 3). */
+/* Verdicts of a decryption (docs/architecture.md, decision 3: exact overflow diagnosis). */
 #define CIPHER_VERDICT_EXACT 0
 #define CIPHER_VERDICT_PLAINTEXT_OVERFLOW 1 /* |m| >= kappa/2: the L side of eq. (1) */
 #define CIPHER_VERDICT_NOISE_OVERFLOW 2     /* m fits, noisy integer left (-p/2, p/2): the R side */
