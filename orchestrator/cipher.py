@@ -38,26 +38,21 @@ _EXPOSE_KEY = 0x02
 _INT64 = (-(1 << 63), (1 << 63) - 1)
 
 
-class Code(IntEnum):
-    """Return codes of cipher.h (CIPHER_OK and CIPHER_E_*)."""
+# cipher.h numbers its failures CIPHER_E_* -1, -2, ... in the order of this one table, so each value
+# follows from the position rather than being restated (tests/test_cipher_abi.py holds the two
+# against each other).
+_FAILURES = ("PARAM", "BACKEND", "BUFFER", "HEADER", "RANGE", "SCALE", "UNSUPPORTED", "NOMEM", "RANDOM",
+             "STATE", "KEY", "KEYFILE")
 
-    OK = 0
-    PARAM = -1
-    BACKEND = -2
-    BUFFER = -3
-    HEADER = -4
-    RANGE = -5
-    SCALE = -6
-    UNSUPPORTED = -7
-    NOMEM = -8
-    RANDOM = -9
-    STATE = -10
-    KEY = -11
-    KEYFILE = -12
 
+class _CodeNames(IntEnum):
     @property
     def c_name(self) -> str:
-        return "CIPHER_OK" if self is Code.OK else f"CIPHER_E_{self.name}"
+        return "CIPHER_OK" if self.value == 0 else f"CIPHER_E_{self.name}"
+
+
+# Return codes of cipher.h (CIPHER_OK and CIPHER_E_*).
+Code = _CodeNames("Code", [("OK", 0), *((name, -i) for i, name in enumerate(_FAILURES, start=1))])
 
 
 class Verdict(IntEnum):
