@@ -3,6 +3,7 @@ the generated reference, call-order checks, and FMU state for the plain models."
 
 from __future__ import annotations
 
+import math
 import re
 import subprocess
 import sys
@@ -99,6 +100,69 @@ def test_annotated_scale_and_degree_are_what_the_model_computes(built_fmu_dir, n
     low = _largest_bits(fmu, {**held, "cipher": "dyer", "lambda": 256, "rhoPrime": 25})[1]
     high = _largest_bits(fmu, {**held, "cipher": "dyer", "lambda": 256, "rhoPrime": 37})[1]
     assert round((high - low) / (2 * 12)) == max(int(o.get("degree")) for o in outputs)
+
+
+# Powers of two: an output m resolution^scale is then exact in double at both resolutions.
+COARSE, FINE = 2.0**-4, 2.0**-5
+MONOMIAL_BASE = 256  # what tests/backends/monomials.c puts in every fresh ciphertext
+
+
+@pytest.fixture(scope="module")
+def monomials_backend(repo_root, tmp_path_factory):
+    """libcipher_monomials.so (tests/backends/monomials.c), built here: a test backend never ships
+    in an FMU, so the FMU finds it on ENCDYN_CIPHER_PATH."""
+    out = tmp_path_factory.mktemp("backend")
+    subprocess.run(["gcc", "-std=c11", "-Wall", "-Wextra", "-Werror", "-O2", "-shared", "-fPIC",
+                    "-fvisibility=hidden", f"-I{repo_root / 'cipher_c' / 'include'}",
+                    f"-I{repo_root / 'cipher_c' / 'backends'}",
+                    str(repo_root / "tests" / "backends" / "monomials.c"), "-lgmp",
+                    "-o", str(out / "libcipher_monomials.so")], check=True)
+    return out
+
+
+def _one_update(fmu: Path, names: list[str], values: dict[str, object]) -> list[float]:
+    inst = Instance(fmu)
+    try:
+        inst.init(**values)
+        inst.step(inst.get("Ts")[0])
+        return inst.get(*names)
+    finally:
+        inst.close()
+
+
+def _degree_scale_terms(coarse: float, fine: float) -> tuple[int, int, int]:
+    """An output of the monomials backend at the two resolutions: halving the resolution
+    multiplies it by 2^scale, and m = output / resolution^scale is its polynomial at
+    MONOMIAL_BASE, whose base-256 digit d counts its monomials of degree d."""
+    scale = math.log2(coarse / fine)
+    assert scale == int(scale) and scale >= 0, (coarse, fine)
+    m = coarse / COARSE**scale
+    assert m == int(m) and 0 < m < 2**53, m  # an exact integer, not a plaintext value
+    digits, rest = [], int(m)
+    while rest:
+        rest, digit = divmod(rest, MONOMIAL_BASE)
+        digits.append(digit)
+    return len(digits) - 1, int(scale), sum(digits)
+
+
+@pytest.mark.parametrize("name", sorted(ENCRYPTED))
+def test_annotated_degree_scale_and_terms_of_each_output_are_what_the_model_computes(
+        built_fmu_dir, monomials_backend, monkeypatch, name):
+    """Per decrypted output, run one update of the FMU with the monomials backend, which counts
+    instead of encrypting (tests/backends/monomials.c): its degree, scale and number of terms
+    come from the operations model.c performs, not from model.json."""
+    monkeypatch.setenv("ENCDYN_CIPHER_PATH", str(monomials_backend))
+    fmu = built_fmu_dir / f"{name}.fmu"
+    with zipfile.ZipFile(fmu) as z:
+        root = ET.fromstring(z.read("modelDescription.xml"))
+    annotated = {o.get("name"): (int(o.get("degree")), int(o.get("scale")), int(o.get("terms")))
+                 for o in root.findall("./VendorAnnotations/Tool[@name='EncDyn']/EncryptedOutputs/Output")}
+    assert annotated
+    names = sorted(annotated)
+    runs = [_one_update(fmu, names, {"cipher": "monomials", "diagnose": False, "resolution": r})
+            for r in (COARSE, FINE)]
+    measured = {n: _degree_scale_terms(c, f) for n, c, f in zip(names, *runs, strict=True)}
+    assert measured == annotated
 
 
 def test_encrypted_fmus_carry_the_cipher_library(built_fmu_dir):
