@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from fmu_support import build_monomials_backend
 from sweep_helpers import LOG_ENV, TEST_POINT_FUNCTIONS
 
 from orchestrator.paths import REPO_ROOT, fmu_dir, lib_dir
@@ -38,6 +39,12 @@ def built_fmu_dir() -> Path:
     if not any(d.glob("*.fmu")):
         pytest.fail(f"no FMUs in {d}: run ./build_fmus.sh (scripts/test.sh does)")
     return d
+
+
+@pytest.fixture(scope="session")
+def monomials_backend(repo_root, tmp_path_factory) -> Path:
+    """The directory of the test backend that counts monomials (tests/backends/monomials.c)."""
+    return build_monomials_backend(repo_root, tmp_path_factory.mktemp("backend"))
 
 
 @pytest.fixture

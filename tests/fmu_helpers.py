@@ -12,6 +12,7 @@ _DESCRIPTIONS = {p.parent.name: json.loads(p.read_text()) for p in sorted(_MODEL
 # The split-key FMUs (key holders and keyless evaluators, model.json "split"): they need a key file
 # and a peer to step, so test_fmu_split.py checks them rather than the tests over MODELS.
 SPLIT_MODELS = [name for name, d in _DESCRIPTIONS.items() if "split" in d]
+SPLIT_EVALUATORS = [name for name, d in _DESCRIPTIONS.items() if d.get("split") == "evaluator"]
 _ALONE = {name: d for name, d in _DESCRIPTIONS.items() if "split" not in d}
 
 # Each encrypted FMU and the plaintext model whose equations it computes in ciphertext.

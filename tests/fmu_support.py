@@ -164,6 +164,30 @@ def teleop_loop(
             inst.close()
 
 
+MONOMIAL_BASE = 256  # what tests/backends/monomials.c puts in every fresh ciphertext
+
+
+def build_monomials_backend(repo_root: Path, out_dir: Path) -> Path:
+    """libcipher_monomials.so (tests/backends/monomials.c) in out_dir, which it returns: a test
+    backend ships in no FMU, so an FMU finds it on ENCDYN_CIPHER_PATH."""
+    subprocess.run(["gcc", "-std=c11", "-Wall", "-Wextra", "-Werror", "-O2", "-shared", "-fPIC",
+                    "-fvisibility=hidden", f"-I{repo_root / 'cipher_c' / 'include'}",
+                    f"-I{repo_root / 'cipher_c' / 'backends'}",
+                    str(repo_root / "tests" / "backends" / "monomials.c"), "-lgmp",
+                    "-o", str(out_dir / "libcipher_monomials.so")], check=True)
+    return out_dir
+
+
+def monomials(m: int) -> tuple[int, int]:
+    """(degree, terms) of the polynomial whose value at MONOMIAL_BASE the monomials backend
+    decrypted to m: base-256 digit d of m counts its monomials of degree d."""
+    digits = []
+    while m:
+        m, digit = divmod(m, MONOMIAL_BASE)
+        digits.append(digit)
+    return len(digits) - 1, sum(digits)
+
+
 def rms(values: Iterable[float]) -> float:
     v = np.asarray(list(values), dtype=float)
     return float(np.sqrt(np.mean(v**2)))

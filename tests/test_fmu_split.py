@@ -1,7 +1,7 @@
 """The split-key FMUs (key holders and keyless evaluators): FMI validation, variables as in
 docs/fmu_contract.md, trajectories equal to the monolithic FMUs' value for value (dyer and
-plain), the key file against the seed-derived key, refusals named, and life cycles free of
-leaks under valgrind."""
+plain), the key file against the seed-derived key, refusals named, life cycles free of leaks
+under valgrind, and the evaluators' annotated degree, scale and terms against what they compute."""
 
 from __future__ import annotations
 
@@ -14,9 +14,11 @@ from pathlib import Path
 import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
-from fmu_helpers import SPLIT_MODELS
-from fmu_support import valgrind_driver
+from fmu_helpers import SPLIT_EVALUATORS, SPLIT_MODELS
+from fmu_support import Instance, monomials, valgrind_driver
 
+from orchestrator.annotation import read_annotation
+from orchestrator.cipher import Context
 from orchestrator.cli import main
 from orchestrator.runner import run_graph
 
@@ -304,3 +306,57 @@ def test_a_key_holder_refuses_a_step_of_several_sample_times(tmp_path, built_fmu
     assert result.summary["failure"] == "fmu_error" and result.summary["steps_done"] == 0
     message = result.summary["message"]
     assert f"'{holder}'" in message and "is 2 sample times" in message and "h must equal Ts" in message
+
+
+def _ciphertexts(inst: Instance, causality: str) -> set[str]:
+    """The ciphertext variables (Integer arrays name[1] .. name[n]) of this causality."""
+    return {m.group(1) for n, v in inst.vars.items()
+            if v.causality == causality and (m := re.fullmatch(r"(\w+)\[\d+\]", n))}
+
+
+def _wire(inst: Instance, name: str) -> list[str]:
+    n = sum(1 for v in inst.vars if re.fullmatch(rf"{name}\[\d+\]", v))
+    return [f"{name}[{i}]" for i in range(1, n + 1)]
+
+
+@pytest.mark.parametrize("evaluator", SPLIT_EVALUATORS)
+def test_annotated_degree_scale_and_terms_are_what_the_evaluator_computes(
+        tmp_path, built_fmu_dir, built_lib_dir, monomials_backend, monkeypatch, evaluator):
+    """One update of the evaluator from exactly the ciphertexts its key holders send, at the
+    scales they encrypt them with, all under the monomials backend (tests/backends/monomials.c):
+    each output ciphertext carries its scale in its header and decrypts to its polynomial at
+    256, whose digits give degree and terms. Nothing of it comes from model.json."""
+    monkeypatch.setenv("ENCDYN_CIPHER_PATH", str(monomials_backend))
+    key, pub = tmp_path / "monomials.key", tmp_path / "monomials.key.pub"
+    ctx = Context("monomials", resolution=0.005, seed=1, diagnose=False, expose_key=True)
+    key.write_text(ctx.key_text(secret=True))
+    key.chmod(0o600)
+    pub.write_text(ctx.key_text())
+    cloud = Instance(built_fmu_dir / f"{evaluator}.fmu", "cloud")
+    try:
+        cloud.init(publicFile=str(pub))
+        wanted, steps = _ciphertexts(cloud, "input"), set()
+        for name in SPLIT_MODELS:  # the key holders whose ciphertexts it takes
+            holder = Instance(built_fmu_dir / f"{name}.fmu", name)
+            try:
+                sent = _ciphertexts(holder, "output") & wanted
+                if sent:  # a key holder sends its first ciphertexts at fmi2ExitInitializationMode
+                    holder.init(cipher="monomials", resolution=0.005, keyFile=str(key), diagnose=False)
+                    for c in sent:
+                        cloud.set(**dict(zip(_wire(cloud, c), holder.get(*_wire(holder, c)), strict=True)))
+                    wanted -= sent
+                    steps.add(holder.get("Ts")[0])
+            finally:
+                holder.close()
+        assert not wanted and len(steps) == 1
+        cloud.step(steps.pop())
+        measured = {}
+        for c in _ciphertexts(cloud, "output"):
+            ct = ctx.unpack(cloud.get(*_wire(cloud, c)))
+            degree, terms = monomials(ct.decrypt_integer()[0])
+            measured[c] = (degree, ct.scale, terms)
+    finally:
+        cloud.close()
+        ctx.close()
+    annotated = read_annotation(built_fmu_dir / f"{evaluator}.fmu").outputs
+    assert measured == {o.name: (o.degree, o.scale, o.terms) for o in annotated}

@@ -15,7 +15,9 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 from fmu_helpers import ENCRYPTED, MODELS, PLAIN_TWIN
-from fmu_support import Instance, call_fails
+from fmu_support import Instance, call_fails, monomials
+
+from orchestrator.annotation import read_annotation
 
 CIPHER_PARAMS = {"cipher", "lambda", "rho", "rhoPrime", "resolution", "seed", "diagnose"}
 DIAGNOSTICS = {"overflowPlaintext", "overflowNoise", "overflowEvents", "maxPlaintextBits", "maxNoiseBits",
@@ -104,20 +106,6 @@ def test_annotated_scale_and_degree_are_what_the_model_computes(built_fmu_dir, n
 
 # Powers of two: an output m resolution^scale is then exact in double at both resolutions.
 COARSE, FINE = 2.0**-4, 2.0**-5
-MONOMIAL_BASE = 256  # what tests/backends/monomials.c puts in every fresh ciphertext
-
-
-@pytest.fixture(scope="module")
-def monomials_backend(repo_root, tmp_path_factory):
-    """libcipher_monomials.so (tests/backends/monomials.c), built here: a test backend never ships
-    in an FMU, so the FMU finds it on ENCDYN_CIPHER_PATH."""
-    out = tmp_path_factory.mktemp("backend")
-    subprocess.run(["gcc", "-std=c11", "-Wall", "-Wextra", "-Werror", "-O2", "-shared", "-fPIC",
-                    "-fvisibility=hidden", f"-I{repo_root / 'cipher_c' / 'include'}",
-                    f"-I{repo_root / 'cipher_c' / 'backends'}",
-                    str(repo_root / "tests" / "backends" / "monomials.c"), "-lgmp",
-                    "-o", str(out / "libcipher_monomials.so")], check=True)
-    return out
 
 
 def _one_update(fmu: Path, names: list[str], values: dict[str, object]) -> list[float]:
@@ -132,17 +120,13 @@ def _one_update(fmu: Path, names: list[str], values: dict[str, object]) -> list[
 
 def _degree_scale_terms(coarse: float, fine: float) -> tuple[int, int, int]:
     """An output of the monomials backend at the two resolutions: halving the resolution
-    multiplies it by 2^scale, and m = output / resolution^scale is its polynomial at
-    MONOMIAL_BASE, whose base-256 digit d counts its monomials of degree d."""
+    multiplies it by 2^scale, and m = output / resolution^scale is the integer it decrypted."""
     scale = math.log2(coarse / fine)
     assert scale == int(scale) and scale >= 0, (coarse, fine)
     m = coarse / COARSE**scale
     assert m == int(m) and 0 < m < 2**53, m  # an exact integer, not a plaintext value
-    digits, rest = [], int(m)
-    while rest:
-        rest, digit = divmod(rest, MONOMIAL_BASE)
-        digits.append(digit)
-    return len(digits) - 1, int(scale), sum(digits)
+    degree, terms = monomials(int(m))
+    return degree, int(scale), terms
 
 
 @pytest.mark.parametrize("name", sorted(ENCRYPTED))
@@ -153,10 +137,7 @@ def test_annotated_degree_scale_and_terms_of_each_output_are_what_the_model_comp
     come from the operations model.c performs, not from model.json."""
     monkeypatch.setenv("ENCDYN_CIPHER_PATH", str(monomials_backend))
     fmu = built_fmu_dir / f"{name}.fmu"
-    with zipfile.ZipFile(fmu) as z:
-        root = ET.fromstring(z.read("modelDescription.xml"))
-    annotated = {o.get("name"): (int(o.get("degree")), int(o.get("scale")), int(o.get("terms")))
-                 for o in root.findall("./VendorAnnotations/Tool[@name='EncDyn']/EncryptedOutputs/Output")}
+    annotated = {o.name: (o.degree, o.scale, o.terms) for o in read_annotation(fmu).outputs}
     assert annotated
     names = sorted(annotated)
     runs = [_one_update(fmu, names, {"cipher": "monomials", "diagnose": False, "resolution": r})
