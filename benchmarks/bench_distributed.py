@@ -2,8 +2,9 @@
 all measured in the same run (docs/distributed.md, README "Performance").
 
   local   `encdyn run` on the same graph (the in-process master)
-  mosaik  --engine mosaik: each of the three components in its own simulator process on loopback
-  floor   the same scenario (topology, connections, collector, initialization) with no-op
+  mosaik  --engine mosaik: one simulator process per site (the plant and key holder of each side,
+          the evaluator) on loopback
+  floor   the same scenario (topology, connections, initialization, outputs) with no-op
           simulators that answer every call at once with the same number of values: what mosaik
           and the engine's bookkeeping cost without any FMU
 
@@ -29,7 +30,7 @@ from typing import Any
 
 import mosaik_api_v3
 
-from orchestrator.distributed.fmusim import MODEL, PROGRESS
+from orchestrator.distributed.fmusim import OUTPUTS_WITH_STEP
 from orchestrator.distributed.processes import Lines
 from orchestrator.distributed.serve import READY, serve
 from orchestrator.paths import REPO_ROOT
@@ -39,39 +40,47 @@ _EXAMPLES = REPO_ROOT / "examples"
 
 
 class NoopSimulator(mosaik_api_v3.Simulator):
-    """FmuSimulator's protocol without an FMU: the same attributes, constant values (a double
-    of full length, or 0 for a ciphertext limb, an Integer on the wire)."""
+    """FmuSimulator's protocol without an FMU: the same entities and attributes, constant values
+    of the same size (a double, or a list of 0 limbs for a ciphertext), the same answer to a
+    step (with its outputs, when the master asks for that)."""
 
     def __init__(self, log: Any = None) -> None:
         super().__init__({"models": {}, "extra_methods": ["outputs_now", "exit_init", "finish"]})
 
     def init(self, sid: str, time_resolution: float = 1.0, **p: Any) -> dict[str, Any]:
-        self.name, self.outputs = p["component"], list(p["outputs"])
-        attrs = [*p["inputs"], *self.outputs, PROGRESS]
-        self.meta["models"] = {MODEL: {"public": True, "params": [], "attrs": attrs}}
+        self.values = {c["component"]: {n: self.value(n, c["limbs"]) for n in c["outputs"]}
+                       for c in p["components"]}
+        self.with_step = bool(p.get(OUTPUTS_WITH_STEP))
+        self.meta["models"] = {c["component"]: {"public": True, "params": [],
+                                                "attrs": [*c["inputs"], *c["outputs"]]}
+                               for c in p["components"]}
         return self.meta
 
     @staticmethod
-    def value(name: str) -> float | int:
-        return 0 if name.endswith("]") or name == PROGRESS else 1 / 3
+    def value(name: str, limbs: dict[str, int]) -> Any:
+        if name in limbs:
+            return [0] * limbs[name]
+        return 0 if name.endswith("]") else 1 / 3  # one limb (an Integer), or a double
 
     def create(self, num: int, model: str, **params: Any) -> list[dict[str, Any]]:
-        return [{"eid": self.name, "type": MODEL}]
+        return [{"eid": model, "type": model}]
 
-    def outputs_now(self) -> dict[str, Any]:
-        return {n: self.value(n) for n in self.outputs}
+    def outputs_now(self, component: str) -> dict[str, Any]:
+        return self.values[component]
 
-    def exit_init(self, inputs: dict[str, Any]) -> dict[str, Any]:
-        return self.outputs_now()
+    def exit_init(self, component: str, inputs: dict[str, Any]) -> dict[str, Any]:
+        return self.values[component]
 
-    def step(self, time: int, inputs: dict[str, Any], max_advance: int) -> int:
+    def step(self, time: int, inputs: dict[str, Any], max_advance: int) -> int | list[Any]:
+        if self.with_step:
+            return [time + 1, self.values]
         return time + 1
 
     def get_data(self, outputs: dict[str, list[str]]) -> dict[str, dict[str, Any]]:
-        return {eid: {a: self.value(a) for a in attrs} for eid, attrs in outputs.items()}
+        return {eid: {a: self.values[eid].get(a, 0) for a in attrs} for eid, attrs in outputs.items()}
 
-    def finish(self, t: float) -> list[int]:
-        return []
+    def finish(self, t: float) -> dict[str, list[int]]:
+        return {}
 
 
 def the_graph() -> Path:
@@ -125,8 +134,12 @@ def main() -> None:
         return
     source = the_graph()
     with tempfile.TemporaryDirectory() as tmp:
-        names = list(json.loads(source.read_text())["components"])
-        procs, at = start_noop_servers(names)
+        comps = json.loads(source.read_text())["components"]
+        sites: dict[str, list[str]] = {}  # the simulators: a site's components, or one without
+        for name, comp in comps.items():
+            sites.setdefault(comp.get("site", name), []).append(name)
+        procs, at_site = start_noop_servers(list(sites))
+        at = {name: at_site[site] for site, names in sites.items() for name in names}
         try:
             graphs = {"local": shortened(source, args.stop, Path(tmp)), "floor": shortened(source, args.stop,
                                                                                         Path(tmp), at)}
@@ -141,7 +154,8 @@ def main() -> None:
                 p.wait(10)
     med = {k: statistics.median(v) for k, v in runs.items()}
     steps = round(args.stop / json.loads(source.read_text())["experiment"]["step"])
-    print(f"{source.name}: {len(names)} components, {steps} macro steps per run, {args.rounds} rounds")
+    print(f"{source.name}: {len(comps)} components in {len(sites)} simulator processes, {steps} macro steps "
+          f"per run, {args.rounds} rounds")
     print(f"{'engine':<8} {'macro step (us)':>16} {'rate (kHz)':>11}")
     for k in ("local", "mosaik", "floor"):
         print(f"{k:<8} {med[k]:>16.1f} {1e3 / med[k]:>11.2f}")

@@ -355,6 +355,10 @@ class _Loader:
         order = self._order(comps, conns, algo)
         record = self._varrefs(comps, self.data["record"], "$.record")
         reference = self._reference(comps, record)
+        if exp.get("engine") == "mosaik":  # the sites must step as the graph's order says
+            from orchestrator.distributed.placement import sites_of
+
+            sites_of(self.data, order, conns, algo, self.name)
         return Graph(
             source=self.source, base_dir=self.base, components=comps, connections=conns,
             start=start, stop=stop, step=step, algorithm=algo, order=order, record=record,
@@ -427,18 +431,22 @@ class _Loader:
     def _once_per_process(self, comps: dict[str, Component]) -> None:
         """An FMU flagged canBeInstantiatedOnlyOncePerProcess (one copy of it or several: the same
         GUID) cannot be two components of a run in one process. On the mosaik engine each
-        component has a process of its own, unless two are placed at the same serve."""
+        site has a process of its own (a component without a site is one), unless two are placed
+        at the same serve."""
         first: dict[tuple[str, str | None], str] = {}
         mosaik = self.data["experiment"].get("engine") == "mosaik"
         for name, comp in comps.items():
             if not comp.md.coSimulation.canBeInstantiatedOnlyOncePerProcess:
                 continue
-            at = self.data["components"][name].get("at")
-            if mosaik and at is None:
+            spec = self.data["components"][name]
+            at, site = spec.get("at"), spec.get("site")
+            if mosaik and at is None and site is None:
                 continue
-            other = first.setdefault((comp.md.guid, at if mosaik else None), name)
+            process = (f"at {at}" if at is not None else f"site {site}") if mosaik else None
+            other = first.setdefault((comp.md.guid, process), name)
             if other != name:
-                shared = (f"both would run in the serve at {at} (expected different addresses)" if mosaik
+                shared = (f"both would run in one process, the {'serve' if at else 'simulator of'} "
+                          f"{process} (expected different addresses or sites)" if mosaik
                           else "a local run has one process (expected at most one component of such an "
                           'FMU, or experiment.engine "mosaik", which runs each in a process of its own)')
                 raise self.fail(f"$.components.{name}.fmu", f"components '{other}' and '{name}' are both "

@@ -66,14 +66,14 @@ class Serve:
 
 
 def copy_examples(repo_root: Path, fmu_dir: Path, dest: Path) -> dict[str, Path]:
-    """The examples with absolute FMU paths and short runs (100 teleoperation steps, 200 Duffing)."""
+    """The examples with absolute FMU paths and short runs of 200 steps (teleoperation: to 0.8 s, the
+    operator's force starts at 0.5 s)."""
     out = {}
     for name in EXAMPLES:
         g = json.loads((repo_root / "examples" / f"{name}.json").read_text())
         for c in g["components"].values():
             c["fmu"] = str(fmu_dir / Path(c["fmu"]).name)
-        g["experiment"]["stop"] = g["experiment"].get("start", 0.0) + 100 * g["experiment"]["step"] * (
-            2 if name.startswith("duffing") else 1)
+        g["experiment"]["stop"] = g["experiment"].get("start", 0.0) + 200 * g["experiment"]["step"]
         g["criteria"]["cycle_time_us"] = 1e6  # verdicts on the error alone: timings are not asserted
         out[name] = dest / f"{name}.json"
         out[name].write_text(json.dumps(g))
@@ -83,6 +83,11 @@ def copy_examples(repo_root: Path, fmu_dir: Path, dest: Path) -> dict[str, Path]
 @pytest.fixture(scope="module")
 def examples(built_fmu_dir, repo_root, tmp_path_factory):
     return copy_examples(repo_root, built_fmu_dir, tmp_path_factory.mktemp("examples"))
+
+
+def moving(table: dict) -> bool:
+    """Some recorded column changes: a comparison of two runs says something."""
+    return any(float(values.max()) != float(values.min()) for col, values in table.items() if col != "time")
 
 
 def placed(graph: Path, dest: Path, at: dict[str, str]) -> Path:
@@ -103,7 +108,7 @@ def test_mosaik_writes_the_local_engines_results_csv(examples, name, algorithm):
     before = children()
     local = run_graph(examples[name], algorithm=algorithm)
     remote = run_graph(examples[name], algorithm=algorithm, engine="mosaik")
-    assert table_csv(remote.table) == table_csv(local.table)
+    assert table_csv(remote.table) == table_csv(local.table) and moving(local.table)
     assert remote.summary["steps_done"] == local.summary["steps_done"] > 0
     for key in ("error_l2_percent", "max_abs_error", "overflow_events", "max_noise_bits"):
         assert remote.summary[key] == local.summary[key]
@@ -111,7 +116,9 @@ def test_mosaik_writes_the_local_engines_results_csv(examples, name, algorithm):
     assert set(d["components"]) == set(local.graph.components) and d["stopped"] is None
     for comp in d["components"].values():
         assert comp["address"].startswith("127.0.0.1:") and comp["started_by_run"]
-        assert comp["bytes_sent_per_step"] > 0 and comp["bytes_received_per_step"] > 0
+    assert set(d["simulators"]) == set(d["components"])  # no sites: a simulator for each component
+    for sim in d["simulators"].values():
+        assert sim["bytes_sent_per_step"] > 0 and sim["bytes_received_per_step"] > 0
     assert children() == before  # the run stopped the simulators it started
 
 
@@ -140,7 +147,7 @@ def test_a_component_placed_at_a_running_serve(examples, tmp_path):
         remote = run_graph(graph, engine="mosaik")
         rc, log = serve.stop()
     local = run_graph(examples["teleop_encrypted"])
-    assert table_csv(remote.table) == table_csv(local.table)
+    assert table_csv(remote.table) == table_csv(local.table) and moving(local.table)
     comps = remote.summary["distributed"]["components"]
     assert comps["controller"] == {**comps["controller"], "address": serve.address, "started_by_run": False}
     assert comps["local"]["started_by_run"] and comps["local"]["address"] != serve.address
@@ -205,19 +212,19 @@ def test_a_simulator_killed_mid_run_stops_it_after_the_last_whole_step(examples,
     with Serve() as serve:
         graph = placed(examples["teleop_encrypted"], tmp_path, {"remote": serve.address})
 
-        def kill_at_step_40(done: int) -> None:
-            if done == 40:
+        def kill_at_step_160(done: int) -> None:
+            if done == 160:
                 os.kill(serve.proc.pid, signal.SIGKILL)
 
         before = children() - {serve.proc.pid}
-        result = run_graph(graph, engine="mosaik", progress=kill_at_step_40)
+        result = run_graph(graph, engine="mosaik", progress=kill_at_step_160)
         serve.stop()
     s = result.summary
     assert s["failure"] == "fmu_error" and not s["pass"]
     assert f"component 'remote' (TeleopRemotePlant) at {serve.address}: " in s["message"]
     assert "lost the connection" in s["message"]
     assert s["distributed"]["stopped"]["component"] == "remote"
-    assert assert_prefix_of_local(result, local) in (41, 42)  # step 40 recorded; 41 maybe in flight
+    assert assert_prefix_of_local(result, local) in (161, 162)  # step 160 recorded; 161 maybe in flight
     assert children() - {serve.proc.pid} == before
 
 
@@ -226,17 +233,17 @@ def test_a_hung_simulator_stops_the_run_at_the_call_timeout(examples, tmp_path):
     with Serve() as serve:
         graph = with_timeout(placed(examples["teleop_plain"], tmp_path, {"controller": serve.address}), 1.0)
 
-        def stop_at_step_30(done: int) -> None:
-            if done == 30:
+        def stop_at_step_150(done: int) -> None:
+            if done == 150:
                 os.kill(serve.proc.pid, signal.SIGSTOP)
 
-        result = run_graph(graph, engine="mosaik", progress=stop_at_step_30)
+        result = run_graph(graph, engine="mosaik", progress=stop_at_step_150)
         rc, _ = serve.stop()
     s = result.summary
     assert f"component 'controller' (TeleopControllerPlain) at {serve.address}: " in s["message"]
     assert "got no answer within 1 s (call timeout" in s["message"]
     assert s["distributed"]["stopped"]["component"] == "controller" and s["failure"] == "fmu_error"
-    assert assert_prefix_of_local(result, local) in (31, 32)
+    assert assert_prefix_of_local(result, local) in (151, 152)
     assert rc == 0  # continued and stopped cleanly by SIGTERM
 
 
@@ -488,7 +495,7 @@ def test_a_component_served_from_its_own_network_namespace(examples, tmp_path, n
         proc.terminate()
         proc.communicate(timeout=30)
     assert table_csv(remote.table) == table_csv(run_graph(examples["teleop_encrypted"]).table)
-    comp = remote.summary["distributed"]["components"]["controller"]
+    comp = remote.summary["distributed"]["simulators"]["controller"]
     assert comp["address"] == at
     # everything that crossed into the namespace is that one TCP connection: its mosaik frames
     # (counted by the run) plus TCP/IP headers, no other traffic
@@ -511,25 +518,30 @@ def evaluator_of(graph: dict) -> str:
     return cloud[0]
 
 
-@pytest.mark.parametrize("algorithm", ALGORITHMS)
-@pytest.mark.parametrize("name", SPLIT)
-def test_a_split_example_runs_with_its_evaluator_in_a_serve_of_its_own(repo_root, built_fmu_dir, tmp_path,
-                                                                      name, algorithm):
-    source = repo_root / "examples" / f"{name}.json"
-    if not source.exists():
-        pytest.skip(f"examples/{name}.json is not in this checkout (issue 9 adds it)")
+def split_copy(source: Path, dest: Path) -> Path:
+    """A split example with absolute paths (FMUs, key files, reference graph), 200 steps (past the
+    start of the operator's force), judged on the error alone."""
     g = json.loads(source.read_text())
     for c in g["components"].values():
         c["fmu"] = str((source.parent / c["fmu"]).resolve())
         for key, value in c.get("parameters", {}).items():  # key files beside the example
             if isinstance(value, str) and (source.parent / value).exists():
                 c["parameters"][key] = str((source.parent / value).resolve())
-    g["experiment"]["stop"] = g["experiment"].get("start", 0.0) + 100 * g["experiment"]["step"]
+    g["experiment"]["stop"] = g["experiment"].get("start", 0.0) + 200 * g["experiment"]["step"]
     g["criteria"]["cycle_time_us"] = 1e6
     if "graph" in g.get("reference", {}):
         g["reference"]["graph"] = str((source.parent / g["reference"]["graph"]).resolve())
-    path = tmp_path / source.name
+    path = dest / source.name
     path.write_text(json.dumps(g))
+    return path
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+@pytest.mark.parametrize("name", SPLIT)
+def test_a_split_example_runs_with_its_evaluator_in_a_serve_of_its_own(repo_root, built_fmu_dir, tmp_path,
+                                                                      name, algorithm):
+    path = split_copy(repo_root / "examples" / f"{name}.json", tmp_path)
+    g = json.loads(path.read_text())
     local = run_graph(path, algorithm=algorithm)
     with Serve() as serve:
         evaluator = evaluator_of(g)
@@ -537,7 +549,77 @@ def test_a_split_example_runs_with_its_evaluator_in_a_serve_of_its_own(repo_root
         path.write_text(json.dumps(g))
         remote = run_graph(path, algorithm=algorithm, engine="mosaik")
         serve.stop()
-    assert table_csv(remote.table) == table_csv(local.table)
+    assert table_csv(remote.table) == table_csv(local.table) and moving(local.table)
     comps = remote.summary["distributed"]["components"]
     assert comps[evaluator]["address"] == serve.address and not comps[evaluator]["started_by_run"]
     assert all(c["started_by_run"] for n, c in comps.items() if n != evaluator)  # the key holders
+
+
+# --- sites: the components of one site share a simulator; the connections inside it stay there
+
+
+def sited(graph: Path, dest: Path, sites: dict[str, str], at: dict[str, str] | None = None) -> Path:
+    out = placed(graph, dest, at or {})
+    g = json.loads(out.read_text())
+    for name, site in sites.items():
+        g["components"][name]["site"] = site
+    out.write_text(json.dumps(g))
+    return out
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_one_site_for_the_whole_loop_is_the_local_master_in_another_process(examples, tmp_path, algorithm):
+    # every connection stays inside the one simulator: the back edges and Jacobi's delays are
+    # the site's own, so this checks the site's stepping against the local master's
+    everyone = {n: "all" for n in ("local", "controller", "remote")}
+    graph = sited(examples["teleop_encrypted"], tmp_path, everyone)
+    before = children()
+    remote = run_graph(graph, algorithm=algorithm, engine="mosaik")
+    local = run_graph(examples["teleop_encrypted"], algorithm=algorithm)
+    assert table_csv(remote.table) == table_csv(local.table) and moving(local.table)
+    sims = remote.summary["distributed"]["simulators"]
+    assert list(sims) == ["all"] and sims["all"]["components"] == remote.graph.order
+    assert {c["site"] for c in remote.summary["distributed"]["components"].values()} == {"all"}
+    assert children() == before
+
+
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_teleop_split_runs_as_three_simulators_its_sites(repo_root, built_fmu_dir, tmp_path, algorithm):
+    g = json.loads((repo_root / "examples" / "teleop_split.json").read_text())
+    assert {n: c.get("site") for n, c in g["components"].items()} == {
+        "local": "local_site", "site_m": "local_site", "remote": "remote_site", "site_s": "remote_site",
+        "cloud": None}
+    path = split_copy(repo_root / "examples" / "teleop_split.json", tmp_path)
+    local = run_graph(path, algorithm=algorithm)
+    remote = run_graph(path, algorithm=algorithm, engine="mosaik")
+    assert table_csv(remote.table) == table_csv(local.table) and moving(local.table)
+    sims = remote.summary["distributed"]["simulators"]
+    assert {s: v["components"] for s, v in sims.items()} == {
+        "local_site": ["local", "site_m"], "remote_site": ["remote", "site_s"], "cloud": ["cloud"]}
+    # the plants' values never leave their site: only ciphertexts (and the collected columns)
+    # cross, so a site sends more than the lone plant of teleop_encrypted does
+    assert all(v["bytes_sent_per_step"] > 0 for v in sims.values())
+
+
+def test_an_fmu_error_inside_a_site_names_the_component_and_a_lost_site_names_the_site(examples, tmp_path):
+    with Serve() as serve:
+        graph = sited(examples["teleop_plain"], tmp_path, {"local": "plants", "remote": "plants"},
+                      {"local": serve.address, "remote": serve.address})
+        broken = run_graph(graph, engine="mosaik", overrides={"remote.hInt": 1e-300}).summary
+        local = run_graph(examples["teleop_plain"])
+
+        def kill_at_step_140(done: int) -> None:
+            if done == 140:
+                os.kill(serve.proc.pid, signal.SIGKILL)
+
+        killed = run_graph(graph, engine="mosaik", progress=kill_at_step_140)
+        serve.stop()
+    assert f"component 'remote' (TeleopRemotePlant) at {serve.address}: fmi2DoStep returned Error" \
+        in broken["message"]
+    assert broken["distributed"]["stopped"] == {**broken["distributed"]["stopped"], "component": "remote",
+                                                "site": "plants"}
+    s = killed.summary
+    assert f"site 'plants' (components 'local', 'remote') at {serve.address}: " in s["message"]
+    assert "lost the connection" in s["message"]
+    assert s["distributed"]["stopped"] == {**s["distributed"]["stopped"], "component": None, "site": "plants"}
+    assert assert_prefix_of_local(killed, local) in (141, 142)

@@ -194,7 +194,7 @@ def test_the_mosaik_engine_runs_each_once_per_process_component_in_a_process_of_
     assert np.array_equal(same["counter"], result.table["a.counter"])
     assert np.array_equal(same["counter"], result.table["b.counter"])  # equal up to 3.8
     g["components"]["a"]["at"] = g["components"]["b"]["at"] = "127.0.0.1:1"  # one serve: refused
-    with pytest.raises(UserError, match=re.escape("both would run in the serve at 127.0.0.1:1")):
+    with pytest.raises(UserError, match=re.escape("both would run in one process, the serve at 127.0.0.1:1")):
         run_graph(g, engine="mosaik")
 
 

@@ -1,7 +1,10 @@
-"""The mosaik master: the graph's components as mosaik simulators, one TCP connection each.
+"""The mosaik master: the graph's sites as mosaik simulators, one TCP connection each.
 
-Placement: a component with "at": "HOST:PORT" runs in that `encdyn serve`; every other one in a
-serve process this run starts on loopback and stops. The algorithms map to mosaik connections:
+Placement: a site (orchestrator.distributed.placement: the components sharing a "site", or one
+component without) with "at": "HOST:PORT" runs in that `encdyn serve`; every other one in a serve
+process this run starts on loopback and stops. A connection inside a site stays there; between
+sites, a ciphertext travels as one value (the list of its limbs). The algorithms map to mosaik
+connections:
   Jacobi        every connection time-shifted: a component steps from t with its producers'
                 outputs at t (their previous step's, the initial outputs at the first step).
   Gauss-Seidel  a connection from a component earlier in the order is direct (its consumer waits
@@ -10,8 +13,9 @@ serve process this run starts on loopback and stops. The algorithms map to mosai
 Initialization runs before mosaik's scheduler starts, as the local master does it: every
 component enters initialization mode, then in dependency order gets its producers' current
 outputs and exits it. Those initial outputs are the first row and the time-shifted connections'
-initial data. A collector in this process receives every recorded variable directly, so a row
-exists only once every component has finished that macro step.
+initial data. Each site answers a step with that step's outputs (fmusim.OUTPUTS_WITH_STEP): its
+link answers mosaik's get_data from them, and the run makes a row of them once every site has
+answered that macro step, so a row exists only once every component has finished it.
 
 Returns the local master's Trace (orchestrator.master), so results, summary and metrics are
 those of the local engine; DistributedTrace adds where each component ran, the bytes on the wire
@@ -27,12 +31,11 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-import mosaik_api_v3
 from mosaik.async_scenario import AsyncWorld
-from mosaik.starters import PythonStarter
 
-from orchestrator.distributed.fmusim import PROGRESS
+from orchestrator.distributed.fmusim import OUTPUTS_WITH_STEP
 from orchestrator.distributed.links import Fault, Link, LinkFault, LinkStarter
+from orchestrator.distributed.placement import Site, sites_of
 from orchestrator.distributed.processes import Spawned
 from orchestrator.distributed.serve import parse_address
 from orchestrator.graph import Graph, VarRef, dependency_order
@@ -43,23 +46,28 @@ from orchestrator.termination import RunEnd
 
 DEFAULT_CALL_TIMEOUT_S = 30.0
 START_TIMEOUT_S = 60.0  # for a simulator process the run starts to listen (imports on a loaded host)
-_COLLECTOR = "collector"
 log = logging.getLogger(__name__)  # where each component runs; `encdyn run` shows it on stderr
 
 
 @dataclass
 class DistributedTrace(Trace):
-    addresses: dict[str, str] = field(default_factory=dict)
+    sites: list[Site] = field(default_factory=list)
+    addresses: dict[str, str] = field(default_factory=dict)  # per site
     spawned: dict[str, bool] = field(default_factory=dict)
-    wire: dict[str, dict[str, int]] = field(default_factory=dict)  # per component: bytes in the steps
+    wire: dict[str, dict[str, int]] = field(default_factory=dict)  # per site: bytes in the steps
     stopped: Fault | None = None
 
 
 class RemoteFault(FmuError):
-    def __init__(self, fault: Fault, model: str) -> None:
-        super().__init__(fault.component, model, fault.function, fault.time, "Error", fault.log)
-        text = (f"component '{fault.component}' ({model}) at {fault.address}: {fault.function} "
-                f"{fault.reason} at t={fault.time:g}")
+    def __init__(self, fault: Fault, graph: Graph, site: Site) -> None:
+        if fault.component is not None:
+            model = graph.components[fault.component].md.modelName
+            who = f"component '{fault.component}' ({model})"
+        else:  # the simulator of a site of several components, not one of them
+            model = ", ".join(graph.components[m].md.modelName for m in site.members)
+            who = site.describe()
+        super().__init__(fault.component or site.name, model, fault.function, fault.time, "Error", fault.log)
+        text = f"{who} at {fault.address}: {fault.function} {fault.reason} at t={fault.time:g}"
         if fault.log:
             text += "\nFMU log:\n" + "\n".join(f"  {line}" for line in fault.log)
         self.args = (text,)
@@ -70,32 +78,31 @@ def call_timeout(graph: Graph) -> float:
     return float(graph.data["experiment"].get("call_timeout", DEFAULT_CALL_TIMEOUT_S))
 
 
-def placement(graph: Graph) -> dict[str, str | None]:
-    return {name: graph.data["components"][name].get("at") for name in graph.components}
-
-
 def simulate(graph: Graph, cache: object = None, final_vars: list[VarRef] | None = None,
              progress: Callable[[int], None] | None = None,
              watch: list[VarRef] | None = None) -> DistributedTrace:
     """master.simulate's contract on mosaik (`cache` is unused: the FMUs live in the simulators)."""
     del cache
     trace = DistributedTrace(columns=[str(r) for r in graph.record])
+    trace.sites = sites = sites_of(graph.data, graph.order, graph.connections, graph.algorithm, graph.name)
     spawned = Spawned()
     try:
-        where = placement(graph)
-        spawned.start([n for n, at in where.items() if at is None])
+        spawned.start([s.name for s in sites if s.at is None])
         ready = spawned.addresses(START_TIMEOUT_S)
         faults: list[Fault] = []
         links = {}
-        for name, at in where.items():
-            got = parse_address(at, f"$.components.{name}.at") if at is not None else ready[name]
+        for site in sites:
+            at = site.at
+            got = (parse_address(at, f"$.components.{site.members[0]}.at") if at is not None
+                   else ready[site.name])
             host, port = got if isinstance(got, tuple) else ("127.0.0.1", 0)
-            links[name] = Link(name, host, port, call_timeout(graph), graph.start, graph.step, faults)
-            trace.addresses[name], trace.spawned[name] = links[name].address, at is None
+            link = Link(site, host, port, call_timeout(graph), graph.start, graph.step, faults)
+            links[site.name] = link
+            trace.addresses[site.name], trace.spawned[site.name] = link.address, at is None
             if isinstance(got, str):
-                raise links[name].fail("start", got)
-            log.info("component '%s' at %s (%s)", name, links[name].address,
-                     f"started by this run, pid {spawned.pid(name)}" if at is None else "placed there")
+                raise link.fail("start", got)
+            log.info("%s at %s (%s)", site.describe(), link.address,
+                     f"started by this run, pid {spawned.pid(site.name)}" if at is None else "placed there")
         asyncio.run(_Run(graph, links, trace, final_vars or [], watch or [], progress).main())
     except LinkFault as exc:
         trace.stopped = exc.fault
@@ -104,28 +111,9 @@ def simulate(graph: Graph, cache: object = None, final_vars: list[VarRef] | None
     finally:
         spawned.stop()
     if trace.stopped is not None:
-        trace.error = RemoteFault(trace.stopped, graph.components[trace.stopped.component].md.modelName)
+        stopped_in = next(s for s in sites if s.name == trace.stopped.site)
+        trace.error = RemoteFault(trace.stopped, graph, stopped_in)
     return trace
-
-
-class _Collector(mosaik_api_v3.Simulator):
-    """Receives every collected variable after each macro step; appends the row to the trace."""
-
-    def __init__(self, run: _Run) -> None:
-        super().__init__({"type": "time-based", "models": {"Collector": {"public": True, "params": [],
-                                                                        "attrs": [], "any_inputs": True}}})
-        self.run = run
-
-    def create(self, num: int, model: str, **params: Any) -> list[dict[str, Any]]:
-        return [{"eid": "rows", "type": model}]
-
-    def step(self, time: int, inputs: dict[str, Any], max_advance: int) -> int:
-        values = {key: next(iter(by_source.values())) for key, by_source in inputs.get("rows", {}).items()}
-        self.run.row(time + 1, values)
-        return time + 1
-
-    def get_data(self, outputs: dict[str, list[str]]) -> dict[str, Any]:
-        return {}
 
 
 class _Run:
@@ -133,7 +121,10 @@ class _Run:
                  final_vars: list[VarRef], watch: list[VarRef],
                  progress: Callable[[int], None] | None) -> None:
         self.g, self.links, self.trace, self.progress = graph, links, trace, progress
-        self.scalars = graph.scalar_links()  # a ciphertext connection is one per limb
+        self.site = {m: s.name for s in trace.sites for m in s.members}
+        # between sites: mosaik connections; inside one: the site's own
+        self.inside = [c for c in graph.connections if self.site[c.src.comp] == self.site[c.dst.comp]]
+        self.between = [c for c in graph.connections if c not in self.inside]
         self.final_keys = [str(r) for r in final_vars]
         self.watching = [str(r) for r in watch]
         # the flags limb of each ciphertext on a wire: does it carry its shadow (plaintext)?
@@ -142,20 +133,42 @@ class _Run:
         collected = [*graph.record, *final_vars, *watch, *self.flags]
         self.collected = list(dict.fromkeys(collected))  # each once, in order
         self.tick = max(1, graph.n_steps() // 100)
+        self.pending: dict[int, dict[str, dict[str, Any]]] = {}  # point: outputs of the sites that answered
         self.last_ns = 0
 
     def reads(self, name: str) -> list[str]:
         """What a component's simulator reads after each step: its connected outputs and its
         collected variables."""
-        names = [c.src.var for c in self.scalars if c.src.comp == name]
+        names = [c.src.var for c in self.g.connections if c.src.comp == name]
         names += [r.var for r in self.collected if r.comp == name]
         if self.shows_key(name):
             names.append(KEY_ID)
         return list(dict.fromkeys(names))
 
+    def spec(self, name: str) -> dict[str, Any]:
+        """What a site's simulator needs of one of its components."""
+        comp, spec = self.g.components[name], self.g.data["components"][name]
+        # a model of the serve's directory, or this FMU file
+        source = {"model": spec["model"]} if "model" in spec else {"fmu": str(comp.fmu)}
+        ends = [(c.dst, c.limbs) for c in self.g.connections] + [(c.src, c.limbs) for c in self.g.connections]
+        return {"component": name, **source, "parameters": comp.parameters,
+                "inputs": [c.dst.var for c in self.g.connections if c.dst.comp == name],
+                "outputs": self.reads(name),
+                "limbs": {end.var: n for end, n in ends if end.comp == name and n}}  # its ciphertexts
+
     def shows_key(self, name: str) -> bool:
         v = variables_of(self.g.components[name].md).get(KEY_ID)
         return v is not None and v.causality == "output"
+
+    def answered(self, k: int, outputs: dict[str, dict[str, Any]]) -> None:
+        """A site answered its step from point k with its components' outputs; the row of point
+        k + 1 once every component has. (A point completes after the ones before it: each site
+        answers its steps in order.)"""
+        got = self.pending.setdefault(k, {})
+        got.update(outputs)
+        if len(got) == len(self.g.components):
+            del self.pending[k]
+            self.row(k + 1, {str(r): got[r.comp][r.var] for r in self.collected})
 
     def row(self, k: int, values: dict[str, Any]) -> None:
         """Communication point k (0: after initialization) with the collected values."""
@@ -185,7 +198,7 @@ class _Run:
             await self._run(world)
         except LinkFault as exc:
             f = exc.fault
-            if not f.ended:
+            if not f.ended or f.component is None:
                 raise
             model = g.components[f.component].md.modelName  # ended as the local master ends it
             self.trace.ended = RunEnd(f.component, model, f.reached, self.trace.times[-1])
@@ -202,20 +215,21 @@ class _Run:
     async def _run(self, world: AsyncWorld) -> None:
         g = self.g
         entities, outputs = {}, {}
-        for name, comp in g.components.items():
-            inputs = [c.dst.var for c in self.scalars if c.dst.comp == name]
-            spec = g.data["components"][name]  # a model of the serve's directory, or this FMU file
-            source = {"model": spec["model"]} if "model" in spec else {"fmu": str(comp.fmu)}
-            factory = await world.start(LinkStarter(self.links[name]), name, component=name, **source,
-                                        parameters=comp.parameters, start=g.start, stop=g.stop, step=g.step,
-                                        inputs=inputs, outputs=self.reads(name))
-            entities[name] = (await factory.FMU.create(1))[0]
+        for site in self.trace.sites:
+            inside = [[c.src.comp, c.src.var, c.dst.comp, c.dst.var] for c in self.inside
+                      if self.site[c.dst.comp] == site.name]
+            factory = await world.start(LinkStarter(self.links[site.name]), site.name,
+                                        components=[self.spec(name) for name in site.members], links=inside,
+                                        algorithm=g.algorithm, start=g.start, stop=g.stop, step=g.step,
+                                        **{OUTPUTS_WITH_STEP: True})
+            for name in site.members:
+                entities[name] = (await factory.models[name].create(1))[0]
         for name in g.components:
-            outputs[name] = await self.links[name].call("outputs_now")
+            outputs[name] = await self.links[self.site[name]].call("outputs_now", name)
         keys: dict[str, int] = {}
         for name in dependency_order(list(g.components), g.connections):
-            feed = {c.dst.var: outputs[c.src.comp][c.src.var] for c in self.scalars if c.dst.comp == name}
-            outputs[name] = await self.links[name].call("exit_init", feed)
+            feed = {c.dst.var: outputs[c.src.comp][c.src.var] for c in g.connections if c.dst.comp == name}
+            outputs[name] = await self.links[self.site[name]].call("exit_init", name, feed)
             if self.shows_key(name):  # one key in a system, checked as the local master checks it
                 key = outputs[name][KEY_ID]
                 for other, other_key in keys.items():
@@ -225,21 +239,15 @@ class _Run:
                 keys[name] = key
         self.row(0, {str(r): outputs[r.comp][r.var] for r in self.collected})
         jacobi = g.algorithm == "jacobi"
-        for c in self.scalars:
+        for c in self.between:
             shifted = jacobi or g.order.index(c.src.comp) >= g.order.index(c.dst.comp)
             world.connect_one(entities[c.src.comp], entities[c.dst.comp], c.src.var, c.dst.var,
                               time_shifted=shifted,
                               **({"initial_data": outputs[c.src.comp][c.src.var]} if shifted else {}))
-        collector = await world.start(PythonStarter(_Collector, args=(self,)), _COLLECTOR)
-        rows = (await collector.Collector.create(1))[0]
-        for name in g.components:
-            mine = [r for r in self.collected if r.comp == name]
-            for r in mine:
-                world.connect_one(entities[name], rows, r.var, str(r))
-            if not mine:  # still a row only after this component's step
-                world.connect_one(entities[name], rows, PROGRESS, f"{name}.{PROGRESS}")
+        for link in self.links.values():
+            link.answered = self.answered
         setup = {n: (link.sent, link.received) for n, link in self.links.items()}
-        log.info("%d components connected and initialized; stepping", len(self.links))
+        log.info("%d simulators connected and initialized; stepping", len(self.links))
         self.last_ns = time.perf_counter_ns()
         tr = self.trace
         try:
@@ -248,21 +256,28 @@ class _Run:
             for name, link in self.links.items():
                 sent, received = setup[name]
                 tr.wire[name] = {"sent": link.sent - sent, "received": link.received - received}
-        for name, link in self.links.items():
-            tr.component_ns[name] = await link.call("finish", g.stop)
+        for link in self.links.values():
+            tr.component_ns.update(await link.call("finish", g.stop))
 
 
 def engine_summary(trace: DistributedTrace) -> dict[str, Any]:
-    """What summary.json adds for a mosaik run: each component's address and the bytes its
-    connection carried per macro step (mosaik's frames on the TCP stream, setup excluded)."""
+    """What summary.json adds for a mosaik run: where each component ran (its site's simulator),
+    and for each simulator its address and the bytes its connection carried per macro step
+    (mosaik's frames on the TCP stream, setup excluded)."""
     steps = len(trace.macro_ns)
     comps: dict[str, Any] = {}
-    for name, address in trace.addresses.items():
-        w = trace.wire.get(name)
-        comps[name] = {"address": address, "started_by_run": trace.spawned[name],
-                       "bytes_sent_per_step": w["sent"] / steps if w and steps else None,
-                       "bytes_received_per_step": w["received"] / steps if w and steps else None}
+    sims: dict[str, Any] = {}
+    for site in trace.sites:
+        address, spawned = trace.addresses.get(site.name), trace.spawned.get(site.name)
+        if address is None:  # the run stopped before this simulator was reached
+            continue
+        for name in site.members:
+            comps[name] = {"address": address, "started_by_run": spawned, "site": site.name}
+        w = trace.wire.get(site.name)
+        sims[site.name] = {"components": list(site.members), "address": address, "started_by_run": spawned,
+                           "bytes_sent_per_step": w["sent"] / steps if w and steps else None,
+                           "bytes_received_per_step": w["received"] / steps if w and steps else None}
     total = sum(w["sent"] + w["received"] for w in trace.wire.values())
-    return {"engine": "mosaik", "components": comps,
+    return {"engine": "mosaik", "components": comps, "simulators": sims,
             "bytes_per_step": total / steps if steps and trace.wire else None,
             "stopped": None if trace.stopped is None else trace.stopped.describe()}

@@ -1,14 +1,17 @@
-"""One FMU instance as a mosaik simulator (API v3, time-based, one tick = one macro step).
+"""One site's FMU instances as a mosaik simulator (API v3, time-based, one tick = one macro
+step): each component an entity, of a model named after it.
 
-The master sends everything at `init`: the component's name, its FMU (a path, or a model name
-looked up in the serve's own directory), parameters, experiment, and the inputs it will set and
-the outputs it will read. The FMU calls are the local master's (orchestrator.master), so a
-component computes here exactly what it computes in-process. Initialization is driven by the
-master through extra methods, in the local master's order: `outputs_now` after entering
+The master sends everything at `init`: the experiment and the algorithm, and for each component
+(in stepping order) its name, its FMU (a path, or a model name looked up in the serve's own
+directory), parameters, and the inputs it will set and the outputs it will read; a ciphertext is
+one value, the list of its limbs. The connections between the site's own components never leave
+it: a step runs them as the local master does (orchestrator.master), whose FMU calls these are,
+so a component computes here exactly what it computes in-process. Initialization is driven by
+the master through extra methods, in the local master's order: `outputs_now` after entering
 initialization mode, `exit_init` with the producers' initial outputs; `finish` terminates.
 
-A failure travels to the master as a JSON object (function, reason, time, FMU log) in the
-exception's message, so the master can name the component and its address.
+A failure travels to the master as a JSON object (component, function, reason, time, FMU log) in
+the exception's message, so the master can name the component and its address.
 """
 
 from __future__ import annotations
@@ -23,12 +26,13 @@ import mosaik_api_v3
 
 from orchestrator.errors import UserError
 from orchestrator.fmucache import FmuCache
-from orchestrator.graph import Component
-from orchestrator.master import FmuError, SimulationEnded, _groups, _index, _Slot
+from orchestrator.graph import Component, ciphertexts_of
+from orchestrator.master import FmuError, SimulationEnded, _Group, _groups, _index, _Slot
 from orchestrator.modeldesc import describe_fmu, variables_of
 
-MODEL = "FMU"
-PROGRESS = "_k"  # a synthetic output: how many steps this simulator has done
+# An init parameter of the engine's master: answer a step with [next time, every output of it],
+# so that the get_data mosaik sends next is answered in the master (one round trip a step, not two).
+OUTPUTS_WITH_STEP = "outputs_with_step"
 _MODEL_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
 
 
@@ -36,10 +40,10 @@ class SimFailure(Exception):
     """What the master needs to report a failure: the FMI function, why, when, the FMU log; or,
     with `reached`, that the FMU ended the simulation (Discard + fmi2Terminated) at that time."""
 
-    def __init__(self, function: str, reason: str, t: float, log: list[str] | None = None,
-                 ended: bool = False, reached: float | None = None) -> None:
-        super().__init__(json.dumps({"function": function, "reason": reason, "time": t, "log": log or [],
-                                     "ended": ended, "reached": reached}))
+    def __init__(self, component: str | None, function: str, reason: str, t: float,
+                 log: list[str] | None = None, ended: bool = False, reached: float | None = None) -> None:
+        super().__init__(json.dumps({"component": component, "function": function, "reason": reason,
+                                     "time": t, "log": log or [], "ended": ended, "reached": reached}))
 
 
 class FmuStore:
@@ -74,145 +78,233 @@ def model_description_xml(path: Path) -> str:
         return z.read("modelDescription.xml").decode("utf-8")
 
 
+class _Wire:
+    """Where one exchanged value lives in a component's value arrays: a scalar, or the adjacent
+    limbs of a ciphertext, which travels as the list of them."""
+
+    def __init__(self, values: Any, i: int, limbs: int) -> None:
+        self.values, self.i, self.end, self.limbs = values, i, i + limbs, limbs
+
+    def get(self) -> Any:
+        return self.values[self.i:self.end] if self.limbs else self.values[self.i]
+
+    def put(self, value: Any) -> None:
+        if self.limbs:
+            self.values[self.i:self.end] = value
+        else:
+            self.values[self.i] = value
+
+
+class _Member:
+    """One component of the site: its instance, the values it exchanges by name, and the
+    connections into it from the site's other components."""
+
+    def __init__(self, slot: _Slot, inputs: list[str], outputs: list[str]) -> None:
+        self.slot, self.name = slot, slot.name
+        slot.writes, self.inputs = _wires(slot.comp, inputs)
+        slot.reads, self.outputs = _wires(slot.comp, outputs)
+        self.links: list[tuple[_Wire, _Wire]] = []  # (into this one, from a site member)
+
+    def values(self) -> dict[str, Any]:
+        return {n: w.get() for n, w in self.outputs.items()}
+
+    def take(self, values: dict[str, Any]) -> None:
+        for name, value in values.items():
+            self.inputs[name].put(value)
+
+    def push(self, t: float) -> None:
+        for dst, src in self.links:
+            dst.put(src.get())
+        self.slot.push(t)
+
+
+def _wires(comp: Component, names: list[str]) -> tuple[dict[str, _Group], dict[str, _Wire]]:
+    """The read or write groups for these names (a ciphertext as its limbs, adjacent) and where
+    each name's value is in them."""
+    cts = ciphertexts_of(comp.md)
+    scalars = [limb.name for n in names if n in cts for limb in cts[n].limbs]
+    scalars = list(dict.fromkeys([*scalars, *(n for n in names if n not in cts)]))
+    groups = _groups(comp, scalars)
+    index = _index(comp, groups, scalars)
+    out = {}
+    for n in names:
+        if n in cts:
+            group, i = index[cts[n].limbs[0].name]
+            assert all(index[limb.name] == (group, i + k) for k, limb in enumerate(cts[n].limbs))
+            out[n] = _Wire(group.values, i, len(cts[n].limbs))
+        else:
+            group, i = index[n]
+            out[n] = _Wire(group.values, i, 0)
+    return groups, out
+
+
 class FmuSimulator(mosaik_api_v3.Simulator):
     def __init__(self, store: FmuStore, log: Any = None) -> None:
         super().__init__({"models": {}, "extra_methods": ["outputs_now", "exit_init", "finish"]})
         self.store = store
         self.say = log or (lambda text: None)
         self.cache: FmuCache | None = None
-        self.slot: _Slot | None = None
-        self.steps = 0
+        self.members: dict[str, _Member] = {}  # in stepping order
         self.terminated = False
         self.failure: SimFailure | None = None
 
     def init(self, sid: str, time_resolution: float = 1.0, **p: Any) -> dict[str, Any]:
         """mosaik_api_v3 answers no failure of `init` (the exception ends the connection), so a
-        failure here is kept and raised by `create`, which the master calls next."""
-        self.meta["models"] = {MODEL: {"public": True, "params": [], "attrs": [PROGRESS]}}
+        failure here is kept and raised by `create`, which the master calls next (for a model of
+        each component: those exist from the start)."""
+        self.meta["models"] = {spec["component"]: {"public": True, "params": [], "attrs": []}
+                               for spec in p.get("components", [])}
         try:
+            if p.get("describe"):  # the master reads the model description of a model it does not have
+                return {**self.meta, "model_description": model_description_xml(self._find(p, None))}
             return self._init(p)
         except SimFailure as exc:
             self.failure = exc
             return {**self.meta, "refused": str(exc)} if p.get("describe") else self.meta
 
-    def _init(self, p: dict[str, Any]) -> dict[str, Any]:
+    def _find(self, p: dict[str, Any], component: str | None) -> Path:
         try:
-            path = self.store.find(p.get("fmu"), p.get("model"))
+            return self.store.find(p.get("fmu"), p.get("model"))
+        except UserError as exc:
+            raise SimFailure(component, "fmi2Instantiate", f"refused: {exc}", p.get("start", 0.0)) from None
+
+    def _init(self, p: dict[str, Any]) -> dict[str, Any]:
+        self.start, self.step_size = float(p["start"]), float(p["step"])
+        self.jacobi = p["algorithm"] == "jacobi"
+        self.outputs_with_step = bool(p.get(OUTPUTS_WITH_STEP))
+        self.cache = FmuCache()
+        for spec in p["components"]:
+            self._instantiate(spec, float(p["stop"]))
+        for src, src_var, dst, dst_var in p["links"]:
+            member = self.members[dst]
+            member.links.append((member.inputs[dst_var], self.members[src].outputs[src_var]))
+        self.meta["models"] = {
+            name: {"public": True, "params": [], "attrs": [*m.inputs, *m.outputs]}
+            for name, m in self.members.items()}
+        return self.meta
+
+    def _instantiate(self, spec: dict[str, Any], stop: float) -> None:
+        name = spec["component"]
+        path = self._find({**spec, "start": self.start}, name)
+        try:
             md = describe_fmu(path)
         except UserError as exc:
-            raise SimFailure("fmi2Instantiate", f"refused: {exc}", p.get("start", 0.0)) from None
-        if p.get("describe"):  # the master reads the model description of a model it does not have
-            return {**self.meta, "model_description": model_description_xml(path)}
-        self.start, self.step_size = float(p["start"]), float(p["step"])
-        comp = Component(name=p["component"], fmu=path, md=md, parameters=dict(p["parameters"]))
-        unknown = [n for n in [*p["inputs"], *p["outputs"], *comp.parameters] if n not in variables_of(md)]
+            raise SimFailure(name, "fmi2Instantiate", f"refused: {exc}", self.start) from None
+        comp = Component(name=name, fmu=path, md=md, parameters=dict(spec["parameters"]))
+        cts = ciphertexts_of(md)
+        unknown = [n for n in [*spec["inputs"], *spec["outputs"], *comp.parameters]
+                 if n not in variables_of(md) and n not in cts]
         if unknown:
-            raise SimFailure("fmi2Instantiate", f"refused: '{unknown[0]}' is not a variable of "
+            raise SimFailure(name, "fmi2Instantiate", f"refused: '{unknown[0]}' is not a variable of "
                              f"{md.modelName}", self.start)
-        self.cache = FmuCache()
+        for ct, n in spec["limbs"].items():  # the master read another model description than this FMU's
+            if ct not in cts or len(cts[ct].limbs) != n:
+                raise SimFailure(name, "fmi2Instantiate", f"refused: '{ct}' of {md.modelName} here is not a "
+                                 f"ciphertext of {n} limbs, as the master expects", self.start)
+        assert self.cache is not None
         try:
-            inst = self.cache.acquire(path, comp.name)
+            inst = self.cache.acquire(path, name)
         except Exception as exc:
-            raise SimFailure("fmi2Instantiate", "failed", self.start, [str(exc)]) from None
-        self.slot = s = _Slot(comp, inst)
-        s.writes, s.reads = _groups(comp, p["inputs"]), _groups(comp, p["outputs"])
-        self.inputs = _index(comp, s.writes, p["inputs"])
-        self.outputs = _index(comp, s.reads, p["outputs"])
-        self.say(f"instantiated component '{comp.name}' ({md.modelName}) from {path}")
+            raise SimFailure(name, "fmi2Instantiate", "failed", self.start, [str(exc)]) from None
+        slot = _Slot(comp, inst)
+        self.members[name] = _Member(slot, spec["inputs"], spec["outputs"])
+        self.say(f"instantiated component '{name}' ({md.modelName}) from {path}")
         try:
-            s.set_parameters(self.start)
-            s.check(s.raw.setup_experiment(s.handle, 0, 0.0, self.start, 1, float(p["stop"])),
-                    "fmi2SetupExperiment", self.start)
-            s.check(s.raw.enter_initialization_mode(s.handle), "fmi2EnterInitializationMode", self.start)
+            slot.set_parameters(self.start)
+            slot.check(slot.raw.setup_experiment(slot.handle, 0, 0.0, self.start, 1, stop),
+                       "fmi2SetupExperiment", self.start)
+            slot.check(slot.raw.enter_initialization_mode(slot.handle), "fmi2EnterInitializationMode",
+                       self.start)
         except FmuError as exc:
             raise self._failure(exc) from None
-        attrs = [*p["inputs"], *p["outputs"], PROGRESS]
-        self.meta["models"] = {MODEL: {"public": True, "params": [], "attrs": attrs}}
-        return self.meta
 
     def create(self, num: int, model: str, **params: Any) -> list[dict[str, Any]]:
         if self.failure is not None:
             raise self.failure
-        return [{"eid": self.live().name, "type": MODEL}]
+        return [{"eid": self.member(model).name, "type": model}]
 
     def _failure(self, exc: FmuError) -> SimFailure:
-        if exc.status == "Fatal" and self.cache is not None and self.slot is not None:
-            self.cache.poison(self.slot.inst)  # FMI 2.0: no further call to it, not even a free
-        return SimFailure(exc.function, f"returned {exc.status}", exc.time, exc.log)
+        if isinstance(exc, SimulationEnded):
+            return SimFailure(exc.component, "fmi2DoStep", "ended the simulation (fmi2Terminated)", exc.time,
+                              ended=True, reached=exc.end.time)
+        if exc.status == "Fatal" and self.cache is not None and exc.component in self.members:
+            self.cache.poison(self.members[exc.component].slot.inst)  # FMI 2.0: no further call, not a free
+        return SimFailure(exc.component, exc.function, f"returned {exc.status}", exc.time, exc.log)
 
-    def live(self) -> _Slot:
-        if self.slot is None:
-            raise SimFailure("fmi2Instantiate", "was never called", 0.0)
-        return self.slot
+    def member(self, name: str) -> _Member:
+        if name not in self.members:
+            raise SimFailure(name, "fmi2Instantiate", "was never called", 0.0)
+        return self.members[name]
 
-    def _set(self, values: dict[str, Any]) -> None:
-        for name, value in values.items():
-            group, i = self.inputs[name]
-            group.values[i] = value
-
-    def _values(self) -> dict[str, Any]:
-        return {n: g.values[i] for n, (g, i) in self.outputs.items()}
-
-    def outputs_now(self) -> dict[str, Any]:
-        s = self.live()
+    def outputs_now(self, component: str) -> dict[str, Any]:
+        m = self.member(component)
         try:
-            s.pull(self.start)
+            m.slot.pull(self.start)
         except FmuError as exc:
             raise self._failure(exc) from None
-        return self._values()
+        return m.values()
 
-    def exit_init(self, inputs: dict[str, Any]) -> dict[str, Any]:
-        s, t = self.live(), self.start
-        self._set(inputs)
+    def exit_init(self, component: str, inputs: dict[str, Any]) -> dict[str, Any]:
+        m, t = self.member(component), self.start
+        m.take(inputs)
         try:
-            s.push(t)
-            s.check(s.raw.exit_initialization_mode(s.handle), "fmi2ExitInitializationMode", t)
-            s.pull(t)
+            m.slot.push(t)
+            m.slot.check(m.slot.raw.exit_initialization_mode(m.slot.handle), "fmi2ExitInitializationMode", t)
+            m.slot.pull(t)
         except FmuError as exc:
             raise self._failure(exc) from None
-        return self._values()
+        return m.values()
 
-    def step(self, time: int, inputs: dict[str, Any], max_advance: int) -> int:
-        s = self.live()
-        t = self.start + time * self.step_size  # as the local master: start + k h
-        for attrs in inputs.values():
-            self._set({name: next(iter(by_source.values())) for name, by_source in attrs.items()})
+    def step(self, time: int, inputs: dict[str, Any], max_advance: int) -> int | list[Any]:
+        t, h = self.start + time * self.step_size, self.step_size  # as the local master: start + k h
+        for eid, attrs in inputs.items():
+            self.members[eid].take({name: next(iter(by_source.values()))
+                                    for name, by_source in attrs.items()})
+        members = self.members.values()
         try:
-            s.push(t)
-            s.step(t, self.step_size)
-            s.pull(t + self.step_size)
-        except SimulationEnded as end:
-            raise SimFailure("fmi2DoStep", "ended the simulation (fmi2Terminated)", t, ended=True,
-                             reached=end.end.time) from None
+            if self.jacobi:  # every member from the values at t, its site's included
+                for m in members:
+                    m.push(t)
+                for m in members:
+                    m.slot.step(t, h)
+                for m in members:
+                    m.slot.pull(t + h)
+            else:
+                for m in members:
+                    m.push(t)
+                    m.slot.step(t, h)
+                    m.slot.pull(t + h)
         except FmuError as exc:
             raise self._failure(exc) from None
-        self.steps = time + 1
+        if self.outputs_with_step:
+            return [time + 1, {n: m.values() for n, m in self.members.items()}]
         return time + 1
 
     def get_data(self, outputs: dict[str, list[str]]) -> dict[str, dict[str, Any]]:
-        values = self._values()
-        values[PROGRESS] = self.steps
-        return {eid: {a: values[a] for a in attrs} for eid, attrs in outputs.items()}
+        out = {}
+        for eid, attrs in outputs.items():
+            m = self.members[eid]
+            out[eid] = {a: m.outputs[a].get() for a in attrs}
+        return out
 
-    def finish(self, t: float) -> list[int]:
-        """fmi2Terminate; the doStep durations (ns) measured here, next to the FMU."""
-        s = self.live()
+    def finish(self, t: float) -> dict[str, list[int]]:
+        """fmi2Terminate each; the doStep durations (ns) measured here, next to the FMUs."""
         self.terminated = True
-        try:
-            s.check(s.raw.terminate(s.handle), "fmi2Terminate", t)
-        except FmuError as exc:
-            raise self._failure(exc) from None
-        return s.step_ns
+        for m in self.members.values():
+            try:
+                m.slot.check(m.slot.raw.terminate(m.slot.handle), "fmi2Terminate", t)
+            except FmuError as exc:
+                raise self._failure(exc) from None
+        return {name: m.slot.step_ns for name, m in self.members.items()}
 
     def finalize(self) -> None:
-        """The connection closed: terminate an instance the master could not terminate (a run
-        ended early or stopped on another component's fault), free it."""
+        """The connection closed: terminate the instances the master could not terminate (a run
+        ended early or stopped on another component's fault), free them."""
         if self.cache is not None:
-            if self.slot is not None:
-                if not self.terminated and not self.cache.is_poisoned(self.slot.inst):
-                    self.slot.raw.terminate(self.slot.handle)  # its status changes nothing now
-                self.cache.release(self.slot.inst, healthy=False)
-                self.say(f"freed component '{self.slot.name}'")
+            for m in self.members.values():
+                if not self.terminated and not self.cache.is_poisoned(m.slot.inst):
+                    m.slot.raw.terminate(m.slot.handle)  # its status changes nothing now
+                self.cache.release(m.slot.inst, healthy=False)
+                self.say(f"freed component '{m.name}'")
             self.cache.close()
-        self.slot, self.cache = None, None
-
+        self.members, self.cache = {}, None

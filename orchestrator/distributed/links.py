@@ -1,13 +1,15 @@
-"""The master's connection to one component's simulator: a mosaik Starter that connects to a
+"""The master's connection to one site's simulator: a mosaik Starter that connects to a
 running `encdyn serve`, and a proxy that bounds every call by a timeout, counts the bytes of the
 TCP stream both ways, and turns every way a simulator can fail (unreachable, connection lost,
-no answer in time, an FMU error) into one LinkFault naming the component and its address."""
+no answer in time, an FMU error) into one LinkFault naming the component (or the site, when the
+fault is not one component's) and its address."""
 
 from __future__ import annotations
 
 import asyncio
 import contextlib
 import json
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -16,12 +18,16 @@ from mosaik.proxies import BaseProxy, RemoteProxy
 from mosaik.starters import Starter
 from mosaik_api_v3.connection import Channel, RemoteException
 
+from orchestrator.distributed.placement import Site
+
 
 @dataclass
 class Fault:
-    """Where and why a run stopped."""
+    """Where and why a run stopped: in which component, or (None) in the simulator of a site of
+    several, and which site."""
 
-    component: str
+    component: str | None
+    site: str
     address: str
     function: str
     reason: str
@@ -31,21 +37,22 @@ class Fault:
     reached: float | None = None  # then: its last successful time, if it said
 
     def describe(self) -> dict[str, Any]:
-        return {"component": self.component, "address": self.address, "function": self.function,
-                "time": self.time, "reason": self.reason}
+        return {"component": self.component, "site": self.site, "address": self.address,
+                "function": self.function, "time": self.time, "reason": self.reason}
 
 
 class LinkFault(SimulationError):
     """Raised through mosaik's scheduler so that the run stops at the first fault."""
 
     def __init__(self, fault: Fault) -> None:
-        super().__init__(f"component '{fault.component}' at {fault.address}: {fault.function} {fault.reason}")
+        who = fault.component or fault.site
+        super().__init__(f"{who} at {fault.address}: {fault.function} {fault.reason}")
         self.fault = fault
 
 
 @dataclass
 class Link:
-    component: str
+    site: Site
     host: str
     port: int
     timeout: float  # seconds, for connecting and for each call
@@ -57,6 +64,7 @@ class Link:
     steps: int = 0
     closed: bool = False  # the peer closed the stream: a request sent now would get no answer
     proxy: _TimedProxy | None = None
+    answered: Callable[[int, dict[str, dict[str, Any]]], None] | None = None  # (point, its step's outputs)
 
     @property
     def address(self) -> str:
@@ -65,10 +73,13 @@ class Link:
     def now(self) -> float:
         return self.start + self.steps * self.step
 
-    def fail(self, function: str, reason: str, t: float | None = None,
-             log: list[str] | None = None, ended: bool = False, reached: float | None = None) -> LinkFault:
+    def fail(self, function: str, reason: str, t: float | None = None, log: list[str] | None = None,
+             ended: bool = False, reached: float | None = None, component: str | None = None) -> LinkFault:
+        """The fault of `component`, or of the simulator (then: of its component, if it has one)."""
         when = self.now() if t is None else t
-        fault = Fault(self.component, self.address, function, reason, when, log or [], ended, reached)
+        members = self.site.members
+        who = component if component is not None else (members[0] if len(members) == 1 else None)
+        fault = Fault(who, self.site.name, self.address, function, reason, when, log or [], ended, reached)
         self.faults.append(fault)
         return LinkFault(fault)
 
@@ -122,6 +133,7 @@ class _TimedProxy(RemoteProxy):
         super().__init__(channel, mosaik_remote)
         self.link = link
         self.stopped = False
+        self.stepped: dict[str, dict[str, Any]] | None = None  # the outputs the last step answered with
 
     async def stop(self) -> None:
         """mosaik's RemoteProxy.stop, also when the peer is gone (a reset connection) or hangs
@@ -137,14 +149,27 @@ class _TimedProxy(RemoteProxy):
             await self._reader_task
 
     async def send(self, request: Any) -> Any:
-        link, method = self.link, request[0]
-        if method == "step":
-            link.steps = int(request[1][0])
-        function = "fmi2DoStep" if method == "step" else method
+        method = request[0]
+        if method == "get_data" and self.stepped is not None:
+            return {eid: {a: self.stepped[eid][a] for a in attrs} for eid, attrs in request[1][0].items()}
+        if method != "step":
+            return await self._call(request, method)
+        self.link.steps = int(request[1][0])
+        self.stepped = None
+        answer = await self._call(request, "fmi2DoStep")
+        if isinstance(answer, list):  # [next time, its outputs] (fmusim.OUTPUTS_WITH_STEP)
+            answer, self.stepped = answer
+            if self.link.answered is not None:
+                self.link.answered(self.link.steps, self.stepped)
+        return answer
+
+    async def _call(self, request: Any, function: str) -> Any:
+        link = self.link
         try:
             if link.closed:
                 raise ConnectionResetError
-            return await asyncio.wait_for(super().send(request), link.timeout)
+            async with asyncio.timeout(link.timeout):
+                return await super().send(request)
         except TimeoutError:
             raise link.fail(function, f"got no answer within {link.timeout:g} s (call timeout; the "
                             "simulator hangs or is stopped)") from None
@@ -159,7 +184,7 @@ def _remote_fault(link: Link, function: str, exc: RemoteException) -> LinkFault:
     try:  # a failure of orchestrator.distributed.fmusim: JSON with the FMU's own account
         info = json.loads(exc.remote_msg)
         return link.fail(info["function"], info["reason"], float(info["time"]), list(info["log"]),
-                         bool(info["ended"]), info["reached"])
+                         bool(info["ended"]), info["reached"], info["component"])
     except (ValueError, KeyError, TypeError):
         return link.fail(function, f"failed in the simulator: {exc.remote_type}: {exc.remote_msg}")
 

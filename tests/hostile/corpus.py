@@ -326,6 +326,34 @@ case("run-split-key-holder-step-of-two-sample-times", _split_step_of_two_samples
      ("component 'site_m'", "is 2 sample times", "h must equal Ts"))
 
 
+def _sites(sites: dict[str, str], at: dict[str, str] | None = None,
+           order: list[str] | None = None) -> Callable[[Path], list[str]]:
+    """teleop_plain on the mosaik engine with these sites (and addresses, and step order)."""
+    def edit(g: dict) -> None:
+        g["experiment"].update(engine="mosaik", algorithm="gauss-seidel")
+        if order:
+            g["experiment"]["order"] = order
+        for name, site in sites.items():
+            g["components"][name]["site"] = site
+        for name, address in (at or {}).items():
+            g["components"][name]["at"] = address
+    return _graph_edit(edit, "teleop_plain")
+
+
+case("run-site-placed-at-two-addresses", _sites({"local": "plants", "remote": "plants"},
+                                                 {"local": "127.0.0.1:1"}), 2,
+     ("$.components.local.site", "site 'plants'", "'local' at 127.0.0.1:1", "'remote' at none"),
+     after=_absent("out"))
+case("run-site-named-after-another-component", _sites({"local": "remote"}), 2,
+     ("$.components.local.site", "'remote' is the name of a component outside this site"),
+     after=_absent("out"))
+case("run-sites-that-would-reorder-gauss-seidel",  # controller before the remote plant it reads
+     _sites({"local": "x", "controller": "x"}, order=["local", "remote", "controller"]), 2,
+     ("$.experiment.order", "local, controller | remote", "remote.x -> controller.xs"), after=_absent("out"))
+case("run-site-name-not-an-identifier", _sites({"local": "a b"}), 2, ("$.components.local.site",),
+     after=_absent("out"))
+
+
 def _no_binary_here(d: Path) -> str:
     """DuffingPlain with its binaries moved to another platform's folder (an FMU built on Windows)."""
     import zipfile
