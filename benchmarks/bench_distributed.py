@@ -18,7 +18,6 @@ ratios (targets: mosaik <= 1.3 x floor, and >= 1 kHz on loopback).
 from __future__ import annotations
 
 import argparse
-import asyncio
 import json
 import statistics
 import subprocess
@@ -29,10 +28,12 @@ from pathlib import Path
 from typing import Any
 
 import mosaik_api_v3
+import uvloop
 
 from orchestrator.distributed.fmusim import OUTPUTS_WITH_STEP
 from orchestrator.distributed.processes import Lines
 from orchestrator.distributed.serve import READY, serve
+from orchestrator.distributed.wire import LIMB_BYTES, text_of
 from orchestrator.paths import REPO_ROOT
 from orchestrator.runner import run_graph
 
@@ -41,7 +42,7 @@ _EXAMPLES = REPO_ROOT / "examples"
 
 class NoopSimulator(mosaik_api_v3.Simulator):
     """FmuSimulator's protocol without an FMU: the same entities and attributes, constant values
-    of the same size (a double, or a list of 0 limbs for a ciphertext), the same answer to a
+    of the same size (a double, or the text of zero limbs for a ciphertext), the same answer to a
     step (with its outputs, when the master asks for that)."""
 
     def __init__(self, log: Any = None) -> None:
@@ -59,7 +60,7 @@ class NoopSimulator(mosaik_api_v3.Simulator):
     @staticmethod
     def value(name: str, limbs: dict[str, int]) -> Any:
         if name in limbs:
-            return [0] * limbs[name]
+            return text_of(bytes(LIMB_BYTES * limbs[name]))
         return 0 if name.endswith("]") else 1 / 3  # one limb (an Integer), or a double
 
     def create(self, num: int, model: str, **params: Any) -> list[dict[str, Any]]:
@@ -130,7 +131,7 @@ def main() -> None:
     ap.add_argument("--noop-serve", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.noop_serve:
-        asyncio.run(serve("127.0.0.1", 0, NoopSimulator, log=lambda text: None))
+        uvloop.run(serve("127.0.0.1", 0, NoopSimulator, log=lambda text: None))
         return
     source = the_graph()
     with tempfile.TemporaryDirectory() as tmp:

@@ -623,3 +623,25 @@ def test_an_fmu_error_inside_a_site_names_the_component_and_a_lost_site_names_th
     assert "lost the connection" in s["message"]
     assert s["distributed"]["stopped"] == {**s["distributed"]["stopped"], "component": None, "site": "plants"}
     assert assert_prefix_of_local(killed, local) in (141, 142)
+
+
+def test_a_sweep_runs_a_model_that_lives_only_in_a_serves_directory(examples, built_fmu_dir, tmp_path):
+    from orchestrator.sweep import engine, table
+    from orchestrator.sweep import spec as specs
+
+    fmus = tmp_path / "repository"
+    fmus.mkdir()
+    (fmus / "DuffingPlain.fmu").write_bytes((built_fmu_dir / "DuffingPlain.fmu").read_bytes())
+    raw = {"stop_time": 1.0, "timeout": 120, "points": [{"osc.x0": 1.0}, {"osc.x0": 0.5}],
+           "criteria": {"cycle_time_us": 1e6}}
+    rows = {}
+    with Serve("--fmus", str(fmus)) as serve:
+        graph = served(examples["duffing_plain"], tmp_path, serve.address, "osc", "DuffingPlain")
+        for name, path in (("local", examples["duffing_plain"]), ("served", graph)):
+            spec = specs.parse({**raw, "graph": str(path), "engine": "mosaik"}, tmp_path / f"{name}.toml")
+            out = engine.run_sweep(spec, tmp_path / name, workers=1, progress=False)
+            rows[name] = {r["osc.x0"]: r for r in table.read(out.table)}
+        serve.stop()
+    for x0 in ("1.0", "0.5"):
+        assert rows["served"][x0]["pass"] == "true", rows["served"][x0]
+        assert rows["served"][x0]["error_l2_percent"] == rows["local"][x0]["error_l2_percent"]

@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import argparse
-import asyncio
 from pathlib import Path
 
 from orchestrator.errors import UserError
@@ -13,10 +12,10 @@ from orchestrator.errors import UserError
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("serve", help="run FMUs as a mosaik simulator for distributed runs",
                               description="Listen for mosaik connections from `encdyn run --engine mosaik` "
-                              "and run one FMU instance per connection: a model from --fmus DIR (the graph "
-                              "names it), or, without --fmus, the FMU path the run sends. The channel is "
-                              "unauthenticated plain TCP: listen on loopback or a private network only. "
-                              "SIGTERM stops it.")
+                              "and run the FMUs of one site per connection: models from --fmus DIR (the "
+                              "graph names them), or, without --fmus, the FMU paths the run sends. The "
+                              "channel is unauthenticated plain TCP: listen on loopback or a private "
+                              "network only. SIGTERM stops it.")
     p.add_argument("--listen", default="127.0.0.1:0", metavar="HOST:PORT",
                    help="address to listen on (default 127.0.0.1:0, an ephemeral port; the chosen "
                    "address is printed)")
@@ -29,6 +28,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
+    import uvloop
+
     from orchestrator.distributed.fmusim import FmuSimulator, FmuStore
     from orchestrator.distributed.serve import parse_address, serve
 
@@ -38,5 +39,5 @@ def main(args: argparse.Namespace) -> int:
     store = FmuStore(args.fmus.resolve() if args.fmus is not None else None)
     log = (lambda text: None) if args.quiet else None
     what = f"FMUs from {store.directory}" if store.directory else "FMU paths from the master"
-    asyncio.run(serve(host, port, lambda say: FmuSimulator(store, say), what, once=args.once, log=log))
+    uvloop.run(serve(host, port, lambda say: FmuSimulator(store, say), what, once=args.once, log=log))
     return 0

@@ -3,7 +3,7 @@
 Placement: a site (orchestrator.distributed.placement: the components sharing a "site", or one
 component without) with "at": "HOST:PORT" runs in that `encdyn serve`; every other one in a serve
 process this run starts on loopback and stops. A connection inside a site stays there; between
-sites, a ciphertext travels as one value (the list of its limbs). The algorithms map to mosaik
+sites, a ciphertext travels as one value (orchestrator.distributed.wire). The algorithms map to mosaik
 connections:
   Jacobi        every connection time-shifted: a component steps from t with its producers'
                 outputs at t (their previous step's, the initial outputs at the first step).
@@ -31,6 +31,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+import uvloop
 from mosaik.async_scenario import AsyncWorld
 
 from orchestrator.distributed.fmusim import OUTPUTS_WITH_STEP
@@ -103,7 +104,8 @@ def simulate(graph: Graph, cache: object = None, final_vars: list[VarRef] | None
                 raise link.fail("start", got)
             log.info("%s at %s (%s)", site.describe(), link.address,
                      f"started by this run, pid {spawned.pid(site.name)}" if at is None else "placed there")
-        asyncio.run(_Run(graph, links, trace, final_vars or [], watch or [], progress).main())
+        # uvloop: the master's event loop is most of a macro step's cost (benchmarks/bench_distributed.py)
+        uvloop.run(_Run(graph, links, trace, final_vars or [], watch or [], progress).main())
     except LinkFault as exc:
         trace.stopped = exc.fault
     except FmuError as exc:  # found by this master (a key mismatch), not by a simulator

@@ -3,9 +3,9 @@ step): each component an entity, of a model named after it.
 
 The master sends everything at `init`: the experiment and the algorithm, and for each component
 (in stepping order) its name, its FMU (a path, or a model name looked up in the serve's own
-directory), parameters, and the inputs it will set and the outputs it will read; a ciphertext is
-one value, the list of its limbs. The connections between the site's own components never leave
-it: a step runs them as the local master does (orchestrator.master), whose FMU calls these are,
+directory), parameters, and the inputs it will set and the outputs it will read; a ciphertext
+is one value (orchestrator.distributed.wire). The connections between the site's own components
+never leave it: a step runs them as the local master does (orchestrator.master), whose FMU calls these are,
 so a component computes here exactly what it computes in-process. Initialization is driven by
 the master through extra methods, in the local master's order: `outputs_now` after entering
 initialization mode, `exit_init` with the producers' initial outputs; `finish` terminates.
@@ -19,11 +19,13 @@ from __future__ import annotations
 import json
 import re
 import zipfile
+from ctypes import addressof, memmove, string_at
 from pathlib import Path
 from typing import Any
 
 import mosaik_api_v3
 
+from orchestrator.distributed.wire import LIMB_BYTES, limbs_of, text_of
 from orchestrator.errors import UserError
 from orchestrator.fmucache import FmuCache
 from orchestrator.graph import Component, ciphertexts_of
@@ -80,17 +82,18 @@ def model_description_xml(path: Path) -> str:
 
 class _Wire:
     """Where one exchanged value lives in a component's value arrays: a scalar, or the adjacent
-    limbs of a ciphertext, which travels as the list of them."""
+    limbs of a ciphertext, which travels as one text (orchestrator.distributed.wire)."""
 
-    def __init__(self, values: Any, i: int, limbs: int) -> None:
-        self.values, self.i, self.end, self.limbs = values, i, i + limbs, limbs
+    def __init__(self, values: Any, i: int, limbs: int, what: str) -> None:
+        self.values, self.i, self.limbs, self.what = values, i, limbs, what
+        self.address, self.size = addressof(values) + i * LIMB_BYTES, limbs * LIMB_BYTES
 
     def get(self) -> Any:
-        return self.values[self.i:self.end] if self.limbs else self.values[self.i]
+        return text_of(string_at(self.address, self.size)) if self.limbs else self.values[self.i]
 
     def put(self, value: Any) -> None:
         if self.limbs:
-            self.values[self.i:self.end] = value
+            memmove(self.address, limbs_of(value, self.limbs, self.what), self.size)
         else:
             self.values[self.i] = value
 
@@ -131,10 +134,10 @@ def _wires(comp: Component, names: list[str]) -> tuple[dict[str, _Group], dict[s
         if n in cts:
             group, i = index[cts[n].limbs[0].name]
             assert all(index[limb.name] == (group, i + k) for k, limb in enumerate(cts[n].limbs))
-            out[n] = _Wire(group.values, i, len(cts[n].limbs))
+            out[n] = _Wire(group.values, i, len(cts[n].limbs), f"{comp.name}.{n}")
         else:
             group, i = index[n]
-            out[n] = _Wire(group.values, i, 0)
+            out[n] = _Wire(group.values, i, 0, f"{comp.name}.{n}")
     return groups, out
 
 

@@ -112,6 +112,8 @@ class _CountingWriter:
         self._writer, self._link = writer, link
 
     def write(self, data: bytes) -> None:
+        if self._writer.transport.is_closing():  # uvloop raises RuntimeError writing to it
+            raise ConnectionResetError("the connection is closed")
         self._link.sent += len(data)
         self._writer.write(data)
 
@@ -150,17 +152,19 @@ class _TimedProxy(RemoteProxy):
 
     async def send(self, request: Any) -> Any:
         method = request[0]
-        if method == "get_data" and self.stepped is not None:
+        if method == "get_data" and self.stepped is not None:  # after a step: from its answer
             return {eid: {a: self.stepped[eid][a] for a in attrs} for eid, attrs in request[1][0].items()}
         if method != "step":
             return await self._call(request, method)
         self.link.steps = int(request[1][0])
         self.stepped = None
         answer = await self._call(request, "fmi2DoStep")
-        if isinstance(answer, list):  # [next time, its outputs] (fmusim.OUTPUTS_WITH_STEP)
-            answer, self.stepped = answer
-            if self.link.answered is not None:
-                self.link.answered(self.link.steps, self.stepped)
+        if not (isinstance(answer, list) and len(answer) == 2 and isinstance(answer[1], dict)):
+            raise self.link.fail("fmi2DoStep", f"answered a step without its outputs, {str(answer)[:40]!r} "
+                                 "(expected an encdyn serve there)")
+        answer, self.stepped = answer  # [next time, its outputs] (fmusim.OUTPUTS_WITH_STEP)
+        if self.link.answered is not None:
+            self.link.answered(self.link.steps, self.stepped)
         return answer
 
     async def _call(self, request: Any, function: str) -> Any:

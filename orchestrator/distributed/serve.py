@@ -1,7 +1,7 @@
 """The simulator server behind `encdyn serve`: every mosaik connection gets a fresh simulator
-(an FmuSimulator: one FMU instance), so one serve can host several components of a run, and runs
-one after another. SIGTERM (or SIGINT) closes the listening socket and every connection, which
-frees their instances, and returns."""
+(an FmuSimulator: the FMU instances of one site), so one serve can host several sites of a run,
+and runs one after another. SIGTERM (or SIGINT) closes the listening socket and every
+connection, which frees their instances, and returns."""
 
 from __future__ import annotations
 
@@ -12,11 +12,33 @@ import sys
 from collections.abc import Callable
 
 import mosaik_api_v3
-from mosaik_api_v3.connection import Channel
+from mosaik_api_v3.connection import Channel, Request
 
 from orchestrator.errors import UserError
 
 READY = "encdyn serve: listening on "  # the line a starter waits for, then HOST:PORT
+
+
+class _Arguments(list):  # type: ignore[type-arg]
+    def __repr__(self) -> str:
+        return "[...]"
+
+
+class _Keywords(dict):  # type: ignore[type-arg]
+    def __repr__(self) -> str:
+        return "{...}"
+
+
+class QuietChannel(Channel):
+    """mosaik_api_v3's request loop formats every request's arguments into a debug line, logging
+    on or off: for the evaluator of teleop_split, the repr of 14 ciphertexts, a third of its
+    simulator's time per step. The arguments come with a short repr; nothing else changes."""
+
+    async def next_request(self) -> Request:
+        request = await super().next_request()
+        func, args, kwargs = request.content
+        request.content = [func, _Arguments(args), _Keywords(kwargs)]
+        return request
 
 
 def parse_address(text: str, where: str) -> tuple[str, int]:
@@ -48,7 +70,7 @@ async def serve(host: str, port: int, simulator: Callable[[Log], mosaik_api_v3.S
         peer = "{}:{}".format(*writer.get_extra_info("peername")[:2])
         say(f"connection from {peer}")
         sim = simulator(lambda text: say(f"{peer}: {text}"))
-        channel = Channel(reader, writer, name=peer)
+        channel = QuietChannel(reader, writer, name=peer)
         task = asyncio.current_task()
         assert task is not None
         sessions.add(task)

@@ -43,8 +43,16 @@ def prepared_graph(graph_file: str | Path, stop_time: float | None = None, step:
     path = Path(graph_file)
     graph = read_json(path)
     for name, comp in graph.get("components", {}).items():
-        comp["fmu"] = str((path.parent / comp["fmu"]).resolve())
-        variables = {v.name for v in describe_fmu(Path(comp["fmu"])).modelVariables}
+        if "fmu" in comp:
+            comp["fmu"] = str((path.parent / comp["fmu"]).resolve())
+            md = describe_fmu(Path(comp["fmu"]))
+        elif "model" in comp and "at" in comp:  # a model of the serve there: its description too
+            from orchestrator.distributed.describe import describe_served
+
+            md = describe_served(comp["at"], comp["model"], f"{path}: $.components.{name}.model")
+        else:
+            continue  # loading the graph says what is missing
+        variables = {v.name for v in md.modelVariables}
         graph["record"] += [f"{name}.{c}" for c in COUNTERS
                             if c in variables and f"{name}.{c}" not in graph["record"]]
     if stop_time is not None:

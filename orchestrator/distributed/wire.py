@@ -1,0 +1,37 @@
+"""A ciphertext between two sites: one mosaik value, the base64 text of its limbs (fmi2Integer,
+32-bit little-endian), so that JSON carries one short string, not a list of numbers (decoding
+and encoding those lists was a fifth of a simulator's time per step)."""
+
+from __future__ import annotations
+
+import base64
+import binascii
+import sys
+from array import array
+
+LIMB_BYTES = 4
+
+
+def text_of(raw: bytes) -> str:
+    """The wire text of limbs in this host's byte order."""
+    if sys.byteorder == "big":
+        swapped = array("i", raw)
+        swapped.byteswap()
+        raw = swapped.tobytes()
+    return base64.b64encode(raw).decode("ascii")
+
+
+def limbs_of(text: object, n: int, what: str) -> bytes:
+    """The n limbs of a wire text, in this host's byte order; ValueError naming `what` otherwise."""
+    try:
+        raw = base64.b64decode(str(text), validate=True) if isinstance(text, str) else b""
+    except binascii.Error:
+        raw = b""
+    if len(raw) != n * LIMB_BYTES:
+        raise ValueError(f"{what}: expected the base64 text of {n} limbs ({n * LIMB_BYTES} bytes), "
+                         f"got {str(text)[:40]!r}")
+    if sys.byteorder == "big":
+        swapped = array("i", raw)
+        swapped.byteswap()
+        raw = swapped.tobytes()
+    return raw
