@@ -51,6 +51,8 @@ class NoopSimulator(mosaik_api_v3.Simulator):
     def init(self, sid: str, time_resolution: float = 1.0, **p: Any) -> dict[str, Any]:
         self.values = {c["component"]: {n: self.value(n, c["limbs"]) for n in c["outputs"]}
                        for c in p["components"]}
+        self.sends = {c["component"]: {n: self.value(n, c["limbs"]) for n in c["sends"]}
+                      for c in p["components"]}
         self.with_step = bool(p.get(OUTPUTS_WITH_STEP))
         self.meta["models"] = {c["component"]: {"public": True, "params": [],
                                                 "attrs": [*c["inputs"], *c["outputs"]]}
@@ -74,7 +76,7 @@ class NoopSimulator(mosaik_api_v3.Simulator):
 
     def step(self, time: int, inputs: dict[str, Any], max_advance: int) -> int | list[Any]:
         if self.with_step:
-            return [time + 1, self.values]
+            return [time + 1, self.sends]
         return time + 1
 
     def get_data(self, outputs: dict[str, list[str]]) -> dict[str, dict[str, Any]]:

@@ -134,6 +134,8 @@ class _Run:
                       for c in graph.connections if c.limbs]
         collected = [*graph.record, *final_vars, *watch, *self.flags]
         self.collected = list(dict.fromkeys(collected))  # each once, in order
+        self.keys = [(str(r), r.comp, r.var) for r in self.collected]
+        self.flag_keys = [str(f) for f in self.flags]
         self.tick = max(1, graph.n_steps() // 100)
         self.pending: dict[int, dict[str, dict[str, Any]]] = {}  # point: outputs of the sites that answered
         self.last_ns = 0
@@ -156,7 +158,15 @@ class _Run:
         return {"component": name, **source, "parameters": comp.parameters,
                 "inputs": [c.dst.var for c in self.g.connections if c.dst.comp == name],
                 "outputs": self.reads(name),
+                "sends": self.sends(name),
                 "limbs": {end.var: n for end, n in ends if end.comp == name and n}}  # its ciphertexts
+
+    def sends(self, name: str) -> list[str]:
+        """What a component's simulator answers each step with: its outputs connected to other
+        sites, and its collected variables (those connected inside its site stay there)."""
+        names = [c.src.var for c in self.between if c.src.comp == name]
+        names += [r.var for r in self.collected if r.comp == name]
+        return list(dict.fromkeys(names))
 
     def shows_key(self, name: str) -> bool:
         v = variables_of(self.g.components[name].md).get(KEY_ID)
@@ -170,7 +180,7 @@ class _Run:
         got.update(outputs)
         if len(got) == len(self.g.components):
             del self.pending[k]
-            self.row(k + 1, {str(r): got[r.comp][r.var] for r in self.collected})
+            self.row(k + 1, {key: got[comp][var] for key, comp, var in self.keys})
 
     def row(self, k: int, values: dict[str, Any]) -> None:
         """Communication point k (0: after initialization) with the collected values."""
@@ -184,7 +194,7 @@ class _Run:
         for key in self.final_keys:
             tr.final[key] = values[key]
         if not tr.diagnostic_ciphertexts:
-            tr.diagnostic_ciphertexts = any(values[str(f)] & DIAGNOSTIC for f in self.flags)
+            tr.diagnostic_ciphertexts = any(values[key] & DIAGNOSTIC for key in self.flag_keys)
         hit = [key for key in self.watching if values[key] > 0]
         for key in hit:
             tr.first_positive[key] = k
@@ -253,7 +263,9 @@ class _Run:
         self.last_ns = time.perf_counter_ns()
         tr = self.trace
         try:
-            await world.run(until=g.n_steps(), print_progress=False)
+            # not lazy: a site that has its inputs steps without waiting for its successors
+            # (the data decide the results; the rows wait for every site anyway)
+            await world.run(until=g.n_steps(), print_progress=False, lazy_stepping=False)
         finally:
             for name, link in self.links.items():
                 sent, received = setup[name]

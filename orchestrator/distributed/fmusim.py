@@ -102,14 +102,18 @@ class _Member:
     """One component of the site: its instance, the values it exchanges by name, and the
     connections into it from the site's other components."""
 
-    def __init__(self, slot: _Slot, inputs: list[str], outputs: list[str]) -> None:
+    def __init__(self, slot: _Slot, inputs: list[str], outputs: list[str], sends: list[str]) -> None:
         self.slot, self.name = slot, slot.name
         slot.writes, self.inputs = _wires(slot.comp, inputs)
         slot.reads, self.outputs = _wires(slot.comp, outputs)
+        self.sending = [(n, self.outputs[n]) for n in sends]  # what a step answers with
         self.links: list[tuple[_Wire, _Wire]] = []  # (into this one, from a site member)
 
     def values(self) -> dict[str, Any]:
         return {n: w.get() for n, w in self.outputs.items()}
+
+    def sent(self) -> dict[str, Any]:
+        return {n: w.get() for n, w in self.sending}
 
     def take(self, values: dict[str, Any]) -> None:
         for name, value in values.items():
@@ -210,7 +214,9 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         except Exception as exc:
             raise SimFailure(name, "fmi2Instantiate", "failed", self.start, [str(exc)]) from None
         slot = _Slot(comp, inst)
-        self.members[name] = _Member(slot, spec["inputs"], spec["outputs"])
+        if any(n not in spec["outputs"] for n in spec["sends"]):
+            raise SimFailure(name, "fmi2Instantiate", "refused: a value to send that is not read", self.start)
+        self.members[name] = _Member(slot, spec["inputs"], spec["outputs"], spec["sends"])
         self.say(f"instantiated component '{name}' ({md.modelName}) from {path}")
         try:
             slot.set_parameters(self.start)
@@ -280,7 +286,7 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         except FmuError as exc:
             raise self._failure(exc) from None
         if self.outputs_with_step:
-            return [time + 1, {n: m.values() for n, m in self.members.items()}]
+            return [time + 1, {n: m.sent() for n, m in self.members.items()}]
         return time + 1
 
     def get_data(self, outputs: dict[str, list[str]]) -> dict[str, dict[str, Any]]:

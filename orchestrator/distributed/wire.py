@@ -4,7 +4,6 @@ and encoding those lists was a fifth of a simulator's time per step)."""
 
 from __future__ import annotations
 
-import base64
 import binascii
 import sys
 from array import array
@@ -18,14 +17,14 @@ def text_of(raw: bytes) -> str:
         swapped = array("i", raw)
         swapped.byteswap()
         raw = swapped.tobytes()
-    return base64.b64encode(raw).decode("ascii")
+    return binascii.b2a_base64(raw, newline=False).decode("ascii")
 
 
 def limbs_of(text: object, n: int, what: str) -> bytes:
     """The n limbs of a wire text, in this host's byte order; ValueError naming `what` otherwise."""
     try:
-        raw = base64.b64decode(str(text), validate=True) if isinstance(text, str) else b""
-    except binascii.Error:
+        raw = binascii.a2b_base64(text, strict_mode=True) if isinstance(text, str) else b""
+    except (binascii.Error, ValueError):  # not base64, or not ASCII
         raw = b""
     if len(raw) != n * LIMB_BYTES:
         raise ValueError(f"{what}: expected the base64 text of {n} limbs ({n * LIMB_BYTES} bytes), "
