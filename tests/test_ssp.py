@@ -54,7 +54,7 @@ def test_round_trip_of_the_teleoperation_example_and_fmpy_runs_it(built_fmu_dir,
     g = json.loads((repo_root / "examples" / "teleop_plain.json").read_text())
     for c in g["components"].values():
         c["fmu"] = str(built_fmu_dir / c["fmu"].rsplit("/", 1)[1])
-    g["experiment"]["stop"] = 0.4
+    g["experiment"]["stop"] = 0.8  # the operator's force starts at 0.5 s
     path = write_graph(tmp_path / "teleop.json", g)
     ssp, back, _ = _round_trip(path, tmp_path)
     ours = run_graph(path)
@@ -65,7 +65,8 @@ def test_round_trip_of_the_teleoperation_example_and_fmpy_runs_it(built_fmu_dir,
     # FMPy's simulate_ssp: Jacobi without initial propagation, each row labelled with the time
     # its step started. The system starts at rest (all initial values 0), and the graph's
     # parameter values equal the FMU defaults that FMPy keeps, so its rows are ours shifted by one.
-    theirs = simulate_ssp(str(ssp), stop_time=0.4, step_size=0.004)
+    theirs = simulate_ssp(str(ssp), stop_time=0.8, step_size=0.004)
+    assert np.ptp(ours.table["local.x"]) > 0.001 and np.ptp(ours.table["controller.tau_s"]) > 0.1
     for col in ("local.x", "remote.v", "controller.tau_s"):
         assert np.allclose(theirs[col], ours.table[col][1:len(theirs) + 1], rtol=0, atol=1e-12)
 
