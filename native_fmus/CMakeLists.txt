@@ -54,6 +54,10 @@ foreach(json IN LISTS model_jsons)
   string(JSON split ERROR_VARIABLE no_split GET ${description} split)
   if(no_split)
     list(APPEND ENCDYN_FMUS ${name})
+  elseif(split STREQUAL "evaluator")
+    list(APPEND ENCDYN_EVALUATORS ${name})
+  else()
+    list(APPEND ENCDYN_KEY_HOLDERS ${name})
   endif()
 endforeach()
 
@@ -63,9 +67,28 @@ target_include_directories(fmu_driver PRIVATE ${ENCDYN_FW})
 target_link_libraries(fmu_driver PRIVATE ${CMAKE_DL_LIBS} m)
 
 # Life cycles and steps of every FMU binary from the build tree, so that CI
-# runs the framework and models under AddressSanitizer and UBSan too. The
-# split-key FMUs need a key file and a peer to step: tests/test_fmu_split.py
-# drives their life cycles (under valgrind) with both.
+# runs the framework and models under AddressSanitizer and UBSan too. A
+# split-key FMU needs its peer's ciphertexts to compute: a key holder runs its
+# life cycle (the key derived from its seed) without a step; an evaluator, with
+# the example's public file, steps on inputs nobody has set yet (all-zero
+# wires, which it skips). tests/test_fmu_split.py drives both with their peers.
+foreach(name IN LISTS ENCDYN_KEY_HOLDERS)
+  add_test(NAME fmu_cycles_${name} COMMAND fmu_driver $<TARGET_FILE:${name}> - --cycles 3 --steps 0)
+  add_test(NAME fmu_fail_alloc_${name} COMMAND fmu_driver $<TARGET_FILE:${name}> - --fail-alloc 12 --steps 0)
+  set_tests_properties(fmu_cycles_${name} fmu_fail_alloc_${name} PROPERTIES
+    ENVIRONMENT "LD_LIBRARY_PATH=${CMAKE_LIBRARY_OUTPUT_DIRECTORY}")
+endforeach()
+foreach(name IN LISTS ENCDYN_EVALUATORS)
+  string(REGEX MATCH "^[A-Z][a-z]+" system ${name})
+  string(TOLOWER ${system} system)
+  set(public --string publicFile=${CMAKE_SOURCE_DIR}/examples/keys/${system}_split.pub)
+  add_test(NAME fmu_cycles_${name}
+           COMMAND fmu_driver $<TARGET_FILE:${name}> - ${public} --cycles 3 --steps 100 --h 0.004)
+  add_test(NAME fmu_fail_alloc_${name}
+           COMMAND fmu_driver $<TARGET_FILE:${name}> - ${public} --fail-alloc 12 --steps 2 --h 0.004)
+  set_tests_properties(fmu_cycles_${name} fmu_fail_alloc_${name} PROPERTIES
+    ENVIRONMENT "LD_LIBRARY_PATH=${CMAKE_LIBRARY_OUTPUT_DIRECTORY}")
+endforeach()
 foreach(name IN LISTS ENCDYN_FMUS)
   add_test(NAME fmu_cycles_${name}
            COMMAND fmu_driver $<TARGET_FILE:${name}> - --cycles 3 --steps 100 --h 0.02)

@@ -5,7 +5,8 @@
  *              [--cycles N] [--steps N] [--h H] [--fail-alloc N]
  *
  * GUID "-" reads it from the modelDescription.xml next to LIB.so (the build
- * tree) or two directories up (an extracted FMU).
+ * tree) or two directories up (an extracted FMU); so does a VR given as a
+ * variable's name (--string publicFile=KEY.pub).
  * Each of N cycles (default 1) instantiates, sets the given values,
  * initializes, takes `steps` doSteps of h (default 10 steps of 0.01),
  * terminates and frees. With one cycle it prints the median and mean time
@@ -33,6 +34,7 @@
 typedef struct {
     char kind; /* 'r', 'i', 's' */
     fmi2ValueReference vr;
+    const char *key; /* what came before '=': the VR, or a variable's name */
     const char *value;
 } Setting;
 
@@ -93,29 +95,53 @@ static int apply(const Api *api, fmi2Component c, const Setting *s) {
     return api->set_string(c, &s->vr, 1, &s->value);
 }
 
-/* The guid="..." attribute of a modelDescription.xml beside or above lib. */
-static int read_guid(const char *lib, char *guid, size_t len) {
+/* The whole modelDescription.xml beside or above lib (malloc'd), or NULL. */
+static char *read_description(const char *lib) {
     static const char *const places[] = {"modelDescription.xml", "../../modelDescription.xml"};
     const char *slash = strrchr(lib, '/');
     int dirlen = slash != NULL ? (int)(slash - lib) : 1;
     const char *dir = slash != NULL ? lib : ".";
     for (size_t i = 0; i < sizeof places / sizeof places[0]; i++) {
-        char path[4096], text[8192];
+        char path[4096];
         snprintf(path, sizeof path, "%.*s/%s", dirlen, dir, places[i]);
         FILE *f = fopen(path, "r");
         if (f == NULL) continue;
-        size_t n = fread(text, 1, sizeof text - 1, f);
-        fclose(f);
-        text[n] = '\0';
-        const char *g = strstr(text, "guid=\"");
-        const char *end = g != NULL ? strchr(g + 6, '"') : NULL;
-        if (end != NULL && (size_t)(end - g - 6) < len) {
-            snprintf(guid, len, "%.*s", (int)(end - g - 6), g + 6);
-            return 0;
+        char *text = NULL;
+        long n = fseek(f, 0, SEEK_END) == 0 ? ftell(f) : -1;
+        if (n >= 0 && fseek(f, 0, SEEK_SET) == 0 && (text = malloc((size_t)n + 1)) != NULL) {
+            text[fread(text, 1, (size_t)n, f)] = '\0';
         }
+        fclose(f);
+        if (text != NULL) return text;
     }
-    fprintf(stderr, "fmu_driver: no modelDescription.xml with a guid beside %s\n", lib);
-    return -1;
+    fprintf(stderr, "fmu_driver: no modelDescription.xml beside %s\n", lib);
+    return NULL;
+}
+
+/* The value of attribute `attr` after `from` in xml, copied into out. */
+static int attribute(const char *from, const char *attr, char *out, size_t len) {
+    char key[64];
+    snprintf(key, sizeof key, "%s=\"", attr);
+    const char *a = from != NULL ? strstr(from, key) : NULL;
+    const char *end = a != NULL ? strchr(a + strlen(key), '"') : NULL;
+    if (end == NULL || (size_t)(end - a - strlen(key)) >= len) return -1;
+    snprintf(out, len, "%.*s", (int)(end - a - strlen(key)), a + strlen(key));
+    return 0;
+}
+
+/* The value reference of the variable called name (its ScalarVariable element). */
+static int value_reference(const char *xml, const char *name, size_t name_len, fmi2ValueReference *vr) {
+    char key[256], text[32];
+    snprintf(key, sizeof key, "name=\"%.*s\"", (int)name_len, name);
+    const char *v = strstr(xml, key);
+    const char *element_end = v != NULL ? strchr(v, '>') : NULL;
+    if (element_end == NULL || attribute(v, "valueReference", text, sizeof text) != 0 ||
+        strstr(v, "valueReference=\"") > element_end) {
+        fprintf(stderr, "fmu_driver: no variable '%.*s' in the model description\n", (int)name_len, name);
+        return -1;
+    }
+    *vr = (fmi2ValueReference)strtoul(text, NULL, 10);
+    return 0;
 }
 
 static int cmp_double(const void *a, const void *b) {
@@ -196,7 +222,7 @@ int main(int argc, char **argv) {
         } else if (nsets < MAX_SETS && strchr(arg, '=') != NULL &&
                    (strcmp(opt, "--real") == 0 || strcmp(opt, "--int") == 0 || strcmp(opt, "--string") == 0)) {
             sets[nsets].kind = opt[2];
-            sets[nsets].vr = (fmi2ValueReference)strtoul(arg, NULL, 10);
+            sets[nsets].key = arg;
             sets[nsets].value = strchr(arg, '=') + 1;
             nsets++;
         } else {
@@ -212,7 +238,21 @@ int main(int argc, char **argv) {
     Api api;
     char guid[128];
     snprintf(guid, sizeof guid, "%s", argv[2]);
-    if (load(&api, lib) != 0 || (strcmp(argv[2], "-") == 0 && read_guid(argv[1], guid, sizeof guid) != 0)) {
+    int named = strcmp(argv[2], "-") == 0;
+    for (int i = 0; i < nsets; i++)
+        named |= strspn(sets[i].key, "0123456789") != (size_t)(sets[i].value - 1 - sets[i].key);
+    char *xml = named ? read_description(argv[1]) : NULL;
+    int bad = load(&api, lib) != 0 || (named && xml == NULL) ||
+              (strcmp(argv[2], "-") == 0 && attribute(xml, "guid", guid, sizeof guid) != 0);
+    for (int i = 0; i < nsets && !bad; i++) {
+        size_t key_len = (size_t)(sets[i].value - 1 - sets[i].key);
+        if (strspn(sets[i].key, "0123456789") == key_len)
+            sets[i].vr = (fmi2ValueReference)strtoul(sets[i].key, NULL, 10);
+        else
+            bad = value_reference(xml, sets[i].key, key_len, &sets[i].vr) != 0;
+    }
+    free(xml);
+    if (bad) {
         dlclose(lib);
         return 1;
     }
