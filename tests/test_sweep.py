@@ -57,6 +57,21 @@ def test_resume_does_not_redo_finished_points(sweep_dir):
     assert by_lambda_nu(rows)[(128, 30)]["pass"] == "false"
 
 
+def test_a_study_moved_elsewhere_keeps_its_point_ids(tmp_path):
+    ids = {}
+    for place in ("here", "there"):
+        d = tmp_path / place / "study"
+        d.mkdir(parents=True)
+        (d / "g.json").write_text('{"components": {}}')
+        spec = specs.parse({"graph": "g.json", "grid": {"c.lambda": [64, 128]}}, d / "s.toml")
+        ids[place] = [p.id for p in grid.expand(spec)]
+    assert ids["here"] == ids["there"] and len(set(ids["here"])) == 2
+    (tmp_path / "there" / "study" / "g.json").write_text('{"components": {"x": {}}}')  # another graph
+    other = specs.parse({"graph": "g.json", "grid": {"c.lambda": [64, 128]}},
+                        tmp_path / "there" / "study" / "s.toml")
+    assert {p.id for p in grid.expand(other)}.isdisjoint(ids["here"])
+
+
 def test_continuation_carries_the_end_state(sweep_dir):
     chain = {"param": "c.omega", "values": [1.0, 2.0, 4.0], "carry": {"c.x0": "c.x"},
              "directions": ["up", "down"]}

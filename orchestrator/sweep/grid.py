@@ -12,6 +12,7 @@ import hashlib
 import itertools
 import json
 import math
+import os
 from dataclasses import dataclass, field
 
 from orchestrator import limits
@@ -109,8 +110,10 @@ def expand(spec: SweepSpec) -> list[Point]:
     contents = {str(g): graph_digest(g) for g in {*spec.graph, *(v.graph for v in spec.points if v.graph)}}
     for v, graph, algo, combo, rep in combos:
         params = {**spec.fixed, **v.params, **dict(zip(axes, combo, strict=True))}
-        base = {"graph": str(graph), "algorithm": algo, "params": params, "repeat": rep,
-                "function": v.function, "graph_sha256": contents[str(graph)], **settings}
+        # the graph as the spec names it, relative to the spec: a study directory moved or cloned
+        # elsewhere keeps its points (its content is in graph_sha256)
+        base = {"graph": os.path.relpath(graph, spec.path.parent), "algorithm": algo, "params": params,
+                "repeat": rep, "function": v.function, "graph_sha256": contents[str(graph)], **settings}
         if spec.continuation is None:
             points.append(Point(point_id(**base), str(graph), algo, params, rep, v.function))
             continue
