@@ -7,38 +7,62 @@ from __future__ import annotations
 
 import asyncio
 import ipaddress
+import json
 import signal
 import sys
+import traceback
 from collections.abc import Callable
+from typing import Any
 
 import mosaik_api_v3
-from mosaik_api_v3.connection import Channel, Request
 
 from orchestrator.errors import UserError
 
 READY = "encdyn serve: listening on "  # the line a starter waits for, then HOST:PORT
 
 
-class _Arguments(list):  # type: ignore[type-arg]
-    def __repr__(self) -> str:
-        return "[...]"
+_ENCODE, _DECODE = json.JSONEncoder().encode, json.JSONDecoder().decode
+_SUCCESS, _FAILURE = 1, 2
+MAX_REQUEST_BYTES = 256 << 20  # far above a site's largest request (its init, some kB)
 
 
-class _Keywords(dict):  # type: ignore[type-arg]
-    def __repr__(self) -> str:
-        return "{...}"
+def _frame(kind: int, msg_id: int, value: Any) -> bytes:
+    body = _ENCODE([kind, msg_id, value]).encode()
+    return len(body).to_bytes(4, "big") + body
 
 
-class QuietChannel(Channel):
-    """mosaik_api_v3's request loop formats every request's arguments into a debug line, logging
-    on or off: for the evaluator of teleop_split, the repr of 14 ciphertexts, a third of its
-    simulator's time per step. The arguments come with a short repr; nothing else changes."""
-
-    async def next_request(self) -> Request:
-        request = await super().next_request()
-        func, args, kwargs = request.content
-        request.content = [func, _Arguments(args), _Keywords(kwargs)]
-        return request
+async def answer(reader: asyncio.StreamReader, writer: asyncio.StreamWriter,
+                 sim: mosaik_api_v3.Simulator) -> None:
+    """The simulator's side of mosaik's protocol, as mosaik-api-v3 documents it: each request a
+    length-prefixed JSON [0, id, [method, args, kwargs]], answered in turn with [1, id, result]
+    or [2, id, [type, message, traceback...]], until "stop" or the end of the stream; then the
+    simulator's finalize. (mosaik-api-v3's own loop queues each request through a second task and
+    formats its arguments into a debug line it does not print: a fifth of a round trip.) The
+    simulator never calls back into mosaik, which is all this leaves out."""
+    methods = {name: getattr(sim, name) for name in ("init", "create", "setup_done", "step", "get_data",
+                                                     *sim.meta.get("extra_methods", []))}
+    try:
+        while True:
+            try:
+                size = int.from_bytes(await reader.readexactly(4), "big")
+                if size > MAX_REQUEST_BYTES:
+                    raise ValueError(f"a request of {size} bytes (at most {MAX_REQUEST_BYTES})")
+                _, msg_id, (method, args, kwargs) = _DECODE((await reader.readexactly(size)).decode())
+            except asyncio.IncompleteReadError:
+                return
+            if method == "stop":
+                return
+            try:
+                if method == "init":
+                    sim.time_resolution = kwargs["time_resolution"]
+                out = _frame(_SUCCESS, msg_id, methods[method](*args, **kwargs))
+            except Exception as exc:  # the simulator's failure travels to the master, as mosaik's does
+                out = _frame(_FAILURE, msg_id,
+                             [type(exc).__name__, str(exc), *traceback.format_exception(exc)])
+            writer.write(out)
+            await writer.drain()
+    finally:
+        sim.finalize()
 
 
 def parse_address(text: str, where: str) -> tuple[str, int]:
@@ -70,12 +94,11 @@ async def serve(host: str, port: int, simulator: Callable[[Log], mosaik_api_v3.S
         peer = "{}:{}".format(*writer.get_extra_info("peername")[:2])
         say(f"connection from {peer}")
         sim = simulator(lambda text: say(f"{peer}: {text}"))
-        channel = QuietChannel(reader, writer, name=peer)
         task = asyncio.current_task()
         assert task is not None
         sessions.add(task)
         try:
-            await mosaik_api_v3.run_simulator(channel, sim, api_compliant=True)
+            await answer(reader, writer, sim)
         except Exception as exc:  # a broken connection ends this session, never the serve
             say(f"{peer}: session ended: {type(exc).__name__}: {exc}")
         finally:
