@@ -333,6 +333,40 @@ def test_an_fmu_that_terminates_ends_the_mosaik_run_as_the_local_one(test_fmus, 
     assert remote.summary["distributed"]["stopped"] is None
 
 
+def chain(test_fmus, algorithm: str, source: dict, sink: dict, sites: dict[str, str]) -> dict:
+    """A source feeding a sink (no feedback: the source could run ahead of the sink)."""
+    graph = {
+        "components": {"a": {**source, "fmu": str(test_fmus[source["fmu"]])},
+                       "b": {"fmu": str(test_fmus["TestHold"]), "parameters": sink}},
+        "connections": [{"from": "a.y", "to": "b.u"}],
+        "experiment": {"start": 0.0, "stop": 6.0, "step": 0.05, "algorithm": algorithm},
+        "record": ["a.y", "b.y"],
+        "criteria": {"error_percent": 1.0, "cycle_time_us": 1e6},
+    }
+    for name, site in sites.items():
+        graph["components"][name]["site"] = site
+    return graph
+
+
+@pytest.mark.parametrize("sites", [{}, {"a": "s", "b": "s"}])
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_a_run_stopped_early_in_a_chain_keeps_the_local_masters_rows_and_verdict(test_fmus, algorithm, sites):
+    # a source that ends the simulation; a sink that fails; a source that ends before a sink
+    # that would fail later: every site stops at the step where the local master stops (a site
+    # running ahead of the one it feeds would have left fewer rows, or the wrong verdict)
+    cases = [({"fmu": "TestStair", "parameters": {"stopCount": 10}}, {"k": 2.0}),
+             ({"fmu": "TestHold", "parameters": {"r": 1.0}}, {"k": 2.0, "failTime": 3.0}),
+             ({"fmu": "TestStair", "parameters": {"stopCount": 2}}, {"k": 2.0, "failTime": 5.0})]
+    for source, sink in cases:
+        graph = chain(test_fmus, algorithm, source, sink, sites)
+        local = run_graph(json.loads(json.dumps(graph)))
+        for _ in range(2):  # the race it guards against was lost in most runs
+            remote = run_graph(json.loads(json.dumps(graph)), engine="mosaik")
+            assert table_csv(remote.table) == table_csv(local.table), (source, sink)
+            for key in ("pass", "failure", "ended_by", "steps_done"):
+                assert remote.summary[key] == local.summary[key], (source, sink, key)
+
+
 # --- a serve's own FMU directory: the graph names a model there, the FMU never travels
 
 
@@ -596,9 +630,11 @@ def test_teleop_split_runs_as_three_simulators_its_sites(repo_root, built_fmu_di
     sims = remote.summary["distributed"]["simulators"]
     assert {s: v["components"] for s, v in sims.items()} == {
         "local_site": ["local", "site_m"], "remote_site": ["remote", "site_s"], "cloud": ["cloud"]}
-    # the plants' values never leave their site: only ciphertexts (and the collected columns)
-    # cross, so a site sends more than the lone plant of teleop_encrypted does
     assert all(v["bytes_sent_per_step"] > 0 for v in sims.values())
+    # the plants' values never leave their site: every connection between sites is a ciphertext
+    site = {n: c.get("site", n) for n, c in g["components"].items()}
+    between = [c for c in remote.graph.connections if site[c.src.comp] != site[c.dst.comp]]
+    assert len(between) == 16 and all(c.limbs > 0 for c in between)
 
 
 def test_an_fmu_error_inside_a_site_names_the_component_and_a_lost_site_names_the_site(examples, tmp_path):

@@ -129,19 +129,28 @@ static int attribute(const char *from, const char *attr, char *out, size_t len) 
     return 0;
 }
 
-/* The value reference of the variable called name (its ScalarVariable element). */
+/* The value reference of the variable called name: the attribute of its ScalarVariable element
+ * (units, types and tools have names too). */
 static int value_reference(const char *xml, const char *name, size_t name_len, fmi2ValueReference *vr) {
     char key[256], text[32];
-    snprintf(key, sizeof key, "name=\"%.*s\"", (int)name_len, name);
-    const char *v = strstr(xml, key);
-    const char *element_end = v != NULL ? strchr(v, '>') : NULL;
-    if (element_end == NULL || attribute(v, "valueReference", text, sizeof text) != 0 ||
-        strstr(v, "valueReference=\"") > element_end) {
-        fprintf(stderr, "fmu_driver: no variable '%.*s' in the model description\n", (int)name_len, name);
+    if (name_len == 0 || name_len + 9 >= sizeof key) {
+        fprintf(stderr, "fmu_driver: a variable name of %zu characters (expected 1 to %zu)\n", name_len,
+                sizeof key - 10);
         return -1;
     }
-    *vr = (fmi2ValueReference)strtoul(text, NULL, 10);
-    return 0;
+    snprintf(key, sizeof key, " name=\"%.*s\"", (int)name_len, name);
+    for (const char *v = strstr(xml, "<ScalarVariable"); v != NULL; v = strstr(v + 1, "<ScalarVariable")) {
+        const char *end = strchr(v, '>');
+        const char *at = strstr(v, key);
+        if (end == NULL) break;
+        if (at == NULL || at > end) continue;
+        const char *ref = strstr(v, " valueReference=\"");
+        if (ref == NULL || ref > end || attribute(ref, "valueReference", text, sizeof text) != 0) break;
+        *vr = (fmi2ValueReference)strtoul(text, NULL, 10);
+        return 0;
+    }
+    fprintf(stderr, "fmu_driver: no variable '%.*s' in the model description\n", (int)name_len, name);
+    return -1;
 }
 
 static int cmp_double(const void *a, const void *b) {
@@ -240,13 +249,14 @@ int main(int argc, char **argv) {
     snprintf(guid, sizeof guid, "%s", argv[2]);
     int named = strcmp(argv[2], "-") == 0;
     for (int i = 0; i < nsets; i++)
-        named |= strspn(sets[i].key, "0123456789") != (size_t)(sets[i].value - 1 - sets[i].key);
+        named |= sets[i].value - 1 == sets[i].key ||
+                 strspn(sets[i].key, "0123456789") != (size_t)(sets[i].value - 1 - sets[i].key);
     char *xml = named ? read_description(argv[1]) : NULL;
     int bad = load(&api, lib) != 0 || (named && xml == NULL) ||
               (strcmp(argv[2], "-") == 0 && attribute(xml, "guid", guid, sizeof guid) != 0);
     for (int i = 0; i < nsets && !bad; i++) {
         size_t key_len = (size_t)(sets[i].value - 1 - sets[i].key);
-        if (strspn(sets[i].key, "0123456789") == key_len)
+        if (key_len > 0 && strspn(sets[i].key, "0123456789") == key_len)
             sets[i].vr = (fmi2ValueReference)strtoul(sets[i].key, NULL, 10);
         else
             bad = value_reference(xml, sets[i].key, key_len, &sets[i].vr) != 0;

@@ -263,9 +263,10 @@ class _Run:
         self.last_ns = time.perf_counter_ns()
         tr = self.trace
         try:
-            # not lazy: a site that has its inputs steps without waiting for its successors
-            # (the data decide the results; the rows wait for every site anyway)
-            await world.run(until=g.n_steps(), print_progress=False, lazy_stepping=False)
+            # lazy stepping (mosaik's default): no site runs ahead of those it feeds, so a fault or
+            # an early end stops every site at the same step, as in the local master, and the rows
+            # not yet complete stay few
+            await world.run(until=g.n_steps(), print_progress=False)
         finally:
             for name, link in self.links.items():
                 sent, received = setup[name]

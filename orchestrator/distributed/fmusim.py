@@ -97,6 +97,13 @@ class _Wire:
         else:
             self.values[self.i] = value
 
+    def take(self, src: _Wire) -> None:
+        """The value of another component's wire in this site (no text between them)."""
+        if self.limbs:
+            memmove(self.address, src.address, self.size)
+        else:
+            self.values[self.i] = src.values[src.i]
+
 
 class _Member:
     """One component of the site: its instance, the values it exchanges by name, and the
@@ -121,7 +128,7 @@ class _Member:
 
     def push(self, t: float) -> None:
         for dst, src in self.links:
-            dst.put(src.get())
+            dst.take(src)
         self.slot.push(t)
 
 
