@@ -686,11 +686,11 @@ def test_a_sweep_runs_a_model_that_lives_only_in_a_serves_directory(examples, bu
 def test_a_serve_drops_a_bad_or_oversized_request_and_keeps_serving(examples, tmp_path):
     import socket
 
-    from orchestrator.distributed.serve import MAX_REQUEST_BYTES
+    from orchestrator.distributed.serve import MAX_FRAME_BYTES
 
     with Serve() as serve:
         host, port = serve.address.rsplit(":", 1)
-        for frame in ((MAX_REQUEST_BYTES + 1).to_bytes(4, "big"), (5).to_bytes(4, "big") + b"{nope"):
+        for frame in ((MAX_FRAME_BYTES + 1).to_bytes(4, "big"), (5).to_bytes(4, "big") + b"{nope"):
             with socket.create_connection((host, int(port)), timeout=30) as s:
                 s.sendall(frame)
                 assert s.recv(1) == b""  # the serve closed this connection, answering nothing
@@ -698,5 +698,5 @@ def test_a_serve_drops_a_bad_or_oversized_request_and_keeps_serving(examples, tm
         remote = run_graph(graph, engine="mosaik")  # and still runs a component
         rc, log = serve.stop()
     assert table_csv(remote.table) == table_csv(run_graph(examples["duffing_plain"]).table)
-    assert f"a request of {MAX_REQUEST_BYTES + 1} bytes (at most {MAX_REQUEST_BYTES})" in log
+    assert f"a request of {MAX_FRAME_BYTES + 1} bytes (at most {MAX_FRAME_BYTES})" in log
     assert "session ended: JSONDecodeError" in log and rc == 0

@@ -8,17 +8,19 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import itertools
 import json
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from mosaik.exceptions import ConnectionClosedError, SimulationError
-from mosaik.proxies import BaseProxy, RemoteProxy
+from mosaik.exceptions import SimulationError
+from mosaik.proxies import BaseProxy, extract_version
 from mosaik.starters import Starter
-from mosaik_api_v3.connection import Channel, RemoteException
+from mosaik_api_v3.connection import FAILURE, REQUEST, RemoteException, encode
 
 from orchestrator.distributed.placement import Site
+from orchestrator.distributed.serve import MAX_FRAME_BYTES
 
 
 @dataclass
@@ -62,7 +64,6 @@ class Link:
     sent: int = 0
     received: int = 0
     steps: int = 0
-    closed: bool = False  # the peer closed the stream: a request sent now would get no answer
     proxy: _TimedProxy | None = None
     answered: Callable[[int, dict[str, dict[str, Any]]], None] | None = None  # (point, its step's outputs)
 
@@ -89,66 +90,40 @@ class Link:
         return await self.proxy.send([method, list(args), {}])
 
 
-class _CountingReader:
-    """The reading end of the stream as mosaik's Channel uses it, counting bytes. A reset
-    connection (a killed peer) reads as the end of the stream, which the Channel handles (a
-    ConnectionResetError would end its reader silently, leaving every call to time out)."""
+class _TimedProxy(BaseProxy):
+    """mosaik's side of one site's simulator: each request written and its answer read in turn,
+    one at a time (mosaik and this run never have two requests at one simulator), in mosaik's
+    frames (mosaik_api_v3.connection.encode), bounded by the link's timeout, counted both ways;
+    every way it can fail is a LinkFault. (mosaik's RemoteProxy and Channel pass each answer
+    through a reader task and a future, and serve callbacks from the simulator, which EncDyn's
+    never makes.)"""
 
-    def __init__(self, reader: asyncio.StreamReader, link: Link) -> None:
-        self._reader, self._link = reader, link
-
-    async def readexactly(self, n: int) -> bytes:
-        try:
-            data = await self._reader.readexactly(n)
-        except (asyncio.IncompleteReadError, OSError) as exc:
-            self._link.closed = True
-            raise asyncio.IncompleteReadError(b"", n) from exc
-        self._link.received += len(data)
-        return data
-
-
-class _CountingWriter:
-    def __init__(self, writer: asyncio.StreamWriter, link: Link) -> None:
-        self._writer, self._link = writer, link
-
-    def write(self, data: bytes) -> None:
-        if self._writer.transport.is_closing():  # uvloop raises RuntimeError writing to it
-            raise ConnectionResetError("the connection is closed")
-        self._link.sent += len(data)
-        self._writer.write(data)
-
-    async def drain(self) -> None:
-        await self._writer.drain()
-
-    def close(self) -> None:
-        self._writer.close()
-
-    async def wait_closed(self) -> None:
-        try:
-            await self._writer.wait_closed()
-        except OSError:  # the peer is gone already: the connection is closed either way
-            pass
-
-
-class _TimedProxy(RemoteProxy):
-    def __init__(self, channel: Channel, mosaik_remote: Any, link: Link) -> None:
-        super().__init__(channel, mosaik_remote)
-        self.link = link
+    def __init__(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter, link: Link) -> None:
+        super().__init__()
+        self._reader, self._writer, self.link = reader, writer, link
+        self._ids = itertools.count()
+        self._one_at_a_time = asyncio.Lock()
         self.stopped = False
         self.stepped: dict[str, dict[str, Any]] | None = None  # the outputs the last step answered with
 
+    async def init(self, sid: str, **kwargs: Any) -> list[int]:
+        self._meta = await self.send(["init", [sid], kwargs])
+        return extract_version(self._meta)
+
+    @property
+    def meta(self) -> Any:
+        return self._meta
+
     async def stop(self) -> None:
-        """mosaik's RemoteProxy.stop, also when the peer is gone (a reset connection) or hangs
-        (then its request reader would wait for an end of requests that never comes)."""
+        """End the session ("stop" needs no answer) and close, also when the peer is gone or hangs."""
         if self.stopped:
             return
         self.stopped = True
-        with contextlib.suppress(TimeoutError, asyncio.IncompleteReadError, ConnectionError):
-            await asyncio.wait_for(self._channel.send(["stop", [], {}]), 0.1)  # no answer comes
-        await self._channel.close()
-        self._reader_task.cancel()
-        with contextlib.suppress(asyncio.CancelledError):
-            await self._reader_task
+        if not self._writer.transport.is_closing():
+            self._writer.write(encode([REQUEST, next(self._ids), ["stop", [], {}]]))
+        self._writer.close()
+        with contextlib.suppress(OSError, TimeoutError):
+            await asyncio.wait_for(self._writer.wait_closed(), 1.0)
 
     async def send(self, request: Any) -> Any:
         method = request[0]
@@ -170,18 +145,37 @@ class _TimedProxy(RemoteProxy):
     async def _call(self, request: Any, function: str) -> Any:
         link = self.link
         try:
-            if link.closed:
-                raise ConnectionResetError
-            async with asyncio.timeout(link.timeout):
-                return await super().send(request)
+            async with self._one_at_a_time, asyncio.timeout(link.timeout):
+                return await self._exchange(request)
         except TimeoutError:
             raise link.fail(function, f"got no answer within {link.timeout:g} s (call timeout; the "
                             "simulator hangs or is stopped)") from None
-        except (ConnectionClosedError, ConnectionError, asyncio.IncompleteReadError):
+        except (OSError, asyncio.IncompleteReadError):
             raise link.fail(function, "lost the connection (the simulator process died or closed it)") \
                 from None
+        except ValueError as exc:  # a frame that is not mosaik's, or not this request's answer
+            raise link.fail(function, f"broke mosaik's protocol: {exc}") from None
         except RemoteException as exc:
             raise _remote_fault(link, function, exc) from None
+
+    async def _exchange(self, request: Any) -> Any:
+        if self.stopped or self._writer.transport.is_closing():  # uvloop raises RuntimeError writing then
+            raise ConnectionResetError("the connection is closed")
+        msg_id = next(self._ids)
+        frame = encode([REQUEST, msg_id, request])
+        self._writer.write(frame)
+        self.link.sent += len(frame)
+        await self._writer.drain()
+        size = int.from_bytes(await self._reader.readexactly(4), "big")
+        if size > MAX_FRAME_BYTES:
+            raise ValueError(f"an answer of {size} bytes (at most {MAX_FRAME_BYTES})")
+        kind, answer_id, content = json.loads(await self._reader.readexactly(size))
+        self.link.received += 4 + size
+        if answer_id != msg_id:
+            raise ValueError(f"an answer to request {answer_id}, expected {msg_id}")
+        if kind == FAILURE:
+            raise RemoteException(*content)
+        return content
 
 
 def _remote_fault(link: Link, function: str, exc: RemoteException) -> LinkFault:
@@ -209,9 +203,7 @@ class LinkStarter(Starter):
             why = "timed out" if isinstance(exc, TimeoutError) else (exc.strerror or str(exc))
             raise link.fail("connect", f"cannot reach the simulator: {why} (is `encdyn serve` running "
                             "there?)") from None
-        channel = Channel(_CountingReader(reader, link), _CountingWriter(writer, link),  # type: ignore[arg-type]
-                          name=sim_id)
-        link.proxy = _TimedProxy(channel, mosaik_remote, link)
+        link.proxy = _TimedProxy(reader, writer, link)
         return link.proxy
 
     @classmethod

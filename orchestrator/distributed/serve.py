@@ -12,23 +12,16 @@ import signal
 import sys
 import traceback
 from collections.abc import Callable
-from typing import Any
 
 import mosaik_api_v3
+from mosaik_api_v3.connection import FAILURE, SUCCESS, encode
 
 from orchestrator.errors import UserError
 
 READY = "encdyn serve: listening on "  # the line a starter waits for, then HOST:PORT
 
 
-_ENCODE, _DECODE = json.JSONEncoder().encode, json.JSONDecoder().decode
-_SUCCESS, _FAILURE = 1, 2
-MAX_REQUEST_BYTES = 256 << 20  # far above a site's largest request (its init, some kB)
-
-
-def _frame(kind: int, msg_id: int, value: Any) -> bytes:
-    body = _ENCODE([kind, msg_id, value]).encode()
-    return len(body).to_bytes(4, "big") + body
+MAX_FRAME_BYTES = 256 << 20  # a request or an answer: far above a site's largest (its init, some kB)
 
 
 async def answer(reader: asyncio.StreamReader, writer: asyncio.StreamWriter,
@@ -45,9 +38,9 @@ async def answer(reader: asyncio.StreamReader, writer: asyncio.StreamWriter,
         while True:
             try:
                 size = int.from_bytes(await reader.readexactly(4), "big")
-                if size > MAX_REQUEST_BYTES:
-                    raise ValueError(f"a request of {size} bytes (at most {MAX_REQUEST_BYTES})")
-                _, msg_id, (method, args, kwargs) = _DECODE((await reader.readexactly(size)).decode())
+                if size > MAX_FRAME_BYTES:
+                    raise ValueError(f"a request of {size} bytes (at most {MAX_FRAME_BYTES})")
+                _, msg_id, (method, args, kwargs) = json.loads(await reader.readexactly(size))
             except asyncio.IncompleteReadError:
                 return
             if method == "stop":
@@ -55,10 +48,10 @@ async def answer(reader: asyncio.StreamReader, writer: asyncio.StreamWriter,
             try:
                 if method == "init":
                     sim.time_resolution = kwargs["time_resolution"]
-                out = _frame(_SUCCESS, msg_id, methods[method](*args, **kwargs))
+                out = encode([SUCCESS, msg_id, methods[method](*args, **kwargs)])
             except Exception as exc:  # the simulator's failure travels to the master, as mosaik's does
-                out = _frame(_FAILURE, msg_id,
-                             [type(exc).__name__, str(exc), *traceback.format_exception(exc)])
+                why = [type(exc).__name__, str(exc), *traceback.format_exception(exc)]
+                out = encode([FAILURE, msg_id, why])
             writer.write(out)
             await writer.drain()
     finally:
