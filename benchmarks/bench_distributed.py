@@ -30,7 +30,7 @@ from typing import Any
 import mosaik_api_v3
 import uvloop
 
-from orchestrator.distributed.fmusim import OUTPUTS_WITH_STEP
+from orchestrator.distributed.fmusim import OUTPUTS_WITH_STEP, PACE, PACE_IN
 from orchestrator.distributed.processes import Lines
 from orchestrator.distributed.serve import READY, serve
 from orchestrator.distributed.wire import LIMB_BYTES, text_of
@@ -55,7 +55,7 @@ class NoopSimulator(mosaik_api_v3.Simulator):
                       for c in p["components"]}
         self.with_step = bool(p.get(OUTPUTS_WITH_STEP))
         self.meta["models"] = {c["component"]: {"public": True, "params": [],
-                                                "attrs": [*c["inputs"], *c["outputs"]]}
+                                                "attrs": [*c["inputs"], *c["outputs"], PACE, PACE_IN]}
                                for c in p["components"]}
         return self.meta
 
@@ -76,7 +76,7 @@ class NoopSimulator(mosaik_api_v3.Simulator):
 
     def step(self, time: int, inputs: dict[str, Any], max_advance: int) -> int | list[Any]:
         if self.with_step:
-            return [time + 1, self.sends]
+            return [time + 1, {n: {**v, PACE: time + 1} for n, v in self.sends.items()}]
         return time + 1
 
     def get_data(self, outputs: dict[str, list[str]]) -> dict[str, dict[str, Any]]:

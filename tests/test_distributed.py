@@ -367,6 +367,26 @@ def test_a_run_stopped_early_in_a_chain_keeps_the_local_masters_rows_and_verdict
                 assert remote.summary[key] == local.summary[key], (source, sink, key)
 
 
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_unconnected_components_end_where_the_local_run_ends(test_fmus, algorithm):
+    # nothing connects them, so only the engine's pace keeps the one that ends later from
+    # running ahead and ending first (it did in about one run in six)
+    stair = str(test_fmus["TestStair"])
+    graph = {
+        "components": {"a": {"fmu": stair, "parameters": {"stopCount": 12}},
+                       "b": {"fmu": stair, "parameters": {"stopCount": 5}}},
+        "experiment": {"start": 0.0, "stop": 10.0, "step": 0.2, "algorithm": algorithm},
+        "record": ["a.counter", "b.counter"],
+        "criteria": {"error_percent": 1.0, "cycle_time_us": 1e6},
+    }
+    local = run_graph(json.loads(json.dumps(graph)))
+    assert local.summary["ended_by"]["component"] == "b"
+    for _ in range(6):
+        remote = run_graph(json.loads(json.dumps(graph)), engine="mosaik")
+        assert table_csv(remote.table) == table_csv(local.table)
+        assert remote.summary["ended_by"] == local.summary["ended_by"]
+
+
 # --- a serve's own FMU directory: the graph names a model there, the FMU never travels
 
 

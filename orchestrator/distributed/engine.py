@@ -34,7 +34,7 @@ from typing import Any
 import uvloop
 from mosaik.async_scenario import AsyncWorld
 
-from orchestrator.distributed.fmusim import OUTPUTS_WITH_STEP
+from orchestrator.distributed.fmusim import OUTPUTS_WITH_STEP, PACE, PACE_IN
 from orchestrator.distributed.links import Fault, Link, LinkFault, LinkStarter
 from orchestrator.distributed.placement import Site, sites_of
 from orchestrator.distributed.processes import Spawned
@@ -256,6 +256,13 @@ class _Run:
             world.connect_one(entities[c.src.comp], entities[c.dst.comp], c.src.var, c.dst.var,
                               time_shifted=shifted,
                               **({"initial_data": outputs[c.src.comp][c.src.var]} if shifted else {}))
+        # The pace ring: a time-shifted connection from each site to the next (the last to the
+        # first). With lazy stepping no site then runs ahead of another, connected or not, so a
+        # fault or an early end stops every site where the local master stops.
+        heads = [entities[s.members[0]] for s in self.trace.sites]
+        for src, dst in zip(heads, heads[1:] + heads[:1], strict=True):
+            if src is not dst:
+                world.connect_one(src, dst, PACE, PACE_IN, time_shifted=True, initial_data=0)
         for link in self.links.values():
             link.answered = self.answered
         setup = {n: (link.sent, link.received) for n, link in self.links.items()}

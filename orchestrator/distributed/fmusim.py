@@ -32,6 +32,9 @@ from orchestrator.graph import Component, ciphertexts_of
 from orchestrator.master import FmuError, SimulationEnded, _Group, _groups, _index, _Slot
 from orchestrator.modeldesc import describe_fmu, variables_of
 
+# The pace ring (engine.py): every entity has an output PACE (its steps done) and an input
+# PACE_IN (ignored), so that the run can chain the sites with time-shifted connections.
+PACE, PACE_IN = "_pace", "_pace_in"
 # An init parameter of the engine's master: answer a step with [next time, every output of it],
 # so that the get_data mosaik sends next is answered in the master (one round trip a step, not two).
 OUTPUTS_WITH_STEP = "outputs_with_step"
@@ -193,7 +196,7 @@ class FmuSimulator(mosaik_api_v3.Simulator):
             member = self.members[dst]
             member.links.append((member.inputs[dst_var], self.members[src].outputs[src_var]))
         self.meta["models"] = {
-            name: {"public": True, "params": [], "attrs": [*m.inputs, *m.outputs]}
+            name: {"public": True, "params": [], "attrs": [*m.inputs, *m.outputs, PACE, PACE_IN]}
             for name, m in self.members.items()}
         return self.meta
 
@@ -275,7 +278,7 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         t, h = self.start + time * self.step_size, self.step_size  # as the local master: start + k h
         for eid, attrs in inputs.items():
             self.members[eid].take({name: next(iter(by_source.values()))
-                                    for name, by_source in attrs.items()})
+                                    for name, by_source in attrs.items() if name != PACE_IN})
         members = self.members.values()
         try:
             if self.jacobi:  # every member from the values at t, its site's included
@@ -293,7 +296,7 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         except FmuError as exc:
             raise self._failure(exc) from None
         if self.outputs_with_step:
-            return [time + 1, {n: m.sent() for n, m in self.members.items()}]
+            return [time + 1, {n: {**m.sent(), PACE: time + 1} for n, m in self.members.items()}]
         return time + 1
 
     def get_data(self, outputs: dict[str, list[str]]) -> dict[str, dict[str, Any]]:
