@@ -132,10 +132,4 @@ static fmi2Status do_step(FmuInstance *fmu, double t, double h) {
     return s;
 }
 
-const FmuModel fmu_model = {
-    FMU_MODEL_DESCRIPTION,
-    .private_size = sizeof(Private),
-    .exit_init = exit_init,
-    .do_step = do_step,
-    .release = enc_release_private,
-};
+ENC_FMU_MODEL(Private, exit_init, do_step);

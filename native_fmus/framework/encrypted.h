@@ -74,4 +74,11 @@ void enc_release(FmuInstance *fmu, EncCipher *e);
 /* FmuModel.release of a model whose private block begins with its EncCipher. */
 void enc_release_private(FmuInstance *fmu);
 
+/* An encrypted model's FmuModel: its private data (private_type) starts with the EncCipher
+ * that enc_release_private frees. */
+#define ENC_FMU_MODEL(private_type, exit_init_fn, do_step_fn)                                         \
+    const FmuModel fmu_model = {FMU_MODEL_DESCRIPTION, .private_size = sizeof(private_type),          \
+                                .exit_init = (exit_init_fn), .do_step = (do_step_fn),                  \
+                                .release = enc_release_private}
+
 #endif

@@ -69,9 +69,6 @@ SplitEvaluator split_evaluator(FmuInstance *fmu);
 fmi2Status split_evaluate(FmuInstance *fmu);
 fmi2Status split_evaluator_exit_init(FmuInstance *fmu);
 fmi2Status split_evaluator_do_step(FmuInstance *fmu, double t, double h);
-#define SPLIT_EVALUATOR_MODEL                                                                         \
-    const FmuModel fmu_model = {FMU_MODEL_DESCRIPTION, .private_size = sizeof(EncCipher),             \
-                                .exit_init = split_evaluator_exit_init,                                \
-                                .do_step = split_evaluator_do_step, .release = enc_release_private}
+#define SPLIT_EVALUATOR_MODEL ENC_FMU_MODEL(EncCipher, split_evaluator_exit_init, split_evaluator_do_step)
 
 #endif

@@ -39,10 +39,7 @@ fmi2Status teleop_keyholder_do_step(FmuInstance *fmu, double t, double h);
                     &(m)->maxPlaintextBits, &(m)->maxNoiseBits, &(m)->unclassifiedDecryptions}
 
 /* A key holder's FmuModel. */
-#define TELEOP_KEYHOLDER_MODEL                                                                        \
-    const FmuModel fmu_model = {FMU_MODEL_DESCRIPTION, .private_size = sizeof(EncCipher),             \
-                                .exit_init = teleop_keyholder_exit_init,                               \
-                                .do_step = teleop_keyholder_do_step, .release = enc_release_private}
+#define TELEOP_KEYHOLDER_MODEL ENC_FMU_MODEL(EncCipher, teleop_keyholder_exit_init, teleop_keyholder_do_step)
 
 #define TELEOP_SIGN(v) (double)(((v) > 0.0) - ((v) < 0.0))
 #endif
