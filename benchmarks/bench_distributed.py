@@ -31,9 +31,11 @@ import mosaik_api_v3
 import uvloop
 
 from orchestrator.distributed.fmusim import OUTPUTS_WITH_STEP, PACE, PACE_IN
+from orchestrator.distributed.placement import sites_of
 from orchestrator.distributed.processes import Lines
 from orchestrator.distributed.serve import READY, serve
 from orchestrator.distributed.wire import LIMB_BYTES, text_of
+from orchestrator.graph import load_graph
 from orchestrator.paths import REPO_ROOT
 from orchestrator.runner import run_graph
 
@@ -137,12 +139,10 @@ def main() -> None:
         return
     source = the_graph()
     with tempfile.TemporaryDirectory() as tmp:
-        comps = json.loads(source.read_text())["components"]
-        sites: dict[str, list[str]] = {}  # the simulators: a site's components, or one without
-        for name, comp in comps.items():
-            sites.setdefault(comp.get("site", name), []).append(name)
-        procs, at_site = start_noop_servers(list(sites))
-        at = {name: at_site[site] for site, names in sites.items() for name in names}
+        g = load_graph(source, engine="mosaik")
+        sites = sites_of(g.data, g.order, g.connections, g.algorithm, g.name)  # the simulators the run has
+        procs, at_site = start_noop_servers([s.name for s in sites])
+        at = {name: at_site[s.name] for s in sites for name in s.members}
         try:
             graphs = {"local": shortened(source, args.stop, Path(tmp)), "floor": shortened(source, args.stop,
                                                                                         Path(tmp), at)}
@@ -156,9 +156,8 @@ def main() -> None:
                 p.terminate()
                 p.wait(10)
     med = {k: statistics.median(v) for k, v in runs.items()}
-    steps = round(args.stop / json.loads(source.read_text())["experiment"]["step"])
-    print(f"{source.name}: {len(comps)} components in {len(sites)} simulator processes, {steps} macro steps "
-          f"per run, {args.rounds} rounds")
+    print(f"{source.name}: {len(g.components)} components in {len(sites)} simulator processes, "
+          f"{round(args.stop / g.step)} macro steps per run, {args.rounds} rounds")
     print(f"{'engine':<8} {'macro step (us)':>16} {'rate (kHz)':>11}")
     for k in ("local", "mosaik", "floor"):
         print(f"{k:<8} {med[k]:>16.1f} {1e3 / med[k]:>11.2f}")

@@ -66,26 +66,11 @@ class Instance:
     def set(self, **values: object) -> None:
         for name, value in values.items():
             v = self.vars[name]
-            setter = {
-                "Real": self.slave.setReal,
-                "Integer": self.slave.setInteger,
-                "Boolean": self.slave.setBoolean,
-                "String": self.slave.setString,
-            }[v.type]
-            setter([v.valueReference], [value])
+            getattr(self.slave, f"set{v.type}")([v.valueReference], [value])  # setReal, setInteger, ...
 
     def get(self, *names: str) -> list:
-        out = []
-        for name in names:
-            v = self.vars[name]
-            getter = {
-                "Real": self.slave.getReal,
-                "Integer": self.slave.getInteger,
-                "Boolean": self.slave.getBoolean,
-                "String": self.slave.getString,
-            }[v.type]
-            out.append(getter([v.valueReference])[0])
-        return out
+        variables = [self.vars[n] for n in names]
+        return [getattr(self.slave, f"get{v.type}")([v.valueReference])[0] for v in variables]
 
     def init(self, start: float = 0.0, **params: object) -> None:
         self.set(**params)

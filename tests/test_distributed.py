@@ -15,6 +15,8 @@ from pathlib import Path
 
 import pytest
 from fmus.build import build_all, build_interop
+from serve_support import READY_S as _READY_S
+from serve_support import Serve
 
 from orchestrator import cli
 from orchestrator.distributed.processes import Lines
@@ -24,7 +26,6 @@ from orchestrator.runner import run_graph
 
 EXAMPLES = ("duffing_plain", "duffing_encrypted", "teleop_plain", "teleop_encrypted")
 ALGORITHMS = ("jacobi", "gauss-seidel")
-_READY_S = 60.0  # bound on a serve's start (imports on a loaded machine)
 
 
 def children() -> set[int]:
@@ -34,35 +35,6 @@ def children() -> set[int]:
         text = (task / "children").read_text().split()
         out.update(int(p) for p in text)
     return out
-
-
-class Serve:
-    """An `encdyn serve` the test owns: started, waited for, stopped (SIGTERM) and reaped."""
-
-    def __init__(self, *args: str) -> None:
-        cmd = [sys.executable, "-m", "orchestrator.cli", "serve", "--listen", "127.0.0.1:0", *args]
-        self.proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-        assert self.proc.stdout is not None
-        line = Lines(self.proc.stdout.fileno()).next(time.monotonic() + _READY_S)
-        if not line.startswith(READY):
-            self.stop()
-            pytest.fail(f"encdyn serve did not get ready: {line!r}")
-        self.address = line[len(READY):].split()[0]
-
-    def stop(self) -> tuple[int, str]:
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGCONT)  # a test may have stopped it
-            self.proc.terminate()
-        _, err = self.proc.communicate(timeout=30)
-        return self.proc.returncode, err.decode()
-
-    def __enter__(self) -> Serve:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        if self.proc.poll() is None:
-            self.proc.kill()
-        self.proc.communicate(timeout=30)
 
 
 def copy_examples(repo_root: Path, fmu_dir: Path, dest: Path) -> dict[str, Path]:
@@ -702,21 +674,3 @@ def test_a_sweep_runs_a_model_that_lives_only_in_a_serves_directory(examples, bu
         assert rows["served"][x0]["pass"] == "true", rows["served"][x0]
         assert rows["served"][x0]["error_l2_percent"] == rows["local"][x0]["error_l2_percent"]
 
-
-def test_a_serve_drops_a_bad_or_oversized_request_and_keeps_serving(examples, tmp_path):
-    import socket
-
-    from orchestrator.distributed.serve import MAX_FRAME_BYTES
-
-    with Serve() as serve:
-        host, port = serve.address.rsplit(":", 1)
-        for frame in ((MAX_FRAME_BYTES + 1).to_bytes(4, "big"), (5).to_bytes(4, "big") + b"{nope"):
-            with socket.create_connection((host, int(port)), timeout=30) as s:
-                s.sendall(frame)
-                assert s.recv(1) == b""  # the serve closed this connection, answering nothing
-        graph = placed(examples["duffing_plain"], tmp_path, {"osc": serve.address})
-        remote = run_graph(graph, engine="mosaik")  # and still runs a component
-        rc, log = serve.stop()
-    assert table_csv(remote.table) == table_csv(run_graph(examples["duffing_plain"]).table)
-    assert f"a request of {MAX_FRAME_BYTES + 1} bytes (at most {MAX_FRAME_BYTES})" in log
-    assert "session ended: JSONDecodeError" in log and rc == 0

@@ -122,8 +122,11 @@ class _Member:
     def values(self) -> dict[str, Any]:
         return {n: w.get() for n, w in self.outputs.items()}
 
-    def sent(self) -> dict[str, Any]:
-        return {n: w.get() for n, w in self.sending}
+    def sent(self, steps: int) -> dict[str, Any]:
+        """What a step answers with: the outputs to send, and PACE (its steps done)."""
+        out = {n: w.get() for n, w in self.sending}
+        out[PACE] = steps
+        return out
 
     def take(self, values: dict[str, Any]) -> None:
         for name, value in values.items():
@@ -296,7 +299,7 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         except FmuError as exc:
             raise self._failure(exc) from None
         if self.outputs_with_step:
-            return [time + 1, {n: {**m.sent(), PACE: time + 1} for n, m in self.members.items()}]
+            return [time + 1, {n: m.sent(time + 1) for n, m in self.members.items()}]
         return time + 1
 
     def get_data(self, outputs: dict[str, list[str]]) -> dict[str, dict[str, Any]]:

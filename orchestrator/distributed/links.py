@@ -127,7 +127,8 @@ class _TimedProxy(BaseProxy):
 
     async def send(self, request: Any) -> Any:
         method = request[0]
-        if method == "get_data" and self.stepped is not None:  # after a step: from its answer
+        if method == "get_data":  # mosaik asks only after a step: from that step's answer
+            assert self.stepped is not None
             return {eid: {a: self.stepped[eid][a] for a in attrs} for eid, attrs in request[1][0].items()}
         if method != "step":
             return await self._call(request, method)

@@ -1,0 +1,87 @@
+"""What crosses a mosaik connection is input too: a request to `encdyn serve` that is too long
+or not mosaik's ends only its own connection, and an answer that is too long or answers another
+request stops the run, naming the component, its address and what was wrong (exit 1)."""
+
+from __future__ import annotations
+
+import json
+import socket
+import threading
+from pathlib import Path
+
+import inputs as mk
+from serve_support import Serve
+
+from orchestrator import cli
+from orchestrator.distributed.serve import MAX_FRAME_BYTES
+from orchestrator.results import table_csv
+from orchestrator.runner import run_graph
+
+
+def test_a_serve_drops_a_bad_or_oversized_request_and_keeps_serving(tmp_path):
+    with Serve() as serve:
+        host, port = serve.address.rsplit(":", 1)
+        for frame in ((MAX_FRAME_BYTES + 1).to_bytes(4, "big"), (5).to_bytes(4, "big") + b"{nope"):
+            with socket.create_connection((host, int(port)), timeout=30) as s:
+                s.sendall(frame)
+                assert s.recv(1) == b""  # the serve closed this connection, answering nothing
+        graph = mk.graph(tmp_path, edit=lambda g: g["components"]["osc"].update(at=serve.address))
+        remote = run_graph(graph, engine="mosaik")  # and still runs a component
+        rc, log = serve.stop()
+    assert table_csv(remote.table) == table_csv(run_graph(mk.graph(tmp_path, name="local.json")).table)
+    assert f"a request of {MAX_FRAME_BYTES + 1} bytes (at most {MAX_FRAME_BYTES})" in log
+    assert "session ended: JSONDecodeError" in log and rc == 0
+
+
+class FakeServe:
+    """A listener that answers the first request it gets with `answer(request_id)` (raw bytes)."""
+
+    def __init__(self, answer) -> None:
+        self.sock = socket.create_server(("127.0.0.1", 0))
+        self.address = f"127.0.0.1:{self.sock.getsockname()[1]}"
+        self.answer = answer
+        self.thread = threading.Thread(target=self.serve, daemon=True)
+        self.thread.start()
+
+    def serve(self) -> None:
+        conn, _ = self.sock.accept()
+        with conn:
+            size = int.from_bytes(conn.recv(4, socket.MSG_WAITALL), "big")
+            _, msg_id, _ = json.loads(conn.recv(size, socket.MSG_WAITALL))
+            conn.sendall(self.answer(msg_id))
+            conn.recv(1)  # until the run closes the connection
+
+    def close(self) -> None:
+        self.sock.close()
+        self.thread.join(30)
+
+
+def _framed(value: object) -> bytes:
+    body = json.dumps(value).encode()
+    return len(body).to_bytes(4, "big") + body
+
+
+def _run_against(tmp_path: Path, answer, capsys) -> tuple[int, str, dict]:
+    fake = FakeServe(answer)
+    try:
+        graph = mk.graph(tmp_path, edit=lambda g: g["components"]["osc"].update(at=fake.address))
+        out = tmp_path / "out"
+        code = cli.main(["run", str(graph), "--engine", "mosaik", "--out", str(out)])
+    finally:
+        fake.close()
+    summary = json.loads((out / "summary.json").read_text())
+    return code, capsys.readouterr().err, summary | {"at": fake.address}
+
+
+def test_an_oversized_answer_stops_the_run_naming_the_component(tmp_path, capsys):
+    code, err, s = _run_against(tmp_path, lambda msg_id: (MAX_FRAME_BYTES + 1).to_bytes(4, "big"), capsys)
+    assert code == 1 and s["failure"] == "fmu_error" and s["steps_done"] == 0
+    assert (f"component 'osc' (DuffingPlain) at {s['at']}: init broke mosaik's protocol: an answer of "
+            f"{MAX_FRAME_BYTES + 1} bytes (at most {MAX_FRAME_BYTES})") in err
+
+
+def test_an_answer_to_another_request_stops_the_run_naming_the_component(tmp_path, capsys):
+    code, err, s = _run_against(tmp_path, lambda msg_id: _framed([1, msg_id + 7, {}]), capsys)
+    assert code == 1 and s["distributed"]["stopped"]["component"] == "osc"
+    assert (f"component 'osc' (DuffingPlain) at {s['at']}: init broke mosaik's protocol: an answer to "
+            "request 7, expected 0") in err  # the run's first request is number 0
