@@ -94,6 +94,17 @@ def test_mosaik_writes_the_local_engines_results_csv(examples, name, algorithm):
     assert children() == before  # the run stopped the simulators it started
 
 
+def test_a_master_that_sleeps_between_answers_gets_the_same_results(examples):
+    # "spin": false (docs/distributed.md): the master's loop waits in the kernel, not polling
+    g = json.loads(examples["teleop_encrypted"].read_text())
+    g["experiment"].update(spin=False, algorithm="gauss-seidel")
+    graph = examples["teleop_encrypted"].with_name("teleop_encrypted_sleeping.json")  # beside its reference
+    graph.write_text(json.dumps(g))
+    local = run_graph(graph)
+    remote = run_graph(graph, engine="mosaik")
+    assert table_csv(remote.table) == table_csv(local.table) and moving(local.table)
+
+
 def test_encdyn_run_engine_mosaik_writes_the_same_files(examples, tmp_path, capsys):
     assert cli.main(["run", str(examples["duffing_plain"]), "--out", str(tmp_path / "l")]) == 0
     argv = ["run", str(examples["duffing_plain"]), "--engine", "mosaik", "--out", str(tmp_path / "m")]

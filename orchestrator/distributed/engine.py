@@ -39,6 +39,7 @@ from orchestrator.distributed.links import Fault, Link, LinkFault, LinkStarter
 from orchestrator.distributed.placement import Site, sites_of
 from orchestrator.distributed.processes import Spawned
 from orchestrator.distributed.serve import parse_address
+from orchestrator.distributed.spin import Spinner
 from orchestrator.graph import Graph, VarRef, dependency_order
 from orchestrator.limbs import DIAGNOSTIC, FLAGS_LIMB
 from orchestrator.master import KEY_ID, FmuError, KeyMismatch, Trace
@@ -251,20 +252,29 @@ class _Run:
                 keys[name] = key
         self.row(0, {str(r): outputs[r.comp][r.var] for r in self.collected})
         jacobi = g.algorithm == "jacobi"
+        shifts: dict[tuple[str, str], int] = {}  # between two sites: 0 if one connection is direct, else 1
         for c in self.between:
             shifted = jacobi or g.order.index(c.src.comp) >= g.order.index(c.dst.comp)
             world.connect_one(entities[c.src.comp], entities[c.dst.comp], c.src.var, c.dst.var,
                               time_shifted=shifted,
                               **({"initial_data": outputs[c.src.comp][c.src.var]} if shifted else {}))
+            pair = (self.site[c.src.comp], self.site[c.dst.comp])
+            shifts[pair] = min(shifts.get(pair, 1), int(shifted))
         # The pace ring: a time-shifted connection from each site to the next (the last to the
         # first). With lazy stepping no site then runs ahead of another, connected or not, so a
-        # fault or an early end stops every site where the local master stops.
-        heads = [entities[s.members[0]] for s in self.trace.sites]
-        for src, dst in zip(heads, heads[1:] + heads[:1], strict=True):
-            if src is not dst:
-                world.connect_one(src, dst, PACE, PACE_IN, time_shifted=True, initial_data=0)
+        # fault or an early end stops every site where the local master stops. A link of the
+        # ring is left out where the graph's connections already bind the two sites as tightly:
+        # a path from one to the other through at most one time-shifted connection (each pace
+        # connection is mosaik's work in every step).
+        sites = self.trace.sites
+        for src, dst in zip(sites, sites[1:] + sites[:1], strict=True):
+            if src is not dst and fewest_shifts(shifts, src.name, dst.name) > 1:
+                world.connect_one(entities[src.members[0]], entities[dst.members[0]], PACE, PACE_IN,
+                                  time_shifted=True, initial_data=0)
+        spinner = Spinner() if g.data["experiment"].get("spin", True) else None
         for link in self.links.values():
             link.answered = self.answered
+            link.spinner = spinner
         setup = {n: (link.sent, link.received) for n, link in self.links.items()}
         log.info("%d simulators connected and initialized; stepping", len(self.links))
         self.last_ns = time.perf_counter_ns()
@@ -273,13 +283,32 @@ class _Run:
             # lazy stepping (mosaik's default): no site runs ahead of those it feeds, so a fault or
             # an early end stops every site at the same step, as in the local master, and the rows
             # not yet complete stay few
-            await world.run(until=g.n_steps(), print_progress=False)
+            spinning = asyncio.create_task(spinner.run()) if spinner is not None else None
+            try:
+                await world.run(until=g.n_steps(), print_progress=False)
+            finally:
+                if spinning is not None:
+                    spinning.cancel()
         finally:
             for name, link in self.links.items():
                 sent, received = setup[name]
                 tr.wire[name] = {"sent": link.sent - sent, "received": link.received - received}
         for link in self.links.values():
             tr.component_ns.update(await link.call("finish", g.stop))
+
+
+def fewest_shifts(shifts: dict[tuple[str, str], int], src: str, dst: str) -> float:
+    """The fewest time-shifted connections on a path of sites from src to dst (inf: none)."""
+    best = {src: 0}
+    frontier = [src]
+    while frontier:  # Bellman-Ford on a handful of sites: weights 0 and 1, no negative cycles
+        reached = []
+        for (a, b), w in shifts.items():
+            if a in frontier and best[a] + w < best.get(b, float("inf")):
+                best[b] = best[a] + w
+                reached.append(b)
+        frontier = reached
+    return best.get(dst, float("inf"))
 
 
 def engine_summary(trace: DistributedTrace) -> dict[str, Any]:

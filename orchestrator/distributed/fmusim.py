@@ -19,7 +19,6 @@ from __future__ import annotations
 import json
 import re
 import zipfile
-from ctypes import addressof, memmove, string_at
 from pathlib import Path
 from typing import Any
 
@@ -89,21 +88,23 @@ class _Wire:
 
     def __init__(self, values: Any, i: int, limbs: int, what: str) -> None:
         self.values, self.i, self.limbs, self.what = values, i, limbs, what
-        self.address, self.size = addressof(values) + i * LIMB_BYTES, limbs * LIMB_BYTES
+        # a ciphertext's limbs as bytes in place (a slice of a memoryview copies without a ctypes call)
+        start = i * LIMB_BYTES
+        self.bytes = memoryview(values).cast("B")[start:start + limbs * LIMB_BYTES]
 
     def get(self) -> Any:
-        return text_of(string_at(self.address, self.size)) if self.limbs else self.values[self.i]
+        return text_of(self.bytes) if self.limbs else self.values[self.i]
 
     def put(self, value: Any) -> None:
         if self.limbs:
-            memmove(self.address, limbs_of(value, self.limbs, self.what), self.size)
+            self.bytes[:] = limbs_of(value, self.limbs, self.what)
         else:
             self.values[self.i] = value
 
     def take(self, src: _Wire) -> None:
         """The value of another component's wire in this site (no text between them)."""
         if self.limbs:
-            memmove(self.address, src.address, self.size)
+            self.bytes[:] = src.bytes
         else:
             self.values[self.i] = src.values[src.i]
 
@@ -280,8 +281,11 @@ class FmuSimulator(mosaik_api_v3.Simulator):
     def step(self, time: int, inputs: dict[str, Any], max_advance: int) -> int | list[Any]:
         t, h = self.start + time * self.step_size, self.step_size  # as the local master: start + k h
         for eid, attrs in inputs.items():
-            self.members[eid].take({name: next(iter(by_source.values()))
-                                    for name, by_source in attrs.items() if name != PACE_IN})
+            wires = self.members[eid].inputs
+            for name, by_source in attrs.items():
+                if name != PACE_IN:
+                    for value in by_source.values():  # one source: a connection has one producer
+                        wires[name].put(value)
         members = self.members.values()
         try:
             if self.jacobi:  # every member from the values at t, its site's included

@@ -12,15 +12,17 @@ import itertools
 import json
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 from mosaik.exceptions import SimulationError
 from mosaik.proxies import BaseProxy, extract_version
 from mosaik.starters import Starter
 from mosaik_api_v3.connection import FAILURE, REQUEST, RemoteException, encode
 
+from orchestrator.distributed.frames import Frames
 from orchestrator.distributed.placement import Site
-from orchestrator.distributed.serve import MAX_FRAME_BYTES
+from orchestrator.distributed.serve import is_loopback
+from orchestrator.distributed.spin import Spinner
 
 
 @dataclass
@@ -66,10 +68,14 @@ class Link:
     steps: int = 0
     proxy: _TimedProxy | None = None
     answered: Callable[[int, dict[str, dict[str, Any]]], None] | None = None  # (point, its step's outputs)
+    spinner: Spinner | None = None
 
     @property
     def address(self) -> str:
         return f"{self.host}:{self.port}"
+
+    def __post_init__(self) -> None:
+        self.here = is_loopback(self.host)  # the simulator shares this host's cores
 
     def now(self) -> float:
         return self.start + self.steps * self.step
@@ -90,19 +96,57 @@ class Link:
         return await self.proxy.send([method, list(args), {}])
 
 
+class _Stream(asyncio.Protocol):
+    """The run's end of one TCP connection: each answer frame resolves the request waiting
+    for it, in the callback that completes the frame (no reader task to wake)."""
+
+    def __init__(self, link: Link) -> None:
+        self.link = link
+        self.frames = Frames("an answer")
+        self.waiting: asyncio.Future[Any] | None = None
+        self.lost: asyncio.Future[None] = asyncio.get_running_loop().create_future()
+        self.broken: Exception | None = None  # why this connection cannot carry another request
+
+    def connection_made(self, transport: asyncio.BaseTransport) -> None:
+        self.transport = cast(asyncio.Transport, transport)  # uvloop's is not a subclass
+
+    def data_received(self, data: bytes) -> None:
+        self.link.received += len(data)
+        try:
+            answers = self.frames.feed(data)
+        except ValueError as exc:
+            self.cut(exc)
+            return
+        for answer in answers:
+            if self.waiting is None or self.waiting.done():
+                self.cut(ValueError("an answer to no request"))
+                return
+            self.waiting.set_result(answer)
+
+    def cut(self, why: Exception) -> None:
+        self.broken = why
+        if self.waiting is not None and not self.waiting.done():
+            self.waiting.set_exception(why)
+        self.transport.close()
+
+    def connection_lost(self, exc: Exception | None) -> None:
+        if self.broken is None:
+            self.cut(ConnectionResetError("the connection is closed"))
+        self.lost.set_result(None)
+
+
 class _TimedProxy(BaseProxy):
-    """mosaik's side of one site's simulator: each request written and its answer read in turn,
-    one at a time (mosaik and this run never have two requests at one simulator), in mosaik's
-    frames (mosaik_api_v3.connection.encode), bounded by the link's timeout, counted both ways;
-    every way it can fail is a LinkFault. (mosaik's RemoteProxy and Channel pass each answer
+    """mosaik's side of one site's simulator: each request written and its answer awaited in
+    turn, one at a time (mosaik and this run never have two requests at one simulator), in
+    mosaik's frames (mosaik_api_v3.connection.encode), bounded by the link's timeout, counted both
+    ways; every way it can fail is a LinkFault. (mosaik's RemoteProxy and Channel pass each answer
     through a reader task and a future, and serve callbacks from the simulator, which EncDyn's
     never makes.)"""
 
-    def __init__(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter, link: Link) -> None:
+    def __init__(self, stream: _Stream, link: Link) -> None:
         super().__init__()
-        self._reader, self._writer, self.link = reader, writer, link
+        self.stream, self.link = stream, link
         self._ids = itertools.count()
-        self._one_at_a_time = asyncio.Lock()
         self.stopped = False
         self.stepped: dict[str, dict[str, Any]] | None = None  # the outputs the last step answered with
 
@@ -119,11 +163,12 @@ class _TimedProxy(BaseProxy):
         if self.stopped:
             return
         self.stopped = True
-        if not self._writer.transport.is_closing():
-            self._writer.write(encode([REQUEST, next(self._ids), ["stop", [], {}]]))
-        self._writer.close()
-        with contextlib.suppress(OSError, TimeoutError):
-            await asyncio.wait_for(self._writer.wait_closed(), 1.0)
+        transport = self.stream.transport
+        if not transport.is_closing():
+            transport.write(encode([REQUEST, next(self._ids), ["stop", [], {}]]))
+        transport.close()
+        with contextlib.suppress(TimeoutError):
+            await asyncio.wait_for(asyncio.shield(self.stream.lost), 1.0)
 
     async def send(self, request: Any) -> Any:
         method = request[0]
@@ -146,12 +191,11 @@ class _TimedProxy(BaseProxy):
     async def _call(self, request: Any, function: str) -> Any:
         link = self.link
         try:
-            async with self._one_at_a_time, asyncio.timeout(link.timeout):
-                return await self._exchange(request)
+            return await self._exchange(request)
         except TimeoutError:
             raise link.fail(function, f"got no answer within {link.timeout:g} s (call timeout; the "
                             "simulator hangs or is stopped)") from None
-        except (OSError, asyncio.IncompleteReadError):
+        except OSError:
             raise link.fail(function, "lost the connection (the simulator process died or closed it)") \
                 from None
         except ValueError as exc:  # a frame that is not mosaik's, or not this request's answer
@@ -160,23 +204,40 @@ class _TimedProxy(BaseProxy):
             raise _remote_fault(link, function, exc) from None
 
     async def _exchange(self, request: Any) -> Any:
-        if self.stopped or self._writer.transport.is_closing():  # uvloop raises RuntimeError writing then
+        stream = self.stream
+        if stream.broken is not None:
+            raise stream.broken
+        if self.stopped:
             raise ConnectionResetError("the connection is closed")
+        assert stream.waiting is None, "two requests at once on one simulator"
         msg_id = next(self._ids)
         frame = encode([REQUEST, msg_id, request])
-        self._writer.write(frame)
-        self.link.sent += len(frame)
-        await self._writer.drain()
-        size = int.from_bytes(await self._reader.readexactly(4), "big")
-        if size > MAX_FRAME_BYTES:
-            raise ValueError(f"an answer of {size} bytes (at most {MAX_FRAME_BYTES})")
-        kind, answer_id, content = json.loads(await self._reader.readexactly(size))
-        self.link.received += 4 + size
+        loop = asyncio.get_running_loop()
+        stream.waiting = answer = loop.create_future()
+        # one timer per call, not an asyncio.timeout scope: a tenth of the run's own time per step
+        timer = loop.call_later(self.link.timeout, _expire, answer)
+        spinner, here = self.link.spinner, self.link.here
+        try:
+            stream.transport.write(frame)
+            self.link.sent += len(frame)
+            if spinner is not None:
+                spinner.sent(here)
+            kind, answer_id, content = await answer
+        finally:
+            timer.cancel()
+            stream.waiting = None
+            if spinner is not None:
+                spinner.answered(here)
         if answer_id != msg_id:
             raise ValueError(f"an answer to request {answer_id}, expected {msg_id}")
         if kind == FAILURE:
             raise RemoteException(*content)
         return content
+
+
+def _expire(answer: asyncio.Future[Any]) -> None:
+    if not answer.done():
+        answer.set_exception(TimeoutError())
 
 
 def _remote_fault(link: Link, function: str, exc: RemoteException) -> LinkFault:
@@ -197,14 +258,15 @@ class LinkStarter(Starter):
 
     async def start(self, sim_id: str, mosaik_remote: Any, mosaik_config: Any) -> BaseProxy:
         link = self.link
+        loop = asyncio.get_running_loop()
         try:
-            opening = asyncio.open_connection(link.host, link.port)
-            reader, writer = await asyncio.wait_for(opening, link.timeout)
+            opening = loop.create_connection(lambda: _Stream(link), link.host, link.port)
+            _, stream = await asyncio.wait_for(opening, link.timeout)
         except (OSError, TimeoutError) as exc:
             why = "timed out" if isinstance(exc, TimeoutError) else (exc.strerror or str(exc))
             raise link.fail("connect", f"cannot reach the simulator: {why} (is `encdyn serve` running "
                             "there?)") from None
-        link.proxy = _TimedProxy(reader, writer, link)
+        link.proxy = _TimedProxy(stream, link)
         return link.proxy
 
     @classmethod

@@ -7,55 +7,93 @@ from __future__ import annotations
 
 import asyncio
 import ipaddress
-import json
 import signal
 import sys
 import traceback
 from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, cast
 
 import mosaik_api_v3
 from mosaik_api_v3.connection import FAILURE, SUCCESS, encode
 
+from orchestrator.distributed.frames import Frames
 from orchestrator.errors import UserError
 
 READY = "encdyn serve: listening on "  # the line a starter waits for, then HOST:PORT
+Log = Callable[[str], None]
 
 
-MAX_FRAME_BYTES = 256 << 20  # a request or an answer: far above a site's largest (its init, some kB)
+class _Session(asyncio.Protocol):
+    """The simulator's side of mosaik's protocol on one connection, as mosaik-api-v3 documents
+    it: each request a frame [0, id, [method, args, kwargs]], answered in turn with [1, id,
+    result] or [2, id, [type, message, traceback...]], until "stop" or the end of the stream; then
+    the simulator's finalize. A request is answered in the callback that completes its frame
+    (mosaik-api-v3's own loop passes each through two tasks and formats it into a debug line it
+    never prints). The simulator never calls back into mosaik, which is all this leaves out."""
 
+    def __init__(self, serving: _Serving) -> None:
+        self.serving = serving
+        self.frames = Frames("a request")
+        self.closed: asyncio.Future[None] = asyncio.get_running_loop().create_future()
 
-async def answer(reader: asyncio.StreamReader, writer: asyncio.StreamWriter,
-                 sim: mosaik_api_v3.Simulator) -> None:
-    """The simulator's side of mosaik's protocol, as mosaik-api-v3 documents it: each request a
-    length-prefixed JSON [0, id, [method, args, kwargs]], answered in turn with [1, id, result]
-    or [2, id, [type, message, traceback...]], until "stop" or the end of the stream; then the
-    simulator's finalize. (mosaik-api-v3's own loop queues each request through a second task and
-    formats its arguments into a debug line it does not print: a fifth of a round trip.) The
-    simulator never calls back into mosaik, which is all this leaves out."""
-    methods = {name: getattr(sim, name) for name in ("init", "create", "setup_done", "step", "get_data",
-                                                     *sim.meta.get("extra_methods", []))}
-    try:
-        while True:
-            try:
-                size = int.from_bytes(await reader.readexactly(4), "big")
-                if size > MAX_FRAME_BYTES:
-                    raise ValueError(f"a request of {size} bytes (at most {MAX_FRAME_BYTES})")
-                _, msg_id, (method, args, kwargs) = json.loads(await reader.readexactly(size))
-            except asyncio.IncompleteReadError:
-                return
+    def connection_made(self, transport: asyncio.BaseTransport) -> None:
+        self.transport = cast(asyncio.Transport, transport)  # uvloop's is not a subclass
+        self.peer = "{}:{}".format(*transport.get_extra_info("peername")[:2])
+        say = self.serving.say
+        say(f"connection from {self.peer}")
+        self.sim = self.serving.simulator(lambda text: say(f"{self.peer}: {text}"))
+        self.methods = {name: getattr(self.sim, name) for name in ("init", "create", "setup_done", "step",
+                        "get_data", *self.sim.meta.get("extra_methods", []))}
+        self.serving.sessions.add(self)
+
+    def data_received(self, data: bytes) -> None:
+        try:
+            requests = [(msg_id, method, args, kwargs)
+                        for _, msg_id, (method, args, kwargs) in self.frames.feed(data)]
+        except Exception as exc:  # a broken connection ends this session, never the serve
+            self.serving.say(f"{self.peer}: session ended: {type(exc).__name__}: {exc}")
+            self.transport.close()
+            return
+        for msg_id, method, args, kwargs in requests:
             if method == "stop":
+                self.transport.close()
                 return
-            try:
-                if method == "init":
-                    sim.time_resolution = kwargs["time_resolution"]
-                out = encode([SUCCESS, msg_id, methods[method](*args, **kwargs)])
-            except Exception as exc:  # the simulator's failure travels to the master, as mosaik's does
-                why = [type(exc).__name__, str(exc), *traceback.format_exception(exc)]
-                out = encode([FAILURE, msg_id, why])
-            writer.write(out)
-            await writer.drain()
-    finally:
-        sim.finalize()
+            self.transport.write(self.answer(msg_id, method, args, kwargs))
+
+    def answer(self, msg_id: int, method: str, args: list[Any], kwargs: dict[str, Any]) -> bytes:
+        try:
+            if method == "init":
+                self.sim.time_resolution = kwargs["time_resolution"]
+            return encode([SUCCESS, msg_id, self.methods[method](*args, **kwargs)])
+        except Exception as exc:  # the simulator's failure travels to the master, as mosaik's does
+            return encode([FAILURE, msg_id, [type(exc).__name__, str(exc), *traceback.format_exception(exc)]])
+
+    # a peer that does not read its answers stops this session's reading, so nothing piles up
+    def pause_writing(self) -> None:
+        self.transport.pause_reading()
+
+    def resume_writing(self) -> None:
+        self.transport.resume_reading()
+
+    def connection_lost(self, exc: Exception | None) -> None:
+        try:
+            self.sim.finalize()
+        finally:
+            self.serving.sessions.discard(self)
+            self.serving.say(f"connection from {self.peer} closed")
+            self.closed.set_result(None)
+            if self.serving.once:
+                self.serving.stop.set()
+
+
+@dataclass
+class _Serving:
+    simulator: Callable[[Log], mosaik_api_v3.Simulator]
+    say: Log
+    once: bool
+    stop: asyncio.Event = field(default_factory=asyncio.Event)
+    sessions: set[_Session] = field(default_factory=set)
 
 
 def parse_address(text: str, where: str) -> tuple[str, int]:
@@ -72,53 +110,31 @@ def is_loopback(host: str) -> bool:
         return host == "localhost"
 
 
-Log = Callable[[str], None]
-
-
 async def serve(host: str, port: int, simulator: Callable[[Log], mosaik_api_v3.Simulator], what: str = "",
                 once: bool = False, log: Log | None = None) -> None:
     """Serve `simulator(log)` per connection until SIGTERM/SIGINT (or, `once`, the first
     connection's end); the ready line says where and `what`."""
     say = log or (lambda text: print(f"encdyn serve: {text}", file=sys.stderr, flush=True))
-    stop = asyncio.Event()
-    sessions: set[asyncio.Task[None]] = set()
-
-    async def session(reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
-        peer = "{}:{}".format(*writer.get_extra_info("peername")[:2])
-        say(f"connection from {peer}")
-        sim = simulator(lambda text: say(f"{peer}: {text}"))
-        task = asyncio.current_task()
-        assert task is not None
-        sessions.add(task)
-        try:
-            await answer(reader, writer, sim)
-        except Exception as exc:  # a broken connection ends this session, never the serve
-            say(f"{peer}: session ended: {type(exc).__name__}: {exc}")
-        finally:
-            sessions.discard(task)
-            writer.close()
-            say(f"connection from {peer} closed")
-            if once:
-                stop.set()
-
+    serving = _Serving(simulator, say, once)
+    loop = asyncio.get_running_loop()
     try:
-        server = await asyncio.start_server(session, host, port)
+        server = await loop.create_server(lambda: _Session(serving), host, port)
     except OSError as exc:
         raise UserError(f"--listen {host}:{port}: cannot listen there: {exc.strerror or exc}") from None
-    loop = asyncio.get_running_loop()
     for sig in (signal.SIGTERM, signal.SIGINT):
-        loop.add_signal_handler(sig, stop.set)
+        loop.add_signal_handler(sig, serving.stop.set)
     bound = "{}:{}".format(*server.sockets[0].getsockname()[:2])
     print(f"{READY}{bound}" + (f" ({what})" if what else ""), flush=True)
     if not is_loopback(host):
         say("warning: mosaik's channel is unauthenticated plain TCP: anyone who reaches this port "
             "can run these FMUs; listen only on loopback or a private network")
     try:
-        await stop.wait()
+        await serving.stop.wait()
     finally:
         server.close()
-        for task in list(sessions):
-            task.cancel()
-        await asyncio.gather(*sessions, return_exceptions=True)
+        sessions = list(serving.sessions)
+        for session in sessions:
+            session.transport.close()
+        await asyncio.gather(*(session.closed for session in sessions))
         await server.wait_closed()
         say("stopped")

@@ -11,7 +11,7 @@ from array import array
 LIMB_BYTES = 4
 
 
-def text_of(raw: bytes) -> str:
+def text_of(raw: bytes | memoryview) -> str:
     """The wire text of limbs in this host's byte order."""
     if sys.byteorder == "big":
         swapped = array("i", raw)

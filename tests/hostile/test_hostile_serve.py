@@ -13,7 +13,7 @@ import inputs as mk
 from serve_support import Serve
 
 from orchestrator import cli
-from orchestrator.distributed.serve import MAX_FRAME_BYTES
+from orchestrator.distributed.frames import MAX_FRAME_BYTES
 from orchestrator.results import table_csv
 from orchestrator.runner import run_graph
 
@@ -85,3 +85,15 @@ def test_an_answer_to_another_request_stops_the_run_naming_the_component(tmp_pat
     assert code == 1 and s["distributed"]["stopped"]["component"] == "osc"
     assert (f"component 'osc' (DuffingPlain) at {s['at']}: init broke mosaik's protocol: an answer to "
             "request 7, expected 0") in err  # the run's first request is number 0
+
+
+def test_an_answer_to_no_request_stops_the_run_naming_the_component(tmp_path, capsys):
+    meta = {"api_version": "3.0", "type": "time-based", "models": {"osc": {"public": True, "params": [],
+                                                                           "attrs": []}}}
+    # init's answer, then a frame nothing asked for: the next request (create) finds the link cut
+    code, err, s = _run_against(tmp_path, lambda msg_id: _framed([1, msg_id, meta]) + _framed([1, 1, {}]),
+                                capsys)
+    assert code == 1 and s["distributed"]["stopped"]["component"] == "osc"
+    assert f"component 'osc' (DuffingPlain) at {s['at']}: create broke mosaik's protocol: an answer to no " \
+           "request" in err
+
