@@ -8,6 +8,9 @@ all measured in the same run (docs/distributed.md, README "Performance").
           simulators that answer every call at once with the same number of values: what mosaik
           and the engine's bookkeeping cost without any FMU
 
+and, for the machine, a loopback round trip between two processes on one CPU and on two: what
+waking a process costs here, which every remote call pays.
+
 The graph is examples/teleop_split.json when it exists, else teleop_encrypted.json. Each engine
 runs ROUNDS times, interleaved; the medians of the runs' median macro steps are printed with the
 ratios (targets: mosaik <= 1.3 x floor, and >= 1 kHz on loopback).
@@ -19,6 +22,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+import socket
 import statistics
 import subprocess
 import sys
@@ -30,7 +35,7 @@ from typing import Any
 import mosaik_api_v3
 import uvloop
 
-from orchestrator.distributed.fmusim import OUTPUTS_WITH_STEP, PACE, PACE_IN
+from orchestrator.distributed.fmusim import EXTRA_METHODS, OUTPUTS_WITH_STEP, PACE, PACE_IN
 from orchestrator.distributed.placement import sites_of
 from orchestrator.distributed.processes import Lines
 from orchestrator.distributed.serve import READY, serve
@@ -48,7 +53,7 @@ class NoopSimulator(mosaik_api_v3.Simulator):
     step (with its outputs, when the master asks for that)."""
 
     def __init__(self, log: Any = None) -> None:
-        super().__init__({"models": {}, "extra_methods": ["outputs_now", "exit_init", "finish"]})
+        super().__init__({"models": {}, "extra_methods": EXTRA_METHODS})
 
     def init(self, sid: str, time_resolution: float = 1.0, **p: Any) -> dict[str, Any]:
         self.values = {c["component"]: {n: self.value(n, c["limbs"]) for n in c["outputs"]}
@@ -86,6 +91,43 @@ class NoopSimulator(mosaik_api_v3.Simulator):
 
     def finish(self, t: float) -> dict[str, list[int]]:
         return {}
+
+    def step_times(self) -> dict[str, list[int]]:
+        return {}
+
+
+def round_trip_us(cpus: tuple[int, int], n: int = 3000) -> float:
+    """The median round trip of 100 bytes over loopback TCP between this process and a child
+    echoing them, each pinned to one of `cpus`: the machine's own cost of waking a process (on
+    another CPU: through an inter-processor interrupt, which a virtual machine's halted vCPU
+    takes from its hypervisor), under every mosaik call."""
+    listener = socket.create_server(("127.0.0.1", 0))
+    child = os.fork()
+    if child == 0:  # the echo: no Python beyond recv and send
+        os.sched_setaffinity(0, {cpus[1]})
+        conn, _ = listener.accept()
+        conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        while data := conn.recv(4096):
+            conn.sendall(data)
+        os._exit(0)
+    mask = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, {cpus[0]})
+    try:
+        with socket.create_connection(listener.getsockname()) as c:
+            c.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+            times = []
+            for _ in range(n):
+                t0 = time.perf_counter_ns()
+                c.sendall(bytes(100))
+                got = 0
+                while got < 100:
+                    got += len(c.recv(4096))
+                times.append(time.perf_counter_ns() - t0)
+    finally:
+        os.sched_setaffinity(0, mask)
+        listener.close()
+        os.waitpid(child, 0)
+    return statistics.median(times) / 1e3
 
 
 def the_graph() -> Path:
@@ -155,12 +197,18 @@ def main() -> None:
             for p in procs:
                 p.terminate()
                 p.wait(10)
+    cpus = sorted(os.sched_getaffinity(0))
+    wake = {"one CPU": round_trip_us((cpus[0], cpus[0]))}
+    if len(cpus) > 1:
+        wake["two CPUs"] = round_trip_us((cpus[0], cpus[1]))
     med = {k: statistics.median(v) for k, v in runs.items()}
     print(f"{source.name}: {len(g.components)} components in {len(sites)} simulator processes, "
           f"{round(args.stop / g.step)} macro steps per run, {args.rounds} rounds")
     print(f"{'engine':<8} {'macro step (us)':>16} {'rate (kHz)':>11}")
     for k in ("local", "mosaik", "floor"):
         print(f"{k:<8} {med[k]:>16.1f} {1e3 / med[k]:>11.2f}")
+    print("loopback round trip between two processes (the machine's wake-up cost): "
+          + ", ".join(f"{where} {us:.1f} us" for where, us in wake.items()))
     print(f"mosaik / floor = {med['mosaik'] / med['floor']:.2f} (target <= 1.3); "
           f"mosaik / local = {med['mosaik'] / med['local']:.1f}; "
           f"mosaik rate {1e3 / med['mosaik']:.2f} kHz (target >= 1)")

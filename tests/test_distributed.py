@@ -227,6 +227,7 @@ def test_a_hung_simulator_stops_the_run_at_the_call_timeout(examples, tmp_path):
     assert "got no answer within 1 s (call timeout" in s["message"]
     assert s["distributed"]["stopped"]["component"] == "controller" and s["failure"] == "fmu_error"
     assert assert_prefix_of_local(result, local) in (151, 152)
+    assert set(s["component_step_us"]) == {"local", "remote"}  # not the hung one: nothing more is asked of it
     assert rc == 0  # continued and stopped cleanly by SIGTERM
 
 
@@ -244,6 +245,9 @@ def test_an_fmu_error_in_a_remote_simulator_carries_the_fmus_log(examples, tmp_p
     s = json.loads((out / "summary.json").read_text())
     assert s["steps_done"] == 0 and s["distributed"]["stopped"]["function"] == "fmi2DoStep"
     assert len((out / "results.csv").read_text().splitlines()) == 2  # the header and t = 0
+    # the components that did step report their doStep times, as after a local run's fault
+    steps = s["component_step_us"]
+    assert steps["local"]["median"] > 0 and steps["controller"]["median"] > 0
 
 
 def test_ctrl_c_stops_the_run_and_every_simulator_it_started(examples):
@@ -312,6 +316,7 @@ def test_an_fmu_that_terminates_ends_the_mosaik_run_as_the_local_one(test_fmus, 
     end = {"component": "stair", "model": "TestStair", "time": 9.0, "last_point": 8.8}
     assert remote.summary["ended_by"] == local.summary["ended_by"] == end
     s = remote.summary
+    assert len(s["component_step_us"]) == 1 and s["component_step_us"]["stair"]["median"] > 0
     assert (s["pass"], s["failure"], s["message"]) == (True, None, None)
     assert remote.summary["distributed"]["stopped"] is None
 

@@ -210,6 +210,7 @@ class _Run:
         try:
             await self._run(world)
         except LinkFault as exc:
+            await self._step_times()
             f = exc.fault
             if not f.ended or f.component is None:
                 raise
@@ -224,6 +225,16 @@ class _Run:
             for link in self.links.values():  # those whose initialization failed too
                 if link.proxy is not None:
                     await link.proxy.stop()
+
+    async def _step_times(self) -> None:
+        """After a fault or an early end (no `finish` then): the doStep times of every component
+        whose simulator still answers, as the local master reports every component's."""
+        for link in self.links.values():
+            if link.usable:
+                try:
+                    self.trace.component_ns.update(await link.call("step_times"))
+                except LinkFault:  # this one failed too: it keeps its fault, the run its first
+                    pass
 
     async def _run(self, world: AsyncWorld) -> None:
         g = self.g

@@ -37,6 +37,8 @@ PACE, PACE_IN = "_pace", "_pace_in"
 # An init parameter of the engine's master: answer a step with [next time, every output of it],
 # so that the get_data mosaik sends next is answered in the master (one round trip a step, not two).
 OUTPUTS_WITH_STEP = "outputs_with_step"
+# mosaik's "extra methods" of a site's simulator: initialization, termination, timings
+EXTRA_METHODS = ["outputs_now", "exit_init", "finish", "step_times"]
 _MODEL_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
 
 
@@ -161,7 +163,7 @@ def _wires(comp: Component, names: list[str]) -> tuple[dict[str, _Group], dict[s
 
 class FmuSimulator(mosaik_api_v3.Simulator):
     def __init__(self, store: FmuStore, log: Any = None) -> None:
-        super().__init__({"models": {}, "extra_methods": ["outputs_now", "exit_init", "finish"]})
+        super().__init__({"models": {}, "extra_methods": EXTRA_METHODS})
         self.store = store
         self.say = log or (lambda text: None)
         self.cache: FmuCache | None = None
@@ -321,6 +323,10 @@ class FmuSimulator(mosaik_api_v3.Simulator):
                 m.slot.check(m.slot.raw.terminate(m.slot.handle), "fmi2Terminate", t)
             except FmuError as exc:
                 raise self._failure(exc) from None
+        return self.step_times()
+
+    def step_times(self) -> dict[str, list[int]]:
+        """The doStep durations (ns) so far (also after a fault elsewhere, when no finish comes)."""
         return {name: m.slot.step_ns for name, m in self.members.items()}
 
     def finalize(self) -> None:

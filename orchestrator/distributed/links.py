@@ -95,6 +95,11 @@ class Link:
         assert self.proxy is not None
         return await self.proxy.send([method, list(args), {}])
 
+    @property
+    def usable(self) -> bool:
+        """Connected, and not cut by a fault (lost, broken, timed out)."""
+        return self.proxy is not None and not self.proxy.stopped and self.proxy.stream.broken is None
+
 
 class _Stream(asyncio.Protocol):
     """The run's end of one TCP connection: each answer frame resolves the request waiting
@@ -193,6 +198,7 @@ class _TimedProxy(BaseProxy):
         try:
             return await self._exchange(request)
         except TimeoutError:
+            self.stream.cut(TimeoutError())  # a late answer must not pass for the next one's
             raise link.fail(function, f"got no answer within {link.timeout:g} s (call timeout; the "
                             "simulator hangs or is stopped)") from None
         except OSError:
