@@ -7,7 +7,7 @@ bash scripts/setup.sh
 ./build_fmus.sh --exporter native
 
 echo "== ruff"
-.venv/bin/ruff check orchestrator tests benchmarks
+.venv/bin/ruff check orchestrator tests benchmarks native_fmus/tools
 
 echo "== C tests (AddressSanitizer + UBSan)"
 cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=Debug -DENCDYN_SANITIZE=ON >/dev/null

@@ -94,7 +94,8 @@ SPLIT_PARAMETERS: dict[str, list[dict[str, Any]]] = {
 SPLIT_OUTPUTS: dict[str, list[dict[str, Any]]] = {
     "keyHolder": [{"name": "keyId", "description": "the first 32 bits of the key id, as a signed Integer"}],
     "evaluator": [
-        {"name": "keyId", "description": "the first 32 bits of the public file's key id, as a signed Integer"},
+        {"name": "keyId",
+         "description": "the first 32 bits of the public file's key id, as a signed Integer"},
         {
             "name": "refusedCalls",
             "description": "calls the public context refused (decrypt, encrypt): 0 unless something "
@@ -156,7 +157,8 @@ def load(path: Path) -> dict[str, Any]:
         if role not in SPLIT_PARAMETERS:
             raise DescriptionError(f"{path}: split must be one of {sorted(SPLIT_PARAMETERS)}")
         first_output = next(i for i, v in enumerate(variables) if v["causality"] == "output")
-        variables[first_output:first_output] = [dict(v, causality="parameter") for v in SPLIT_PARAMETERS[role]]
+        split_parameters = [dict(v, causality="parameter") for v in SPLIT_PARAMETERS[role]]
+        variables[first_output:first_output] = split_parameters
         knowns = [v["name"] for v in variables if v["causality"] == "parameter"]
         variables += [
             dict(v, type="Integer", causality="output", variability="discrete", initialDependencies=knowns)
@@ -247,7 +249,8 @@ def model_description(model: dict[str, Any]) -> str:
         f'<fmiModelDescription fmiVersion="2.0" modelName="{q(model["name"])}" guid="{model["guid"]}"',
         f'  description="{q(model["description"])}" generationTool="EncDyn native_fmus"',
         '  variableNamingConvention="flat" numberOfEventIndicators="0">',
-        f'  <CoSimulation modelIdentifier="{q(model["name"])}" canHandleVariableCommunicationStepSize="true"{flags}',
+        f'  <CoSimulation modelIdentifier="{q(model["name"])}"'
+        f' canHandleVariableCommunicationStepSize="true"{flags}',
         f'    canGetAndSetFMUstate="{state}" canSerializeFMUstate="{state}"'
         ' providesDirectionalDerivative="false"/>',
     ]
@@ -357,7 +360,8 @@ def c_header(model: dict[str, Any]) -> str:
         "",
         "/* The FmuModel fields that follow from the model description; model.c adds its own. */",
         "#define FMU_MODEL_DESCRIPTION \\",
-        "    .name = MODEL_NAME, .guid = MODEL_GUID, .vars = model_variables, .n_vars = MODEL_N_VARIABLES, \\",
+        "    .name = MODEL_NAME, .guid = MODEL_GUID, .vars = model_variables,"
+        " .n_vars = MODEL_N_VARIABLES, \\",
         f"    .vars_size = sizeof(ModelVars), .private_is_plain = {int(bool(model['canGetAndSetFMUstate']))}",
         "",
         "#endif",
