@@ -228,12 +228,15 @@ class _TimedProxy(BaseProxy):
             self.link.sent += len(frame)
             if spinner is not None:
                 spinner.sent(here)
-            kind, answer_id, content = await answer
+            message = await answer
         finally:
             timer.cancel()
             stream.waiting = None
             if spinner is not None:
                 spinner.answered(here)
+        if not (isinstance(message, list) and len(message) == 3):
+            raise ValueError(f"an answer that is not [kind, id, content]: {str(message)[:40]!r}")
+        kind, answer_id, content = message
         if answer_id != msg_id:
             raise ValueError(f"an answer to request {answer_id}, expected {msg_id}")
         if kind == FAILURE:

@@ -79,6 +79,8 @@ class _Session(asyncio.Protocol):
     def connection_lost(self, exc: Exception | None) -> None:
         try:
             self.sim.finalize()
+        except Exception as failed:  # freeing this session's instances failed: say so, keep serving
+            self.serving.say(f"{self.peer}: session ended: {type(failed).__name__}: {failed}")
         finally:
             self.serving.sessions.discard(self)
             self.serving.say(f"connection from {self.peer} closed")

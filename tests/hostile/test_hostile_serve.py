@@ -97,3 +97,10 @@ def test_an_answer_to_no_request_stops_the_run_naming_the_component(tmp_path, ca
     assert f"component 'osc' (DuffingPlain) at {s['at']}: create broke mosaik's protocol: an answer to no " \
            "request" in err
 
+
+
+def test_an_answer_that_is_not_mosaiks_stops_the_run_naming_the_component(tmp_path, capsys):
+    code, err, s = _run_against(tmp_path, lambda msg_id: _framed({"kind": 1}), capsys)
+    assert code == 1 and s["distributed"]["stopped"]["component"] == "osc"
+    assert (f"component 'osc' (DuffingPlain) at {s['at']}: init broke mosaik's protocol: an answer that is "
+            "not [kind, id, content]: \"{'kind': 1}\"") in err
