@@ -35,7 +35,7 @@ from typing import Any
 import mosaik_api_v3
 import uvloop
 
-from orchestrator.distributed.fmusim import EXTRA_METHODS, OUTPUTS_WITH_STEP, PACE, PACE_IN
+from orchestrator.distributed.fmusim import EXTRA_METHODS, OUTPUTS_WITH_STEP, PACE, PACE_IN, STEP_NS
 from orchestrator.distributed.placement import sites_of
 from orchestrator.distributed.processes import Lines
 from orchestrator.distributed.serve import READY, serve
@@ -83,17 +83,14 @@ class NoopSimulator(mosaik_api_v3.Simulator):
 
     def step(self, time: int, inputs: dict[str, Any], max_advance: int) -> int | list[Any]:
         if self.with_step:
-            return [time + 1, {n: {**v, PACE: time + 1} for n, v in self.sends.items()}]
+            return [time + 1, {n: {**v, PACE: time + 1, STEP_NS: 0} for n, v in self.sends.items()}]
         return time + 1
 
     def get_data(self, outputs: dict[str, list[str]]) -> dict[str, dict[str, Any]]:
         return {eid: {a: self.values[eid].get(a, 0) for a in attrs} for eid, attrs in outputs.items()}
 
-    def finish(self, t: float) -> dict[str, list[int]]:
-        return {}
-
-    def step_times(self) -> dict[str, list[int]]:
-        return {}
+    def finish(self, t: float) -> None:
+        return None
 
 
 def round_trip_us(cpus: tuple[int, int], n: int = 3000) -> float:

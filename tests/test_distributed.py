@@ -227,7 +227,7 @@ def test_a_hung_simulator_stops_the_run_at_the_call_timeout(examples, tmp_path):
     assert "got no answer within 1 s (call timeout" in s["message"]
     assert s["distributed"]["stopped"]["component"] == "controller" and s["failure"] == "fmu_error"
     assert assert_prefix_of_local(result, local) in (151, 152)
-    assert set(s["component_step_us"]) == {"local", "remote"}  # not the hung one: nothing more is asked of it
+    assert set(s["component_step_us"]) == {"local", "remote", "controller"}  # each step's answer had them
     assert rc == 0  # continued and stopped cleanly by SIGTERM
 
 

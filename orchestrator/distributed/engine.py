@@ -34,7 +34,7 @@ from typing import Any
 import uvloop
 from mosaik.async_scenario import AsyncWorld
 
-from orchestrator.distributed.fmusim import OUTPUTS_WITH_STEP, PACE, PACE_IN
+from orchestrator.distributed.fmusim import OUTPUTS_WITH_STEP, PACE, PACE_IN, STEP_NS
 from orchestrator.distributed.links import Fault, Link, LinkFault, LinkStarter
 from orchestrator.distributed.placement import Site, sites_of
 from orchestrator.distributed.processes import Spawned
@@ -177,6 +177,9 @@ class _Run:
         """A site answered its step from point k with its components' outputs; the row of point
         k + 1 once every component has. (A point completes after the ones before it: each site
         answers its steps in order.)"""
+        times = self.trace.component_ns
+        for comp, out in outputs.items():  # its doStep time, measured next to the FMU
+            times.setdefault(comp, []).append(out.pop(STEP_NS))
         got = self.pending.setdefault(k, {})
         got.update(outputs)
         if len(got) == len(self.g.components):
@@ -210,7 +213,6 @@ class _Run:
         try:
             await self._run(world)
         except LinkFault as exc:
-            await self._step_times()
             f = exc.fault
             if not f.ended or f.component is None:
                 raise
@@ -225,16 +227,6 @@ class _Run:
             for link in self.links.values():  # those whose initialization failed too
                 if link.proxy is not None:
                     await link.proxy.stop()
-
-    async def _step_times(self) -> None:
-        """After a fault or an early end (no `finish` then): the doStep times of every component
-        whose simulator still answers, as the local master reports every component's."""
-        for link in self.links.values():
-            if link.usable:
-                try:
-                    self.trace.component_ns.update(await link.call("step_times"))
-                except LinkFault:  # this one failed too: it keeps its fault, the run its first
-                    pass
 
     async def _run(self, world: AsyncWorld) -> None:
         g = self.g
@@ -305,7 +297,7 @@ class _Run:
                 sent, received = setup[name]
                 tr.wire[name] = {"sent": link.sent - sent, "received": link.received - received}
         for link in self.links.values():
-            tr.component_ns.update(await link.call("finish", g.stop))
+            await link.call("finish", g.stop)
 
 
 def fewest_shifts(shifts: dict[tuple[str, str], int], src: str, dst: str) -> float:

@@ -37,8 +37,11 @@ PACE, PACE_IN = "_pace", "_pace_in"
 # An init parameter of the engine's master: answer a step with [next time, every output of it],
 # so that the get_data mosaik sends next is answered in the master (one round trip a step, not two).
 OUTPUTS_WITH_STEP = "outputs_with_step"
-# mosaik's "extra methods" of a site's simulator: initialization, termination, timings
-EXTRA_METHODS = ["outputs_now", "exit_init", "finish", "step_times"]
+# In a step's answer, each component's own fmi2DoStep time (ns), beside its outputs: the run has
+# every completed step's, also after a fault, when no `finish` comes.
+STEP_NS = "_step_ns"
+# mosaik's "extra methods" of a site's simulator: initialization, termination
+EXTRA_METHODS = ["outputs_now", "exit_init", "finish"]
 _MODEL_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
 
 
@@ -126,9 +129,10 @@ class _Member:
         return {n: w.get() for n, w in self.outputs.items()}
 
     def sent(self, steps: int) -> dict[str, Any]:
-        """What a step answers with: the outputs to send, and PACE (its steps done)."""
+        """What a step answers with: the outputs to send, PACE (its steps done), its doStep time."""
         out = {n: w.get() for n, w in self.sending}
         out[PACE] = steps
+        out[STEP_NS] = self.slot.step_ns[-1]
         return out
 
     def take(self, values: dict[str, Any]) -> None:
@@ -315,19 +319,14 @@ class FmuSimulator(mosaik_api_v3.Simulator):
             out[eid] = {a: m.outputs[a].get() for a in attrs}
         return out
 
-    def finish(self, t: float) -> dict[str, list[int]]:
-        """fmi2Terminate each; the doStep durations (ns) measured here, next to the FMUs."""
+    def finish(self, t: float) -> None:
+        """fmi2Terminate each."""
         self.terminated = True
         for m in self.members.values():
             try:
                 m.slot.check(m.slot.raw.terminate(m.slot.handle), "fmi2Terminate", t)
             except FmuError as exc:
                 raise self._failure(exc) from None
-        return self.step_times()
-
-    def step_times(self) -> dict[str, list[int]]:
-        """The doStep durations (ns) so far (also after a fault elsewhere, when no finish comes)."""
-        return {name: m.slot.step_ns for name, m in self.members.items()}
 
     def finalize(self) -> None:
         """The connection closed: terminate the instances the master could not terminate (a run

@@ -95,11 +95,6 @@ class Link:
         assert self.proxy is not None
         return await self.proxy.send([method, list(args), {}])
 
-    @property
-    def usable(self) -> bool:
-        """Connected, and not cut by a fault (lost, broken, timed out)."""
-        return self.proxy is not None and not self.proxy.stopped and self.proxy.stream.broken is None
-
 
 class _Stream(asyncio.Protocol):
     """The run's end of one TCP connection: each answer frame resolves the request waiting

@@ -4,10 +4,11 @@ On a machine whose idle CPUs wake slowly (a virtual machine's vCPU halts, and wa
 an inter-processor interrupt through the hypervisor), a run whose loop sleeps between answers
 pays that wake-up on every one, and the simulator's send pays for waking it. Polling instead
 keeps the run's CPU awake, so an answer is read as it lands (benchmarks/bench_distributed.py).
-It costs one busy core while stepping, as the local engine's master uses one, and only when
-the simulators this host is waiting for still have a core each besides: with more of them at
-work than that, they need the master's core, and the loop sleeps. After SPIN_BOUND_S without
-any request or answer (a slow FMU, a hung simulator) it sleeps until the next."""
+It costs one busy core while stepping, as the local engine's master uses one. While the
+simulators this host is waiting for are as many as its CPUs, they need the master's CPU too:
+the loop then gives it up at every turn (sched_yield), which lets a woken simulator run at
+once and still never halts the CPU. After SPIN_BOUND_S without any request or answer (a slow
+FMU, a hung simulator) the loop sleeps until the next."""
 
 from __future__ import annotations
 
@@ -38,13 +39,20 @@ class Spinner:
         self.activity.set()
 
     def idle(self) -> bool:
-        return self.working_here >= self.cores or self.loop.time() - self.last > SPIN_BOUND_S
+        """Nothing sent or answered for SPIN_BOUND_S: sleep."""
+        return self.loop.time() - self.last > SPIN_BOUND_S
+
+    def crowded(self) -> bool:
+        """The simulators at work here need every CPU, this one's too."""
+        return self.working_here >= self.cores
 
     async def run(self) -> None:
-        """Until cancelled: yield to the loop at once (it polls its sockets without waiting), or
-        sleep until the next request or answer while spinning would not pay."""
+        """Until cancelled: yield to the loop at once (it polls its sockets without waiting),
+        giving up the CPU first while crowded, or sleep until the next request or answer."""
         while True:
             if self.idle():
                 self.activity.clear()
                 await self.activity.wait()
+            elif self.crowded():
+                os.sched_yield()
             await asyncio.sleep(0)
