@@ -402,10 +402,11 @@ class _Loader:
             if "at" not in spec:  # a serve elsewhere runs it on its own platform
                 check_binary(path, md, where)
             comp = Component(name=name, fmu=path, md=md, parameters={}, ciphertexts=ciphertexts_of(md))
+            base = None if "model" in spec else self.base  # a served model's files are the serve's
             for pname, value in spec.get("parameters", {}).items():
                 ppath = f"$.components.{name}.parameters.{pname}"
-                comp.parameters[pname] = _as_path(pname, self._parameter_value(comp, pname, value, ppath),
-                                                  self.base)
+                typed = self._parameter_value(comp, pname, value, ppath)
+                comp.parameters[pname] = _as_path(pname, typed, base)
             self._finite_defaults(comp, where)
             comps[name] = comp
         self._once_per_process(comps)
@@ -480,8 +481,9 @@ class _Loader:
                 what = "not a variable" if v is None else f"{article(v.causality)}"
                 raise UserError(f"{where}: '{ref.var}' of component '{ref.comp}' is {what} "
                                 "(expected a parameter)")
+            served = "model" in self.data["components"][ref.comp]
             comp.parameters[ref.var] = _as_path(ref.var, convert_value(v, value, where, from_text=True),
-                                                Path.cwd())
+                                                None if served else Path.cwd())
             self.data["components"][ref.comp].setdefault("parameters", {})[ref.var] = comp.parameters[ref.var]
 
     def _check_backends(self, comps: dict[str, Component], overrides: dict[str, Any]) -> None:
@@ -666,10 +668,12 @@ class _Loader:
         return typed[0]
 
 
-def _as_path(pname: str, value: Any, base: Path) -> Any:
+def _as_path(pname: str, value: Any, base: Path | None) -> Any:
     """A String parameter named *File is a path: made absolute against base (the graph's folder,
-    or the working directory for --set), since the FMU does not run where the graph is."""
-    if pname.endswith(FILE_SUFFIX) and isinstance(value, str) and value:
+    or the working directory for --set), since the FMU does not run where the graph is. With no
+    base (a model served from a serve's own directory) it stays as written: a relative path names
+    a file in that directory, found by the serve (orchestrator.distributed.fmusim)."""
+    if base is not None and pname.endswith(FILE_SUFFIX) and isinstance(value, str) and value:
         return str((base / value).resolve())
     return value
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -595,6 +596,41 @@ def test_a_split_example_runs_with_its_evaluator_in_a_serve_of_its_own(repo_root
     comps = remote.summary["distributed"]["components"]
     assert comps[evaluator]["address"] == serve.address and not comps[evaluator]["started_by_run"]
     assert all(c["started_by_run"] for n, c in comps.items() if n != evaluator)  # the key holders
+
+
+def a_served_evaluator(repo_root: Path, fmus: Path, tmp_path: Path, public: str) -> tuple[Path, Path]:
+    """teleop_split with its evaluator served from a repository of its own (its FMU and, under
+    keys/, its public file) and `publicFile` = `public`; the graph where that file is not."""
+    repo = tmp_path / "repository"
+    (repo / "keys").mkdir(parents=True)
+    shutil.copy(fmus / "TeleopControllerCloud.fmu", repo)
+    shutil.copy(repo_root / "examples" / "keys" / "teleop_split.pub", repo / "keys")
+    path = split_copy(repo_root / "examples" / "teleop_split.json", tmp_path)
+    g = json.loads(path.read_text())
+    cloud = g["components"]["cloud"]
+    del cloud["fmu"]
+    cloud.update(model="TeleopControllerCloud")
+    cloud["parameters"]["publicFile"] = public
+    g["experiment"]["engine"] = "mosaik"
+    path.write_text(json.dumps(g))
+    return path, repo
+
+
+def test_a_served_models_file_parameters_name_files_of_the_serves_directory(repo_root, built_fmu_dir,
+                                                                               tmp_path):
+    # the public file is in the serve's repository, not beside the graph: it never travels either
+    path, repo = a_served_evaluator(repo_root, built_fmu_dir, tmp_path, "keys/teleop_split.pub")
+    assert not (path.parent / "keys").exists()
+    (tmp_path / "local").mkdir()
+    local = run_graph(split_copy(repo_root / "examples" / "teleop_split.json", tmp_path / "local"))
+    with Serve("--fmus", str(repo)) as serve:
+        g = json.loads(path.read_text())
+        g["components"]["cloud"]["at"] = serve.address
+        path.write_text(json.dumps(g))
+        remote = run_graph(path)
+        rc, log = serve.stop()
+    assert table_csv(remote.table) == table_csv(local.table) and moving(local.table)
+    assert rc == 0 and "instantiated component 'cloud'" in log
 
 
 # --- sites: the components of one site share a simulator; the connections inside it stay there

@@ -27,7 +27,7 @@ import mosaik_api_v3
 from orchestrator.distributed.wire import LIMB_BYTES, limbs_of, text_of
 from orchestrator.errors import UserError
 from orchestrator.fmucache import FmuCache
-from orchestrator.graph import Component, ciphertexts_of
+from orchestrator.graph import FILE_SUFFIX, Component, ciphertexts_of
 from orchestrator.master import FmuError, SimulationEnded, _Group, _groups, _index, _Slot
 from orchestrator.modeldesc import describe_fmu, variables_of
 
@@ -65,6 +65,18 @@ class FmuStore:
     def models(self) -> list[str]:
         assert self.directory is not None
         return sorted(p.stem for p in self.directory.glob("*.fmu"))
+
+    def file(self, parameter: str, value: str) -> str:
+        """A served model's *File parameter: a relative path names a file in this serve's
+        directory, which it may not leave; an absolute one is this host's."""
+        assert self.directory is not None
+        if Path(value).is_absolute():
+            return value
+        path = (self.directory / value).resolve()
+        if not path.is_relative_to(self.directory.resolve()) or not path.is_file():
+            raise UserError(f"parameter '{parameter}' = '{value}' is not a file in {self.directory} (a "
+                            "served model's *File parameters name files in the serve's directory)")
+        return str(path)
 
     def find(self, fmu: str | None, model: str | None) -> Path:
         if self.directory is None:
@@ -217,7 +229,15 @@ class FmuSimulator(mosaik_api_v3.Simulator):
             md = describe_fmu(path)
         except UserError as exc:
             raise SimFailure(name, "fmi2Instantiate", f"refused: {exc}", self.start) from None
-        comp = Component(name=name, fmu=path, md=md, parameters=dict(spec["parameters"]))
+        parameters = dict(spec["parameters"])
+        if self.store.directory is not None:  # the model's files are in this serve's directory too
+            for pname, value in parameters.items():
+                if pname.endswith(FILE_SUFFIX) and isinstance(value, str) and value:
+                    try:
+                        parameters[pname] = self.store.file(pname, value)
+                    except UserError as exc:
+                        raise SimFailure(name, "fmi2Instantiate", f"refused: {exc}", self.start) from None
+        comp = Component(name=name, fmu=path, md=md, parameters=parameters)
         cts = ciphertexts_of(md)
         unknown = [n for n in [*spec["inputs"], *spec["outputs"], *comp.parameters]
                  if n not in variables_of(md) and n not in cts]

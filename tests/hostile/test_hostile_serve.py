@@ -5,15 +5,18 @@ request stops the run, naming the component, its address and what was wrong (exi
 from __future__ import annotations
 
 import json
+import shutil
 import socket
 import threading
 from pathlib import Path
 
 import inputs as mk
+import pytest
 from serve_support import Serve
 
 from orchestrator import cli
 from orchestrator.distributed.frames import MAX_FRAME_BYTES
+from orchestrator.paths import fmu_dir
 from orchestrator.results import table_csv
 from orchestrator.runner import run_graph
 
@@ -104,3 +107,28 @@ def test_an_answer_that_is_not_mosaiks_stops_the_run_naming_the_component(tmp_pa
     assert code == 1 and s["distributed"]["stopped"]["component"] == "osc"
     assert (f"component 'osc' (DuffingPlain) at {s['at']}: init broke mosaik's protocol: an answer that is "
             "not [kind, id, content]: \"{'kind': 1}\"") in err
+
+
+@pytest.mark.parametrize("public", ["../outside.pub", "keys/missing.pub", "keys"])
+def test_a_served_models_file_parameter_outside_the_serves_directory_is_refused(tmp_path, public):
+    # a file parameter of a model served from a serve's own directory names a file in it: one that
+    # leaves the directory, or is not a file there, is refused naming the parameter and the directory
+    repo = tmp_path / "repository"
+    (repo / "keys").mkdir(parents=True)
+    shutil.copy(fmu_dir() / "DuffingCloudUpdate.fmu", repo)
+    (tmp_path / "outside.pub").write_bytes((mk.EXAMPLES / "keys" / "duffing_split.pub").read_bytes())
+    with Serve("--fmus", str(repo)) as serve:
+        def edit(g: dict) -> None:
+            cloud = g["components"]["cloud"]
+            del cloud["fmu"]
+            cloud.update(model="DuffingCloudUpdate", at=serve.address)
+            cloud["parameters"]["publicFile"] = public
+            g["experiment"]["engine"] = "mosaik"
+            del g["reference"]
+
+        result = run_graph(mk.graph(tmp_path, "duffing_split", edit=edit))
+        serve.stop()
+    s = result.summary
+    assert s["failure"] == "fmu_error" and s["distributed"]["stopped"]["component"] == "cloud"
+    assert (f"fmi2Instantiate refused: parameter 'publicFile' = '{public}' is not a file in {repo} (a served "
+            "model's *File parameters name files in the serve's directory)") in s["message"]
