@@ -172,3 +172,21 @@ def test_no_plot_keeps_the_prediction(built_fmu_dir, tmp_path):
     assert meta["prediction"]["eq1"] == {"agreement": 1.0, "points": 3}
     assert meta["prediction"]["bounds"] == {"agreement": 1.0, "points": 3}
     assert "figures" not in meta and not (out / "figures").exists()
+
+
+def test_a_split_graphs_key_files_are_found_from_any_working_directory(tmp_path, monkeypatch):
+    # the evaluator's publicFile is relative to its graph (examples/keys/), a value the spec gives
+    # is relative to the spec: neither to where the sweep was started
+    (tmp_path / "study" / "keys").mkdir(parents=True)
+    pub = REPO_ROOT / "examples" / "keys" / "duffing_split.pub"
+    (tmp_path / "study" / "keys" / "mine.pub").write_bytes(pub.read_bytes())
+    graph = str(REPO_ROOT / "examples" / "duffing_split.json")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    raw = {"graph": graph, "stop_time": 0.1, "grid": {"cloud.publicFile": ["keys/mine.pub"]}}
+    for i, given in enumerate(({"graph": graph, "stop_time": 0.1, "grid": {"sensor.Ts": [0.01]}}, raw)):
+        spec = specs.parse(given, tmp_path / "study" / "s.toml")
+        out = engine.run_sweep(spec, tmp_path / "study" / f"out{i}", workers=1, progress=False)
+        rows = table.read(out.table)
+        assert [(r["pass"], r["failure"]) for r in rows] == [("true", "")], rows[0]["reason"]

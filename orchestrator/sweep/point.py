@@ -17,7 +17,7 @@ import numpy as np
 
 from orchestrator import atomic, results, security
 from orchestrator.fmucache import FmuCache
-from orchestrator.graph import read_json
+from orchestrator.graph import FILE_SUFFIX, read_json
 from orchestrator.metrics import COUNTERS
 from orchestrator.modeldesc import describe_fmu
 from orchestrator.sweep.task import PointTask
@@ -46,6 +46,7 @@ def prepared_graph(graph_file: str | Path, stop_time: float | None = None, step:
         if "fmu" in comp:
             comp["fmu"] = str((path.parent / comp["fmu"]).resolve())
             md = describe_fmu(Path(comp["fmu"]))
+            comp["parameters"] = files_from(path.parent, comp.get("parameters", {}))
         elif "model" in comp and "at" in comp:  # a model of the serve there: its description too
             from orchestrator.distributed.describe import describe_served
 
@@ -71,6 +72,13 @@ def prepared_graph(graph_file: str | Path, stop_time: float | None = None, step:
     if isinstance(ref, dict) and "graph" in ref:
         ref["graph"] = str((path.parent / ref["graph"]).resolve())
     return graph
+
+
+def files_from(folder: Path, parameters: dict[str, Any]) -> dict[str, Any]:
+    """These parameter values with each *File path (a key or public file) relative to `folder`
+    made absolute, as loading a graph from its file does for a component with an FMU file."""
+    return {p: str((folder / v).resolve()) if p.endswith(FILE_SUFFIX) and isinstance(v, str) and v else v
+            for p, v in parameters.items()}
 
 
 def task_graph(task: PointTask) -> dict[str, Any]:
