@@ -232,6 +232,21 @@ def test_a_hung_simulator_stops_the_run_at_the_call_timeout(examples, tmp_path):
     assert rc == 0  # continued and stopped cleanly by SIGTERM
 
 
+def test_a_simulator_hung_before_init_stops_the_run_naming_it(examples, tmp_path, capsys):
+    # it accepts the connection (the kernel does) but never answers: the link's timer, not mosaik's
+    with Serve() as serve:
+        os.kill(serve.proc.pid, signal.SIGSTOP)
+        graph = with_timeout(placed(examples["teleop_plain"], tmp_path, {"controller": serve.address}), 1.0)
+        out = tmp_path / "out"
+        code = cli.main(["run", str(graph), "--engine", "mosaik", "--out", str(out)])
+        rc, _ = serve.stop()
+    assert code == 1 and rc == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["distributed"]["stopped"]["component"] == "controller" and s["steps_done"] == 0
+    assert (f"component 'controller' (TeleopControllerPlain) at {serve.address}: init got no answer "
+            "within 1 s (call timeout") in capsys.readouterr().err
+
+
 def test_an_fmu_error_in_a_remote_simulator_carries_the_fmus_log(examples, tmp_path, capsys):
     with Serve() as serve:
         graph = placed(examples["teleop_plain"], tmp_path, {"remote": serve.address})
@@ -726,3 +741,22 @@ def test_a_sweep_runs_a_model_that_lives_only_in_a_serves_directory(examples, bu
         assert rows["served"][x0]["pass"] == "true", rows["served"][x0]
         assert rows["served"][x0]["error_l2_percent"] == rows["local"][x0]["error_l2_percent"]
 
+
+
+def test_a_sweep_leaves_a_served_models_file_values_to_the_serve(repo_root, built_fmu_dir, tmp_path):
+    # a spec value "keys/teleop_split.pub" for the served evaluator names the serve's file, not
+    # one beside the spec (there is none there)
+    from orchestrator.sweep import engine, table
+    from orchestrator.sweep import spec as specs
+
+    path, repo = a_served_evaluator(repo_root, built_fmu_dir, tmp_path, "nowhere.pub")
+    with Serve("--fmus", str(repo)) as serve:
+        g = json.loads(path.read_text())
+        g["components"]["cloud"]["at"] = serve.address
+        path.write_text(json.dumps(g))
+        raw = {"graph": str(path), "stop_time": 0.8, "grid": {"cloud.publicFile": ["keys/teleop_split.pub"]}}
+        spec = specs.parse(raw, tmp_path / "spec.toml")
+        out = engine.run_sweep(spec, tmp_path / "out", workers=1, progress=False)
+        serve.stop()
+    rows = table.read(out.table)
+    assert [(r["pass"], r["failure"]) for r in rows] == [("true", "")], rows[0]["reason"]

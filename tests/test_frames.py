@@ -1,14 +1,18 @@
-"""mosaik's frames cut from a TCP stream as it arrives (orchestrator.distributed.frames), and a
-serve's session answering them in order, with its reading paused while its answers wait."""
+"""mosaik's frames cut from a TCP stream as it arrives (orchestrator.distributed.frames), a
+serve's session answering them in order, with its reading paused while its answers wait, and a
+ciphertext's wire text (orchestrator.distributed.wire)."""
 
 from __future__ import annotations
 
 import asyncio
+import base64
 import json
+from array import array
 
 import mosaik_api_v3
 import pytest
 
+from orchestrator.distributed import wire
 from orchestrator.distributed.frames import MAX_FRAME_BYTES, Frames
 from orchestrator.distributed.serve import _Serving, _Session
 
@@ -92,3 +96,15 @@ def test_a_session_answers_each_request_in_turn_and_pauses_while_its_answers_wai
     assert t.closed and s.sim.finalized and t.reading  # "stop" closed it; reading resumed
     assert said[0] == "False"  # reading stopped while the answers could not be written
     assert said[1:] == ["connection from 127.0.0.1:5", "connection from 127.0.0.1:5 closed"]
+
+
+def test_a_ciphertexts_wire_text_is_its_limbs_little_endian_whatever_the_host():
+    # limbs 1, -2 and 2^31 - 1 as fmi2Integer; the text a big-endian host sends must be the same
+    limbs = array("i", [1, -2, 2**31 - 1])
+    little = b"\x01\x00\x00\x00" + b"\xfe\xff\xff\xff" + b"\xff\xff\xff\x7f"
+    native = limbs.tobytes()
+    assert wire.limbs_of(wire.text_of(memoryview(native)), 3, "c") == native
+    assert base64.b64decode(wire.text_of(native)) == little  # on this (little-endian) host
+    swapped = wire._swapped(memoryview(little))  # what a big-endian host holds in its limbs
+    assert swapped == b"\x00\x00\x00\x01" + b"\xff\xff\xff\xfe" + b"\x7f\xff\xff\xff"
+    assert wire._swapped(swapped) == little

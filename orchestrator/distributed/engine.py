@@ -47,6 +47,7 @@ from orchestrator.modeldesc import variables_of
 from orchestrator.termination import RunEnd
 
 DEFAULT_CALL_TIMEOUT_S = 30.0
+MOSAIK_MARGIN_S = 10.0
 START_TIMEOUT_S = 60.0  # for a simulator process the run starts to listen (imports on a loaded host)
 log = logging.getLogger(__name__)  # where each component runs; `encdyn run` shows it on stderr
 
@@ -208,7 +209,10 @@ class _Run:
 
     async def main(self) -> None:
         g = self.g
-        world = AsyncWorld(mosaik_config={"start_timeout": call_timeout(g), "stop_timeout": call_timeout(g)},
+        # mosaik's own bound on init and stop a little later than each link's: a simulator that
+        # hangs there is then the link's named fault, not mosaik's exit
+        bound = call_timeout(g) + MOSAIK_MARGIN_S
+        world = AsyncWorld(mosaik_config={"start_timeout": bound, "stop_timeout": bound},
                            time_resolution=g.step, configure_logging=False, skip_greetings=True)
         try:
             await self._run(world)
@@ -266,12 +270,11 @@ class _Run:
         # The pace ring: a time-shifted connection from each site to the next (the last to the
         # first). With lazy stepping no site then runs ahead of another, connected or not, so a
         # fault or an early end stops every site where the local master stops. A link of the
-        # ring is left out where the graph's connections already bind the two sites as tightly:
-        # a path from one to the other through at most one time-shifted connection (each pace
-        # connection is mosaik's work in every step).
+        # ring is left out where the graph's connections already bind the two sites as tightly
+        # (pace_needed; each pace connection is mosaik's work in every step).
         sites = self.trace.sites
         for src, dst in zip(sites, sites[1:] + sites[:1], strict=True):
-            if src is not dst and fewest_shifts(shifts, src.name, dst.name) > 1:
+            if src is not dst and pace_needed(shifts, src.name, dst.name):
                 world.connect_one(entities[src.members[0]], entities[dst.members[0]], PACE, PACE_IN,
                                   time_shifted=True, initial_data=0)
         spinner = Spinner() if g.data["experiment"].get("spin", True) else None
@@ -298,6 +301,18 @@ class _Run:
                 tr.wire[name] = {"sent": link.sent - sent, "received": link.received - received}
         for link in self.links.values():
             await link.call("finish", g.stop)
+
+
+def pace_needed(shifts: dict[tuple[str, str], int], src: str, dst: str) -> bool:
+    """Whether the pace link src -> dst (time-shifted) bounds the two sites more than the
+    graph's connections between sites (`shifts`) do. It keeps dst at most a step ahead of src and,
+    by lazy stepping, src at most a step ahead of dst. A connection src -> dst already does both; so
+    do two paths, src to dst and dst to src, each through at most one time-shifted connection
+    (along a path, a direct connection lets its consumer get no step ahead, a time-shifted one
+    one step)."""
+    if (src, dst) in shifts:
+        return False
+    return fewest_shifts(shifts, src, dst) > 1 or fewest_shifts(shifts, dst, src) > 1
 
 
 def fewest_shifts(shifts: dict[tuple[str, str], int], src: str, dst: str) -> float:

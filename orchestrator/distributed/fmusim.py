@@ -67,13 +67,13 @@ class FmuStore:
         return sorted(p.stem for p in self.directory.glob("*.fmu"))
 
     def file(self, parameter: str, value: str) -> str:
-        """A served model's *File parameter: a relative path names a file in this serve's
-        directory, which it may not leave; an absolute one is this host's."""
+        """A served model's *File parameter: a relative path naming a file in this serve's
+        directory, which it may not leave (as it runs only the models there, it opens only the
+        files there: a peer cannot point an FMU at another file of this host)."""
         assert self.directory is not None
-        if Path(value).is_absolute():
-            return value
         path = (self.directory / value).resolve()
-        if not path.is_relative_to(self.directory.resolve()) or not path.is_file():
+        inside = not Path(value).is_absolute() and path.is_relative_to(self.directory.resolve())
+        if not inside or not path.is_file():
             raise UserError(f"parameter '{parameter}' = '{value}' is not a file in {self.directory} (a "
                             "served model's *File parameters name files in the serve's directory)")
         return str(path)

@@ -19,6 +19,7 @@ from mosaik.proxies import BaseProxy, extract_version
 from mosaik.starters import Starter
 from mosaik_api_v3.connection import FAILURE, REQUEST, RemoteException, encode
 
+from orchestrator.distributed.fmusim import STEP_NS
 from orchestrator.distributed.frames import Frames
 from orchestrator.distributed.placement import Site
 from orchestrator.distributed.serve import is_loopback
@@ -117,6 +118,9 @@ class _Stream(asyncio.Protocol):
         except ValueError as exc:
             self.cut(exc)
             return
+        except RecursionError:  # JSON nested deeper than Python parses
+            self.cut(ValueError("an answer nested too deeply to read"))
+            return
         for answer in answers:
             if self.waiting is None or self.waiting.done():
                 self.cut(ValueError("an answer to no request"))
@@ -184,6 +188,10 @@ class _TimedProxy(BaseProxy):
             raise self.link.fail("fmi2DoStep", f"answered a step without its outputs, {str(answer)[:40]!r} "
                                  "(expected an encdyn serve there)")
         answer, self.stepped = answer  # [next time, its outputs] (fmusim.OUTPUTS_WITH_STEP)
+        timed = (isinstance(out, dict) and isinstance(out.get(STEP_NS), int) for out in self.stepped.values())
+        if not all(timed):
+            raise self.link.fail("fmi2DoStep", "answered a step without each component's doStep time "
+                                 "(expected an encdyn serve of this version there)")
         if self.link.answered is not None:
             self.link.answered(self.link.steps, self.stepped)
         return answer
@@ -218,11 +226,11 @@ class _TimedProxy(BaseProxy):
         # one timer per call, not an asyncio.timeout scope: a tenth of the run's own time per step
         timer = loop.call_later(self.link.timeout, _expire, answer)
         spinner, here = self.link.spinner, self.link.here
+        if spinner is not None:
+            spinner.sent(here)  # before anything that can fail: `answered` below always follows
         try:
             stream.transport.write(frame)
             self.link.sent += len(frame)
-            if spinner is not None:
-                spinner.sent(here)
             message = await answer
         finally:
             timer.cancel()

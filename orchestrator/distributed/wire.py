@@ -14,9 +14,7 @@ LIMB_BYTES = 4
 def text_of(raw: bytes | memoryview) -> str:
     """The wire text of limbs in this host's byte order."""
     if sys.byteorder == "big":
-        swapped = array("i", raw)
-        swapped.byteswap()
-        raw = swapped.tobytes()
+        raw = _swapped(raw)
     return binascii.b2a_base64(raw, newline=False).decode("ascii")
 
 
@@ -30,7 +28,13 @@ def limbs_of(text: object, n: int, what: str) -> bytes:
         raise ValueError(f"{what}: expected the base64 text of {n} limbs ({n * LIMB_BYTES} bytes), "
                          f"got {str(text)[:40]!r}")
     if sys.byteorder == "big":
-        swapped = array("i", raw)
-        swapped.byteswap()
-        raw = swapped.tobytes()
+        raw = _swapped(raw)
     return raw
+
+
+def _swapped(raw: bytes | memoryview) -> bytes:
+    """32-bit limbs in the other byte order (from bytes, not from a sequence of numbers)."""
+    limbs = array("i")
+    limbs.frombytes(raw)
+    limbs.byteswap()
+    return limbs.tobytes()

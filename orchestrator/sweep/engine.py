@@ -26,7 +26,7 @@ from orchestrator.errors import UserError
 from orchestrator.sweep import replicate, table
 from orchestrator.sweep.check import check_parameters
 from orchestrator.sweep.grid import Point, expand, overrides
-from orchestrator.sweep.point import files_from
+from orchestrator.sweep.point import spec_files
 from orchestrator.sweep.predict import Analysis, analyse
 from orchestrator.sweep.row import Row
 from orchestrator.sweep.spec import SweepSpec
@@ -74,7 +74,7 @@ def task(spec: SweepSpec, point: Point, out_dir: Path, carried: dict[str, object
         graph=point.graph,
         algorithm=point.algorithm,
         engine=spec.engine,
-        overrides={**files_from(spec.path.parent, overrides(point.params)), **carried},  # files: the spec's
+        overrides={**spec_files(spec.path.parent, overrides(point.params), str(point.graph)), **carried},
         criteria=dict(spec.criteria),
         stop_time=spec.stop_time,
         step=point.params.get(spec.step_from) if spec.step_from else None,

@@ -9,6 +9,7 @@ key group's points generates that key once.
 from __future__ import annotations
 
 import atexit
+import functools
 import math
 from pathlib import Path
 from typing import Any
@@ -79,6 +80,21 @@ def files_from(folder: Path, parameters: dict[str, Any]) -> dict[str, Any]:
     made absolute, as loading a graph from its file does for a component with an FMU file."""
     return {p: str((folder / v).resolve()) if p.endswith(FILE_SUFFIX) and isinstance(v, str) and v else v
             for p, v in parameters.items()}
+
+
+@functools.lru_cache(maxsize=64)
+def _served(graph: str) -> frozenset[str]:
+    """The components of a graph file that a serve runs from its own directory (`model`)."""
+    comps = read_json(Path(graph)).get("components", {})
+    return frozenset(n for n, c in comps.items() if isinstance(c, dict) and "model" in c)
+
+
+def spec_files(folder: Path, values: dict[str, Any], graph: str) -> dict[str, Any]:
+    """A spec's parameter values ("comp.param") with each *File path made absolute against the
+    spec's folder, except a served model's: those name files of the serve's own directory."""
+    served = _served(graph)
+    mine = {k: v for k, v in values.items() if k.partition(".")[0] not in served}
+    return {**values, **files_from(folder, mine)}
 
 
 def task_graph(task: PointTask) -> dict[str, Any]:

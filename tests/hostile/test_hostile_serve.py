@@ -7,7 +7,10 @@ from __future__ import annotations
 import json
 import shutil
 import socket
+import subprocess
+import sys
 import threading
+import time
 from pathlib import Path
 
 import inputs as mk
@@ -16,6 +19,8 @@ from serve_support import Serve
 
 from orchestrator import cli
 from orchestrator.distributed.frames import MAX_FRAME_BYTES
+from orchestrator.distributed.processes import Lines
+from orchestrator.distributed.serve import READY
 from orchestrator.paths import fmu_dir
 from orchestrator.results import table_csv
 from orchestrator.runner import run_graph
@@ -109,7 +114,7 @@ def test_an_answer_that_is_not_mosaiks_stops_the_run_naming_the_component(tmp_pa
             "not [kind, id, content]: \"{'kind': 1}\"") in err
 
 
-@pytest.mark.parametrize("public", ["../outside.pub", "keys/missing.pub", "keys"])
+@pytest.mark.parametrize("public", ["../outside.pub", "keys/missing.pub", "keys", "/etc/hostname"])
 def test_a_served_models_file_parameter_outside_the_serves_directory_is_refused(tmp_path, public):
     # a file parameter of a model served from a serve's own directory names a file in it: one that
     # leaves the directory, or is not a file there, is refused naming the parameter and the directory
@@ -132,3 +137,42 @@ def test_a_served_models_file_parameter_outside_the_serves_directory_is_refused(
     assert s["failure"] == "fmu_error" and s["distributed"]["stopped"]["component"] == "cloud"
     assert (f"fmi2Instantiate refused: parameter 'publicFile' = '{public}' is not a file in {repo} (a served "
             "model's *File parameters name files in the serve's directory)") in s["message"]
+
+
+_OLD_SERVE = """
+import sys
+from orchestrator import cli
+from orchestrator.distributed import fmusim
+sent = fmusim._Member.sent
+fmusim._Member.sent = lambda self, steps: {k: v for k, v in sent(self, steps).items() if k != fmusim.STEP_NS}
+sys.exit(cli.main(["serve", "--listen", "127.0.0.1:0", "--once"]))
+"""
+
+
+def test_a_serve_whose_steps_lack_their_timings_is_a_named_fault(tmp_path, capsys):
+    # another version's serve: its step answers carry the outputs but not each doStep time
+    proc = subprocess.Popen([sys.executable, "-c", _OLD_SERVE], stdout=subprocess.PIPE,
+                            stderr=subprocess.DEVNULL)
+    try:
+        assert proc.stdout is not None
+        line = Lines(proc.stdout.fileno()).next(time.monotonic() + 60)
+        address = line[len(READY):].split()[0]
+        graph = mk.graph(tmp_path, edit=lambda g: g["components"]["osc"].update(at=address))
+        out = tmp_path / "out"
+        code = cli.main(["run", str(graph), "--engine", "mosaik", "--out", str(out)])
+    finally:
+        proc.kill()
+        proc.wait(30)
+    assert code == 1
+    err = capsys.readouterr().err
+    assert (f"component 'osc' (DuffingPlain) at {address}: fmi2DoStep answered a step without each "
+            "component's doStep time (expected an encdyn serve of this version there)") in err
+    assert json.loads((out / "summary.json").read_text())["distributed"]["stopped"]["component"] == "osc"
+
+
+def test_an_answer_nested_too_deeply_is_a_named_protocol_fault(tmp_path, capsys):
+    deep = b"[" * 200_000  # deeper than Python's JSON parser goes
+    code, err, s = _run_against(tmp_path, lambda msg_id: len(deep).to_bytes(4, "big") + deep, capsys)
+    assert code == 1 and s["distributed"]["stopped"]["component"] == "osc"
+    assert f"component 'osc' (DuffingPlain) at {s['at']}: init broke mosaik's protocol: an answer nested " \
+           "too deeply to read" in err
