@@ -90,7 +90,7 @@ class NoopSimulator(mosaik_api_v3.Simulator):
         return {eid: {a: self.values[eid].get(a, 0) for a in attrs} for eid, attrs in outputs.items()}
 
     def finish(self, t: float) -> None:
-        return None
+        pass
 
 
 def round_trip_us(cpus: tuple[int, int], n: int = 3000) -> float:
@@ -118,7 +118,10 @@ def round_trip_us(cpus: tuple[int, int], n: int = 3000) -> float:
                 c.sendall(bytes(100))
                 got = 0
                 while got < 100:
-                    got += len(c.recv(4096))
+                    chunk = c.recv(4096)
+                    if not chunk:
+                        raise SystemExit("the echo process of the round-trip measurement ended early")
+                    got += len(chunk)
                 times.append(time.perf_counter_ns() - t0)
     finally:
         os.sched_setaffinity(0, mask)

@@ -406,7 +406,7 @@ class _Loader:
             for pname, value in spec.get("parameters", {}).items():
                 ppath = f"$.components.{name}.parameters.{pname}"
                 typed = self._parameter_value(comp, pname, value, ppath)
-                comp.parameters[pname] = _as_path(pname, typed, base)
+                comp.parameters[pname] = as_path(pname, typed, base)
             self._finite_defaults(comp, where)
             comps[name] = comp
         self._once_per_process(comps)
@@ -482,8 +482,8 @@ class _Loader:
                 raise UserError(f"{where}: '{ref.var}' of component '{ref.comp}' is {what} "
                                 "(expected a parameter)")
             served = "model" in self.data["components"][ref.comp]
-            comp.parameters[ref.var] = _as_path(ref.var, convert_value(v, value, where, from_text=True),
-                                                None if served else Path.cwd())
+            comp.parameters[ref.var] = as_path(ref.var, convert_value(v, value, where, from_text=True),
+                                               None if served else Path.cwd())
             self.data["components"][ref.comp].setdefault("parameters", {})[ref.var] = comp.parameters[ref.var]
 
     def _check_backends(self, comps: dict[str, Component], overrides: dict[str, Any]) -> None:
@@ -668,12 +668,17 @@ class _Loader:
         return typed[0]
 
 
-def _as_path(pname: str, value: Any, base: Path | None) -> Any:
+def is_file_parameter(pname: str, value: Any) -> bool:
+    """A String parameter named *File (or "comp.*File") with a path in it."""
+    return pname.endswith(FILE_SUFFIX) and isinstance(value, str) and bool(value)
+
+
+def as_path(pname: str, value: Any, base: Path | None) -> Any:
     """A String parameter named *File is a path: made absolute against base (the graph's folder,
     or the working directory for --set), since the FMU does not run where the graph is. With no
     base (a model served from a serve's own directory) it stays as written: a relative path names
     a file in that directory, found by the serve (orchestrator.distributed.fmusim)."""
-    if base is not None and pname.endswith(FILE_SUFFIX) and isinstance(value, str) and value:
+    if base is not None and is_file_parameter(pname, value):
         return str((base / value).resolve())
     return value
 

@@ -27,7 +27,7 @@ import mosaik_api_v3
 from orchestrator.distributed.wire import LIMB_BYTES, limbs_of, text_of
 from orchestrator.errors import UserError
 from orchestrator.fmucache import FmuCache
-from orchestrator.graph import FILE_SUFFIX, Component, ciphertexts_of
+from orchestrator.graph import Component, ciphertexts_of, is_file_parameter
 from orchestrator.master import FmuError, SimulationEnded, _Group, _groups, _index, _Slot
 from orchestrator.modeldesc import describe_fmu, variables_of
 
@@ -232,7 +232,7 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         parameters = dict(spec["parameters"])
         if self.store.directory is not None:  # the model's files are in this serve's directory too
             for pname, value in parameters.items():
-                if pname.endswith(FILE_SUFFIX) and isinstance(value, str) and value:
+                if is_file_parameter(pname, value):
                     try:
                         parameters[pname] = self.store.file(pname, value)
                     except UserError as exc:

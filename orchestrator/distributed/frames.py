@@ -19,7 +19,8 @@ class Frames:
         self._buffer = bytearray()
 
     def feed(self, data: bytes) -> list[Any]:
-        """The messages that `data` completes, in order; ValueError for one too long or not JSON."""
+        """The messages that `data` completes, in order; ValueError for one too long, too deep or
+        not JSON."""
         buf = self._buffer
         buf += data
         out = []
@@ -29,6 +30,9 @@ class Frames:
                 raise ValueError(f"{self.what} of {size} bytes (at most {MAX_FRAME_BYTES})")
             if len(buf) < 4 + size:
                 break
-            out.append(json.loads(buf[4:4 + size]))
+            try:
+                out.append(json.loads(buf[4:4 + size]))
+            except RecursionError:  # JSON nested deeper than Python parses
+                raise ValueError(f"{self.what} nested too deeply to read") from None
             del buf[:4 + size]
         return out

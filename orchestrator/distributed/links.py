@@ -70,13 +70,14 @@ class Link:
     proxy: _TimedProxy | None = None
     answered: Callable[[int, dict[str, dict[str, Any]]], None] | None = None  # (point, its step's outputs)
     spinner: Spinner | None = None
+    here: bool = field(init=False)  # the simulator shares this host's cores (a loopback address)
 
     @property
     def address(self) -> str:
         return f"{self.host}:{self.port}"
 
     def __post_init__(self) -> None:
-        self.here = is_loopback(self.host)  # the simulator shares this host's cores
+        self.here = is_loopback(self.host)
 
     def now(self) -> float:
         return self.start + self.steps * self.step
@@ -117,9 +118,6 @@ class _Stream(asyncio.Protocol):
             answers = self.frames.feed(data)
         except ValueError as exc:
             self.cut(exc)
-            return
-        except RecursionError:  # JSON nested deeper than Python parses
-            self.cut(ValueError("an answer nested too deeply to read"))
             return
         for answer in answers:
             if self.waiting is None or self.waiting.done():

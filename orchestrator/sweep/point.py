@@ -18,7 +18,7 @@ import numpy as np
 
 from orchestrator import atomic, results, security
 from orchestrator.fmucache import FmuCache
-from orchestrator.graph import FILE_SUFFIX, read_json
+from orchestrator.graph import as_path, read_json
 from orchestrator.metrics import COUNTERS
 from orchestrator.modeldesc import describe_fmu
 from orchestrator.sweep.task import PointTask
@@ -78,8 +78,7 @@ def prepared_graph(graph_file: str | Path, stop_time: float | None = None, step:
 def files_from(folder: Path, parameters: dict[str, Any]) -> dict[str, Any]:
     """These parameter values with each *File path (a key or public file) relative to `folder`
     made absolute, as loading a graph from its file does for a component with an FMU file."""
-    return {p: str((folder / v).resolve()) if p.endswith(FILE_SUFFIX) and isinstance(v, str) and v else v
-            for p, v in parameters.items()}
+    return {p: as_path(p, v, folder) for p, v in parameters.items()}
 
 
 @functools.lru_cache(maxsize=64)
