@@ -229,6 +229,8 @@ def _raw_graph(text_of: Callable[[str], str]) -> Callable[[Path], list[str]]:
 for _example in ("duffing_plain", "duffing_encrypted"):
     case(f"run-step-longer-than-the-run-{_example}", _graph_edit(_exp(step=1e300), _example), 2,
          ("$.experiment.step", "longer than the run"), after=_absent("out"))
+case("run-spin-not-a-boolean", _graph_edit(_exp(spin="yes", engine="mosaik")), 2,
+     ("$.experiment.spin", "expected boolean", '"yes"'), after=_absent("out"))
 case("run-too-many-steps", _graph_edit(_exp(stop=1e12)), 2, ("$.experiment", "communication steps",
                                                              "ENCDYN_MAX_STEPS"), after=_absent("out"))
 case("run-nan-step", _raw_graph(lambda t: t.replace('"step": 0.01', '"step": NaN')), 2, ("g.json", "NaN"))
