@@ -1,19 +1,21 @@
 """The macro step on the mosaik engine against the local engine and against mosaik's own floor,
 all measured in the same run (docs/distributed.md, README "Performance").
 
-  local   `encdyn run` on the same graph (the in-process master)
-  mosaik  --engine mosaik: one simulator process per site (the plant and key holder of each side,
-          the evaluator) on loopback
-  floor   the same scenario (topology, connections, initialization, outputs) with no-op
-          simulators that answer every call at once with the same number of values: what mosaik
-          and the engine's bookkeeping cost without any FMU
+  local       `encdyn run` on the same graph (the in-process master)
+  mosaik      --engine mosaik: one simulator process per site (the plant and key holder of each
+              side, the evaluator), started by the run on Unix sockets, as every run does
+  floor       the same scenario (topology, connections, initialization, outputs) with no-op
+              simulators that answer every call at once with the same number of values: what
+              mosaik and the engine's bookkeeping cost without any FMU (also on Unix sockets)
+  mosaik/tcp  the same simulators as `encdyn serve` processes on loopback TCP ports, placed with
+  floor/tcp   "at" (how a serve on another host is reached), and their floor
 
-and, for the machine, a loopback round trip between two processes on one CPU and on two: what
-waking a process costs here, which every remote call pays.
+and, for the machine, a round trip between two processes on one CPU and on two, over loopback
+TCP and over a Unix socket: what waking a process costs here, which every remote call pays.
 
 The graph is examples/teleop_split.json when it exists, else teleop_encrypted.json. Each engine
 runs ROUNDS times, interleaved; the medians of the runs' median macro steps are printed with the
-ratios (targets: mosaik <= 1.3 x floor, and >= 1 kHz on loopback).
+ratios (targets: mosaik <= 1.3 x floor, and >= 1 kHz on this host; both transports).
 
     .venv/bin/python benchmarks/bench_distributed.py [--rounds N] [--stop SECONDS]
 """
@@ -35,6 +37,7 @@ from typing import Any
 import mosaik_api_v3
 import uvloop
 
+from orchestrator.distributed.address import parse_address
 from orchestrator.distributed.fmusim import EXTRA_METHODS, OUTPUTS_WITH_STEP, PACE, PACE_IN, STEP_NS
 from orchestrator.distributed.placement import sites_of
 from orchestrator.distributed.processes import Lines
@@ -93,39 +96,48 @@ class NoopSimulator(mosaik_api_v3.Simulator):
         pass
 
 
-def round_trip_us(cpus: tuple[int, int], n: int = 3000) -> float:
-    """The median round trip of 100 bytes over loopback TCP between this process and a child
-    echoing them, each pinned to one of `cpus`: the machine's own cost of waking a process (on
-    another CPU: through an inter-processor interrupt, which a virtual machine's halted vCPU
-    takes from its hypervisor), under every mosaik call."""
-    listener = socket.create_server(("127.0.0.1", 0))
+def _echo(conn: socket.socket) -> None:
+    while data := conn.recv(4096):
+        conn.sendall(data)
+    os._exit(0)
+
+
+def round_trip_us(cpus: tuple[int, int], unix: bool, n: int = 3000) -> float:
+    """The median round trip of 100 bytes between this process and a child echoing them, each
+    pinned to one of `cpus`, over loopback TCP or a Unix socket: the machine's own cost of waking
+    a process (on another CPU: through an inter-processor interrupt, which a virtual machine's
+    halted vCPU takes from its hypervisor), under every mosaik call."""
+    if unix:
+        near, far = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+    else:
+        with socket.create_server(("127.0.0.1", 0)) as listener:
+            near = socket.create_connection(listener.getsockname())
+            far, _ = listener.accept()
+        for end in (near, far):
+            end.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
     child = os.fork()
     if child == 0:  # the echo: no Python beyond recv and send
         os.sched_setaffinity(0, {cpus[1]})
-        conn, _ = listener.accept()
-        conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-        while data := conn.recv(4096):
-            conn.sendall(data)
-        os._exit(0)
+        near.close()
+        _echo(far)
+    far.close()
     mask = os.sched_getaffinity(0)
     os.sched_setaffinity(0, {cpus[0]})
     try:
-        with socket.create_connection(listener.getsockname()) as c:
-            c.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        with near:
             times = []
             for _ in range(n):
                 t0 = time.perf_counter_ns()
-                c.sendall(bytes(100))
+                near.sendall(bytes(100))
                 got = 0
                 while got < 100:
-                    chunk = c.recv(4096)
+                    chunk = near.recv(4096)
                     if not chunk:
                         raise SystemExit("the echo process of the round-trip measurement ended early")
                     got += len(chunk)
                 times.append(time.perf_counter_ns() - t0)
     finally:
         os.sched_setaffinity(0, mask)
-        listener.close()
         os.waitpid(child, 0)
     return statistics.median(times) / 1e3
 
@@ -135,7 +147,7 @@ def the_graph() -> Path:
     return split if split.exists() else _EXAMPLES / "teleop_encrypted.json"
 
 
-def shortened(graph: Path, stop: float, dest: Path, at: dict[str, str] | None = None) -> Path:
+def shortened(graph: Path, stop: float, dest: Path, at: dict[str, str] | None = None, kind: str = "") -> Path:
     g = json.loads(graph.read_text())
     g["experiment"]["stop"] = g["experiment"].get("start", 0.0) + stop
     for comp in g["components"].values():
@@ -148,7 +160,7 @@ def shortened(graph: Path, stop: float, dest: Path, at: dict[str, str] | None = 
     ref = g.get("reference", {})
     if "graph" in ref:
         ref["graph"] = str((graph.parent / ref["graph"]).resolve())
-    out = dest / f"{graph.stem}{'_floor' if at else ''}.json"
+    out = dest / f"{graph.stem}{'_' + kind if kind else ''}.json"
     out.write_text(json.dumps(g))
     return out
 
@@ -157,39 +169,54 @@ def median_step_us(graph: Path, engine: str) -> float:
     return float(run_graph(graph, engine=engine).summary["cycle_time_us"]["median"])
 
 
-def start_noop_servers(names: list[str]) -> tuple[list[subprocess.Popen[bytes]], dict[str, str]]:
+def start_servers(names: list[str], listen: list[str], noop: bool) -> tuple[list[subprocess.Popen[bytes]],
+                                                                           dict[str, str]]:
+    """A serve per name, listening there: no-op simulators, or `encdyn serve`; where each is."""
     procs, at = [], {}
-    for name in names:
-        p = subprocess.Popen([sys.executable, __file__, "--noop-serve"], stdout=subprocess.PIPE)
+    for name, address in zip(names, listen, strict=True):
+        cmd = ([sys.executable, __file__, "--noop-serve", address] if noop else
+               [sys.executable, "-m", "orchestrator.cli", "serve", "--listen", address, "--quiet"])
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE)
+        procs.append(p)
         assert p.stdout is not None
         line = Lines(p.stdout.fileno()).next(time.monotonic() + 60)
         if not line.startswith(READY):
-            raise SystemExit(f"a no-op simulator did not start: {line!r}")
-        procs.append(p)
+            raise SystemExit(f"a simulator process did not start: {line!r}")
         at[name] = line[len(READY):].split()[0]
     return procs, at
+
+
+KINDS = ("local", "mosaik", "floor", "mosaik/tcp", "floor/tcp")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--stop", type=float, default=2.0, help="simulated seconds per run")
-    ap.add_argument("--noop-serve", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--noop-serve", metavar="ADDRESS", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.noop_serve:
-        uvloop.run(serve("127.0.0.1", 0, NoopSimulator, log=lambda text: None))
+        at = parse_address(args.noop_serve, "--noop-serve")
+        uvloop.run(serve(at, NoopSimulator, log=lambda text: None))
         return
     source = the_graph()
+    procs: list[subprocess.Popen[bytes]] = []
     with tempfile.TemporaryDirectory() as tmp:
         g = load_graph(source, engine="mosaik")
         sites = sites_of(g.data, g.order, g.connections, g.algorithm, g.name)  # the simulators the run has
-        procs, at_site = start_noop_servers([s.name for s in sites])
-        at = {name: at_site[s.name] for s in sites for name in s.members}
+        names = [s.name for s in sites]
         try:
-            graphs = {"local": shortened(source, args.stop, Path(tmp)), "floor": shortened(source, args.stop,
-                                                                                        Path(tmp), at)}
+            graphs = {"local": shortened(source, args.stop, Path(tmp))}
             graphs["mosaik"] = graphs["local"]
-            runs: dict[str, list[float]] = {k: [] for k in ("local", "mosaik", "floor")}
+            sockets = [f"unix:{tmp}/noop{i}.sock" for i in range(len(names))]
+            ports = ["127.0.0.1:0"] * len(names)
+            for kind, noop, listen in (("floor", True, sockets), ("floor/tcp", True, ports),
+                                       ("mosaik/tcp", False, ports)):
+                started, at_site = start_servers(names, listen, noop)
+                procs += started
+                at = {name: at_site[s.name] for s in sites for name in s.members}
+                graphs[kind] = shortened(source, args.stop, Path(tmp), at, kind.replace("/", "_"))
+            runs: dict[str, list[float]] = {k: [] for k in KINDS}
             for _ in range(args.rounds):
                 for kind in runs:
                     runs[kind].append(median_step_us(graphs[kind], "local" if kind == "local" else "mosaik"))
@@ -198,20 +225,23 @@ def main() -> None:
                 p.terminate()
                 p.wait(10)
     cpus = sorted(os.sched_getaffinity(0))
-    wake = {"one CPU": round_trip_us((cpus[0], cpus[0]))}
-    if len(cpus) > 1:
-        wake["two CPUs"] = round_trip_us((cpus[0], cpus[1]))
+    pairs = {"one CPU": (cpus[0], cpus[0])} | ({"two CPUs": (cpus[0], cpus[1])} if len(cpus) > 1 else {})
+    wake = {f"{where} {'unix' if unix else 'tcp'}": round_trip_us(pair, unix)
+            for where, pair in pairs.items() for unix in (False, True)}
     med = {k: statistics.median(v) for k, v in runs.items()}
     print(f"{source.name}: {len(g.components)} components in {len(sites)} simulator processes, "
           f"{round(args.stop / g.step)} macro steps per run, {args.rounds} rounds")
-    print(f"{'engine':<8} {'macro step (us)':>16} {'rate (kHz)':>11}")
-    for k in ("local", "mosaik", "floor"):
-        print(f"{k:<8} {med[k]:>16.1f} {1e3 / med[k]:>11.2f}")
-    print("loopback round trip between two processes (the machine's wake-up cost): "
+    print(f"{'engine':<11} {'macro step (us)':>16} {'rate (kHz)':>11}")
+    for k in KINDS:
+        print(f"{k:<11} {med[k]:>16.1f} {1e3 / med[k]:>11.2f}")
+    print("round trip between two processes (the machine's wake-up cost): "
           + ", ".join(f"{where} {us:.1f} us" for where, us in wake.items()))
-    print(f"mosaik / floor = {med['mosaik'] / med['floor']:.2f} (target <= 1.3); "
-          f"mosaik / local = {med['mosaik'] / med['local']:.1f}; "
-          f"mosaik rate {1e3 / med['mosaik']:.2f} kHz (target >= 1)")
+    for suffix in ("", "/tcp"):
+        m, f = med["mosaik" + suffix], med["floor" + suffix]
+        print(f"mosaik{suffix} / floor{suffix} = {m / f:.2f} (target <= 1.3); mosaik{suffix} / local = "
+              f"{m / med['local']:.1f}; rate {1e3 / m:.2f} kHz (target >= 1)")
+    print(f"unix / tcp = {med['mosaik'] / med['mosaik/tcp']:.2f} (the run's own simulators against serves on "
+          "loopback ports)")
 
 
 if __name__ == "__main__":

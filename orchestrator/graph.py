@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from orchestrator import backends, limits
+from orchestrator.distributed.address import parse_address
 from orchestrator.errors import QUOTE_LIMIT, UserError
 from orchestrator.modeldesc import (
     article,
@@ -218,7 +219,7 @@ def _schema_message(err: jsonschema.ValidationError) -> str:
     if v == "exclusiveMinimum":
         return f"{path}: expected a number > {err.validator_value}, got {_shown(err.instance)}"
     if v == "pattern":
-        what = "HOST:PORT" if list(err.absolute_path)[-1:] == ["at"] else _PATTERNS.get(
+        what = "HOST:PORT or unix:PATH" if list(err.absolute_path)[-1:] == ["at"] else _PATTERNS.get(
             err.validator_value, f"text matching {err.validator_value}")
         return f"{path}: expected {what}, got {_shown(err.instance)}"
     return f"{path}: {_cut(err.message)}"
@@ -386,6 +387,8 @@ class _Loader:
         comps = {}
         for name, spec in self.data["components"].items():
             where = f"{self.name}: $.components.{name}.fmu"
+            if "at" in spec:  # before anything connects to it or starts a simulator
+                parse_address(spec["at"], f"{self.name}: $.components.{name}.at")
             if "model" in spec:
                 path, md = self._served_model(name, spec)
             elif "fmu" in spec:
@@ -419,7 +422,7 @@ class _Loader:
             raise self.fail(where, "both 'fmu' and 'model' (expected one: a file here, or a model of the "
                             "encdyn serve at 'at')")
         if "at" not in spec:
-            raise self.fail(where, f"model '{spec['model']}' without 'at' (expected the HOST:PORT of the "
+            raise self.fail(where, f"model '{spec['model']}' without 'at' (expected the address of the "
                             "encdyn serve whose directory has it)")
         if self.data["experiment"].get("engine") != "mosaik":
             raise self.fail(f"{where}.model", "a model of an encdyn serve runs only on the mosaik engine "

@@ -87,8 +87,10 @@ def test_mosaik_writes_the_local_engines_results_csv(examples, name, algorithm):
         assert remote.summary[key] == local.summary[key]
     d = remote.summary["distributed"]
     assert set(d["components"]) == set(local.graph.components) and d["stopped"] is None
-    for comp in d["components"].values():
-        assert comp["address"].startswith("127.0.0.1:") and comp["started_by_run"]
+    comps = d["components"].values()
+    sockets = [Path(comp["address"].removeprefix("unix:")) for comp in comps]
+    assert all(comp["address"].startswith("unix:/") and comp["started_by_run"] for comp in comps)
+    assert len(set(sockets)) == len(sockets) and not sockets[0].parent.exists()  # the run removed them
     assert set(d["simulators"]) == set(d["components"])  # no sites: a simulator for each component
     for sim in d["simulators"].values():
         assert sim["bytes_sent_per_step"] > 0 and sim["bytes_received_per_step"] > 0
@@ -142,7 +144,40 @@ def test_a_component_placed_at_a_running_serve(examples, tmp_path):
 
 def test_serve_refuses_a_bad_listen_address(capsys):
     assert cli.main(["serve", "--listen", "nowhere"]) == 2
-    assert "--listen: expected HOST:PORT" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "--listen: expected HOST:PORT (a port 0..65535) or unix:PATH, got 'nowhere'" in err
+
+
+def test_a_component_placed_at_a_serve_on_a_unix_socket(examples, tmp_path):
+    socket_path = tmp_path / "evaluator.sock"
+    with Serve(listen=f"unix:{socket_path}") as serve:
+        assert serve.address == f"unix:{socket_path}"
+        assert socket_path.is_socket() and socket_path.stat().st_mode & 0o777 == 0o600  # its user's alone
+        graph = placed(examples["teleop_encrypted"], tmp_path, {"controller": serve.address})
+        remote = run_graph(graph, engine="mosaik")
+        rc, log = serve.stop()
+    local = run_graph(examples["teleop_encrypted"])
+    assert table_csv(remote.table) == table_csv(local.table) and moving(local.table)
+    assert remote.summary["distributed"]["components"]["controller"]["address"] == f"unix:{socket_path}"
+    assert rc == 0 and f"connection from local process {os.getpid()} (uid {os.getuid()}, connection 0)" in log
+    assert not socket_path.exists()  # a stopped serve removes its socket
+
+
+def test_the_run_starts_its_simulators_on_sockets_in_a_private_directory():
+    from orchestrator.distributed.processes import Spawned
+
+    spawned = Spawned()
+    try:
+        spawned.start(["a", "b"])
+        ready = spawned.addresses(_READY_S)
+        assert ready == spawned.sockets and {str(a) for a in ready.values()} == {
+            f"unix:{spawned.directory}/0.sock", f"unix:{spawned.directory}/1.sock"}  # by number, not name
+        directory = Path(str(spawned.directory))
+        assert directory.stat().st_mode & 0o777 == 0o700
+        assert all(Path(str(a.path)).is_socket() for a in ready.values())
+    finally:
+        spawned.stop()
+    assert not directory.exists() and spawned.procs == {}
 
 
 # --- faults: each stops the run naming the component and its address, exit 1, whole steps kept
@@ -189,6 +224,16 @@ def test_an_unreachable_simulator_stops_the_run_naming_it(examples, tmp_path, ca
                        "time": 0.0}
     assert (out / "results.csv").read_text().splitlines()[0].startswith("time,")
     assert children() == before
+
+
+def test_an_absent_unix_socket_stops_the_run_naming_it(examples, tmp_path, capsys):
+    address = f"unix:{tmp_path / 'nobody.sock'}"
+    graph = placed(examples["teleop_encrypted"], tmp_path, {"controller": address})
+    out = tmp_path / "out"
+    assert cli.main(["run", str(graph), "--engine", "mosaik", "--out", str(out)]) == 1
+    assert (f"component 'controller' (TeleopControllerEncrypted) at {address}: connect cannot reach the "
+            "simulator: No such file or directory") in capsys.readouterr().err
+    assert json.loads((out / "summary.json").read_text())["distributed"]["stopped"]["address"] == address
 
 
 def test_a_simulator_killed_mid_run_stops_it_after_the_last_whole_step(examples, tmp_path):
@@ -275,12 +320,13 @@ def test_ctrl_c_stops_the_run_and_every_simulator_it_started(examples):
            str(path.parent / "long")]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     assert proc.stderr is not None
-    pids, deadline, lines = [], time.monotonic() + _READY_S, Lines(proc.stderr.fileno())
+    pids, sockets, deadline, lines = [], [], time.monotonic() + _READY_S, Lines(proc.stderr.fileno())
     while True:
         line = lines.next(deadline)
         assert line, "the run did not say it was stepping"
         if "pid " in line:
             pids.append(int(line.rpartition("pid ")[2].rstrip(")")))
+            sockets.append(Path(line.partition(" at unix:")[2].partition(" ")[0]))
         if line.endswith("stepping"):
             break
     proc.send_signal(signal.SIGINT)
@@ -289,6 +335,7 @@ def test_ctrl_c_stops_the_run_and_every_simulator_it_started(examples):
     assert len(pids) == 3
     for pid in pids:
         assert not Path(f"/proc/{pid}").exists() or "Z" in Path(f"/proc/{pid}/stat").read_text().split()[2]
+    assert all(p.is_absolute() for p in sockets) and not any(p.parent.exists() for p in sockets)
 
 
 # --- what the local master does beyond plain values, the mosaik engine does too
@@ -408,12 +455,14 @@ def served(graph: Path, dest: Path, address: str, component: str, model: str) ->
     return out
 
 
-def test_a_serve_runs_a_model_from_its_own_fmu_directory(examples, built_fmu_dir, tmp_path):
+@pytest.mark.parametrize("transport", ["tcp", "unix"])
+def test_a_serve_runs_a_model_from_its_own_fmu_directory(examples, built_fmu_dir, tmp_path, transport):
     fmus = tmp_path / "repository"
     fmus.mkdir()
     (fmus / "TeleopControllerEncrypted.fmu").write_bytes((built_fmu_dir / "TeleopControllerEncrypted.fmu")
                                                          .read_bytes())
-    with Serve("--fmus", str(fmus)) as serve:
+    listen = f"unix:{tmp_path / 'repository.sock'}" if transport == "unix" else "127.0.0.1:0"
+    with Serve("--fmus", str(fmus), listen=listen) as serve:  # the description is asked for there too
         graph = served(examples["teleop_encrypted"], tmp_path, serve.address, "controller",
                        "TeleopControllerEncrypted")
         remote = run_graph(graph)

@@ -15,10 +15,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                               "and run the FMUs of one site per connection: models from --fmus DIR (the "
                               "graph names them), or, without --fmus, the FMU paths the run sends. The "
                               "channel is unauthenticated plain TCP: listen on loopback or a private "
-                              "network only. SIGTERM stops it.")
-    p.add_argument("--listen", default="127.0.0.1:0", metavar="HOST:PORT",
+                              "network only, or on a Unix socket (its user's alone). SIGTERM stops it.")
+    p.add_argument("--listen", default="127.0.0.1:0", metavar="HOST:PORT|unix:PATH",
                    help="address to listen on (default 127.0.0.1:0, an ephemeral port; the chosen "
-                   "address is printed)")
+                   "address is printed), or a Unix socket to create at PATH (mode 0600, removed on exit)")
     p.add_argument("--fmus", type=Path, metavar="DIR", help="serve the models in this directory (by name) "
                    "and refuse FMU paths")
     p.add_argument("--once", action="store_true", help="exit when the first connection closes (how a run "
@@ -30,14 +30,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def main(args: argparse.Namespace) -> int:
     import uvloop
 
+    from orchestrator.distributed.address import parse_address
     from orchestrator.distributed.fmusim import FmuSimulator, FmuStore
-    from orchestrator.distributed.serve import parse_address, serve
+    from orchestrator.distributed.serve import serve
 
-    host, port = parse_address(args.listen, "--listen")
+    at = parse_address(args.listen, "--listen")
     if args.fmus is not None and not args.fmus.is_dir():
         raise UserError(f"--fmus {args.fmus}: not a directory (expected a directory of .fmu files)")
     store = FmuStore(args.fmus.resolve() if args.fmus is not None else None)
     log = (lambda text: None) if args.quiet else None
     what = f"FMUs from {store.directory}" if store.directory else "FMU paths from the master"
-    uvloop.run(serve(host, port, lambda say: FmuSimulator(store, say), what, once=args.once, log=log))
+    uvloop.run(serve(at, lambda say: FmuSimulator(store, say), what, once=args.once, log=log))
     return 0

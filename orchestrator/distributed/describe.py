@@ -15,13 +15,15 @@ from orchestrator.errors import UserError
 if TYPE_CHECKING:
     from fmpy.model_description import ModelDescription
 
+    from orchestrator.distributed.address import Address
+
 _ASK_TIMEOUT_S = 30.0
 
 
-async def _ask(host: str, port: int, model: str) -> str:
+async def _ask(at: Address, model: str) -> str:
     from mosaik_api_v3.connection import Channel
 
-    reader, writer = await asyncio.wait_for(asyncio.open_connection(host, port), _ASK_TIMEOUT_S)
+    reader, writer = await asyncio.wait_for(at.streams(), _ASK_TIMEOUT_S)
     channel = Channel(reader, writer)
     try:
         request = ["init", ["describe"], {"time_resolution": 1.0, "describe": True, "model": model}]
@@ -37,11 +39,10 @@ def describe_served(address: str, model: str, where: str) -> ModelDescription:
     from fmpy import read_model_description
     from mosaik_api_v3.connection import RemoteException
 
-    from orchestrator.distributed.serve import parse_address
+    from orchestrator.distributed.address import parse_address
 
-    host, port = parse_address(address, where)
     try:
-        xml = asyncio.run(_ask(host, port, model))
+        xml = asyncio.run(_ask(parse_address(address, where), model))
     except (OSError, TimeoutError, asyncio.IncompleteReadError) as exc:
         why = "no answer" if isinstance(exc, TimeoutError) else (getattr(exc, "strerror", None) or str(exc))
         raise UserError(f"{where}: cannot ask the encdyn serve at {address} for model '{model}': {why} "

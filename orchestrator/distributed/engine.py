@@ -1,10 +1,10 @@
-"""The mosaik master: the graph's sites as mosaik simulators, one TCP connection each.
+"""The mosaik master: the graph's sites as mosaik simulators, one connection each.
 
 Placement: a site (orchestrator.distributed.placement: the components sharing a "site", or one
-component without) with "at": "HOST:PORT" runs in that `encdyn serve`; every other one in a serve
-process this run starts on loopback and stops. A connection inside a site stays there; between
-sites, a ciphertext travels as one value (orchestrator.distributed.wire). The algorithms map to mosaik
-connections:
+component without) with "at" (HOST:PORT or unix:PATH) runs in that `encdyn serve`; every other
+one in a serve process this run starts on a Unix socket of its own (processes) and stops. A
+connection inside a site stays there; between sites, a ciphertext travels as one value
+(orchestrator.distributed.wire). The algorithms map to mosaik connections:
   Jacobi        every connection time-shifted: a component steps from t with its producers'
                 outputs at t (their previous step's, the initial outputs at the first step).
   Gauss-Seidel  a connection from a component earlier in the order is direct (its consumer waits
@@ -34,11 +34,11 @@ from typing import Any
 import uvloop
 from mosaik.async_scenario import AsyncWorld
 
+from orchestrator.distributed.address import Address, parse_address
 from orchestrator.distributed.fmusim import OUTPUTS_WITH_STEP, PACE, PACE_IN, STEP_NS
 from orchestrator.distributed.links import Fault, Link, LinkFault, LinkStarter
 from orchestrator.distributed.placement import Site, sites_of
 from orchestrator.distributed.processes import Spawned
-from orchestrator.distributed.serve import parse_address
 from orchestrator.distributed.spin import Spinner
 from orchestrator.graph import Graph, VarRef, dependency_order
 from orchestrator.limbs import DIAGNOSTIC, FLAGS_LIMB
@@ -98,8 +98,8 @@ def simulate(graph: Graph, cache: object = None, final_vars: list[VarRef] | None
             at = site.at
             got = (parse_address(at, f"$.components.{site.members[0]}.at") if at is not None
                    else ready[site.name])
-            host, port = got if isinstance(got, tuple) else ("127.0.0.1", 0)
-            link = Link(site, host, port, call_timeout(graph), graph.start, graph.step, faults)
+            where = got if isinstance(got, Address) else spawned.sockets[site.name]
+            link = Link(site, where, call_timeout(graph), graph.start, graph.step, faults)
             links[site.name] = link
             trace.addresses[site.name], trace.spawned[site.name] = link.address, at is None
             if isinstance(got, str):
@@ -332,7 +332,7 @@ def fewest_shifts(shifts: dict[tuple[str, str], int], src: str, dst: str) -> flo
 def engine_summary(trace: DistributedTrace) -> dict[str, Any]:
     """What summary.json adds for a mosaik run: where each component ran (its site's simulator),
     and for each simulator its address and the bytes its connection carried per macro step
-    (mosaik's frames on the TCP stream, setup excluded)."""
+    (mosaik's frames on its stream, setup excluded)."""
     steps = len(trace.macro_ns)
     comps: dict[str, Any] = {}
     sims: dict[str, Any] = {}

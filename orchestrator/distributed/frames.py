@@ -1,4 +1,4 @@
-"""mosaik's frames on a TCP stream, cut from the bytes as they arrive: each a 4-byte big-endian
+"""mosaik's frames on a stream socket, cut from the bytes as they arrive: each a 4-byte big-endian
 length and that many bytes of JSON (mosaik_api_v3.connection). Both ends of a connection use it
 in an asyncio Protocol, so a frame is handled in the callback that completes it, without the
 task wake-ups of a StreamReader (on these machines a third of a round trip)."""

@@ -1,6 +1,6 @@
 """The master's connection to one site's simulator: a mosaik Starter that connects to a
 running `encdyn serve`, and a proxy that bounds every call by a timeout, counts the bytes of the
-TCP stream both ways, and turns every way a simulator can fail (unreachable, connection lost,
+stream both ways, and turns every way a simulator can fail (unreachable, connection lost,
 no answer in time, an FMU error) into one LinkFault naming the component (or the site, when the
 fault is not one component's) and its address."""
 
@@ -19,10 +19,10 @@ from mosaik.proxies import BaseProxy, extract_version
 from mosaik.starters import Starter
 from mosaik_api_v3.connection import FAILURE, REQUEST, RemoteException, encode
 
+from orchestrator.distributed.address import Address
 from orchestrator.distributed.fmusim import STEP_NS
 from orchestrator.distributed.frames import Frames
 from orchestrator.distributed.placement import Site
-from orchestrator.distributed.serve import is_loopback
 from orchestrator.distributed.spin import Spinner
 
 
@@ -58,8 +58,7 @@ class LinkFault(SimulationError):
 @dataclass
 class Link:
     site: Site
-    host: str
-    port: int
+    at: Address
     timeout: float  # seconds, for connecting and for each call
     start: float  # experiment start and step: the time of a failing step
     step: float
@@ -70,14 +69,14 @@ class Link:
     proxy: _TimedProxy | None = None
     answered: Callable[[int, dict[str, dict[str, Any]]], None] | None = None  # (point, its step's outputs)
     spinner: Spinner | None = None
-    here: bool = field(init=False)  # the simulator shares this host's cores (a loopback address)
+    here: bool = field(init=False)  # the simulator shares this host's cores
 
     @property
     def address(self) -> str:
-        return f"{self.host}:{self.port}"
+        return str(self.at)
 
     def __post_init__(self) -> None:
-        self.here = is_loopback(self.host)
+        self.here = self.at.here
 
     def now(self) -> float:
         return self.start + self.steps * self.step
@@ -99,7 +98,7 @@ class Link:
 
 
 class _Stream(asyncio.Protocol):
-    """The run's end of one TCP connection: each answer frame resolves the request waiting
+    """The run's end of one connection: each answer frame resolves the request waiting
     for it, in the callback that completes the frame (no reader task to wake)."""
 
     def __init__(self, link: Link) -> None:
@@ -268,10 +267,8 @@ class LinkStarter(Starter):
 
     async def start(self, sim_id: str, mosaik_remote: Any, mosaik_config: Any) -> BaseProxy:
         link = self.link
-        loop = asyncio.get_running_loop()
         try:
-            opening = loop.create_connection(lambda: _Stream(link), link.host, link.port)
-            _, stream = await asyncio.wait_for(opening, link.timeout)
+            _, stream = await asyncio.wait_for(link.at.connect(lambda: _Stream(link)), link.timeout)
         except (OSError, TimeoutError) as exc:
             why = "timed out" if isinstance(exc, TimeoutError) else (exc.strerror or str(exc))
             raise link.fail("connect", f"cannot reach the simulator: {why} (is `encdyn serve` running "

@@ -1,7 +1,7 @@
 """Which components share a simulator on the mosaik engine (docs/distributed.md, "Sites").
 
 A component's "site" names the simulator it runs in: the components of one site are one mosaik
-simulator, one process and one TCP connection, and the connections between them stay inside it
+simulator, one process and one connection, and the connections between them stay inside it
 (the local master's loop over those components). A component without a site is a site of its
 own. Grouping changes no result: under Gauss-Seidel the sites step in the order of their first
 member, each site's members in the graph's order, and that is refused unless every connection

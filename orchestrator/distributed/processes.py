@@ -1,19 +1,23 @@
 """The simulator processes a run starts for its components without an address: one
-`encdyn serve --once` each on an ephemeral loopback port, ready when it prints where it
-listens. They run in their own session (a Ctrl-C reaches only the master, which stops them),
-die with the master (PR_SET_PDEATHSIG), and are stopped on every path out of the run."""
+`encdyn serve --once` each on a Unix socket in a directory of the run's own (mode 0700, removed
+with the processes), ready when it prints where it listens. They run in their own session (a
+Ctrl-C reaches only the master, which stops them), die with the master (PR_SET_PDEATHSIG), and
+are stopped on every path out of the run."""
 
 from __future__ import annotations
 
 import ctypes
 import os
 import selectors
+import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 
-from orchestrator.distributed.serve import READY, parse_address
+from orchestrator.distributed.address import MAX_SOCKET_PATH_BYTES, Address, parse_address
+from orchestrator.distributed.serve import READY
 
 _PR_SET_PDEATHSIG = 1
 _STOP_WAIT_S = 5.0
@@ -24,20 +28,33 @@ def _die_with_parent() -> None:
     libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
 
 
+def _private_directory() -> str:
+    """A new directory only this user can enter, short enough for a socket path in it."""
+    base = tempfile.gettempdir()
+    if len(os.fsencode(base)) > MAX_SOCKET_PATH_BYTES - 40:  # a long TMPDIR: a socket path must fit
+        base = "/tmp"
+    return tempfile.mkdtemp(prefix="encdyn-run-", dir=base)
+
+
 class Spawned:
     def __init__(self) -> None:
         self.procs: dict[str, subprocess.Popen[bytes]] = {}
+        self.sockets: dict[str, Address] = {}  # where each is to listen
+        self.directory: str | None = None
 
     def start(self, names: list[str]) -> None:
-        cmd = [sys.executable, "-m", "orchestrator.cli", "serve", "--listen", "127.0.0.1:0", "--once",
-               "--quiet"]
-        for name in names:
+        if names:
+            self.directory = _private_directory()
+        for i, name in enumerate(names):  # sockets by number: a site's name is the graph's text
+            self.sockets[name] = at = Address(path=f"{self.directory}/{i}.sock")
+            cmd = [sys.executable, "-m", "orchestrator.cli", "serve", "--listen", str(at), "--once",
+                   "--quiet"]
             self.procs[name] = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                                                 start_new_session=True, preexec_fn=_die_with_parent)
 
-    def addresses(self, timeout: float) -> dict[str, tuple[str, int] | str]:
-        """Each component's (host, port), or why its process did not get ready in `timeout` s."""
-        out: dict[str, tuple[str, int] | str] = {}
+    def addresses(self, timeout: float) -> dict[str, Address | str]:
+        """Each component's address, or why its process did not get ready in `timeout` s."""
+        out: dict[str, Address | str] = {}
         deadline = time.monotonic() + timeout
         for name, proc in self.procs.items():
             assert proc.stdout is not None
@@ -67,6 +84,9 @@ class Spawned:
             if proc.stdout is not None:
                 proc.stdout.close()
         self.procs.clear()
+        if self.directory is not None:  # with the sockets of processes that had no time to remove them
+            shutil.rmtree(self.directory, ignore_errors=True)
+            self.directory = None
 
 
 class Lines:

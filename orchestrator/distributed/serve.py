@@ -6,8 +6,13 @@ connection, which frees their instances, and returns."""
 from __future__ import annotations
 
 import asyncio
-import ipaddress
+import contextlib
+import itertools
+import os
 import signal
+import socket
+import stat
+import struct
 import sys
 import traceback
 from collections.abc import Callable
@@ -17,10 +22,11 @@ from typing import Any, cast
 import mosaik_api_v3
 from mosaik_api_v3.connection import FAILURE, SUCCESS, encode
 
+from orchestrator.distributed.address import Address
 from orchestrator.distributed.frames import Frames
 from orchestrator.errors import UserError
 
-READY = "encdyn serve: listening on "  # the line a starter waits for, then HOST:PORT
+READY = "encdyn serve: listening on "  # the line a starter waits for, then HOST:PORT or unix:PATH
 Log = Callable[[str], None]
 
 
@@ -39,7 +45,7 @@ class _Session(asyncio.Protocol):
 
     def connection_made(self, transport: asyncio.BaseTransport) -> None:
         self.transport = cast(asyncio.Transport, transport)  # uvloop's is not a subclass
-        self.peer = "{}:{}".format(*transport.get_extra_info("peername")[:2])
+        self.peer = _peer(transport, self.serving.accepted)
         say = self.serving.say
         say(f"connection from {self.peer}")
         self.sim = self.serving.simulator(lambda text: say(f"{self.peer}: {text}"))
@@ -89,6 +95,16 @@ class _Session(asyncio.Protocol):
                 self.serving.stop.set()
 
 
+def _peer(transport: asyncio.BaseTransport, accepted: itertools.count) -> str:
+    """HOST:PORT of a TCP peer; of a Unix socket's, its process (the kernel's SO_PEERCRED)."""
+    name = transport.get_extra_info("peername")
+    if isinstance(name, tuple):
+        return "{}:{}".format(*name[:2])
+    pid, uid, _ = struct.unpack("3i", transport.get_extra_info("socket").getsockopt(
+        socket.SOL_SOCKET, socket.SO_PEERCRED, struct.calcsize("3i")))
+    return f"local process {pid} (uid {uid}, connection {next(accepted)})"
+
+
 @dataclass
 class _Serving:
     simulator: Callable[[Log], mosaik_api_v3.Simulator]
@@ -96,41 +112,47 @@ class _Serving:
     once: bool
     stop: asyncio.Event = field(default_factory=asyncio.Event)
     sessions: set[_Session] = field(default_factory=set)
+    accepted: itertools.count = field(default_factory=itertools.count)
 
 
-def parse_address(text: str, where: str) -> tuple[str, int]:
-    host, sep, port = text.rpartition(":")
-    if not sep or not host or not port.isdigit() or not 0 <= int(port) <= 65535:
-        raise UserError(f"{where}: expected HOST:PORT (a port 0..65535), got '{text}'")
-    return host, int(port)
-
-
-def is_loopback(host: str) -> bool:
+async def _listen(at: Address, serving: _Serving) -> asyncio.Server:
+    loop = asyncio.get_running_loop()
     try:
-        return ipaddress.ip_address(host).is_loopback
-    except ValueError:
-        return host == "localhost"
+        if at.path is None:
+            return await loop.create_server(lambda: _Session(serving), at.host, at.port)
+        if os.path.lexists(at.path):  # the event loop would take a socket's path from its serve
+            raise UserError(f"--listen {at}: {at.path} exists (expected a path where nothing is; a serve "
+                            "that was killed leaves its socket: remove it)")
+        server = await loop.create_unix_server(lambda: _Session(serving), at.path)
+        os.chmod(at.path, 0o600)  # connecting takes write permission: its user's alone
+        return server
+    except OSError as exc:
+        raise UserError(f"--listen {at}: cannot listen there: {exc.strerror or exc}") from None
 
 
-async def serve(host: str, port: int, simulator: Callable[[Log], mosaik_api_v3.Simulator], what: str = "",
+def _remove_socket(path: str) -> None:
+    """This serve's socket file, and never anything that took its place."""
+    with contextlib.suppress(OSError):
+        if stat.S_ISSOCK(os.lstat(path).st_mode):
+            os.unlink(path)
+
+
+async def serve(at: Address, simulator: Callable[[Log], mosaik_api_v3.Simulator], what: str = "",
                 once: bool = False, log: Log | None = None) -> None:
     """Serve `simulator(log)` per connection until SIGTERM/SIGINT (or, `once`, the first
     connection's end); the ready line says where and `what`."""
     say = log or (lambda text: print(f"encdyn serve: {text}", file=sys.stderr, flush=True))
     serving = _Serving(simulator, say, once)
     loop = asyncio.get_running_loop()
+    server = await _listen(at, serving)
     try:
-        server = await loop.create_server(lambda: _Session(serving), host, port)
-    except OSError as exc:
-        raise UserError(f"--listen {host}:{port}: cannot listen there: {exc.strerror or exc}") from None
-    for sig in (signal.SIGTERM, signal.SIGINT):
-        loop.add_signal_handler(sig, serving.stop.set)
-    bound = "{}:{}".format(*server.sockets[0].getsockname()[:2])
-    print(f"{READY}{bound}" + (f" ({what})" if what else ""), flush=True)
-    if not is_loopback(host):
-        say("warning: mosaik's channel is unauthenticated plain TCP: anyone who reaches this port "
-            "can run these FMUs; listen only on loopback or a private network")
-    try:
+        for sig in (signal.SIGTERM, signal.SIGINT):
+            loop.add_signal_handler(sig, serving.stop.set)
+        bound = at if at.path is not None else Address(*server.sockets[0].getsockname()[:2])
+        print(f"{READY}{bound}" + (f" ({what})" if what else ""), flush=True)
+        if not at.here:
+            say("warning: mosaik's channel is unauthenticated plain TCP: anyone who reaches this port "
+                "can run these FMUs; listen only on loopback or a private network")
         await serving.stop.wait()
     finally:
         server.close()
@@ -139,4 +161,6 @@ async def serve(host: str, port: int, simulator: Callable[[Log], mosaik_api_v3.S
             session.transport.close()
         await asyncio.gather(*(session.closed for session in sessions))
         await server.wait_closed()
+        if at.path is not None:
+            _remove_socket(at.path)
         say("stopped")

@@ -352,6 +352,35 @@ case("run-site-named-after-another-component", _sites({"local": "remote"}), 2,
 case("run-sites-that-would-reorder-gauss-seidel",  # controller before the remote plant it reads
      _sites({"local": "x", "controller": "x"}, order=["local", "remote", "controller"]), 2,
      ("$.experiment.order", "local, controller | remote", "remote.x -> controller.xs"), after=_absent("out"))
+case("run-at-an-empty-unix-socket-path", _sites({}, {"local": "unix:"}), 2, ("$.components.local.at",),
+     after=_absent("out"))
+case("run-at-a-unix-socket-path-too-long", _sites({}, {"local": "unix:/" + "s" * 200}), 2,
+     ("$.components.local.at", "expected unix:PATH, a socket path of 1..107 bytes"), after=_absent("out"))
+
+
+def _listen_over_victim(d: Path) -> list[str]:
+    return ["serve", "--listen", f"unix:{_victim(d)}", "--once"]
+
+
+def _listen_over_symlink(d: Path) -> list[str]:
+    (d / "link.sock").symlink_to(_victim(d))
+    return ["serve", "--listen", f"unix:{d / 'link.sock'}", "--once"]
+
+
+case("serve-listen-on-a-unix-path-that-is-a-file", _listen_over_victim, 2,
+     ("--listen unix:", "victim.txt exists (expected a path where nothing is"), after=_victim_intact)
+def _link_and_victim_intact(d: Path) -> None:
+    _still("link.sock", "symlink")(d)
+    _victim_intact(d)
+
+
+case("serve-listen-on-a-unix-path-that-is-a-symlink", _listen_over_symlink, 2,
+     ("--listen unix:", "link.sock exists"), after=_link_and_victim_intact)
+case("serve-listen-on-an-empty-unix-path", lambda d: ["serve", "--listen", "unix:"], 2,
+     ("--listen: expected unix:PATH",))
+case("serve-listen-on-a-unix-path-in-a-missing-directory",
+     lambda d: ["serve", "--listen", f"unix:{d}/no/such.sock"], 2,
+     ("--listen unix:", "cannot listen there: No such file or directory"), after=_absent("no"))
 case("run-site-name-not-an-identifier", _sites({"local": "a b"}), 2, ("$.components.local.site",),
      after=_absent("out"))
 
