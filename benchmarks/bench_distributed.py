@@ -3,10 +3,11 @@ all measured in the same run (docs/distributed.md, README "Performance").
 
   local       `encdyn run` on the same graph (the in-process master)
   mosaik      --engine mosaik: one simulator process per site (the plant and key holder of each
-              side, the evaluator), started by the run on Unix sockets, as every run does
+              side, the evaluator), started by the run on socket pairs, as every run does
   floor       the same scenario (topology, connections, initialization, outputs) with no-op
               simulators that answer every call at once with the same number of values: what
-              mosaik and the engine's bookkeeping cost without any FMU (also on Unix sockets)
+              mosaik and the engine's bookkeeping cost without any FMU (on Unix sockets: the
+              same kind of connection as a socket pair's)
   mosaik/tcp  the same simulators as `encdyn serve` processes on loopback TCP ports, placed with
   floor/tcp   "at" (how a serve on another host is reached), and their floor
 
@@ -169,10 +170,11 @@ def median_step_us(graph: Path, engine: str) -> float:
     return float(run_graph(graph, engine=engine).summary["cycle_time_us"]["median"])
 
 
-def start_servers(names: list[str], listen: list[str], noop: bool) -> tuple[list[subprocess.Popen[bytes]],
-                                                                           dict[str, str]]:
-    """A serve per name, listening there: no-op simulators, or `encdyn serve`; where each is."""
-    procs, at = [], {}
+def start_servers(names: list[str], listen: list[str], noop: bool,
+                  procs: list[subprocess.Popen[bytes]]) -> dict[str, str]:
+    """A serve per name, listening there (no-op simulators, or `encdyn serve`), each added to
+    `procs` as it starts (the caller stops them, also when a later one fails); where each is."""
+    at = {}
     for name, address in zip(names, listen, strict=True):
         cmd = ([sys.executable, __file__, "--noop-serve", address] if noop else
                [sys.executable, "-m", "orchestrator.cli", "serve", "--listen", address, "--quiet"])
@@ -183,7 +185,7 @@ def start_servers(names: list[str], listen: list[str], noop: bool) -> tuple[list
         if not line.startswith(READY):
             raise SystemExit(f"a simulator process did not start: {line!r}")
         at[name] = line[len(READY):].split()[0]
-    return procs, at
+    return at
 
 
 KINDS = ("local", "mosaik", "floor", "mosaik/tcp", "floor/tcp")
@@ -212,8 +214,7 @@ def main() -> None:
             ports = ["127.0.0.1:0"] * len(names)
             for kind, noop, listen in (("floor", True, sockets), ("floor/tcp", True, ports),
                                        ("mosaik/tcp", False, ports)):
-                started, at_site = start_servers(names, listen, noop)
-                procs += started
+                at_site = start_servers(names, listen, noop, procs)
                 at = {name: at_site[s.name] for s in sites for name in s.members}
                 graphs[kind] = shortened(source, args.stop, Path(tmp), at, kind.replace("/", "_"))
             runs: dict[str, list[float]] = {k: [] for k in KINDS}

@@ -219,7 +219,7 @@ def _schema_message(err: jsonschema.ValidationError) -> str:
     if v == "exclusiveMinimum":
         return f"{path}: expected a number > {err.validator_value}, got {_shown(err.instance)}"
     if v == "pattern":
-        what = "HOST:PORT or unix:PATH" if list(err.absolute_path)[-1:] == ["at"] else _PATTERNS.get(
+        what = "HOST:PORT or unix:/PATH" if list(err.absolute_path)[-1:] == ["at"] else _PATTERNS.get(
             err.validator_value, f"text matching {err.validator_value}")
         return f"{path}: expected {what}, got {_shown(err.instance)}"
     return f"{path}: {_cut(err.message)}"
@@ -388,7 +388,7 @@ class _Loader:
         for name, spec in self.data["components"].items():
             where = f"{self.name}: $.components.{name}.fmu"
             if "at" in spec:  # before anything connects to it or starts a simulator
-                parse_address(spec["at"], f"{self.name}: $.components.{name}.at")
+                parse_address(spec["at"], f"{self.name}: $.components.{name}.at", absolute=True)
             if "model" in spec:
                 path, md = self._served_model(name, spec)
             elif "fmu" in spec:

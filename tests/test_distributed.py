@@ -1,7 +1,8 @@
 """The mosaik engine (orchestrator.distributed) against the local master on the built FMUs:
 the same results.csv byte for byte, components placed at a running `encdyn serve`, and no
 simulator process left behind. Every process a test needs is started and stopped by the test,
-on ephemeral loopback ports; readiness is the serve's "listening on" line."""
+on ephemeral loopback ports, Unix sockets in the test's own directory, or socket pairs;
+readiness is the serve's "listening on" line."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import json
 import os
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import time
@@ -20,6 +22,7 @@ from serve_support import READY_S as _READY_S
 from serve_support import Serve
 
 from orchestrator import cli
+from orchestrator.distributed.address import Address
 from orchestrator.distributed.processes import Lines
 from orchestrator.distributed.serve import READY
 from orchestrator.results import table_csv
@@ -88,9 +91,8 @@ def test_mosaik_writes_the_local_engines_results_csv(examples, name, algorithm):
     d = remote.summary["distributed"]
     assert set(d["components"]) == set(local.graph.components) and d["stopped"] is None
     comps = d["components"].values()
-    sockets = [Path(comp["address"].removeprefix("unix:")) for comp in comps]
-    assert all(comp["address"].startswith("unix:/") and comp["started_by_run"] for comp in comps)
-    assert len(set(sockets)) == len(sockets) and not sockets[0].parent.exists()  # the run removed them
+    assert all(comp["address"].startswith("process ") and comp["started_by_run"] for comp in comps)
+    assert len({comp["address"] for comp in comps}) == len(comps)
     assert set(d["simulators"]) == set(d["components"])  # no sites: a simulator for each component
     for sim in d["simulators"].values():
         assert sim["bytes_sent_per_step"] > 0 and sim["bytes_received_per_step"] > 0
@@ -163,21 +165,56 @@ def test_a_component_placed_at_a_serve_on_a_unix_socket(examples, tmp_path):
     assert not socket_path.exists()  # a stopped serve removes its socket
 
 
-def test_the_run_starts_its_simulators_on_sockets_in_a_private_directory():
+def listening_sockets(pid: int) -> set[str]:
+    """The sockets that process `pid` listens on (Unix, TCP, TCP6), as /proc names their inodes."""
+    listening = set()
+    for line in Path("/proc/net/unix").read_text().splitlines()[1:]:
+        fields = line.split()
+        if int(fields[3], 16) & 0x10000:  # __SO_ACCEPTCON: a listening socket
+            listening.add(fields[6])
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        for line in Path(table).read_text().splitlines()[1:]:
+            fields = line.split()
+            if fields[3] == "0A":  # TCP_LISTEN
+                listening.add(fields[9])
+    held = {os.readlink(f).removeprefix("socket:[").rstrip("]") for f in Path(f"/proc/{pid}/fd").iterdir()
+            if os.readlink(f).startswith("socket:[")}
+    return held & listening
+
+
+def test_a_stopping_serve_removes_its_own_socket_and_no_other(tmp_path):
+    path = tmp_path / "evaluator.sock"
+    first = Serve("--quiet", listen=f"unix:{path}")
+    try:
+        path.unlink()  # taken away while the first runs: a second serve takes the path
+        with Serve("--quiet", listen=f"unix:{path}") as second:
+            assert first.stop()[0] == 0
+            with socket.socket(socket.AF_UNIX) as client:
+                client.connect(str(path))  # the second one's socket: still there, still served
+            assert second.stop()[0] == 0
+    finally:
+        first.stop()
+    assert not path.exists()
+
+
+def test_the_run_reaches_its_own_simulators_through_socket_pairs_nobody_else_can_reach():
     from orchestrator.distributed.processes import Spawned
 
     spawned = Spawned()
     try:
         spawned.start(["a", "b"])
         ready = spawned.addresses(_READY_S)
-        assert ready == spawned.sockets and {str(a) for a in ready.values()} == {
-            f"unix:{spawned.directory}/0.sock", f"unix:{spawned.directory}/1.sock"}  # by number, not name
-        directory = Path(str(spawned.directory))
-        assert directory.stat().st_mode & 0o777 == 0o700
-        assert all(Path(str(a.path)).is_socket() for a in ready.values())
+        pids = {name: proc.pid for name, proc in spawned.procs.items()}
+        assert {name: str(a) for name, a in ready.items()} == {n: f"process {pid}" for n, pid in pids.items()}
+        for pid in pids.values():
+            assert listening_sockets(pid) == set()  # it listens nowhere: only the run holds its other end
+        pair = ready["a"]
+        assert isinstance(pair, Address) and pair.pair is not None and pair.here
+        pair.pair.sendall(b"\0\0\0\2[]")  # not mosaik's: the serve ends that session, and with it itself
+        assert spawned.procs["a"].wait(_READY_S) == 0
     finally:
         spawned.stop()
-    assert not directory.exists() and spawned.procs == {}
+    assert spawned.procs == {} and spawned.ends == {} and not children() & set(pids.values())
 
 
 # --- faults: each stops the run naming the component and its address, exit 1, whole steps kept
@@ -320,13 +357,12 @@ def test_ctrl_c_stops_the_run_and_every_simulator_it_started(examples):
            str(path.parent / "long")]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     assert proc.stderr is not None
-    pids, sockets, deadline, lines = [], [], time.monotonic() + _READY_S, Lines(proc.stderr.fileno())
+    pids, deadline, lines = [], time.monotonic() + _READY_S, Lines(proc.stderr.fileno())
     while True:
         line = lines.next(deadline)
         assert line, "the run did not say it was stepping"
-        if "pid " in line:
-            pids.append(int(line.rpartition("pid ")[2].rstrip(")")))
-            sockets.append(Path(line.partition(" at unix:")[2].partition(" ")[0]))
+        if "(started by this run)" in line:
+            pids.append(int(line.partition(" at process ")[2].partition(" ")[0]))
         if line.endswith("stepping"):
             break
     proc.send_signal(signal.SIGINT)
@@ -335,7 +371,6 @@ def test_ctrl_c_stops_the_run_and_every_simulator_it_started(examples):
     assert len(pids) == 3
     for pid in pids:
         assert not Path(f"/proc/{pid}").exists() or "Z" in Path(f"/proc/{pid}/stat").read_text().split()[2]
-    assert all(p.is_absolute() for p in sockets) and not any(p.parent.exists() for p in sockets)
 
 
 # --- what the local master does beyond plain values, the mosaik engine does too

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import argparse
+import socket
 from pathlib import Path
 
 from orchestrator.errors import UserError
@@ -16,9 +17,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                               "graph names them), or, without --fmus, the FMU paths the run sends. The "
                               "channel is unauthenticated plain TCP: listen on loopback or a private "
                               "network only, or on a Unix socket (its user's alone). SIGTERM stops it.")
-    p.add_argument("--listen", default="127.0.0.1:0", metavar="HOST:PORT|unix:PATH",
-                   help="address to listen on (default 127.0.0.1:0, an ephemeral port; the chosen "
-                   "address is printed), or a Unix socket to create at PATH (mode 0600, removed on exit)")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--listen", metavar="HOST:PORT|unix:PATH",
+                       help="address to listen on (default 127.0.0.1:0, an ephemeral port; the chosen "
+                       "address is printed), or a Unix socket to create at PATH (mode 0600, removed on "
+                       "exit; nothing may be there before)")
+    where.add_argument("--fd", type=int, metavar="N", help="serve the one connection inherited as file "
+                       "descriptor N, a connected stream socket, and exit when it closes (how a run starts "
+                       "its own simulators)")
     p.add_argument("--fmus", type=Path, metavar="DIR", help="serve the models in this directory (by name) "
                    "and refuse FMU paths")
     p.add_argument("--once", action="store_true", help="exit when the first connection closes (how a run "
@@ -34,7 +40,8 @@ def main(args: argparse.Namespace) -> int:
     from orchestrator.distributed.fmusim import FmuSimulator, FmuStore
     from orchestrator.distributed.serve import serve
 
-    at = parse_address(args.listen, "--listen")
+    at = _inherited(args.fd) if args.fd is not None else parse_address(args.listen or "127.0.0.1:0",
+                                                                        "--listen")
     if args.fmus is not None and not args.fmus.is_dir():
         raise UserError(f"--fmus {args.fmus}: not a directory (expected a directory of .fmu files)")
     store = FmuStore(args.fmus.resolve() if args.fmus is not None else None)
@@ -42,3 +49,14 @@ def main(args: argparse.Namespace) -> int:
     what = f"FMUs from {store.directory}" if store.directory else "FMU paths from the master"
     uvloop.run(serve(at, lambda say: FmuSimulator(store, say), what, once=args.once, log=log))
     return 0
+
+
+def _inherited(fd: int) -> socket.socket:
+    expected = "expected a connected stream socket this process inherited"
+    try:
+        sock = socket.socket(fileno=fd) if fd >= 0 else None
+    except OSError as exc:
+        raise UserError(f"--fd {fd}: {exc.strerror or exc} ({expected})") from None
+    if sock is None or sock.type != socket.SOCK_STREAM:
+        raise UserError(f"--fd {fd}: not a stream socket ({expected})")
+    return sock

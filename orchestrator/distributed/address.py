@@ -1,24 +1,27 @@
-"""Where a simulator listens: HOST:PORT over TCP, or unix:PATH, a Unix socket on this host.
-
-A run's own simulators listen on Unix sockets in a directory only its user can enter: nobody
-else on the host can drive them (a loopback TCP port is open to every local user), and a
-request costs less (docs/distributed.md, "Cost": on these virtual machines a 100-byte send to a
-process on the other CPU costs its sender 25-35 us on loopback TCP, 2 us on a Unix socket)."""
+"""Where a simulator is reached: HOST:PORT over TCP, unix:PATH (a Unix socket on this host), or,
+for a simulator the run starts itself, its end of a socket pair: no address at all, so nobody
+else can connect to it (a loopback TCP port is open to every local user), nothing is left on
+disk on any way out, and a request costs less to send (docs/distributed.md, "Cost": on these
+virtual machines a 100-byte send to a process on the other CPU costs its sender 25-35 us on
+loopback TCP, 2 us on a Unix socket). Imports nothing heavy: the graph loader checks addresses."""
 
 from __future__ import annotations
 
-import asyncio
 import ipaddress
+import socket
 from collections.abc import Callable
-from dataclasses import dataclass
-from typing import TypeVar
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, TypeVar
 
-from orchestrator.errors import UserError
+from orchestrator.errors import UserError, quoted
+
+if TYPE_CHECKING:
+    import asyncio
 
 UNIX = "unix:"
 MAX_SOCKET_PATH_BYTES = 107  # sun_path holds 108 bytes with the terminating NUL (Linux)
 
-_P = TypeVar("_P", bound=asyncio.Protocol)
+_P = TypeVar("_P", bound="asyncio.Protocol")
 
 
 @dataclass(frozen=True)
@@ -26,36 +29,52 @@ class Address:
     host: str = ""
     port: int = 0
     path: str | None = None  # a Unix socket
+    pair: socket.socket | None = field(default=None, compare=False)  # the run's end of a socket pair
+    pid: int = 0  # with a pair: the simulator's process
 
     def __str__(self) -> str:
+        if self.pair is not None:
+            return f"process {self.pid}"
         return f"{UNIX}{self.path}" if self.path is not None else f"{self.host}:{self.port}"
 
     @property
     def here(self) -> bool:
         """The simulator shares this host's CPUs."""
-        return self.path is not None or is_loopback(self.host)
+        return self.path is not None or self.pair is not None or is_loopback(self.host)
 
     async def connect(self, protocol: Callable[[], _P]) -> tuple[asyncio.BaseTransport, _P]:
+        import asyncio
+
         loop = asyncio.get_running_loop()
+        if self.pair is not None:
+            return await loop.create_unix_connection(protocol, sock=self.pair)
         if self.path is not None:
             return await loop.create_unix_connection(protocol, self.path)
         return await loop.create_connection(protocol, self.host, self.port)
 
     async def streams(self) -> tuple[asyncio.StreamReader, asyncio.StreamWriter]:
+        import asyncio
+
         if self.path is not None:
             return await asyncio.open_unix_connection(self.path)
         return await asyncio.open_connection(self.host, self.port)
 
-def parse_address(text: str, where: str) -> Address:
+
+def parse_address(text: str, where: str, absolute: bool = False) -> Address:
+    """HOST:PORT or unix:PATH (with `absolute`, an absolute PATH: a graph's address must not
+    depend on the working directory)."""
     if text.startswith(UNIX):
         path = text[len(UNIX):]
-        if not path or "\0" in path or len(path.encode()) > MAX_SOCKET_PATH_BYTES:
-            raise UserError(f"{where}: expected unix:PATH, a socket path of 1..{MAX_SOCKET_PATH_BYTES} "
-                            f"bytes, got '{text}'")
+        if (not path or any(c.isspace() or c == "\0" for c in path)
+                or len(path.encode(errors="surrogateescape")) > MAX_SOCKET_PATH_BYTES
+                or (absolute and not path.startswith("/"))):
+            kind = "an absolute socket path" if absolute else "a socket path"
+            raise UserError(f"{where}: expected unix:PATH, {kind} of 1..{MAX_SOCKET_PATH_BYTES} bytes "
+                            f"without spaces, got {quoted(text)}")
         return Address(path=path)
     host, sep, port = text.rpartition(":")
     if not sep or not host or not port.isdigit() or not 0 <= int(port) <= 65535:
-        raise UserError(f"{where}: expected HOST:PORT (a port 0..65535) or unix:PATH, got '{text}'")
+        raise UserError(f"{where}: expected HOST:PORT (a port 0..65535) or unix:PATH, got {quoted(text)}")
     return Address(host, int(port))
 
 

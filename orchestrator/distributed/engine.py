@@ -2,7 +2,7 @@
 
 Placement: a site (orchestrator.distributed.placement: the components sharing a "site", or one
 component without) with "at" (HOST:PORT or unix:PATH) runs in that `encdyn serve`; every other
-one in a serve process this run starts on a Unix socket of its own (processes) and stops. A
+one in a serve process this run starts on a socket pair of its own (processes) and stops. A
 connection inside a site stays there; between sites, a ciphertext travels as one value
 (orchestrator.distributed.wire). The algorithms map to mosaik connections:
   Jacobi        every connection time-shifted: a component steps from t with its producers'
@@ -96,16 +96,16 @@ def simulate(graph: Graph, cache: object = None, final_vars: list[VarRef] | None
         links = {}
         for site in sites:
             at = site.at
-            got = (parse_address(at, f"$.components.{site.members[0]}.at") if at is not None
+            got = (parse_address(at, f"$.components.{site.members[0]}.at", absolute=True) if at is not None
                    else ready[site.name])
-            where = got if isinstance(got, Address) else spawned.sockets[site.name]
+            where = got if isinstance(got, Address) else spawned.address(site.name)
             link = Link(site, where, call_timeout(graph), graph.start, graph.step, faults)
             links[site.name] = link
             trace.addresses[site.name], trace.spawned[site.name] = link.address, at is None
             if isinstance(got, str):
                 raise link.fail("start", got)
             log.info("%s at %s (%s)", site.describe(), link.address,
-                     f"started by this run, pid {spawned.pid(site.name)}" if at is None else "placed there")
+                     "started by this run" if at is None else "placed there")
         # uvloop: the master's event loop is most of a macro step's cost (benchmarks/bench_distributed.py)
         uvloop.run(_Run(graph, links, trace, final_vars or [], watch or [], progress).main())
     except LinkFault as exc:

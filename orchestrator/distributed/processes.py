@@ -1,22 +1,21 @@
 """The simulator processes a run starts for its components without an address: one
-`encdyn serve --once` each on a Unix socket in a directory of the run's own (mode 0700, removed
-with the processes), ready when it prints where it listens. They run in their own session (a
-Ctrl-C reaches only the master, which stops them), die with the master (PR_SET_PDEATHSIG), and
-are stopped on every path out of the run."""
+`encdyn serve --fd N` each, on its end of a socket pair whose other end the run keeps (nothing
+listens, so nobody else can connect, and nothing is left on disk), ready when it prints its
+first line. They run in their own session (a Ctrl-C reaches only the master, which stops them),
+die with the master (PR_SET_PDEATHSIG), and are stopped on every path out of the run."""
 
 from __future__ import annotations
 
 import ctypes
 import os
 import selectors
-import shutil
 import signal
+import socket
 import subprocess
 import sys
-import tempfile
 import time
 
-from orchestrator.distributed.address import MAX_SOCKET_PATH_BYTES, Address, parse_address
+from orchestrator.distributed.address import Address
 from orchestrator.distributed.serve import READY
 
 _PR_SET_PDEATHSIG = 1
@@ -28,29 +27,20 @@ def _die_with_parent() -> None:
     libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
 
 
-def _private_directory() -> str:
-    """A new directory only this user can enter, short enough for a socket path in it."""
-    base = tempfile.gettempdir()
-    if len(os.fsencode(base)) > MAX_SOCKET_PATH_BYTES - 40:  # a long TMPDIR: a socket path must fit
-        base = "/tmp"
-    return tempfile.mkdtemp(prefix="encdyn-run-", dir=base)
-
-
 class Spawned:
     def __init__(self) -> None:
         self.procs: dict[str, subprocess.Popen[bytes]] = {}
-        self.sockets: dict[str, Address] = {}  # where each is to listen
-        self.directory: str | None = None
+        self.ends: dict[str, socket.socket] = {}  # the run's end of each one's connection
 
     def start(self, names: list[str]) -> None:
-        if names:
-            self.directory = _private_directory()
-        for i, name in enumerate(names):  # sockets by number: a site's name is the graph's text
-            self.sockets[name] = at = Address(path=f"{self.directory}/{i}.sock")
-            cmd = [sys.executable, "-m", "orchestrator.cli", "serve", "--listen", str(at), "--once",
-                   "--quiet"]
-            self.procs[name] = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                                start_new_session=True, preexec_fn=_die_with_parent)
+        for name in names:
+            self.ends[name], theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+            with theirs:  # the child's now: this process keeps no copy
+                cmd = [sys.executable, "-m", "orchestrator.cli", "serve", "--fd", str(theirs.fileno()),
+                       "--quiet"]
+                self.procs[name] = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                                                    pass_fds=(theirs.fileno(),), start_new_session=True,
+                                                    preexec_fn=_die_with_parent)
 
     def addresses(self, timeout: float) -> dict[str, Address | str]:
         """Each component's address, or why its process did not get ready in `timeout` s."""
@@ -60,15 +50,15 @@ class Spawned:
             assert proc.stdout is not None
             line = Lines(proc.stdout.fileno()).next(deadline)
             if line.startswith(READY):
-                out[name] = parse_address(line[len(READY):].split()[0], "serve")
+                out[name] = self.address(name)
             elif proc.poll() is not None:
-                out[name] = f"its simulator process exited with status {proc.returncode} before listening"
+                out[name] = f"its simulator process exited with status {proc.returncode} before serving"
             else:
-                out[name] = f"its simulator process was not listening after {timeout:g} s"
+                out[name] = f"its simulator process was not serving after {timeout:g} s"
         return out
 
-    def pid(self, name: str) -> int:
-        return self.procs[name].pid
+    def address(self, name: str) -> Address:
+        return Address(pair=self.ends[name], pid=self.procs[name].pid)
 
     def stop(self) -> None:
         """SIGTERM, then SIGKILL what is still there (a stopped or hung process) after a grace."""
@@ -84,9 +74,9 @@ class Spawned:
             if proc.stdout is not None:
                 proc.stdout.close()
         self.procs.clear()
-        if self.directory is not None:  # with the sockets of processes that had no time to remove them
-            shutil.rmtree(self.directory, ignore_errors=True)
-            self.directory = None
+        for end in self.ends.values():  # those no connection took over (a connection closes its own)
+            end.close()
+        self.ends.clear()
 
 
 class Lines:

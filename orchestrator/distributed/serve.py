@@ -7,11 +7,12 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import errno
+import functools
 import itertools
 import os
 import signal
 import socket
-import stat
 import struct
 import sys
 import traceback
@@ -26,7 +27,7 @@ from orchestrator.distributed.address import Address
 from orchestrator.distributed.frames import Frames
 from orchestrator.errors import UserError
 
-READY = "encdyn serve: listening on "  # the line a starter waits for, then HOST:PORT or unix:PATH
+READY = "encdyn serve: listening on "  # the line a starter waits for, then where
 Log = Callable[[str], None]
 
 
@@ -100,8 +101,8 @@ def _peer(transport: asyncio.BaseTransport, accepted: itertools.count) -> str:
     name = transport.get_extra_info("peername")
     if isinstance(name, tuple):
         return "{}:{}".format(*name[:2])
-    pid, uid, _ = struct.unpack("3i", transport.get_extra_info("socket").getsockopt(
-        socket.SOL_SOCKET, socket.SO_PEERCRED, struct.calcsize("3i")))
+    pid, uid, _ = struct.unpack("iII", transport.get_extra_info("socket").getsockopt(
+        socket.SOL_SOCKET, socket.SO_PEERCRED, struct.calcsize("iII")))
     return f"local process {pid} (uid {uid}, connection {next(accepted)})"
 
 
@@ -115,52 +116,89 @@ class _Serving:
     accepted: itertools.count = field(default_factory=itertools.count)
 
 
-async def _listen(at: Address, serving: _Serving) -> asyncio.Server:
+@dataclass
+class _Listening:
+    """What a serve accepts connections on: a TCP or Unix server, or (None) the one connection
+    it inherited; and its socket file, by path and identity, to remove that and nothing else."""
+
+    shown: str  # for the ready line
+    server: asyncio.Server | None = None
+    socket_file: tuple[str, int, int] | None = None  # path, st_dev, st_ino
+
+    def close(self) -> None:
+        if self.server is not None:
+            self.server.close()
+
+    async def closed(self) -> None:
+        if self.server is not None:
+            await self.server.wait_closed()
+        if self.socket_file is not None:
+            path, dev, ino = self.socket_file
+            with contextlib.suppress(OSError):
+                st = os.lstat(path)
+                if (st.st_dev, st.st_ino) == (dev, ino):
+                    os.unlink(path)
+
+
+def _unix_socket(path: str) -> socket.socket:
+    """A socket bound at `path` with mode 0600 from its start (connecting takes write permission:
+    its user's alone). The bind fails if anything is at the path, so a serve never takes over
+    another's socket, nor a file."""
+    sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    umask = os.umask(0o177)
+    try:
+        sock.bind(path)
+    except OSError:
+        sock.close()
+        raise
+    finally:
+        os.umask(umask)
+    return sock
+
+
+async def _listen(at: Address | socket.socket, serving: _Serving) -> _Listening:
     loop = asyncio.get_running_loop()
+    factory = functools.partial(_Session, serving)
+    if isinstance(at, socket.socket):  # the connection of the run that started this serve
+        await loop.connect_accepted_socket(factory, at)
+        return _Listening(f"an inherited connection (fd {at.fileno()})")
     try:
         if at.path is None:
-            return await loop.create_server(lambda: _Session(serving), at.host, at.port)
-        if os.path.lexists(at.path):  # the event loop would take a socket's path from its serve
-            raise UserError(f"--listen {at}: {at.path} exists (expected a path where nothing is; a serve "
-                            "that was killed leaves its socket: remove it)")
-        server = await loop.create_unix_server(lambda: _Session(serving), at.path)
-        os.chmod(at.path, 0o600)  # connecting takes write permission: its user's alone
-        return server
+            server = await loop.create_server(factory, at.host, at.port)
+            return _Listening(str(Address(*server.sockets[0].getsockname()[:2])), server)
+        sock = _unix_socket(at.path)
+        st = os.lstat(at.path)
+        server = await loop.create_unix_server(factory, sock=sock)
+        return _Listening(str(at), server, (at.path, st.st_dev, st.st_ino))
     except OSError as exc:
+        if exc.errno == errno.EADDRINUSE and at.path is not None:
+            raise UserError(f"--listen {at}: {at.path} exists (expected a path where nothing is; a serve "
+                            "that was killed leaves its socket: remove it)") from None
         raise UserError(f"--listen {at}: cannot listen there: {exc.strerror or exc}") from None
 
 
-def _remove_socket(path: str) -> None:
-    """This serve's socket file, and never anything that took its place."""
-    with contextlib.suppress(OSError):
-        if stat.S_ISSOCK(os.lstat(path).st_mode):
-            os.unlink(path)
-
-
-async def serve(at: Address, simulator: Callable[[Log], mosaik_api_v3.Simulator], what: str = "",
-                once: bool = False, log: Log | None = None) -> None:
+async def serve(at: Address | socket.socket, simulator: Callable[[Log], mosaik_api_v3.Simulator],
+                what: str = "", once: bool = False, log: Log | None = None) -> None:
     """Serve `simulator(log)` per connection until SIGTERM/SIGINT (or, `once`, the first
-    connection's end); the ready line says where and `what`."""
+    connection's end), at an address or on one connected socket (then `once`); the ready line
+    says where and `what`."""
     say = log or (lambda text: print(f"encdyn serve: {text}", file=sys.stderr, flush=True))
-    serving = _Serving(simulator, say, once)
+    serving = _Serving(simulator, say, once or isinstance(at, socket.socket))
     loop = asyncio.get_running_loop()
-    server = await _listen(at, serving)
+    listening = await _listen(at, serving)
     try:
         for sig in (signal.SIGTERM, signal.SIGINT):
             loop.add_signal_handler(sig, serving.stop.set)
-        bound = at if at.path is not None else Address(*server.sockets[0].getsockname()[:2])
-        print(f"{READY}{bound}" + (f" ({what})" if what else ""), flush=True)
-        if not at.here:
+        print(f"{READY}{listening.shown}" + (f" ({what})" if what else ""), flush=True)
+        if isinstance(at, Address) and not at.here:
             say("warning: mosaik's channel is unauthenticated plain TCP: anyone who reaches this port "
                 "can run these FMUs; listen only on loopback or a private network")
         await serving.stop.wait()
     finally:
-        server.close()
+        listening.close()
         sessions = list(serving.sessions)
         for session in sessions:
             session.transport.close()
         await asyncio.gather(*(session.closed for session in sessions))
-        await server.wait_closed()
-        if at.path is not None:
-            _remove_socket(at.path)
+        await listening.closed()
         say("stopped")

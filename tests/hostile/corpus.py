@@ -5,6 +5,7 @@ command line to run on them, the exit status expected, the words the message mus
 
 from __future__ import annotations
 
+import socket
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -355,7 +356,12 @@ case("run-sites-that-would-reorder-gauss-seidel",  # controller before the remot
 case("run-at-an-empty-unix-socket-path", _sites({}, {"local": "unix:"}), 2, ("$.components.local.at",),
      after=_absent("out"))
 case("run-at-a-unix-socket-path-too-long", _sites({}, {"local": "unix:/" + "s" * 200}), 2,
-     ("$.components.local.at", "expected unix:PATH, a socket path of 1..107 bytes"), after=_absent("out"))
+     ("$.components.local.at", "expected unix:PATH, an absolute socket path of 1..107 bytes"),
+     after=_absent("out"))
+case("run-at-a-relative-unix-socket-path", _sites({}, {"local": "unix:evaluator.sock"}), 2,
+     ("$.components.local.at", "expected HOST:PORT or unix:/PATH"), after=_absent("out"))
+case("run-at-a-unix-socket-path-with-a-space", _sites({}, {"local": "unix:/tmp/a b.sock"}), 2,
+     ("$.components.local.at", "expected HOST:PORT or unix:/PATH"), after=_absent("out"))
 
 
 def _listen_over_victim(d: Path) -> list[str]:
@@ -378,6 +384,22 @@ case("serve-listen-on-a-unix-path-that-is-a-symlink", _listen_over_symlink, 2,
      ("--listen unix:", "link.sock exists"), after=_link_and_victim_intact)
 case("serve-listen-on-an-empty-unix-path", lambda d: ["serve", "--listen", "unix:"], 2,
      ("--listen: expected unix:PATH",))
+case("serve-listen-on-a-unix-path-too-long", lambda d: ["serve", "--listen", "unix:/" + "s" * 200], 2,
+     ("--listen: expected unix:PATH, a socket path of 1..107 bytes", "(208 characters)"))
+
+
+def _stale_socket(d: Path) -> list[str]:
+    """The socket a killed serve left: bound, never removed."""
+    with socket.socket(socket.AF_UNIX) as s:
+        s.bind(str(d / "stale.sock"))
+    return ["serve", "--listen", f"unix:{d / 'stale.sock'}", "--once"]
+
+
+case("serve-listen-on-a-stale-socket", _stale_socket, 2, ("--listen unix:", "stale.sock exists", "remove it"),
+     after=_still("stale.sock", "socket"))
+case("serve-fd-not-a-socket", lambda d: ["serve", "--fd", "1"], 2,
+     ("--fd 1: Socket operation on non-socket", "expected a connected stream socket"))
+case("serve-fd-not-open", lambda d: ["serve", "--fd", "99"], 2, ("--fd 99: Bad file descriptor",))
 case("serve-listen-on-a-unix-path-in-a-missing-directory",
      lambda d: ["serve", "--listen", f"unix:{d}/no/such.sock"], 2,
      ("--listen unix:", "cannot listen there: No such file or directory"), after=_absent("no"))

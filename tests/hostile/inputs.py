@@ -101,7 +101,7 @@ def can_mknod() -> bool:
 def kind_of(path: Path) -> str:
     mode = os.lstat(path).st_mode
     for test, name in ((stat.S_ISLNK, "symlink"), (stat.S_ISFIFO, "fifo"), (stat.S_ISDIR, "dir"),
-                       (stat.S_ISCHR, "device"), (stat.S_ISREG, "file")):
+                       (stat.S_ISCHR, "device"), (stat.S_ISREG, "file"), (stat.S_ISSOCK, "socket")):
         if test(mode):
             return name
     return "other"
