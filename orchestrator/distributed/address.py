@@ -2,7 +2,7 @@
 for a simulator the run starts itself, its end of a socket pair: no address at all, so nobody
 else can connect to it (a loopback TCP port is open to every local user), nothing is left on
 disk on any way out, and a request costs less to send (docs/distributed.md, "Cost": on these
-virtual machines a 100-byte send to a process on the other CPU costs its sender 25-35 us on
+virtual machines a 100-byte send to a process on the other CPU costs its sender 22-35 us on
 loopback TCP, 2 us on a Unix socket). Imports nothing heavy: the graph loader checks addresses."""
 
 from __future__ import annotations
