@@ -7,7 +7,9 @@ import argparse
 import importlib
 import os
 import pkgutil
+import signal
 import sys
+import threading
 
 from orchestrator import backends, commands
 from orchestrator.atomic import WriteError
@@ -40,11 +42,34 @@ def _chosen(parser: argparse.ArgumentParser, args: argparse.Namespace) -> argpar
     return parser
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, taken as a Ctrl-C is: a command's own cleanup runs (the simulator processes it
+    started, its temporary folders), where the signal's default would leave them."""
+
+
+def _terminated(signum: int, frame: object) -> None:
+    raise Terminated
+
+
+def _standard_streams_open() -> None:
+    """/dev/null on a standard stream the command was started without (`<&-`): otherwise the
+    next descriptor opened takes its number, where a child's redirection or the event loop
+    (libuv refuses to own 0-2) would break it."""
+    for fd in (0, 1, 2):
+        try:
+            os.fstat(fd)
+        except OSError:
+            os.open(os.devnull, os.O_RDWR)  # the lowest free descriptor: this one
+
+
 def main(argv: list[str] | None = None) -> int:
+    _standard_streams_open()
     parser = build_parser()
     args, extra = parser.parse_known_args(argv)
     if extra:  # argparse reports them with the top-level usage; the subcommand's says more
         _chosen(parser, args).error(f"unrecognized arguments: {' '.join(extra)}")
+    here = threading.current_thread() is threading.main_thread()  # signal handlers live there only
+    previous = signal.signal(signal.SIGTERM, _terminated) if here else None
     try:
         for path in args.allow_backend:
             backends.allow(path)
@@ -57,14 +82,18 @@ def main(argv: list[str] | None = None) -> int:
     except WriteError as exc:
         print(f"encdyn {args.command}: {exc}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
-        print(f"encdyn {args.command}: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:
+        terminated = isinstance(exc, Terminated)
+        print(f"encdyn {args.command}: {'terminated' if terminated else 'interrupted'}", file=sys.stderr)
+        return 128 + (signal.SIGTERM if terminated else signal.SIGINT)
     except BrokenPipeError:
         # the reader went away (`encdyn ... | head`): stop quietly, as a killed pipe stage does;
         # point stdout at /dev/null so the interpreter's final flush cannot fail again
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141
+    finally:
+        if here:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -388,7 +388,7 @@ class _Loader:
         for name, spec in self.data["components"].items():
             where = f"{self.name}: $.components.{name}.fmu"
             if "at" in spec:  # before anything connects to it or starts a simulator
-                parse_address(spec["at"], f"{self.name}: $.components.{name}.at", absolute=True)
+                parse_address(spec["at"], f"{self.name}: $.components.{name}.at")
             if "model" in spec:
                 path, md = self._served_model(name, spec)
             elif "fmu" in spec:

@@ -182,6 +182,18 @@ def listening_sockets(pid: int) -> set[str]:
     return held & listening
 
 
+@pytest.mark.parametrize("umask", [0o000, 0o022])
+def test_a_serves_unix_socket_is_its_users_alone_whatever_the_umask(tmp_path, umask):
+    from orchestrator.distributed.serve import _unix_socket
+
+    old = os.umask(umask)
+    try:
+        with _unix_socket(str(tmp_path / "s.sock")):
+            assert (tmp_path / "s.sock").stat().st_mode & 0o777 == 0o600
+    finally:
+        os.umask(old)
+
+
 def test_a_stopping_serve_removes_its_own_socket_and_no_other(tmp_path):
     path = tmp_path / "evaluator.sock"
     first = Serve("--quiet", listen=f"unix:{path}")
@@ -212,9 +224,11 @@ def test_the_run_reaches_its_own_simulators_through_socket_pairs_nobody_else_can
         assert isinstance(pair, Address) and pair.pair is not None and pair.here
         pair.pair.sendall(b"\0\0\0\2[]")  # not mosaik's: the serve ends that session, and with it itself
         assert spawned.procs["a"].wait(_READY_S) == 0
+        ends = list(spawned.ends.values())
     finally:
         spawned.stop()
     assert spawned.procs == {} and spawned.ends == {} and not children() & set(pids.values())
+    assert all(end.fileno() == -1 for end in ends)  # closed: the run keeps no descriptor of theirs
 
 
 # --- faults: each stops the run naming the component and its address, exit 1, whole steps kept
@@ -348,14 +362,18 @@ def test_an_fmu_error_in_a_remote_simulator_carries_the_fmus_log(examples, tmp_p
     assert steps["local"]["median"] > 0 and steps["controller"]["median"] > 0
 
 
-def test_ctrl_c_stops_the_run_and_every_simulator_it_started(examples):
+def stepping_run(examples: dict[str, Path], tmp: Path) -> tuple[subprocess.Popen[bytes], list[int]]:
+    """teleop_plain on mosaik for far longer than a test, in a child process with its own TMPDIR,
+    once it is stepping; the pids of the simulators it started."""
     g = json.loads(examples["teleop_plain"].read_text())
-    g["experiment"]["stop"] = 1000.0  # far longer than the test: it is interrupted
+    g["experiment"]["stop"] = 1000.0
     path = examples["teleop_plain"].parent / "long.json"
     path.write_text(json.dumps(g))
     cmd = [sys.executable, "-m", "orchestrator.cli", "run", str(path), "--engine", "mosaik", "--out",
-           str(path.parent / "long")]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+           str(tmp / "long")]
+    (tmp / "tmp").mkdir()
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            env={**os.environ, "TMPDIR": str(tmp / "tmp")})
     assert proc.stderr is not None
     pids, deadline, lines = [], time.monotonic() + _READY_S, Lines(proc.stderr.fileno())
     while True:
@@ -364,13 +382,43 @@ def test_ctrl_c_stops_the_run_and_every_simulator_it_started(examples):
         if "(started by this run)" in line:
             pids.append(int(line.partition(" at process ")[2].partition(" ")[0]))
         if line.endswith("stepping"):
-            break
-    proc.send_signal(signal.SIGINT)
+            return proc, pids
+
+
+def gone(pid: int) -> bool:
+    return not Path(f"/proc/{pid}").exists() or "Z" in Path(f"/proc/{pid}/stat").read_text().split()[2]
+
+
+@pytest.mark.parametrize(("sig", "code", "said"), [(signal.SIGINT, 130, b"interrupted"),
+                                                   (signal.SIGTERM, 143, b"terminated")])
+def test_ctrl_c_or_sigterm_stops_the_run_and_every_simulator_it_started(examples, tmp_path, sig, code, said):
+    proc, pids = stepping_run(examples, tmp_path)
+    proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130 and b"interrupted" in err
-    assert len(pids) == 3
-    for pid in pids:
-        assert not Path(f"/proc/{pid}").exists() or "Z" in Path(f"/proc/{pid}/stat").read_text().split()[2]
+    assert proc.returncode == code and said in err
+    assert len(pids) == 3 and all(gone(pid) for pid in pids)
+    assert list((tmp_path / "tmp").iterdir()) == []  # their unpacked FMUs and the run's: removed
+
+
+def test_a_simulator_the_run_started_killed_mid_run_is_a_lost_connection(examples, tmp_path):
+    proc, pids = stepping_run(examples, tmp_path)
+    os.kill(pids[-1], signal.SIGKILL)  # the controller's: the last site
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 1
+    assert f"component 'controller' (TeleopControllerPlain) at process {pids[-1]}: " in err.decode()
+    assert " lost the connection (the simulator process died or closed it)" in err.decode()
+    assert all(gone(pid) for pid in pids)
+
+
+def test_a_run_without_standard_streams_still_reaches_its_simulators(examples, tmp_path):
+    # the socket pair's child end would otherwise be fd 0 or 1, which Popen redirects in the child
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "orchestrator.cli", "run", str(examples["duffing_plain"]), "--engine",
+           "mosaik", "--out", str(out)]
+    done = subprocess.run(cmd, stderr=subprocess.PIPE, timeout=120,
+                          preexec_fn=lambda: (os.close(0), os.close(1)))
+    assert done.returncode == 0, done.stderr.decode()[-2000:]
+    assert json.loads((out / "summary.json").read_text())["pass"] is True
 
 
 # --- what the local master does beyond plain values, the mosaik engine does too

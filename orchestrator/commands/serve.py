@@ -27,8 +27,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                        "its own simulators)")
     p.add_argument("--fmus", type=Path, metavar="DIR", help="serve the models in this directory (by name) "
                    "and refuse FMU paths")
-    p.add_argument("--once", action="store_true", help="exit when the first connection closes (how a run "
-                   "starts its own simulators)")
+    p.add_argument("--once", action="store_true", help="exit when the first connection closes")
     p.add_argument("--quiet", action="store_true", help="do not log connections and instantiations")
     p.set_defaults(func=main)
 
@@ -52,11 +51,17 @@ def main(args: argparse.Namespace) -> int:
 
 
 def _inherited(fd: int) -> socket.socket:
-    expected = "expected a connected stream socket this process inherited"
+    expected = "expected a connected stream socket this process inherited, above 2"
+    if fd <= 2:
+        raise UserError(f"--fd {fd}: a standard stream or none ({expected})")
     try:
-        sock = socket.socket(fileno=fd) if fd >= 0 else None
+        sock = socket.socket(fileno=fd)
     except OSError as exc:
         raise UserError(f"--fd {fd}: {exc.strerror or exc} ({expected})") from None
-    if sock is None or sock.type != socket.SOCK_STREAM:
+    if sock.type != socket.SOCK_STREAM:
         raise UserError(f"--fd {fd}: not a stream socket ({expected})")
+    try:
+        sock.getpeername()  # a listening or unconnected socket has no peer
+    except OSError:
+        raise UserError(f"--fd {fd}: not connected ({expected})") from None
     return sock

@@ -1,7 +1,7 @@
 """Where a simulator is reached: HOST:PORT over TCP, unix:PATH (a Unix socket on this host), or,
 for a simulator the run starts itself, its end of a socket pair: no address at all, so nobody
-else can connect to it (a loopback TCP port is open to every local user), nothing is left on
-disk on any way out, and a request costs less to send (docs/distributed.md, "Cost": on these
+else can connect to it (a loopback TCP port is open to every local user), no socket file is
+left on any way out, and a request costs less to send (docs/distributed.md, "Cost": on these
 virtual machines a 100-byte send to a process on the other CPU costs its sender 22-35 us on
 loopback TCP, 2 us on a Unix socket). Imports nothing heavy: the graph loader checks addresses."""
 
@@ -60,16 +60,12 @@ class Address:
         return await asyncio.open_connection(self.host, self.port)
 
 
-def parse_address(text: str, where: str, absolute: bool = False) -> Address:
-    """HOST:PORT or unix:PATH (with `absolute`, an absolute PATH: a graph's address must not
-    depend on the working directory)."""
+def parse_address(text: str, where: str) -> Address:
     if text.startswith(UNIX):
         path = text[len(UNIX):]
         if (not path or any(c.isspace() or c == "\0" for c in path)
-                or len(path.encode(errors="surrogateescape")) > MAX_SOCKET_PATH_BYTES
-                or (absolute and not path.startswith("/"))):
-            kind = "an absolute socket path" if absolute else "a socket path"
-            raise UserError(f"{where}: expected unix:PATH, {kind} of 1..{MAX_SOCKET_PATH_BYTES} bytes "
+                or len(path.encode(errors="surrogateescape")) > MAX_SOCKET_PATH_BYTES):
+            raise UserError(f"{where}: expected unix:PATH, a socket path of 1..{MAX_SOCKET_PATH_BYTES} bytes "
                             f"without spaces, got {quoted(text)}")
         return Address(path=path)
     host, sep, port = text.rpartition(":")

@@ -96,7 +96,7 @@ def simulate(graph: Graph, cache: object = None, final_vars: list[VarRef] | None
         links = {}
         for site in sites:
             at = site.at
-            got = (parse_address(at, f"$.components.{site.members[0]}.at", absolute=True) if at is not None
+            got = (parse_address(at, f"$.components.{site.members[0]}.at") if at is not None
                    else ready[site.name])
             where = got if isinstance(got, Address) else spawned.address(site.name)
             link = Link(site, where, call_timeout(graph), graph.start, graph.step, faults)

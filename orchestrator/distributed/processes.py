@@ -1,11 +1,12 @@
 """The simulator processes a run starts for its components without an address: one
 `encdyn serve --fd N` each, on its end of a socket pair whose other end the run keeps (nothing
-listens, so nobody else can connect, and nothing is left on disk), ready when it prints its
+listens, so nobody else can connect, and no socket file is left), ready when it prints its
 first line. They run in their own session (a Ctrl-C reaches only the master, which stops them),
 die with the master (PR_SET_PDEATHSIG), and are stopped on every path out of the run."""
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import os
 import selectors
@@ -51,7 +52,10 @@ class Spawned:
             line = Lines(proc.stdout.fileno()).next(deadline)
             if line.startswith(READY):
                 out[name] = self.address(name)
-            elif proc.poll() is not None:
+                continue
+            with contextlib.suppress(subprocess.TimeoutExpired):  # its output ended: it is exiting
+                proc.wait(max(0.0, deadline - time.monotonic()))
+            if proc.poll() is not None:
                 out[name] = f"its simulator process exited with status {proc.returncode} before serving"
             else:
                 out[name] = f"its simulator process was not serving after {timeout:g} s"

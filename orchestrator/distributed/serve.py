@@ -145,14 +145,12 @@ def _unix_socket(path: str) -> socket.socket:
     its user's alone). The bind fails if anything is at the path, so a serve never takes over
     another's socket, nor a file."""
     sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-    umask = os.umask(0o177)
     try:
+        os.fchmod(sock.fileno(), 0o600)  # Linux gives the bound file this mode (no process-wide umask)
         sock.bind(path)
     except OSError:
         sock.close()
         raise
-    finally:
-        os.umask(umask)
     return sock
 
 

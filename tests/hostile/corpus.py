@@ -356,7 +356,7 @@ case("run-sites-that-would-reorder-gauss-seidel",  # controller before the remot
 case("run-at-an-empty-unix-socket-path", _sites({}, {"local": "unix:"}), 2, ("$.components.local.at",),
      after=_absent("out"))
 case("run-at-a-unix-socket-path-too-long", _sites({}, {"local": "unix:/" + "s" * 200}), 2,
-     ("$.components.local.at", "expected unix:PATH, an absolute socket path of 1..107 bytes"),
+     ("$.components.local.at", "expected unix:PATH, a socket path of 1..107 bytes without spaces"),
      after=_absent("out"))
 case("run-at-a-relative-unix-socket-path", _sites({}, {"local": "unix:evaluator.sock"}), 2,
      ("$.components.local.at", "expected HOST:PORT or unix:/PATH"), after=_absent("out"))
@@ -397,8 +397,11 @@ def _stale_socket(d: Path) -> list[str]:
 
 case("serve-listen-on-a-stale-socket", _stale_socket, 2, ("--listen unix:", "stale.sock exists", "remove it"),
      after=_still("stale.sock", "socket"))
-case("serve-fd-not-a-socket", lambda d: ["serve", "--fd", "1"], 2,
-     ("--fd 1: Socket operation on non-socket", "expected a connected stream socket"))
+case("serve-fd-a-standard-stream", lambda d: ["serve", "--fd", "1"], 2,
+     ("--fd 1: a standard stream or none", "above 2"))
+case("serve-listen-on-a-unix-path-with-a-space", lambda d: ["serve", "--listen", f"unix:{d}/a b.sock"], 2,
+     ("--listen: expected unix:PATH, a socket path of 1..107 bytes without spaces",),
+     after=_absent("a b.sock"))
 case("serve-fd-not-open", lambda d: ["serve", "--fd", "99"], 2, ("--fd 99: Bad file descriptor",))
 case("serve-listen-on-a-unix-path-in-a-missing-directory",
      lambda d: ["serve", "--listen", f"unix:{d}/no/such.sock"], 2,

@@ -176,3 +176,25 @@ def test_an_answer_nested_too_deeply_is_a_named_protocol_fault(tmp_path, capsys)
     assert code == 1 and s["distributed"]["stopped"]["component"] == "osc"
     assert f"component 'osc' (DuffingPlain) at {s['at']}: init broke mosaik's protocol: an answer nested " \
            "too deeply to read" in err
+
+
+def _kind_of_socket(kind: str) -> socket.socket:
+    if kind == "datagram":
+        return socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
+    sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    if kind == "listening":
+        sock.bind("")  # an autobound abstract name: nothing on disk
+        sock.listen()
+    return sock
+
+
+@pytest.mark.parametrize(("kind", "why"), [("datagram", "not a stream socket"),
+                                           ("listening", "not connected"), ("unconnected", "not connected")])
+def test_serve_fd_refuses_a_socket_that_is_not_a_connection(kind, why):
+    with _kind_of_socket(kind) as sock:
+        fd = sock.fileno()
+        done = subprocess.run([sys.executable, "-m", "orchestrator.cli", "serve", "--fd", str(fd)],
+                              pass_fds=(fd,), capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2 and done.stdout == ""  # never ready: nothing to wait for
+    assert done.stderr == (f"encdyn serve: error: --fd {fd}: {why} (expected a connected stream socket "
+                           "this process inherited, above 2)\n")
