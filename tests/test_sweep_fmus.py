@@ -190,3 +190,42 @@ def test_a_split_graphs_key_files_are_found_from_any_working_directory(tmp_path,
         out = engine.run_sweep(spec, tmp_path / "study" / f"out{i}", workers=1, progress=False)
         rows = table.read(out.table)
         assert [(r["pass"], r["failure"]) for r in rows] == [("true", "")], rows[0]["reason"]
+
+
+def test_sigterm_stops_a_sweep_and_its_workers_as_ctrl_c_does(tmp_path):
+    import contextlib
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    from orchestrator.distributed.processes import Lines
+
+    (tmp_path / "tmp").mkdir()
+    spec = tmp_path / "s.toml"  # far more points than the test waits for
+    spec.write_text(f'graph = "{GRAPH}"\nstop_time = 20.0\n[grid]\n"duffing.lambda" = [192, 256]\n'
+                    '"duffing.nu" = { start = 16, stop = 50, step = 1 }\n')
+    cmd = [sys.executable, "-m", "orchestrator.cli", "sweep", str(spec), "--out", str(tmp_path / "out"),
+           "--workers", "2"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            env={**os.environ, "TMPDIR": str(tmp_path / "tmp")})
+    assert proc.stdout is not None
+    lines, deadline = Lines(proc.stdout.fileno()), time.monotonic() + 120
+    while " points, " not in (line := lines.next(deadline)):
+        assert line, "the sweep did not start"
+    table = tmp_path / "out" / "results.csv"
+    while time.monotonic() < deadline:  # a row: both workers have started (the second before it)
+        with contextlib.suppress(OSError):
+            if len(table.read_text().splitlines()) > 1:
+                break
+    workers = {int(pid) for task in Path(f"/proc/{proc.pid}/task").iterdir()
+               for pid in (task / "children").read_text().split()}
+    proc.send_signal(signal.SIGTERM)
+    out, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 143 and b"encdyn sweep: terminated" in out
+    assert len(workers) >= 2 and all(not Path(f"/proc/{pid}").exists()  # or dead, not yet reaped
+                                     or Path(f"/proc/{pid}/stat").read_text().split()[2] == "Z"
+                                     for pid in workers)
+    assert list((tmp_path / "tmp").iterdir()) == []  # their unpacked FMUs: removed
