@@ -47,6 +47,7 @@ from orchestrator.distributed.wire import LIMB_BYTES, text_of
 from orchestrator.graph import load_graph
 from orchestrator.paths import REPO_ROOT
 from orchestrator.runner import run_graph
+from orchestrator.sweep.point import files_from
 
 _EXAMPLES = REPO_ROOT / "examples"
 
@@ -153,9 +154,7 @@ def shortened(graph: Path, stop: float, dest: Path, at: dict[str, str] | None = 
     g["experiment"]["stop"] = g["experiment"].get("start", 0.0) + stop
     for comp in g["components"].values():
         comp["fmu"] = str((graph.parent / comp["fmu"]).resolve())
-        for k, v in comp.get("parameters", {}).items():  # key and public files are graph-relative
-            if k.endswith("File") and v:
-                comp["parameters"][k] = str((graph.parent / v).resolve())
+        comp["parameters"] = files_from(graph.parent, comp.get("parameters", {}))  # graph-relative
     for name, address in (at or {}).items():
         g["components"][name]["at"] = address
     ref = g.get("reference", {})

@@ -215,8 +215,9 @@ def test_the_run_reaches_its_own_simulators_through_socket_pairs_nobody_else_can
     spawned = Spawned()
     try:
         spawned.start(["a", "b"])
-        ready = spawned.addresses(_READY_S)
+        assert spawned.not_ready(_READY_S) == {}
         pids = {name: proc.pid for name, proc in spawned.procs.items()}
+        ready = {name: spawned.address(name) for name in pids}
         assert {name: str(a) for name, a in ready.items()} == {n: f"process {pid}" for n, pid in pids.items()}
         for pid in pids.values():
             assert listening_sockets(pid) == set()  # it listens nowhere: only the run holds its other end

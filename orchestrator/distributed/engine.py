@@ -34,7 +34,7 @@ from typing import Any
 import uvloop
 from mosaik.async_scenario import AsyncWorld
 
-from orchestrator.distributed.address import Address, parse_address
+from orchestrator.distributed.address import parse_address
 from orchestrator.distributed.fmusim import OUTPUTS_WITH_STEP, PACE, PACE_IN, STEP_NS
 from orchestrator.distributed.links import Fault, Link, LinkFault, LinkStarter
 from orchestrator.distributed.placement import Site, sites_of
@@ -91,19 +91,18 @@ def simulate(graph: Graph, cache: object = None, final_vars: list[VarRef] | None
     spawned = Spawned()
     try:
         spawned.start([s.name for s in sites if s.at is None])
-        ready = spawned.addresses(START_TIMEOUT_S)
+        not_ready = spawned.not_ready(START_TIMEOUT_S)
         faults: list[Fault] = []
         links = {}
         for site in sites:
             at = site.at
-            got = (parse_address(at, f"$.components.{site.members[0]}.at") if at is not None
-                   else ready[site.name])
-            where = got if isinstance(got, Address) else spawned.address(site.name)
+            where = (parse_address(at, f"$.components.{site.members[0]}.at") if at is not None
+                     else spawned.address(site.name))
             link = Link(site, where, call_timeout(graph), graph.start, graph.step, faults)
             links[site.name] = link
             trace.addresses[site.name], trace.spawned[site.name] = link.address, at is None
-            if isinstance(got, str):
-                raise link.fail("start", got)
+            if site.name in not_ready:
+                raise link.fail("start", not_ready[site.name])
             log.info("%s at %s (%s)", site.describe(), link.address,
                      "started by this run" if at is None else "placed there")
         # uvloop: the master's event loop is most of a macro step's cost (benchmarks/bench_distributed.py)

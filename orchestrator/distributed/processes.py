@@ -43,15 +43,13 @@ class Spawned:
                                                     pass_fds=(theirs.fileno(),), start_new_session=True,
                                                     preexec_fn=_die_with_parent)
 
-    def addresses(self, timeout: float) -> dict[str, Address | str]:
-        """Each component's address, or why its process did not get ready in `timeout` s."""
-        out: dict[str, Address | str] = {}
+    def not_ready(self, timeout: float) -> dict[str, str]:
+        """Why each process that did not get ready within `timeout` s did not (none: all did)."""
+        out: dict[str, str] = {}
         deadline = time.monotonic() + timeout
         for name, proc in self.procs.items():
             assert proc.stdout is not None
-            line = Lines(proc.stdout.fileno()).next(deadline)
-            if line.startswith(READY):
-                out[name] = self.address(name)
+            if Lines(proc.stdout.fileno()).next(deadline).startswith(READY):
                 continue
             with contextlib.suppress(subprocess.TimeoutExpired):  # its output ended: it is exiting
                 proc.wait(max(0.0, deadline - time.monotonic()))
