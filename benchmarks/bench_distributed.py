@@ -38,16 +38,16 @@ from typing import Any
 import mosaik_api_v3
 import uvloop
 
-from orchestrator.distributed.address import parse_address
-from orchestrator.distributed.fmusim import EXTRA_METHODS, OUTPUTS_WITH_STEP, PACE, PACE_IN, STEP_NS
-from orchestrator.distributed.placement import sites_of
-from orchestrator.distributed.processes import Lines
-from orchestrator.distributed.serve import READY, serve
-from orchestrator.distributed.wire import LIMB_BYTES, text_of
-from orchestrator.graph import load_graph
-from orchestrator.paths import REPO_ROOT
-from orchestrator.runner import run_graph
-from orchestrator.sweep.point import files_from
+from encdyn.distributed.address import parse_address
+from encdyn.distributed.fmusim import EXTRA_METHODS, OUTPUTS_WITH_STEP, PACE, PACE_IN, STEP_NS
+from encdyn.distributed.placement import sites_of
+from encdyn.distributed.processes import Lines
+from encdyn.distributed.serve import READY, serve
+from encdyn.distributed.wire import LIMB_BYTES, text_of
+from encdyn.graph import load_graph
+from encdyn.paths import REPO_ROOT
+from encdyn.runner import run_graph
+from encdyn.sweep.point import files_from
 
 _EXAMPLES = REPO_ROOT / "examples"
 
@@ -176,7 +176,7 @@ def start_servers(names: list[str], listen: list[str], noop: bool,
     at = {}
     for name, address in zip(names, listen, strict=True):
         cmd = ([sys.executable, __file__, "--noop-serve", address] if noop else
-               [sys.executable, "-m", "orchestrator.cli", "serve", "--listen", address, "--quiet"])
+               [sys.executable, "-m", "encdyn.cli", "serve", "--listen", address, "--quiet"])
         p = subprocess.Popen(cmd, stdout=subprocess.PIPE)
         procs.append(p)
         assert p.stdout is not None

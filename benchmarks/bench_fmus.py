@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
 from fmu_helpers import ENCRYPTED, MODELS, PLAIN_TWIN  # noqa: E402
 
-from orchestrator.paths import fmu_dir, lib_dir  # noqa: E402
+from encdyn.paths import fmu_dir, lib_dir  # noqa: E402
 
 SEED = {"seed": 1}
 # Inputs held for the whole run, so the plants keep moving (an arm at rest sticks and its step costs

@@ -20,10 +20,10 @@ import time
 import fmpy
 import numpy as np
 
-from orchestrator.fmucache import FmuCache
-from orchestrator.graph import load_graph
-from orchestrator.master import simulate
-from orchestrator.paths import REPO_ROOT
+from encdyn.fmucache import FmuCache
+from encdyn.graph import load_graph
+from encdyn.master import simulate
+from encdyn.paths import REPO_ROOT
 
 EXAMPLES = REPO_ROOT / "examples"
 TARGET_US = 60.0
@@ -63,8 +63,8 @@ def split_versus_monolithic(cache: FmuCache, repeats: int) -> dict[str, tuple[fl
 def bytes_versus_floor(name: str) -> tuple[int, int]:
     """(bytes per macro step on the wire, the floor): the floor counts each ciphertext as
     ceil(bits(N)/8) bytes, N read from the evaluator's public file."""
-    from orchestrator.audit import PUBLIC_FILE, evaluator_of
-    from orchestrator.cipher import Context
+    from encdyn.audit import PUBLIC_FILE, evaluator_of
+    from encdyn.cipher import Context
 
     graph = load_graph(EXAMPLES / f"{name}.json")
     comp = graph.components[evaluator_of(graph, None)]

@@ -17,9 +17,9 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from orchestrator.paths import REPO_ROOT
-from orchestrator.sweep import engine
-from orchestrator.sweep import spec as specs
+from encdyn.paths import REPO_ROOT
+from encdyn.sweep import engine
+from encdyn.sweep import spec as specs
 
 
 def timed(spec: specs.SweepSpec, out: Path, workers: int) -> tuple[float, int]:

@@ -20,10 +20,10 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from orchestrator.paths import REPO_ROOT
-from orchestrator.sweep import engine, grid
-from orchestrator.sweep import spec as specs
-from orchestrator.sweep.point import task_graph
+from encdyn.paths import REPO_ROOT
+from encdyn.sweep import engine, grid
+from encdyn.sweep import spec as specs
+from encdyn.sweep.point import task_graph
 
 
 def serial_loop(spec, points, tmp):
@@ -36,7 +36,7 @@ def serial_loop(spec, points, tmp):
         graph.write_text(json.dumps(task_graph(task)))
         sets = [f"--set={k}={v}" for k, v in task.overrides.items()]
         algo = ["--algorithm", p.algorithm] if p.algorithm else []
-        done = subprocess.run([sys.executable, "-m", "orchestrator.cli", "run", str(graph), *sets, *algo,
+        done = subprocess.run([sys.executable, "-m", "encdyn.cli", "run", str(graph), *sets, *algo,
                                "--out", str(tmp / f"run-{i}")], check=False, capture_output=True, text=True)
         if done.returncode not in (0, 1):  # 0 pass, 1 fail: both are a run; 2 is bad input
             raise RuntimeError(f"encdyn run failed: {done.stderr}")

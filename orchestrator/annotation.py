@@ -11,7 +11,7 @@ import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from orchestrator.errors import UserError
+from encdyn.errors import UserError
 
 _PLACE = "./VendorAnnotations/Tool[@name='EncDyn']/EncryptedOutputs"
 

@@ -12,12 +12,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from orchestrator import limbs
-from orchestrator.errors import UserError
-from orchestrator.fmucache import FmuCache
-from orchestrator.graph import Connection, Graph, VarRef, expand_connection, load_graph
-from orchestrator.master import simulate
-from orchestrator.modeldesc import variables_of
+from encdyn import limbs
+from encdyn.errors import UserError
+from encdyn.fmucache import FmuCache
+from encdyn.graph import Connection, Graph, VarRef, expand_connection, load_graph
+from encdyn.master import simulate
+from encdyn.modeldesc import variables_of
 
 PUBLIC_FILE = "publicFile"  # the evaluator's one cipher parameter (docs/fmu_contract.md)
 REFUSED = "refusedCalls"  # its output: calls its public context refused (encrypt, decrypt)
@@ -112,7 +112,7 @@ def _hold(g: Graph, comp: str) -> int:
 
 
 def public_file(evaluator: str, parameters: dict[str, Any]) -> Public:
-    from orchestrator.cipher import Capability, CipherError, Context
+    from encdyn.cipher import Capability, CipherError, Context
 
     given = parameters.get(PUBLIC_FILE)
     if not given:

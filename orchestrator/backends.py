@@ -14,7 +14,7 @@ import os
 import re
 from pathlib import Path
 
-from orchestrator.errors import UserError, quoted
+from encdyn.errors import UserError, quoted
 
 ALLOW_ENV = "ENCDYN_ALLOW_BACKENDS"
 CIPHER_PARAMETER = "cipher"  # the String parameter of the encrypted models that names the backend

@@ -15,8 +15,8 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
-from orchestrator import limits
-from orchestrator.errors import UserError
+from encdyn import limits
+from encdyn.errors import UserError
 
 
 @dataclass(frozen=True)

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from orchestrator.paths import lib_dir
+from encdyn.paths import lib_dir
 
 _I32P = ctypes.POINTER(ctypes.c_int32)
 _CTX = ctypes.c_void_p

@@ -1,12 +1,12 @@
 """The paper's claims, each with the study that measures it and how: where in the paper, what it
 says, the paper's value, and a measure from the study's results table to EncDyn's value and the
-explanation of any difference. Data for docs/reproduction.md (orchestrator.reproduce), apart from
+explanation of any difference. Data for docs/reproduction.md (encdyn.reproduce), apart from
 writing the document.
 
 Each claim reads the results table of its study (results/studies/<fig>/results.csv, written by
 `encdyn sweep examples/studies/<fig>.toml --out results/studies/<fig>`); a study that has not
 run yet is reported as "not reproduced yet", never guessed. Every number of the document comes
-from those tables or from orchestrator.reproduce_facts (the paper's numbers, the seed code's
+from those tables or from encdyn.reproduce_facts (the paper's numbers, the seed code's
 facts, the FMUs' model.json and the studies' specs and graphs); a row that evaluates a formula
 names it in its command column.
 """
@@ -24,14 +24,14 @@ from typing import Any
 
 import numpy as np
 
-from orchestrator.bound import bound
-from orchestrator.metrics import l2_error_percent
-from orchestrator.reproduce_facts import PAPER, SEED, component, encoded, model, outputs, spec, study_params
-from orchestrator.reproduce_facts import graph as graph_json
-from orchestrator.results import read_table
-from orchestrator.sweep import replicate, table
-from orchestrator.sweep.predict import factor_value
-from orchestrator.sweep.row import Row
+from encdyn.bound import bound
+from encdyn.metrics import l2_error_percent
+from encdyn.reproduce_facts import PAPER, SEED, component, encoded, model, outputs, spec, study_params
+from encdyn.reproduce_facts import graph as graph_json
+from encdyn.results import read_table
+from encdyn.sweep import replicate, table
+from encdyn.sweep.predict import factor_value
+from encdyn.sweep.row import Row
 
 STUDIES = ("fig4", "fig4_hardening", "fig5", "fig5_seed", "fig6", "fig6_seed", "fig6_reencrypt", "fig7",
            "fig8", "fig9")
@@ -185,7 +185,7 @@ def fig5_failure(rows: Rows, results: Path) -> tuple[str, str]:
 
 
 def _series_error(results: Path, study: str, row: dict[str, str], until: float) -> float:
-    """The L2 error of a saved series over t <= until (orchestrator.metrics.l2_error_percent)."""
+    """The L2 error of a saved series over t <= until (encdyn.metrics.l2_error_percent)."""
     t = read_table(results / study / "series" / f"{row['id']}.csv")
     keep = t["time"] <= until + 1e-9
     names = [k for k in t if k.endswith(":ref")]
@@ -810,13 +810,13 @@ CLAIMS = (
     Claim("Fig. 5c", "Delta = 0.004 fails", "failure", "fig5", fig5_failure),
     Claim("Fig. 5b (seed profile)", "the same error with the seed code's scales and phase-shifted forcing, "
           "and with the seed's saved workspace", f"{PAPER['fig5_error_percent']} %", "fig5_seed", fig5_seed,
-          "L2 error over the first seconds of the saved series (orchestrator.metrics.l2_error_percent)"),
+          "L2 error over the first seconds of the saved series (encdyn.metrics.l2_error_percent)"),
     Claim("Fig. 6", "smallest working security parameters", _pair("fig6_smallest"), "fig6", fig6_smallest,
-          "eq. (1) (orchestrator.bound) beside the measured cells"),
+          "eq. (1) (encdyn.bound) beside the measured cells"),
     Claim("Fig. 6", "pass/fail boundary", f"lambda ~ {PAPER['fig6_ratio']} nu", "fig6", fig6_line),
     Claim("Fig. 6", "for a constant lambda, increasing nu leads to overflow", "yes", "fig6", fig6_monotone),
     Claim("Fig. 6", "the L argument dominates and R = M", "L dominates", "fig6", fig6_sides,
-          "eq. (1) at the paper's point (orchestrator.bound), the cell's runs beside it"),
+          "eq. (1) at the paper's point (encdyn.bound), the cell's runs beside it"),
     Claim("Fig. 6", "pass/fail predicted without running the grid", "(not in the paper)", "fig6",
           prediction("fig6")),
     Claim("Fig. 6 (seed profile)", "smallest working parameters and boundary with the seed code's scales "
@@ -837,7 +837,7 @@ CLAIMS = (
     Claim("Fig. 7 (check)", "the seed code's remote friction term from sign(vm) instead of sign(vs), "
           "encrypted, Jacobi", "(not in the paper)", "fig7", fig7_sign_defect),
     Claim("Fig. 8", "smallest working security parameters (teleoperation)", _pair("fig8_smallest"), "fig8",
-          fig8_smallest, "eq. (1) (orchestrator.bound) beside the measured cells"),
+          fig8_smallest, "eq. (1) (encdyn.bound) beside the measured cells"),
     Claim("Fig. 8", "pass/fail boundary (teleoperation)", f"lambda ~ {PAPER['fig8_ratio']} nu", "fig8",
           fig8_line),
     Claim("Fig. 8", "smallest lambda lower than Duffing's", f"about {PAPER['fig8_lower_percent']} % lower",
@@ -847,7 +847,7 @@ CLAIMS = (
     Claim("Fig. 9", f"lambda = {PAPER['fig9_lambda']}: below nu = {PAPER['fig9_switch_nu']} R dominates "
           "and L = M; above, L dominates and R = M", f"switch at nu = {PAPER['fig9_switch_nu']}", "fig9",
           fig9_sides,
-          "eq. (1) over nu (orchestrator.bound) beside the measured cells"),
+          "eq. (1) over nu (encdyn.bound) beside the measured cells"),
     Claim("Fig. 9", "pass/fail predicted without running the grid", "(not in the paper)", "fig9",
           prediction("fig9")),
     Claim("Sec. IV", "nu >= lambda/(2d) fails", "fails", "fig6", summary_rule),

@@ -11,10 +11,10 @@ import signal
 import sys
 import threading
 
-from orchestrator import backends, commands
-from orchestrator.atomic import WriteError
-from orchestrator.errors import UserError
-from orchestrator.sweep import functions
+from encdyn import backends, commands
+from encdyn.atomic import WriteError
+from encdyn.errors import UserError
+from encdyn.sweep import functions
 
 
 def build_parser() -> argparse.ArgumentParser:

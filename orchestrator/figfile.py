@@ -1,5 +1,5 @@
 """A matplotlib figure saved as a PNG result file: rendered in memory, then written atomically
-(orchestrator.atomic), so a figure path is never a half-written file, nor a FIFO or symlink
+(encdyn.atomic), so a figure path is never a half-written file, nor a FIFO or symlink
 matplotlib would have followed."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import io
 from pathlib import Path
 from typing import Any
 
-from orchestrator import atomic
+from encdyn import atomic
 
 
 def save_png(fig: Any, path: Path, **savefig: Any) -> Path:

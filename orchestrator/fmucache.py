@@ -28,7 +28,7 @@ from fmpy.fmi2 import (
 )
 from fmpy.model_description import ModelDescription
 
-from orchestrator.modeldesc import describe_fmu
+from encdyn.modeldesc import describe_fmu
 
 STATUS_NAMES = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
 _LOG_LINES = 200  # per instance: the newest lines are the ones that explain a failure

@@ -16,10 +16,10 @@ from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from orchestrator import backends, limits
-from orchestrator.distributed.address import parse_address
-from orchestrator.errors import QUOTE_LIMIT, UserError
-from orchestrator.modeldesc import (
+from encdyn import backends, limits
+from encdyn.distributed.address import parse_address
+from encdyn.errors import QUOTE_LIMIT, UserError
+from encdyn.modeldesc import (
     article,
     check_binary,
     convert_value,
@@ -191,7 +191,7 @@ def variable_names(comp_md: ModelDescription) -> list[str]:
 
 
 def schema() -> dict[str, Any]:
-    return json.loads(resources.files("orchestrator").joinpath("schemas/graph.schema.json").read_text())
+    return json.loads(resources.files("encdyn").joinpath("schemas/graph.schema.json").read_text())
 
 
 def _jsonpath(parts: Any) -> str:
@@ -357,7 +357,7 @@ class _Loader:
         record = self._varrefs(comps, self.data["record"], "$.record")
         reference = self._reference(comps, record)
         if exp.get("engine") == "mosaik":  # the sites must step as the graph's order says
-            from orchestrator.distributed.placement import sites_of
+            from encdyn.distributed.placement import sites_of
 
             sites_of(self.data, order, conns, algo, self.name)
         return Graph(
@@ -427,7 +427,7 @@ class _Loader:
         if self.data["experiment"].get("engine") != "mosaik":
             raise self.fail(f"{where}.model", "a model of an encdyn serve runs only on the mosaik engine "
                             "(expected experiment.engine \"mosaik\" or --engine mosaik)")
-        from orchestrator.distributed.describe import describe_served
+        from encdyn.distributed.describe import describe_served
 
         md = describe_served(spec["at"], spec["model"], f"{self.name}: {where}.model")
         return Path(f"{spec['model']}.fmu"), md
@@ -491,7 +491,7 @@ class _Loader:
 
     def _check_backends(self, comps: dict[str, Component], overrides: dict[str, Any]) -> None:
         """Every backend a component would load, from the graph, --set or the FMU's own start
-        value, is a bundled name or a library the user allowed (orchestrator.backends)."""
+        value, is a bundled name or a library the user allowed (encdyn.backends)."""
         for name, comp in comps.items():
             v = variables_of(comp.md).get(backends.CIPHER_PARAMETER)
             if v is None or v.type != "String" or v.causality != "parameter":
@@ -680,7 +680,7 @@ def as_path(pname: str, value: Any, base: Path | None) -> Any:
     """A String parameter named *File is a path: made absolute against base (the graph's folder,
     or the working directory for --set), since the FMU does not run where the graph is. With no
     base (a model served from a serve's own directory) it stays as written: a relative path names
-    a file in that directory, found by the serve (orchestrator.distributed.fmusim)."""
+    a file in that directory, found by the serve (encdyn.distributed.fmusim)."""
     if base is not None and is_file_parameter(pname, value):
         return str((base / value).resolve())
     return value

@@ -1,9 +1,9 @@
 """Figures of a sweep: pass/fail maps coloured by failure kind, with the predicted boundary
-(eq. (1), orchestrator.sweep.predict), the paper's empirical lines and security-level contours;
+(eq. (1), encdyn.sweep.predict), the paper's empirical lines and security-level contours;
 error and cycle-time maps. matplotlib with the Agg backend; PNGs kept small (< 300 KB).
 
 This module only draws: the rows come from the results table, the predictor from the analysis
-(orchestrator.sweep.predict.analyse), and what a drawing cannot do is raised, not hidden."""
+(encdyn.sweep.predict.analyse), and what a drawing cannot do is raised, not hidden."""
 
 from __future__ import annotations
 
@@ -21,11 +21,11 @@ import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.patches import Patch
 
-from orchestrator.figfile import save_png
-from orchestrator.sweep import engine
-from orchestrator.sweep.predict import METHODS, PointPredictor, predict_row, wants_prediction
-from orchestrator.sweep.row import NOT_RUN, Row, matches, number, same
-from orchestrator.sweep.spec import PlotSpec, SweepSpec
+from encdyn.figfile import save_png
+from encdyn.sweep import engine
+from encdyn.sweep.predict import METHODS, PointPredictor, predict_row, wants_prediction
+from encdyn.sweep.row import NOT_RUN, Row, matches, number, same
+from encdyn.sweep.spec import PlotSpec, SweepSpec
 
 # Cell categories: pass, the failure kinds of summary.json, then the engine's own.
 KINDS = ("pass", "plaintext_overflow", "noise_overflow", "error_above_tolerance",
@@ -195,7 +195,7 @@ def _curve(spec: SweepSpec, plot: PlotSpec, rows: list[Row], path: Path,
 
 def _series(spec: SweepSpec, plot: PlotSpec, rows: list[Row], series_dir: Path, path: Path,
             report: PlotReport) -> None:
-    from orchestrator.results import read_table
+    from encdyn.results import read_table
 
     runs = [(r, series_dir / f"{r['id']}.csv") for r in rows]
     runs = [(r, read_table(f)) for r, f in runs if f.is_file()]
@@ -375,7 +375,7 @@ def _overlay_security(grid: _Grid, ax: Any, handles: list[Any]) -> None:
                     colors="#0d47a1", linewidths=1.0, linestyles="-.")
     ax.clabel(cs, fmt=lambda v: f"{v:.0f} bit", fontsize=8, colors="black")
     handles.append(plt.Line2D([], [], color="#0d47a1", lw=1.0, ls="-.",
-                              label="security level (bits, orchestrator.security)"))
+                              label="security level (bits, encdyn.security)"))
 
 
 def _value_map(grid: _Grid, column: str, label: str, stem: str, path: Path, report: PlotReport,

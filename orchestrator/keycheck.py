@@ -4,15 +4,15 @@ component, where the FMU found it only at initialization (exit 1, a summary writ
 
 from __future__ import annotations
 
-from orchestrator.errors import UserError
-from orchestrator.graph import Graph
+from encdyn.errors import UserError
+from encdyn.graph import Graph
 
 # The encrypted models' cipher parameters (docs/fmu_contract.md) and the binding's names for them.
 _PARAMS = {"lambda": "lambda_", "rho": "rho", "rhoPrime": "rho_prime", "resolution": "resolution"}
 
 
 def check(g: Graph) -> None:
-    from orchestrator.cipher import CipherError, Context
+    from encdyn.cipher import CipherError, Context
 
     for name, comp in g.components.items():
         values = comp.resolved_parameters()

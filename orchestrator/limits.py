@@ -12,7 +12,7 @@ import zipfile
 from pathlib import Path
 from typing import Any
 
-from orchestrator.errors import UserError
+from encdyn.errors import UserError
 
 _DEFAULTS = {
     "STEPS": 10_000_000,  # communication steps of one run (the master keeps every step's row)

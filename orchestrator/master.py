@@ -22,12 +22,12 @@ from ctypes import Array, addressof, c_char_p, c_double, c_int, c_uint, memmove,
 from dataclasses import dataclass, field
 from typing import Any
 
-from orchestrator.fmi2raw import Fmi2Raw
-from orchestrator.fmucache import STATUS_NAMES, FmuCache, Instance
-from orchestrator.graph import Component, Graph, VarRef, dependency_order, expand_connection
-from orchestrator.limbs import DIAGNOSTIC, FLAGS_LIMB
-from orchestrator.modeldesc import variables_of
-from orchestrator.termination import RunEnd, termination_requested
+from encdyn.fmi2raw import Fmi2Raw
+from encdyn.fmucache import STATUS_NAMES, FmuCache, Instance
+from encdyn.graph import Component, Graph, VarRef, dependency_order, expand_connection
+from encdyn.limbs import DIAGNOSTIC, FLAGS_LIMB
+from encdyn.modeldesc import variables_of
+from encdyn.termination import RunEnd, termination_requested
 
 _CTYPE = {"Real": c_double, "Integer": c_int, "Boolean": c_int}
 _OK_UP_TO = 1  # fmi2Warning: the step went through

@@ -14,8 +14,8 @@ from functools import cache
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from orchestrator import limits
-from orchestrator.errors import UserError, quoted
+from encdyn import limits
+from encdyn.errors import UserError, quoted
 
 if TYPE_CHECKING:  # fmpy is imported where used: `encdyn --help` does not need it
     from fmpy.model_description import ModelDescription, ModelVariable

@@ -21,8 +21,8 @@ from pathlib import Path
 
 from fmpy.validation import validate_fmu
 
-from orchestrator.atomic import write_bytes, write_text
-from orchestrator.errors import UserError
+from encdyn.atomic import write_bytes, write_text
+from encdyn.errors import UserError
 
 PACKAGE = "EncDyn.FMUs"
 # OpenModelica's co-simulation FMUs take one forward Euler step per communication step unless

@@ -8,8 +8,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from orchestrator import atomic
-from orchestrator.errors import UserError
+from encdyn import atomic
+from encdyn.errors import UserError
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 

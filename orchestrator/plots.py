@@ -11,8 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from orchestrator.figfile import save_png
-from orchestrator.runner import REF_SUFFIX
+from encdyn.figfile import save_png
+from encdyn.runner import REF_SUFFIX
 
 
 def time_series(table: dict[str, np.ndarray], title: str, path: Path) -> Path:

@@ -1,8 +1,8 @@
 """docs/reproduction.md from the studies' results: every figure and numeric claim of the paper
-(orchestrator.claims) beside EncDyn's value, the command that produced it, and why the two differ.
+(encdyn.claims) beside EncDyn's value, the command that produced it, and why the two differ.
 
 A study that has not run yet is reported as "not reproduced yet", never guessed. Every number of
-the document comes from the result tables or from orchestrator.reproduce_facts (the paper's
+the document comes from the result tables or from encdyn.reproduce_facts (the paper's
 numbers, the seed code's facts, the FMUs' model.json and the studies' specs and graphs); a row
 that evaluates a formula names it in its command column.
 """
@@ -12,9 +12,9 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from orchestrator import atomic
-from orchestrator.claims import CLAIMS, STUDIES, command, seeds_note, study_rows
-from orchestrator.paths import REPO_ROOT
+from encdyn import atomic
+from encdyn.claims import CLAIMS, STUDIES, command, seeds_note, study_rows
+from encdyn.paths import REPO_ROOT
 
 MAX_FIGURE_BYTES = 300_000
 RESULTS = REPO_ROOT / "results" / "studies"

@@ -10,8 +10,8 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-from orchestrator.paths import REPO_ROOT
-from orchestrator.sweep import spec as specs
+from encdyn.paths import REPO_ROOT
+from encdyn.sweep import spec as specs
 
 STUDY_DIR = REPO_ROOT / "examples" / "studies"
 MODEL_DIR = REPO_ROOT / "native_fmus"

@@ -1,5 +1,5 @@
 """Result files of a run: results.csv (time, recorded variables, the reference beside each
-compared one) and summary.json, each written whole or not at all (orchestrator.atomic)."""
+compared one) and summary.json, each written whole or not at all (encdyn.atomic)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from orchestrator import atomic
+from encdyn import atomic
 
 RESULTS = "results.csv"
 SUMMARY = "summary.json"

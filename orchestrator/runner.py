@@ -16,13 +16,13 @@ from typing import Any
 
 import numpy as np
 
-from orchestrator import metrics
-from orchestrator.errors import UserError
-from orchestrator.fmucache import FmuCache
-from orchestrator.graph import Graph, VarRef, load_graph
-from orchestrator.master import Trace, simulate
-from orchestrator.modeldesc import variables_of
-from orchestrator.references.models import model_reference
+from encdyn import metrics
+from encdyn.errors import UserError
+from encdyn.fmucache import FmuCache
+from encdyn.graph import Graph, VarRef, load_graph
+from encdyn.master import Trace, simulate
+from encdyn.modeldesc import variables_of
+from encdyn.references.models import model_reference
 
 REF_SUFFIX = ":ref"
 # Never in a summary: names that look like key material (a seed is not a key: it reproduces a run;
@@ -50,7 +50,7 @@ def run_graph(
     result with failure "fmu_error", not an exception. A run a component ended early (FMI 2.0's
     fmi2Terminated) is judged on what ran: the reference is compared over the same span.
     `engine` overrides the graph's: "local" (the in-process master) or "mosaik"
-    (orchestrator.distributed)."""
+    (encdyn.distributed)."""
     g = load_graph(graph, overrides, algorithm, engine=engine)
     own = cache is None
     cache = cache or FmuCache()
@@ -69,7 +69,7 @@ def run_graph(
         ref = {k: v[:done] for k, v in ref.items()} if done > 1 else None
     result = _result(g, trace, ref)
     if g.engine == "mosaik":
-        from orchestrator.distributed.engine import engine_summary
+        from encdyn.distributed.engine import engine_summary
 
         result.summary["distributed"] = engine_summary(trace)  # type: ignore[arg-type]
     return result
@@ -77,7 +77,7 @@ def run_graph(
 
 def _engine(g: Graph) -> Callable[..., Trace]:
     if g.engine == "mosaik":
-        from orchestrator.distributed.engine import simulate as distributed
+        from encdyn.distributed.engine import simulate as distributed
 
         return distributed
     return simulate

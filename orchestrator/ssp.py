@@ -23,10 +23,10 @@ import fmpy
 from fmpy.ssp.ssd import read_ssd
 from lxml import etree
 
-from orchestrator import atomic, limits
-from orchestrator.errors import UserError, quoted
-from orchestrator.graph import Graph, load_graph
-from orchestrator.modeldesc import parse_text, variables_of
+from encdyn import atomic, limits
+from encdyn.errors import UserError, quoted
+from encdyn.graph import Graph, load_graph
+from encdyn.modeldesc import parse_text, variables_of
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",

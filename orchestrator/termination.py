@@ -6,7 +6,7 @@ which this project's masters do not retry: an FMU error.
 
 `termination_requested` is the decision every engine makes after a Discard from doStep; `RunEnd`
 is what a run that ended so reports (summary.json's `ended_by`), `ended_text` says it to people.
-The local master's doStep raises it as orchestrator.master.SimulationEnded, an FmuError (the
+The local master's doStep raises it as encdyn.master.SimulationEnded, an FmuError (the
 Discard) that an engine honouring termination catches first.
 """
 

@@ -49,7 +49,7 @@ fi
 mkdir -p "$out"
 work=$(mktemp -d "${TMPDIR:-/tmp}/encdyn-omc.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-"$python" -m orchestrator.omc_export script --library "$library" --out "$work" --script "$work/export.mos"
+"$python" -m encdyn.omc_export script --library "$library" --out "$work" --script "$work/export.mos"
 # The script exits 1 at the first failed call, after printing omc's own messages.
 if ! (cd "$work" && omc export.mos) >"$work/omc.log" 2>&1; then
     cat "$work/omc.log" >&2
@@ -65,7 +65,7 @@ if [ "${#fmus[@]}" -ne "$expected" ]; then
     echo "export_omc.sh: omc made ${#fmus[@]} FMUs, expected $expected (omc's output above)" >&2
     exit 1
 fi
-"$python" -m orchestrator.omc_export bundle --libs build/lib "${fmus[@]}"
+"$python" -m encdyn.omc_export bundle --libs build/lib "${fmus[@]}"
 for fmu in "${fmus[@]}"; do
     cp "$fmu" "$out/"
     echo "export_omc.sh: $out/$(basename "$fmu")"

@@ -22,4 +22,6 @@ if [ ! -x .venv/bin/python ]; then
     python3 -m venv .venv
 fi
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e '.[test]'
+# The import name encdyn maps to the folder orchestrator/, which takes setuptools' meta-path
+# finder; it always prints a notice about folders named like the package (none is, here).
+PYTHONWARNINGS="ignore:Editable installation" .venv/bin/python -m pip install -q -e '.[test]'

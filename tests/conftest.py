@@ -9,8 +9,8 @@ import pytest
 from fmu_support import build_monomials_backend
 from sweep_helpers import LOG_ENV, TEST_POINT_FUNCTIONS
 
-from orchestrator.paths import REPO_ROOT, fmu_dir, lib_dir
-from orchestrator.sweep import functions
+from encdyn.paths import REPO_ROOT, fmu_dir, lib_dir
+from encdyn.sweep import functions
 
 
 @pytest.fixture(autouse=True)

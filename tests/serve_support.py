@@ -9,8 +9,8 @@ import time
 
 import pytest
 
-from orchestrator.distributed.processes import Lines
-from orchestrator.distributed.serve import READY
+from encdyn.distributed.processes import Lines
+from encdyn.distributed.serve import READY
 
 READY_S = 60.0  # bound on a serve's start (imports on a loaded machine)
 
@@ -19,7 +19,7 @@ class Serve:
     """An `encdyn serve` the test owns: started, waited for, stopped (SIGTERM) and reaped."""
 
     def __init__(self, *args: str, listen: str = "127.0.0.1:0") -> None:
-        cmd = [sys.executable, "-m", "orchestrator.cli", "serve", "--listen", listen, *args]
+        cmd = [sys.executable, "-m", "encdyn.cli", "serve", "--listen", listen, *args]
         self.proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
         assert self.proc.stdout is not None
         line = Lines(self.proc.stdout.fileno()).next(time.monotonic() + READY_S)

@@ -8,7 +8,7 @@ import os
 import threading
 from pathlib import Path
 
-from orchestrator.sweep import spec as specs
+from encdyn.sweep import spec as specs
 
 FAKE = "sweep_helpers:fake_point"
 LOG_ENV = "ENCDYN_TEST_SWEEP_LOG"

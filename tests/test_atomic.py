@@ -1,4 +1,4 @@
-"""Result files written through orchestrator.atomic: whole or not at all, with the permissions a
+"""Result files written through encdyn.atomic: whole or not at all, with the permissions a
 plain open() would give them under the process umask."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import stat
 
 import pytest
 
-from orchestrator import atomic
+from encdyn import atomic
 
 
 @pytest.fixture

@@ -9,8 +9,8 @@ import pytest
 from fmus.build import build_block
 from fmus.fixtures import write_graph
 
-from orchestrator import cli
-from orchestrator.cipher import Context
+from encdyn import cli
+from encdyn.cipher import Context
 
 CHECKS = ("only ciphertexts and the public file reached it",
           "every Integer is part of a well-formed ciphertext below N, without diagnostic flag",

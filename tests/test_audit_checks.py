@@ -9,10 +9,10 @@ from pathlib import Path
 import pytest
 from pyref.limbs import decode, from_int
 
-from orchestrator import limbs
-from orchestrator.audit import Observed, Public, checks
-from orchestrator.cipher import Context
-from orchestrator.graph import Connection, VarRef
+from encdyn import limbs
+from encdyn.audit import Observed, Public, checks
+from encdyn.cipher import Context
+from encdyn.graph import Connection, VarRef
 
 SIGNAL = Connection(VarRef("site", "cx"), VarRef("cloud", "cx"), 0)
 OUT = Connection(VarRef("cloud", "tau"), VarRef("site", "tau"), 0)

@@ -7,9 +7,9 @@ import math
 
 import pytest
 
-from orchestrator.bound import bound
-from orchestrator.cli import main
-from orchestrator.errors import UserError
+from encdyn.bound import bound
+from encdyn.cli import main
+from encdyn.errors import UserError
 
 
 def test_paper_duffing_parameters():

@@ -10,7 +10,7 @@ from dataclasses import fields
 
 import pytest
 
-from orchestrator import cipher
+from encdyn import cipher
 
 
 @pytest.fixture(scope="module")

@@ -11,9 +11,9 @@ import sys
 import pytest
 from pyref import bridge, dyer
 
-from orchestrator import security
-from orchestrator.cipher import Context
-from orchestrator.cli import main
+from encdyn import security
+from encdyn.cipher import Context
+from encdyn.cli import main
 
 ARGS = ["cipher", "info", "--scheme", "dyer", "--lambda", "256", "--rho", "1", "--rho-prime", "36"]
 JSON_KEYS = {
@@ -119,7 +119,7 @@ def test_bad_parameters_exit_2_with_the_library_message(capsys, built_lib_dir, e
 
 def test_bad_parameters_no_traceback_from_the_console_script(built_lib_dir):
     proc = subprocess.run(
-        [sys.executable, "-m", "orchestrator.cli", *ARGS, "--rho-prime", "2"],
+        [sys.executable, "-m", "encdyn.cli", *ARGS, "--rho-prime", "2"],
         capture_output=True,
         text=True,
         check=False,

@@ -9,7 +9,7 @@ from functools import reduce
 import pytest
 from pyref import bridge, dyer, paillier
 
-from orchestrator.cipher import Context, Verdict
+from encdyn.cipher import Context, Verdict
 
 
 @pytest.fixture

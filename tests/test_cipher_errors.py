@@ -8,7 +8,7 @@ import math
 import pytest
 from pyref import bridge, limbs
 
-from orchestrator.cipher import CipherError, Code, Context, Verdict
+from encdyn.cipher import CipherError, Code, Context, Verdict
 
 
 def _dyer(**kw: object) -> Context:

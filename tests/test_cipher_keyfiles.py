@@ -14,8 +14,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from pyref import bridge, keyfile
 
-from orchestrator.cipher import CipherError, Code, Context
-from orchestrator.cli import main
+from encdyn.cipher import CipherError, Code, Context
+from encdyn.cli import main
 
 KEYGEN = ["cipher", "keygen", "--lambda", "256", "--rho", "1", "--rho-prime", "36", "--seed", "9"]
 

@@ -10,7 +10,7 @@ import pytest
 from pyref import bridge, dyer
 from pyref.numbers import is_probable_prime
 
-from orchestrator.cipher import Capability, CipherError, Code, Context
+from encdyn.cipher import Capability, CipherError, Code, Context
 
 DYER_PARAMS = [(256, 1, 36), (128, 1, 32), (64, 1, 12)]
 

@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 from pyref import bridge, limbs
 
-from orchestrator.cipher import Context, Verdict
+from encdyn.cipher import Context, Verdict
 
 SETTINGS = settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 Expr = Any  # ("x", i) | (op, Expr, Expr) | ("mul_int", Expr, int)

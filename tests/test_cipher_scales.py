@@ -10,7 +10,7 @@ from fractions import Fraction
 
 import pytest
 
-from orchestrator.cipher import CipherError, Code, Context
+from encdyn.cipher import CipherError, Code, Context
 
 CAPACITY_BITS = 4096  # CIPHER_PLAIN_CAPACITY_BITS
 

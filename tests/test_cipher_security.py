@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from orchestrator import security
+from encdyn import security
 
 NIST = [(1024, 80), (2048, 112), (3072, 128), (7680, 192), (15360, 256)]
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import threading
 
-from orchestrator.cipher import Context
+from encdyn.cipher import Context
 
 STEPS = 40
 

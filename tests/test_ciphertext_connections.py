@@ -11,9 +11,9 @@ import pytest
 from fmus.build import build_all
 from fmus.fixtures import write_graph
 
-from orchestrator import cli
-from orchestrator.graph import LIMB_BYTES, expand_connection, load_graph
-from orchestrator.runner import run_graph
+from encdyn import cli
+from encdyn.graph import LIMB_BYTES, expand_connection, load_graph
+from encdyn.runner import run_graph
 
 
 @pytest.fixture(scope="module")

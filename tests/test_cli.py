@@ -8,11 +8,11 @@ import sys
 
 import pytest
 
-from orchestrator.cli import main
+from encdyn.cli import main
 
 
 def test_a_closed_stdout_pipe_ends_quietly():
-    cmd = [sys.executable, "-m", "orchestrator.cli", "cipher", "info", "--scheme", "plain", "--json"]
+    cmd = [sys.executable, "-m", "encdyn.cli", "cipher", "info", "--scheme", "plain", "--json"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     proc.stdout.close()  # no reader is left: the command's first write fails with EPIPE
     err = proc.stderr.read()

@@ -13,10 +13,10 @@ HEAVY = ("scipy", "matplotlib", "fmpy", "numpy", "jsonschema", "tqdm", "lxml", "
 
 _PROBE = """
 import json, sys
-from orchestrator.cli import build_parser
+from encdyn.cli import build_parser
 parser = build_parser()
 args = parser.parse_args(["run", "g.json", "--set", "a.b=1", "--algorithm", "gauss-seidel"])
-assert args.func.__module__ == "orchestrator.commands.run"
+assert args.func.__module__ == "encdyn.commands.run"
 commands = next(a for a in parser._actions if a.dest == "command").choices
 print(json.dumps({"modules": sorted({m.split(".")[0] for m in sys.modules}), "commands": sorted(commands)}))
 """
@@ -28,5 +28,5 @@ def test_building_the_real_parser_imports_no_heavy_dependency():
     loaded = set(got["modules"])
     # the probe built the whole command line, not a part of it
     assert {"run", "sweep", "reproduce", "plot", "bound", "inspect", "ssp", "cipher"} <= set(got["commands"])
-    assert "orchestrator" in loaded and "argparse" in loaded
+    assert "encdyn" in loaded and "argparse" in loaded
     assert sorted(loaded & set(HEAVY)) == []

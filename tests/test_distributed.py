@@ -1,4 +1,4 @@
-"""The mosaik engine (orchestrator.distributed) against the local master on the built FMUs:
+"""The mosaik engine (encdyn.distributed) against the local master on the built FMUs:
 the same results.csv byte for byte, components placed at a running `encdyn serve`, and no
 simulator process left behind. Every process a test needs is started and stopped by the test,
 on ephemeral loopback ports, Unix sockets in the test's own directory, or socket pairs;
@@ -21,12 +21,12 @@ from fmus.build import build_all, build_interop
 from serve_support import READY_S as _READY_S
 from serve_support import Serve
 
-from orchestrator import cli
-from orchestrator.distributed.address import Address
-from orchestrator.distributed.processes import Lines
-from orchestrator.distributed.serve import READY
-from orchestrator.results import table_csv
-from orchestrator.runner import run_graph
+from encdyn import cli
+from encdyn.distributed.address import Address
+from encdyn.distributed.processes import Lines
+from encdyn.distributed.serve import READY
+from encdyn.results import table_csv
+from encdyn.runner import run_graph
 
 EXAMPLES = ("duffing_plain", "duffing_encrypted", "teleop_plain", "teleop_encrypted")
 ALGORITHMS = ("jacobi", "gauss-seidel")
@@ -184,7 +184,7 @@ def listening_sockets(pid: int) -> set[str]:
 
 @pytest.mark.parametrize("umask", [0o000, 0o022])
 def test_a_serves_unix_socket_is_its_users_alone_whatever_the_umask(tmp_path, umask):
-    from orchestrator.distributed.serve import _unix_socket
+    from encdyn.distributed.serve import _unix_socket
 
     old = os.umask(umask)
     try:
@@ -210,7 +210,7 @@ def test_a_stopping_serve_removes_its_own_socket_and_no_other(tmp_path):
 
 
 def test_the_run_reaches_its_own_simulators_through_socket_pairs_nobody_else_can_reach():
-    from orchestrator.distributed.processes import Spawned
+    from encdyn.distributed.processes import Spawned
 
     spawned = Spawned()
     try:
@@ -370,7 +370,7 @@ def stepping_run(examples: dict[str, Path], tmp: Path) -> tuple[subprocess.Popen
     g["experiment"]["stop"] = 1000.0
     path = examples["teleop_plain"].parent / "long.json"
     path.write_text(json.dumps(g))
-    cmd = [sys.executable, "-m", "orchestrator.cli", "run", str(path), "--engine", "mosaik", "--out",
+    cmd = [sys.executable, "-m", "encdyn.cli", "run", str(path), "--engine", "mosaik", "--out",
            str(tmp / "long")]
     (tmp / "tmp").mkdir()
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -414,7 +414,7 @@ def test_a_simulator_the_run_started_killed_mid_run_is_a_lost_connection(example
 def test_a_run_without_standard_streams_still_reaches_its_simulators(examples, tmp_path):
     # the socket pair's child end would otherwise be fd 0 or 1, which Popen redirects in the child
     out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "orchestrator.cli", "run", str(examples["duffing_plain"]), "--engine",
+    cmd = [sys.executable, "-m", "encdyn.cli", "run", str(examples["duffing_plain"]), "--engine",
            "mosaik", "--out", str(out)]
     done = subprocess.run(cmd, stderr=subprocess.PIPE, timeout=120,
                           preexec_fn=lambda: (os.close(0), os.close(1)))
@@ -599,8 +599,8 @@ def test_components_showing_different_keys_stop_a_mosaik_run_naming_both(test_fm
 
 
 def test_a_sweep_runs_its_points_on_mosaik_and_a_failing_simulator_is_a_failed_row(examples, tmp_path):
-    from orchestrator.sweep import engine, table
-    from orchestrator.sweep import spec as specs
+    from encdyn.sweep import engine, table
+    from encdyn.sweep import spec as specs
 
     unreachable = f"127.0.0.1:{free_port()}"
     (tmp_path / "far").mkdir()
@@ -623,8 +623,8 @@ def test_a_sweep_runs_its_points_on_mosaik_and_a_failing_simulator_is_a_failed_r
 
 
 def test_a_sweep_engine_must_be_known(examples, tmp_path):
-    from orchestrator.errors import UserError
-    from orchestrator.sweep import spec as specs
+    from encdyn.errors import UserError
+    from encdyn.sweep import spec as specs
 
     with pytest.raises(UserError, match="key 'engine': expected one of local, mosaik, got 'dask'"):
         specs.parse({"graph": str(examples["duffing_plain"]), "engine": "dask"}, tmp_path / "s.toml")
@@ -670,7 +670,7 @@ def _bytes(ns: str, dev: str) -> int:
 
 def test_a_component_served_from_its_own_network_namespace(examples, tmp_path, namespace):
     ns, address, dev = namespace
-    cmd = ["ip", "netns", "exec", ns, sys.executable, "-m", "orchestrator.cli", "serve", "--listen",
+    cmd = ["ip", "netns", "exec", ns, sys.executable, "-m", "encdyn.cli", "serve", "--listen",
            f"{address}:0", "--quiet"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     try:
@@ -702,7 +702,7 @@ SPLIT = ("teleop_split", "duffing_split")
 
 def evaluator_of(graph: dict) -> str:
     """The split system's keyless evaluator: the component whose model runs in the cloud."""
-    from orchestrator.modeldesc import describe_fmu
+    from encdyn.modeldesc import describe_fmu
 
     cloud = [n for n, c in graph["components"].items() if "Cloud" in describe_fmu(Path(c["fmu"])).modelName]
     assert len(cloud) == 1, graph["components"]
@@ -854,8 +854,8 @@ def test_an_fmu_error_inside_a_site_names_the_component_and_a_lost_site_names_th
 
 
 def test_a_sweep_runs_a_model_that_lives_only_in_a_serves_directory(examples, built_fmu_dir, tmp_path):
-    from orchestrator.sweep import engine, table
-    from orchestrator.sweep import spec as specs
+    from encdyn.sweep import engine, table
+    from encdyn.sweep import spec as specs
 
     fmus = tmp_path / "repository"
     fmus.mkdir()
@@ -879,8 +879,8 @@ def test_a_sweep_runs_a_model_that_lives_only_in_a_serves_directory(examples, bu
 def test_a_sweep_leaves_a_served_models_file_values_to_the_serve(repo_root, built_fmu_dir, tmp_path):
     # a spec value "keys/teleop_split.pub" for the served evaluator names the serve's file, not
     # one beside the spec (there is none there)
-    from orchestrator.sweep import engine, table
-    from orchestrator.sweep import spec as specs
+    from encdyn.sweep import engine, table
+    from encdyn.sweep import spec as specs
 
     path, repo = a_served_evaluator(repo_root, built_fmu_dir, tmp_path, "nowhere.pub")
     with Serve("--fmus", str(repo)) as serve:

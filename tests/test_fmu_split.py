@@ -17,10 +17,10 @@ from fmpy.validation import validate_fmu
 from fmu_helpers import SPLIT_EVALUATORS, SPLIT_MODELS
 from fmu_support import Instance, monomials, valgrind_driver
 
-from orchestrator.annotation import read_annotation
-from orchestrator.cipher import Context
-from orchestrator.cli import main
-from orchestrator.runner import run_graph
+from encdyn.annotation import read_annotation
+from encdyn.cipher import Context
+from encdyn.cli import main
+from encdyn.runner import run_graph
 
 DUFFING_CT = ["cx", "cv", "cx3", "ccos", "cv3", "cx2", "cTs", "cGamma", "cNegDelta", "cNegAlpha", "cNegBeta"]
 LOCAL_CT = ["cxm", "cvm", "cam", "csm", "cgm", "ckp", "ckd", "cfm"]

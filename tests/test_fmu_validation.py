@@ -17,7 +17,7 @@ from fmpy.validation import validate_fmu
 from fmu_helpers import ENCRYPTED, MODELS, PLAIN_TWIN
 from fmu_support import Instance, call_fails, monomials
 
-from orchestrator.annotation import read_annotation
+from encdyn.annotation import read_annotation
 
 CIPHER_PARAMS = {"cipher", "lambda", "rho", "rhoPrime", "resolution", "seed", "diagnose"}
 DIAGNOSTICS = {"overflowPlaintext", "overflowNoise", "overflowEvents", "maxPlaintextBits", "maxNoiseBits",

@@ -1,6 +1,6 @@
-"""mosaik's frames cut from a TCP stream as it arrives (orchestrator.distributed.frames), a
+"""mosaik's frames cut from a TCP stream as it arrives (encdyn.distributed.frames), a
 serve's session answering them in order, with its reading paused while its answers wait, and a
-ciphertext's wire text (orchestrator.distributed.wire)."""
+ciphertext's wire text (encdyn.distributed.wire)."""
 
 from __future__ import annotations
 
@@ -12,9 +12,9 @@ from array import array
 import mosaik_api_v3
 import pytest
 
-from orchestrator.distributed import wire
-from orchestrator.distributed.frames import MAX_FRAME_BYTES, Frames
-from orchestrator.distributed.serve import _Serving, _Session
+from encdyn.distributed import wire
+from encdyn.distributed.frames import MAX_FRAME_BYTES, Frames
+from encdyn.distributed.serve import _Serving, _Session
 
 
 def framed(value: object) -> bytes:

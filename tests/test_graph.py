@@ -10,10 +10,10 @@ import pytest
 from fmus.build import build_all
 from fmus.fixtures import chain_graph, write_graph
 
-from orchestrator import cli
-from orchestrator.errors import UserError
-from orchestrator.graph import load_graph
-from orchestrator.references.models import parameters as model_parameters
+from encdyn import cli
+from encdyn.errors import UserError
+from encdyn.graph import load_graph
+from encdyn.references.models import parameters as model_parameters
 
 
 @pytest.fixture(scope="module")
@@ -233,7 +233,7 @@ def test_overrides_are_typed_and_recorded(blocks):
 
 
 def test_schema_ships_in_the_package():
-    from orchestrator.graph import schema
+    from encdyn.graph import schema
 
     s = schema()
     assert s["properties"]["experiment"]["properties"]["step"]["exclusiveMinimum"] == 0

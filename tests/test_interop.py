@@ -15,12 +15,12 @@ import numpy as np
 import pytest
 from fmus.build import build_all, build_interop, write_other_version
 
-from orchestrator import cli, fmucache
-from orchestrator.errors import UserError
-from orchestrator.fmucache import FmuCache
-from orchestrator.results import read_table
-from orchestrator.runner import run_graph
-from orchestrator.sweep import table
+from encdyn import cli, fmucache
+from encdyn.errors import UserError
+from encdyn.fmucache import FmuCache
+from encdyn.results import read_table
+from encdyn.runner import run_graph
+from encdyn.sweep import table
 
 
 @pytest.fixture(scope="module")

@@ -8,12 +8,12 @@ import pytest
 from fmus.build import build_all
 from fmus.fixtures import chain_graph, write_graph
 
-from orchestrator import fmucache
-from orchestrator.errors import UserError
-from orchestrator.fmucache import FmuCache
-from orchestrator.graph import load_graph
-from orchestrator.master import simulate
-from orchestrator.runner import run_graph
+from encdyn import fmucache
+from encdyn.errors import UserError
+from encdyn.fmucache import FmuCache
+from encdyn.graph import load_graph
+from encdyn.master import simulate
+from encdyn.runner import run_graph
 
 
 @pytest.fixture(scope="module")

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from orchestrator import metrics
-from orchestrator.master import Trace
+from encdyn import metrics
+from encdyn.master import Trace
 
 CRIT = {"error_percent": 5.0, "cycle_time_us": 60.0}
 

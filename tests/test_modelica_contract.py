@@ -27,7 +27,7 @@ import rumoca
 from fmpy import read_model_description, simulate_fmu
 from lxml import etree
 
-from orchestrator.paths import REPO_ROOT
+from encdyn.paths import REPO_ROOT
 
 MODELICA = REPO_ROOT / "modelica"
 LIB = MODELICA / "EncDyn"

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pytest
 
-from orchestrator.paths import REPO_ROOT
+from encdyn.paths import REPO_ROOT
 
 LIB = REPO_ROOT / "modelica" / "EncDyn"
 GLUE = LIB / "Resources" / "Include" / "encdyn_modelica.h"
@@ -461,7 +461,7 @@ class KeyFiles:
 
 def write_key(directory: Path, backend: str, seed: int) -> KeyFiles:
     """A seeded key written as encdyn cipher keygen does: KEY (0600) and KEY.pub."""
-    from orchestrator.cipher import Context
+    from encdyn.cipher import Context
 
     with Context(backend, lambda_=128, rho_prime=32, resolution=DELTA, seed=seed, expose_key=True) as ctx:
         secret, public = directory / f"{backend}-{seed}.key", directory / f"{backend}-{seed}.key.pub"

@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 import rumoca
 
-from orchestrator.paths import REPO_ROOT
+from encdyn.paths import REPO_ROOT
 
 MODELICA = REPO_ROOT / "modelica"
 LIB = MODELICA / "EncDyn"

@@ -1,6 +1,6 @@
 """The OpenModelica export path.
 
-Without omc: the omc script that scripts/export_omc.sh generates (orchestrator.omc_export) holds the
+Without omc: the omc script that scripts/export_omc.sh generates (encdyn.omc_export) holds the
 exact buildModelFMU call of every contract model, after loading the library, and stops omc with its
 own messages at the first failure.
 
@@ -22,9 +22,9 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 
-from orchestrator import omc_export
-from orchestrator.errors import UserError
-from orchestrator.paths import REPO_ROOT
+from encdyn import omc_export
+from encdyn.errors import UserError
+from encdyn.paths import REPO_ROOT
 
 LIB = REPO_ROOT / "modelica" / "EncDyn"
 CONTRACT = ["DuffingPlain", "DuffingEncrypted", "TeleopLocalPlant", "TeleopRemotePlant",
@@ -74,7 +74,7 @@ def test_paths_are_modelica_string_literals() -> None:
 
 def test_command_line_writes_the_same_script(tmp_path: Path) -> None:
     target = tmp_path / "export.mos"
-    subprocess.run([sys.executable, "-m", "orchestrator.omc_export", "script", "--library", str(LIB),
+    subprocess.run([sys.executable, "-m", "encdyn.omc_export", "script", "--library", str(LIB),
                     "--out", str(tmp_path), "--script", str(target)], check=True, cwd=REPO_ROOT)
     assert target.read_text() == omc_export.mos_script(LIB, tmp_path, CONTRACT)
 
@@ -129,7 +129,7 @@ def test_bundled_libraries_are_the_cipher_gmp_and_sodium_ones(tmp_path: Path) ->
 
 def test_bundle_names_a_file_that_is_not_an_fmu(tmp_path: Path) -> None:
     (tmp_path / "X.fmu").write_text("not a zip")
-    cmd = [sys.executable, "-m", "orchestrator.omc_export", "bundle", "--libs", str(tmp_path),
+    cmd = [sys.executable, "-m", "encdyn.omc_export", "bundle", "--libs", str(tmp_path),
            str(tmp_path / "X.fmu")]
     result = subprocess.run(cmd, cwd=REPO_ROOT, capture_output=True, text=True, check=False)
     assert result.returncode != 0 and "Traceback" not in result.stderr

@@ -1,10 +1,10 @@
-"""Which links of the pace ring a mosaik run needs (orchestrator.distributed.engine.pace_needed):
+"""Which links of the pace ring a mosaik run needs (encdyn.distributed.engine.pace_needed):
 one is left out only where the graph's own connections between sites bound the two sites as
 the link would, both ways."""
 
 from __future__ import annotations
 
-from orchestrator.distributed.engine import fewest_shifts, pace_needed
+from encdyn.distributed.engine import fewest_shifts, pace_needed
 
 # teleop_split: each plant's site feeds the evaluator directly and gets its torque time-shifted
 GAUSS_SEIDEL = {("local", "cloud"): 0, ("cloud", "local"): 1, ("remote", "cloud"): 0, ("cloud", "remote"): 1}

@@ -9,8 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from orchestrator.references import duffing, teleop
-from orchestrator.runner import run_graph
+from encdyn.references import duffing, teleop
+from encdyn.runner import run_graph
 
 DUFF = {"alpha": 1.0, "beta": 0.04, "delta": 1.0, "gamma": 0.1, "omega": 1.2, "x0": 1.0, "v0": 0.0,
         "Ts": 0.01}

@@ -9,13 +9,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orchestrator import cli
-from orchestrator.cipher import Context
-from orchestrator.commands import run as run_cmd
-from orchestrator.fmucache import FmuCache
-from orchestrator.references import duffing
-from orchestrator.results import read_table
-from orchestrator.runner import run_graph
+from encdyn import cli
+from encdyn.cipher import Context
+from encdyn.commands import run as run_cmd
+from encdyn.fmucache import FmuCache
+from encdyn.references import duffing
+from encdyn.results import read_table
+from encdyn.runner import run_graph
 
 SUMMARY_KEYS = {"graph", "algorithm", "parameters", "error_l2_percent", "max_abs_error", "overflow_events",
                 "overflow_first", "max_plaintext_bits", "max_noise_bits", "cycle_time_us",

@@ -1,4 +1,4 @@
-"""When the mosaik master polls instead of sleeping (orchestrator.distributed.spin): always while
+"""When the mosaik master polls instead of sleeping (encdyn.distributed.spin): always while
 it steps, giving up its CPU at every turn while the simulators it waits for on this host need
 every CPU, and not after SPIN_BOUND_S of silence."""
 
@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import asyncio
 
-from orchestrator.distributed.spin import SPIN_BOUND_S, Spinner
+from encdyn.distributed.spin import SPIN_BOUND_S, Spinner
 
 
 def test_the_master_gives_up_its_cpu_while_its_simulators_here_need_every_one():

@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orchestrator import cli
-from orchestrator.runner import run_graph
+from encdyn import cli
+from encdyn.runner import run_graph
 
 # split example -> (its twin, {split column: twin column}, {split overrides for plain},
 # {twin overrides for plain}, the cipher parameters of the key holders)

@@ -13,9 +13,9 @@ from fmus.build import build_all
 from fmus.fixtures import chain_graph, write_graph
 from lxml import etree
 
-from orchestrator import cli
-from orchestrator.runner import run_graph
-from orchestrator.ssp import SCHEMA
+from encdyn import cli
+from encdyn.runner import run_graph
+from encdyn.ssp import SCHEMA
 
 
 @pytest.fixture(scope="module")

@@ -10,10 +10,10 @@ from pathlib import Path
 import pytest
 from sweep_helpers import FAKE, calls, make_spec
 
-from orchestrator.cli import main
-from orchestrator.errors import UserError
-from orchestrator.sweep import engine, grid, table
-from orchestrator.sweep import spec as specs
+from encdyn.cli import main
+from encdyn.errors import UserError
+from encdyn.sweep import engine, grid, table
+from encdyn.sweep import spec as specs
 
 CORNERS = [(64, 10), (64, 31), (192, 10), (192, 31)]
 

@@ -9,11 +9,11 @@ import math
 
 import pytest
 
-from orchestrator.cli import main
-from orchestrator.errors import UserError
-from orchestrator.paths import REPO_ROOT
-from orchestrator.sweep import engine, point, predict, table
-from orchestrator.sweep import spec as specs
+from encdyn.cli import main
+from encdyn.errors import UserError
+from encdyn.paths import REPO_ROOT
+from encdyn.sweep import engine, point, predict, table
+from encdyn.sweep import spec as specs
 
 GRAPH = REPO_ROOT / "examples" / "studies" / "graphs" / "duffing_encrypted.json"
 # (lambda, nu) -> expected failure. Delta = 0.005; v leaves the FMU at scale 3, |v| <= 0.6, so
@@ -158,7 +158,7 @@ def test_a_metric_of_an_unrecorded_variable_fails_the_sweep_before_any_point(bui
 
 def test_no_plot_keeps_the_prediction(built_fmu_dir, tmp_path):
     """The engine records the prediction in sweep.json; --no-plot only leaves out the figures."""
-    from orchestrator.cli import main
+    from encdyn.cli import main
 
     raw = {"graph": str(GRAPH), "stop_time": 2.0, "timeout": 60,
            "points": [{"duffing.lambda": lam, "duffing.nu": nu} for lam, nu in EXPECTED],
@@ -201,13 +201,13 @@ def test_sigterm_stops_a_sweep_and_its_workers_as_ctrl_c_does(tmp_path):
     import time
     from pathlib import Path
 
-    from orchestrator.distributed.processes import Lines
+    from encdyn.distributed.processes import Lines
 
     (tmp_path / "tmp").mkdir()
     spec = tmp_path / "s.toml"  # far more points than the test waits for
     spec.write_text(f'graph = "{GRAPH}"\nstop_time = 20.0\n[grid]\n"duffing.lambda" = [192, 256]\n'
                     '"duffing.nu" = { start = 16, stop = 50, step = 1 }\n')
-    cmd = [sys.executable, "-m", "orchestrator.cli", "sweep", str(spec), "--out", str(tmp_path / "out"),
+    cmd = [sys.executable, "-m", "encdyn.cli", "sweep", str(spec), "--out", str(tmp_path / "out"),
            "--workers", "2"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             env={**os.environ, "TMPDIR": str(tmp_path / "tmp")})

@@ -9,10 +9,10 @@ from typing import ClassVar
 
 from sweep_helpers import FAKE, LOG_ENV
 
-from orchestrator import heatmaps
-from orchestrator.bound import bound
-from orchestrator.sweep import engine, grid, predict
-from orchestrator.sweep import spec as specs
+from encdyn import heatmaps
+from encdyn.bound import bound
+from encdyn.sweep import engine, grid, predict
+from encdyn.sweep import spec as specs
 
 
 class Eq1Predictor:

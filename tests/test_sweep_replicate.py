@@ -9,9 +9,9 @@ import os
 import pytest
 from sweep_helpers import LOG_ENV, calls, make_spec
 
-from orchestrator import heatmaps
-from orchestrator.cli import main
-from orchestrator.sweep import engine, grid, replicate, table
+from encdyn import heatmaps
+from encdyn.cli import main
+from encdyn.sweep import engine, grid, replicate, table
 
 FAKE = f"{__name__}:seeded_point"
 

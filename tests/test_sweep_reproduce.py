@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import csv
 
-from orchestrator import reproduce
+from encdyn import reproduce
 
 # pass iff lambda >= 6 nu; above that nu a noise overflow first, except at (132, 23), where the
 # plaintext bound is crossed first. 20 seeds per cell (the Fig. 6 spec's [replicate]: a cell works
@@ -58,7 +58,7 @@ def test_claims_from_a_synthetic_table(tmp_path):
     assert "Fig. 6: smallest working security parameters" not in missing
     assert "## Not reproduced yet" in text and "not reproduced yet (study not run)" in text
     # a row that evaluates a formula names it
-    assert "formula: eq. (1) (orchestrator.bound) beside the measured cells; data: `encdyn sweep" in text
+    assert "formula: eq. (1) (encdyn.bound) beside the measured cells; data: `encdyn sweep" in text
 
 
 def test_the_numbers_follow_the_tables(tmp_path):
@@ -78,7 +78,7 @@ def test_the_numbers_follow_the_tables(tmp_path):
 
 
 def test_no_results_leaves_the_document_alone(tmp_path, monkeypatch, capsys):
-    from orchestrator.cli import main
+    from encdyn.cli import main
 
     monkeypatch.setattr(reproduce, "RESULTS", tmp_path / "nothing")
     doc = tmp_path / "reproduction.md"

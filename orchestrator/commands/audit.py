@@ -22,8 +22,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from orchestrator.audit import audit
-    from orchestrator.commands.run import parse_sets
+    from encdyn.audit import audit
+    from encdyn.commands.run import parse_sets
 
     sets = parse_sets(args.sets)
     evaluator, checks = audit(args.graph, args.component, sets)

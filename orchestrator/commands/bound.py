@@ -6,9 +6,9 @@ import argparse
 import json
 from pathlib import Path
 
-from orchestrator.annotation import read_annotation
-from orchestrator.bound import Bound, bound
-from orchestrator.errors import UserError
+from encdyn.annotation import read_annotation
+from encdyn.bound import Bound, bound
+from encdyn.errors import UserError
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

@@ -13,11 +13,11 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from orchestrator import backends, security
-from orchestrator.errors import UserError
+from encdyn import backends, security
+from encdyn.errors import UserError
 
 if TYPE_CHECKING:
-    from orchestrator.cipher import Capability, Context
+    from encdyn.cipher import Capability, Context
 
 # Key values whose sizes the schemes report (cipher_key_bits); a name a scheme lacks is skipped.
 KEY_NAMES = ("p", "kappa", "q", "N", "N2", "modulus")
@@ -66,7 +66,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _context(args: argparse.Namespace, *, expose_key: bool = False) -> Context:
-    from orchestrator.cipher import CipherError, Context
+    from encdyn.cipher import CipherError, Context
 
     # a path on this command line is the user's own choice: allowed, resolved against the cwd
     scheme = str(backends.allow(args.scheme)) if "/" in args.scheme else args.scheme
@@ -94,7 +94,7 @@ def _key_fields(text: str) -> dict[str, str]:
 
 def describe(args: argparse.Namespace) -> dict[str, Any]:
     """Everything `info` reports, as a JSON-ready dict."""
-    from orchestrator.cipher import Capability, CipherError
+    from encdyn.cipher import Capability, CipherError
 
     ctx = _context(args)
     if args.file is not None:
@@ -142,7 +142,7 @@ def _sizes(scheme: str, args: argparse.Namespace) -> dict[str, int]:
 
 
 def _security(capabilities: Capability, bits: dict[str, int]) -> dict[str, Any]:
-    from orchestrator.cipher import Capability
+    from encdyn.cipher import Capability
 
     if Capability.ENCRYPTED not in capabilities or "N" not in bits:
         return {

@@ -8,9 +8,9 @@ import json
 from pathlib import Path
 from typing import Any
 
-from orchestrator.errors import UserError
-from orchestrator.graph import Graph, ciphertexts_of, limb_of, load_graph
-from orchestrator.modeldesc import capabilities, describe_fmu, feedthrough, start_value
+from encdyn.errors import UserError
+from encdyn.graph import Graph, ciphertexts_of, limb_of, load_graph
+from encdyn.modeldesc import capabilities, describe_fmu, feedthrough, start_value
 
 # What a capability flag that is true means for a graph (docs/graph.md, "Capability flags").
 _FLAG_NOTES = {

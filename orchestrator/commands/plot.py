@@ -6,9 +6,9 @@ import argparse
 import json
 from pathlib import Path
 
-from orchestrator import limits
-from orchestrator.errors import UserError
-from orchestrator.sweep import spec as specs
+from encdyn import limits
+from encdyn.errors import UserError
+from encdyn.sweep import spec as specs
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -38,9 +38,9 @@ def spec_of(out_dir: Path, given: Path | None) -> specs.SweepSpec:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from orchestrator import heatmaps
-    from orchestrator.sweep.engine import TABLE_NAME, finished_rows, record
-    from orchestrator.sweep.predict import analyse
+    from encdyn import heatmaps
+    from encdyn.sweep.engine import TABLE_NAME, finished_rows, record
+    from encdyn.sweep.predict import analyse
 
     if not (args.dir / TABLE_NAME).is_file():
         raise UserError(f"{args.dir / TABLE_NAME}: not found (expected a sweep output directory)")

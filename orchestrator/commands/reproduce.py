@@ -7,11 +7,11 @@ import os
 import sys
 from pathlib import Path
 
-from orchestrator import paths
-from orchestrator.commands.sweep import run_and_draw
-from orchestrator.errors import UserError
-from orchestrator.paths import REPO_ROOT
-from orchestrator.sweep import spec as specs
+from encdyn import paths
+from encdyn.commands.sweep import run_and_draw
+from encdyn.errors import UserError
+from encdyn.paths import REPO_ROOT
+from encdyn.sweep import spec as specs
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -29,9 +29,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from orchestrator import reproduce  # numpy and the engine: not for parsing the command line
-    from orchestrator.claims import CLAIMS, STUDIES
-    from orchestrator.sweep.engine import META_NAME
+    from encdyn import reproduce  # numpy and the engine: not for parsing the command line
+    from encdyn.claims import CLAIMS, STUDIES
+    from encdyn.sweep.engine import META_NAME
 
     if args.workers < 1:
         raise UserError(f"--workers: expected an integer >= 1, got {args.workers}")

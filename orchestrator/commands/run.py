@@ -11,12 +11,12 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from orchestrator import paths
-from orchestrator.errors import UserError
-from orchestrator.graph import ALGORITHMS, ENGINES, load_graph
+from encdyn import paths
+from encdyn.errors import UserError
+from encdyn.graph import ALGORITHMS, ENGINES, load_graph
 
 if TYPE_CHECKING:
-    from orchestrator.runner import RunResult
+    from encdyn.runner import RunResult
 
 _LONG_RUN_S = 1.0  # the progress bar appears only when a run takes longer than this
 
@@ -48,8 +48,8 @@ def parse_sets(sets: list[str]) -> dict[str, Any]:
 
 
 def one_line(result: RunResult, out_dir: Path) -> str:
-    from orchestrator.results import SUMMARY
-    from orchestrator.termination import ended_text
+    from encdyn.results import SUMMARY
+    from encdyn.termination import ended_text
 
     s = result.summary
     verdict = "PASS" if s["pass"] else f"FAIL ({s['failure']})"
@@ -98,7 +98,7 @@ class _ToStderr(logging.Handler):
 def show_placement() -> None:
     """The mosaik engine says on stderr where each component runs (its address, the pid of a
     simulator process the run started) and when all are up."""
-    logger = logging.getLogger("orchestrator.distributed")
+    logger = logging.getLogger("encdyn.distributed")
     if not any(isinstance(h, _ToStderr) for h in logger.handlers):
         logger.addHandler(_ToStderr())
     logger.setLevel(logging.INFO)
@@ -107,16 +107,16 @@ def show_placement() -> None:
 def main(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
-    from orchestrator import keycheck
-    from orchestrator.results import write_run
-    from orchestrator.runner import run_graph
+    from encdyn import keycheck
+    from encdyn.results import write_run
+    from encdyn.runner import run_graph
 
     overrides = parse_sets(args.sets)
     # every check before anything runs
     graph = load_graph(args.graph, overrides, args.algorithm, engine=args.engine)
     keycheck.check(graph)
     out_dir = args.out or Path("results") / args.graph.stem
-    from orchestrator.results import RESULTS, SUMMARY
+    from encdyn.results import RESULTS, SUMMARY
 
     paths.check_out_dir(out_dir, (RESULTS, SUMMARY))
     if graph.engine == "mosaik":
@@ -129,7 +129,7 @@ def main(args: argparse.Namespace) -> int:
         result = run_graph(args.graph, overrides, args.algorithm, progress=progress, engine=args.engine)
     write_run(out_dir, result.summary, result.table)
     if args.plot:
-        from orchestrator.plots import plot_run
+        from encdyn.plots import plot_run
 
         plot_run(result.table, args.graph.stem, out_dir)
     if result.message:

@@ -7,7 +7,7 @@ import argparse
 import socket
 from pathlib import Path
 
-from orchestrator.errors import UserError
+from encdyn.errors import UserError
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -35,9 +35,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def main(args: argparse.Namespace) -> int:
     import uvloop
 
-    from orchestrator.distributed.address import parse_address
-    from orchestrator.distributed.fmusim import FmuSimulator, FmuStore
-    from orchestrator.distributed.serve import serve
+    from encdyn.distributed.address import parse_address
+    from encdyn.distributed.fmusim import FmuSimulator, FmuStore
+    from encdyn.distributed.serve import serve
 
     at = _inherited(args.fd) if args.fd is not None else parse_address(args.listen or "127.0.0.1:0",
                                                                         "--listen")

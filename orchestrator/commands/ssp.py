@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from orchestrator import atomic
-from orchestrator.errors import UserError
+from encdyn import atomic
+from encdyn.errors import UserError
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -25,7 +25,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _export(args: argparse.Namespace) -> int:
-    from orchestrator.ssp import export_ssp
+    from encdyn.ssp import export_ssp
 
     atomic.check_target(args.out, "OUT.ssp")  # before the archive is built, not after
     print(f"wrote {export_ssp(args.graph, args.out)}")
@@ -33,7 +33,7 @@ def _export(args: argparse.Namespace) -> int:
 
 
 def _import(args: argparse.Namespace) -> int:
-    from orchestrator.ssp import import_ssp
+    from encdyn.ssp import import_ssp
 
     if not args.ssp.is_file():
         raise UserError(f"{args.ssp}: no such file (expected an .ssp archive)")

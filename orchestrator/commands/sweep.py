@@ -14,10 +14,10 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO, Any
 
-from orchestrator import atomic, paths
-from orchestrator.errors import UserError
-from orchestrator.paths import REPO_ROOT
-from orchestrator.sweep import spec as specs
+from encdyn import atomic, paths
+from encdyn.errors import UserError
+from encdyn.paths import REPO_ROOT
+from encdyn.sweep import spec as specs
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -49,7 +49,7 @@ def _run(args: argparse.Namespace) -> int:
         raise UserError(f"--limit: expected an integer >= 1, got {args.limit}")
     spec = specs.load(args.spec)
     out = args.out or default_out(spec)
-    from orchestrator.sweep.engine import META_NAME, TABLE_NAME
+    from encdyn.sweep.engine import META_NAME, TABLE_NAME
 
     paths.check_out_dir(out, (TABLE_NAME, META_NAME))
 
@@ -68,13 +68,13 @@ def _run(args: argparse.Namespace) -> int:
 def run_and_draw(spec: specs.SweepSpec, out: Path, plot: bool = True, **run: Any) -> list[str]:
     """Run the sweep (the engine writes the table and sweep.json), then draw its figures unless
     told not to; returns the lines that report both."""
-    from orchestrator.sweep import engine
+    from encdyn.sweep import engine
 
     outcome = engine.run_sweep(spec, out, **run)
     lines = [f"sweep {spec.name}: ran {outcome.ran} point(s) in {outcome.elapsed_s:.1f} s; "
              f"table {outcome.table}", *outcome.analysis.lines]
     if spec.plots and plot:
-        from orchestrator import heatmaps
+        from encdyn import heatmaps
 
         report = heatmaps.plot_sweep(spec, out, outcome.analysis.predictor)
         engine.record(out, figures=report.figures)

@@ -13,7 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, TypeVar
 
-from orchestrator.errors import UserError, quoted
+from encdyn.errors import UserError, quoted
 
 if TYPE_CHECKING:
     import asyncio

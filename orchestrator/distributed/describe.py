@@ -10,12 +10,12 @@ import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from orchestrator.errors import UserError
+from encdyn.errors import UserError
 
 if TYPE_CHECKING:
     from fmpy.model_description import ModelDescription
 
-    from orchestrator.distributed.address import Address
+    from encdyn.distributed.address import Address
 
 _ASK_TIMEOUT_S = 30.0
 
@@ -39,7 +39,7 @@ def describe_served(address: str, model: str, where: str) -> ModelDescription:
     from fmpy import read_model_description
     from mosaik_api_v3.connection import RemoteException
 
-    from orchestrator.distributed.address import parse_address
+    from encdyn.distributed.address import parse_address
 
     try:
         xml = asyncio.run(_ask(parse_address(address, where), model))

@@ -1,10 +1,10 @@
 """The mosaik master: the graph's sites as mosaik simulators, one connection each.
 
-Placement: a site (orchestrator.distributed.placement: the components sharing a "site", or one
+Placement: a site (encdyn.distributed.placement: the components sharing a "site", or one
 component without) with "at" (HOST:PORT or unix:PATH) runs in that `encdyn serve`; every other
 one in a serve process this run starts on a socket pair of its own (processes) and stops. A
 connection inside a site stays there; between sites, a ciphertext travels as one value
-(orchestrator.distributed.wire). The algorithms map to mosaik connections:
+(encdyn.distributed.wire). The algorithms map to mosaik connections:
   Jacobi        every connection time-shifted: a component steps from t with its producers'
                 outputs at t (their previous step's, the initial outputs at the first step).
   Gauss-Seidel  a connection from a component earlier in the order is direct (its consumer waits
@@ -17,7 +17,7 @@ initial data. Each site answers a step with that step's outputs (fmusim.OUTPUTS_
 link answers mosaik's get_data from them, and the run makes a row of them once every site has
 answered that macro step, so a row exists only once every component has finished it.
 
-Returns the local master's Trace (orchestrator.master), so results, summary and metrics are
+Returns the local master's Trace (encdyn.master), so results, summary and metrics are
 those of the local engine; DistributedTrace adds where each component ran, the bytes on the wire
 and, after a fault, where and why the run stopped.
 """
@@ -34,17 +34,17 @@ from typing import Any
 import uvloop
 from mosaik.async_scenario import AsyncWorld
 
-from orchestrator.distributed.address import parse_address
-from orchestrator.distributed.fmusim import OUTPUTS_WITH_STEP, PACE, PACE_IN, STEP_NS
-from orchestrator.distributed.links import Fault, Link, LinkFault, LinkStarter
-from orchestrator.distributed.placement import Site, sites_of
-from orchestrator.distributed.processes import Spawned
-from orchestrator.distributed.spin import Spinner
-from orchestrator.graph import Graph, VarRef, dependency_order
-from orchestrator.limbs import DIAGNOSTIC, FLAGS_LIMB
-from orchestrator.master import KEY_ID, FmuError, KeyMismatch, Trace
-from orchestrator.modeldesc import variables_of
-from orchestrator.termination import RunEnd
+from encdyn.distributed.address import parse_address
+from encdyn.distributed.fmusim import OUTPUTS_WITH_STEP, PACE, PACE_IN, STEP_NS
+from encdyn.distributed.links import Fault, Link, LinkFault, LinkStarter
+from encdyn.distributed.placement import Site, sites_of
+from encdyn.distributed.processes import Spawned
+from encdyn.distributed.spin import Spinner
+from encdyn.graph import Graph, VarRef, dependency_order
+from encdyn.limbs import DIAGNOSTIC, FLAGS_LIMB
+from encdyn.master import KEY_ID, FmuError, KeyMismatch, Trace
+from encdyn.modeldesc import variables_of
+from encdyn.termination import RunEnd
 
 DEFAULT_CALL_TIMEOUT_S = 30.0
 MOSAIK_MARGIN_S = 10.0

@@ -4,8 +4,8 @@ step): each component an entity, of a model named after it.
 The master sends everything at `init`: the experiment and the algorithm, and for each component
 (in stepping order) its name, its FMU (a path, or a model name looked up in the serve's own
 directory), parameters, and the inputs it will set and the outputs it will read; a ciphertext
-is one value (orchestrator.distributed.wire). The connections between the site's own components
-never leave it: a step runs them as the local master does (orchestrator.master), whose FMU calls these are,
+is one value (encdyn.distributed.wire). The connections between the site's own components
+never leave it: a step runs them as the local master does (encdyn.master), whose FMU calls these are,
 so a component computes here exactly what it computes in-process. Initialization is driven by
 the master through extra methods, in the local master's order: `outputs_now` after entering
 initialization mode, `exit_init` with the producers' initial outputs; `finish` terminates.
@@ -24,12 +24,12 @@ from typing import Any
 
 import mosaik_api_v3
 
-from orchestrator.distributed.wire import LIMB_BYTES, limbs_of, text_of
-from orchestrator.errors import UserError
-from orchestrator.fmucache import FmuCache
-from orchestrator.graph import Component, ciphertexts_of, is_file_parameter
-from orchestrator.master import FmuError, SimulationEnded, _Group, _groups, _index, _Slot
-from orchestrator.modeldesc import describe_fmu, variables_of
+from encdyn.distributed.wire import LIMB_BYTES, limbs_of, text_of
+from encdyn.errors import UserError
+from encdyn.fmucache import FmuCache
+from encdyn.graph import Component, ciphertexts_of, is_file_parameter
+from encdyn.master import FmuError, SimulationEnded, _Group, _groups, _index, _Slot
+from encdyn.modeldesc import describe_fmu, variables_of
 
 # The pace ring (engine.py): every entity has an output PACE (its steps done) and an input
 # PACE_IN (ignored), so that the run can chain the sites with time-shifted connections.
@@ -101,7 +101,7 @@ def model_description_xml(path: Path) -> str:
 
 class _Wire:
     """Where one exchanged value lives in a component's value arrays: a scalar, or the adjacent
-    limbs of a ciphertext, which travels as one text (orchestrator.distributed.wire)."""
+    limbs of a ciphertext, which travels as one text (encdyn.distributed.wire)."""
 
     def __init__(self, values: Any, i: int, limbs: int, what: str) -> None:
         self.values, self.i, self.limbs, self.what = values, i, limbs, what

@@ -19,11 +19,11 @@ from mosaik.proxies import BaseProxy, extract_version
 from mosaik.starters import Starter
 from mosaik_api_v3.connection import FAILURE, REQUEST, RemoteException, encode
 
-from orchestrator.distributed.address import Address
-from orchestrator.distributed.fmusim import STEP_NS
-from orchestrator.distributed.frames import Frames
-from orchestrator.distributed.placement import Site
-from orchestrator.distributed.spin import Spinner
+from encdyn.distributed.address import Address
+from encdyn.distributed.fmusim import STEP_NS
+from encdyn.distributed.frames import Frames
+from encdyn.distributed.placement import Site
+from encdyn.distributed.spin import Spinner
 
 
 @dataclass
@@ -250,7 +250,7 @@ def _expire(answer: asyncio.Future[Any]) -> None:
 
 
 def _remote_fault(link: Link, function: str, exc: RemoteException) -> LinkFault:
-    try:  # a failure of orchestrator.distributed.fmusim: JSON with the FMU's own account
+    try:  # a failure of encdyn.distributed.fmusim: JSON with the FMU's own account
         info = json.loads(exc.remote_msg)
         return link.fail(info["function"], info["reason"], float(info["time"]), list(info["log"]),
                          bool(info["ended"]), info["reached"], info["component"])

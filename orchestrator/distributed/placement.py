@@ -13,8 +13,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from orchestrator.errors import UserError
-from orchestrator.graph import Connection
+from encdyn.errors import UserError
+from encdyn.graph import Connection
 
 
 @dataclass(frozen=True)

@@ -16,8 +16,8 @@ import subprocess
 import sys
 import time
 
-from orchestrator.distributed.address import Address
-from orchestrator.distributed.serve import READY
+from encdyn.distributed.address import Address
+from encdyn.distributed.serve import READY
 
 _PR_SET_PDEATHSIG = 1
 _STOP_WAIT_S = 5.0
@@ -37,7 +37,7 @@ class Spawned:
         for name in names:
             self.ends[name], theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
             with theirs:  # the child's now: this process keeps no copy
-                cmd = [sys.executable, "-m", "orchestrator.cli", "serve", "--fd", str(theirs.fileno()),
+                cmd = [sys.executable, "-m", "encdyn.cli", "serve", "--fd", str(theirs.fileno()),
                        "--quiet"]
                 self.procs[name] = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                                                     pass_fds=(theirs.fileno(),), start_new_session=True,

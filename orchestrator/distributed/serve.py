@@ -23,9 +23,9 @@ from typing import Any, cast
 import mosaik_api_v3
 from mosaik_api_v3.connection import FAILURE, SUCCESS, encode
 
-from orchestrator.distributed.address import Address
-from orchestrator.distributed.frames import Frames
-from orchestrator.errors import UserError
+from encdyn.distributed.address import Address
+from encdyn.distributed.frames import Frames
+from encdyn.errors import UserError
 
 READY = "encdyn serve: listening on "  # the line a starter waits for, then where
 Log = Callable[[str], None]

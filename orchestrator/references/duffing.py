@@ -10,7 +10,7 @@ from collections.abc import Callable, Mapping
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from orchestrator.errors import UserError
+from encdyn.errors import UserError
 
 PARAMETERS = ("alpha", "beta", "delta", "gamma", "omega", "x0", "v0")
 

@@ -9,9 +9,9 @@ from typing import Any
 
 import numpy as np
 
-from orchestrator.errors import UserError
-from orchestrator.graph import Graph
-from orchestrator.references import duffing, teleop
+from encdyn.errors import UserError
+from encdyn.graph import Graph
+from encdyn.references import duffing, teleop
 
 # role -> predicate on the FMU's model name
 _ROLES = {

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from orchestrator.errors import UserError
+from encdyn.errors import UserError
 
 VARIABLES = ("xm", "vm", "am", "f_m", "xs", "vs", "as", "f_s", "tau_m", "tau_s")
 _MAX_EVENTS = 10_000  # per step: a guard against an event loop, never reached in sane models

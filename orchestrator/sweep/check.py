@@ -6,14 +6,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from orchestrator import backends
-from orchestrator.errors import UserError
-from orchestrator.graph import Graph, load_graph
-from orchestrator.metrics import COUNTERS
-from orchestrator.modeldesc import convert_value, variables_of
-from orchestrator.sweep.functions import BUNDLED
-from orchestrator.sweep.grid import Point
-from orchestrator.sweep.spec import DEFAULT_POINT_FUNCTION, SweepSpec
+from encdyn import backends
+from encdyn.errors import UserError
+from encdyn.graph import Graph, load_graph
+from encdyn.metrics import COUNTERS
+from encdyn.modeldesc import convert_value, variables_of
+from encdyn.sweep.functions import BUNDLED
+from encdyn.sweep.grid import Point
+from encdyn.sweep.spec import DEFAULT_POINT_FUNCTION, SweepSpec
 
 # The point functions that pass a point's parameters to the graph's FMUs; another point function
 # gives its parameters its own meaning, so its points are not checked here.

@@ -21,18 +21,18 @@ from typing import Any
 
 from tqdm import tqdm
 
-from orchestrator import atomic
-from orchestrator.errors import UserError
-from orchestrator.sweep import replicate, table
-from orchestrator.sweep.check import check_parameters
-from orchestrator.sweep.grid import Point, expand, overrides
-from orchestrator.sweep.point import spec_files
-from orchestrator.sweep.predict import Analysis, analyse
-from orchestrator.sweep.row import Row
-from orchestrator.sweep.spec import SweepSpec
-from orchestrator.sweep.table import RESULT_COLUMNS, ResultsTable
-from orchestrator.sweep.task import PointTask
-from orchestrator.sweep.worker import Worker, WorkerDied
+from encdyn import atomic
+from encdyn.errors import UserError
+from encdyn.sweep import replicate, table
+from encdyn.sweep.check import check_parameters
+from encdyn.sweep.grid import Point, expand, overrides
+from encdyn.sweep.point import spec_files
+from encdyn.sweep.predict import Analysis, analyse
+from encdyn.sweep.row import Row
+from encdyn.sweep.spec import SweepSpec
+from encdyn.sweep.table import RESULT_COLUMNS, ResultsTable
+from encdyn.sweep.task import PointTask
+from encdyn.sweep.worker import Worker, WorkerDied
 
 TABLE_NAME = "results.csv"
 META_NAME = "sweep.json"
@@ -265,7 +265,7 @@ def run_sweep(
 ) -> SweepOutcome:
     """Run the spec's points (the first `limit` of them, in run order, when given). With
     adaptive seed replication ([replicate]) in two waves: the first seeds of every cell, then
-    the remaining seeds of the edge cells (orchestrator.sweep.replicate)."""
+    the remaining seeds of the edge cells (encdyn.sweep.replicate)."""
     start = time.monotonic()
     points = expand(spec)
     check_parameters(spec, points)  # before the table: a bad parameter writes nothing

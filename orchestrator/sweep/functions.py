@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import os
 
-from orchestrator.errors import UserError, quoted
+from encdyn.errors import UserError, quoted
 
 ALLOW_ENV = "ENCDYN_ALLOW_POINT_FUNCTIONS"
-DEFAULT = "orchestrator.sweep.point:run_point"
-BUNDLED = (DEFAULT, "orchestrator.sweep.point:run_model_point")
+DEFAULT = "encdyn.sweep.point:run_point"
+BUNDLED = (DEFAULT, "encdyn.sweep.point:run_model_point")
 
 
 def allowed() -> set[str]:

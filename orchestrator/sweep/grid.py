@@ -15,8 +15,8 @@ import math
 import os
 from dataclasses import dataclass, field
 
-from orchestrator import limits
-from orchestrator.sweep.spec import SweepSpec, Variant
+from encdyn import limits
+from encdyn.sweep.spec import SweepSpec, Variant
 
 # Parameters that select a key: points that share them can share one key generation.
 KEY_PARAMS = ("cipher", "lambda", "rho", "rhoPrime", "nu", "seed")

@@ -16,13 +16,13 @@ from typing import Any
 
 import numpy as np
 
-from orchestrator import atomic, results, security
-from orchestrator.fmucache import FmuCache
-from orchestrator.graph import as_path, read_json
-from orchestrator.metrics import COUNTERS
-from orchestrator.modeldesc import describe_fmu
-from orchestrator.sweep.task import PointTask
-from orchestrator.termination import ended_text
+from encdyn import atomic, results, security
+from encdyn.fmucache import FmuCache
+from encdyn.graph import as_path, read_json
+from encdyn.metrics import COUNTERS
+from encdyn.modeldesc import describe_fmu
+from encdyn.sweep.task import PointTask
+from encdyn.termination import ended_text
 
 _cache: FmuCache | None = None
 
@@ -49,7 +49,7 @@ def prepared_graph(graph_file: str | Path, stop_time: float | None = None, step:
             md = describe_fmu(Path(comp["fmu"]))
             comp["parameters"] = files_from(path.parent, comp.get("parameters", {}))
         elif "model" in comp and "at" in comp:  # a model of the serve there: its description too
-            from orchestrator.distributed.describe import describe_served
+            from encdyn.distributed.describe import describe_served
 
             md = describe_served(comp["at"], comp["model"], f"{path}: $.components.{name}.model")
         else:
@@ -104,7 +104,7 @@ def task_graph(task: PointTask) -> dict[str, Any]:
 
 def key_sizes(parameters: dict[str, Any]) -> tuple[int | None, float | None]:
     """Modulus bits floor(lambda^2/rho') (= lambda + eta, eq. (11)) of the encrypted component,
-    and its security estimate (orchestrator.security: NIST SP 800-57 anchored, ECM on p)."""
+    and its security estimate (encdyn.security: NIST SP 800-57 anchored, ECM on p)."""
     for name, lam in parameters.items():
         comp, _, pname = name.rpartition(".")
         rho_prime = parameters.get(f"{comp}.rhoPrime")
@@ -171,7 +171,7 @@ def metric(cols: dict[str, np.ndarray], var: str, op: str, after: float) -> floa
 
 
 def run_point(task: PointTask) -> dict[str, Any]:
-    from orchestrator.runner import run_graph
+    from encdyn.runner import run_graph
 
     result = run_graph(task_graph(task), overrides=task.overrides, algorithm=task.algorithm,
                        cache=worker_cache(), engine=task.engine)
@@ -194,9 +194,9 @@ def run_model_point(task: PointTask) -> dict[str, Any]:
     monolithic teleoperation loop at its Ts, the paper's "plaintext Simulink" model) against the
     same reference with the reference's own `parameters` on top (e.g. Ts = 1 ms: the truth). A
     reference `lag` applies to the model, never to the truth."""
-    from orchestrator.graph import load_graph
-    from orchestrator.metrics import l2_error_percent, verdict
-    from orchestrator.references.models import model_reference
+    from encdyn.graph import load_graph
+    from encdyn.metrics import l2_error_percent, verdict
+    from encdyn.references.models import model_reference
 
     graph = task_graph(task)
     lag = graph["reference"].pop("lag", None)

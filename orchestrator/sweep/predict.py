@@ -30,11 +30,11 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from orchestrator.annotation import Output, read_annotation
-from orchestrator.bound import bound
-from orchestrator.errors import UserError
-from orchestrator.sweep.row import NOT_RUN, Row, matches, number
-from orchestrator.sweep.spec import PlotSpec, SweepSpec
+from encdyn.annotation import Output, read_annotation
+from encdyn.bound import bound
+from encdyn.errors import UserError
+from encdyn.sweep.row import NOT_RUN, Row, matches, number
+from encdyn.sweep.spec import PlotSpec, SweepSpec
 
 
 @dataclass(frozen=True)
@@ -157,8 +157,8 @@ def _plain_run_magnitudes(graph: dict[str, Any], names: dict[str, list[str]]) ->
     """Largest |value| of each connected input and output of the encrypted components, from
     one run with the `plain` backend (fixed-point encoding without encryption). `names`: the
     encrypted components and their Real outputs."""
-    from orchestrator.fmucache import FmuCache
-    from orchestrator.runner import run_graph
+    from encdyn.fmucache import FmuCache
+    from encdyn.runner import run_graph
 
     record = list(graph["record"])
     sources: dict[str, str] = {}  # "comp.input" -> the recorded source "comp.output"
@@ -182,8 +182,8 @@ def _plain_run_magnitudes(graph: dict[str, Any], names: dict[str, list[str]]) ->
 def build(graph_path: Path) -> Predictor:
     """A predictor for a graph file: reads each encrypted component's polynomial and runs the
     graph once in plaintext for the signal magnitudes."""
-    from orchestrator.graph import load_graph
-    from orchestrator.sweep.point import prepared_graph
+    from encdyn.graph import load_graph
+    from encdyn.sweep.point import prepared_graph
 
     data = prepared_graph(graph_path)
     g = load_graph(data)

@@ -17,9 +17,9 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # spec.py imports Replication from here
-    from orchestrator.sweep.grid import Point
-    from orchestrator.sweep.row import Row
-    from orchestrator.sweep.spec import SweepSpec
+    from encdyn.sweep.grid import Point
+    from encdyn.sweep.row import Row
+    from encdyn.sweep.spec import SweepSpec
 
 # z of a two-sided 95 % interval: the 0.975 quantile of the standard normal
 Z95 = 1.959963984540054

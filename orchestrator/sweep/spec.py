@@ -14,12 +14,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from orchestrator import limits
-from orchestrator.errors import UserError
-from orchestrator.graph import ENGINES
-from orchestrator.sweep import functions
-from orchestrator.sweep.replicate import Replication
-from orchestrator.sweep.table import RESULT_COLUMNS
+from encdyn import limits
+from encdyn.errors import UserError
+from encdyn.graph import ENGINES
+from encdyn.sweep import functions
+from encdyn.sweep.replicate import Replication
+from encdyn.sweep.table import RESULT_COLUMNS
 
 ALGORITHMS = ("jacobi", "gauss-seidel")
 METRIC_OPS = ("maxabs", "rms", "final", "amplitude")

@@ -13,9 +13,9 @@ import os
 from pathlib import Path
 from typing import Any
 
-from orchestrator import atomic
-from orchestrator.errors import UserError
-from orchestrator.sweep.row import Row
+from encdyn import atomic
+from encdyn.errors import UserError
+from encdyn.sweep.row import Row
 
 # Result columns after the parameter columns, in this order.
 RESULT_COLUMNS = (

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from orchestrator.sweep.spec import Metric
+from encdyn.sweep.spec import Metric
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,7 @@ instances and keys) lives across points too. A plain subprocess (not multiproces
 be started from inside a daemonic Dask worker.
 
 Each point's PointTask names its point function ("module:function"), resolved once per worker.
-Parent side: `Worker`. Child side: `python -m orchestrator.sweep.worker READ_FD WRITE_FD`.
+Parent side: `Worker`. Child side: `python -m encdyn.sweep.worker READ_FD WRITE_FD`.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ import traceback
 from collections.abc import Callable
 from typing import Any
 
-from orchestrator.sweep.task import PointTask
+from encdyn.sweep.task import PointTask
 
 _LEN = struct.Struct(">Q")
 STARTUP_TIMEOUT_S = 120.0
@@ -100,7 +100,7 @@ class Worker:
         # removed in kill(): a worker killed at a timeout, or by a crash, cannot clean up itself
         self._tmpdir = tempfile.mkdtemp(prefix="encdyn-worker-")
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "orchestrator.sweep.worker", str(p2c_r), str(c2p_w)],
+            [sys.executable, "-m", "encdyn.sweep.worker", str(p2c_r), str(c2p_w)],
             pass_fds=(p2c_r, c2p_w), stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
             stderr=self._stderr, env={**os.environ, "PYTHONPATH": os.pathsep.join(self.sys_path),
                                       "TMPDIR": self._tmpdir},

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import fmpy
 
-from orchestrator.paths import REPO_ROOT
+from encdyn.paths import REPO_ROOT
 
 HERE = Path(__file__).resolve().parent
 FMI_HEADERS = Path(fmpy.__file__).parent / "c-code"

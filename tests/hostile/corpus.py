@@ -88,7 +88,7 @@ for _kind in _KINDS:
 
     def _import_setup(d: Path, kind: str = _kind) -> list[str]:
         g = mk.graph(d)
-        from orchestrator.ssp import export_ssp
+        from encdyn.ssp import export_ssp
         export_ssp(g, d / "x.ssp")
         _target(d, "y.json", kind)
         return ["ssp", "import", str(d / "x.ssp"), str(d / "y.json")]
@@ -165,7 +165,7 @@ case("backend-path-in-sweep-grid", _sweep_evil, 2, ("osc.cipher", "not allowed")
 
 def _ssp_evil(d: Path) -> list[str]:
     lib = mk.evil_library(d)
-    from orchestrator.ssp import export_ssp
+    from encdyn.ssp import export_ssp
     g = mk.encrypted(d)
     export_ssp(g, d / "x.ssp")
     mk.rewrite_zip_member(d / "x.ssp", "SystemStructure.ssd",
@@ -483,8 +483,8 @@ def _two_sources(d: Path) -> list[str]:
     """An .ssp whose two components come from a/Duffing.fmu and b/Duffing.fmu (other FMUs)."""
     import zipfile
 
-    from orchestrator.paths import fmu_dir
-    from orchestrator.ssp import export_ssp
+    from encdyn.paths import fmu_dir
+    from encdyn.ssp import export_ssp
     enc = mk.encrypted(d)
     export_ssp(enc, d / "x.ssp")
     mk.rewrite_zip_member(d / "x.ssp", "SystemStructure.ssd",
@@ -508,7 +508,7 @@ case("ssp-import-two-sources-one-name", _two_sources, 0, ("",), after=_keeps_enc
 
 
 def _existing_kept(d: Path) -> list[str]:
-    from orchestrator.ssp import export_ssp
+    from encdyn.ssp import export_ssp
     export_ssp(mk.graph(d), d / "x.ssp")
     (d / "y_fmus").mkdir()
     (d / "y_fmus" / "mine.txt").write_text("keep me\n")
@@ -532,7 +532,7 @@ def _bad_annotation(text: str) -> Callable[[Path], list[str]]:
     def setup(d: Path) -> list[str]:
         import re
 
-        from orchestrator.ssp import export_ssp
+        from encdyn.ssp import export_ssp
         export_ssp(mk.graph(d), d / "x.ssp")
         mk.rewrite_zip_member(d / "x.ssp", "SystemStructure.ssd",
                               lambda t: re.sub(r"(<encdyn:graph[^>]*>)[^<]*(</encdyn:graph>)",
@@ -554,7 +554,7 @@ for _label, _text in (("a-list", "[1, 2]"), ("not-json", "{oops"), ("a-number", 
 
 
 def _bad_fmu_inside(d: Path) -> list[str]:
-    from orchestrator.ssp import export_ssp
+    from encdyn.ssp import export_ssp
     export_ssp(mk.graph(d), d / "x.ssp")
     import zipfile
     mk.rewrite_zip_member(d / "x.ssp", "SystemStructure.ssd",
@@ -568,7 +568,7 @@ case("ssp-import-component-that-is-no-fmu", _bad_fmu_inside, 2, ("x.ssp", "junk.
 
 
 def _bad_stop(d: Path) -> list[str]:
-    from orchestrator.ssp import export_ssp
+    from encdyn.ssp import export_ssp
     export_ssp(mk.graph(d), d / "x.ssp")
     mk.rewrite_zip_member(d / "x.ssp", "SystemStructure.ssd",
                           lambda t: t.replace('stopTime="0.1"', 'stopTime="soon"'))
@@ -600,7 +600,7 @@ def _env() -> dict[str, str]:
 
 
 def _rows_run_twice(d: Path) -> None:
-    from orchestrator.sweep import table
+    from encdyn.sweep import table
     rows = table.read(d / "out" / "results.csv")
     assert len(rows) == 4, rows  # two stale rows kept, two new ones: nothing reused
 
@@ -721,7 +721,7 @@ case("keygen-bad-parameters", lambda d: ["cipher", "keygen", "--scheme", "dyer",
 
 # ---- 9. a worker killed at its timeout leaves no temporary folder (the harness checks TMPDIR) --
 def _timed_out_rows(d: Path) -> None:
-    from orchestrator.sweep import table
+    from encdyn.sweep import table
     rows = table.read(d / "out" / "results.csv")
     assert [r["failure"] for r in rows] == ["timeout"], rows
 

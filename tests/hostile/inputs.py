@@ -14,7 +14,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from orchestrator.paths import REPO_ROOT, fmu_dir
+from encdyn.paths import REPO_ROOT, fmu_dir
 
 EXAMPLES = REPO_ROOT / "examples"
 MARK = "evil-constructor-ran"  # the file the evil library's constructor creates in its directory

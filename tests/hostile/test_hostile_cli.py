@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 from corpus import CASES, Case
 
-from orchestrator.paths import REPO_ROOT
+from encdyn.paths import REPO_ROOT
 
 ENCDYN = str(Path(sys.executable).with_name("encdyn"))
 _SKIP = {".git", ".venv", "__pycache__", ".pytest_cache", ".hypothesis", ".ruff_cache", "asan"}

@@ -17,13 +17,13 @@ import inputs as mk
 import pytest
 from serve_support import Serve
 
-from orchestrator import cli
-from orchestrator.distributed.frames import MAX_FRAME_BYTES
-from orchestrator.distributed.processes import Lines
-from orchestrator.distributed.serve import READY
-from orchestrator.paths import fmu_dir
-from orchestrator.results import table_csv
-from orchestrator.runner import run_graph
+from encdyn import cli
+from encdyn.distributed.frames import MAX_FRAME_BYTES
+from encdyn.distributed.processes import Lines
+from encdyn.distributed.serve import READY
+from encdyn.paths import fmu_dir
+from encdyn.results import table_csv
+from encdyn.runner import run_graph
 
 
 def test_a_serve_drops_a_bad_or_oversized_request_and_keeps_serving(tmp_path):
@@ -141,8 +141,8 @@ def test_a_served_models_file_parameter_outside_the_serves_directory_is_refused(
 
 _OLD_SERVE = """
 import sys
-from orchestrator import cli
-from orchestrator.distributed import fmusim
+from encdyn import cli
+from encdyn.distributed import fmusim
 sent = fmusim._Member.sent
 fmusim._Member.sent = lambda self, steps: {k: v for k, v in sent(self, steps).items() if k != fmusim.STEP_NS}
 sys.exit(cli.main(["serve", "--listen", "127.0.0.1:0", "--once"]))
@@ -193,7 +193,7 @@ def _kind_of_socket(kind: str) -> socket.socket:
 def test_serve_fd_refuses_a_socket_that_is_not_a_connection(kind, why):
     with _kind_of_socket(kind) as sock:
         fd = sock.fileno()
-        done = subprocess.run([sys.executable, "-m", "orchestrator.cli", "serve", "--fd", str(fd)],
+        done = subprocess.run([sys.executable, "-m", "encdyn.cli", "serve", "--fd", str(fd)],
                               pass_fds=(fd,), capture_output=True, text=True, timeout=60)
     assert done.returncode == 2 and done.stdout == ""  # never ready: nothing to wait for
     assert done.stderr == (f"encdyn serve: error: --fd {fd}: {why} (expected a connected stream socket "

@@ -1,13 +1,13 @@
-"""The grid is counted before it is built (orchestrator.sweep.grid.count): the count must be
+"""The grid is counted before it is built (encdyn.sweep.grid.count): the count must be
 the number of points expand() then builds, for every study of the paper and the examples."""
 
 from __future__ import annotations
 
 import pytest
 
-from orchestrator.paths import REPO_ROOT
-from orchestrator.sweep import grid
-from orchestrator.sweep import spec as specs
+from encdyn.paths import REPO_ROOT
+from encdyn.sweep import grid
+from encdyn.sweep import spec as specs
 
 STUDIES = sorted((REPO_ROOT / "examples" / "studies").glob("*.toml"))
 

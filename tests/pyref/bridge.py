@@ -3,7 +3,7 @@ expose_key=True, and ciphertexts decoded by the model's own reading of cipher.h'
 
 from __future__ import annotations
 
-from orchestrator.cipher import Ciphertext, Context
+from encdyn.cipher import Ciphertext, Context
 from pyref import dyer, limbs, paillier
 
 
