@@ -270,6 +270,21 @@ CIPHER_API CIPHER_CHECK int cipher_pack(cipher_ctx *ctx, const int32_t *ct, int 
  * past the ciphertext are zero, and the value's range. */
 CIPHER_API CIPHER_CHECK int cipher_unpack(cipher_ctx *ctx, const int32_t *wire, int wn, int32_t *ct, int n);
 
+/* ---- ciphertexts as bytes (FMI 3.0 Binary variables, files) ----------------
+ * The wire form as bytes, for every backend: each wire limb as 4 bytes little
+ * endian, cut after the last used limb (header, value, and in test-bed mode
+ * the shadow). So the bytes of a ciphertext are as long as it needs, at most
+ * cipher_ct_max_bytes(ctx) for any ciphertext of this key: a context made from
+ * a public key file knows it too (an FMU's maxSize). */
+CIPHER_API size_t cipher_ct_max_bytes(const cipher_ctx *ctx);
+/* ct (n limbs, checked like any input) to buf; *len receives the byte count. */
+CIPHER_API CIPHER_CHECK int cipher_ct_serialize(cipher_ctx *ctx, const int32_t *ct, int n, uint8_t *buf,
+                                                size_t buflen, size_t *len);
+/* len bytes (a multiple of 4, at most cipher_ct_max_bytes) to ct (n >= cipher_ct_limbs),
+ * checked as cipher_unpack checks a wire array. */
+CIPHER_API CIPHER_CHECK int cipher_ct_deserialize(cipher_ctx *ctx, const uint8_t *buf, size_t len,
+                                                  int32_t *ct, int n);
+
 #ifdef __cplusplus
 }
 #endif

@@ -254,3 +254,56 @@ int cipher_unpack(cipher_ctx *ctx, const int32_t *wire, int wn, int32_t *ct, int
     memcpy(ct, tmp, sizeof(int32_t) * (size_t)ctx->nlimbs);
     return CIPHER_OK;
 }
+
+/* ---- bytes ------------------------------------------------------------------ */
+
+size_t cipher_ct_max_bytes(const cipher_ctx *ctx)
+{
+    return ctx ? 4u * (size_t)ctx->nlimbs : 0;
+}
+
+int cipher_ct_serialize(cipher_ctx *ctx, const int32_t *ct, int n, uint8_t *buf, size_t buflen,
+                        size_t *len)
+{
+    if (!ctx)
+        return CIPHER_E_PARAM;
+    if (!buf || !len)
+        return fail(ctx, CIPHER_E_PARAM, "%s: NULL pointer", !buf ? "buf" : "len");
+    int32_t *wire = ctx->wire_tmp;
+    int rc = cipher_pack(ctx, ct, n, wire, ctx->nlimbs);
+    if (rc != CIPHER_OK)
+        return rc;
+    int used = ctx->nlimbs;
+    while (used > CIPHER_HEADER_LIMBS && wire[used - 1] == 0)
+        used--;
+    if (buflen < 4u * (size_t)used)
+        return fail(ctx, CIPHER_E_BUFFER, "buf: buflen = %zu bytes, this ciphertext needs %zu "
+                    "(cipher_ct_max_bytes = %zu)", buflen, 4u * (size_t)used, cipher_ct_max_bytes(ctx));
+    for (int i = 0; i < used; i++) {
+        uint32_t w = (uint32_t)wire[i];
+        for (int b = 0; b < 4; b++)
+            buf[4 * i + b] = (uint8_t)(w >> (8 * b));
+    }
+    *len = 4u * (size_t)used;
+    return CIPHER_OK;
+}
+
+int cipher_ct_deserialize(cipher_ctx *ctx, const uint8_t *buf, size_t len, int32_t *ct, int n)
+{
+    if (!ctx)
+        return CIPHER_E_PARAM;
+    if (!buf)
+        return fail(ctx, CIPHER_E_PARAM, "buf: NULL pointer");
+    int rc = check_out(ctx, ct, n);
+    if (rc != CIPHER_OK)
+        return rc;
+    if (len % 4 != 0 || len < 4u * CIPHER_HEADER_LIMBS || len > cipher_ct_max_bytes(ctx))
+        return fail(ctx, CIPHER_E_HEADER, "bytes: length %zu is not a multiple of 4 in [%d, %zu]",
+                    len, 4 * CIPHER_HEADER_LIMBS, cipher_ct_max_bytes(ctx));
+    int used = (int)(len / 4);
+    for (int i = 0; i < used; i++)
+        ct[i] = (int32_t)((uint32_t)buf[4 * i] | (uint32_t)buf[4 * i + 1] << 8 |
+                          (uint32_t)buf[4 * i + 2] << 16 | (uint32_t)buf[4 * i + 3] << 24);
+    memset(ct + used, 0, sizeof(int32_t) * (size_t)(ctx->nlimbs - used));
+    return cipher_unpack(ctx, ct, ctx->nlimbs, ct, n);
+}

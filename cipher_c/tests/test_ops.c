@@ -206,6 +206,30 @@ static void test_large_scales(void)
     cipher_free(ctx);
 }
 
+/* Bytes round trip (cipher_ct_serialize/deserialize): the same plaintext, shadow and scale back;
+ * the byte count is the used wire length; short buffers, odd lengths and trailing garbage fail. */
+static void test_bytes(const char *backend, cipher_params p)
+{
+    cipher_ctx *ctx = test_ctx(backend, p);
+    int32_t ct[N_MAX], back[N_MAX];
+    uint8_t bytes[4 * N_MAX];
+    size_t len = 0;
+    CHECK(cipher_ct_max_bytes(ctx) == 4u * (size_t)cipher_ct_limbs(ctx));
+    CHECK_OK(ctx, cipher_encrypt_integer(ctx, "-4242", 2, ct, N_MAX));
+    CHECK_OK(ctx, cipher_ct_serialize(ctx, ct, N_MAX, bytes, sizeof bytes, &len));
+    CHECK(len % 4 == 0 && len >= 4u * (CIPHER_HEADER_LIMBS + 1) && len <= cipher_ct_max_bytes(ctx));
+    CHECK(bytes[0] == (uint8_t)cipher_scheme_tag(ctx) && bytes[3] == (CIPHER_MAGIC >> 8));
+    CHECK_OK(ctx, cipher_ct_deserialize(ctx, bytes, len, back, N_MAX));
+    expect_plain(ctx, back, -4242, 2);
+    CHECK(memcmp(back, ct, sizeof(int32_t) * (size_t)cipher_ct_limbs(ctx)) == 0);
+    CHECK_FAILS(ctx, cipher_ct_serialize(ctx, ct, N_MAX, bytes, len - 4, &len), CIPHER_E_BUFFER, "buflen");
+    CHECK_FAILS(ctx, cipher_ct_deserialize(ctx, bytes, len - 1, back, N_MAX), CIPHER_E_HEADER, "length");
+    memset(bytes + len, 0, 4);
+    bytes[len] = 1;
+    CHECK_FAILS(ctx, cipher_ct_deserialize(ctx, bytes, len + 4, back, N_MAX), CIPHER_E_HEADER, "nonzero");
+    cipher_free(ctx);
+}
+
 int main(void)
 {
     cipher_params plain = test_params(0, 0, 0, 0.01, 0, 0, 0);
@@ -221,5 +245,8 @@ int main(void)
     test_operations("dyer", dyer_diag);
     test_plain_capacity();
     test_large_scales();
+    test_bytes("plain", plain);
+    test_bytes("dyer", dyer);
+    test_bytes("dyer", dyer_diag);
     return check_report("test_ops");
 }
