@@ -152,3 +152,16 @@ def test_instantiate_returns_null_when_any_of_its_allocations_fails(
     n = out["instantiate_allocations"]
     assert n >= 3  # the instance, its name, the variable block, ...
     assert out["null_instances"] == list(range(1, min(n, 12) + 1))
+
+
+@pytest.mark.parametrize("model", ["DuffingEncrypted", "TeleopControllerEncrypted"])
+@pytest.mark.parametrize("params, ok", [({"rhoPrime": 32}, True), ({"rhoPrime": 31}, False),
+                                        ({"rho": 2, "rhoPrime": 32}, False),
+                                        ({"lambda": 30, "rhoPrime": 29}, False)])
+def test_seed_profiles_refuse_keys_below_the_seed_table(built_fmu_dir, model, params, ok):
+    inst = Instance(built_fmu_dir / f"{model}.fmu")
+    failed = call_fails(inst.init, seed=2, seedProfile=True, **params)
+    assert failed != ok
+    if not ok:
+        assert "must both be >= 31" in inst.messages()
+    inst.close()

@@ -140,19 +140,33 @@ def test_non_positive_ts_is_refused_at_initialization(built_fmu_dir, name, param
     inst.close()
 
 
-def seed_step(p: dict[str, float], n: int, res: float) -> list[tuple[float, float]]:
-    """The seed authors' step with exact integers: Ts at scale 2, v at scale 4, x at scale 3, the
-    forcing gamma sin(omega t + omega pi/2) quantized in plaintext and multiplied by Enc(1)."""
+INT32_MIN, INT32_MAX = -(2**31), 2**31 - 1
+
+
+def int32(m: int, decode32: int) -> int:
+    """m through the seed code's 32-bit int: unchanged when it fits; else saturated at the bounds
+    (decode32 = 1, Boost's static_cast<int>) or wrapped modulo 2^32 (decode32 = 2)."""
+    if decode32 == 0 or INT32_MIN <= m <= INT32_MAX:
+        return m
+    if decode32 == 1:
+        return max(INT32_MIN, min(INT32_MAX, m))
+    return (m - INT32_MIN) % 2**32 + INT32_MIN
+
+
+def seed_step(p: dict[str, float], n: int, res: float, decode32: int = 0) -> list[tuple[float, float]]:
+    """The seed authors' step with exact integers: Ts at scale 2 in the v update (v at scale 4) and
+    at scale 1 in the x update (x at scale 2), the forcing gamma sin(omega t + omega pi/2)
+    quantized in plaintext and multiplied by Enc(1); each result decoded through int32()."""
     nd, na, nb = (encode(c, 1, res) for c in (-p["delta"], -p["alpha"], -p["beta"]))
-    ts, one = encode(p["Ts"], 2, res), encode(1.0, 1, res)
+    ts2, ts1, one = encode(p["Ts"], 2, res), encode(p["Ts"], 1, res), encode(1.0, 1, res)
     x, v, out = p["x0"], p["v0"], []
     for k in range(n):
         t = k * p["Ts"]
         f = encode(p["gamma"] * math.sin(p["omega"] * t + p["omega"] * math.pi / 2), 1, res)
         a = f * one + nd * encode(v, 1, res) + na * encode(x, 1, res) + nb * encode(x * x * x, 1, res)
-        v_next = ts * a + encode(v, 4, res)  # scale 4
-        x_next = ts * encode(v, 1, res) + encode(x, 3, res)  # scale 3
-        x, v = x_next * res**3, v_next * res**4
+        v_next = ts2 * a + encode(v, 4, res)  # scale 4
+        x_next = ts1 * encode(v, 1, res) + encode(x, 2, res)  # scale 2
+        x, v = int32(x_next, decode32) * res**2, int32(v_next, decode32) * res**4
         out.append((x, v))
     return out
 
@@ -164,6 +178,40 @@ def test_seed_profile_with_plain_backend_is_the_seed_step(built_fmu_dir, res, ts
     inst.close()
     want = seed_step(dict(P, Ts=ts), 800, res)
     assert got == want and got != quantized(dict(P, Ts=ts), 800, res)  # exact, and really another step
+
+
+def test_seed_profile_position_update_takes_ts_at_scale_1(built_fmu_dir):
+    # at Delta = 0.004, Ts = 0.01 is 625 Delta^2 exactly but round(2.5) = 3 Delta = 0.012 at scale 1:
+    # the seed's x update advances x by 0.012 v per step, its v update by 0.01 a
+    got, inst = run(built_fmu_dir / "DuffingEncrypted.fmu", 1, 0.01, cipher="plain", seedProfile=True,
+                    resolution=0.004, v0=0.5)
+    inst.close()
+    assert got[0][0] == (encode(0.01, 1, 0.004) * encode(0.5, 1, 0.004) + encode(1.0, 2, 0.004)) * 0.004**2
+    assert got[0][0] == pytest.approx(1.0 + 0.012 * 0.5, abs=1e-12)
+
+
+@pytest.mark.parametrize("decode32", [0, 1, 2])
+@pytest.mark.parametrize("cipher", ["plain", "dyer"])
+def test_decode32_on_a_velocity_above_int32_max(built_fmu_dir, cipher, decode32):
+    # v0 = 1.5 at Delta = 0.005: the first v_next, 1.4756..., is the integer 2.36e9 at scale 4, above
+    # INT32_MAX = 2.147e9 (|v| > 1.342): saturated to 1.342 or wrapped to -1.32 (2.36e9 - 2^32)
+    p = dict(P, v0=1.5)
+    got, inst = run(built_fmu_dir / "DuffingEncrypted.fmu", 5, 0.01, cipher=cipher, seed=3, seedProfile=True,
+                    v0=1.5, decode32=decode32)
+    events = inst.get("overflowEvents")
+    inst.close()
+    exact = seed_step(p, 5, 0.005)
+    assert round(exact[0][1] / 0.005**4) > INT32_MAX  # the constructed value
+    assert events == [0] and got == seed_step(p, 5, 0.005, decode32)
+    first_v = {0: exact[0][1], 1: INT32_MAX * 0.005**4, 2: (round(exact[0][1] / 0.005**4) - 2**32) * 0.005**4}
+    assert got[0][1] == first_v[decode32]
+
+
+def test_decode32_outside_its_modes_is_refused(built_fmu_dir):
+    inst = Instance(built_fmu_dir / "DuffingEncrypted.fmu")
+    assert call_fails(inst.init, cipher="plain", decode32=3)
+    assert "parameter decode32 = 3: expected 0 (exact), 1 (int32, saturating" in inst.messages()
+    inst.close()
 
 
 def test_seed_profile_with_dyer_decrypts_the_seed_step(built_fmu_dir):
@@ -183,18 +231,6 @@ def test_seed_profile_plain_fmu_follows_the_sine_forcing(built_fmu_dir):
             - P["alpha"] * x - P["beta"] * x * x * x
         x, v = x + P["Ts"] * v, v + P["Ts"] * a
         assert (gx, gv) == (x, v)
-
-
-@pytest.mark.parametrize("params, ok", [({"rhoPrime": 32}, True), ({"rhoPrime": 31}, False),
-                                        ({"rho": 2, "rhoPrime": 32}, False),
-                                        ({"lambda": 30, "rhoPrime": 29}, False)])
-def test_seed_profile_refuses_keys_below_the_seed_table(built_fmu_dir, params, ok):
-    inst = Instance(built_fmu_dir / "DuffingEncrypted.fmu")
-    failed = call_fails(inst.init, seed=2, seedProfile=True, **params)
-    assert failed != ok
-    if not ok:
-        assert "must both be >= 31" in inst.messages()
-    inst.close()
 
 
 @pytest.mark.parametrize("profile", [False, True])

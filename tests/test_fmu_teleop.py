@@ -252,3 +252,58 @@ def test_encrypted_loop_works_at_4ms(built_fmu_dir):
     )
     assert run["overflowEvents"] == 0
     assert rms(run["xm"] - run["xs"]) < 0.01 and run["xs"].max() > 0.2
+
+
+def seed_8_9(c: dict, s: dict, res: float) -> tuple[int, int]:
+    """The seed code's integers of tau_m and tau_s at scale 2: the mass gains formed as
+    q(mm) + q(-mms) and q(ms) + q(-mms) (each mass encoded on its own), tau_s's sign from vm."""
+    def q(y: float) -> int:
+        z = y / res
+        return int(math.copysign(math.floor(abs(z) + 0.5), z))
+
+    gm, gs = q(c["mm"]) + q(-c["mms"]), q(c["ms"]) + q(-c["mms"])
+    kp, kd, fm, fs = q(c["kp"]), q(c["kd"]), q(c["cf"] * c["mu_m"]), q(c["cf"] * c["mu_s"])
+    x = {k: q(s[k]) for k in SIGNALS}
+    tau_m = gm * x["am"] + kp * (x["xs"] - x["xm"]) + kd * (x["vs"] - x["vm"]) + fm * q(sign(s["vm"]))
+    tau_s = gs * x["as"] + kp * (x["xm"] - x["xs"]) + kd * (x["vm"] - x["vs"]) + fs * q(sign(s["vm"]))
+    return tau_m, tau_s
+
+
+# masses that are not multiples of the resolution, so that q(mm) + q(-mms) != q(mm - mms)
+ODD_MASSES = {"mm": 0.8049, "ms": 3.0049, "mms": 0.4951}
+
+
+def test_seed_profile_forms_the_mass_gains_in_ciphertext(built_fmu_dir):
+    seq = signal_sequence(40)
+    c = dict(CTRL, **ODD_MASSES)
+    got, inst = controller_run(built_fmu_dir / "TeleopControllerEncrypted.fmu", seq, cipher="plain",
+                               seedProfile=True, seedSignDefect=True, resolution=0.01, **ODD_MASSES)
+    inst.close()
+    want = [tuple(m * 0.01**2 for m in seed_8_9(c, s, 0.01)) for s in seq]
+    assert got == want and want != [quantized_8_9(c, s, 0.01, True) for s in seq]
+
+
+def test_seed_profile_with_dyer_decrypts_the_seed_integers(built_fmu_dir):
+    seq = signal_sequence(40)
+    got, inst = controller_run(built_fmu_dir / "TeleopControllerEncrypted.fmu", seq, seed=5, seedProfile=True,
+                               seedSignDefect=True, resolution=0.01, **{"lambda": 128, "rhoPrime": 32})
+    events = inst.get("overflowEvents")
+    inst.close()
+    assert events == [0]
+    assert got == [tuple(m * 0.01**2 for m in seed_8_9(CTRL, s, 0.01)) for s in seq]
+
+
+@pytest.mark.parametrize("decode32", [0, 1, 2])
+def test_teleop_decode32_on_a_force_above_int32_max(built_fmu_dir, decode32):
+    # kp = 1e5 and xs - xm = 1 m: tau_m = 1e5 N, the integer 4e9 at scale 2 (Delta = 0.005), above
+    # INT32_MAX (tau > 53.7 kN): saturated to INT32_MAX or wrapped to 4e9 - 2^32
+    s = {"xm": 0.0, "vm": 0.0, "am": 0.0, "xs": 1.0, "vs": 0.0, "as": 0.0}
+    got, inst = controller_run(built_fmu_dir / "TeleopControllerEncrypted.fmu", [s], cipher="plain",
+                               kp=1e5, decode32=decode32)
+    inst.close()
+    m = quantized_8_9(dict(CTRL, kp=1e5), s, 0.005)
+    ints = [round(t / 0.005**2) for t in m]
+    assert ints[0] > 2**31 - 1 and ints[1] < -(2**31)
+    want = {0: ints, 1: [2**31 - 1, -(2**31)], 2: [(i + 2**31) % 2**32 - 2**31 for i in ints]}[decode32]
+    assert list(got[0]) == [i * 0.005**2 for i in want]
+

@@ -22,7 +22,7 @@ fmi2Status split_evaluate(FmuInstance *fmu) {
         return fmi2Error;
     if (unset) return fmi2OK; /* nothing has arrived yet: the outputs stay 0 */
     if (duffing_acceleration(fmu, &p->enc) != fmi2OK || duffing_next_v(fmu, &p->enc) != fmi2OK ||
-        duffing_next_x(fmu, &p->enc) != fmi2OK)
+        duffing_next_x(fmu, &p->enc, C_TS) != fmi2OK)
         return fmi2Error;
     if (split_send(fmu, &p->enc, C_VN, m->cvNext, WIRE_LIMBS, "cvNext") != fmi2OK ||
         split_send(fmu, &p->enc, C_XN, m->cxNext, WIRE_LIMBS, "cxNext") != fmi2OK)

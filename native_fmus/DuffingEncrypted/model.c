@@ -9,11 +9,9 @@
 #include "duffing_cipher.h"
 
 /* The shared buffers (duffing_cipher.h; C_V3 and C_X2 hold v and x at the scales of Ts a and
- * Ts v), and the seed profile's Enc(1). */
-enum { C_ONE = N_CT, N_BUFFERS };
+ * Ts v), and the seed profile's Enc(1) and Enc_1(Ts) (its position update's Ts). */
+enum { C_ONE = N_CT, C_TS1, N_BUFFERS };
 
-/* The seed code reads kappa and p from a table of primes that starts at 31 bits. */
-#define SEED_PRIME_FLOOR 31
 /* Largest plaintext integer the seed profile passes to cipher_mul_int (|m| < 2^53: exact in double). */
 #define SEED_MAX_FACTOR 9007199254740992.0
 
@@ -25,12 +23,13 @@ typedef struct {
 #define TRY(call, what) ENC_TRY(fmu, &p->enc, call, what)
 #define B(i) enc_buf(&p->enc, (i))
 
-/* Ts is encoded at scale 1 (eqs (3)-(5)) or, in the seed profile, at scale 2. */
+/* Ts in the velocity update is encoded at scale 1 (eqs (3)-(5)) or, in the seed profile, at
+ * scale 2; the position update takes Ts at scale 1 in both. */
 static int ts_scale(const ModelVars *m) { return m->seedProfile ? 2 : 1; }
 
 /* Enc(Ts), Enc(gamma), Enc(-delta), Enc(-alpha), Enc(-beta), in this order (it fixes which noise
- * draws each takes). The seed profile encrypts Enc(1) instead of gamma, last: its forcing is a
- * plaintext input times Enc(1). */
+ * draws each takes). The seed profile encrypts Enc(1) instead of gamma, then Enc_1(Ts), last: its
+ * forcing is a plaintext input times Enc(1), and its position update takes Ts at scale 1. */
 static fmi2Status encrypt_parameters(FmuInstance *fmu, ModelVars *m, Private *p) {
     cipher_ctx *c = p->enc.ctx;
     int n = p->enc.limbs;
@@ -46,6 +45,7 @@ static fmi2Status encrypt_parameters(FmuInstance *fmu, ModelVars *m, Private *p)
     char one[32];
     snprintf(one, sizeof one, "%.0f", round(1.0 / m->resolution));
     TRY(cipher_encrypt_integer(c, one, 2, B(C_ONE), n), "encrypting 1 (the seed profile's Enc(1))");
+    TRY(cipher_encrypt(c, m->Ts, 1, B(C_TS1), n), "encrypting Ts at scale 1 (the seed profile's x update)");
     return fmi2OK;
 }
 
@@ -53,14 +53,9 @@ static fmi2Status exit_init(FmuInstance *fmu) {
     ModelVars *m = fmu->vars;
     Private *p = fmu->priv;
     EncParams ep = ENC_PARAMS(m);
-    if (fmu_check_sample_time(fmu, m->Ts) != fmi2OK) return fmi2Error;
-    if (m->seedProfile && (m->rhoPrime - m->rho < SEED_PRIME_FLOOR || m->lambda < SEED_PRIME_FLOOR)) {
-        fmu_log(fmu, fmi2Error,
-                "seedProfile: nu = rhoPrime - rho = %d and lambda = %d must both be >= %d (the seed code's "
-                "primes kappa and p come from a table that starts at %d bits)",
-                m->rhoPrime - m->rho, m->lambda, SEED_PRIME_FLOOR, SEED_PRIME_FLOOR);
+    if (fmu_check_sample_time(fmu, m->Ts) != fmi2OK || enc_check_decode(fmu, m->decode32) != fmi2OK)
         return fmi2Error;
-    }
+    if (m->seedProfile && enc_check_seed_key(fmu, &ep) != fmi2OK) return fmi2Error;
     if (m->seedProfile && !(1.0 / m->resolution < SEED_MAX_FACTOR)) {
         fmu_log(fmu, fmi2Error, "seedProfile: 1/resolution = %g must be below 2^53", 1.0 / m->resolution);
         return fmi2Error;
@@ -98,21 +93,22 @@ static fmi2Status forcing(FmuInstance *fmu, ModelVars *m, Private *p, double t) 
 static fmi2Status update(FmuInstance *fmu, ModelVars *m, Private *p, double t) {
     cipher_ctx *c = p->enc.ctx;
     int n = p->enc.limbs;
-    int sv = ts_scale(m) + 2, sx = ts_scale(m) + 1; /* scales of Ts a and of Ts v */
+    int sv = ts_scale(m) + 2, sx = 2; /* scales of Ts a and of Ts v */
     if (m->reencryptParameters && encrypt_parameters(fmu, m, p) != fmi2OK) return fmi2Error;
     TRY(cipher_encrypt(c, m->x, 1, B(C_X), n), "encrypting x");
     TRY(cipher_encrypt(c, m->v, 1, B(C_V), n), "encrypting v");
     TRY(cipher_encrypt(c, m->x * m->x * m->x, 1, B(C_X3), n), "encrypting x^3");
     /* a = forcing + (-delta) v + (-alpha) x + (-beta) x^3, scale 2 */
     if (forcing(fmu, m, p, t) != fmi2OK) return fmi2Error;
-    /* v_next = Ts a + v (scale 3, seed profile 4); x_next = Ts v + x (scale 2, seed profile 3) */
+    /* v_next = Ts a + v (scale 3, seed profile 4); x_next = Ts v + x (scale 2) */
     TRY(cipher_encrypt(c, m->v, sv, B(C_V3), n), "encrypting v at the scale of Ts a");
     if (duffing_next_v(fmu, &p->enc) != fmi2OK) return fmi2Error;
     TRY(cipher_encrypt(c, m->x, sx, B(C_X2), n), "encrypting x at the scale of Ts v");
-    if (duffing_next_x(fmu, &p->enc) != fmi2OK) return fmi2Error;
+    if (duffing_next_x(fmu, &p->enc, m->seedProfile ? C_TS1 : C_TS) != fmi2OK) return fmi2Error;
     double v, x;
-    TRY(cipher_decrypt(c, B(C_VN), n, &v, NULL), "decrypting v");
-    TRY(cipher_decrypt(c, B(C_XN), n, &x, NULL), "decrypting x");
+    if (enc_decrypt(fmu, &p->enc, C_VN, m->decode32, &v, "decrypting v") != fmi2OK ||
+        enc_decrypt(fmu, &p->enc, C_XN, m->decode32, &x, "decrypting x") != fmi2OK)
+        return fmi2Error;
     m->v = v;
     m->x = x;
     return fmi2OK;

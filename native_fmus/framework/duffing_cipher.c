@@ -29,8 +29,8 @@ fmi2Status duffing_next_v(FmuInstance *fmu, EncCipher *e) {
     return fmi2OK;
 }
 
-fmi2Status duffing_next_x(FmuInstance *fmu, EncCipher *e) {
-    TRY(cipher_mul(e->ctx, B(C_TS), B(C_V), B(C_XN), e->limbs), "x: Ts * v");
+fmi2Status duffing_next_x(FmuInstance *fmu, EncCipher *e, int ts) {
+    TRY(cipher_mul(e->ctx, B(ts), B(C_V), B(C_XN), e->limbs), "x: Ts * v");
     TRY(cipher_add(e->ctx, B(C_XN), B(C_X2), B(C_XN), e->limbs), "x: + x");
     return fmi2OK;
 }

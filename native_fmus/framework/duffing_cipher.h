@@ -19,7 +19,8 @@ fmi2Status duffing_acceleration(FmuInstance *fmu, EncCipher *e);
 fmi2Status duffing_add_restoring(FmuInstance *fmu, EncCipher *e);
 /* v_next = Ts a + v into C_VN (scale 3), from C_A and C_V3. */
 fmi2Status duffing_next_v(FmuInstance *fmu, EncCipher *e);
-/* x_next = Ts v + x into C_XN (scale 2), from C_V and C_X2. */
-fmi2Status duffing_next_x(FmuInstance *fmu, EncCipher *e);
+/* x_next = Ts v + x into C_XN, from buffer `ts` (Enc(Ts): C_TS, or the seed profile's Enc_1(Ts)),
+ * C_V and C_X2 (scale 2 when Ts is at scale 1). */
+fmi2Status duffing_next_x(FmuInstance *fmu, EncCipher *e, int ts);
 
 #endif

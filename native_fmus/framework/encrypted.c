@@ -3,6 +3,7 @@
 #include "encrypted.h"
 
 #include <dlfcn.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -120,6 +121,72 @@ fmi2Status enc_encrypt_values(FmuInstance *fmu, EncCipher *e, const EncValue *va
     for (size_t i = 0; i < n; i++)
         ENC_TRY(fmu, e, cipher_encrypt(e->ctx, values[i].value, 1, enc_buf(e, values[i].buf), e->limbs),
                 values[i].what);
+    return fmi2OK;
+}
+
+int enc_int32_of_decimal(const char *m, int decode, int32_t *out) {
+    int negative = *m == '-';
+    if (*m == '-' || *m == '+') m++;
+    uint32_t low = 0;       /* |m| mod 2^32 (unsigned arithmetic wraps) */
+    uint64_t magnitude = 0; /* |m| while it is at most 2^31 */
+    int large = 0;
+    for (; *m >= '0' && *m <= '9'; m++) {
+        unsigned digit = (unsigned)(*m - '0');
+        low = low * 10u + digit;
+        if (!large) {
+            magnitude = magnitude * 10u + digit;
+            large = magnitude > (uint64_t)INT32_MAX + 1u;
+        }
+    }
+    if (!large && (negative ? magnitude <= (uint64_t)INT32_MAX + 1u : magnitude <= (uint64_t)INT32_MAX)) {
+        *out = negative ? (int32_t)(-(int64_t)magnitude) : (int32_t)magnitude;
+        return 1;
+    }
+    if (decode == ENC_DECODE_INT32_SATURATE) {
+        *out = negative ? INT32_MIN : INT32_MAX;
+        return 0;
+    }
+    uint32_t w = negative ? 0u - low : low;
+    *out = w <= (uint32_t)INT32_MAX ? (int32_t)w : (int32_t)(w - 2147483648u) - INT32_MAX - 1;
+    return 0;
+}
+
+fmi2Status enc_check_seed_key(FmuInstance *fmu, const EncParams *p) {
+    if (p->rho_prime - p->rho >= ENC_SEED_PRIME_FLOOR && p->lambda >= ENC_SEED_PRIME_FLOOR) return fmi2OK;
+    fmu_log(fmu, fmi2Error,
+            "seedProfile: nu = rhoPrime - rho = %d and lambda = %d must both be >= %d (the seed code's primes "
+            "kappa and p come from a table that starts at %d bits)",
+            p->rho_prime - p->rho, p->lambda, ENC_SEED_PRIME_FLOOR, ENC_SEED_PRIME_FLOOR);
+    return fmi2Error;
+}
+
+fmi2Status enc_check_decode(FmuInstance *fmu, int decode) {
+    if (decode >= ENC_DECODE_EXACT && decode <= ENC_DECODE_INT32_WRAP) return fmi2OK;
+    fmu_log(fmu, fmi2Error,
+            "parameter decode32 = %d: expected 0 (exact), 1 (int32, saturating as the seed code) or 2 (int32, "
+            "wrapping)", decode);
+    return fmi2Error;
+}
+
+fmi2Status enc_decrypt(FmuInstance *fmu, EncCipher *e, int buf, int decode, double *x, const char *what) {
+    if (decode == ENC_DECODE_EXACT) {
+        ENC_TRY(fmu, e, cipher_decrypt(e->ctx, enc_buf(e, buf), e->limbs, x, NULL), what);
+        return fmi2OK;
+    }
+    size_t bytes = (size_t)cipher_decimal_bytes(e->ctx);
+    char *digits = fmu_calloc(fmu, bytes, 1);
+    if (digits == NULL) {
+        fmu_log(fmu, fmi2Error, "%s: out of memory for the decimal integer", what);
+        return fmi2Error;
+    }
+    int scale = 0;
+    int rc = cipher_decrypt_integer(e->ctx, enc_buf(e, buf), e->limbs, digits, bytes, &scale, NULL);
+    int32_t m = 0;
+    if (rc == CIPHER_OK) enc_int32_of_decimal(digits, decode, &m);
+    fmu_free(fmu, digits);
+    if (rc != CIPHER_OK) return enc_fail(fmu, e, what, rc);
+    /* m d with d = resolution^scale: what cipher_decrypt gives for an m of at most 53 bits */
+    *x = (double)m * pow(cipher_resolution(e->ctx), scale);
     return fmi2OK;
 }
 

@@ -66,6 +66,23 @@ typedef struct {
 /* Encrypt every value of an EncValue array, stopping at the first failure (logged). */
 fmi2Status enc_encrypt_values(FmuInstance *fmu, EncCipher *e, const EncValue *values, size_t n);
 #define ENC_ENCRYPT(fmu, e, values) enc_encrypt_values((fmu), (e), (values), sizeof(values) / sizeof(values)[0])
+/* How a decryption is decoded (parameter decode32, docs/fmu_contract.md): the exact integer m
+ * (GMP, the default), or m through a 32-bit int as the seed authors' code does with
+ * static_cast<int> of a Boost cpp_int, which saturates at INT32_MIN / INT32_MAX (Boost 1.7x
+ * eval_convert_to), or with the two's-complement wrap-around of a plain integer cast. */
+enum { ENC_DECODE_EXACT = 0, ENC_DECODE_INT32_SATURATE = 1, ENC_DECODE_INT32_WRAP = 2 };
+/* Decrypt buffer `buf` and decode it with its own scale by `decode` into *x; logs naming `what`
+ * on failure. An m that fits an int32 decodes the same way in every mode. */
+fmi2Status enc_decrypt(FmuInstance *fmu, EncCipher *e, int buf, int decode, double *x, const char *what);
+/* The int32 the seed's decode makes of the decimal integer `m`: 1 when m fits (*out = m), else 0
+ * with *out saturated (ENC_DECODE_INT32_SATURATE) or wrapped modulo 2^32 (ENC_DECODE_INT32_WRAP). */
+int enc_int32_of_decimal(const char *m, int decode, int32_t *out);
+/* fmi2Error naming the parameter unless decode is one of the ENC_DECODE_ values. */
+fmi2Status enc_check_decode(FmuInstance *fmu, int decode);
+/* The seed code reads kappa and p from a table of primes that starts at 31 bits: fmi2Error naming
+ * lambda and nu = rhoPrime - rho when either is below it (the seed profiles). */
+#define ENC_SEED_PRIME_FLOOR 31
+fmi2Status enc_check_seed_key(FmuInstance *fmu, const EncParams *p);
 /* Fill the diagnostics outputs from the context statistics. unclassified counts the decryptions
  * whose verdict is unknown: they were not checked, so events = 0 says nothing about them. */
 void enc_diagnostics(const EncCipher *e, int *plaintext, int *noise, int *events, int *max_plain_bits,
