@@ -1,5 +1,6 @@
 """The model facts an encrypted FMU carries in its modelDescription.xml, under
-VendorAnnotations/Tool[@name='EncDyn']/EncryptedOutputs (written there from the model's
+VendorAnnotations/Tool[@name='EncDyn']/EncryptedOutputs (FMI 2.0) or
+Annotations/Annotation[@type='EncDyn']/EncryptedOutputs (FMI 3.0) (written there from the model's
 model.json by native_fmus/tools/gen_model.py): per encrypted output its degree, scale and number
 of terms; the encrypted factors that eq. (1) bounds; the plaintext twin. Read with the standard
 library only, so `encdyn bound --fmu` stays light."""
@@ -13,7 +14,8 @@ from pathlib import Path
 
 from encdyn.errors import UserError
 
-_PLACE = "./VendorAnnotations/Tool[@name='EncDyn']/EncryptedOutputs"
+_PLACES = ("./VendorAnnotations/Tool[@name='EncDyn']/EncryptedOutputs",
+           "./Annotations/Annotation[@type='EncDyn']/EncryptedOutputs")
 
 
 @dataclass(frozen=True)
@@ -48,7 +50,7 @@ def read_annotation(fmu: Path) -> Annotation | None:
             root = ET.fromstring(z.read("modelDescription.xml"))
     except (OSError, KeyError, zipfile.BadZipFile, ET.ParseError) as exc:
         raise UserError(f"{fmu}: cannot read its modelDescription.xml ({exc})") from None
-    place = root.find(_PLACE)
+    place = next((p for p in map(root.find, _PLACES) if p is not None), None)
     if place is None:
         return None
     outputs = tuple(Output(o.get("name", ""), int(o.get("degree", "0")),

@@ -6,7 +6,10 @@
  *
  * GUID "-" reads it from the modelDescription.xml next to LIB.so (the build
  * tree) or two directories up (an extracted FMU); so does a VR given as a
- * variable's name (--string publicFile=KEY.pub).
+ * variable's name (--string publicFile=KEY.pub). A binary exporting the FMI
+ * 3.0 functions instead of FMI 2.0's is driven through them (the same life
+ * cycle: fmi3InstantiateCoSimulation, fmi3EnterInitializationMode, ...,
+ * GUID = instantiationToken); --fail-alloc needs FMI 2.0's allocator callback.
  * Each of N cycles (default 1) instantiates, sets the given values,
  * initializes, takes `steps` doSteps of h (default 10 steps of 0.01),
  * terminates and frees. With one cycle it prints the median and mean time
@@ -28,6 +31,7 @@
 #include <time.h>
 
 #include "fmi2_functions.h"
+#include "fmi3_functions.h"
 
 #define MAX_SETS 32
 
@@ -65,7 +69,95 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
     fprintf(stderr, "[%s] %s (%d): %s\n", name, category, (int)status, message);
 }
 
+/* ---- FMI 3.0 behind the same Api ------------------------------------------ */
+
+static struct {
+    fmi3Instance (*instantiate)(fmi3String, fmi3String, fmi3String, fmi3Boolean, fmi3Boolean, fmi3Boolean,
+                                fmi3Boolean, const fmi3ValueReference[], size_t, fmi3InstanceEnvironment,
+                                fmi3LogMessageCallback, fmi3IntermediateUpdateCallback);
+    void (*free_instance)(fmi3Instance);
+    fmi3Status (*enter_init)(fmi3Instance, fmi3Boolean, fmi3Float64, fmi3Float64, fmi3Boolean, fmi3Float64);
+    fmi3Status (*exit_init)(fmi3Instance);
+    fmi3Status (*set_float64)(fmi3Instance, const fmi3ValueReference[], size_t, const fmi3Float64[], size_t);
+    fmi3Status (*set_int32)(fmi3Instance, const fmi3ValueReference[], size_t, const fmi3Int32[], size_t);
+    fmi3Status (*set_string)(fmi3Instance, const fmi3ValueReference[], size_t, const fmi3String[], size_t);
+    fmi3Status (*do_step)(fmi3Instance, fmi3Float64, fmi3Float64, fmi3Boolean, fmi3Boolean *, fmi3Boolean *,
+                          fmi3Boolean *, fmi3Float64 *);
+    fmi3Status (*terminate)(fmi3Instance);
+} fmi3;
+/* FMI 3.0 sets up the experiment when it enters initialization mode. */
+static struct { fmi2Boolean tol_defined, stop_defined; fmi2Real tol, start, stop; } experiment;
+
+static void log3(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message) {
+    (void)env;
+    fprintf(stderr, "[driver] %s (%d): %s\n", category, (int)status, message);
+}
+
+static fmi2Component instantiate3(fmi2String name, fmi2Type type, fmi2String guid, fmi2String resources,
+                                  const fmi2CallbackFunctions *cb, fmi2Boolean visible, fmi2Boolean logging) {
+    (void)type, (void)cb;
+    return fmi3.instantiate(name, guid, resources, visible, logging, false, false, NULL, 0, NULL, log3, NULL);
+}
+
+static fmi2Status setup3(fmi2Component c, fmi2Boolean tol_defined, fmi2Real tol, fmi2Real start,
+                         fmi2Boolean stop_defined, fmi2Real stop) {
+    (void)c;
+    experiment.tol_defined = tol_defined, experiment.tol = tol, experiment.start = start;
+    experiment.stop_defined = stop_defined, experiment.stop = stop;
+    return fmi2OK;
+}
+
+static fmi2Status enter_init3(fmi2Component c) {
+    return (fmi2Status)fmi3.enter_init(c, experiment.tol_defined, experiment.tol, experiment.start,
+                                       experiment.stop_defined, experiment.stop);
+}
+
+static fmi2Status exit_init3(fmi2Component c) { return (fmi2Status)fmi3.exit_init(c); }
+static fmi2Status terminate3(fmi2Component c) { return (fmi2Status)fmi3.terminate(c); }
+static void free_instance3(fmi2Component c) { fmi3.free_instance(c); }
+
+static fmi2Status set_real3(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real x[]) {
+    return (fmi2Status)fmi3.set_float64(c, vr, n, x, n);
+}
+
+static fmi2Status set_integer3(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer x[]) {
+    return (fmi2Status)fmi3.set_int32(c, vr, n, x, n);
+}
+
+static fmi2Status set_string3(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String x[]) {
+    return (fmi2Status)fmi3.set_string(c, vr, n, x, n);
+}
+
+static fmi2Status do_step3(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_set) {
+    fmi3Boolean event = false, terminate = false, early = false;
+    fmi3Float64 last = t;
+    return (fmi2Status)fmi3.do_step(c, t, h, no_set != fmi2False, &event, &terminate, &early, &last);
+}
+
+static int load3(Api *api, void *lib) {
+    struct { void **slot; const char *name; } syms[] = {
+        {(void **)&fmi3.instantiate, "fmi3InstantiateCoSimulation"},
+        {(void **)&fmi3.free_instance, "fmi3FreeInstance"},
+        {(void **)&fmi3.enter_init, "fmi3EnterInitializationMode"},
+        {(void **)&fmi3.exit_init, "fmi3ExitInitializationMode"}, {(void **)&fmi3.set_float64, "fmi3SetFloat64"},
+        {(void **)&fmi3.set_int32, "fmi3SetInt32"}, {(void **)&fmi3.set_string, "fmi3SetString"},
+        {(void **)&fmi3.do_step, "fmi3DoStep"}, {(void **)&fmi3.terminate, "fmi3Terminate"},
+    };
+    for (size_t i = 0; i < sizeof syms / sizeof syms[0]; i++) {
+        *syms[i].slot = dlsym(lib, syms[i].name);
+        if (*syms[i].slot == NULL) {
+            fprintf(stderr, "fmu_driver: %s not exported\n", syms[i].name);
+            return -1;
+        }
+    }
+    *api = (Api){instantiate3, free_instance3, setup3, enter_init3, exit_init3, set_real3, set_integer3,
+                 set_string3, do_step3, terminate3};
+    return 0;
+}
+
 static int load(Api *api, void *lib) {
+    if (dlsym(lib, "fmi2Instantiate") == NULL && dlsym(lib, "fmi3InstantiateCoSimulation") != NULL)
+        return load3(api, lib);
     struct { void **slot; const char *name; } syms[] = {
         {(void **)&api->instantiate, "fmi2Instantiate"}, {(void **)&api->free_instance, "fmi2FreeInstance"},
         {(void **)&api->setup, "fmi2SetupExperiment"}, {(void **)&api->enter_init, "fmi2EnterInitializationMode"},
@@ -129,8 +221,8 @@ static int attribute(const char *from, const char *attr, char *out, size_t len) 
     return 0;
 }
 
-/* The value reference of the variable called name: the attribute of its ScalarVariable element
- * (units, types and tools have names too). */
+/* The value reference of the variable called name: the attribute of the element that names it
+ * and has one (an FMI 2.0 ScalarVariable, an FMI 3.0 Float64, ...; units and tools have names too). */
 static int value_reference(const char *xml, const char *name, size_t name_len, fmi2ValueReference *vr) {
     char key[256], text[32];
     if (name_len == 0 || name_len + 9 >= sizeof key) {
@@ -139,13 +231,13 @@ static int value_reference(const char *xml, const char *name, size_t name_len, f
         return -1;
     }
     snprintf(key, sizeof key, " name=\"%.*s\"", (int)name_len, name);
-    for (const char *v = strstr(xml, "<ScalarVariable"); v != NULL; v = strstr(v + 1, "<ScalarVariable")) {
-        const char *end = strchr(v, '>');
-        const char *at = strstr(v, key);
+    for (const char *at = strstr(xml, key); at != NULL; at = strstr(at + 1, key)) {
+        const char *start = at;
+        while (start > xml && *start != '<') start--;
+        const char *end = strchr(at, '>');
+        const char *ref = strstr(start, " valueReference=\"");
         if (end == NULL) break;
-        if (at == NULL || at > end) continue;
-        const char *ref = strstr(v, " valueReference=\"");
-        if (ref == NULL || ref > end || attribute(ref, "valueReference", text, sizeof text) != 0) break;
+        if (ref == NULL || ref > end || attribute(ref, "valueReference", text, sizeof text) != 0) continue;
         *vr = (fmi2ValueReference)strtoul(text, NULL, 10);
         return 0;
     }
@@ -253,7 +345,8 @@ int main(int argc, char **argv) {
                  strspn(sets[i].key, "0123456789") != (size_t)(sets[i].value - 1 - sets[i].key);
     char *xml = named ? read_description(argv[1]) : NULL;
     int bad = load(&api, lib) != 0 || (named && xml == NULL) ||
-              (strcmp(argv[2], "-") == 0 && attribute(xml, "guid", guid, sizeof guid) != 0);
+              (strcmp(argv[2], "-") == 0 && attribute(xml, "guid", guid, sizeof guid) != 0 &&
+               attribute(xml, "instantiationToken", guid, sizeof guid) != 0);
     for (int i = 0; i < nsets && !bad; i++) {
         size_t key_len = (size_t)(sets[i].value - 1 - sets[i].key);
         if (key_len > 0 && strspn(sets[i].key, "0123456789") == key_len)
@@ -265,6 +358,11 @@ int main(int argc, char **argv) {
     if (bad) {
         dlclose(lib);
         return 1;
+    }
+    if (fail_allocs >= 0 && fmi3.instantiate != NULL) {
+        fprintf(stderr, "fmu_driver: --fail-alloc needs an FMI 2.0 binary (FMI 3.0 has no allocator callback)\n");
+        dlclose(lib);
+        return 2;
     }
     if (fail_allocs >= 0) {
         int rc = fail_alloc_cycles(&api, guid, sets, nsets, fail_allocs, steps, h);

@@ -9,7 +9,10 @@
 
 #include "fmi2_types.h"
 
+/* The FMI 3.0 build (fmi3.c) defines FMI2_EXPORT empty: its fmi2* functions stay inside the binary. */
+#ifndef FMI2_EXPORT
 #define FMI2_EXPORT __attribute__((visibility("default")))
+#endif
 
 FMI2_EXPORT const char *fmi2GetTypesPlatform(void);
 FMI2_EXPORT const char *fmi2GetVersion(void);

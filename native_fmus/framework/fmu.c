@@ -172,13 +172,14 @@ static int set_defaults(FmuInstance *fmu) {
             *(char **)p = dup_string(fmu, v->start_string != NULL ? v->start_string : "");
             if (*(char **)p == NULL) return -1;
             break;
+        case FMU_BINARY: break; /* all zero: no ciphertext yet */
         }
     }
     return 0;
 }
 
 static const char *type_name(FmuType t) {
-    static const char *const names[] = {"Real", "Integer", "Boolean", "String"};
+    static const char *const names[] = {"Real", "Integer", "Boolean", "String", "Binary"};
     return names[t];
 }
 
@@ -292,6 +293,46 @@ SETTER(fmi2SetReal, fmi2Real, FMU_REAL, store_real)
 SETTER(fmi2SetInteger, fmi2Integer, FMU_INTEGER, store_integer)
 SETTER(fmi2SetBoolean, fmi2Boolean, FMU_BOOLEAN, store_boolean)
 SETTER(fmi2SetString, fmi2String, FMU_STRING, store_string)
+
+fmi2Status fmu_get_binary(fmi2Component c, const char *fn, const fmi2ValueReference vr[], size_t nvr,
+                          size_t sizes[], const unsigned char *values[]) {
+    FmuInstance *fmu = c;
+    if (!allowed(fmu, fn, GET_STATES) || !arrays_given(fmu, fn, vr, values, nvr) ||
+        !arrays_given(fmu, fn, vr, sizes, nvr))
+        return fmi2Error;
+    for (size_t i = 0; i < nvr; i++) {
+        const FmuVar *v = lookup(fmu, fn, vr[i], FMU_BINARY);
+        if (v == NULL) return fmi2Error;
+        const unsigned char *p = var_addr(fmu, v);
+        size_t n = v->max_size;
+        while (n > 0 && p[n - 1] == 0) n--;
+        values[i] = p;
+        sizes[i] = n;
+    }
+    return fmi2OK;
+}
+
+fmi2Status fmu_set_binary(fmi2Component c, const char *fn, const fmi2ValueReference vr[], size_t nvr,
+                          const size_t sizes[], const unsigned char *const values[]) {
+    FmuInstance *fmu = c;
+    if (!allowed(fmu, fn, ANY_STATE) || !arrays_given(fmu, fn, vr, values, nvr) ||
+        !arrays_given(fmu, fn, vr, sizes, nvr))
+        return fmi2Error;
+    for (size_t i = 0; i < nvr; i++) {
+        const FmuVar *v = lookup(fmu, fn, vr[i], FMU_BINARY);
+        if (v == NULL || !settable(fmu, fn, v)) return fmi2Error;
+        if (sizes[i] > v->max_size) {
+            fmu_log(fmu, fmi2Error, "%s: '%s' got a value of %zu bytes, more than its maxSize of %zu bytes", fn,
+                    v->name, sizes[i], v->max_size);
+            return fmi2Error;
+        }
+        if (sizes[i] > 0 && !given(fmu, fn, values[i], "a value of nonzero size")) return fmi2Error;
+        unsigned char *p = var_addr(fmu, v);
+        if (sizes[i] > 0) memcpy(p, values[i], sizes[i]);
+        memset(p + sizes[i], 0, v->max_size - sizes[i]);
+    }
+    return fmi2OK;
+}
 
 /* ---- life cycle ------------------------------------------------------------ */
 

@@ -14,7 +14,8 @@
 
 #include "fmi2_functions.h"
 
-typedef enum { FMU_REAL, FMU_INTEGER, FMU_BOOLEAN, FMU_STRING } FmuType;
+/* FMU_BINARY exists only in the FMI 3.0 build: a ciphertext variable's bytes (its int array). */
+typedef enum { FMU_REAL, FMU_INTEGER, FMU_BOOLEAN, FMU_STRING, FMU_BINARY } FmuType;
 typedef enum { FMU_PARAMETER, FMU_INPUT, FMU_OUTPUT } FmuCausality;
 
 /* One row of the generated variable table: the variable lives at `offset`
@@ -28,6 +29,7 @@ typedef struct {
     double start_real;
     int start_int; /* Integer and Boolean start */
     const char *start_string;
+    size_t max_size; /* Binary: the bytes at `offset` (its maxSize); else 0 */
 } FmuVar;
 
 /* Call-order states of FMI 2.0 Co-Simulation (standard, section 4.2.4). */
@@ -107,5 +109,16 @@ fmi2Status fmu_one_sample(const FmuInstance *fmu, double h, double Ts);
 /* For sampled models in fmi2ExitInitializationMode: fmi2Error (logged,
  * naming Ts) unless Ts > 0. */
 fmi2Status fmu_check_sample_time(const FmuInstance *fmu, double Ts);
+
+/* The FMI 3.0 Binary get/set of fmi3.c, with the core's call-order and
+ * variable checks. A set copies the bytes and zeroes the rest of the
+ * variable's maxSize bytes, refusing (fmi2Error naming the variable) a larger
+ * value; so a get can return the value without its trailing zero bytes (its
+ * address in the variable block and that size): what crosses the wire is the
+ * ciphertext, not its padding, and the receiver holds the same bytes. */
+fmi2Status fmu_get_binary(fmi2Component c, const char *fn, const fmi2ValueReference vr[], size_t nvr,
+                          size_t sizes[], const unsigned char *values[]);
+fmi2Status fmu_set_binary(fmi2Component c, const char *fn, const fmi2ValueReference vr[], size_t nvr,
+                          const size_t sizes[], const unsigned char *const values[]);
 
 #endif

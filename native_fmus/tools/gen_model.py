@@ -3,8 +3,12 @@
 modelDescription.xml, the C variable table (<Model>_vars.h) and its documentation, so names,
 value references and code cannot drift apart.
 
-    gen_model.py build MODEL.json OUTDIR    modelDescription.xml, <Model>_vars.h, index.html
-    gen_model.py docs OUT.md MODEL.json...  the FMU reference (docs/fmus.md)
+    gen_model.py build MODEL.json OUTDIR [--fmi3]   modelDescription.xml, <Model>_vars.h, index.html
+    gen_model.py docs OUT.md MODEL.json...          the FMU reference (docs/fmus.md)
+
+Every model builds as FMI 2.0 and, with --fmi3, as FMI 3.0 from the same model.json and model.c:
+the variables, their names and value references are the same, except that a Ciphertext is one
+Binary variable in FMI 3.0 (an Integer array name[1]..name[n] in FMI 2.0, docs/fmu_contract.md).
 
 Standard library only: it runs at build time before any virtualenv exists.
 """
@@ -118,7 +122,14 @@ UNITS: dict[str, dict[str, int]] = {
     "1/s2": {"s": -2},
 }
 C_TYPES = {"Real": "double", "Integer": "int", "Boolean": "int", "String": "char *"}
-FMU_TYPES = {"Real": "FMU_REAL", "Integer": "FMU_INTEGER", "Boolean": "FMU_BOOLEAN", "String": "FMU_STRING"}
+FMU_TYPES = {"Real": "FMU_REAL", "Integer": "FMU_INTEGER", "Boolean": "FMU_BOOLEAN", "String": "FMU_STRING",
+             "Binary": "FMU_BINARY"}
+FMI3_TYPES = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean", "String": "String",
+              "Binary": "Binary"}
+LIMB_BYTES = 4  # a limb of the packed wire form is an int32, little-endian in a Binary value
+# The mimeType of a ciphertext Binary (docs/fmu_contract.md): the layout of its bytes. The scheme
+# and key are in the value's own header (docs/ciphers.md), fixed by the FMU's parameters and files.
+WIRE_MIME_TYPE = "application/x-encdyn-ciphertext; layout=wire-limbs32"
 CAUSALITIES = {"parameter": "FMU_PARAMETER", "input": "FMU_INPUT", "output": "FMU_OUTPUT"}
 LOG_CATEGORIES = ["logStatusWarning", "logStatusError", "logAll"]
 FLAGS = ("canBeInstantiatedOnlyOncePerProcess", "needsExecutionTool")  # optional, false by default
@@ -136,11 +147,11 @@ _PRODUCT = rf"{_ATOM}(?:\*{_ATOM})*"
 FACTOR_SYNTAX = re.compile(rf"\s*-?{_PRODUCT}(?:[+-]{_PRODUCT})*")
 
 
-def load(path: Path) -> dict[str, Any]:
-    """Read a model description, expand the cipher block, number the variables."""
+def load(path: Path, fmi: int = 2) -> dict[str, Any]:
+    """Read a model description, expand the cipher block, number the variables (for FMI `fmi`)."""
     model = json.loads(path.read_text())
     name = model["name"]
-    variables = expand_ciphertexts(path, model, [dict(v) for v in model["variables"]])
+    variables = expand_ciphertexts(path, model, [dict(v) for v in model["variables"]], fmi)
     if "cipher" in model:
         defaults = model["cipher"]
         params = [dict(v, start=defaults.get(v["name"], v.get("start"))) for v in CIPHER_PARAMETERS]
@@ -190,7 +201,9 @@ def load(path: Path) -> dict[str, Any]:
     if twin is not None and not (path.parent.parent / twin / "model.json").is_file():
         raise DescriptionError(f"{path}: plainTwin '{twin}' is not a model in {path.parent.parent}")
     canonical = json.dumps(model, sort_keys=True)
-    model["guid"] = "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, "encdyn:native_fmus:" + canonical)) + "}"
+    namespace = "encdyn:native_fmus:" if fmi == 2 else "encdyn:native_fmus:fmi3:"
+    model["guid"] = "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, namespace + canonical)) + "}"
+    model["fmiVersion"] = fmi
     model.setdefault("canGetAndSetFMUstate", "cipher" not in model and "split" not in model)
     if name != path.parent.name:
         raise DescriptionError(f"{path}: name '{name}' must equal its folder name")
@@ -198,10 +211,12 @@ def load(path: Path) -> dict[str, Any]:
 
 
 def expand_ciphertexts(
-    path: Path, model: dict[str, Any], variables: list[dict[str, Any]]
+    path: Path, model: dict[str, Any], variables: list[dict[str, Any]], fmi: int
 ) -> list[dict[str, Any]]:
     """A variable of type Ciphertext becomes the Integer array name[1]..name[wireLimbs] that
-    carries one packed ciphertext (docs/ciphers.md, "The wire form"); inputs start at 0."""
+    carries one packed ciphertext (docs/ciphers.md, "The wire form"); inputs start at 0. In FMI 3.0
+    it is one Binary variable over the same int array: its bytes, maxSize 4 wireLimbs, empty
+    start (no ciphertext yet)."""
     if not any(v.get("type") == "Ciphertext" for v in variables):
         return variables
     n = model.get("wireLimbs")
@@ -211,6 +226,12 @@ def expand_ciphertexts(
     for v in variables:
         if v.get("type") != "Ciphertext":
             out.append(v)
+            continue
+        if fmi == 3:
+            binary = dict(v, type="Binary", array=v["name"], index=1, maxSize=LIMB_BYTES * n)
+            if v["causality"] == "input":
+                binary["start"] = ""
+            out.append(binary)
             continue
         for i in range(1, n + 1):
             element = dict(v, name=f"{v['name']}[{i}]", type="Integer", array=v["name"], index=i)
@@ -243,7 +264,6 @@ def model_description(model: dict[str, Any]) -> str:
     state = "true" if model["canGetAndSetFMUstate"] else "false"
     # Capability flags a model may claim (tests/fmus builds FMUs that behave like other tools' ones).
     flags = "".join(f' {k}="true"' for k in FLAGS if model.get(k))
-    used_units = sorted({v["unit"] for v in model["variables"] if v.get("unit")})
     out = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f'<fmiModelDescription fmiVersion="2.0" modelName="{q(model["name"])}" guid="{model["guid"]}"',
@@ -254,32 +274,7 @@ def model_description(model: dict[str, Any]) -> str:
         f'    canGetAndSetFMUstate="{state}" canSerializeFMUstate="{state}"'
         ' providesDirectionalDerivative="false"/>',
     ]
-    if used_units:
-        out.append("  <UnitDefinitions>")
-        for u in used_units:
-            exps = " ".join(f'{k}="{e}"' for k, e in UNITS[u].items())
-            out.append(f'    <Unit name="{q(u)}"><BaseUnit {exps}/></Unit>')
-        out.append("  </UnitDefinitions>")
-    out.append("  <LogCategories>")
-    out += [f'    <Category name="{c}"/>' for c in LOG_CATEGORIES]
-    out.append("  </LogCategories>")
-    exp = model["defaultExperiment"]
-    out.append(
-        f'  <DefaultExperiment startTime="{exp["startTime"]}" stopTime="{exp["stopTime"]}"'
-        f' stepSize="{exp["stepSize"]}"/>'
-    )
-    if "encryptedOutputs" in model:
-        twin = f' plainTwin="{q(model["plainTwin"])}"' if "plainTwin" in model else ""
-        out += ["  <VendorAnnotations>", '    <Tool name="EncDyn">', f"      <EncryptedOutputs{twin}>"]
-        for e in model["encryptedOutputs"]:
-            out.append(
-                f'        <Output name="{q(e["name"])}" degree="{e["degree"]}" scale="{e["scale"]}"'
-                f' terms="{e["terms"]}" products="{e["products"]}"'
-                f' expression="{q(e["expression"])}"/>'
-            )
-        # FMI 2.0 allows one element in a Tool annotation: the factors go inside it too
-        out += [f'        <Factor expression="{q(f)}"/>' for f in model.get("encryptedFactors", [])]
-        out += ["      </EncryptedOutputs>", "    </Tool>", "  </VendorAnnotations>"]
+    out += common_elements(model, 2)
     out.append("  <ModelVariables>")
     for v in model["variables"]:
         attrs = (
@@ -307,6 +302,112 @@ def model_description(model: dict[str, Any]) -> str:
         deps = " ".join(str(i) for i in sorted(index[d] for d in v.get("initialDependencies", [])))
         out.append(f'      <Unknown index="{v["vr"]}" dependencies="{deps}"/>')
     out += ["    </InitialUnknowns>", "  </ModelStructure>", "</fmiModelDescription>", ""]
+    return "\n".join(out)
+
+
+def unit_definitions(model: dict[str, Any]) -> list[str]:
+    used_units = sorted({v["unit"] for v in model["variables"] if v.get("unit")})
+    if not used_units:
+        return []
+    out = ["  <UnitDefinitions>"]
+    for u in used_units:
+        exps = " ".join(f'{k}="{e}"' for k, e in UNITS[u].items())
+        out.append(f'    <Unit name="{html.escape(u)}"><BaseUnit {exps}/></Unit>')
+    return [*out, "  </UnitDefinitions>"]
+
+
+def common_elements(model: dict[str, Any], fmi: int) -> list[str]:
+    """What both versions write alike between the interface element and the variables: units,
+    log categories, the default experiment (and in FMI 2.0 EncDyn's vendor annotation)."""
+    out = [*unit_definitions(model), "  <LogCategories>"]
+    out += [f'    <Category name="{c}"/>' for c in LOG_CATEGORIES]
+    out.append("  </LogCategories>")
+    exp = model["defaultExperiment"]
+    out.append(
+        f'  <DefaultExperiment startTime="{exp["startTime"]}" stopTime="{exp["stopTime"]}"'
+        f' stepSize="{exp["stepSize"]}"/>'
+    )
+    if "encryptedOutputs" in model and fmi == 2:
+        out += ["  <VendorAnnotations>", '    <Tool name="EncDyn">', *encrypted_outputs(model, "      "),
+                "    </Tool>", "  </VendorAnnotations>"]
+    return out
+
+
+def encrypted_outputs(model: dict[str, Any], indent: str) -> list[str]:
+    """EncDyn's annotation (orchestrator/annotation.py reads it): FMI 2.0 puts it in
+    VendorAnnotations/Tool, FMI 3.0 in Annotations/Annotation after the model structure."""
+    q = html.escape
+    twin = f' plainTwin="{q(model["plainTwin"])}"' if "plainTwin" in model else ""
+    out = [f"{indent}<EncryptedOutputs{twin}>"]
+    for e in model["encryptedOutputs"]:
+        out.append(
+            f'{indent}  <Output name="{q(e["name"])}" degree="{e["degree"]}" scale="{e["scale"]}"'
+            f' terms="{e["terms"]}" products="{e["products"]}"'
+            f' expression="{q(e["expression"])}"/>'
+        )
+    # FMI 2.0 allows one element in a Tool annotation: the factors go inside it too
+    out += [f'{indent}  <Factor expression="{q(f)}"/>' for f in model.get("encryptedFactors", [])]
+    return [*out, f"{indent}</EncryptedOutputs>"]
+
+
+def model_description3(model: dict[str, Any]) -> str:
+    """The FMI 3.0 Co-Simulation model description (no event mode, no clocks): the FMI 2.0
+    variables with FMI 3.0 types, the independent variable time (vr 0), ciphertexts as Binary."""
+    q = html.escape
+    index = {v["name"]: v["vr"] for v in model["variables"]}
+    state = "true" if model["canGetAndSetFMUstate"] else "false"
+    flags = "".join(f' {k}="true"' for k in FLAGS if model.get(k))
+    out = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<fmiModelDescription fmiVersion="3.0" modelName="{q(model["name"])}"'
+        f' instantiationToken="{model["guid"]}"',
+        f'  description="{q(model["description"])}" generationTool="EncDyn native_fmus"',
+        '  variableNamingConvention="flat">',
+        f'  <CoSimulation modelIdentifier="{q(model["name"])}"'
+        f' canHandleVariableCommunicationStepSize="true"{flags}',
+        f'    canGetAndSetFMUState="{state}" canSerializeFMUState="{state}"'
+        ' providesDirectionalDerivatives="false" providesAdjointDerivatives="false"',
+        '    hasEventMode="false" canReturnEarlyAfterIntermediateUpdate="false"/>',
+    ]
+    out += common_elements(model, 3)
+    out.append("  <ModelVariables>")
+    out.append('    <Float64 name="time" valueReference="0" causality="independent" variability="continuous"'
+               ' description="simulation time"/>')
+    for v in model["variables"]:
+        kind = FMI3_TYPES[v["type"]]
+        attrs = (
+            f'name="{q(v["name"])}" valueReference="{v["vr"]}" causality="{v["causality"]}"'
+            f' variability="{variability(v, model)}"'
+        )
+        if v["causality"] == "output":
+            attrs += ' initial="calculated"'
+        elif v["causality"] == "parameter":
+            attrs += ' initial="exact"'
+        attrs += f' description="{q(v["description"])}"'
+        if v.get("unit"):
+            attrs += f' unit="{q(v["unit"])}"'
+        if kind == "Binary":
+            attrs += f' mimeType="{q(WIRE_MIME_TYPE)}" maxSize="{v["maxSize"]}"'
+        has_start = v["causality"] != "output"
+        if kind in ("String", "Binary"):  # FMI 3.0: their start values are <Start> elements
+            start = f'<Start value="{q(fmt_start(v))}"/>' if has_start else ""
+            out.append(f"    <{kind} {attrs}>{start}</{kind}>" if start else f"    <{kind} {attrs}/>")
+        else:
+            start = f' start="{q(fmt_start(v))}"' if has_start else ""
+            out.append(f"    <{kind} {attrs}{start}/>")
+    out.append("  </ModelVariables>")
+    out.append("  <ModelStructure>")
+    outputs = [v for v in model["variables"] if v["causality"] == "output"]
+    # No direct feedthrough: no output depends on an input at the same communication point.
+    out += [f'    <Output valueReference="{v["vr"]}" dependencies=""/>' for v in outputs]
+    for v in outputs:
+        deps = " ".join(str(i) for i in sorted(index[d] for d in v.get("initialDependencies", [])))
+        out.append(f'    <InitialUnknown valueReference="{v["vr"]}" dependencies="{deps}"/>')
+    out.append("  </ModelStructure>")
+    if "encryptedOutputs" in model:
+        out += ["  <Annotations>", '    <Annotation type="EncDyn">', *encrypted_outputs(model, "      "),
+                "    </Annotation>", "  </Annotations>"]
+    out += ["</fmiModelDescription>", ""]
     return "\n".join(out)
 
 
@@ -344,6 +445,7 @@ def c_header(model: dict[str, Any]) -> str:
         real = fmt_start(v) if v["type"] == "Real" and "start" in v else "0.0"
         integer = int(v["start"]) if v["type"] in ("Integer", "Boolean") and "start" in v else 0
         string = c_string(v["start"]) if v["type"] == "String" else "NULL"
+        max_size = v.get("maxSize", 0)
         offset = (
             f"offsetof(ModelVars, {v['array']}) + {v['index'] - 1} * sizeof(int)"
             if "array" in v
@@ -352,7 +454,7 @@ def c_header(model: dict[str, Any]) -> str:
         out.append(
             f"    {{{c_string(v['name'])}, {v['vr']}, {FMU_TYPES[v['type']]}, "
             f"{CAUSALITIES[v['causality']]}, {offset}, "
-            f"{real}, {integer}, {string}}},"
+            f"{real}, {integer}, {string}, {max_size}}},"
         )
     out += [
         "};",
@@ -379,7 +481,10 @@ def variable_rows(model: dict[str, Any]) -> list[list[str]]:
             continue
         start = fmt_start(v) if v["causality"] != "output" else ""
         name, vr = v["name"], str(v["vr"])
-        if "array" in v:
+        kind = v["type"]
+        if kind == "Binary":
+            kind = f"Binary (maxSize {v['maxSize']})"
+        elif "array" in v:
             name, vr = f"{v['array']}[1..{wire}]", f"{v['vr']}..{v['vr'] + wire - 1}"
         rows.append(
             [
@@ -387,7 +492,7 @@ def variable_rows(model: dict[str, Any]) -> list[list[str]]:
                 vr,
                 v["causality"],
                 variability(v, model),
-                v["type"],
+                kind,
                 f"`{start}`" if start else "",
                 v.get("unit", ""),
                 v["description"],
@@ -447,11 +552,13 @@ def write_if_changed(path: Path, text: str) -> None:
 
 def main(argv: list[str]) -> int:
     try:
-        if len(argv) == 3 and argv[0] == "build":
-            model = load(Path(argv[1]))
+        if len(argv) in (3, 4) and argv[0] == "build" and argv[3:] in ([], ["--fmi3"]):
+            fmi = 3 if argv[3:] else 2
+            model = load(Path(argv[1]), fmi)
             out = Path(argv[2])
             out.mkdir(parents=True, exist_ok=True)
-            write_if_changed(out / "modelDescription.xml", model_description(model))
+            describe = model_description3 if fmi == 3 else model_description
+            write_if_changed(out / "modelDescription.xml", describe(model))
             write_if_changed(out / f"{model['name']}_vars.h", c_header(model))
             write_if_changed(out / "index.html", index_html(model))
             return 0

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Package every native FMU built in BUILD/native_fmus/<Model>/ into OUT/<Model>.fmu:
-modelDescription.xml, binaries/linux64/<Model>.so, documentation/index.html and, for an
+"""Package every native FMU built in BUILD/native_fmus/<Model>/ into OUT/<Model>.fmu (FMI 2.0)
+and its FMI 3.0 twin built in BUILD/native_fmus_fmi3/<Model>/ into OUT/<Model>_fmi3.fmu:
+modelDescription.xml, binaries/<platform>/<Model>.so, documentation/index.html and, for an
 encrypted model, the cipher library, every backend and the bundled GMP/libsodium from
 BUILD/lib (all with RUNPATH $ORIGIN, so the FMU runs where EncDyn is not installed).
 
@@ -23,6 +24,9 @@ from gen_model import DescriptionError, load
 NATIVE = Path(__file__).resolve().parent.parent
 CIPHER_LIBS = ("libcipher.so", "libcipher_*.so", "libgmp.so.*", "libsodium.so.*")
 STAMP = (1980, 1, 1, 0, 0, 0)
+# Where each FMI version's build lands, its FMU's file suffix and its binaries folder (FMI 3.0
+# names platforms as architecture-os tuples).
+VERSIONS = {2: ("native_fmus", "", "linux64"), 3: ("native_fmus_fmi3", "_fmi3", "x86_64-linux")}
 
 
 def add(zf: zipfile.ZipFile, src: Path, arcname: str) -> None:
@@ -32,13 +36,14 @@ def add(zf: zipfile.ZipFile, src: Path, arcname: str) -> None:
     zf.writestr(info, src.read_bytes())
 
 
-def package(model_json: Path, build: Path, out: Path) -> str:
+def package(model_json: Path, build: Path, out: Path, fmi: int) -> str:
     model = load(model_json)
     name = model["name"]
-    made = build / "native_fmus" / name
+    folder, suffix, platform = VERSIONS[fmi]
+    made = build / folder / name
     files = {
         "modelDescription.xml": made / "modelDescription.xml",
-        f"binaries/linux64/{name}.so": made / f"{name}.so",
+        f"binaries/{platform}/{name}.so": made / f"{name}.so",
         "documentation/index.html": made / "index.html",
     }
     if "cipher" in model or "split" in model:
@@ -46,12 +51,12 @@ def package(model_json: Path, build: Path, out: Path) -> str:
         backends = [p for p in libs if p.name.startswith("libcipher_")]
         if not (build / "lib" / "libcipher.so").exists() or not backends:
             raise FileNotFoundError(f"{build / 'lib'}: libcipher.so and its backends are needed by {name}")
-        files.update({f"binaries/linux64/{p.name}": p for p in libs})
+        files.update({f"binaries/{platform}/{p.name}": p for p in libs})
     missing = [str(p) for p in files.values() if not p.exists()]
     if missing:
         raise FileNotFoundError(f"{name}: not built: {', '.join(missing)}")
-    target = out / f"{name}.fmu"
-    tmp = out / f".{name}.fmu.tmp"
+    target = out / f"{name}{suffix}.fmu"
+    tmp = out / f".{name}{suffix}.fmu.tmp"
     with zipfile.ZipFile(tmp, "w") as zf:
         for arcname, src in files.items():
             add(zf, src, arcname)
@@ -68,7 +73,8 @@ def main(argv: list[str]) -> int:
     models = sorted(NATIVE.glob("*/model.json"))
     try:
         for m in models:
-            print(f"export_native: built {package(m, build, out)}")
+            for fmi in VERSIONS:
+                print(f"export_native: built {package(m, build, out, fmi)}")
     except (DescriptionError, OSError) as e:
         print(f"export_native: {e}", file=sys.stderr)
         return 1
