@@ -303,11 +303,12 @@ fmi2Status fmu_get_binary(fmi2Component c, const char *fn, const fmi2ValueRefere
     for (size_t i = 0; i < nvr; i++) {
         const FmuVar *v = lookup(fmu, fn, vr[i], FMU_BINARY);
         if (v == NULL) return fmi2Error;
-        const unsigned char *p = var_addr(fmu, v);
-        size_t n = v->max_size;
-        while (n > 0 && p[n - 1] == 0) n--;
-        values[i] = p;
-        sizes[i] = n;
+        /* Whole int32 limbs up to the last nonzero one: the bytes cipher_ct_serialize makes. */
+        const int32_t *limbs = var_addr(fmu, v);
+        size_t n = v->max_size / sizeof *limbs;
+        while (n > 0 && limbs[n - 1] == 0) n--;
+        values[i] = var_addr(fmu, v);
+        sizes[i] = n * sizeof *limbs;
     }
     return fmi2OK;
 }

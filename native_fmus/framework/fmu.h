@@ -111,11 +111,13 @@ fmi2Status fmu_one_sample(const FmuInstance *fmu, double h, double Ts);
 fmi2Status fmu_check_sample_time(const FmuInstance *fmu, double Ts);
 
 /* The FMI 3.0 Binary get/set of fmi3.c, with the core's call-order and
- * variable checks. A set copies the bytes and zeroes the rest of the
+ * variable checks. A Binary variable is an int32 array (a ciphertext's wire
+ * form, docs/ciphers.md). A set copies the bytes and zeroes the rest of the
  * variable's maxSize bytes, refusing (fmi2Error naming the variable) a larger
- * value; so a get can return the value without its trailing zero bytes (its
- * address in the variable block and that size): what crosses the wire is the
- * ciphertext, not its padding, and the receiver holds the same bytes. */
+ * value; so a get can return the value without its trailing zero limbs (its
+ * address in the variable block and that size, the bytes cipher_ct_serialize
+ * makes): what crosses the wire is the ciphertext, not its padding, and the
+ * receiver holds the same array. */
 fmi2Status fmu_get_binary(fmi2Component c, const char *fn, const fmi2ValueReference vr[], size_t nvr,
                           size_t sizes[], const unsigned char *values[]);
 fmi2Status fmu_set_binary(fmi2Component c, const char *fn, const fmi2ValueReference vr[], size_t nvr,
