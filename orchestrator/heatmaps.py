@@ -292,6 +292,12 @@ def _passfail(spec: SweepSpec, grid: _Grid, predictor: PointPredictor | None, pa
     report.figures.append(str(path))
 
 
+def single_draw_cells(cells: dict[tuple[float, float], list[Row]], seeds: int) -> list[tuple[float, float]]:
+    """The cells that ran fewer than the full count of seeds (off the edge): their colour on the
+    pass-probability map is one draw, not a probability, so the map marks them."""
+    return sorted(k for k, rows in cells.items() if len(rows) < seeds)
+
+
 def _pass_probability(spec: SweepSpec, grid: _Grid, stem: str, path: Path, report: PlotReport) -> None:
     """The pass fraction of each cell over its seeds; cells whose seeds disagree show k/n."""
     assert spec.replicate is not None
@@ -305,8 +311,13 @@ def _pass_probability(spec: SweepSpec, grid: _Grid, stem: str, path: Path, repor
         if 0 < k < len(rows):
             ax.text(grid.xs.index(x), grid.ys.index(y), f"{k}/{len(rows)}", ha="center", va="center",
                     fontsize=5.5)
-    grid.axes(ax)
     rep = spec.replicate
+    few = [(grid.xs.index(x), grid.ys.index(y)) for x, y in single_draw_cells(grid.cells, rep.seeds)]
+    if few:
+        ax.scatter(*zip(*few, strict=True), s=6, c="black", marker="o",
+                   label=f"{rep.first} seed(s) only (off the edge): one draw, not a probability")
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12))
+    grid.axes(ax)
     ax.set_title(f"{stem}: pass probability ({rep.seeds} seeds at the edge, {rep.first} elsewhere)",
                  fontsize=10)
     fig.tight_layout()

@@ -98,6 +98,12 @@ def test_adaptive_sweep_gives_the_full_count_only_to_edge_cells(sweep_dir):
     assert sorted(r["pass"] for r in at) == ["false"] * 3 + ["true"] * 3
     heatmaps.plot_sweep(_spec(sweep_dir, 1), out)
     assert (out / "figures" / "s-passprob.png").stat().st_size > 0
+    # the map marks exactly the single-seed cells (off the edge) as one draw
+    by_cell: dict[tuple[float, float], list] = {}
+    for r in rows:
+        by_cell.setdefault((float(r["c.nu"]), float(r["c.lambda"])), []).append(r)
+    marked = {(int(y), int(x)) for x, y in heatmaps.single_draw_cells(by_cell, 6)}
+    assert marked == set(passed) - edge
     # a resumed sweep runs nothing more, in either wave
     before = len(calls(sweep_dir))
     again = engine.run_sweep(_spec(sweep_dir, 1), out, workers=2, progress=False, resume=True)
