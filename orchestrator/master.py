@@ -24,7 +24,7 @@ from typing import Any
 
 from encdyn.fmi2raw import Fmi2Raw
 from encdyn.fmucache import STATUS_NAMES, FmuCache, Instance
-from encdyn.graph import Component, Graph, VarRef, dependency_order, expand_connection
+from encdyn.graph import Component, Graph, VarRef, dependency_order, expand_connection, scalar_links
 from encdyn.limbs import DIAGNOSTIC, FLAGS_LIMB
 from encdyn.modeldesc import variables_of
 from encdyn.termination import RunEnd, termination_requested
@@ -227,7 +227,7 @@ def _wire(graph: Graph, slots: dict[str, _Slot]) -> tuple[_Columns, _Flags]:
     where the flags limb of each ciphertext leaving a component is."""
     reads: dict[str, dict[str, None]] = {n: {} for n in slots}  # ordered sets: limbs stay adjacent
     writes: dict[str, dict[str, None]] = {n: {} for n in slots}
-    links = graph.scalar_links()
+    links = scalar_links(graph)
     for c in links:
         reads[c.src.comp][c.src.var] = None
         writes[c.dst.comp][c.dst.var] = None

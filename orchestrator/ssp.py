@@ -25,7 +25,7 @@ from lxml import etree
 
 from encdyn import atomic, limits
 from encdyn.errors import UserError, quoted
-from encdyn.graph import Graph, load_graph
+from encdyn.graph import Graph, load_graph, scalar_links
 from encdyn.modeldesc import parse_text, variables_of
 
 NS = {
@@ -98,7 +98,7 @@ def build_ssd(g: Graph, sources: dict[Path, str]) -> etree._Element:
                 etree.SubElement(c, _q("ssc", v.type if v.type in _TYPES else "Integer"))
         if comp.parameters:
             _bindings(el, name, comp.parameters, variables)
-    links = g.scalar_links()  # SSP 1.0 connects scalars: a ciphertext limb by limb
+    links = scalar_links(g)  # SSP 1.0 connects scalars: a ciphertext limb by limb
     conns_el = etree.SubElement(system, _q("ssd", "Connections")) if links else None
     for c in links:
         etree.SubElement(conns_el, _q("ssd", "Connection"), startElement=c.src.comp, startConnector=c.src.var,
@@ -113,7 +113,7 @@ def build_ssd(g: Graph, sources: dict[Path, str]) -> etree._Element:
 
 def _connector_names(g: Graph) -> dict[str, list[str]]:
     out: dict[str, list[str]] = {n: [] for n in g.components}
-    links = g.scalar_links()
+    links = scalar_links(g)
     refs = [*(c.src for c in links), *(c.dst for c in links), *g.record]
     for r in refs:
         v = g.components[r.comp].variable(r.var)

@@ -12,7 +12,7 @@ from fmus.build import build_all
 from fmus.fixtures import write_graph
 
 from encdyn import cli
-from encdyn.graph import LIMB_BYTES, expand_connection, load_graph
+from encdyn.graph import LIMB_BYTES, expand_connection, load_graph, scalar_links
 from encdyn.runner import run_graph
 
 
@@ -51,7 +51,7 @@ def test_limb_by_limb_connections_are_one_ciphertext_connection(blocks):
     limbwise = [{"from": f"a.z[{i}]", "to": f"b.w[{i}]"} for i in (3, 1, 4, 2)]
     g, whole = load_graph(limb_graph(blocks, limbwise)), load_graph(limb_graph(blocks, WHOLE))
     assert [(str(c.src), str(c.dst), c.limbs) for c in g.connections] == [("a.z", "b.w", 4)]
-    assert g.scalar_links() == whole.scalar_links()
+    assert scalar_links(g) == scalar_links(whole)
     assert np.array_equal(run_graph(limb_graph(blocks, limbwise)).table["b.z[2]"],
                           run_graph(limb_graph(blocks, WHOLE)).table["b.z[2]"])
 

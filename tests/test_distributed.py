@@ -25,11 +25,11 @@ from encdyn import cli
 from encdyn.distributed.address import Address
 from encdyn.distributed.processes import Lines
 from encdyn.distributed.serve import READY
+from encdyn.graph import ALGORITHMS
 from encdyn.results import table_csv
 from encdyn.runner import run_graph
 
 EXAMPLES = ("duffing_plain", "duffing_encrypted", "teleop_plain", "teleop_encrypted")
-ALGORITHMS = ("jacobi", "gauss-seidel")
 
 
 def children() -> set[int]:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import csv
 
-from encdyn import reproduce
+from encdyn.reproduction import document as reproduce
 
 # pass iff lambda >= 6 nu; above that nu a noise overflow first, except at (132, 23), where the
 # plaintext bound is crossed first. 20 seeds per cell (the Fig. 6 spec's [replicate]: a cell works

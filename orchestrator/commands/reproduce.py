@@ -29,8 +29,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from encdyn import reproduce  # numpy and the engine: not for parsing the command line
-    from encdyn.claims import CLAIMS, STUDIES
+    from encdyn.reproduction import (
+        document as reproduce,  # numpy and the engine: not for parsing the command line
+    )
+    from encdyn.reproduction.claims import CLAIMS, STUDIES
     from encdyn.sweep.engine import META_NAME
 
     if args.workers < 1:

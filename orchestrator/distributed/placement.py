@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from encdyn.errors import UserError
-from encdyn.graph import Connection
+from encdyn.graph.model import Connection
 
 
 @dataclass(frozen=True)

@@ -16,12 +16,11 @@ from typing import Any
 
 from encdyn import limits
 from encdyn.errors import UserError
-from encdyn.graph import ENGINES
+from encdyn.graph.model import ALGORITHMS, ENGINES
 from encdyn.sweep import functions
 from encdyn.sweep.replicate import Replication
 from encdyn.sweep.table import RESULT_COLUMNS
 
-ALGORITHMS = ("jacobi", "gauss-seidel")
 METRIC_OPS = ("maxabs", "rms", "final", "amplitude")
 _TOP_KEYS = {
     "name", "description", "graph", "algorithm", "timeout", "repeats", "grid", "fixed",

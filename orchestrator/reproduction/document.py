@@ -1,8 +1,8 @@
 """docs/reproduction.md from the studies' results: every figure and numeric claim of the paper
-(encdyn.claims) beside EncDyn's value, the command that produced it, and why the two differ.
+(encdyn.reproduction.claims) beside EncDyn's value, the command that produced it, and why the two differ.
 
 A study that has not run yet is reported as "not reproduced yet", never guessed. Every number of
-the document comes from the result tables or from encdyn.reproduce_facts (the paper's
+the document comes from the result tables or from encdyn.reproduction.facts (the paper's
 numbers, the seed code's facts, the FMUs' model.json and the studies' specs and graphs); a row
 that evaluates a formula names it in its command column.
 """
@@ -13,8 +13,9 @@ import os
 from pathlib import Path
 
 from encdyn import atomic
-from encdyn.claims import CLAIMS, STUDIES, command, seeds_note, study_rows
 from encdyn.paths import REPO_ROOT
+from encdyn.reproduction.claims import CLAIMS, STUDIES, seeds_note
+from encdyn.reproduction.measure import command, study_rows
 
 MAX_FIGURE_BYTES = 300_000
 RESULTS = REPO_ROOT / "results" / "studies"

@@ -1,8 +1,8 @@
-"""System graphs: load an SSP-like JSON graph and validate all of it before anything runs.
+"""Load a system graph (an SSP-like JSON file, docs/graph.md) and validate all of it before
+anything runs.
 
 Every problem is a UserError whose message names the file, the JSON path (`$.connections[2].to`)
-and what was expected. The format is documented in docs/graph.md; the JSON Schema ships in
-orchestrator/schemas/graph.schema.json.
+and what was expected.
 """
 
 from __future__ import annotations
@@ -10,251 +10,36 @@ from __future__ import annotations
 import copy
 import json
 import math
-import re
-from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from encdyn import backends, limits
 from encdyn.distributed.address import parse_address
-from encdyn.errors import QUOTE_LIMIT, UserError
-from encdyn.modeldesc import (
-    article,
-    check_binary,
-    convert_value,
-    describe_fmu,
-    feedthrough,
-    start_value,
-    variables_of,
+from encdyn.errors import UserError
+from encdyn.graph.model import (
+    ALGORITHMS,
+    EXCHANGED_TYPES,
+    SAMPLE_TIME,
+    Component,
+    Connection,
+    Graph,
+    VarRef,
+    as_path,
 )
+from encdyn.graph.order import dependency_order, feedthrough_cycle
+from encdyn.graph.schema import first_schema_error
+from encdyn.graph.wiring import (
+    ciphertexts_of,
+    expand_connection,
+    limb_of,
+    mismatch,
+    variable_names,
+    whole_ciphertexts,
+)
+from encdyn.modeldesc import article, check_binary, convert_value, describe_fmu, start_value, variables_of
 
-if TYPE_CHECKING:  # fmpy and jsonschema are imported where used: `encdyn --help` needs neither
-    import jsonschema
+if TYPE_CHECKING:  # fmpy is imported where used: `encdyn --help` does not need it
     from fmpy.model_description import ModelDescription, ModelVariable
-
-ALGORITHMS = ("jacobi", "gauss-seidel")
-ENGINES = ("local", "mosaik")  # the in-process master, or each component a mosaik simulator process
-SAMPLE_TIME = "Ts"  # the parameter of the sampled models (docs/fmu_contract.md)
-EXCHANGED_TYPES = ("Real", "Integer", "Boolean", "Enumeration")  # what connections and records carry
-LIMB_BYTES = 4  # a ciphertext limb is an fmi2Integer
-FILE_SUFFIX = "File"  # a String parameter named *File is a path, relative to the graph file (keyFile)
-_ELEMENT = re.compile(r"^(.+)\[([1-9][0-9]*)\]$")
-
-
-@dataclass(frozen=True)
-class VarRef:
-    comp: str
-    var: str
-
-    def __str__(self) -> str:
-        return f"{self.comp}.{self.var}"
-
-    @staticmethod
-    def parse(text: str) -> VarRef:
-        comp, _, var = text.partition(".")
-        return VarRef(comp, var)
-
-
-@dataclass(frozen=True)
-class Connection:
-    """src -> dst; with `limbs` > 0 both are ciphertexts and every limb name[i] is connected."""
-
-    src: VarRef
-    dst: VarRef
-    limbs: int = 0
-
-
-@dataclass(frozen=True)
-class ScalarLink:
-    """One FMU variable into another: what a connection means to a master."""
-
-    src: VarRef
-    dst: VarRef
-    src_vr: int
-    dst_vr: int
-
-
-@dataclass(frozen=True)
-class Ciphertext:
-    """A ciphertext variable of an FMU: the Integer variables name[1]..name[n] holding its packed
-    limb array (header and value limbs, docs/graph.md)."""
-
-    name: str
-    causality: str
-    limbs: tuple[ModelVariable, ...]  # limbs[i - 1] is name[i]
-
-
-@dataclass
-class Component:
-    name: str
-    fmu: Path
-    md: ModelDescription
-    parameters: dict[str, Any]  # values set on the FMU (graph values and overrides), typed
-    ciphertexts: dict[str, Ciphertext] = field(default_factory=dict)
-
-    def variable(self, name: str) -> ModelVariable:
-        return variables_of(self.md)[name]
-
-    def resolved_parameters(self) -> dict[str, Any]:
-        """Every parameter of the FMU with the value this run uses (defaults filled in)."""
-        out = {}
-        for v in self.md.modelVariables:
-            if v.causality == "parameter":
-                out[v.name] = self.parameters.get(v.name, start_value(v))
-        return out
-
-
-@dataclass
-class Graph:
-    source: Path | None
-    base_dir: Path
-    components: dict[str, Component]
-    connections: list[Connection]
-    start: float
-    stop: float
-    step: float
-    algorithm: str
-    order: list[str]  # Gauss-Seidel step order (also the initialization order), resolved
-    record: list[VarRef]
-    reference: dict[str, Any] | None
-    criteria: dict[str, float]
-    data: dict[str, Any] = field(repr=False)  # the JSON with overrides and algorithm applied
-
-    @property
-    def name(self) -> str:
-        return str(self.source) if self.source else "<graph>"
-
-    @property
-    def engine(self) -> str:
-        return str(self.data["experiment"].get("engine", "local"))
-
-    def n_steps(self) -> int:
-        return round((self.stop - self.start) / self.step)
-
-    def times(self) -> list[float]:
-        return [self.start + k * self.step for k in range(self.n_steps() + 1)]
-
-    def scalar_links(self) -> list[ScalarLink]:
-        return [link for c in self.connections for link in expand_connection(self.components, c)]
-
-    def ciphertext_bytes_per_step(self) -> int:
-        """Bytes of ciphertext limbs crossing FMU boundaries in one macro step (every connection
-        moves its value once per step, whatever the algorithm)."""
-        return LIMB_BYTES * sum(c.limbs for c in self.connections)
-
-
-def expand_connection(components: dict[str, Component], c: Connection) -> list[ScalarLink]:
-    """A connection as the scalar variables it moves: one link, or one per ciphertext limb."""
-    src, dst = components[c.src.comp], components[c.dst.comp]
-    if not c.limbs:
-        return [ScalarLink(c.src, c.dst, src.variable(c.src.var).valueReference,
-                           dst.variable(c.dst.var).valueReference)]
-    pairs = zip(src.ciphertexts[c.src.var].limbs, dst.ciphertexts[c.dst.var].limbs, strict=True)
-    return [ScalarLink(VarRef(c.src.comp, a.name), VarRef(c.dst.comp, b.name), a.valueReference,
-                       b.valueReference) for a, b in pairs]
-
-
-def ciphertexts_of(md: ModelDescription) -> dict[str, Ciphertext]:
-    """The Integer arrays name[1]..name[n] of one causality, complete, as ciphertext variables."""
-    found: dict[str, dict[int, ModelVariable]] = {}
-    for v in md.modelVariables:
-        m = _ELEMENT.match(v.name)
-        if m and v.type == "Integer":
-            found.setdefault(m.group(1), {})[int(m.group(2))] = v
-    out = {}
-    for name, elements in found.items():
-        limbs = tuple(elements.get(i) for i in range(1, len(elements) + 1))
-        if all(limbs) and len({v.causality for v in elements.values()}) == 1 and name not in variables_of(md):
-            out[name] = Ciphertext(name, limbs[0].causality, limbs)  # type: ignore[union-attr, arg-type]
-    return out
-
-
-def limb_of(ciphertexts: dict[str, Ciphertext], var: str) -> tuple[Ciphertext, int] | None:
-    """(ciphertext, 1-based index) when `var` is one limb of one of these ciphertext variables."""
-    m = _ELEMENT.match(var)
-    ct = ciphertexts.get(m.group(1)) if m else None
-    return (ct, int(m.group(2))) if ct and m else None
-
-
-def variable_names(comp_md: ModelDescription) -> list[str]:
-    """An FMU's variable names with each ciphertext as one entry, name[1..n]."""
-    cts = ciphertexts_of(comp_md)
-    out = []
-    for v in comp_md.modelVariables:
-        limb = limb_of(cts, v.name)
-        if limb is None:
-            out.append(v.name)
-        elif limb[1] == 1:
-            out.append(f"{limb[0].name}[1..{len(limb[0].limbs)}]")
-    return out
-
-
-def schema() -> dict[str, Any]:
-    return json.loads(resources.files("encdyn").joinpath("schemas/graph.schema.json").read_text())
-
-
-def _jsonpath(parts: Any) -> str:
-    out = "$"
-    for p in parts:
-        out += f"[{p}]" if isinstance(p, int) else f".{p}"
-    return out
-
-
-def _schema_message(err: jsonschema.ValidationError) -> str:
-    path = _jsonpath(err.absolute_path)
-    v = err.validator
-    if v == "required":
-        missing = err.message.split("'")[1]
-        return f"{path}: missing field '{missing}'"
-    if v == "additionalProperties":
-        allowed = sorted(err.schema.get("properties", {}))
-        unknown = sorted(set(err.instance) - set(allowed))
-        return f"{path}: unknown field '{unknown[0]}' (expected one of: {', '.join(allowed)})"
-    if v == "type":
-        return f"{path}: expected {err.validator_value}, got {_shown(err.instance)}"
-    if v == "enum":
-        allowed = ", ".join(map(str, err.validator_value))
-        return f"{path}: expected one of {allowed}, got {_shown(err.instance)}"
-    if v == "exclusiveMinimum":
-        return f"{path}: expected a number > {err.validator_value}, got {_shown(err.instance)}"
-    if v == "pattern":
-        what = "HOST:PORT or unix:/PATH" if list(err.absolute_path)[-1:] == ["at"] else _PATTERNS.get(
-            err.validator_value, f"text matching {err.validator_value}")
-        return f"{path}: expected {what}, got {_shown(err.instance)}"
-    return f"{path}: {_cut(err.message)}"
-
-
-_PATTERNS = {  # what the schema's patterns mean, in words
-    r"^[A-Za-z_][A-Za-z0-9_]*\.[^.\s][^\s]*$": "'component.variable'",
-    r"^[A-Za-z_][A-Za-z0-9_]*$": "a name of letters, digits and '_' (not starting with a digit)",
-}
-
-
-def _shown(value: Any) -> str:
-    """A JSON value in a message, cut to a bounded length (a 500k-entry list is not echoed)."""
-    return _cut(json.dumps(value))
-
-
-def _cut(text: str) -> str:
-    return text if len(text) <= QUOTE_LIMIT else f"{text[:QUOTE_LIMIT]}... ({len(text)} characters)"
-
-
-def _first_schema_error(data: dict[str, Any]) -> str | None:
-    import jsonschema
-
-    validator = jsonschema.Draft202012Validator(schema())
-    errors = sorted(validator.iter_errors(data), key=lambda e: list(map(str, e.absolute_path)))
-    if not errors:
-        return None
-    err = errors[0]
-    if err.validator == "oneOf" and err.context:
-        # A reference is either a model or a graph: report against the branch the user meant.
-        branch = 1 if isinstance(err.instance, dict) and "graph" in err.instance else 0
-        sub = [e for e in err.context if e.schema_path[0] == branch]
-        if sub:
-            return _schema_message(sub[0])
-    return _schema_message(err)
 
 
 class _DuplicateKey(Exception):
@@ -326,7 +111,7 @@ class _Loader:
         return UserError(f"{self.name}: {path}: {what}")
 
     def load(self, overrides: dict[str, Any], algorithm: str | None) -> Graph:
-        msg = _first_schema_error(self.data)
+        msg = first_schema_error(self.data)
         if msg:
             raise UserError(f"{self.name}: {msg}")
         if algorithm is not None:
@@ -357,7 +142,7 @@ class _Loader:
         record = self._varrefs(comps, self.data["record"], "$.record")
         reference = self._reference(comps, record)
         if exp.get("engine") == "mosaik":  # the sites must step as the graph's order says
-            from encdyn.distributed.placement import sites_of
+            from encdyn.distributed.placement import sites_of  # not at import: placement imports the model
 
             sites_of(self.data, order, conns, algo, self.name)
         return Graph(
@@ -571,7 +356,7 @@ class _Loader:
                 raise self.fail(where + ".from", f"'{src}' is {article(stype)} (expected a Real, Integer, "
                                 "Boolean or Enumeration variable)")
             if sn != dn:
-                raise self.fail(where, _mismatch(src, sn, stype, dst, dn, dtype))
+                raise self.fail(where, mismatch(src, sn, stype, dst, dn, dtype))
             if stype != dtype:
                 raise self.fail(where, f"'{src}' is {stype} but '{dst}' is {dtype} "
                                 "(expected the same type on both ends)")
@@ -587,30 +372,8 @@ class _Loader:
                 limbs[i] = conn
             else:
                 conns.append(conn)
-        return conns + self._whole_ciphertexts(comps, limbs)
+        return conns + whole_ciphertexts(comps, limbs, self.fail)
 
-    def _whole_ciphertexts(self, comps: dict[str, Component],
-                           limbs: dict[int, Connection]) -> list[Connection]:
-        """Connections given limb by limb must connect every limb of one ciphertext to the same
-        limb of another (what an SSP file, which has no arrays, holds): they become one connection."""
-        groups: dict[tuple[VarRef, VarRef], list[int]] = {}
-        for i, c in limbs.items():
-            s = limb_of(comps[c.src.comp].ciphertexts, c.src.var)
-            d = limb_of(comps[c.dst.comp].ciphertexts, c.dst.var)
-            whole = (VarRef(c.src.comp, s[0].name) if s else c.src,
-                     VarRef(c.dst.comp, d[0].name) if d else c.dst)
-            if not (s and d and s[1] == d[1] and len(s[0].limbs) == len(d[0].limbs)):
-                raise self.fail(f"$.connections[{i}]", _partial(c, whole, s, d))
-            groups.setdefault(whole, []).append(i)
-        out = []
-        for (src, dst), where in groups.items():
-            n = len(comps[src.comp].ciphertexts[src.var].limbs)
-            if len(where) != n:
-                raise self.fail(f"$.connections[{where[0]}]", f"'{src}' -> '{dst}' is connected in "
-                                f"{len(where)} of its {n} limbs (expected every limb, best as one "
-                                f"connection: \"from\": \"{src}\", \"to\": \"{dst}\")")
-            out.append(Connection(src, dst, n))
-        return out
 
     def _order(self, comps: dict[str, Component], conns: list[Connection], algo: str) -> list[str]:
         given = self.data["experiment"].get("order")
@@ -669,90 +432,3 @@ class _Loader:
                             "'param' naming an FMU parameter)")
         typed = [convert_value(v, value, f"{self.name}: {where}") for v in found]  # each must accept it
         return typed[0]
-
-
-def is_file_parameter(pname: str, value: Any) -> bool:
-    """A String parameter named *File (or "comp.*File") with a path in it."""
-    return pname.endswith(FILE_SUFFIX) and isinstance(value, str) and bool(value)
-
-
-def as_path(pname: str, value: Any, base: Path | None) -> Any:
-    """A String parameter named *File is a path: made absolute against base (the graph's folder,
-    or the working directory for --set), since the FMU does not run where the graph is. With no
-    base (a model served from a serve's own directory) it stays as written: a relative path names
-    a file in that directory, found by the serve (encdyn.distributed.fmusim)."""
-    if base is not None and is_file_parameter(pname, value):
-        return str((base / value).resolve())
-    return value
-
-
-def _describe(ref: VarRef, limbs: int, kind: str) -> str:
-    return f"'{ref}' is a ciphertext of {limbs} Integer limbs" if limbs else f"'{ref}' is {article(kind)}"
-
-
-def _mismatch(src: VarRef, sn: int, stype: str, dst: VarRef, dn: int, dtype: str) -> str:
-    if sn and dn:
-        return (f"'{src}' is a ciphertext of {sn} Integer limbs but '{dst}' one of {dn} (expected "
-                "ciphertexts of the same length: the FMUs were built for different key sizes)")
-    return (f"{_describe(src, sn, stype)} but {_describe(dst, dn, dtype)} (expected a ciphertext on "
-            "both ends or on neither)")
-
-
-def _partial(c: Connection, whole: tuple[VarRef, VarRef], s: tuple[Ciphertext, int] | None,
-             d: tuple[Ciphertext, int] | None) -> str:
-    """Why a connection of single limbs is not part of a whole ciphertext connection."""
-    head = f"'{c.src}' -> '{c.dst}'"
-    if not (s and d):
-        return (f"{head} connects one limb of a ciphertext ('{whole[0] if s else whole[1]}') with a scalar "
-                "(expected ciphertext to ciphertext, every limb: \"from\": \"comp.name\" without [i])")
-    if len(s[0].limbs) != len(d[0].limbs):
-        return (f"{head}: '{whole[0]}' is a ciphertext of {len(s[0].limbs)} Integer limbs but '{whole[1]}' "
-                f"one of {len(d[0].limbs)} (expected ciphertexts of the same length)")
-    return f"{head} connects limb {s[1]} to limb {d[1]} (expected each limb to the same limb)"
-
-
-def dependency_order(names: list[str], conns: list[Connection]) -> list[str]:
-    """Producers before consumers. A cycle is broken at the remaining component with the fewest
-    connections from components not yet placed (ties: declaration order), so in the
-    teleoperation loop both plants (one input each) come before the controller (six)."""
-    order: list[str] = []
-    while len(order) < len(names):
-        placed = set(order)
-        waiting = {n: sum(1 for c in conns if c.dst.comp == n and c.src.comp not in placed | {n})
-                   for n in names if n not in placed}
-        order.append(min(waiting, key=lambda n: (waiting[n], names.index(n))))
-    return order
-
-
-def feedthrough_cycle(comps: dict[str, Component], conns: list[ScalarLink]) -> list[str] | None:
-    """A cycle of variables through connections and direct feedthrough, named, or None."""
-    edges: dict[str, set[str]] = {}
-    for c in conns:
-        edges.setdefault(str(c.src), set()).add(str(c.dst))
-    for name, comp in comps.items():
-        for out, ins in feedthrough(comp.md).items():
-            for i in ins:
-                edges.setdefault(f"{name}.{i}", set()).add(f"{name}.{out}")
-    state: dict[str, int] = {}
-    stack: list[str] = []
-
-    def visit(node: str) -> list[str] | None:
-        state[node] = 1
-        stack.append(node)
-        for nxt in sorted(edges.get(node, ())):
-            if state.get(nxt) == 1:
-                return [*stack[stack.index(nxt):], nxt]
-            if nxt not in state:
-                found = visit(nxt)
-                if found:
-                    return found
-        stack.pop()
-        state[node] = 2
-        return None
-
-    for node in sorted(edges):
-        if node not in state:
-            found = visit(node)
-            if found:
-                return found
-    return None
