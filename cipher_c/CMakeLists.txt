@@ -72,6 +72,41 @@ foreach(backend IN ITEMS plain dyer paillier)
   endif()
 endforeach()
 
+# The SEAL backends (seal-bfv, seal-ckks): C++ modules exporting the same C table, with
+# Microsoft SEAL linked statically, so the directory still needs only GMP and libsodium.
+# SEAL is built once into build/deps/seal by scripts/build_seal.sh (scripts/setup.sh runs it);
+# every build tree (release, ASan) links that one build.
+set(ENCDYN_SEAL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../build/deps/seal CACHE PATH
+  "Microsoft SEAL 4.1 install prefix (scripts/build_seal.sh)")
+find_package(SEAL 4.1 CONFIG QUIET PATHS ${ENCDYN_SEAL_DIR} NO_DEFAULT_PATH)
+set(CIPHER_SEAL_BACKENDS)
+if(SEAL_FOUND)
+  enable_language(CXX)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  foreach(scheme IN ITEMS bfv ckks)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/backends/seal_${scheme}.cpp)
+      set(target cipher_seal-${scheme})
+      add_library(${target} MODULE backends/seal_${scheme}.cpp)
+      set_target_properties(${target} PROPERTIES PREFIX "lib" SUFFIX ".so"
+        CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+      target_include_directories(${target} PRIVATE
+        ${CMAKE_CURRENT_SOURCE_DIR}/include ${GMP_INCLUDE_DIR})
+      target_link_libraries(${target} PRIVATE SEAL::seal ${GMP_LIBRARY})
+      if(NOT ENCDYN_SANITIZE)
+        # an FMU carries no C++ runtime of its own build machine
+        target_link_options(${target} PRIVATE -static-libstdc++ -static-libgcc)
+      endif()
+      cipher_runpath(${target} "\$ORIGIN")
+      add_dependencies(cipher ${target})
+      list(APPEND CIPHER_SEAL_BACKENDS seal-${scheme})
+    endif()
+  endforeach()
+else()
+  message(STATUS "Microsoft SEAL not found in ${ENCDYN_SEAL_DIR}: seal-bfv and seal-ckks are "
+    "not built (scripts/setup.sh builds SEAL)")
+endif()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
   add_subdirectory(tests)
 endif()

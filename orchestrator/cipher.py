@@ -35,6 +35,7 @@ HEADER_LIMBS = 4
 ERROR_BYTES = 256
 _DIAGNOSE = 0x01
 _EXPOSE_KEY = 0x02
+_INSECURE = 0x04
 _INT64 = (-(1 << 63), (1 << 63) - 1)
 
 
@@ -73,6 +74,7 @@ class Capability(IntFlag):
     MUL_INT = 0x10
     DIAGNOSE = 0x20
     PUBLIC_ENCRYPT = 0x40
+    APPROXIMATE = 0x80
 
 
 class CipherError(Exception):
@@ -176,6 +178,12 @@ _SIGNATURES: dict[str, tuple[Any, tuple[Any, ...]]] = {
     "cipher_wire_limbs": (ctypes.c_int, (_CTX,)),
     "cipher_pack": (ctypes.c_int, (_CTX, _I32P, ctypes.c_int, _I32P, ctypes.c_int)),
     "cipher_unpack": (ctypes.c_int, (_CTX, _I32P, ctypes.c_int, _I32P, ctypes.c_int)),
+    "cipher_ct_max_bytes": (ctypes.c_size_t, (_CTX,)),
+    "cipher_ct_serialize": (
+        ctypes.c_int,
+        (_CTX, _I32P, ctypes.c_int, ctypes.c_char_p, ctypes.c_size_t, ctypes.POINTER(ctypes.c_size_t)),
+    ),
+    "cipher_ct_deserialize": (ctypes.c_int, (_CTX, ctypes.c_char_p, ctypes.c_size_t, _I32P, ctypes.c_int)),
 }
 
 KEY_PUBLIC = 1
@@ -235,8 +243,9 @@ def _ptr(a: np.ndarray) -> Any:
     return a.ctypes.data_as(_I32P)
 
 
-def _flags(diagnose: bool, expose_key: bool) -> int:
-    return (_DIAGNOSE if diagnose else 0) | (_EXPOSE_KEY if expose_key else 0)
+def _flags(diagnose: bool, expose_key: bool, insecure: bool = False) -> int:
+    flags = (_DIAGNOSE, diagnose), (_EXPOSE_KEY, expose_key), (_INSECURE, insecure)
+    return sum(bit for bit, on in flags if on)
 
 
 def _want(kind: str | None) -> int:
@@ -262,6 +271,7 @@ class Context:
         seed: int | None = None,
         diagnose: bool = True,
         expose_key: bool = False,
+        insecure: bool = False,
     ) -> None:
         self._lock = threading.Lock()
         self._handle: int | None = None
@@ -277,7 +287,7 @@ class Context:
             float(resolution),
             int(seed is not None),
             seed or 0,
-            _flags(diagnose, expose_key),
+            _flags(diagnose, expose_key, insecure),
         )
         handle = _CTX()
         err = ctypes.create_string_buffer(ERROR_BYTES)
@@ -434,6 +444,25 @@ class Context:
         w = np.array(wire, dtype=np.int32)
         out = self._new()
         self._call("cipher_unpack", _ptr(w), w.size, _ptr(out), out.size)
+        return Ciphertext(self, out)
+
+    # ---- bytes (FMI 3.0 Binary) ----------------------------------------------
+    @property
+    def max_bytes(self) -> int:
+        """The most bytes any ciphertext of this key takes (an FMI 3.0 Binary's maxSize)."""
+        return int(self._query("cipher_ct_max_bytes"))
+
+    def serialize(self, ct: Ciphertext) -> bytes:
+        """The ciphertext's wire form as bytes, as long as it needs."""
+        buf = ctypes.create_string_buffer(self.max_bytes)
+        used = ctypes.c_size_t(0)
+        self._call("cipher_ct_serialize", _ptr(ct._ct), ct._n(), buf, len(buf), ctypes.byref(used))
+        return buf.raw[: used.value]
+
+    def deserialize(self, data: bytes) -> Ciphertext:
+        """The ciphertext of `data`; CipherError when it is not one of this key."""
+        out = self._new()
+        self._call("cipher_ct_deserialize", bytes(data), len(data), _ptr(out), out.size)
         return Ciphertext(self, out)
 
     # ---- encryption ---------------------------------------------------------

@@ -49,7 +49,11 @@ def test_sizes_and_flags(header, built_lib_dir):
     consts = _defines(header, "CIPHER_")
     assert consts["HEADER_LIMBS"] == cipher.HEADER_LIMBS == cipher._lib().cipher_header_limbs()
     assert consts["ERROR_BYTES"] == cipher.ERROR_BYTES == cipher._lib().cipher_error_bytes()
-    assert (consts["DIAGNOSE"], consts["EXPOSE_KEY"]) == (cipher._DIAGNOSE, cipher._EXPOSE_KEY)
+    assert (consts["DIAGNOSE"], consts["EXPOSE_KEY"], consts["INSECURE"]) == (
+        cipher._DIAGNOSE,
+        cipher._EXPOSE_KEY,
+        cipher._INSECURE,
+    )
 
 
 def test_params_struct(header):

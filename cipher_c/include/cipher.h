@@ -99,6 +99,7 @@ typedef struct cipher_ctx cipher_ctx;
 /* Flags of cipher_params.flags. */
 #define CIPHER_DIAGNOSE 0x01   /* test-bed mode: carry shadow plaintexts, classify decryptions */
 #define CIPHER_EXPOSE_KEY 0x02 /* allow cipher_secret_export (tests only; never in an FMU) */
+#define CIPHER_INSECURE 0x04   /* seal-*: accept parameters below 128-bit security */
 
 typedef struct cipher_params {
     int lambda;        /* dyer: bits of p; paillier: bits of N; plain: unused */
@@ -135,7 +136,8 @@ CIPHER_API int cipher_scheme_tag(const cipher_ctx *ctx);
 #define CIPHER_CAP_MUL 0x08     /* ciphertext x ciphertext */
 #define CIPHER_CAP_MUL_INT 0x10 /* ciphertext x plaintext integer */
 #define CIPHER_CAP_DIAGNOSE 0x20
-#define CIPHER_CAP_PUBLIC_ENCRYPT 0x40 /* a public context can encrypt (paillier) */
+#define CIPHER_CAP_PUBLIC_ENCRYPT 0x40 /* a public context can encrypt (paillier, seal-*) */
+#define CIPHER_CAP_APPROXIMATE 0x80    /* decryptions are approximate (seal-ckks) */
 CIPHER_API unsigned cipher_capabilities(const cipher_ctx *ctx);
 
 /* Key sizes in bits by name: dyer "p" "kappa" "q" "N"; paillier "N" "N2";

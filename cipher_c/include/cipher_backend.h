@@ -38,7 +38,8 @@
 extern "C" {
 #endif
 
-#define CIPHER_BACKEND_ABI 2 /* 2: key_value and load replace key_bits and the exports */
+#define CIPHER_BACKEND_ABI 3 /* 2: key_value and load replace key_bits and the exports;
+                              * 3: blob ciphertexts (lattice schemes) */
 #define CIPHER_BACKEND_SYMBOL "encdyn_cipher_backend"
 
 /* Scheme tags of the bundled backends (ct[0] low 16 bits). A new backend
@@ -46,6 +47,8 @@ extern "C" {
 #define CIPHER_SCHEME_PLAIN 1
 #define CIPHER_SCHEME_DYER 2
 #define CIPHER_SCHEME_PAILLIER 3
+#define CIPHER_SCHEME_SEAL_BFV 4
+#define CIPHER_SCHEME_SEAL_CKKS 5
 
 /* Largest random bound / prime the services handle, in bits. */
 #define CIPHER_RANDOM_MAX_BITS 16384
@@ -114,6 +117,32 @@ typedef struct cipher_backend {
      * to encrypt unless capabilities has CIPHER_CAP_PUBLIC_ENCRYPT. */
     int (*load)(void **state, const cipher_params *params, const cipher_services *svc,
                 mpz_srcptr const *values, int secret, char *err, size_t errlen);
+
+    /* ---- ABI 3: blob ciphertexts (lattice schemes) ----
+     * A backend whose ciphertext is not one integer (a lattice ciphertext: polynomials of
+     * hundreds of KB) sets blob_limbs. Its ciphertext value is then a block of at most
+     * blob_limbs(state) limbs (ct[4 .. 4+L)) that only the backend reads and checks; modulus()
+     * returns NULL, signed_capacity_bits is 0, encrypt/decrypt/add stay NULL and the dispatcher
+     * calls the blob_* members instead. Header, scale, shadow, verdicts and statistics stay the
+     * dispatcher's, so the exact diagnosis works unchanged: plaintext_modulus is the bound B.
+     * Every blob_* member reads all of its inputs before it writes `out` (at most
+     * blob_limbs limbs; *used receives the limbs written); in a failure it sets the message
+     * returned by message(). */
+    int (*blob_limbs)(void *state);
+    /* out = Enc(m); x = m * resolution^k, for schemes that encrypt reals (CKKS). */
+    int (*blob_encrypt)(void *state, int32_t *out, int *used, mpz_srcptr m, double x,
+                        cipher_rng *noise_rng);
+    /* Exact schemes set m (centred); approximate ones (CIPHER_CAP_APPROXIMATE) set *x.
+     * *noise_bits as for decrypt. */
+    int (*blob_decrypt)(void *state, mpz_ptr m, double *x, int *noise_bits, const int32_t *in,
+                        int used);
+    /* op: 0 add, 1 sub, 2 mul (with relinearization). */
+    int (*blob_op)(void *state, int op, int32_t *out, int *used, const int32_t *a, int la,
+                   const int32_t *b, int lb);
+    int (*blob_mul_int)(void *state, int32_t *out, int *used, const int32_t *a, int la,
+                        int64_t v);
+    /* What the last failing member found (SEAL's own reason), or NULL. */
+    const char *(*message)(void *state);
 } cipher_backend;
 
 typedef const cipher_backend *(*cipher_backend_entry)(void);

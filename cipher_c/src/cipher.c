@@ -30,6 +30,12 @@ int fail(cipher_ctx *ctx, int code, const char *fmt, ...)
     return code;
 }
 
+int backend_fail(cipher_ctx *ctx, int rc, const char *op)
+{
+    const char *why = ctx->be->message ? ctx->be->message(ctx->state) : NULL;
+    return fail(ctx, rc, "%s: %s", op, why && *why ? why : cipher_strerror(rc));
+}
+
 void write_err(char *err, size_t errlen, const char *fmt, ...)
 {
     if (!err || errlen == 0)
@@ -206,6 +212,15 @@ static uint32_t fingerprint_of(const cipher_backend *be, mpz_srcptr modulus)
     return (uint32_t)h[0] | ((uint32_t)h[1] << 8) | ((uint32_t)h[2] << 16);
 }
 
+/* The first 24 bits of a hex string of at least 6 digits. */
+static uint32_t hex24(const char *hex)
+{
+    char six[7];
+    memcpy(six, hex, 6);
+    six[6] = '\0';
+    return (uint32_t)strtoul(six, NULL, 16);
+}
+
 /* The key id: BLAKE2b-128 of the public text, in hex. */
 static int make_key_id(cipher_ctx *ctx)
 {
@@ -242,26 +257,43 @@ void ctx_abort(cipher_ctx *ctx)
 int ctx_finish(cipher_ctx *ctx, char *err, size_t errlen)
 {
     ctx->diag = (ctx->params.flags & CIPHER_DIAGNOSE) != 0;
-    ctx->modulus = ctx->be->modulus(ctx->state);
+    ctx->blob = ctx->be->blob_limbs != NULL;
+    ctx->modulus = ctx->blob ? NULL : ctx->be->modulus(ctx->state);
     ctx->ptmod = ctx->be->plaintext_modulus(ctx->state);
-    ctx->mod_bits = ctx->modulus ? bits_of(ctx->modulus) : ctx->be->signed_capacity_bits;
-    if ((ctx->modulus == NULL) == (ctx->be->signed_capacity_bits == 0) || ctx->mod_bits < 2) {
-        write_err(err, errlen, "%s: backend gives %s modulus and signed capacity %d bits",
-                  ctx->be->name, ctx->modulus ? "a" : "no", ctx->be->signed_capacity_bits);
-        return CIPHER_E_BACKEND;
+    if (ctx->blob) {
+        /* blob values: V from the backend; m is bounded by the shadow's capacity */
+        ctx->V = ctx->be->blob_limbs(ctx->state);
+        ctx->S = CIPHER_BLOB_SHADOW_LIMBS;
+        ctx->mod_bits = 32 * ctx->S;
+        if (ctx->V < 1 || ctx->V > (INT_MAX - 64) / 2 || !ctx->ptmod) {
+            write_err(err, errlen, "%s: backend gives %d blob limbs%s", ctx->be->name, ctx->V,
+                      ctx->ptmod ? "" : " and no plaintext modulus");
+            return CIPHER_E_BACKEND;
+        }
+    } else {
+        ctx->mod_bits = ctx->modulus ? bits_of(ctx->modulus) : ctx->be->signed_capacity_bits;
+        if ((ctx->modulus == NULL) == (ctx->be->signed_capacity_bits == 0) || ctx->mod_bits < 2) {
+            write_err(err, errlen, "%s: backend gives %s modulus and signed capacity %d bits",
+                      ctx->be->name, ctx->modulus ? "a" : "no", ctx->be->signed_capacity_bits);
+            return CIPHER_E_BACKEND;
+        }
+        ctx->V = (ctx->mod_bits + 31) / 32;
+        ctx->S = ctx->V;
     }
-    ctx->V = (ctx->mod_bits + 31) / 32;
-    ctx->nlimbs = CIPHER_HEADER_LIMBS + 1 + 2 * ctx->V;
+    ctx->nlimbs = CIPHER_HEADER_LIMBS + 1 + ctx->V + ctx->S;
     ctx->dec_bytes = ctx->mod_bits / 3 + 3;
     ctx->caps = ctx->be->capabilities | CIPHER_CAP_DIAGNOSE;
-    ctx->fingerprint = fingerprint_of(ctx->be, ctx->modulus);
     ctx->wire_tmp = calloc((size_t)ctx->nlimbs, sizeof(int32_t));
-    if (!ctx->wire_tmp || make_key_id(ctx) != CIPHER_OK) {
+    ctx->blob_tmp = ctx->blob ? calloc((size_t)ctx->V, sizeof(int32_t)) : NULL;
+    if (!ctx->wire_tmp || (ctx->blob && !ctx->blob_tmp) || make_key_id(ctx) != CIPHER_OK) {
         free(ctx->wire_tmp);
-        ctx->wire_tmp = NULL;
+        free(ctx->blob_tmp);
+        ctx->wire_tmp = ctx->blob_tmp = NULL;
         write_err(err, errlen, "out of memory");
         return CIPHER_E_NOMEM;
     }
+    /* a blob key's fingerprint: from its key id, which covers its public values */
+    ctx->fingerprint = ctx->blob ? hex24(ctx->key_id) : fingerprint_of(ctx->be, ctx->modulus);
     operand_init(&ctx->a);
     operand_init(&ctx->b);
     operand_init(&ctx->r);
@@ -284,8 +316,9 @@ int cipher_create(cipher_ctx **out, const char *backend, const cipher_params *pa
     int rc = check_resolution(params->resolution, err, errlen);
     if (rc != CIPHER_OK)
         return rc;
-    if (params->flags & ~(unsigned)(CIPHER_DIAGNOSE | CIPHER_EXPOSE_KEY)) {
-        write_err(err, errlen, "flags = 0x%x: only CIPHER_DIAGNOSE | CIPHER_EXPOSE_KEY are known",
+    if (params->flags & ~(unsigned)(CIPHER_DIAGNOSE | CIPHER_EXPOSE_KEY | CIPHER_INSECURE)) {
+        write_err(err, errlen, "flags = 0x%x: only CIPHER_DIAGNOSE | CIPHER_EXPOSE_KEY | "
+                  "CIPHER_INSECURE are known",
                   params->flags);
         return CIPHER_E_PARAM;
     }
@@ -340,6 +373,7 @@ void cipher_free(cipher_ctx *ctx)
     operand_clear(&ctx->b);
     operand_clear(&ctx->r);
     free(ctx->wire_tmp);
+    free(ctx->blob_tmp);
     void *dl = ctx->dl;
     sodium_memzero(ctx, sizeof *ctx);
     free(ctx);
@@ -461,9 +495,17 @@ static int encrypt_m(cipher_ctx *ctx, int scale, int32_t *ct, int n)
     if (!ctx->modulus && bits_of(r->m) > ctx->mod_bits)
         return fail(ctx, CIPHER_E_RANGE, "m has %d bits, beyond the %d-bit capacity",
                     bits_of(r->m), ctx->mod_bits);
-    rc = ctx->be->encrypt(ctx->state, r->v, r->m, &ctx->noise_rng);
+    if (ctx->blob) {
+        double x = 0.0;
+        if ((ctx->caps & CIPHER_CAP_APPROXIMATE) && (rc = decode(ctx, r->m, scale, &x)) != CIPHER_OK)
+            return rc;
+        r->blob = ctx->blob_tmp;
+        rc = ctx->be->blob_encrypt(ctx->state, ctx->blob_tmp, &r->L, r->m, x, &ctx->noise_rng);
+    } else {
+        rc = ctx->be->encrypt(ctx->state, r->v, r->m, &ctx->noise_rng);
+    }
     if (rc != CIPHER_OK)
-        return fail(ctx, rc, "encrypt: %s", cipher_strerror(rc));
+        return backend_fail(ctx, rc, "encrypt");
     r->scale = scale;
     r->sh = ctx->diag ? SH_EXACT : SH_NONE;
     rc = store(ctx, r, ct);
@@ -523,9 +565,11 @@ static int decrypt_to(cipher_ctx *ctx, const char *decrypt_name, const int32_t *
     if (rc != CIPHER_OK)
         return rc;
     int noise_bits = 0;
-    rc = ctx->be->decrypt(ctx->state, ctx->r.v, &noise_bits, a->v);
+    double approx = 0.0;
+    rc = ctx->blob ? ctx->be->blob_decrypt(ctx->state, ctx->r.v, &approx, &noise_bits, a->blob, a->L)
+                   : ctx->be->decrypt(ctx->state, ctx->r.v, &noise_bits, a->v);
     if (rc != CIPHER_OK)
-        return fail(ctx, rc, "decrypt: %s", cipher_strerror(rc));
+        return backend_fail(ctx, rc, "decrypt");
     mpz_srcptr dec = ctx->r.v;
     int v;
     if (!ctx->ptmod) {
@@ -547,7 +591,7 @@ static int decrypt_to(cipher_ctx *ctx, const char *decrypt_name, const int32_t *
     if (a->sh == SH_EXACT)
         note_max(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS, bits_of(a->m));
     else if (a->sh == SH_SATURATED)
-        note_max(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS, 32 * (int64_t)ctx->V + 1);
+        note_max(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS, 32 * (int64_t)ctx->S + 1);
     else
         note_max(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS, bits_of(dec));
     if (v == CIPHER_VERDICT_EXACT)
@@ -674,7 +718,8 @@ static int binop(cipher_ctx *ctx, enum binop op, const int32_t *pa, const int32_
     const cipher_backend *be = ctx->be;
     int (*fn)(void *, mpz_ptr, mpz_srcptr, mpz_srcptr) =
         op == OP_ADD ? be->add : op == OP_SUB ? be->sub : be->mul;
-    if (!fn)
+    static const unsigned caps[] = {CIPHER_CAP_ADD, CIPHER_CAP_SUB, CIPHER_CAP_MUL};
+    if (ctx->blob ? !(be->capabilities & caps[op]) : !fn)
         return fail(ctx, CIPHER_E_UNSUPPORTED, "%s: not supported by this scheme", names[op]);
     operand *a = &ctx->a, *b = &ctx->b, *r = &ctx->r;
     int rc = check_out(ctx, out, n);
@@ -697,9 +742,14 @@ static int binop(cipher_ctx *ctx, enum binop op, const int32_t *pa, const int32_
                         names[op], a->scale, b->scale);
         r->scale = a->scale;
     }
-    rc = fn(ctx->state, r->v, a->v, b->v);
+    if (ctx->blob) {
+        r->blob = ctx->blob_tmp;
+        rc = be->blob_op(ctx->state, (int)op, ctx->blob_tmp, &r->L, a->blob, a->L, b->blob, b->L);
+    } else {
+        rc = fn(ctx->state, r->v, a->v, b->v);
+    }
     if (rc != CIPHER_OK)
-        return fail(ctx, rc, "%s: %s", names[op], cipher_strerror(rc));
+        return backend_fail(ctx, rc, names[op]);
     shadow_combine(ctx, op, a, b);
     rc = store(ctx, r, out);
     if (rc == CIPHER_OK)
@@ -726,7 +776,7 @@ int cipher_mul_int(cipher_ctx *ctx, const int32_t *pa, int64_t v, int32_t *out, 
 {
     if (!ctx)
         return CIPHER_E_PARAM;
-    if (!ctx->be->mul_int)
+    if (!(ctx->blob ? ctx->be->blob_mul_int != NULL : ctx->be->mul_int != NULL))
         return fail(ctx, CIPHER_E_UNSUPPORTED, "mul_int: not supported by this scheme");
     operand *a = &ctx->a, *r = &ctx->r;
     int rc = check_out(ctx, out, n);
@@ -734,9 +784,14 @@ int cipher_mul_int(cipher_ctx *ctx, const int32_t *pa, int64_t v, int32_t *out, 
         rc = load(ctx, "a", pa, n, a);
     if (rc != CIPHER_OK)
         return rc;
-    rc = ctx->be->mul_int(ctx->state, r->v, a->v, v);
+    if (ctx->blob) {
+        r->blob = ctx->blob_tmp;
+        rc = ctx->be->blob_mul_int(ctx->state, ctx->blob_tmp, &r->L, a->blob, a->L, v);
+    } else {
+        rc = ctx->be->mul_int(ctx->state, r->v, a->v, v);
+    }
     if (rc != CIPHER_OK)
-        return fail(ctx, rc, "mul_int: %s", cipher_strerror(rc));
+        return backend_fail(ctx, rc, "mul_int");
     r->scale = a->scale;
     if (!ctx->diag) {
         r->sh = SH_NONE;

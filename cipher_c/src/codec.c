@@ -87,8 +87,11 @@ int load(cipher_ctx *ctx, const char *what, const int32_t *ct, int n, operand *o
     if (L < 0 || L > ctx->V)
         return fail(ctx, CIPHER_E_HEADER, "%s: used length %d in ct[2] outside [0, V = %d]", what,
                     L, ctx->V);
-    limbs_to_mpz(op->v, ct + CIPHER_HEADER_LIMBS, L);
-    if (ctx->modulus) {
+    op->blob = ct + CIPHER_HEADER_LIMBS;
+    op->L = L;
+    if (ctx->blob) {
+        /* the backend checks its own blob */
+    } else if ((limbs_to_mpz(op->v, ct + CIPHER_HEADER_LIMBS, L), ctx->modulus)) {
         if (mpz_cmp(op->v, ctx->modulus) >= 0)
             return fail(ctx, CIPHER_E_RANGE, "%s: value >= the %d-bit ciphertext modulus", what,
                         ctx->mod_bits);
@@ -106,9 +109,9 @@ int load(cipher_ctx *ctx, const char *what, const int32_t *ct, int n, operand *o
             op->sh = SH_SATURATED;
         } else {
             int cnt = ct[CIPHER_HEADER_LIMBS + ctx->V];
-            if (cnt < -ctx->V || cnt > ctx->V)
-                return fail(ctx, CIPHER_E_HEADER, "%s: shadow length %d outside [-V, V], V = %d",
-                            what, cnt, ctx->V);
+            if (cnt < -ctx->S || cnt > ctx->S)
+                return fail(ctx, CIPHER_E_HEADER, "%s: shadow length %d outside [-S, S], S = %d",
+                            what, cnt, ctx->S);
             limbs_to_mpz(op->m, ct + CIPHER_HEADER_LIMBS + ctx->V + 1, cnt < 0 ? -cnt : cnt);
             if (cnt < 0)
                 mpz_neg(op->m, op->m);
@@ -121,7 +124,9 @@ int load(cipher_ctx *ctx, const char *what, const int32_t *ct, int n, operand *o
 int store(cipher_ctx *ctx, const operand *op, int32_t *out)
 {
     unsigned flags = 0;
-    if (ctx->modulus) {
+    if (ctx->blob) {
+        /* written by the backend (at most V limbs) */
+    } else if (ctx->modulus) {
         if (mpz_sgn(op->v) < 0 || mpz_cmp(op->v, ctx->modulus) >= 0)
             return fail(ctx, CIPHER_E_RANGE, "backend returned a value outside [0, modulus)");
     } else {
@@ -132,32 +137,38 @@ int store(cipher_ctx *ctx, const operand *op, int32_t *out)
             flags |= CIPHER_CT_NEGATIVE;
     }
     int sh = op->sh;
-    if (sh == SH_EXACT && bits_of(op->m) > 32 * ctx->V)
+    if (sh == SH_EXACT && bits_of(op->m) > 32 * ctx->S)
         sh = SH_SATURATED;
     if (sh != SH_NONE)
         flags |= CIPHER_CT_SHADOW;
     if (sh == SH_SATURATED)
         flags |= CIPHER_CT_SHADOW_SATURATED;
 
-    int V = ctx->V;
+    int V = ctx->V, S = ctx->S;
     out[0] = (int32_t)(((uint32_t)CIPHER_MAGIC << 16) | (uint32_t)ctx->be->scheme_tag);
     out[1] = op->scale;
     out[3] = (int32_t)((ctx->fingerprint << 8) | flags);
-    out[2] = mpz_to_limbs(out + CIPHER_HEADER_LIMBS, V, op->v);
+    if (ctx->blob) {
+        memcpy(out + CIPHER_HEADER_LIMBS, op->blob, sizeof(int32_t) * (size_t)op->L);
+        memset(out + CIPHER_HEADER_LIMBS + op->L, 0, sizeof(int32_t) * (size_t)(V - op->L));
+        out[2] = op->L;
+    } else {
+        out[2] = mpz_to_limbs(out + CIPHER_HEADER_LIMBS, V, op->v);
+    }
     int cnt = 0;
     if (sh == SH_EXACT) {
-        cnt = mpz_to_limbs(out + CIPHER_HEADER_LIMBS + V + 1, V, op->m);
+        cnt = mpz_to_limbs(out + CIPHER_HEADER_LIMBS + V + 1, S, op->m);
         if (mpz_sgn(op->m) < 0)
             cnt = -cnt;
     } else {
-        memset(out + CIPHER_HEADER_LIMBS + V + 1, 0, sizeof(int32_t) * (size_t)V);
+        memset(out + CIPHER_HEADER_LIMBS + V + 1, 0, sizeof(int32_t) * (size_t)S);
     }
     out[CIPHER_HEADER_LIMBS + V] = cnt;
 
     if (sh == SH_EXACT)
         note_max(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS, bits_of(op->m));
     else if (sh == SH_SATURATED)
-        note_max(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS, 32 * (int64_t)V + 1);
+        note_max(ctx, CIPHER_STAT_MAX_PLAINTEXT_BITS, 32 * (int64_t)S + 1);
     return CIPHER_OK;
 }
 
@@ -229,8 +240,8 @@ int cipher_unpack(cipher_ctx *ctx, const int32_t *wire, int wn, int32_t *ct, int
     int used = CIPHER_HEADER_LIMBS + L;
     int cnt = 0;
     if ((h3 & CIPHER_CT_SHADOW) && !(h3 & CIPHER_CT_SHADOW_SATURATED)) {
-        cnt = used < wn ? wire[used] : ctx->V + 1;
-        if (cnt < -ctx->V || cnt > ctx->V || used + 1 + (cnt < 0 ? -cnt : cnt) > wn)
+        cnt = used < wn ? wire[used] : ctx->S + 1;
+        if (cnt < -ctx->S || cnt > ctx->S || used + 1 + (cnt < 0 ? -cnt : cnt) > wn)
             return fail(ctx, CIPHER_E_HEADER, "wire: shadow length %d does not fit %d limbs",
                         cnt, wn);
         used += 1 + (cnt < 0 ? -cnt : cnt);

@@ -10,6 +10,9 @@
 #include "cipher_backend.h"
 
 #define RNG_BUFFER_BYTES 256
+/* Shadow capacity of a blob backend: |m| < 2^256, far past any plaintext modulus t <= 2^60,
+ * so a plaintext overflow is still seen exactly before the shadow saturates. */
+#define CIPHER_BLOB_SHADOW_LIMBS 8
 
 struct cipher_rng {
     unsigned char key[32];
@@ -37,6 +40,8 @@ typedef struct operand {
     int scale;
     int sh; /* enum shadow_state */
     mpz_t m;
+    const int32_t *blob; /* blob backends: the value's limbs (in the input, or blob_tmp) */
+    int L;               /* and their count */
 } operand;
 
 struct cipher_ctx {
@@ -48,7 +53,9 @@ struct cipher_ctx {
     int diag;
     int is_public; /* made from a public key: no secret, decrypt (and most encrypt) refused */
     int V;        /* value limbs */
-    int nlimbs;   /* 5 + 2V */
+    int S;        /* shadow limbs: V, or CIPHER_BLOB_SHADOW_LIMBS for a blob backend */
+    int blob;     /* the backend's ciphertexts are blobs (cipher_backend.h, ABI 3) */
+    int nlimbs;   /* 5 + V + S */
     int mod_bits; /* bits of the modulus, or the signed capacity */
     int dec_bytes;
     mpz_srcptr modulus; /* NULL: signed values (plain) */
@@ -60,11 +67,14 @@ struct cipher_ctx {
     int64_t stats[CIPHER_STAT_COUNT];
     operand a, b, r;
     int32_t *wire_tmp; /* nlimbs: cipher_unpack's scratch */
+    int32_t *blob_tmp; /* V: a blob backend's result before store() */
     char err[CIPHER_ERROR_BYTES];
 };
 
 /* cipher.c */
 int fail(cipher_ctx *ctx, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+/* fail() for a backend member that returned rc in `op`, with the backend's own message. */
+int backend_fail(cipher_ctx *ctx, int rc, const char *op);
 void write_err(char *err, size_t errlen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 int bits_of(mpz_srcptr z);
 void note_max(cipher_ctx *ctx, int which, int64_t v);

@@ -31,11 +31,16 @@ static int check_table(const cipher_backend *be, const char *path, char *err, si
                   be->abi_version, CIPHER_BACKEND_ABI);
         return CIPHER_E_BACKEND;
     }
+    int blob = be->blob_limbs != NULL;
     const char *missing = !be->name               ? "name"
                           : !be->create           ? "create"
                           : !be->destroy          ? "destroy"
-                          : !be->modulus          ? "modulus"
                           : !be->plaintext_modulus ? "plaintext_modulus"
+                          : blob                  ? (!be->blob_encrypt ? "blob_encrypt"
+                                                     : !be->blob_decrypt ? "blob_decrypt"
+                                                     : !be->blob_op      ? "blob_op"
+                                                                         : NULL)
+                          : !be->modulus          ? "modulus"
                           : !be->encrypt          ? "encrypt"
                           : !be->decrypt          ? "decrypt"
                           : !be->add              ? "add"
@@ -47,8 +52,12 @@ static int check_table(const cipher_backend *be, const char *path, char *err, si
     unsigned caps = be->capabilities;
     if (be->scheme_tag <= 0 || be->scheme_tag > 0xFFFF || be->signed_capacity_bits < 0 ||
         be->signed_capacity_bits > CIPHER_RANDOM_MAX_BITS || !(caps & CIPHER_CAP_ADD) ||
-        !(caps & CIPHER_CAP_SUB) != !be->sub || !(caps & CIPHER_CAP_MUL) != !be->mul ||
-        !(caps & CIPHER_CAP_MUL_INT) != !be->mul_int) {
+        (blob ? be->encrypt || be->decrypt || be->add || be->sub || be->mul || be->mul_int ||
+                    be->signed_capacity_bits != 0 ||
+                    !(caps & CIPHER_CAP_MUL_INT) != !be->blob_mul_int
+              : !(caps & CIPHER_CAP_SUB) != !be->sub || !(caps & CIPHER_CAP_MUL) != !be->mul ||
+                    !(caps & CIPHER_CAP_MUL_INT) != !be->mul_int ||
+                    (caps & CIPHER_CAP_APPROXIMATE))) {
         write_err(err, errlen,
                   "backend %s: inconsistent table (scheme tag, capacity, or capabilities "
                   "that do not match the members present)",

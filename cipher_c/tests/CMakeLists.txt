@@ -11,6 +11,19 @@ foreach(t IN ITEMS keys ops malformed diagnose threads loading paillier keyfile 
   endif()
 endforeach()
 
+# The SEAL backends, when SEAL was built (scripts/build_seal.sh).
+foreach(backend IN LISTS CIPHER_SEAL_BACKENDS)
+  string(REPLACE "seal-" "" scheme ${backend})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_seal_${scheme}.c)
+    add_executable(test_cipher_seal_${scheme} test_seal_${scheme}.c)
+    target_link_libraries(test_cipher_seal_${scheme} PRIVATE cipher ${GMP_LIBRARY} m)
+    cipher_runpath(test_cipher_seal_${scheme} "\$ORIGIN/${CIPHER_BIN_TO_LIB}")
+    add_dependencies(test_cipher_seal_${scheme} cipher_${backend})
+    add_test(NAME cipher_seal_${scheme} COMMAND test_cipher_seal_${scheme})
+    set_tests_properties(cipher_seal_${scheme} PROPERTIES TIMEOUT 300)
+  endif()
+endforeach()
+
 # The bundle: a copy of the lib directory works on its own.
 add_executable(test_cipher_bundle test_bundle.c)
 target_include_directories(test_cipher_bundle PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../include)

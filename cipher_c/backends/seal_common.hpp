@@ -1,0 +1,264 @@
+/*
+ * seal_common.hpp - what the SEAL backends (seal_bfv.cpp, seal_ckks.cpp) share: the
+ * parameter rule, the random factory on the dispatcher's streams, the blob layout of a
+ * SEAL ciphertext, and the state with its keys. Every entry point catches SEAL's
+ * exceptions: nothing is thrown across the C ABI.
+ *
+ * Parameters (cipher_params): lambda = security level (128, 192, 256; anything else only
+ * with CIPHER_INSECURE), rho = bits of the plaintext modulus t (BFV) or of the scale
+ * (CKKS), rho_prime = bits of the whole coefficient modulus q. The ring dimension N is the
+ * smallest power of two in [1024, 32768] whose HomomorphicEncryption.org bound at lambda
+ * admits rho_prime bits (SEAL's CoeffModulus::MaxBitCount); SEAL's own check then runs at
+ * lambda and its reason is returned when it refuses.
+ *
+ * Blob layout (limbs of the ciphertext value, cipher_backend.h ABI 3):
+ *   [0] chain index of the ciphertext's level   [1] number of polynomials (2)
+ *   [2] 1 if in NTT form                          [3..4] SEAL's scale (double, lo, hi)
+ *   [5 ..) the coefficients, uint64 each as two limbs (lo, hi), SEAL's order
+ */
+#ifndef ENCDYN_SEAL_COMMON_HPP
+#define ENCDYN_SEAL_COMMON_HPP
+
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "seal/seal.h"
+
+#include "cipher_backend.h"
+
+namespace encdyn_seal {
+
+constexpr int kMinLogN = 10, kMaxLogN = 15, kMaxPrimeBits = 60, kBlobHeader = 5;
+/* primes of about 50 bits, at least three: for N = 4096 .. 16384 at the bound this is
+ * SEAL's own CoeffModulus::BFVDefault (36/36/37, 43/43/44/44/44, 9 x 48-49 bits) */
+constexpr int kPrimeBits = 50, kMinPrimes = 3;
+
+/* SEAL's randomness comes from the dispatcher's stream the backend points it at: the key
+ * stream while keys are made, the noise stream while encrypting, so a seed reproduces both
+ * and every encryption draws fresh noise. */
+class StreamFactory : public seal::UniformRandomGeneratorFactory {
+public:
+    explicit StreamFactory(const cipher_services *svc) : svc_(svc) {}
+    cipher_rng *rng = nullptr;
+
+protected:
+    auto create_impl(seal::prng_seed_type) -> std::shared_ptr<seal::UniformRandomGenerator> override
+    {
+        seal::prng_seed_type seed;
+        if (!rng || svc_->random_bytes(rng, seed.data(), sizeof seed) != CIPHER_OK)
+            throw std::runtime_error("the random source failed");
+        return std::make_shared<seal::Blake2xbPRNG>(seed);
+    }
+
+private:
+    const cipher_services *svc_;
+};
+
+struct State {
+    std::shared_ptr<StreamFactory> factory;
+    std::unique_ptr<seal::SEALContext> context;
+    seal::SecretKey secret_key;
+    seal::PublicKey public_key;
+    seal::RelinKeys relin_keys;
+    std::unique_ptr<seal::Encryptor> encryptor;
+    std::unique_ptr<seal::Decryptor> decryptor;
+    std::unique_ptr<seal::Evaluator> evaluator;
+    seal::Ciphertext a, b, r; /* scratch */
+    seal::Plaintext pt;
+    mpz_t t;       /* BFV: the plaintext modulus; CKKS: the bound the verdicts use */
+    mpz_t values[4];
+    int log_n = 0, q_bits = 0, data_bits = 0, blob_limbs = 0, security = 0;
+    bool has_secret = false;
+    std::string msg;
+
+    State() { mpz_init(t); for (auto &v : values) mpz_init(v); }
+    ~State() { mpz_clear(t); for (auto &v : values) mpz_clear(v); }
+};
+
+inline seal::sec_level_type level_of(int lambda)
+{
+    return lambda == 128 ? seal::sec_level_type::tc128
+         : lambda == 192 ? seal::sec_level_type::tc192
+         : lambda == 256 ? seal::sec_level_type::tc256
+                         : seal::sec_level_type::none;
+}
+
+/* The parameter rule of the header comment: N, and the prime sizes of q: as equal as they can
+ * be, ceil(rho_prime / 50) of them and at least three (the last is SEAL's special prime for
+ * relinearization, the others carry the ciphertext). */
+inline int choose_ring(const cipher_params *p, std::vector<int> &primes, char *err, size_t errlen)
+{
+    seal::sec_level_type level = level_of(p->lambda);
+    if (level == seal::sec_level_type::none && !(p->flags & CIPHER_INSECURE)) {
+        snprintf(err, errlen, "lambda = %d: SEAL checks 128, 192 or 256 bits of security "
+                 "(HomomorphicEncryption.org); anything else only with the insecure flag",
+                 p->lambda);
+        return -1;
+    }
+    int log_n = kMaxLogN;
+    for (int l = kMinLogN; l <= kMaxLogN; l++) {
+        int max_bits = seal::CoeffModulus::MaxBitCount(std::size_t(1) << l,
+                           level == seal::sec_level_type::none ? seal::sec_level_type::tc128 : level);
+        if (level == seal::sec_level_type::none || p->rho_prime <= max_bits) {
+            log_n = l;
+            break;
+        }
+    }
+    int k = (p->rho_prime + kPrimeBits - 1) / kPrimeBits;
+    if (k < kMinPrimes)
+        k = kMinPrimes;
+    primes.assign(std::size_t(k), p->rho_prime / k);
+    for (int i = 0; i < p->rho_prime % k; i++)
+        primes[std::size_t(k - 1 - i)]++;
+    return log_n;
+}
+
+/* Make the SEAL context for the rule's N and primes, or fail with SEAL's reason. */
+inline int make_context(State &s, seal::scheme_type scheme, const cipher_params *p,
+                        const cipher_services *svc, char *err, size_t errlen)
+{
+    std::vector<int> primes;
+    int log_n = choose_ring(p, primes, err, errlen);
+    if (log_n < 0)
+        return CIPHER_E_PARAM;
+    std::size_t n = std::size_t(1) << log_n;
+    seal::EncryptionParameters parms(scheme);
+    parms.set_poly_modulus_degree(n);
+    try {
+        parms.set_coeff_modulus(seal::CoeffModulus::Create(n, primes));
+    } catch (const std::exception &e) {
+        snprintf(err, errlen, "rho_prime = %d: no coefficient modulus of %zu primes for N = %zu (%s)",
+                 p->rho_prime, primes.size(), n, e.what());
+        return CIPHER_E_PARAM;
+    }
+    if (scheme == seal::scheme_type::bfv)
+        parms.set_plain_modulus(std::uint64_t(1) << p->rho);
+    s.factory = std::make_shared<StreamFactory>(svc);
+    parms.set_random_generator(s.factory);
+    s.context = std::make_unique<seal::SEALContext>(parms, true, level_of(p->lambda));
+    if (!s.context->parameters_set()) {
+        snprintf(err, errlen, "lambda = %d, rho = %d, rho_prime = %d (N = %zu): SEAL refuses the "
+                 "parameters: %s", p->lambda, p->rho, p->rho_prime, n,
+                 s.context->parameter_error_message());
+        return CIPHER_E_PARAM;
+    }
+    auto top = s.context->first_context_data();
+    s.log_n = log_n;
+    s.q_bits = s.context->key_context_data()->total_coeff_modulus_bit_count();
+    s.data_bits = top->total_coeff_modulus_bit_count();
+    s.security = p->lambda;
+    s.blob_limbs = kBlobHeader + 2 * 2 * int(n) * int(top->parms().coeff_modulus().size());
+    return CIPHER_OK;
+}
+
+/* Keys from the key stream, then the encryptor, decryptor and evaluator. */
+inline void make_keys(State &s, cipher_rng *key_rng)
+{
+    s.factory->rng = key_rng;
+    seal::KeyGenerator keygen(*s.context);
+    s.secret_key = keygen.secret_key();
+    keygen.create_public_key(s.public_key);
+    keygen.create_relin_keys(s.relin_keys);
+    s.factory->rng = nullptr;
+    s.has_secret = true;
+    s.encryptor = std::make_unique<seal::Encryptor>(*s.context, s.public_key);
+    s.decryptor = std::make_unique<seal::Decryptor>(*s.context, s.secret_key);
+    s.evaluator = std::make_unique<seal::Evaluator>(*s.context);
+}
+
+inline void put_u64(int32_t *dst, std::uint64_t v)
+{
+    dst[0] = int32_t(std::uint32_t(v));
+    dst[1] = int32_t(std::uint32_t(v >> 32));
+}
+
+inline std::uint64_t get_u64(const int32_t *src)
+{
+    return std::uint64_t(std::uint32_t(src[0])) | (std::uint64_t(std::uint32_t(src[1])) << 32);
+}
+
+/* ct to blob limbs; returns the limbs used. */
+inline int store_blob(const State &s, const seal::Ciphertext &ct, int32_t *out)
+{
+    auto data = s.context->get_context_data(ct.parms_id());
+    out[0] = int32_t(data->chain_index());
+    out[1] = int32_t(ct.size());
+    out[2] = ct.is_ntt_form() ? 1 : 0;
+    std::uint64_t scale_bits;
+    double scale = ct.scale();
+    std::memcpy(&scale_bits, &scale, sizeof scale_bits);
+    put_u64(out + 3, scale_bits);
+    std::size_t count = ct.dyn_array().size();
+    const std::uint64_t *c = ct.data();
+    for (std::size_t i = 0; i < count; i++)
+        put_u64(out + kBlobHeader + 2 * i, c[i]);
+    return kBlobHeader + 2 * int(count);
+}
+
+/* blob limbs to ct, checked: a level of this key, two polynomials, SEAL's own validity
+ * check (every coefficient below its prime); false with s.msg set otherwise. */
+inline bool load_blob(State &s, const int32_t *in, int used, seal::Ciphertext &ct, bool ntt)
+{
+    if (used < kBlobHeader) {
+        s.msg = "ciphertext blob of " + std::to_string(used) + " limbs is shorter than its header";
+        return false;
+    }
+    auto data = s.context->first_context_data();
+    while (data && data->chain_index() != std::size_t(std::uint32_t(in[0])))
+        data = data->next_context_data();
+    if (!data) {
+        s.msg = "ciphertext level " + std::to_string(in[0]) + " is not a level of this key";
+        return false;
+    }
+    std::size_t n = data->parms().poly_modulus_degree(), k = data->parms().coeff_modulus().size();
+    if (in[1] != 2 || in[2] != (ntt ? 1 : 0) || std::size_t(used) != kBlobHeader + 2 * 2 * n * k) {
+        s.msg = "ciphertext blob: " + std::to_string(in[1]) + " polynomials, ntt flag " +
+                std::to_string(in[2]) + ", " + std::to_string(used) + " limbs (expected 2, " +
+                std::to_string(ntt ? 1 : 0) + ", " + std::to_string(kBlobHeader + 4 * n * k) + ")";
+        return false;
+    }
+    ct.resize(*s.context, data->parms_id(), 2);
+    ct.is_ntt_form() = ntt;
+    std::uint64_t scale_bits = get_u64(in + 3);
+    std::memcpy(&ct.scale(), &scale_bits, sizeof scale_bits);
+    std::uint64_t *c = ct.data();
+    for (std::size_t i = 0; i < 2 * n * k; i++)
+        c[i] = get_u64(in + kBlobHeader + 2 * i);
+    if (!seal::is_valid_for(ct, *s.context)) {
+        s.msg = "ciphertext is not valid for this key (a coefficient at or above its prime, or a "
+                "bad scale)";
+        return false;
+    }
+    return true;
+}
+
+/* Run f, turning any exception into CIPHER_E_RANGE with SEAL's message kept in s.msg. */
+template <class F>
+int guarded(State &s, int code, F f)
+{
+    try {
+        s.msg.clear();
+        return f();
+    } catch (const std::bad_alloc &) {
+        s.msg = "out of memory";
+        return CIPHER_E_NOMEM;
+    } catch (const std::exception &e) {
+        s.msg = e.what();
+        return code;
+    }
+}
+
+inline const char *message(void *state)
+{
+    return static_cast<State *>(state)->msg.c_str();
+}
+
+inline void destroy(void *state)
+{
+    delete static_cast<State *>(state);
+}
+
+} // namespace encdyn_seal
+
+#endif
