@@ -112,6 +112,7 @@ _SIGNATURES: dict[str, tuple[Any, tuple[Any, ...]]] = {
     ),
     "cipher_free": (None, (_CTX,)),
     "cipher_restart": (ctypes.c_int, (_CTX, ctypes.c_double)),
+    "cipher_noise_stream": (ctypes.c_int, (_CTX, ctypes.c_char_p)),
     "cipher_last_error": (ctypes.c_char_p, (_CTX,)),
     "cipher_scheme_name": (ctypes.c_char_p, (_CTX,)),
     "cipher_scheme_tag": (ctypes.c_int, (_CTX,)),
@@ -389,6 +390,11 @@ class Context:
     def restart(self, resolution: float) -> None:
         """Same key, fresh noise stream and statistics, new encoder resolution."""
         self._call("cipher_restart", float(resolution))
+
+    def noise_stream(self, stream: str) -> None:
+        """Draw the noise from the seed's stream named `stream` (a key holder's instance name),
+        so that two contexts of one seed never share a draw (cipher.h)."""
+        self._call("cipher_noise_stream", stream.encode())
 
     # ---- queries ------------------------------------------------------------
     @property

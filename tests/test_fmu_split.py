@@ -192,7 +192,9 @@ def test_an_overflow_is_found_by_the_key_holder_as_by_the_monolithic_fmu(tmp_pat
     args = ["--lambda", "128", "--rho", "1", "--rho-prime", "21", "--seed", "1", "--out", str(key)]
     assert main(["cipher", "keygen", "--scheme", "dyer", *args]) == 0
     params = key_params("duffing", "dyer", **{"lambda": 128, "rhoPrime": 21})
-    split_graph = duffing_split(built_fmu_dir, key.with_name("small.key.pub"), params, stop=2.0)
+    # the key holder diagnoses only when told (its default: no shadow to the evaluator)
+    split_graph = duffing_split(built_fmu_dir, key.with_name("small.key.pub"), params | {"diagnose": True},
+                                stop=2.0)
     split_graph["record"] += ["sensor.overflowPlaintext", "sensor.overflowNoise"]
     mono_graph = duffing_mono(built_fmu_dir, params, stop=2.0)
     mono_graph["record"] += ["osc.overflowPlaintext", "osc.overflowNoise"]

@@ -53,7 +53,8 @@ def test_a_split_example_equals_its_monolithic_twin_exactly(repo_root, elsewhere
     for col in mapping:
         assert np.array_equal(result.table[col], result.table[col + ":ref"]), col
     assert s["ciphertext_bytes_per_step"] == BYTES[name]
-    assert s["diagnostic_ciphertexts"] is True  # the examples keep the test bed's diagnosis on
+    # split key holders default to diagnose = false: no shadow crosses to the evaluator
+    assert s["diagnostic_ciphertexts"] is False
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
@@ -77,7 +78,8 @@ def test_a_noise_overflow_shows_at_the_key_holder_as_in_the_monolithic_fmu(repo_
     # lambda = 128 with rho' = 36 leaves the noise no room (docs/cli.md): the first step overflows
     public = keygen(elsewhere / "small", "dyer", 128, 36)
     split = run_graph(repo_root / "examples" / "duffing_split.json",
-                      {"sensor.lambda": 128, "cloud.publicFile": str(public)}).summary
+                      {"sensor.lambda": 128, "sensor.diagnose": True,
+                       "cloud.publicFile": str(public)}).summary
     mono = run_graph(repo_root / "examples" / "duffing_encrypted.json", {"osc.lambda": 128}).summary
     assert mono["failure"] == "noise_overflow" and mono["overflow_first"]["component"] == "osc"
     assert split["failure"] == mono["failure"]

@@ -124,6 +124,14 @@ CIPHER_API void cipher_free(cipher_ctx *ctx);
  * fresh one created with the same parameters and the given resolution.
  * Lets a sweep generate one key per distinct (lambda, rho, rho', seed). */
 CIPHER_API CIPHER_CHECK int cipher_restart(cipher_ctx *ctx, double resolution);
+/* Draw this context's noise from its own stream `stream` (at most
+ * CIPHER_NOISE_STREAM_MAX bytes), from now on and after every restart. With a
+ * seed the stream is derived from (seed, stream), so that two contexts of one
+ * seed (two key holders of one system) never share a draw and a run stays
+ * reproducible; without a seed, and for contexts from key files, it is fresh OS
+ * entropy. The default stream "" is the one cipher_create starts with. */
+#define CIPHER_NOISE_STREAM_MAX 255
+CIPHER_API CIPHER_CHECK int cipher_noise_stream(cipher_ctx *ctx, const char *stream);
 
 CIPHER_API const char *cipher_last_error(const cipher_ctx *ctx);
 CIPHER_API const char *cipher_scheme_name(const cipher_ctx *ctx);

@@ -389,12 +389,28 @@ int cipher_restart(cipher_ctx *ctx, double resolution)
     if (rc != CIPHER_OK)
         return fail(ctx, rc, "%s", msg);
     rng_wipe(&ctx->noise_rng);
-    rc = rng_init(&ctx->noise_rng, "encdyn/cipher/v1/noise", ctx->params.has_seed,
-                  ctx->params.seed);
+    rc = rng_init_stream(&ctx->noise_rng, "encdyn/cipher/v1/noise", ctx->noise_stream,
+                         ctx->params.has_seed, ctx->params.seed);
     if (rc != CIPHER_OK)
         return fail(ctx, rc, "random source failed");
     ctx->params.resolution = resolution;
     cipher_stats_reset(ctx);
+    return CIPHER_OK;
+}
+
+int cipher_noise_stream(cipher_ctx *ctx, const char *stream)
+{
+    if (!ctx)
+        return CIPHER_E_PARAM;
+    if (!stream || strlen(stream) > CIPHER_NOISE_STREAM_MAX)
+        return fail(ctx, CIPHER_E_PARAM, "noise stream name: NULL or longer than %d bytes",
+                    CIPHER_NOISE_STREAM_MAX);
+    snprintf(ctx->noise_stream, sizeof ctx->noise_stream, "%s", stream);
+    rng_wipe(&ctx->noise_rng);
+    int rc = rng_init_stream(&ctx->noise_rng, "encdyn/cipher/v1/noise", ctx->noise_stream,
+                             ctx->params.has_seed, ctx->params.seed);
+    if (rc != CIPHER_OK)
+        return fail(ctx, rc, "random source failed");
     return CIPHER_OK;
 }
 

@@ -23,6 +23,8 @@ struct cipher_rng {
 
 /* label distinguishes the streams of one seed (key generation, noise). */
 int rng_init(cipher_rng *rng, const char *label, int has_seed, uint64_t seed);
+/* The same, for one named stream of the seed (cipher_noise_stream); "" is rng_init's. */
+int rng_init_stream(cipher_rng *rng, const char *label, const char *stream, int has_seed, uint64_t seed);
 void rng_wipe(cipher_rng *rng);
 int rng_bytes(cipher_rng *rng, void *buf, size_t len);
 int rng_below(cipher_rng *rng, mpz_ptr out, mpz_srcptr bound);
@@ -64,6 +66,7 @@ struct cipher_ctx {
     char key_id[CIPHER_KEY_ID_CHARS + 1];
     cipher_rng key_rng;
     cipher_rng noise_rng;
+    char noise_stream[CIPHER_NOISE_STREAM_MAX + 1]; /* "" unless cipher_noise_stream named one */
     int64_t stats[CIPHER_STAT_COUNT];
     operand a, b, r;
     int32_t *wire_tmp; /* nlimbs: cipher_unpack's scratch */

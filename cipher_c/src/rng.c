@@ -10,16 +10,24 @@ static const unsigned char zero_block[RNG_BUFFER_BYTES];
 
 int rng_init(cipher_rng *rng, const char *label, int has_seed, uint64_t seed)
 {
+    return rng_init_stream(rng, label, "", has_seed, seed);
+}
+
+int rng_init_stream(cipher_rng *rng, const char *label, const char *stream, int has_seed, uint64_t seed)
+{
     if (has_seed) {
-        /* key = BLAKE2b-256(label || seed as 8 little-endian bytes) */
-        unsigned char msg[64 + 8];
-        size_t len = strlen(label);
-        if (len > 64)
-            return CIPHER_E_PARAM;
-        memcpy(msg, label, len);
+        /* key = BLAKE2b-256(label || seed as 8 little-endian bytes || stream): the default
+         * stream "" hashes exactly what it did before streams existed (golden tests), and
+         * streams of one seed differ in what follows the fixed-length seed */
+        unsigned char le[8];
         for (int i = 0; i < 8; i++)
-            msg[len + (size_t)i] = (unsigned char)(seed >> (8 * i));
-        if (crypto_generichash(rng->key, sizeof rng->key, msg, len + 8, NULL, 0) != 0)
+            le[i] = (unsigned char)(seed >> (8 * i));
+        crypto_generichash_state st;
+        if (crypto_generichash_init(&st, NULL, 0, sizeof rng->key) != 0 ||
+            crypto_generichash_update(&st, (const unsigned char *)label, strlen(label)) != 0 ||
+            crypto_generichash_update(&st, le, sizeof le) != 0 ||
+            crypto_generichash_update(&st, (const unsigned char *)stream, strlen(stream)) != 0 ||
+            crypto_generichash_final(&st, rng->key, sizeof rng->key) != 0)
             return CIPHER_E_RANDOM;
     } else {
         randombytes_buf(rng->key, sizeof rng->key);

@@ -38,10 +38,22 @@ static fmi2Status load_file(FmuInstance *fmu, EncCipher *e, const char *path, in
     return check_wire(fmu, e, wire_limbs, param);
 }
 
+/* A key holder's noise is its own: the stream of its seed named by its instance, so that
+ * two key holders of one seed (one key) never encrypt with one draw (docs/split.md). */
+static fmi2Status own_noise(FmuInstance *fmu, EncCipher *e) {
+    char stream[CIPHER_NOISE_STREAM_MAX + 1];
+    int n = snprintf(stream, sizeof stream, "keyholder/%s", fmu->instance_name);
+    if (n < 0 || (size_t)n >= sizeof stream || cipher_noise_stream(e->ctx, stream) != CIPHER_OK) {
+        enc_drop(fmu, e);
+        return file_error(fmu, "instanceName", "no noise stream of its own (a name of at most 245 bytes)");
+    }
+    return fmi2OK;
+}
+
 fmi2Status split_holder_start(FmuInstance *fmu, EncCipher *e, const EncParams *p, const char *key_file,
                               int n_buffers, int wire_limbs) {
     if (key_file == NULL || key_file[0] == '\0') {
-        if (enc_start(fmu, e, p, n_buffers) != fmi2OK) return fmi2Error;
+        if (enc_start(fmu, e, p, n_buffers) != fmi2OK || own_noise(fmu, e) != fmi2OK) return fmi2Error;
         return check_wire(fmu, e, wire_limbs, "cipher parameters");
     }
     unsigned flags = p->diagnose ? CIPHER_DIAGNOSE : 0u;
