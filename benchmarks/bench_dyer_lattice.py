@@ -8,7 +8,8 @@ not a prime: the lattice does not see whether q is prime, and a 15000-bit prime 
     .venv/bin/python benchmarks/bench_dyer_lattice.py [--lambdas 128,192,...] [--docs docs/ciphers.md]
 
 Prints one row per lambda (eta, ciphertexts t, lattice dimension t + 1, median attack time, keys
-recovered) and the median key-generation time as the baseline of the same run; --docs replaces
+recovered) and the median time of key generation and encryption as the baseline of the same
+run; --docs replaces
 the table between the markers in docs/ciphers.md after each row. Run niced: the machine is shared."""
 
 from __future__ import annotations
@@ -19,9 +20,8 @@ import statistics
 import time
 from pathlib import Path
 
-from encdyn import atomic, limbs
+from encdyn import atomic
 from encdyn.attacks import lattice
-from encdyn.cipher import Context
 
 LAMBDAS = (128, 192, 256, 384, 512, 768, 1024)
 RHO, RHO_PRIME, KEYS = 1, 36, 5
@@ -64,7 +64,7 @@ def attack_standin(lam: int, seed: int) -> tuple[float, float, bool, int]:
     def enc(m: int) -> int:
         return (m + rng.randrange(kappa) * kappa + rng.randrange(q) * p) % d.N
 
-    got = lattice.recover(d, [enc(2 * k) for k in range(t)], [[enc(60000) for _ in range(4)]])
+    got = lattice.recover(d, [enc(2 * k) for k in range(t)], [[enc(60000) for _ in range(6)]])
     return keygen, got.seconds, (got.p, got.kappa) == (p, kappa), t
 
 
@@ -73,16 +73,8 @@ def attack_one(lam: int, seed: int) -> tuple[float, float, bool, int]:
     if lattice.Dyer(1, lam, RHO, RHO_PRIME).eta > LIBRARY_MAX_ETA:
         return attack_standin(lam, seed)
     start = time.perf_counter()
-    with Context("dyer", lambda_=lam, rho=RHO, rho_prime=RHO_PRIME, seed=seed, diagnose=False,
-                 expose_key=True) as ctx:
-        keygen = time.perf_counter() - start
-        d = lattice.Dyer(ctx.public_export("N"), lam, RHO, RHO_PRIME)
-        t = lattice.ciphertexts_needed(d) or 0
-        signal = [limbs.value(ctx.encrypt(0.01 * k, 1).limbs) for k in range(t)]
-        constant = [limbs.value(ctx.encrypt(300.0, 1).limbs) for _ in range(4)]  # a gain
-        got = lattice.recover(d, signal, [constant])
-        ok = (got.p, got.kappa) == (ctx.secret_export("p"), ctx.secret_export("kappa"))
-        return keygen, got.seconds, ok, t
+    got, ok = lattice.measure(lam, RHO, RHO_PRIME, seed)
+    return time.perf_counter() - start - got.seconds, got.seconds, ok, got.ciphertexts
 
 
 def row(lam: int) -> dict[str, object]:

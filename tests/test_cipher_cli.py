@@ -67,6 +67,11 @@ def test_json_values_match_the_twin(capsys, twin):
     assert (sec["nist_at_least"], sec["nist_below"]) == (80, 112)
     assert sec["modulus_bits"] == key.n.bit_length() and sec["smallest_factor_bits"] == 256
     assert any("under 2048" in w for w in sec["warnings"])
+    # beside the factoring estimate, the lattice attack measured on a fresh key of these sizes:
+    # t from lambda, rho, rho' (attacks.lattice), the key's p and kappa found exactly
+    lat = sec["lattice_attack"]
+    assert lat["key_recovered"] is True
+    assert lat["ciphertexts"] == 1564 // (256 - 2 * 35 - 1) + 1 + 2 == lat["dimension"] - 1
 
 
 def test_text_output(capsys, twin):

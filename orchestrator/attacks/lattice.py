@@ -19,6 +19,7 @@ from dataclasses import dataclass
 # a few ciphertexts more than the Gaussian-heuristic bound close that gap at every size measured
 # (benchmarks/dyer_lattice.py).
 SLACK = 2
+SMALL_FACTORS = 1 << 12  # trial division of the gcd, for when few ciphertexts of the signal are seen
 MAX_DIMENSION = 400  # fplll's LLL on larger bases with these entry sizes runs for hours
 
 
@@ -81,6 +82,9 @@ def kappa(p: int, signals: Iterable[Sequence[int]], nu: int) -> int | None:
     for values in signals:
         e = [centred(c, p) for c in values]
         g = math.gcd(*(x - e[0] for x in e[1:]))
+        for small in range(2, SMALL_FACTORS):  # a common factor of the few s differences
+            while g.bit_length() > nu and g % small == 0:
+                g //= small
         if g.bit_length() == nu:
             return g
     return None
@@ -117,3 +121,20 @@ def recover(d: Dyer, fresh: Sequence[int], signals: Iterable[Sequence[int]],
         p, q = q, p  # the secret prime is the λ-bit factor
     k = kappa(p, signals, d.nu)
     return Recovery(t, time.perf_counter() - start, p, q, k)
+
+
+def measure(lambda_: int, rho: int, rho_prime: int, seed: int | None = None) -> tuple[Recovery, bool]:
+    """The attack on a fresh key of these sizes made by the cipher library (`cipher info`, the
+    benchmark): t ciphertexts of a ramp and six of a constant, as a key holder sends them. Returns
+    what it cost and whether it found the key's p and κ exactly."""
+    from encdyn import limbs
+    from encdyn.cipher import Context
+
+    with Context("dyer", lambda_=lambda_, rho=rho, rho_prime=rho_prime, seed=seed, diagnose=False,
+                 expose_key=True) as ctx:
+        d = Dyer(ctx.public_export("N"), lambda_, rho, rho_prime)
+        t = ciphertexts_needed(d) or 0
+        ramp = [limbs.value(ctx.encrypt(0.01 * k, 1).limbs) for k in range(t)]
+        gain = [limbs.value(ctx.encrypt(300.0, 1).limbs) for _ in range(6)]
+        got = recover(d, ramp, [gain])
+        return got, (got.p, got.kappa) == (ctx.secret_export("p"), ctx.secret_export("kappa"))

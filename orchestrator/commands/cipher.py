@@ -129,7 +129,19 @@ def describe(args: argparse.Namespace) -> dict[str, Any]:
             out["nu"] = args.rho_prime - args.rho
             out["eta"] = args.lambda_**2 // args.rho_prime - args.lambda_
         out["security"] = _security(ctx.capabilities, out["key_bits"])
+        if ctx.scheme == "dyer":
+            out["security"]["lattice_attack"] = _lattice(args.lambda_, args.rho, args.rho_prime)
     return out
+
+
+def _lattice(lambda_: int, rho: int, rho_prime: int) -> dict[str, Any]:
+    """The audit's lattice attack (docs/split.md), measured on a fresh key of these sizes: what
+    breaks Dyer's scheme, where the factoring estimate above does not apply."""
+    from encdyn.attacks import lattice
+
+    got, ok = lattice.measure(lambda_, rho, rho_prime)
+    return {"ciphertexts": got.ciphertexts, "dimension": got.ciphertexts + 1 if got.ciphertexts else 0,
+            "seconds": round(got.seconds, 4), "key_recovered": ok}
 
 
 def _sizes(scheme: str, args: argparse.Namespace) -> dict[str, int]:
@@ -177,6 +189,11 @@ def _text(info: dict[str, Any]) -> str:
         ("capabilities", " ".join(info["capabilities"])),
         ("security", info["security"]["description"]),
     ]
+    if (lat := info["security"].get("lattice_attack")) is not None:
+        rows.append(("lattice", f"key recovered from {lat['ciphertexts']} ciphertexts in {lat['seconds']} s "
+                     f"(LLL, dimension {lat['dimension']}, measured now): the estimate above does not "
+                     "apply" if lat["key_recovered"] else f"no key recovered with {lat['ciphertexts']} "
+                     "ciphertexts"))
     if "file" in info:
         rows.insert(0, ("file", info["file"]))
         p = info["parameters"]
