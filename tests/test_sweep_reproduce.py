@@ -16,10 +16,9 @@ COLUMNS = ["id", "graph", "duffing.lambda", "duffing.nu", "duffing.seed", "pass"
            "max_plaintext_bits"]
 
 
-def write_fig6(results, passes: dict[tuple[int, int], int], bits: int) -> None:
-    study = results / "fig6"
-    study.mkdir(parents=True, exist_ok=True)
-    with open(study / "results.csv", "w", newline="") as f:
+def write_fig6(data, passes: dict[tuple[int, int], int], bits: int) -> None:
+    data.mkdir(parents=True, exist_ok=True)
+    with open(data / "fig6.csv", "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(COLUMNS)
         for lam, nu in GRID:
@@ -34,12 +33,12 @@ def write_fig6(results, passes: dict[tuple[int, int], int], bits: int) -> None:
 
 def generate(tmp_path) -> tuple[str, list[str]]:
     doc = tmp_path / "docs" / "reproduction.md"
-    missing = reproduce.generate(doc, tmp_path / "docs" / "figures", results=tmp_path / "results")
+    missing = reproduce.generate(doc, tmp_path / "docs" / "figures", data=tmp_path / "data")
     return doc.read_text(), missing
 
 
 def test_claims_from_a_synthetic_table(tmp_path):
-    write_fig6(tmp_path / "results", {(126, 21): 17}, 22)
+    write_fig6(tmp_path / "data", {(126, 21): 17}, 22)
     text, missing = generate(tmp_path)
     # every cell but (120, 21) and (126, 21) has 20 of 20: lower Wilson bound 20/(20 + 1.96^2) = 0.84
     assert ("smallest lambda that works: 120 at nu = 20, 20/20 (95 % Wilson [0.84, 1.00]); smallest nu: 20 "
@@ -62,10 +61,10 @@ def test_claims_from_a_synthetic_table(tmp_path):
 
 
 def test_the_numbers_follow_the_tables(tmp_path):
-    write_fig6(tmp_path / "results", {(126, 21): 17}, 22)
+    write_fig6(tmp_path / "data", {(126, 21): 17}, 22)
     before, _ = generate(tmp_path)
     # (126, 21) now passes for every seed, (120, 20) for 19 of 20; the outputs grow to 25 bits
-    write_fig6(tmp_path / "results", {(120, 20): 19}, 25)
+    write_fig6(tmp_path / "data", {(120, 20): 19}, 25)
     after, _ = generate(tmp_path)
     assert "lambda/nu at the noise boundary: 6.29 (median over 2 values" in before
     # nu = 20 now from 126 (6.30), nu = 21 from 126 (6.00), nu = 22 from 132 (6.00): median 6.00
@@ -77,11 +76,11 @@ def test_the_numbers_follow_the_tables(tmp_path):
     assert "7 of 9 cells with nu >= lambda/6 do not work" in after  # (120, 20) now, (126, 21) no more
 
 
-def test_no_results_leaves_the_document_alone(tmp_path, monkeypatch, capsys):
+def test_no_tables_leave_the_document_alone(tmp_path, capsys):
     from encdyn.cli import main
 
-    monkeypatch.setattr(reproduce, "RESULTS", tmp_path / "nothing")
     doc = tmp_path / "reproduction.md"
     doc.write_text("committed")
-    assert main(["reproduce", "--out", str(doc), "--figures", str(tmp_path / "f")]) == 2
-    assert "no study results" in capsys.readouterr().err and doc.read_text() == "committed"
+    assert main(["reproduce", "--out", str(doc), "--figures", str(tmp_path / "f"), "--data",
+                 str(tmp_path / "nothing")]) == 2
+    assert "no study tables" in capsys.readouterr().err and doc.read_text() == "committed"

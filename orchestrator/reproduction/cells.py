@@ -3,13 +3,13 @@ working or not by its study's Wilson rule; the noise boundary and the prediction
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 from pathlib import Path
 
 from encdyn.reproduction.facts import spec
 from encdyn.reproduction.measure import (
     Rows,
+    extras,
     failure_kind,
     num,
     passed,
@@ -108,11 +108,8 @@ def max_bits(rows: Rows) -> int:
     return max(int(num(r["max_plaintext_bits"])) for r in rows if passed(r) and r.get("max_plaintext_bits"))
 
 
-def agreement(results: Path, study: str) -> str:
-    meta = results / study / "sweep.json"
-    if not meta.is_file():
-        return "no prediction recorded"
-    pred = json.loads(meta.read_text()).get("prediction") or {}
+def agreement(data: Path, study: str) -> str:
+    pred = extras(data, study).get("prediction") or {}
     parts = []
     for method, label in (("eq1", "eq. (1)"), ("bounds", "the decryption bounds")):
         got = pred.get(method) or {}
@@ -123,7 +120,7 @@ def agreement(results: Path, study: str) -> str:
 
 def prediction(study: str) -> Callable[[Rows, Path], tuple[str, str]]:
     def measure(rows: Rows, results: Path) -> tuple[str, str]:
-        del rows  # the shares are computed by the sweep (sweep.json), over the same rows
+        del rows  # the shares are computed by the sweep (its sweep.json), over the same rows
         return (agreement(results, study),
                 "Predicted from one plaintext run and each FMU's annotated degree, scale and terms, "
                 "without running the grid. Eq. (1) bounds every encrypted factor at scale 1 by M: it is "

@@ -26,6 +26,7 @@ from encdyn.reproduction.fig5 import (
     fig5_error,
     fig5_failure,
     fig5_seed,
+    fig5_seed_failure,
 )
 from encdyn.reproduction.fig6 import (
     fig6_line,
@@ -34,6 +35,7 @@ from encdyn.reproduction.fig6 import (
     fig6_seed_smallest,
     fig6_sides,
     fig6_smallest,
+    sub_bands,
     summary_rule,
 )
 from encdyn.reproduction.fig7 import (
@@ -47,8 +49,10 @@ from encdyn.reproduction.fig7 import (
 )
 from encdyn.reproduction.fig8 import (
     fig8_line,
+    fig8_seed,
     fig8_smallest,
     fig8_vs_fig6,
+    teleop_seed_workspace,
 )
 from encdyn.reproduction.fig9 import (
     fig9_sides,
@@ -58,7 +62,7 @@ from encdyn.reproduction.measure import (
 )
 
 STUDIES = ("fig4", "fig4_hardening", "fig5", "fig5_seed", "fig6", "fig6_seed", "fig6_reencrypt", "fig7",
-           "fig8", "fig9")
+           "fig8", "fig8_seed", "teleop_seed", "fig9")
 
 
 def _pair(key: str) -> str:
@@ -79,6 +83,8 @@ CLAIMS = (
     Claim("Fig. 5b (seed profile)", "the same error with the seed code's scales and phase-shifted forcing, "
           "and with the seed's saved workspace", f"{PAPER['fig5_error_percent']} %", "fig5_seed", fig5_seed,
           "L2 error over the first seconds of the saved series (encdyn.metrics.l2_error_percent)"),
+    Claim("Fig. 5c (seed profile)", "Delta = 0.004 fails, with the seed code's encoding and its 32-bit "
+          "decode", "failure", "fig5_seed", fig5_seed_failure),
     Claim("Fig. 6", "smallest working security parameters", _pair("fig6_smallest"), "fig6", fig6_smallest,
           "eq. (1) (encdyn.bound) beside the measured cells"),
     Claim("Fig. 6", "pass/fail boundary", f"lambda ~ {PAPER['fig6_ratio']} nu", "fig6", fig6_line),
@@ -112,6 +118,10 @@ CLAIMS = (
           "fig8", fig8_vs_fig6),
     Claim("Fig. 8", "pass/fail predicted without running the grid", "(not in the paper)", "fig8",
           prediction("fig8")),
+    Claim("Fig. 8 (seed profile)", "the map with the seed code's controller and prime floor starts at the "
+          "paper's point", _pair("fig8_smallest"), "fig8_seed", fig8_seed),
+    Claim("Fig. 8 (seed workspace)", "the seed's own teleoperation run (lambda = 128, rho' = 32, "
+          "Delta = 0.01, Ts = 5 ms)", "(not in the paper)", "teleop_seed", teleop_seed_workspace),
     Claim("Fig. 9", f"lambda = {PAPER['fig9_lambda']}: below nu = {PAPER['fig9_switch_nu']} R dominates "
           "and L = M; above, L dominates and R = M", f"switch at nu = {PAPER['fig9_switch_nu']}", "fig9",
           fig9_sides,
@@ -119,6 +129,8 @@ CLAIMS = (
     Claim("Fig. 9", "pass/fail predicted without running the grid", "(not in the paper)", "fig9",
           prediction("fig9")),
     Claim("Sec. IV", "nu >= lambda/(2d) fails", "fails", "fig6", summary_rule),
+    Claim("Sec. IV", "lambda/(3d) <= nu <= lambda/(2d): L dominates and R = M; nu <= lambda/(3d): R "
+          "dominates and L = M", "observed pattern", "fig6", sub_bands, "eq. (1) per cell (encdyn.bound)"),
 )
 
 

@@ -33,12 +33,21 @@ PAPER: dict[str, Any] = {
     "fig9_lambda": 256,
 }
 
-# Measured from the seed authors' implementation (DuffingEncrypted's seedProfile computes its
-# step): its table of primes (kappa and p) starts at 31 bits; its 31-bit prime, the one a nu = 31
-# run gets; Ts encoded at scale 2 and the velocity decrypted at scale 4; decoding through a
-# 32-bit int.
-SEED: dict[str, Any] = {"prime_floor_bits": 31, "prime_31": 1239222013, "ts_scale": 2, "v_scale": 4,
-                        "decode_bits": 32}
+# Measured from the seed authors' implementation (their DLL_Generation/Duffing/Dyer.cpp;
+# DuffingEncrypted's seedProfile computes its step): its table of primes (kappa and p) starts at
+# 31 bits; its 31-bit prime, the one a nu = 31 run gets; Ts encoded at scale 2 in the velocity
+# update (v decrypted at scale 4) and at scale 1 in the position update (x at scale 2); decoding
+# through a 32-bit int (static_cast<int> of a Boost 1.78 cpp_int, which saturates).
+SEED: dict[str, Any] = {"prime_floor_bits": 31, "prime_31": 1239222013, "ts_scale": 2, "ts_x_scale": 1,
+                        "v_scale": 4, "x_scale": 2, "decode_bits": 32}
+# Measured from their teleoperation controller (DLL_Generation/Teleoperation_System/Dyer.cpp,
+# FMU/Teleoperation_System/tele_input.py; TeleopControllerEncrypted's seedProfile): every factor
+# at scale 1 and both forces decoded at scale 2 through a 32-bit int; the mass gains formed as
+# Enc(m) + Enc(-mms), so 7 monomials per force; the same table of primes; its FMU run at
+# bit_length = 128, rho = 1, rho_ = 32, delta = 0.01, 4 s, output every 5 ms. Its gains and masses
+# are in binary Simulink files and were not read.
+SEED_TELEOP: dict[str, Any] = {"tau_scale": 2, "terms": 7, "prime_floor_bits": 31, "decode_bits": 32,
+                               "key": (128, 1, 32), "resolution": 0.01, "step_s": 0.005, "stop_s": 4.0}
 
 
 @cache

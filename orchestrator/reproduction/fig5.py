@@ -5,9 +5,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from encdyn.metrics import l2_error_percent
+from encdyn.reproduction.data import fig5_seed_windows
 from encdyn.reproduction.facts import PAPER, SEED, component, encoded, spec
-from encdyn.reproduction.facts import graph as graph_json
 from encdyn.reproduction.measure import (
     Rows,
     degree,
@@ -19,7 +18,6 @@ from encdyn.reproduction.measure import (
     row_of_graph,
     study_rows,
 )
-from encdyn.results import read_table
 
 
 def _fig5(rows: Rows, resolution: float) -> dict[str, str]:
@@ -64,28 +62,25 @@ def fig5_failure(rows: Rows, results: Path) -> tuple[str, str]:
     m = encoded(ts, res)
     return (f"fails: {r['failure']} ({num(r['error_l2_percent']):.1f} % error, "
             f"{r['overflow_total'] or 0} overflow events)",
-            f"Agrees that Delta = {res:g} fails, and shows why: not an overflow but quantization of the "
-            f"parameters. Ts = {ts:g} is not a multiple of {res:g} and is encoded as {m} x {res:g} = "
-            f"{m * res:g}, so every encrypted update advances time by {100 * (m * res / ts - 1):.0f} % too "
-            "much.")
+            f"Agrees that Delta = {res:g} fails, and shows why in EncDyn's own encoding (eqs (3)-(5), Ts "
+            f"at scale 1): not an overflow but quantization of the parameters. Ts = {ts:g} is not a "
+            f"multiple of {res:g} and is encoded as {m} x {res:g} = {m * res:g}, so every encrypted update "
+            f"advances time by {100 * (m * res / ts - 1):.0f} % too much. The seed code encodes Ts "
+            "otherwise; its own Fig. 5c is the seed-profile row below.")
 
 
-def _series_error(results: Path, study: str, row: dict[str, str], until: float) -> float:
-    """The L2 error of a saved series over t <= until (encdyn.metrics.l2_error_percent)."""
-    t = read_table(results / study / "series" / f"{row['id']}.csv")
-    keep = t["time"] <= until + 1e-9
-    names = [k for k in t if k.endswith(":ref")]
-    return l2_error_percent({k: t[k.removesuffix(":ref")][keep] for k in names},
-                            {k: t[k][keep] for k in names})
+def _seed_base(rows: Rows, stem: str) -> dict[str, str]:
+    """A fig5_seed run of graph `stem` at the graph's own resolution (not a Fig. 5c point)."""
+    return next(r for r in rows if Path(r["graph"]).stem == stem and not r.get("duffing.resolution"))
 
 
 def fig5_seed(rows: Rows, results: Path) -> tuple[str, str]:
     s = spec("fig5_seed")
-    stops = sorted({graph_stop(g) for g in s.graph + tuple(v.graph for v in s.points if v.graph)})
-    cos, euler = row_of_graph(rows, "duffing_seed_cos"), row_of_graph(rows, "duffing_seed")
+    cos, euler = _seed_base(rows, "duffing_seed_cos"), _seed_base(rows, "duffing_seed")
     ws = row_of_graph(rows, "duffing_seed_workspace")
     ws_cos = row_of_graph(rows, "duffing_seed_workspace_cos")
-    windows = ", ".join(f"{_series_error(results, 'fig5_seed', cos, t):.2f} % over {t:g} s" for t in stops)
+    windows = ", ".join(f"{num(cos[f'error_l2_percent_{w:g}s']):.2f} % over {w:g} s"
+                        for w in fig5_seed_windows())
     wsp = duffing_params("fig5_seed", 0)
     value = (f"paper's settings: {num(euler['error_l2_percent']):.3f} % against the Euler update with "
              f"the same forcing; against eq. (2) with gamma cos(omega t): {windows}. Seed workspace: "
@@ -95,11 +90,10 @@ def fig5_seed(rows: Rows, results: Path) -> tuple[str, str]:
     ours = None if base is None else num(_fig5(base, _resolutions(base)[0])["error_l2_percent"])
     own = "" if ours is None else f", against {ours:.3f} % for eqs (3)-(5) (Fig. 5b row)"
     why = ("The seed profile (DuffingEncrypted seedProfile) computes the seed code's step: Ts at scale "
-           f"{SEED['ts_scale']}, v at scale {SEED['v_scale']}, the forcing gamma sin(omega t + omega "
-           f"pi/2) quantized in plaintext and "
-           "multiplied into "
-           "Enc(1). Its encoding error against its own Euler update is "
-           f"{num(euler['error_l2_percent']):.3f} %{own}; what moves "
+           f"{SEED['ts_scale']} in the velocity update and {SEED['ts_x_scale']} in the position update, v "
+           f"at scale {SEED['v_scale']}, x at scale {SEED['x_scale']}, the forcing gamma sin(omega t + "
+           "omega pi/2) quantized in plaintext and multiplied into Enc(1). Its encoding error against its "
+           f"own Euler update is {num(euler['error_l2_percent']):.3f} %{own}; what moves "
            "the error towards the paper's number is the reference: the phase-shifted sine against the "
            f"paper's cos(omega t) (omega = {wsp['omega']:g} rad/s, phase omega pi/2 = "
            f"{wsp['omega'] * math.pi / 2:.2f} rad). None of these run lengths gives "
@@ -114,5 +108,45 @@ def fig5_seed(rows: Rows, results: Path) -> tuple[str, str]:
     return value, why
 
 
-def graph_stop(path: Path) -> float:
-    return float(graph_json(path)["experiment"]["stop"])
+DECODES = {0: "decoded exactly", 1: "through a saturating 32-bit int (the seed's decode)",
+           2: "through a wrapping 32-bit int"}
+
+
+def _verdict(r: dict[str, str]) -> str:
+    how = "works" if passed(r) else f"fails: {failure_kind(r)}"
+    return f"{how} ({num(r['error_l2_percent']):.3g} % error, {r['overflow_total'] or 0} overflow events)"
+
+
+def fig5_seed_failure(rows: Rows, results: Path) -> tuple[str, str]:
+    """Fig. 5c with the seed profile: the Delta = 0.004 points of fig5_seed, decoded three ways."""
+    points = {int(num(r["duffing.decode32"])): r for r in rows if r.get("duffing.resolution")}
+    res = num(next(iter(points.values()))["duffing.resolution"])
+    value = "; ".join(f"{DECODES[k]}: {_verdict(r)}" for k, r in sorted(points.items()))
+    ts = duffing_params("fig5_seed", 0)["Ts"]
+    m1, m2 = encoded(ts, res, SEED["ts_x_scale"]), encoded(ts, res, SEED["ts_scale"])
+    bound = (2 ** (SEED["decode_bits"] - 1) - 1) * res ** SEED["v_scale"]
+    vmax = num(points[0]["v_max_abs"])
+    base = _seed_base(rows, "duffing_seed")
+    res0 = duffing_params("fig5_seed", 0)["resolution"]
+    bound0 = (2 ** (SEED["decode_bits"] - 1) - 1) * res0 ** SEED["v_scale"]
+    fig5 = study_rows(results, "fig5")
+    ours = "" if fig5 is None else (f", {num(_fig5(fig5, _resolutions(fig5)[0])['v_max_abs']):.3f} in "
+                                     "EncDyn's own run (Fig. 5b row)")
+    same = len({r["error_l2_percent"] for r in points.values()}) == 1
+    why = (f"The seed code's velocity update takes Ts at scale {SEED['ts_scale']}: {ts:g} = {m2} x "
+           f"{res:g}^{SEED['ts_scale']} exactly; its position update takes Ts at scale "
+           f"{SEED['ts_x_scale']}: {ts:g} / {res:g} = {ts / res:g} is rounded to {m1}, so x advances by "
+           f"{m1 * res ** SEED['ts_x_scale']:g} v per step, {100 * (m1 * res / ts - 1):.0f} % too much, "
+           "while v advances by the right Ts a. That reproduces the paper's failure at this Delta without "
+           "any overflow. The 32-bit decode does not: the largest |v| of the run is "
+           f"{vmax:.3f}, below the 32-bit bound (2^{SEED['decode_bits'] - 1} - 1) Delta^{SEED['v_scale']} "
+           f"= {bound:.4f}, so "
+           + ("no decoded integer is clipped or wrapped and the three decodes give the same run. "
+              if same else "the decodes differ. ")
+           + f"At Delta = {res0:g} the bound is {bound0:.3f} against |v| up to "
+           f"{num(base['v_max_abs']):.3f}{ours}: neither run comes near it, nor is either bound the "
+           "paper's 'maximum velocity threshold of 0.45'. The seed's decode is Boost's static_cast<int> "
+           "of a cpp_int, which saturates (decode32 = 1); wrap-around (decode32 = 2) is shown beside it.")
+    return value, why
+
+

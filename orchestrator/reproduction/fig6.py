@@ -6,8 +6,6 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import numpy as np
-
 from encdyn.bound import bound
 from encdyn.reproduction.cells import (
     boundary_line,
@@ -29,10 +27,9 @@ from encdyn.reproduction.measure import (
     failure_kind,
     largest_factor,
     nu_floor,
-    row_of_graph,
+    num,
     study_rows,
 )
-from encdyn.results import read_table
 
 
 def fig6_smallest(rows: Rows, results: Path) -> tuple[str, str]:
@@ -95,8 +92,10 @@ def fig6_sides(rows: Rows, results: Path) -> tuple[str, str]:
     bits = max_bits(rows)
     return (f"at ({lam}, {nu}): L = {b.L:.0f}, R {'< 0' if b.R_negative else '> 0'}, minimum {b.minimum}"
             f"{measured}",
-            "At the paper's own smallest point R is negative, so eq. (1) as written says no value can be "
-            "evaluated there; the runs there pass for the fraction of seeds shown (one seed decides a cell "
+            "At the paper's own smallest point R is negative: the absolute value in eq. (1) makes M = |R| "
+            "a positive number, but the noise bound (13) that R comes from (p^(1/d)/(n+1) > kappa^2) "
+            "cannot hold there for any value, so eq. (1) guarantees nothing; the runs there pass for the "
+            "fraction of seeds shown (one seed decides a cell "
             "this close to the noise edge: its key and its noise draws). (1) is a sufficient bound built "
             f"from worst cases (every noise term at its maximum). Its L side asks the largest encoded factor "
             f"({big}/Delta = {abs(value) / res:g}) to stay below kappa^(1/{out['degree']})/(n+1), i.e. nu >= "
@@ -138,18 +137,15 @@ def fig6_seed_smallest(rows: Rows, results: Path) -> tuple[str, str]:
     return value, why
 
 
-def _seed_v_integer(results: Path) -> float | None:
+def _seed_v_integer(data: Path) -> float | None:
     """The largest decrypted velocity integer |v|/Delta^4 of the seed-profile run at the paper's
-    settings (fig5_seed's saved series), or None when that study has not run."""
-    rows = study_rows(results, "fig5_seed")
+    settings (fig5_seed's v_max_abs), or None when that study has not run."""
+    rows = study_rows(data, "fig5_seed")
     if rows is None:
         return None
-    row = row_of_graph(rows, "duffing_seed")
-    series = results / "fig5_seed" / "series" / f"{row['id']}.csv"
-    if not series.is_file():
-        return None
+    row = next(r for r in rows if Path(r["graph"]).stem == "duffing_seed" and not r.get("duffing.resolution"))
     res = duffing_params("fig5_seed", 0)["resolution"]
-    return float(np.max(np.abs(read_table(series)["duffing.v"]))) / res ** SEED["v_scale"]
+    return num(row["v_max_abs"]) / res ** SEED["v_scale"]
 
 
 def fig6_reencrypt(rows: Rows, results: Path) -> tuple[str, str]:
@@ -188,3 +184,36 @@ def summary_rule(rows: Rows, results: Path) -> tuple[str, str]:
     return (f"Duffing (d = {d}): {failed} of {len(above)} cells with nu >= lambda/{2 * d} do not work",
             "Agrees: nu >= lambda/(2d) is R < 0 in eq. (1) up to the log2(n+1) term. A cell works by the "
             "rule of the Fig. 6 rows.")
+
+
+def _bands(rows: Rows, comp: str, study: str) -> str:
+    """Per band of the paper's summary, the cells of one map: how many, eq. (1)'s minimum side
+    there, and how many work."""
+    _, _, _, out = largest_factor(study, comp)
+    d, n = out["degree"], out["terms"]
+    cells = cells_of(rows, comp)
+    # (band, the side the paper says is M there, membership)
+    bands = (("lambda/(3d) <= nu <= lambda/(2d)", "R", lambda lam, nu: lam / (3 * d) <= nu <= lam / (2 * d)),
+             ("nu <= lambda/(3d)", "L", lambda lam, nu: nu <= lam / (3 * d)))
+    parts = []
+    for name, side, inside in bands:
+        keys = [k for k in cells if inside(*k)]
+        agree = sum(bound(lam, nu, d, n).minimum == side for lam, nu in keys)
+        works = sum(cell_works(study, cells[k]) for k in keys)
+        parts.append(f"{name} (paper: {side} = M): {len(keys)} cells, eq. (1)'s minimum is {side} in "
+                     f"{agree}, {works} work")
+    return f"{study} (d = {d}): " + "; ".join(parts)
+
+
+def sub_bands(rows: Rows, results: Path) -> tuple[str, str]:
+    texts = [_bands(rows, "duffing", "fig6")]
+    tele = study_rows(results, "fig8")
+    if tele is not None:
+        texts.append(_bands(tele, "controller", "fig8"))
+    return (" | ".join(texts),
+            "The paper's summary: for lambda/(3d) <= nu <= lambda/(2d) the L argument dominates and "
+            "R = M, for nu <= lambda/(3d) R dominates and L = M. 'R = M' there means R is the minimum of "
+            "eq. (1), 'L = M' that L is; the counts above say on which side eq. (1)'s minimum falls in "
+            "each band of the measured maps, and how many of those cells work by the rule of the Fig. 6 "
+            "and Fig. 8 rows. The paper calls its bands observed patterns; they are tested here against "
+            "eq. (1) and the runs, not assumed.")

@@ -8,17 +8,16 @@ import math
 from collections.abc import Callable
 from pathlib import Path
 
-import numpy as np
-
+from encdyn.reproduction.data import forced_until
 from encdyn.reproduction.facts import PAPER, spec
 from encdyn.reproduction.facts import graph as graph_json
 from encdyn.reproduction.measure import (
     Rows,
+    extras,
     failure_kind,
     num,
     passed,
 )
-from encdyn.results import read_table
 
 
 def _mine(rows: Rows, function: str, graph: str, algorithm: str) -> list[dict[str, str]]:
@@ -52,9 +51,16 @@ def _limit_pair(rows: Rows, function: str, graph: str, algorithm: str) -> tuple[
     return _limit(mine, passed), _limit(mine, lambda r: not _diverged(r))
 
 
+def _forced_ok(r: dict[str, str]) -> bool:
+    """Within the tolerance over the forced phase (t <= the end of the operator force)."""
+    return not _diverged(r) and num(r.get("error_forced_l2_percent", "")) <= _fig7_terms()[0]
+
+
 def _limits(rows: Rows, function: str, graph: str, algorithm: str) -> str:
     tol, stab = _limit_pair(rows, function, graph, algorithm)
-    return f"tolerance limit {ms(tol)}, stability limit {ms(stab)}"
+    forced = _limit(_mine(rows, function, graph, algorithm), _forced_ok)
+    return (f"tolerance limit {ms(tol)} over the whole run, {ms(forced)} over the forced phase, stability "
+            f"limit {ms(stab)}")
 
 
 def ms(ts: float | None) -> str:
@@ -76,15 +82,67 @@ def _steps(rows: Rows) -> str:
 def _criteria() -> str:
     tol, ref = _fig7_terms()
     return (f"tolerance limit: the largest Ts up to which every run is within {tol:g} % L2 error of the "
-            f"monolithic loop at {ms(ref)}; stability limit: the largest Ts up to which no run diverges "
-            f"(error >= {DIVERGED_PERCENT} %, the error as large as the motion, or an overflow)")
+            f"monolithic loop at {ms(ref)}, over the whole run or over the forced phase (t <= "
+            f"{forced_until():g} s, while the operator pushes); stability limit: the largest Ts up to which "
+            f"no run diverges (error >= {DIVERGED_PERCENT} %, the error as large as the motion, or an "
+            "overflow)")
+
+
+def _pct1(x: float) -> str:
+    return f"{x:.1f} %"
+
+
+def non_monotone(rows: Rows, function: str, graph: str, algorithm: str) -> str:
+    """Where the whole-run error of a loop falls back below the tolerance after its first crossing:
+    the errors there, over the whole run and the forced phase, and the final positions beside the
+    reference's; '' when it does not."""
+    tol = _fig7_terms()[0]
+    mine = [r for r in _mine(rows, function, graph, algorithm) if not _diverged(r)]
+    first = next((i for i, r in enumerate(mine) if not passed(r)), None)
+    back = [i for i, r in enumerate(mine) if first is not None and i > first and passed(r)]
+    if not back:
+        return ""
+    part = mine[max(first - 1, 0):back[-1] + 2]
+    whole = ", ".join(f"{ms(num(r['controller.Ts']))} {_pct1(num(r['error_l2_percent']))} "
+                      f"(final xm {num(r['local.x_end']):.3f} m)" for r in part)
+    forced = ", ".join(f"{_pct1(num(r['error_forced_l2_percent']))}" for r in part)
+    ref = num(part[0]["local.x_end_ref"])
+    return (f"its whole-run error is not monotone in Ts: {whole}, against a tolerance of {tol:g} % and a "
+            f"final xm of {ref:.4f} m in the reference; over the forced phase the same runs have {forced}. "
+            "After the force ends the arms come to rest under Coulomb friction, where they stop depends "
+            "on Ts, and the error of the rest of the run is the distance to the reference's rest")
+
+
+def _forced_monotone(rows: Rows, function: str, graph: str, algorithm: str) -> str:
+    mine = [r for r in _mine(rows, function, graph, algorithm) if not _diverged(r)]
+    errs = [num(r["error_forced_l2_percent"]) for r in mine]
+    rising = all(b >= a for a, b in itertools.pairwise(errs))
+    tol = _fig7_terms()[0]
+    cross = next((i for i, e in enumerate(errs) if e > tol), None)
+    where = ("never crosses the tolerance" if cross is None else
+             f"crosses {tol:g} % between {ms(num(mine[cross - 1]['controller.Ts']))} and "
+             f"{ms(num(mine[cross]['controller.Ts']))}" if cross else "is above it from the first Ts")
+    return f"the forced-phase error {'rises monotonically' if rising else 'is not monotone'} and {where}"
+
+
+MONOLITHIC = ("run_model_point", "teleop_plain", "jacobi")
 
 
 def fig7_monolithic(rows: Rows, results: Path) -> tuple[str, str]:
-    return (_limits(rows, "run_model_point", "teleop_plain", "jacobi"),
+    paper = PAPER["fig7_monolithic_s"]
+    forced = _limit(_mine(rows, *MONOLITHIC), _forced_ok)
+    bumps = non_monotone(rows, *MONOLITHIC)
+    step = min(b - a for a, b in itertools.pairwise(sorted({num(r["controller.Ts"]) for r in rows})))
+    near = ("the same" if forced == paper else
+            "one grid step apart" if forced is not None and abs(forced - paper) <= step + 1e-12 else "apart")
+    return (_limits(rows, *MONOLITHIC),
             f"The monolithic loop (controller sampled at Ts, plants continuous, no co-simulation delay); "
-            f"{_criteria()}; {_steps(rows)}. The paper's Simulink value is "
-            f"{ms(PAPER['fig7_monolithic_s'])}.")
+            f"{_criteria()}; {_steps(rows)}. "
+            + (f"Above the first crossing {bumps}. " if bumps else "")
+            + f"Over the forced phase {_forced_monotone(rows, *MONOLITHIC)}: the paper's Simulink value "
+            f"{ms(paper)} against the forced-phase limit {ms(forced)} "
+            f"({near}). "
+            "docs/figures/fig7-forced.png draws both errors and the final positions against Ts.")
 
 
 def fig7_cosim(rows: Rows, results: Path) -> tuple[str, str]:
@@ -92,10 +150,12 @@ def fig7_cosim(rows: Rows, results: Path) -> tuple[str, str]:
     paper = PAPER["fig7_cosim_s"]
     match = ("the tolerance limit" if tol == paper else "the stability limit" if stab == paper
              else "neither limit")
+    bumps = non_monotone(rows, "", "teleop_plain", "jacobi")
     return (f"Jacobi: {_limits(rows, '', 'teleop_plain', 'jacobi')}; Gauss-Seidel: "
             f"{_limits(rows, '', 'teleop_plain', 'gauss-seidel')}",
             "Jacobi is the scheme the paper describes (each FMU takes the others' outputs of the previous "
-            f"step). The paper's {ms(paper)} is {match} of the Jacobi loop measured here; {_criteria()}.")
+            f"step). The paper's {ms(paper)} is {match} of the Jacobi loop measured here (whole run); "
+            f"{_criteria()}." + (f" Under Jacobi too, {bumps}." if bumps else ""))
 
 
 def fig7_delay(rows: Rows, results: Path) -> tuple[str, str]:
@@ -109,17 +169,33 @@ def fig7_delay(rows: Rows, results: Path) -> tuple[str, str]:
     links = {(c["from"].partition(".")[0], c["to"].partition(".")[0])
              for c in graph_json(spec("fig7").graph[0])["connections"]}
     own = sum("local" in link for link in links)
+    measured = {k: v for k, v in extras(results, "fig7").get("lag_steps", {}).items() if v}
+    largest = {k: max(abs(x) for lag in v.values() for x in lag) for k, v in measured.items()}
+    shifts = "; ".join(f"{k}: at most {largest[k]:.2f} steps over {len(measured[k])} values of Ts"
+                       for k in sorted(measured))
     return ("monolithic loop with one sample of delay on the cross path only: " + lags["cross"]
             + "; on each plant's own loop only: " + lags["own"] + "; on both: " + lags["both"]
             + f"; Jacobi and the both-delayed loop differ by at most {gap:.2f} percentage points where both "
-            f"stay below {DIVERGED_PERCENT} %",
+            f"stay below {DIVERGED_PERCENT} %; measured shift of the arms' motion against the monolithic "
+            f"loop at the same Ts: {shifts or 'not measured'}",
             f"Under Jacobi each connection between two components delays by one step: the path local -> "
             f"controller -> remote -> controller -> local crosses {len(links)} of them (the paper's "
             f"{PAPER['fig7_delay_steps']} steps), each plant's own loop through the controller {own}. The "
             "scipy reference's lag switch delays by one sample only the controller inputs from the other "
             "plant (cross path) or only those from the torque's own plant (own loop): the limits above say "
             "which of the two costs the step size. Both together stand for the Jacobi co-simulation, "
-            "within the gap shown.")
+            "within the gap shown. The delays are not additive: each alone costs less step size than "
+            "the two together, because they act in the same loop. Measured in the motion (the lag of "
+            "the largest cross-correlation of each arm's position increments against the monolithic loop's "
+            "at the same Ts, over the free motion from the start of the force to the wall contact, passing "
+            "runs), "
+            + ("no variant's arms move later by a whole step: the co-simulation's steps of delay are not "
+               "a time shift of the trajectories but a phase lag inside the feedback loop, whose cost is "
+               "the stability margin, i.e. the step-size limits above. So the counted "
+               f"{PAPER['fig7_delay_steps']} steps are a count of connections; what the measurement "
+               "supports is the cost of each delayed path in step size."
+               if largest and max(largest.values()) < 1 else
+               "the arms' motion lags by the steps shown."))
 
 
 def fig7_encrypted(rows: Rows, results: Path) -> tuple[str, str]:
@@ -151,32 +227,17 @@ def eqs_8_9(measure: Callable[[Rows, Path], tuple[str, str]]) -> Callable[[Rows,
     return lambda rows, results: measure([r for r in rows if not _defect(r)], results)
 
 
-def _l2_percent(a: np.ndarray, b: np.ndarray) -> float:
-    return float(100 * np.linalg.norm(a - b) / np.linalg.norm(b))
-
-
 def fig7_sign_defect(rows: Rows, results: Path) -> tuple[str, str]:
-    ts = PAPER["fig7_encrypted_s"][0]
-
-    def at(defect: bool) -> dict[str, str]:
-        return next(r for r in rows if "encrypted" in r["graph"] and r["algorithm"] == "jacobi"
-                    and _defect(r) == defect and abs(num(r["controller.Ts"]) - ts) < 1e-12)
-
-    files = [results / "fig7" / "series" / f"{at(d)['id']}.csv" for d in (True, False)]
-    if not all(f.is_file() for f in files):
+    d = extras(results, "fig7").get("sign_defect")
+    if not d:
         return "not reproduced yet (the study saves no series)", ""
-    seed, ours = (read_table(f) for f in files)
-    diff = np.abs(seed["remote.x"] - ours["remote.x"])
-    gap, ref_gap = (_l2_percent(seed[v], ours[v]) for v in ("remote.x", "remote.x:ref"))
-    largest = [ms(_limit(_mine([r for r in rows if _defect(r) == d], "", "teleop_encrypted", "jacobi"),
-                          passed)) for d in (True, False)]
+    gap, ref_gap = d["gap_percent"], d["ref_gap_percent"]
+    largest = [ms(_limit(_mine([r for r in rows if _defect(r) == s], "", "teleop_encrypted", "jacobi"),
+                          passed)) for s in (True, False)]
     same = largest[0] == largest[1]
-    when = seed["time"][int(np.argmax(diff))]
-    return (f"Ts = {ms(ts)}: the remote position differs by {gap:.2f} % L2 (at most "
-            f"{1000 * diff.max():.1f} mm, "
-            f"at t = {when:.2f} s) from the run with sign(vs); the {ms(_fig7_terms()[1])} monolithic "
-            f"loops by "
-            f"{ref_gap:.2f} %; "
+    return (f"Ts = {ms(d['Ts'])}: the remote position differs by {gap:.2f} % L2 (at most "
+            f"{1000 * d['max_m']:.1f} mm, at t = {d['at_s']:.2f} s) from the run with sign(vs); the "
+            f"{ms(_fig7_terms()[1])} monolithic loops by {ref_gap:.2f} %; "
             f"largest working Ts {largest[0]} with sign(vm), {largest[1]} with "
             f"sign(vs) ({'unchanged' if same else 'changed'})",
             "The seed code compensates the remote friction with 0.9 mu_s sign(vm), the local arm's velocity "

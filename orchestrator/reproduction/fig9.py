@@ -15,6 +15,17 @@ from encdyn.reproduction.measure import (
 )
 
 
+def runs_of(values: list[int], grid: list[int]) -> str:
+    """Values of a grid as runs of consecutive grid points, 'a-b, c, d-e': a gap shows as a break."""
+    out: list[list[int]] = []
+    for v in values:
+        if out and grid.index(v) == grid.index(out[-1][-1]) + 1:
+            out[-1].append(v)
+        else:
+            out.append([v])
+    return ", ".join(f"{r[0]}-{r[-1]}" if len(r) > 1 else f"{r[0]}" for r in out)
+
+
 def fig9_sides(rows: Rows, results: Path) -> tuple[str, str]:
     lam = int(study_params("fig9", "controller")[1]["lambda"])
     out = largest_factor("fig9", "controller")[3]
@@ -24,7 +35,8 @@ def fig9_sides(rows: Rows, results: Path) -> tuple[str, str]:
     for r in rows:
         if passed(r):
             by_delta.setdefault(num(r["controller.resolution"]), []).append(int(num(r["controller.nu"])))
-    ranges = "; ".join(f"Delta {d_:g}: nu {min(v)}-{max(v)}" for d_, v in sorted(by_delta.items()))
+    grid = sorted({int(num(r["controller.nu"])) for r in rows})
+    ranges = "; ".join(f"Delta {d_:g}: nu {runs_of(sorted(v), grid)}" for d_, v in sorted(by_delta.items()))
     noise = sorted({int(num(r["controller.nu"])) for r in rows if failure_kind(r) == "noise_overflow"})
     accuracy = sorted({num(r["controller.resolution"]) for r in rows} - set(by_delta))
     # a Delta that never works and fails on accuracy wherever it does not overflow

@@ -4,6 +4,7 @@ encoded factor, an output's degree)."""
 
 from __future__ import annotations
 
+import json
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -25,7 +26,7 @@ class Claim:
     claim: str
     paper: str
     study: str
-    measure: Callable[[Rows, Path], tuple[str, str]]  # (rows, studies dir) -> (value, explanation)
+    measure: Callable[[Rows, Path], tuple[str, str]]  # (rows, data dir) -> (value, explanation)
     formula: str = ""  # the formula the row evaluates, named in its command column
 
 
@@ -52,10 +53,16 @@ def command(study: str) -> str:
     return f"encdyn sweep examples/studies/{study}.toml --out results/studies/{study}"
 
 
-def study_rows(results: Path, study: str) -> Rows | None:
-    """The rows of a study's results table, None if it has not run."""
-    path = results / study / "results.csv"
+def study_rows(data: Path, study: str) -> Rows | None:
+    """The rows of a study's data table (docs/data/<study>.csv), None if it has none."""
+    path = data / f"{study}.csv"
     return table.read(path) if path.is_file() else None
+
+
+def extras(data: Path, study: str) -> dict[str, Any]:
+    """A study's numbers beside its rows (docs/data/<study>.json): {} when it has none."""
+    path = data / f"{study}.json"
+    return json.loads(path.read_text()) if path.is_file() else {}
 
 
 def duffing_params(study: str, graph_index: int = 0) -> dict[str, Any]:
