@@ -9,6 +9,15 @@ class UserError(Exception):
 QUOTE_LIMIT = 200  # characters of a user's value a message repeats at most
 
 
+NAMES_LIMIT = 40  # names a message lists at most (an FMU may have thousands of variables)
+
+
+def listed(names: list[str], limit: int = NAMES_LIMIT) -> str:
+    """Names for a message, comma-separated: the first `limit` and how many more there are."""
+    head = ", ".join(names[:limit]) or "none"
+    return head if len(names) <= limit else f"{head}, ... ({len(names) - limit} more)"
+
+
 def quoted(value: object, limit: int = QUOTE_LIMIT) -> str:
     """repr of a value for a message, cut to `limit` characters: a huge input is named, not echoed."""
     text = repr(value)

@@ -12,10 +12,7 @@ from encdyn import atomic
 
 
 def save_png(fig: Any, path: Path, **savefig: Any) -> Path:
-    import matplotlib.pyplot as plt
-
     buf = io.BytesIO()
     fig.savefig(buf, format="png", **savefig)
-    plt.close(fig)
     atomic.write_bytes(path, buf.getvalue())
     return path

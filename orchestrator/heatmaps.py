@@ -1,9 +1,11 @@
 """Figures of a sweep: pass/fail maps coloured by failure kind, with the predicted boundary
 (eq. (1), encdyn.sweep.predict), the paper's empirical lines and security-level contours;
-error and cycle-time maps. matplotlib with the Agg backend; PNGs kept small (< 300 KB).
+error and cycle-time maps. PNGs kept small (< 300 KB).
 
-This module only draws: the rows come from the results table, the predictor from the analysis
-(encdyn.sweep.predict.analyse), and what a drawing cannot do is raised, not hidden."""
+This module only draws: the rows come from the results table (encdyn.sweep.engine.finished_rows),
+the predictor from the analysis (encdyn.sweep.predict.analyse), and what a drawing cannot do is
+raised, not hidden. sweep_figures returns matplotlib Figures (made without pyplot, so no backend
+is chosen or changed: a notebook shows them inline); plot_sweep writes them as PNG files."""
 
 from __future__ import annotations
 
@@ -13,16 +15,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from encdyn.figfile import save_png
-from encdyn.sweep import engine
 from encdyn.sweep.predict import METHODS, PointPredictor, predict_row, wants_prediction
 from encdyn.sweep.row import NOT_RUN, Row, matches, number, same
 from encdyn.sweep.spec import PlotSpec, SweepSpec
@@ -53,8 +52,14 @@ def empirical_lines(degree: int | None) -> dict[str, Callable[[np.ndarray], np.n
 
 @dataclass
 class PlotReport:
-    figures: list[str] = field(default_factory=list)
+    figures: list[str] = field(default_factory=list)  # the files written
     lines: list[str] = field(default_factory=list)
+
+
+@dataclass
+class Drawing:
+    figures: dict[str, Figure] = field(default_factory=dict)  # by file name, e.g. "fig6-passfail.png"
+    lines: list[str] = field(default_factory=list)  # what could not be drawn, and why
 
 
 def _cell_kind(rows: list[Row]) -> str:
@@ -78,41 +83,57 @@ def _nu_of(name: str, value: float, row: Row) -> float:
     return value - number(row.get(f"{comp}.rho", "1") or "1")
 
 
-def plot_sweep(spec: SweepSpec, out_dir: Path, predictor: PointPredictor | None = None) -> PlotReport:
-    """Write the figures of a finished (or partial) sweep, the predicted boundary on the maps
-    that ask for one when a predictor is given; returns what was written."""
-    rows = engine.finished_rows(spec, Path(out_dir))
-    report = PlotReport()
+def sweep_figures(spec: SweepSpec, rows: list[Row], sweep_dir: Path | None = None,
+                  predictor: PointPredictor | None = None) -> Drawing:
+    """The figures of a finished (or partial) sweep's rows as the spec's [plot] tables ask, the
+    predicted boundary on the maps that ask for one when a predictor is given. Series plots read
+    the saved series of `sweep_dir` (none without it)."""
+    out = Drawing()
     if not rows:
-        report.lines.append("no finished points to plot")
-        return report
-    fig_dir = Path(out_dir) / "figures"
-    fig_dir.mkdir(parents=True, exist_ok=True)
+        out.lines.append("no finished points to plot")
+        return out
     for plot in spec.plots:
         chosen = [r for r in rows if matches(r, plot.where)]
+        name = f"{spec.name}-{plot.name}.png"
         if plot.kind == "map":
-            _maps(spec, plot, chosen, predictor if wants_prediction(plot) else None, fig_dir, report)
+            out.figures.update(_maps(spec, plot, chosen, predictor if wants_prediction(plot) else None))
         elif plot.kind == "curve":
-            _curve(spec, plot, chosen, fig_dir / f"{spec.name}-{plot.name}.png", report)
+            out.figures[name] = _curve(spec, plot, chosen)
         else:
-            target = fig_dir / f"{spec.name}-{plot.name}.png"
-            _series(spec, plot, chosen, Path(out_dir) / "series", target, report)
+            series = _series(spec, plot, chosen, Path(sweep_dir) / "series" if sweep_dir else None)
+            if series is None:
+                out.lines.append(f"plot {plot.name}: no saved series (set save_series = true)")
+            else:
+                out.figures[name] = series
+    return out
+
+
+def plot_sweep(spec: SweepSpec, rows: list[Row], sweep_dir: Path,
+               predictor: PointPredictor | None = None) -> PlotReport:
+    """Write the figures of sweep_figures into sweep_dir/figures/; returns what was written."""
+    drawing = sweep_figures(spec, rows, sweep_dir, predictor)
+    report = PlotReport(lines=list(drawing.lines))
+    fig_dir = Path(sweep_dir) / "figures"
+    if drawing.figures:
+        fig_dir.mkdir(parents=True, exist_ok=True)
+    for name, fig in drawing.figures.items():
+        report.figures.append(str(save_png(fig, fig_dir / name, dpi=DPI, bbox_inches="tight")))
     report.lines += [f"figure {f}" for f in report.figures]
     return report
 
 
-def _maps(spec: SweepSpec, plot: PlotSpec, rows: list[Row], predictor: PointPredictor | None, fig_dir: Path,
-          report: PlotReport) -> None:
+def _maps(spec: SweepSpec, plot: PlotSpec, rows: list[Row],
+          predictor: PointPredictor | None) -> dict[str, Figure]:
+    out: dict[str, Figure | None] = {}
     for label, frows in _facets(spec, plot, rows).items():
         stem = spec.name + (f"-{label}" if label else "")
         grid = _Grid(plot, frows)
-        _passfail(spec, grid, predictor, fig_dir / f"{stem}-passfail.png", report)
+        out[f"{stem}-passfail.png"] = _passfail(spec, grid, predictor)
         if spec.replicate is not None:
-            _pass_probability(spec, grid, stem, fig_dir / f"{stem}-passprob.png", report)
-        _value_map(grid, "error_l2_percent", "L2 error (%)", stem, fig_dir / f"{stem}-error.png", report,
-                   log=True)
-        _value_map(grid, "tau_median_us", "median cycle time τ (µs)", stem, fig_dir / f"{stem}-tau.png",
-                   report)
+            out[f"{stem}-passprob.png"] = _pass_probability(spec, grid, stem)
+        out[f"{stem}-error.png"] = _value_map(grid, "error_l2_percent", "L2 error (%)", stem, log=True)
+        out[f"{stem}-tau.png"] = _value_map(grid, "tau_median_us", "median cycle time τ (µs)", stem)
+    return {name: fig for name, fig in out.items() if fig is not None}
 
 
 def _shown(axis: str, row: dict[str, str]) -> str:
@@ -164,14 +185,14 @@ def _legend_below(ax: Any, handles: list[Any], offset: float) -> None:
               ncol=1 if wide else 2, frameon=False)
 
 
-def _curve(spec: SweepSpec, plot: PlotSpec, rows: list[Row], path: Path,
-           report: PlotReport) -> None:
+def _curve(spec: SweepSpec, plot: PlotSpec, rows: list[Row]) -> Figure:
     lines: dict[str, list[tuple[float, float, bool]]] = {}
     axes = _varying(spec, rows, (plot.x,))
     for r in rows:
         lines.setdefault(legend_label(axes, r, plot.labels), []).append(
             (r.number(plot.x), r.number(plot.y), r.passed))
-    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    fig = Figure(figsize=(7.5, 4.8))
+    ax = fig.subplots()
     for i, (label, pts) in enumerate(lines.items()):
         pts.sort(key=lambda p: p[0])
         (line,) = ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", ms=3, lw=1.2,
@@ -184,27 +205,26 @@ def _curve(spec: SweepSpec, plot: PlotSpec, rows: list[Row], path: Path,
     ax.set_xscale("log" if plot.log_x else "linear")
     ax.set_yscale("log" if plot.log_y else "linear")
     ax.grid(alpha=0.3)
-    failed = [plt.Line2D([], [], ls="none", marker="x", ms=7, color="black", label="failed run")]
+    failed = [Line2D([], [], ls="none", marker="x", ms=7, color="black", label="failed run")]
     _legend_below(ax, ax.get_legend_handles_labels()[0] + failed * any(not r.passed for r in rows),
                   -0.14)
     ax.set_title(plot.title or f"{spec.name}: {plot.y} against {plot.x}", fontsize=10)
     fig.tight_layout()
-    save_png(fig, path, dpi=DPI, bbox_inches="tight")
-    report.figures.append(str(path))
+    return fig
 
 
-def _series(spec: SweepSpec, plot: PlotSpec, rows: list[Row], series_dir: Path, path: Path,
-            report: PlotReport) -> None:
+def _series(spec: SweepSpec, plot: PlotSpec, rows: list[Row], series_dir: Path | None) -> Figure | None:
+    """The saved series of these rows (None when none was saved)."""
     from encdyn.results import read_table
 
-    runs = [(r, series_dir / f"{r['id']}.csv") for r in rows]
-    runs = [(r, read_table(f)) for r, f in runs if f.is_file()]
+    files = [(r, series_dir / f"{r['id']}.csv") for r in rows] if series_dir else []
+    runs = [(r, read_table(f)) for r, f in files if f.is_file()]
     if not runs:
-        report.lines.append(f"plot {plot.name}: no saved series (set save_series = true)")
-        return
+        return None
     n = len(plot.vars)
     shown = _varying(spec, [r for r, _ in runs], ())
-    fig, axes = plt.subplots(n, 1, figsize=(10, 2.8 * n), sharex=True, squeeze=False)
+    fig = Figure(figsize=(10, 2.8 * n))
+    axes = fig.subplots(n, 1, sharex=True, squeeze=False)
     for ax, var in zip(axes[:, 0], plot.vars, strict=True):
         ref = next((t for _, t in runs if f"{var}:ref" in t), None)
         if ref is not None:
@@ -222,8 +242,7 @@ def _series(spec: SweepSpec, plot: PlotSpec, rows: list[Row], series_dir: Path, 
     axes[-1, 0].set_xlabel("time (s)")
     axes[0, 0].set_title(plot.title or f"{spec.name}: trajectories", fontsize=10)
     fig.tight_layout()
-    save_png(fig, path, dpi=DPI, bbox_inches="tight")
-    report.figures.append(str(path))
+    return fig
 
 
 def _robust_limits(arrays: list[np.ndarray]) -> tuple[float, float]:
@@ -271,11 +290,11 @@ class _Grid:
         return np.interp(v, values, np.arange(len(values)), left=np.nan, right=np.nan)
 
 
-def _passfail(spec: SweepSpec, grid: _Grid, predictor: PointPredictor | None, path: Path,
-              report: PlotReport) -> None:
+def _passfail(spec: SweepSpec, grid: _Grid, predictor: PointPredictor | None) -> Figure:
     plot = grid.plot
     kinds = grid.array(lambda rows: KINDS.index(_cell_kind(rows)))
-    fig, ax = plt.subplots(figsize=(7.5, 5.2))
+    fig = Figure(figsize=(7.5, 5.2))
+    ax = fig.subplots()
     cmap = ListedColormap(COLOURS)
     norm = BoundaryNorm(np.arange(len(KINDS) + 1) - 0.5, len(KINDS))
     ax.imshow(kinds, origin="lower", cmap=cmap, norm=norm, aspect="auto", interpolation="nearest")
@@ -288,8 +307,7 @@ def _passfail(spec: SweepSpec, grid: _Grid, predictor: PointPredictor | None, pa
     ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title(plot.title or f"{spec.name}: pass/fail by failure kind", fontsize=10)
     fig.tight_layout()
-    save_png(fig, path, dpi=DPI, bbox_inches="tight")
-    report.figures.append(str(path))
+    return fig
 
 
 def single_draw_cells(cells: dict[tuple[float, float], list[Row]], seeds: int) -> list[tuple[float, float]]:
@@ -298,11 +316,12 @@ def single_draw_cells(cells: dict[tuple[float, float], list[Row]], seeds: int) -
     return sorted(k for k, rows in cells.items() if len(rows) < seeds)
 
 
-def _pass_probability(spec: SweepSpec, grid: _Grid, stem: str, path: Path, report: PlotReport) -> None:
+def _pass_probability(spec: SweepSpec, grid: _Grid, stem: str) -> Figure:
     """The pass fraction of each cell over its seeds; cells whose seeds disagree show k/n."""
     assert spec.replicate is not None
     frac = grid.array(lambda rows: sum(r.passed for r in rows) / len(rows))
-    fig, ax = plt.subplots(figsize=(7.5, 5.2))
+    fig = Figure(figsize=(7.5, 5.2))
+    ax = fig.subplots()
     im = ax.imshow(frac, origin="lower", cmap="RdYlGn", vmin=0, vmax=1, aspect="auto",
                    interpolation="nearest")
     fig.colorbar(im, ax=ax, label="pass fraction over the cell's seeds")
@@ -321,9 +340,7 @@ def _pass_probability(spec: SweepSpec, grid: _Grid, stem: str, path: Path, repor
     ax.set_title(f"{stem}: pass probability ({rep.seeds} seeds at the edge, {rep.first} elsewhere)",
                  fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=DPI, bbox_inches="tight")
-    plt.close(fig)
-    report.figures.append(str(path))
+    return fig
 
 
 STYLE_OF_METHOD = {"eq1": "--", "bounds": ":"}  # the predicted boundaries' line styles
@@ -351,7 +368,7 @@ def _overlay_prediction(grid: _Grid, predictor: PointPredictor | None, ax: Any, 
             ax.contour(np.arange(len(grid.xs)), np.arange(len(grid.ys)), pred, levels=[0.5],
                        colors="black", linewidths=2.0, linestyles=style)
         if judged:
-            handles.append(plt.Line2D([], [], color="black", lw=2, ls=style, label=f"predicted, {label}"))
+            handles.append(Line2D([], [], color="black", lw=2, ls=style, label=f"predicted, {label}"))
 
 
 def _overlay_lines(spec: SweepSpec, grid: _Grid, ax: Any, handles: list[Any]) -> None:
@@ -373,7 +390,7 @@ def _overlay_lines(spec: SweepSpec, grid: _Grid, ax: Any, handles: list[Any]) ->
         cx = grid.coord(grid.xs, nus if nu_axis == plot.x else lam)
         cy = grid.coord(grid.ys, lam if nu_axis == plot.x else nus)
         ax.plot(cx, cy, color="white", lw=1.6, ls=styles[i % len(styles)])
-        handles.append(plt.Line2D([], [], color="grey", lw=1.6, ls=styles[i % len(styles)],
+        handles.append(Line2D([], [], color="grey", lw=1.6, ls=styles[i % len(styles)],
                                   label=f"paper: {name}"))
 
 
@@ -385,23 +402,22 @@ def _overlay_security(grid: _Grid, ax: Any, handles: list[Any]) -> None:
     cs = ax.contour(np.arange(len(grid.xs)), np.arange(len(grid.ys)), sec, levels=levels,
                     colors="#0d47a1", linewidths=1.0, linestyles="-.")
     ax.clabel(cs, fmt=lambda v: f"{v:.0f} bit", fontsize=8, colors="black")
-    handles.append(plt.Line2D([], [], color="#0d47a1", lw=1.0, ls="-.",
+    handles.append(Line2D([], [], color="#0d47a1", lw=1.0, ls="-.",
                               label="security level (bits, encdyn.security)"))
 
 
-def _value_map(grid: _Grid, column: str, label: str, stem: str, path: Path, report: PlotReport,
-               log: bool = False) -> None:
+def _value_map(grid: _Grid, column: str, label: str, stem: str, log: bool = False) -> Figure | None:
     values = grid.array(lambda rows: float(np.nanmedian([r.number(column) for r in rows]))
                         if any(r.get(column) for r in rows) else math.nan)
     finite = values[np.isfinite(values)]
     if finite.size == 0:
-        return
-    fig, ax = plt.subplots(figsize=(6.5, 4.8))
+        return None
+    fig = Figure(figsize=(6.5, 4.8))
+    ax = fig.subplots()
     shown = np.log10(np.clip(values, 1e-6, None)) if log else values
     im = ax.imshow(shown, origin="lower", aspect="auto", cmap="viridis", interpolation="nearest")
     fig.colorbar(im, ax=ax, label=f"log10 {label}" if log else label)
     grid.axes(ax)
     ax.set_title(f"{stem}: {label}", fontsize=10)  # which study, when shown beside the others
     fig.tight_layout()
-    save_png(fig, path, dpi=DPI, bbox_inches="tight")
-    report.figures.append(str(path))
+    return fig

@@ -11,7 +11,7 @@ from fmus.build import build_all
 from fmus.fixtures import chain_graph, write_graph
 
 from encdyn import cli
-from encdyn.errors import UserError
+from encdyn.errors import NAMES_LIMIT, UserError, listed
 from encdyn.graph import load_graph
 from encdyn.references.models import parameters as model_parameters
 
@@ -182,7 +182,8 @@ def test_a_binary_file_given_as_the_graph_is_a_user_error(blocks, tmp_path, caps
 
 @pytest.mark.parametrize("setting, expected", [
     ("b.k=fast", "--set b.k: k is a Real parameter, got 'fast'"),
-    ("b.y=1", "--set b.y: 'y' of component 'b' is an output (expected a parameter)"),
+    ("b.y=1", "--set b.y: 'y' of component 'b' is an output (expected a parameter of "),
+    ("b.kk=1", "--set b.kk: 'kk' of component 'b' is not a variable (expected a parameter of "),
     ("zz.k=1", "--set zz.k: no component 'zz'"),
     ("b.k", "--set b.k: expected COMP.PARAM=VALUE"),
     ("b.failStatus=2.5", "--set b.failStatus: failStatus is an Integer parameter, got '2.5'"),
@@ -195,6 +196,12 @@ def test_bad_overrides_are_user_errors(blocks, tmp_path, capsys, setting, expect
     assert cli.main(["run", str(path), "--set", setting, "--out", str(tmp_path / "out")]) == 2
     assert expected in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def test_a_list_of_names_in_a_message_is_bounded():
+    names = [f"p{i}" for i in range(100)]
+    assert listed(names) == ", ".join(names[:NAMES_LIMIT]) + f", ... ({100 - NAMES_LIMIT} more)"
+    assert listed(names[:3]) == "p0, p1, p2" and listed([]) == "none"
 
 
 def test_an_override_without_a_parameter_name_says_so(blocks):

@@ -43,7 +43,7 @@ def test_map_overlay_and_agreement(tmp_path, monkeypatch):
     # 2^(lambda-1) > (5 * 2^18)^3 = 2^(54 + log2 125), i.e. lambda - 1 > 60.97: only 62 and 63.
     assert prediction["eq1"] == {"agreement": 0.5, "points": 4}
     assert prediction["bounds"] == {"agreement": None, "points": 0}
-    report = heatmaps.plot_sweep(spec, tmp_path / "out", predictor=Eq1Predictor())
+    report = heatmaps.plot_sweep(spec, rows, tmp_path / "out", predictor=Eq1Predictor())
     names = sorted(os.path.basename(f) for f in report.figures)
     assert names == ["s-err.png", "s-error.png", "s-passfail.png"]
     assert all(0 < os.path.getsize(f) < 300_000 for f in report.figures)

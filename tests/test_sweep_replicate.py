@@ -96,7 +96,7 @@ def test_adaptive_sweep_gives_the_full_count_only_to_edge_cells(sweep_dir):
     assert outcome.ran == len(rows) == 6 * len(edge) + 25 - len(edge)
     at = [r for r in rows if _cell(r) == (60, 10)]
     assert sorted(r["pass"] for r in at) == ["false"] * 3 + ["true"] * 3
-    heatmaps.plot_sweep(_spec(sweep_dir, 1), out)
+    heatmaps.plot_sweep(_spec(sweep_dir, 1), engine.finished_rows(_spec(sweep_dir, 1), out), out)
     assert (out / "figures" / "s-passprob.png").stat().st_size > 0
     # the map marks exactly the single-seed cells (off the edge) as one draw
     by_cell: dict[tuple[float, float], list] = {}

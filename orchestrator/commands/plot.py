@@ -47,8 +47,9 @@ def _run(args: argparse.Namespace) -> int:
     spec = spec_of(args.dir, args.spec)
     if not spec.plots:
         raise UserError(f"{spec.path}: key 'plot': expected a [plot] table (or [[plot]] tables) to draw")
-    analysis = analyse(spec, finished_rows(spec, args.dir))
-    report = heatmaps.plot_sweep(spec, args.dir, analysis.predictor)
+    rows = finished_rows(spec, args.dir)
+    analysis = analyse(spec, rows)
+    report = heatmaps.plot_sweep(spec, rows, args.dir, analysis.predictor)
     record(args.dir, figures=report.figures, prediction=analysis.prediction)  # keep sweep.json current
     for line in [*analysis.lines, *report.lines]:
         print(line)

@@ -76,7 +76,7 @@ def run_and_draw(spec: specs.SweepSpec, out: Path, plot: bool = True, **run: Any
     if spec.plots and plot:
         from encdyn import heatmaps
 
-        report = heatmaps.plot_sweep(spec, out, outcome.analysis.predictor)
+        report = heatmaps.plot_sweep(spec, engine.finished_rows(spec, out), out, outcome.analysis.predictor)
         engine.record(out, figures=report.figures)
         lines += report.lines
     return lines

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 from encdyn import backends, limits
 from encdyn.distributed.address import parse_address
-from encdyn.errors import UserError
+from encdyn.errors import UserError, listed
 from encdyn.graph.model import (
     ALGORITHMS,
     EXCHANGED_TYPES,
@@ -246,9 +246,8 @@ class _Loader:
         variables = variables_of(comp.md)
         v = variables.get(pname)
         if v is None:
-            params = sorted(n for n, x in variables.items() if x.causality == "parameter")
             raise self.fail(where, f"'{pname}' is not a variable of {comp.md.modelName} "
-                            f"(its parameters: {', '.join(params) or 'none'})")
+                            f"(its parameters: {listed(_parameters(comp))})")
         if v.causality != "parameter":
             raise self.fail(where, f"'{pname}' of {comp.md.modelName} is {article(v.causality)} "
                             "(expected a parameter)")
@@ -267,8 +266,8 @@ class _Loader:
             v = variables_of(comp.md).get(ref.var)
             if v is None or v.causality != "parameter":
                 what = "not a variable" if v is None else f"{article(v.causality)}"
-                raise UserError(f"{where}: '{ref.var}' of component '{ref.comp}' is {what} "
-                                "(expected a parameter)")
+                raise UserError(f"{where}: '{ref.var}' of component '{ref.comp}' is {what} (expected "
+                                f"a parameter of {comp.md.modelName}: {listed(_parameters(comp))})")
             served = "model" in self.data["components"][ref.comp]
             comp.parameters[ref.var] = as_path(ref.var, convert_value(v, value, where, from_text=True),
                                                None if served else Path.cwd())
@@ -319,7 +318,7 @@ class _Loader:
             what = (f"'{ref}' is a ciphertext of {len(ct.limbs)} Integer limbs (expected a scalar "
                     f"variable here, e.g. its limb '{ref}[1]')" if ct else
                     f"unknown variable '{ref.var}' of component '{ref.comp}' "
-                    f"({comp.md.modelName} has: {', '.join(variable_names(comp.md))})")
+                    f"({comp.md.modelName} has: {listed(variable_names(comp.md))})")
             raise self.fail(where, what)
         return ref, v
 
@@ -432,3 +431,7 @@ class _Loader:
                             "'param' naming an FMU parameter)")
         typed = [convert_value(v, value, f"{self.name}: {where}") for v in found]  # each must accept it
         return typed[0]
+
+
+def _parameters(comp: Component) -> list[str]:
+    return sorted(v.name for v in comp.md.modelVariables if v.causality == "parameter")

@@ -254,6 +254,9 @@ case("run-graph-is-a-directory", lambda d: (d.joinpath("g.json").mkdir(), ["run"
 case("run-control-character-in-string", lambda d: _set_run(d, "osc.cipher=dy\x01er", "duffing_encrypted"), 2,
      ("--set osc.cipher", "control characters"))
 
+case("run-set-unknown-variable", lambda d: _set_run(d, "osc.lamda=1"), 2,
+     ("--set osc.lamda", "not a variable", "parameter of DuffingPlain", "alpha", "x0"))
+
 
 def _set_run(d: Path, assignment: str, example: str = "duffing_plain") -> list[str]:
     return ["run", str(mk.graph(d, example)), "--out", str(d / "out"), "--set", assignment]
