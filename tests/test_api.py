@@ -60,3 +60,12 @@ print(matplotlib.get_backend(), "matplotlib.pyplot" in sys.modules, sorted(figs)
                          check=True, cwd=repo_root).stdout
     assert out.split() == ["svg", "False", "['phase_m.png',", "'time_series.png']"]
     assert (tmp_path / "time_series.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_no_module_of_the_package_uses_pyplot_or_sets_a_backend(repo_root):
+    """pyplot chooses a backend and keeps every figure alive until closed: the package draws on
+    matplotlib.figure.Figure instead (docs/api.md)."""
+    found = [f"{p.relative_to(repo_root)}:{i}" for p in sorted((repo_root / "orchestrator").rglob("*.py"))
+             for i, line in enumerate(p.read_text().splitlines(), 1)
+             if re.search(r"matplotlib\.use\(|import matplotlib\.pyplot|from matplotlib import pyplot", line)]
+    assert found == []

@@ -5,10 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+from matplotlib.figure import Figure
 
 from encdyn.figfile import save_png
 from encdyn.reproduction.data import forced_until
@@ -26,7 +23,8 @@ def fig7_forced(data: Path, figures: Path) -> Path | None:
     rows = study_rows(data, "fig7")
     if rows is None:
         return None
-    fig, (ax, bx) = plt.subplots(2, 1, figsize=(7.5, 7.0), sharex=True)
+    fig = Figure(figsize=(7.5, 7.0))
+    ax, bx = fig.subplots(2, 1, sharex=True)
     ref = None
     for function, graph, algorithm, label in LOOPS:
         mine = sorted((r for r in rows if r["function"] == function and Path(r["graph"]).stem == graph
