@@ -43,7 +43,7 @@ _INT64 = (-(1 << 63), (1 << 63) - 1)
 # follows from the position rather than being restated (tests/test_cipher_abi.py holds the two
 # against each other).
 _FAILURES = ("PARAM", "BACKEND", "BUFFER", "HEADER", "RANGE", "SCALE", "UNSUPPORTED", "NOMEM", "RANDOM",
-             "STATE", "KEY", "KEYFILE")
+             "STATE", "KEY", "KEYFILE", "DEPTH")
 
 
 class _CodeNames(IntEnum):
@@ -231,6 +231,7 @@ class Stats:
     max_noise_bits: int
     unclassified: int
     refused: int  # calls a public context refused with CIPHER_E_KEY
+    min_precision_bits: int  # approximate schemes: fewest bits of precision seen (0: none)
 
     @property
     def overflows(self) -> int:

@@ -12,68 +12,29 @@
  */
 #include "seal_common.hpp"
 
-#include "seal/util/blake2.h"
-
 using namespace encdyn_seal;
 
 namespace {
 
-const char *const public_names[] = {"key_hash", nullptr};
-
 int create(void **out, const cipher_params *p, const cipher_services *svc, cipher_rng *key_rng,
            char *err, size_t errlen)
 {
-    *out = nullptr;
-    if (p->rho < 2 || p->rho > kMaxPrimeBits - 1) {
-        snprintf(err, errlen, "rho = %d: the plaintext modulus t = 2^rho needs 2 <= rho <= %d",
-                 p->rho, kMaxPrimeBits - 1);
-        return CIPHER_E_PARAM;
-    }
-    if (p->rho_prime < p->rho + 20 || p->rho_prime > 2000) {
-        snprintf(err, errlen, "rho_prime = %d: the coefficient modulus needs rho + 20 = %d to 2000 "
-                 "bits", p->rho_prime, p->rho + 20);
-        return CIPHER_E_PARAM;
-    }
-    try {
-        auto s = std::make_unique<State>();
-        int rc = make_context(*s, seal::scheme_type::bfv, p, svc, err, errlen);
-        if (rc != CIPHER_OK)
-            return rc;
-        make_keys(*s, key_rng);
-        mpz_set_ui(s->t, 1);
-        mpz_mul_2exp(s->t, s->t, mp_bitcnt_t(p->rho));
-        /* key_hash: BLAKE2b-128 of the public key's coefficients, so the key id (and the
-         * fingerprint in ct[3]) tells one key from another of the same parameters */
-        unsigned char h[16];
-        const auto &pk = s->public_key.data();
-        blake2b(h, sizeof h, pk.data(), pk.dyn_array().size() * sizeof(std::uint64_t),
-                            nullptr, 0);
-        mpz_import(s->values[0], sizeof h, 1, 1, 0, 0, h);
-        *out = s.release();
-        return CIPHER_OK;
-    } catch (const std::bad_alloc &) {
-        snprintf(err, errlen, "out of memory");
-        return CIPHER_E_NOMEM;
-    } catch (const std::exception &e) {
-        snprintf(err, errlen, "SEAL: %s", e.what());
-        return CIPHER_E_PARAM;
-    }
-}
-
-mpz_srcptr plaintext_modulus(void *state)
-{
-    return static_cast<State *>(state)->t;
-}
-
-mpz_srcptr key_value(void *state, const char *which, int)
-{
-    State *s = static_cast<State *>(state);
-    return std::strcmp(which, "key_hash") == 0 ? s->values[0] : nullptr;
-}
-
-int blob_limbs(void *state)
-{
-    return static_cast<State *>(state)->blob_limbs;
+    auto check = [p](char *e, size_t n) {
+        if (p->rho < 2 || p->rho > kMaxPrimeBits - 1)
+            snprintf(e, n, "rho = %d: the plaintext modulus t = 2^rho needs 2 <= rho <= %d", p->rho,
+                     kMaxPrimeBits - 1);
+        else if (p->rho_prime < p->rho + 20 || p->rho_prime > 2000)
+            snprintf(e, n, "rho_prime = %d: the coefficient modulus needs rho + 20 = %d to 2000 bits",
+                     p->rho_prime, p->rho + 20);
+        else
+            return true;
+        return false;
+    };
+    auto finish = [p](State &s) {
+        mpz_set_ui(s.t, 1);
+        mpz_mul_2exp(s.t, s.t, mp_bitcnt_t(p->rho));
+    };
+    return create_state(out, seal::scheme_type::bfv, p, svc, key_rng, err, errlen, check, finish);
 }
 
 /* The plaintext m mod t, constant coefficient. */
@@ -81,7 +42,7 @@ void set_plain(State &s, mpz_srcptr m)
 {
     mpz_t r;
     mpz_init(r);
-    mpz_fdiv_r_2exp(r, m, mp_bitcnt_t(s.context->first_context_data()->parms().plain_modulus().bit_count() - 1));
+    mpz_fdiv_r_2exp(r, m, mp_bitcnt_t(s.rho));
     s.pt.resize(1);
     s.pt[0] = mpz_get_ui(r);
     mpz_clear(r);
@@ -92,11 +53,7 @@ int encrypt(void *state, int32_t *out, int *used, mpz_srcptr m, double, cipher_r
     State &s = *static_cast<State *>(state);
     return guarded(s, CIPHER_E_RANGE, [&] {
         set_plain(s, m);
-        s.factory->rng = noise_rng;
-        s.encryptor->encrypt(s.pt, s.r);
-        s.factory->rng = nullptr;
-        *used = store_blob(s, s.r, out);
-        return CIPHER_OK;
+        return encrypt_pt(s, out, used, noise_rng);
     });
 }
 
@@ -107,17 +64,11 @@ int decrypt(void *state, mpz_ptr m, double *, int *noise_bits, const int32_t *in
         if (!load_blob(s, in, used, s.a, false))
             return CIPHER_E_HEADER;
         s.decryptor->decrypt(s.a, s.pt);
-        std::uint64_t c = s.pt.coeff_count() > 0 ? s.pt[0] : 0;
-        mpz_set_ui(m, c);
-        mpz_t half;
-        mpz_init(half);
-        mpz_fdiv_q_2exp(half, s.t, 1);
-        if (mpz_cmp(m, half) >= 0)
+        mpz_set_ui(m, s.pt.coeff_count() > 0 ? s.pt[0] : 0);
+        if (mpz_sizeinbase(m, 2) >= std::size_t(s.rho)) /* m >= t/2: centre it */
             mpz_sub(m, m, s.t);
-        mpz_clear(half);
-        int budget = s.decryptor->invariant_noise_budget(s.a);
-        int room = s.data_bits - int(mpz_sizeinbase(s.t, 2) - 1);
-        *noise_bits = room - budget;
+        /* the budget costs about a decryption more: only the test bed asks for it */
+        *noise_bits = s.diagnose ? s.data_bits - s.rho - s.decryptor->invariant_noise_budget(s.a) : 0;
         return CIPHER_OK;
     });
 }
@@ -159,30 +110,9 @@ int mul_int(void *state, int32_t *out, int *used, const int32_t *a, int la, int6
     });
 }
 
-const cipher_backend table = [] {
-    cipher_backend t{};
-    t.abi_version = CIPHER_BACKEND_ABI;
-    t.name = "seal-bfv";
-    t.scheme_tag = CIPHER_SCHEME_SEAL_BFV;
-    t.capabilities = CIPHER_CAP_ENCRYPTED | CIPHER_CAP_ADD | CIPHER_CAP_SUB | CIPHER_CAP_MUL |
-                     CIPHER_CAP_MUL_INT | CIPHER_CAP_PUBLIC_ENCRYPT;
-    t.create = create;
-    t.destroy = destroy;
-    t.plaintext_modulus = plaintext_modulus;
-    t.public_names = public_names;
-    t.key_value = key_value;
-    t.blob_limbs = blob_limbs;
-    t.blob_encrypt = encrypt;
-    t.blob_decrypt = decrypt;
-    t.blob_op = op;
-    t.blob_mul_int = mul_int;
-    t.message = message;
-    return t;
-}();
+const cipher_backend table =
+    make_table("seal-bfv", CIPHER_SCHEME_SEAL_BFV, 0, create, encrypt, decrypt, op, mul_int);
 
 } // namespace
 
-extern "C" __attribute__((visibility("default"))) const cipher_backend *encdyn_cipher_backend(void)
-{
-    return &table;
-}
+ENCDYN_SEAL_EXPORT(table)

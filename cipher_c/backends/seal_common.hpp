@@ -24,6 +24,7 @@
 #include <string>
 
 #include "seal/seal.h"
+#include "seal/util/blake2.h"
 
 #include "cipher_backend.h"
 
@@ -64,12 +65,13 @@ struct State {
     std::unique_ptr<seal::Encryptor> encryptor;
     std::unique_ptr<seal::Decryptor> decryptor;
     std::unique_ptr<seal::Evaluator> evaluator;
+    std::unique_ptr<seal::CKKSEncoder> encoder; /* CKKS only */
     seal::Ciphertext a, b, r; /* scratch */
     seal::Plaintext pt;
     mpz_t t;       /* BFV: the plaintext modulus; CKKS: the bound the verdicts use */
     mpz_t values[4];
-    int log_n = 0, q_bits = 0, data_bits = 0, blob_limbs = 0, security = 0;
-    bool has_secret = false;
+    int log_n = 0, q_bits = 0, data_bits = 0, blob_limbs = 0, security = 0, rho = 0;
+    bool has_secret = false, diagnose = false;
     std::string msg;
 
     State() { mpz_init(t); for (auto &v : values) mpz_init(v); }
@@ -114,13 +116,32 @@ inline int choose_ring(const cipher_params *p, std::vector<int> &primes, char *e
     return log_n;
 }
 
+/* CKKS's chain instead: L primes of rho bits (one per rescaling, so L levels of products)
+ * between a first and a special prime of equal size e = (rho_prime - L rho) / 2, as many L as
+ * keep e within [rho + 8, 60]: values up to 2^(e - rho - 1) in magnitude. */
+inline int ckks_chain(const cipher_params *p, std::vector<int> &primes, char *err, size_t errlen)
+{
+    int levels = (p->rho_prime - 2 * (p->rho + 8)) / p->rho;
+    while (levels > 0 && (p->rho_prime - levels * p->rho) / 2 > kMaxPrimeBits)
+        levels++;
+    if (levels < 1 || (p->rho_prime - levels * p->rho) / 2 > kMaxPrimeBits) {
+        snprintf(err, errlen, "rho_prime = %d, rho = %d: no CKKS chain with a level (needs "
+                 "rho_prime >= 3 rho + 16 = %d)", p->rho_prime, p->rho, 3 * p->rho + 16);
+        return -1;
+    }
+    int edge = (p->rho_prime - levels * p->rho) / 2;
+    primes.assign(std::size_t(levels + 2), p->rho);
+    primes.front() = primes.back() = edge;
+    return 0;
+}
+
 /* Make the SEAL context for the rule's N and primes, or fail with SEAL's reason. */
 inline int make_context(State &s, seal::scheme_type scheme, const cipher_params *p,
                         const cipher_services *svc, char *err, size_t errlen)
 {
     std::vector<int> primes;
     int log_n = choose_ring(p, primes, err, errlen);
-    if (log_n < 0)
+    if (log_n < 0 || (scheme == seal::scheme_type::ckks && ckks_chain(p, primes, err, errlen) < 0))
         return CIPHER_E_PARAM;
     std::size_t n = std::size_t(1) << log_n;
     seal::EncryptionParameters parms(scheme);
@@ -148,6 +169,8 @@ inline int make_context(State &s, seal::scheme_type scheme, const cipher_params 
     s.q_bits = s.context->key_context_data()->total_coeff_modulus_bit_count();
     s.data_bits = top->total_coeff_modulus_bit_count();
     s.security = p->lambda;
+    s.rho = p->rho;
+    s.diagnose = (p->flags & CIPHER_DIAGNOSE) != 0;
     s.blob_limbs = kBlobHeader + 2 * 2 * int(n) * int(top->parms().coeff_modulus().size());
     return CIPHER_OK;
 }
@@ -165,6 +188,8 @@ inline void make_keys(State &s, cipher_rng *key_rng)
     s.encryptor = std::make_unique<seal::Encryptor>(*s.context, s.public_key);
     s.decryptor = std::make_unique<seal::Decryptor>(*s.context, s.secret_key);
     s.evaluator = std::make_unique<seal::Evaluator>(*s.context);
+    if (s.context->first_context_data()->parms().scheme() == seal::scheme_type::ckks)
+        s.encoder = std::make_unique<seal::CKKSEncoder>(*s.context);
 }
 
 inline void put_u64(int32_t *dst, std::uint64_t v)
@@ -249,6 +274,68 @@ int guarded(State &s, int code, F f)
     }
 }
 
+/* The backend's create(): check_params (the scheme's own ranges of rho and rho_prime), the
+ * context and keys, then finish (the scheme's bound t), and the key hash: BLAKE2b-128 of the
+ * public key's coefficients, so the key id (and the fingerprint in ct[3]) tells one key from
+ * another of the same parameters. */
+template <class Check, class Finish>
+int create_state(void **out, seal::scheme_type scheme, const cipher_params *p,
+                 const cipher_services *svc, cipher_rng *key_rng, char *err, size_t errlen,
+                 Check check_params, Finish finish)
+{
+    *out = nullptr;
+    if (!check_params(err, errlen))
+        return CIPHER_E_PARAM;
+    try {
+        auto s = std::make_unique<State>();
+        int rc = make_context(*s, scheme, p, svc, err, errlen);
+        if (rc != CIPHER_OK)
+            return rc;
+        make_keys(*s, key_rng);
+        finish(*s);
+        unsigned char h[16];
+        const auto &pk = s->public_key.data();
+        blake2b(h, sizeof h, pk.data(), pk.dyn_array().size() * sizeof(std::uint64_t), nullptr, 0);
+        mpz_import(s->values[0], sizeof h, 1, 1, 0, 0, h);
+        *out = s.release();
+        return CIPHER_OK;
+    } catch (const std::bad_alloc &) {
+        snprintf(err, errlen, "out of memory");
+        return CIPHER_E_NOMEM;
+    } catch (const std::exception &e) {
+        snprintf(err, errlen, "SEAL: %s", e.what());
+        return CIPHER_E_PARAM;
+    }
+}
+
+inline mpz_srcptr plaintext_modulus(void *state)
+{
+    return static_cast<State *>(state)->t;
+}
+
+inline const char *const public_names[] = {"key_hash", nullptr};
+
+inline mpz_srcptr key_value(void *state, const char *which, int)
+{
+    State *s = static_cast<State *>(state);
+    return std::strcmp(which, "key_hash") == 0 ? s->values[0] : nullptr;
+}
+
+inline int blob_limbs(void *state)
+{
+    return static_cast<State *>(state)->blob_limbs;
+}
+
+/* Encrypt the plaintext s.pt with noise from noise_rng into out. */
+inline int encrypt_pt(State &s, int32_t *out, int *used, cipher_rng *noise_rng)
+{
+    s.factory->rng = noise_rng;
+    s.encryptor->encrypt(s.pt, s.r);
+    s.factory->rng = nullptr;
+    *used = store_blob(s, s.r, out);
+    return CIPHER_OK;
+}
+
 inline const char *message(void *state)
 {
     return static_cast<State *>(state)->msg.c_str();
@@ -259,6 +346,41 @@ inline void destroy(void *state)
     delete static_cast<State *>(state);
 }
 
+/* The table every SEAL backend exports: the shared members and the scheme's own. */
+inline cipher_backend make_table(const char *name, int tag, unsigned caps,
+                                 decltype(cipher_backend::create) create,
+                                 decltype(cipher_backend::blob_encrypt) encrypt,
+                                 decltype(cipher_backend::blob_decrypt) decrypt,
+                                 decltype(cipher_backend::blob_op) op,
+                                 decltype(cipher_backend::blob_mul_int) mul_int)
+{
+    cipher_backend t{};
+    t.abi_version = CIPHER_BACKEND_ABI;
+    t.name = name;
+    t.scheme_tag = tag;
+    t.capabilities = caps | CIPHER_CAP_ENCRYPTED | CIPHER_CAP_ADD | CIPHER_CAP_SUB |
+                     CIPHER_CAP_MUL | CIPHER_CAP_MUL_INT | CIPHER_CAP_PUBLIC_ENCRYPT;
+    t.create = create;
+    t.destroy = destroy;
+    t.plaintext_modulus = plaintext_modulus;
+    t.public_names = public_names;
+    t.key_value = key_value;
+    t.blob_limbs = blob_limbs;
+    t.blob_encrypt = encrypt;
+    t.blob_decrypt = decrypt;
+    t.blob_op = op;
+    t.blob_mul_int = mul_int;
+    t.message = message;
+    return t;
+}
+
 } // namespace encdyn_seal
+
+#define ENCDYN_SEAL_EXPORT(table)                                                              \
+    extern "C" __attribute__((visibility("default"))) const cipher_backend *encdyn_cipher_backend( \
+        void)                                                                                  \
+    {                                                                                          \
+        return &(table);                                                                       \
+    }
 
 #endif

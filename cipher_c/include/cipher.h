@@ -74,6 +74,7 @@ extern "C" {
 #define CIPHER_E_KEY (-11)        /* needs the secret key, and this is a public context */
 #define CIPHER_E_KEYFILE (-12)    /* key text or file malformed: truncated, foreign, tampered,
                                    * wrong version or kind, or a secret file others can read */
+#define CIPHER_E_DEPTH (-13)      /* out of multiplicative depth: no level left to rescale (seal-ckks) */
 
 CIPHER_API const char *cipher_strerror(int code);
 
@@ -177,7 +178,11 @@ CIPHER_API CIPHER_CHECK int cipher_encrypt_integer(cipher_ctx *ctx, const char *
 #define CIPHER_VERDICT_NOISE_OVERFLOW 2     /* m fits, noisy integer left (-p/2, p/2): the R side */
 #define CIPHER_VERDICT_UNKNOWN 3            /* m not known: diagnosis off, no shadow, or a
                                              * saturated shadow */
-/* plain decrypts exactly by construction: its verdict is always EXACT.
+/* An approximate scheme (CIPHER_CAP_APPROXIMATE, seal-ckks) decrypts a real x'; the result is
+ * put back on the fixed-point grid, m = round(x' / Delta^k), so that the value is exact (the
+ * verdict EXACT) while the scheme's error stays below Delta^k / 2; past that it is a noise
+ * overflow, and a plaintext overflow when |m Delta^k| >= B/2, B then bounding the value.
+ * plain decrypts exactly by construction: its verdict is always EXACT.
  * B above is the plaintext modulus: kappa for dyer, N for paillier.
  * Shadow propagation: add/sub/mul/mul_int act exactly on the shadows; a
  * product with an exact zero is an exact zero; otherwise a missing shadow
@@ -220,7 +225,10 @@ CIPHER_API CIPHER_CHECK int cipher_mul_int(cipher_ctx *ctx, const int32_t *a, in
 #define CIPHER_STAT_UNCLASSIFIED 10      /* decryptions with verdict UNKNOWN (appended last: the
                                           * indices above never change) */
 #define CIPHER_STAT_REFUSED 11          /* calls a public context refused with CIPHER_E_KEY */
-#define CIPHER_STAT_COUNT 12
+#define CIPHER_STAT_MIN_PRECISION_BITS 12 /* approximate schemes, test-bed mode: the fewest bits of
+                                           * precision seen, floor(-log2 |x - m Delta^k|) clamped to
+                                           * [1, 60] (60 for an exact hit); 0 before any */
+#define CIPHER_STAT_COUNT 13
 /* -1 for an unknown `which`. */
 CIPHER_API int64_t cipher_stat(const cipher_ctx *ctx, int which);
 CIPHER_API void cipher_stats_reset(cipher_ctx *ctx);

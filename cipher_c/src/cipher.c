@@ -432,6 +432,7 @@ const char *cipher_strerror(int code)
     case CIPHER_E_STATE: return "key material not exportable from this context";
     case CIPHER_E_KEY: return "needs the secret key: this is a public context";
     case CIPHER_E_KEYFILE: return "malformed key file";
+    case CIPHER_E_DEPTH: return "out of multiplicative depth";
     default: return "unknown error code";
     }
 }
@@ -570,6 +571,29 @@ int cipher_encrypt_integer(cipher_ctx *ctx, const char *m, int scale, int32_t *c
     return encrypt_m(ctx, scale, ct, n);
 }
 
+/* An approximate scheme's x' back on the fixed-point grid (ctx->r.v = round(x' / Delta^k)),
+ * its precision against the shadow, and the verdict (cipher.h). */
+static int approximate_verdict(cipher_ctx *ctx, const operand *a, double approx)
+{
+    if (encode(ctx, approx, a->scale, ctx->r.v) != CIPHER_OK)
+        mpz_set_ui(ctx->r.v, 0); /* no grid point: the comparison below decides */
+    if (a->sh != SH_EXACT)
+        return CIPHER_VERDICT_UNKNOWN;
+    double x = 0.0;
+    if (decode(ctx, a->m, a->scale, &x) != CIPHER_OK)
+        x = INFINITY;
+    double err = fabs(approx - x);
+    int bits = err == 0.0 ? 60 : err >= 0.5 ? 1 : (int)floor(-log2(err));
+    bits = bits < 1 ? 1 : bits > 60 ? 60 : bits;
+    int64_t *min = &ctx->stats[CIPHER_STAT_MIN_PRECISION_BITS];
+    if (*min == 0 || bits < *min)
+        *min = bits;
+    if (mpz_cmp(ctx->r.v, a->m) == 0)
+        return CIPHER_VERDICT_EXACT;
+    return 2.0 * fabs(x) >= mpz_get_d(ctx->ptmod) ? CIPHER_VERDICT_PLAINTEXT_OVERFLOW
+                                                  : CIPHER_VERDICT_NOISE_OVERFLOW;
+}
+
 /* Decrypt ct into ctx->r.v (the decoded integer) and classify it. */
 static int decrypt_to(cipher_ctx *ctx, const char *decrypt_name, const int32_t *ct, int n, int *scale,
                       int *verdict)
@@ -588,7 +612,9 @@ static int decrypt_to(cipher_ctx *ctx, const char *decrypt_name, const int32_t *
         return backend_fail(ctx, rc, "decrypt");
     mpz_srcptr dec = ctx->r.v;
     int v;
-    if (!ctx->ptmod) {
+    if (ctx->caps & CIPHER_CAP_APPROXIMATE) {
+        v = approximate_verdict(ctx, a, approx);
+    } else if (!ctx->ptmod) {
         v = CIPHER_VERDICT_EXACT;
     } else if (a->sh != SH_EXACT) {
         /* no shadow, or a saturated one: m is not known, so nothing is claimed */

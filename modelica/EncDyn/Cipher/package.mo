@@ -15,6 +15,7 @@ package Cipher "Homomorphic cipher context and operations on ciphertexts (extern
   constant Integer STAT_MAX_NOISE_BITS = 9 "stat(): largest noise seen at decryption, in bits (CIPHER_STAT_MAX_NOISE_BITS)";
   constant Integer STAT_UNCLASSIFIED = 10 "stat(): decryptions with verdict unknown (CIPHER_STAT_UNCLASSIFIED)";
   constant Integer STAT_REFUSED = 11 "stat(): calls a public context refused, needing the secret key (CIPHER_STAT_REFUSED)";
+  constant Integer STAT_MIN_PRECISION_BITS = 12 "stat(): approximate schemes (seal-ckks): fewest bits of precision seen, 0 before any (CIPHER_STAT_MIN_PRECISION_BITS)";
 
   constant Integer VERDICT_EXACT = 0 "decrypt() verdict: the true value (CIPHER_VERDICT_EXACT)";
   constant Integer VERDICT_PLAINTEXT_OVERFLOW = 1 "decrypt() verdict: plaintext bound crossed (CIPHER_VERDICT_PLAINTEXT_OVERFLOW)";
