@@ -301,6 +301,8 @@ def _passfail(spec: SweepSpec, grid: _Grid, predictor: PointPredictor | None) ->
     grid.axes(ax)
     present = sorted({int(k) for k in kinds[np.isfinite(kinds)]})
     handles = [Patch(color=COLOURS[k], label=LABELS[k]) for k in present]
+    if spec.replicate is not None:
+        handles += _mark_single_draws(ax, grid, spec.replicate.seeds, spec.replicate.first)
     _overlay_prediction(grid, predictor, ax, handles)
     _overlay_lines(spec, grid, ax, handles)
     _overlay_security(grid, ax, handles)
@@ -314,6 +316,15 @@ def single_draw_cells(cells: dict[tuple[float, float], list[Row]], seeds: int) -
     """The cells that ran fewer than the full count of seeds (off the edge): their colour on the
     pass-probability map is one draw, not a probability, so the map marks them."""
     return sorted(k for k, rows in cells.items() if len(rows) < seeds)
+
+
+def _mark_single_draws(ax: Any, grid: _Grid, seeds: int, first: int) -> list[Any]:
+    """A dot on each cell that ran fewer than `seeds` seeds; its legend handle, or none."""
+    few = [(grid.xs.index(x), grid.ys.index(y)) for x, y in single_draw_cells(grid.cells, seeds)]
+    if not few:
+        return []
+    return [ax.scatter(*zip(*few, strict=True), s=6, c="black", marker="o",
+                       label=f"{first} seed(s) only (off the edge): one draw, not a probability")]
 
 
 def _pass_probability(spec: SweepSpec, grid: _Grid, stem: str) -> Figure:
@@ -331,11 +342,9 @@ def _pass_probability(spec: SweepSpec, grid: _Grid, stem: str) -> Figure:
             ax.text(grid.xs.index(x), grid.ys.index(y), f"{k}/{len(rows)}", ha="center", va="center",
                     fontsize=5.5)
     rep = spec.replicate
-    few = [(grid.xs.index(x), grid.ys.index(y)) for x, y in single_draw_cells(grid.cells, rep.seeds)]
-    if few:
-        ax.scatter(*zip(*few, strict=True), s=6, c="black", marker="o",
-                   label=f"{rep.first} seed(s) only (off the edge): one draw, not a probability")
-        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12))
+    marks = _mark_single_draws(ax, grid, rep.seeds, rep.first)
+    if marks:
+        ax.legend(handles=marks, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12))
     grid.axes(ax)
     ax.set_title(f"{stem}: pass probability ({rep.seeds} seeds at the edge, {rep.first} elsewhere)",
                  fontsize=10)
