@@ -17,7 +17,9 @@ from encdyn.runner import run_graph
 # A short horizon, and for teleoperation the operator's force from t = 0 so that it moves.
 CASES = {
     "duffing": ("duffing_encrypted.json", 0.05, {}, ("osc.x", "osc.v")),
-    "teleop": ("teleop_encrypted.json", 0.06, {"local.f_start": 0.0}, ("local.x", "remote.x", "controller.tau_m")),
+    "teleop": (
+        "teleop_encrypted.json", 0.06, {"local.f_start": 0.0}, ("local.x", "remote.x", "controller.tau_m")
+    ),
 }
 
 
