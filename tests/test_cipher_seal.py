@@ -5,6 +5,7 @@ overflow; security below 128 bits is refused unless asked for; ciphertexts round
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable
 from typing import Any
 
@@ -146,3 +147,19 @@ def test_bytes_round_trip(built_lib_dir, bfv, backend):
     with pytest.raises(CipherError) as e:
         ctx.deserialize(data[:-1])
     assert e.value.code == Code.HEADER
+
+
+def test_cipher_info_reports_the_ring_and_sizes(bfv, capsys):
+    from encdyn import cli
+
+    assert cli.main(["cipher", "info", "--scheme", "seal-bfv", "--lambda", "128", "--rho", "32",
+                     "--rho-prime", "218", "--seed", "1", "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    lat = info["lattice"]
+    assert (lat["security"], lat["N"], lat["q_bits"]) == (128, 8192, 218)
+    # two polynomials of N coefficients in each of the 4 data primes, 8 bytes each, + header
+    assert lat["ciphertext_bytes"] == 4 * (4 + 5) + 2 * 8192 * 4 * 8
+    assert info["security"]["level_bits"] == 128
+    assert cli.main(["cipher", "info", "--scheme", "seal-bfv", "--lambda", "80", "--rho", "20",
+                     "--rho-prime", "109"]) == 2
+    assert "lambda = 80" in capsys.readouterr().err

@@ -56,6 +56,16 @@ private:
     const cipher_services *svc_;
 };
 
+/* Public values by name (cipher_public_export, cipher_key_bits): the key hash (in the key id),
+ * and what `encdyn cipher info` reports: the security level SEAL checked (0: none), the ring
+ * dimension N, bits of the whole coefficient modulus q and of its data part (q without the
+ * special prime), the levels (products a fresh ciphertext allows in CKKS; BFV: 0), and the
+ * sizes in bytes of SEAL's own serialization of the public, relinearization and secret keys. */
+inline const char *const kValueNames[] = {"key_hash", "security", "N", "q_bits", "data_bits",
+                                          "levels", "public_key_bytes", "relin_keys_bytes",
+                                          "secret_key_bytes"};
+constexpr int kValueCount = int(sizeof kValueNames / sizeof kValueNames[0]);
+
 struct State {
     std::shared_ptr<StreamFactory> factory;
     std::unique_ptr<seal::SEALContext> context;
@@ -69,7 +79,7 @@ struct State {
     seal::Ciphertext a, b, r; /* scratch */
     seal::Plaintext pt;
     mpz_t t;       /* BFV: the plaintext modulus; CKKS: the bound the verdicts use */
-    mpz_t values[4];
+    mpz_t values[kValueCount]; /* kValueNames' values */
     int log_n = 0, q_bits = 0, data_bits = 0, blob_limbs = 0, security = 0, rho = 0;
     bool has_secret = false, diagnose = false;
     std::string msg;
@@ -297,6 +307,16 @@ int create_state(void **out, seal::scheme_type scheme, const cipher_params *p,
         const auto &pk = s->public_key.data();
         blake2b(h, sizeof h, pk.data(), pk.dyn_array().size() * sizeof(std::uint64_t), nullptr, 0);
         mpz_import(s->values[0], sizeof h, 1, 1, 0, 0, h);
+        auto none = seal::compr_mode_type::none;
+        const std::int64_t sizes[] = {
+            p->lambda == 128 || p->lambda == 192 || p->lambda == 256 ? p->lambda : 0,
+            std::int64_t(1) << s->log_n, s->q_bits, s->data_bits,
+            scheme == seal::scheme_type::ckks
+                ? std::int64_t(s->context->first_context_data()->chain_index()) : 0,
+            s->public_key.save_size(none), s->relin_keys.save_size(none),
+            s->secret_key.save_size(none)};
+        for (int i = 1; i < kValueCount; i++)
+            cipher_mpz_set_i64(s->values[i], sizes[i - 1]);
         *out = s.release();
         return CIPHER_OK;
     } catch (const std::bad_alloc &) {
@@ -318,7 +338,10 @@ inline const char *const public_names[] = {"key_hash", nullptr};
 inline mpz_srcptr key_value(void *state, const char *which, int)
 {
     State *s = static_cast<State *>(state);
-    return std::strcmp(which, "key_hash") == 0 ? s->values[0] : nullptr;
+    for (int i = 0; i < kValueCount; i++)
+        if (std::strcmp(which, kValueNames[i]) == 0)
+            return s->values[i];
+    return nullptr;
 }
 
 inline int blob_limbs(void *state)

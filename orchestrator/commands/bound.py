@@ -8,6 +8,8 @@ from pathlib import Path
 
 from encdyn.annotation import read_annotation
 from encdyn.bound import Bound, bound
+from encdyn.bound_bfv import BfvBound, bfv_bound
+from encdyn.cipher import CipherError
 from encdyn.errors import UserError
 
 
@@ -18,8 +20,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Eq. (1) of the paper as written, with kappa = 2^(nu-1) and p = 2^(lambda-1) "
         "(the smallest nu-bit and lambda-bit numbers: the worst case).",
     )
-    p.add_argument("--lambda", dest="lam", type=int, required=True, help="bits of the prime p")
-    p.add_argument("--nu", type=int, required=True, help="bits of the prime kappa (nu = rho' - rho)")
+    p.add_argument("--scheme", default="dyer", choices=("dyer", "seal-bfv"),
+                   help="dyer: eq. (1) itself; seal-bfv: its BFV counterpart (docs/ciphers.md)")
+    p.add_argument("--lambda", dest="lam", type=int, required=True,
+                   help="dyer: bits of the prime p; seal-bfv: the security level (128, 192, 256)")
+    p.add_argument("--nu", type=int, help="dyer: bits of the prime kappa (nu = rho' - rho)")
+    p.add_argument("--rho", type=int, help="seal-bfv: bits of the plaintext modulus t = 2^rho")
+    p.add_argument("--rho-prime", type=int, help="seal-bfv: bits of the coefficient modulus q")
     p.add_argument("--degree", type=int, help="multiplicative degree d of the polynomial")
     p.add_argument("--terms", type=int, help="number of terms n of the polynomial")
     p.add_argument("--fmu", type=Path, help="take d and n from this encrypted FMU's annotation "
@@ -74,8 +81,33 @@ def _polynomial(args: argparse.Namespace) -> tuple[int, int]:
     return out.degree, out.terms
 
 
+def render_bfv(b: BfvBound) -> str:
+    m = "none: the noise budget is spent" if b.log2_M is None else _fmt(b.log2_M)
+    return "\n".join([
+        f"BFV bound (seal-bfv) at {b.security} bits, rho={b.rho}, rho'={b.rho_prime}, "
+        f"d={b.degree}, n={b.terms}",
+        f"  N = {b.ring}, q_data of {b.data_bits} bits, t = 2^{b.rho}",
+        f"  L = t^(1/d)/(n+1)                        = {_fmt(b.log2_L)}",
+        f"  noise budget: fresh {b.budget_fresh} bits - {b.degree - 1} x {b.budget_per_product} per product"
+        f" - ceil(log2 n) = {b.budget_left} bits left",
+        f"  minimum: {b.minimum}",
+        f"  M                                        = {m}",
+    ])
+
+
 def _run(args: argparse.Namespace) -> int:
     degree, terms = _polynomial(args)
+    if args.scheme == "seal-bfv":
+        if args.rho is None or args.rho_prime is None or args.nu is not None:
+            raise UserError("--scheme seal-bfv: expected --rho and --rho-prime (and no --nu)")
+        try:
+            bb = bfv_bound(args.lam, args.rho, args.rho_prime, degree, terms)
+        except CipherError as exc:
+            raise UserError(f"--scheme seal-bfv: {exc.message}") from None
+        print(json.dumps(bb.as_dict(), indent=2) if args.json else render_bfv(bb))
+        return 0
+    if args.nu is None or args.rho is not None or args.rho_prime is not None:
+        raise UserError("--scheme dyer: expected --nu (and no --rho, --rho-prime)")
     b = bound(args.lam, args.nu, degree, terms)
     print(json.dumps(b.as_dict(), indent=2) if args.json else render(b))
     return 0

@@ -21,6 +21,9 @@ if TYPE_CHECKING:
 
 # Key values whose sizes the schemes report (cipher_key_bits); a name a scheme lacks is skipped.
 KEY_NAMES = ("p", "kappa", "q", "N", "N2", "modulus")
+# what a SEAL backend's context tells (cipher_c/backends/seal_common.hpp, kValueNames)
+LATTICE_NAMES = ("security", "N", "q_bits", "data_bits", "levels", "public_key_bytes", "relin_keys_bytes",
+                 "secret_key_bytes")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -44,6 +47,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     info.add_argument(
         "--seed", type=int, default=None, help="seed of the key generator (default: OS entropy)"
     )
+    info.add_argument("--insecure", action="store_true",
+                      help="seal-*: accept a lambda other than 128, 192, 256 (no security check)")
     info.add_argument("--json", action="store_true", help="print one JSON object")
     info.set_defaults(func=run_info)
 
@@ -82,6 +87,7 @@ def _context(args: argparse.Namespace, *, expose_key: bool = False) -> Context:
             seed=args.seed,
             diagnose=False,
             expose_key=expose_key,
+            insecure=getattr(args, "insecure", False),
         )
     except CipherError as exc:
         raise UserError(f"{exc.message} ({exc.code_name})") from None
@@ -128,7 +134,13 @@ def describe(args: argparse.Namespace) -> dict[str, Any]:
             # Eqs (10) and (11) of the seed's appendix.
             out["nu"] = args.rho_prime - args.rho
             out["eta"] = args.lambda_**2 // args.rho_prime - args.lambda_
-        out["security"] = _security(ctx.capabilities, out["key_bits"])
+        if ctx.scheme.startswith("seal-"):
+            out["parameters"] |= {"rho": args.rho, "rho_prime": args.rho_prime}
+            out["lattice"] = {name: ctx.public_export(name) for name in LATTICE_NAMES}
+            out["lattice"]["ciphertext_bytes"] = ctx.max_bytes - 4 * (ctx.ct_limbs - ctx.wire_limbs)
+            out["security"] = _lattice_security(out["lattice"])
+        else:
+            out["security"] = _security(ctx.capabilities, out["key_bits"])
         if ctx.scheme == "dyer":
             out["security"]["lattice_attack"] = _lattice(args.lambda_, args.rho, args.rho_prime)
     return out
@@ -142,6 +154,16 @@ def _lattice(lambda_: int, rho: int, rho_prime: int) -> dict[str, Any]:
     got, ok = lattice.measure(lambda_, rho, rho_prime)
     return {"ciphertexts": got.ciphertexts, "dimension": got.ciphertexts + 1 if got.ciphertexts else 0,
             "seconds": round(got.seconds, 4), "key_recovered": ok}
+
+
+def _lattice_security(lat: dict[str, int]) -> dict[str, Any]:
+    level = lat["security"]
+    if level == 0:
+        return {"level_bits": 0, "description": "none checked: insecure parameters (the insecure flag)",
+                "warnings": ["no security level was checked: these parameters may be broken"]}
+    return {"level_bits": level, "warnings": [],
+            "description": f"{level} bits: SEAL 4.1.2's HomomorphicEncryption.org check passed for "
+                           f"N = {lat['N']}, log2 q = {lat['q_bits']}"}
 
 
 def _sizes(scheme: str, args: argparse.Namespace) -> dict[str, int]:
@@ -181,7 +203,15 @@ def _text(info: dict[str, Any]) -> str:
     rows: list[tuple[str, object]] = [("scheme", info["scheme"])]
     if "nu" in info:
         rows += [("nu", info["nu"]), ("eta", info["eta"])]
-    rows += [(f"bits {k}", v) for k, v in info["key_bits"].items()]
+    if "lattice" in info:
+        lat = info["lattice"]
+        rows += [("ring", f"N = {lat['N']}, q of {lat['q_bits']} bits ({lat['data_bits']} for data)"
+                  + (f", {lat['levels']} levels" if lat["levels"] else "")),
+                 ("sizes", f"ciphertext {lat['ciphertext_bytes']} B, public key {lat['public_key_bytes']} B, "
+                  f"relinearization keys {lat['relin_keys_bytes']} B, "
+                  f"secret key {lat['secret_key_bytes']} B")]
+    else:
+        rows += [(f"bits {k}", v) for k, v in info["key_bits"].items()]
     rows += [
         ("limbs", f"{info['ct_limbs']} per ciphertext ({info['value_limbs']} value limbs)"),
         ("wire limbs", f"{info['wire_limbs']} per ciphertext without shadow"),
