@@ -39,7 +39,7 @@ class RunResult:
 
 
 def run_graph(
-    graph: Path | str | dict[str, Any],
+    graph: Graph | Path | str | dict[str, Any],
     overrides: dict[str, object] | None = None,
     algorithm: str | None = None,
     cache: FmuCache | None = None,
@@ -50,8 +50,9 @@ def run_graph(
     result with failure "fmu_error", not an exception. A run a component ended early (FMI 2.0's
     fmi2Terminated) is judged on what ran: the reference is compared over the same span.
     `engine` overrides the graph's: "local" (the in-process master) or "mosaik"
-    (encdyn.distributed)."""
-    g = load_graph(graph, overrides, algorithm, engine=engine)
+    (encdyn.distributed). A Graph (encdyn.load_graph) runs as it was loaded, with its overrides,
+    algorithm and engine: `overrides` then reach only its reference graph."""
+    g = graph if isinstance(graph, Graph) else load_graph(graph, overrides, algorithm, engine=engine)
     own = cache is None
     cache = cache or FmuCache()
     try:

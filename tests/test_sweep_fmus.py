@@ -11,9 +11,11 @@ import pytest
 
 from encdyn.cli import main
 from encdyn.errors import UserError
+from encdyn.graph import load
 from encdyn.paths import REPO_ROOT
 from encdyn.sweep import engine, point, predict, table
 from encdyn.sweep import spec as specs
+from encdyn.sweep.task import PointTask
 
 GRAPH = REPO_ROOT / "examples" / "studies" / "graphs" / "duffing_encrypted.json"
 # (lambda, nu) -> expected failure. Delta = 0.005; v leaves the FMU at scale 3, |v| <= 0.6, so
@@ -97,12 +99,31 @@ def test_predictor_on_the_measured_grid(built_fmu_dir, tmp_path):
     assert predict.agreement(pairs) == 1.0
 
 
-def test_prepared_graph_records_counters_and_whole_periods(built_fmu_dir):
+def test_prepared_graph_takes_whole_periods(built_fmu_dir):
     # omega = pi: one period is 2 s, three are 6 s (600 steps of 10 ms)
     g = point.prepared_graph(GRAPH, stop_periods=(math.pi, 3.0))
     assert g["experiment"]["stop"] == pytest.approx(6.0, abs=1e-12)
-    assert {"duffing.overflowPlaintext", "duffing.overflowNoise"} <= set(g["record"])
     assert g["components"]["duffing"]["fmu"].startswith("/")
+
+
+def test_a_point_loads_its_graph_once_and_records_the_counters(built_fmu_dir, monkeypatch):
+    loads = []
+    real = load._Loader.load
+
+    def counted(self, *args):
+        loads.append(self.name)
+        return real(self, *args)
+
+    monkeypatch.setattr(load._Loader, "load", counted)
+    task = PointTask(id="p", function="encdyn.sweep.point:run_point", graph=str(GRAPH), algorithm=None,
+                     overrides={"duffing.lambda": 256, "duffing.rhoPrime": 36}, stop_time=0.5)
+    g = point.point_graph(task)
+    assert {"duffing.overflowPlaintext", "duffing.overflowNoise"} <= {str(r) for r in g.record}
+    assert g.components["duffing"].parameters["rhoPrime"] == 36 and g.stop == 0.5
+    loads.clear()
+    row = point.run_point(task)
+    assert len(loads) == 1  # the model reference needs no graph of its own
+    assert row["pass"] and row["overflow_plaintext"] == 0 and row["overflow_noise"] == 0
 
 
 def test_whole_steps_round_the_stop_time_to_the_step(built_fmu_dir):

@@ -43,7 +43,7 @@ def _check_outputs(spec: SweepSpec, g: Graph) -> None:
     series: otherwise every point failed with a bare KeyError."""
     recorded = {str(r) for r in g.record}
     recorded |= {f"{name}.{c}" for name, comp in g.components.items() for c in COUNTERS
-                 if c in variables_of(comp.md)}  # point.prepared_graph records these too
+                 if c in variables_of(comp.md)}  # point.point_graph records these too
     wanted = [(f"metrics.{m.name}.var", m.var) for m in spec.metrics]
     if spec.continuation is not None:
         wanted += [(f"continuation.carry.{k}", v) for k, v in spec.continuation.carry.items()]

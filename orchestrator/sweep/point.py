@@ -18,9 +18,9 @@ import numpy as np
 
 from encdyn import atomic, results, security
 from encdyn.fmucache import FmuCache
-from encdyn.graph import as_path, read_json
+from encdyn.graph import Graph, VarRef, as_path, read_json
 from encdyn.metrics import COUNTERS
-from encdyn.modeldesc import describe_fmu
+from encdyn.modeldesc import variables_of
 from encdyn.sweep.task import PointTask
 from encdyn.termination import ended_text
 
@@ -38,25 +38,15 @@ def worker_cache() -> FmuCache:
 def prepared_graph(graph_file: str | Path, stop_time: float | None = None, step: object | None = None,
                    stop_periods: tuple[float, float] | None = None,
                    criteria: dict[str, float] | None = None, whole_steps: bool = False) -> dict[str, Any]:
-    """The base graph with the spec's stop time, step and criteria, FMU paths made absolute (a
-    graph given as a dict has no file to be relative to), the overflow counters recorded; with
-    whole_steps the stop time is rounded to a whole number of steps."""
+    """The base graph's JSON with the spec's stop time, step and criteria, FMU paths made
+    absolute (a graph given as a dict has no file to be relative to); with whole_steps the stop
+    time is rounded to a whole number of steps. No FMU is read: point_graph loads the result once."""
     path = Path(graph_file)
     graph = read_json(path)
-    for name, comp in graph.get("components", {}).items():
-        if "fmu" in comp:
+    for comp in graph.get("components", {}).values():
+        if isinstance(comp, dict) and "fmu" in comp:  # loading the graph says what is missing
             comp["fmu"] = str((path.parent / comp["fmu"]).resolve())
-            md = describe_fmu(Path(comp["fmu"]))
             comp["parameters"] = files_from(path.parent, comp.get("parameters", {}))
-        elif "model" in comp and "at" in comp:  # a model of the serve there: its description too
-            from encdyn.distributed.describe import describe_served
-
-            md = describe_served(comp["at"], comp["model"], f"{path}: $.components.{name}.model")
-        else:
-            continue  # loading the graph says what is missing
-        variables = {v.name for v in md.modelVariables}
-        graph["record"] += [f"{name}.{c}" for c in COUNTERS
-                            if c in variables and f"{name}.{c}" not in graph["record"]]
     if stop_time is not None:
         graph["experiment"]["stop"] = stop_time
     if step is not None:
@@ -97,9 +87,21 @@ def spec_files(folder: Path, values: dict[str, Any], graph: str) -> dict[str, An
 
 
 def task_graph(task: PointTask) -> dict[str, Any]:
-    """The graph a point runs."""
+    """The JSON of the graph a point runs."""
     return prepared_graph(task.graph, task.stop_time, task.step, task.stop_periods, task.criteria,
                           task.whole_steps)
+
+
+def point_graph(task: PointTask) -> Graph:
+    """The graph a point runs, loaded (and validated) once: the spec's edits, the point's
+    parameters, algorithm and engine, and every overflow counter of its FMUs recorded."""
+    from encdyn.graph import load_graph
+
+    g = load_graph(task_graph(task), task.overrides, task.algorithm, engine=task.engine)
+    counters = [VarRef(name, c) for name, comp in g.components.items() for c in COUNTERS
+                if c in variables_of(comp.md)]
+    g.record = [*g.record, *(r for r in counters if r not in g.record)]
+    return g
 
 
 def key_sizes(parameters: dict[str, Any]) -> tuple[int | None, float | None]:
@@ -173,8 +175,7 @@ def metric(cols: dict[str, np.ndarray], var: str, op: str, after: float) -> floa
 def run_point(task: PointTask) -> dict[str, Any]:
     from encdyn.runner import run_graph
 
-    result = run_graph(task_graph(task), overrides=task.overrides, algorithm=task.algorithm,
-                       cache=worker_cache(), engine=task.engine)
+    result = run_graph(point_graph(task), overrides=task.overrides, cache=worker_cache())
     row = summary_row(result.summary)
     row["overflow_first"] = (result.summary["overflow_first"] or {}).get("kind")
     if task.metrics or task.end_vars or task.series_path:
