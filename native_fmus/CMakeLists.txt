@@ -1,5 +1,6 @@
 # Native Co-Simulation FMUs: one folder per model (model.json + model.c) over
-# the shared framework, each built twice from the same source: FMI 2.0 into
+# the shared framework and its family's code (families/<family>/, named in
+# model.json's sources), each built twice from the same source: FMI 2.0 into
 # build/native_fmus/<Model>/ and FMI 3.0 (the same core under fmi3.c, its fmi2*
 # symbols hidden) into build/native_fmus_fmi3/<Model>/. The generator writes each
 # modelDescription.xml and C variable table from model.json next to the binary
@@ -49,7 +50,13 @@ foreach(json IN LISTS model_jsons)
       math(EXPR last "${n} - 1")
       foreach(i RANGE ${last})
         string(JSON src GET ${sources} ${i})
-        target_sources(${target} PRIVATE ${ENCDYN_FW}/${src})
+        if(src MATCHES "/")  # a model family's file, relative to native_fmus/ (families/<family>/)
+          get_filename_component(family ${CMAKE_CURRENT_SOURCE_DIR}/${src} DIRECTORY)
+          target_sources(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/${src})
+          target_include_directories(${target} PRIVATE ${family})
+        else()  # a file of the framework
+          target_sources(${target} PRIVATE ${ENCDYN_FW}/${src})
+        endif()
       endforeach()
     endif()
     if(fmi EQUAL 3)
