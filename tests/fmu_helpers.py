@@ -20,3 +20,25 @@ PLAIN_TWIN = {name: d["plainTwin"] for name, d in _ALONE.items() if "plainTwin" 
 ENCRYPTED = frozenset(name for name, d in _ALONE.items() if "cipher" in d)
 # Each plaintext model comes before its encrypted twin (the benchmark compares against the twin).
 MODELS = sorted(_ALONE, key=lambda n: (PLAIN_TWIN.get(n, n), n in ENCRYPTED))
+
+
+def model_json(name: str) -> str:
+    return f"native_fmus/{name}/model.json"
+
+
+def held_inputs(name: str) -> dict[str, float]:
+    """Inputs held at values that exercise every term of a model (model.json tests.heldInputs):
+    a controller whose inputs stay at 0 leaves terms at zero that the annotation counts."""
+    return dict(_DESCRIPTIONS[name].get("tests", {}).get("heldInputs", {}))
+
+
+def leak_run(name: str) -> tuple[str, int, dict[str, object]]:
+    """(model, life cycles, parameters) of its valgrind run (model.json tests.leakRun): by default
+    1,000 cycles, an encrypted model on the plain backend (the FMU's own context and buffer
+    handling without key generation each time)."""
+    run = _DESCRIPTIONS[name].get("tests", {}).get("leakRun", {})
+    default = {"cipher": "plain"} if name in ENCRYPTED else {}
+    return name, int(run.get("cycles", 1000)), dict(run.get("parameters", default))
+
+
+LEAK_RUNS = [leak_run(name) for name in MODELS]

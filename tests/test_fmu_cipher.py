@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 from duffing_reference import P, quantized
 from fmpy import read_model_description
-from fmu_helpers import ENCRYPTED, MODELS
+from fmu_helpers import ENCRYPTED, LEAK_RUNS, MODELS
 from fmu_support import Instance, call_fails, valgrind_driver
 
 DUFFING = "DuffingEncrypted.fmu"
@@ -116,18 +116,6 @@ def test_two_instances_in_one_process_are_independent(built_fmu_dir):
     a.close()
     b.close()
     assert got_a == quantized(pa, 50, 0.005) and got_b == quantized(pb, 50, 0.005)
-
-
-# 1,000 cycles of every plain model and of DuffingEncrypted (plain backend: the FMU's own context and
-# buffer handling); the dyer cycles (key generation each time) fewer and at lambda = 64 to stay fast.
-LEAK_RUNS = [
-    ("DuffingPlain", 1000, {}),
-    ("TeleopLocalPlant", 1000, {}),
-    ("TeleopRemotePlant", 1000, {}),
-    ("TeleopControllerPlain", 1000, {}),
-    ("DuffingEncrypted", 1000, {"cipher": "plain"}),
-    ("TeleopControllerEncrypted", 100, {"lambda": 64, "rhoPrime": 16, "seed": 1}),
-]
 
 
 @pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind is not installed")

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
-from fmu_helpers import ENCRYPTED, MODELS, PLAIN_TWIN
+from fmu_helpers import ENCRYPTED, MODELS, PLAIN_TWIN, held_inputs, model_json
 from fmu_support import Instance, call_fails, monomials
 
 from encdyn.annotation import read_annotation
@@ -49,11 +49,27 @@ def contract_table(repo_root: Path) -> dict[str, dict[str, set[str]]]:
     return rows
 
 
+CONTRACT_TOOL = "python3 native_fmus/tools/contract_table.py docs/fmu_contract.md native_fmus/*/model.json"
+
+
+def test_the_contract_table_is_generated_and_current(repo_root, tmp_path):
+    doc = tmp_path / "fmu_contract.md"
+    doc.write_text((repo_root / "docs" / "fmu_contract.md").read_text())
+    models = sorted(str(p) for p in (repo_root / "native_fmus").glob("*/model.json"))
+    subprocess.run([sys.executable, str(repo_root / "native_fmus" / "tools" / "contract_table.py"), str(doc),
+                    *models], check=True)
+    assert doc.read_text() == (repo_root / "docs" / "fmu_contract.md").read_text(), \
+        f"docs/fmu_contract.md: the Models table is stale (run {CONTRACT_TOOL})"
+
+
 @pytest.mark.parametrize("name", MODELS)
 def test_variables_are_the_contract(built_fmu_dir, repo_root, name):
-    expected = contract_table(repo_root)[name]
+    table = contract_table(repo_root)
+    if name not in table:
+        pytest.fail(f"{name}: no row in the Models table of docs/fmu_contract.md (run {CONTRACT_TOOL})")
+    expected = table[name]
     if name in PLAIN_TWIN:  # "+ [own] + cipher parameters": the twin's, its own, the cipher block
-        twin = contract_table(repo_root)[PLAIN_TWIN[name]]["parameter"]
+        twin = table[PLAIN_TWIN[name]]["parameter"]
         expected["parameter"] = twin | expected["parameter"] | CIPHER_PARAMS
         expected["output"] |= DIAGNOSTICS
     md = read_model_description(str(built_fmu_dir / f"{name}.fmu"))
@@ -70,12 +86,6 @@ def test_model_structure_has_no_direct_feedthrough(built_fmu_dir, name):
     assert [u.variable for u in md.initialUnknowns] == outputs
     state = name not in ENCRYPTED
     assert md.coSimulation.canGetAndSetFMUstate is state and md.coSimulation.canSerializeFMUstate is state
-
-
-# Inputs held at values that exercise every term of the controller (the plants leave them at 0).
-HELD_INPUTS = {
-    "TeleopControllerEncrypted": {"xm": 0.1, "vm": 0.2, "am": 1.5, "xs": 0.05, "vs": -0.1, "as": -2.0},
-}
 
 
 def _largest_bits(fmu, values):
@@ -95,13 +105,19 @@ def test_annotated_scale_and_degree_are_what_the_model_computes(built_fmu_dir, n
         root = ET.fromstring(z.read("modelDescription.xml"))
     outputs = root.findall("./VendorAnnotations/Tool[@name='EncDyn']/EncryptedOutputs/Output")
     assert outputs
-    held = HELD_INPUTS.get(name, {})
+    held = held_inputs(name)
+    hint = (f"{name}: if inputs at 0 leave terms of its outputs at zero, hold them at values that "
+            f"exercise every term: tests.heldInputs in {model_json(name)} (held now: {held or 'none'})")
     coarse = _largest_bits(fmu, {**held, "cipher": "plain", "resolution": 0.01})[0]
     fine = _largest_bits(fmu, {**held, "cipher": "plain", "resolution": 0.01 / 2**4})[0]
-    assert fine - coarse == 4 * max(int(o.get("scale")) for o in outputs)
+    scale = max(int(o.get("scale")) for o in outputs)
+    assert fine - coarse == 4 * scale, f"halving the resolution 4 times added {fine - coarse} bits, " \
+        f"expected 4 x scale {scale}. {hint}"
     low = _largest_bits(fmu, {**held, "cipher": "dyer", "lambda": 256, "rhoPrime": 25})[1]
     high = _largest_bits(fmu, {**held, "cipher": "dyer", "lambda": 256, "rhoPrime": 37})[1]
-    assert round((high - low) / (2 * 12)) == max(int(o.get("degree")) for o in outputs)
+    degree = max(int(o.get("degree")) for o in outputs)
+    assert round((high - low) / (2 * 12)) == degree, f"12 more bits of nu added {high - low} bits of " \
+        f"noise, expected 2 x 12 x degree {degree}. {hint}"
 
 
 # Powers of two: an output m resolution^scale is then exact in double at both resolutions.
