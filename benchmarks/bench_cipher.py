@@ -2,7 +2,9 @@
 
 Builds and runs benchmarks/bench_cipher.c (per-operation medians of the C library and the GMP
 floor, mpz_mul + mpz_mod on the same operands), times a pure-Python big-int implementation of the
-same operations on operands of the same bit sizes, and prints one Markdown table.
+same operations on operands of the same bit sizes, and prints one Markdown table. When SEAL is
+built (scripts/build_seal.sh), benchmarks/bench_seal.cpp adds a second: seal-bfv and seal-ckks
+through the cipher ABI beside SEAL called directly from C++ in the same run, N = 4096, 8192, 16384.
 
     .venv/bin/python benchmarks/bench_cipher.py [--quick] [--no-build]
 """
@@ -38,11 +40,27 @@ def build() -> Path:
         check=True,
         stdout=subprocess.DEVNULL,
     )
+    targets = ["bench_cipher"] + (["bench_seal"] if (ROOT / "build" / "deps" / "seal").is_dir() else [])
     subprocess.run(
-        ["cmake", "--build", str(BUILD), "--target", "bench_cipher", "-j2"], check=True,
+        ["cmake", "--build", str(BUILD), "--target", *targets, "-j2"], check=True,
         stdout=subprocess.DEVNULL,
     )
     return BUILD / "bin" / "bench_cipher"
+
+
+def seal_table(exe: Path, quick: bool) -> str | None:
+    """The ABI beside SEAL directly: one row per scheme, ring and operation."""
+    if not exe.exists():
+        return None
+    out = subprocess.run([str(exe), *(["quick"] if quick else [])], check=True, capture_output=True,
+                         text=True).stdout
+    rows = ["| scheme | N | operation | cipher ABI (ms) | SEAL direct (ms) | ABI / direct |",
+            "| --- | ---: | --- | ---: | ---: | ---: |"]
+    for line in out.splitlines():
+        _, scheme, ring, op, abi, direct = line.split("\t")
+        rows.append(f"| {scheme} | {ring} | {op} | {float(abi) / 1e6:.3f} | {float(direct) / 1e6:.3f} "
+                    f"| {float(abi) / float(direct):.2f} |")
+    return "\n".join(rows)
 
 
 def run_c(exe: Path, quick: bool) -> tuple[dict[str, Config], dict[str, float]]:
@@ -218,6 +236,10 @@ def main() -> int:
     d256 = configs["dyer-256-36"]
     print(f"\nDuffing step (diagnosis off): {step:.1f} µs (target < 30 µs); "
           f"dyer-256-36 mul / GMP floor: {d256.ops['mul'] / d256.floor:.2f} (target <= 1.5)")
+    lattice = seal_table(exe.parent / "bench_seal", args.quick)
+    if lattice is not None:
+        print("\nseal-bfv / seal-ckks at 128 bits (medians; mul relinearizes, and rescales in CKKS)")
+        print(lattice)
     return 0
 
 
