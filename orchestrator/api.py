@@ -55,12 +55,13 @@ def sweep_figures(spec: SweepSpec | Path | str, out_dir: Path | str,
     name; with `predict`, the maps that ask for it show the prediction (one plaintext run)."""
     from encdyn import heatmaps
     from encdyn.sweep.engine import finished_rows
+    from encdyn.sweep.labels import column_labels
     from encdyn.sweep.predict import analyse
 
     s = load_spec(spec)
     rows = finished_rows(s, Path(out_dir))
     predictor = analyse(s, rows).predictor if predict else None
-    return heatmaps.sweep_figures(s, rows, Path(out_dir), predictor).figures
+    return heatmaps.sweep_figures(s, rows, Path(out_dir), predictor, column_labels(s)).figures
 
 
 def run_figures(result: RunResult, title: str | None = None) -> dict[str, Figure]:

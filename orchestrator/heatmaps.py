@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -84,15 +84,18 @@ def _nu_of(name: str, value: float, row: Row) -> float:
 
 
 def sweep_figures(spec: SweepSpec, rows: list[Row], sweep_dir: Path | None = None,
-                  predictor: PointPredictor | None = None) -> Drawing:
+                  predictor: PointPredictor | None = None,
+                  axis_labels: dict[str, str] | None = None) -> Drawing:
     """The figures of a finished (or partial) sweep's rows as the spec's [plot] tables ask, the
     predicted boundary on the maps that ask for one when a predictor is given. Series plots read
-    the saved series of `sweep_dir` (none without it)."""
+    the saved series of `sweep_dir` (none without it). `axis_labels` (encdyn.sweep.labels) name
+    the columns the spec's labels leave unnamed."""
     out = Drawing()
     if not rows:
         out.lines.append("no finished points to plot")
         return out
-    for plot in spec.plots:
+    for given in spec.plots:
+        plot = _with_labels(given, axis_labels or {})
         chosen = [r for r in rows if matches(r, plot.where)]
         name = f"{spec.name}-{plot.name}.png"
         if plot.kind == "map":
@@ -108,10 +111,10 @@ def sweep_figures(spec: SweepSpec, rows: list[Row], sweep_dir: Path | None = Non
     return out
 
 
-def plot_sweep(spec: SweepSpec, rows: list[Row], sweep_dir: Path,
-               predictor: PointPredictor | None = None) -> PlotReport:
+def plot_sweep(spec: SweepSpec, rows: list[Row], sweep_dir: Path, predictor: PointPredictor | None = None,
+               axis_labels: dict[str, str] | None = None) -> PlotReport:
     """Write the figures of sweep_figures into sweep_dir/figures/; returns what was written."""
-    drawing = sweep_figures(spec, rows, sweep_dir, predictor)
+    drawing = sweep_figures(spec, rows, sweep_dir, predictor, axis_labels)
     report = PlotReport(lines=list(drawing.lines))
     fig_dir = Path(sweep_dir) / "figures"
     if drawing.figures:
@@ -167,6 +170,13 @@ def _column_of(term: str, row: dict[str, str]) -> str | None:
     col, _, value = term.partition("=")
     return next((c for c in dict.fromkeys([*row, "function"])
                  if col in (c, c.rpartition(".")[2]) and same(_shown(c, row), value)), None)
+
+
+def _with_labels(plot: PlotSpec, axis_labels: dict[str, str]) -> PlotSpec:
+    """The plot with an axis label for each column its labels leave unnamed (full or short name)."""
+    extra = {c: text for c, text in axis_labels.items()
+             if c not in plot.labels and c.rpartition(".")[2] not in plot.labels}
+    return replace(plot, labels={**plot.labels, **extra}) if extra else plot
 
 
 def _axis_label(plot: PlotSpec, column: str) -> str:
@@ -353,31 +363,41 @@ def _pass_probability(spec: SweepSpec, grid: _Grid, stem: str) -> Figure:
 
 
 STYLE_OF_METHOD = {"eq1": "--", "bounds": ":"}  # the predicted boundaries' line styles
+MARK_OF_METHOD = {"eq1": "x", "bounds": "+"}  # and the marks of the cells where they are wrong
+
+
+def _predicted(predictor: PointPredictor, rows: list[Row], method: str) -> bool | None:
+    pred = predict_row(predictor, rows[0], method)
+    return None if pred is None else pred.passed
+
+
+def _disagrees(predictor: PointPredictor, rows: list[Row], method: str) -> bool:
+    """The method predicts the cell otherwise than its runs that reached a verdict came out."""
+    judged = [r for r in rows if r.failure not in NOT_RUN]
+    pred = _predicted(predictor, rows, method)
+    return bool(judged) and pred is not None and pred != all(r.passed for r in judged)
 
 
 def _overlay_prediction(grid: _Grid, predictor: PointPredictor | None, ax: Any, handles: list[Any]) -> None:
-    """Draw each method's predicted boundary; in the legend when it predicts some point that ran
-    to a verdict (the agreement's points)."""
+    """Each method's predicted boundary, in the legend when one is drawn, and a mark on each
+    cell where the method disagrees with the runs, in the legend when there is one."""
     if predictor is None:
         return
     for method, label in METHODS.items():
-        judged = False
-
-        def predicted(rows: list[Row], method: str = method) -> float:
-            nonlocal judged
-            pred = predict_row(predictor, rows[0], method)
-            if pred is None:
-                return math.nan
-            judged = judged or any(r.failure not in NOT_RUN for r in rows)
-            return 1.0 if pred.passed else 0.0
-
-        pred = grid.array(predicted)
+        pred = grid.array(lambda rows, m=method: math.nan if (p := _predicted(predictor, rows, m)) is None
+                          else float(p))
         style = STYLE_OF_METHOD[method]
         if min(pred.shape) >= 2 and np.isfinite(pred).any() and 0 < np.nanmax(pred) and np.nanmin(pred) < 1:
             ax.contour(np.arange(len(grid.xs)), np.arange(len(grid.ys)), pred, levels=[0.5],
                        colors="black", linewidths=2.0, linestyles=style)
-        if judged:
             handles.append(Line2D([], [], color="black", lw=2, ls=style, label=f"predicted, {label}"))
+        wrong = [k for k, rows in grid.cells.items() if _disagrees(predictor, rows, method)]
+        if wrong:
+            mark = MARK_OF_METHOD[method]
+            ax.scatter([grid.xs.index(x) for x, _ in wrong], [grid.ys.index(y) for _, y in wrong], s=70,
+                       marker=mark, c="black", linewidths=1.5)
+            handles.append(Line2D([], [], ls="none", marker=mark, ms=8, color="black",
+                                  label=f"predicted otherwise, {label}"))
 
 
 def _overlay_lines(spec: SweepSpec, grid: _Grid, ax: Any, handles: list[Any]) -> None:

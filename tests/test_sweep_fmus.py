@@ -13,7 +13,7 @@ from encdyn.cli import main
 from encdyn.errors import UserError
 from encdyn.graph import load
 from encdyn.paths import REPO_ROOT
-from encdyn.sweep import engine, point, predict, table
+from encdyn.sweep import engine, labels, point, predict, table
 from encdyn.sweep import spec as specs
 from encdyn.sweep.task import PointTask
 
@@ -124,6 +124,16 @@ def test_a_point_loads_its_graph_once_and_records_the_counters(built_fmu_dir, mo
     row = point.run_point(task)
     assert len(loads) == 1  # the model reference needs no graph of its own
     assert row["pass"] and row["overflow_plaintext"] == 0 and row["overflow_noise"] == 0
+
+
+def test_axis_labels_come_from_the_model_descriptions(built_fmu_dir):
+    spec = specs.parse({"graph": str(GRAPH), "grid": {"duffing.lambda": [128], "duffing.nu": [30],
+                                                      "duffing.resolution": [0.005]}}, REPO_ROOT / "s.toml")
+    assert labels.column_labels(spec) == {
+        "duffing.lambda": "lambda: bits of the secret prime p (duffing.lambda)",  # whole: short enough
+        "duffing.nu": "nu = rho' - rho, bits (duffing.nu)",  # not a variable: nu = rhoPrime - rho
+        "duffing.resolution": "encoder resolution Delta (duffing.resolution)",  # up to its ':'
+    }
 
 
 def test_whole_steps_round_the_stop_time_to_the_step(built_fmu_dir):

@@ -41,12 +41,35 @@ def test_map_overlay_and_agreement(tmp_path, monkeypatch):
     prediction = predict.evaluate(spec, rows, Eq1Predictor())
     # measured (the fake): pass iff lambda >= 6 nu = 60, so all four pass. eq. (1): R > 0 iff
     # 2^(lambda-1) > (5 * 2^18)^3 = 2^(54 + log2 125), i.e. lambda - 1 > 60.97: only 62 and 63.
-    assert prediction["eq1"] == {"agreement": 0.5, "points": 4}
-    assert prediction["bounds"] == {"agreement": None, "points": 0}
+    assert prediction["eq1"] == {"agreement": 0.5, "points": 4,
+                                 "disagree": ["c.lambda=60, c.nu=10", "c.lambda=61, c.nu=10"]}
+    assert prediction["bounds"] == {"agreement": None, "points": 0, "disagree": []}
     report = heatmaps.plot_sweep(spec, rows, tmp_path / "out", predictor=Eq1Predictor())
     names = sorted(os.path.basename(f) for f in report.figures)
     assert names == ["s-err.png", "s-error.png", "s-passfail.png"]
     assert all(0 < os.path.getsize(f) < 300_000 for f in report.figures)
+
+
+def test_a_small_map_shows_only_what_it_draws_and_marks_where_the_prediction_is_wrong(tmp_path, monkeypatch):
+    (tmp_path / "g.json").write_text("{}")
+    monkeypatch.setenv(LOG_ENV, str(tmp_path / "calls.log"))
+    raw = {"graph": "g.json", "point_function": FAKE, "grid": {"c.lambda": [60, 61, 62, 63], "c.nu": [10]},
+           "plot": {"x": "c.lambda", "y": "c.nu", "labels": {"c.lambda": "key size"}}}
+    spec = specs.parse(raw, tmp_path / "s.toml")
+    engine.run_sweep(spec, tmp_path / "out", workers=1, progress=False)
+    rows = engine.finished_rows(spec, tmp_path / "out")
+    # all four pass (the fake: lambda >= 6 nu); eq. (1) passes only 62 and 63 (the test above), so it
+    # is wrong at 60 and 61. One row of cells: no boundary can be drawn, so the legend names none.
+    drawing = heatmaps.sweep_figures(spec, rows, tmp_path / "out", Eq1Predictor(),
+                                     {"c.lambda": "lambda from the model", "c.nu": "nu from the model"})
+    ax = drawing.figures["s-passfail.png"].axes[0]
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert legend == ["pass", "predicted otherwise, eq. (1)"]
+    marked = sorted(tuple(p) for c in ax.collections for p in c.get_offsets())
+    assert marked == [(0.0, 0.0), (1.0, 0.0)]  # the cells of lambda = 60 and 61
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("key size", "nu from the model")  # the spec's label wins
+    evaluated = predict.evaluate(spec, rows, Eq1Predictor())
+    assert evaluated["eq1"]["disagree"] == ["c.lambda=60, c.nu=10", "c.lambda=61, c.nu=10"]
 
 
 def test_points_variants_and_stop_periods(tmp_path):

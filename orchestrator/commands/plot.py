@@ -40,6 +40,7 @@ def spec_of(out_dir: Path, given: Path | None) -> specs.SweepSpec:
 def _run(args: argparse.Namespace) -> int:
     from encdyn import heatmaps
     from encdyn.sweep.engine import TABLE_NAME, finished_rows, record
+    from encdyn.sweep.labels import column_labels
     from encdyn.sweep.predict import analyse
 
     if not (args.dir / TABLE_NAME).is_file():
@@ -49,7 +50,7 @@ def _run(args: argparse.Namespace) -> int:
         raise UserError(f"{spec.path}: key 'plot': expected a [plot] table (or [[plot]] tables) to draw")
     rows = finished_rows(spec, args.dir)
     analysis = analyse(spec, rows)
-    report = heatmaps.plot_sweep(spec, rows, args.dir, analysis.predictor)
+    report = heatmaps.plot_sweep(spec, rows, args.dir, analysis.predictor, column_labels(spec))
     record(args.dir, figures=report.figures, prediction=analysis.prediction)  # keep sweep.json current
     for line in [*analysis.lines, *report.lines]:
         print(line)

@@ -75,8 +75,10 @@ def run_and_draw(spec: specs.SweepSpec, out: Path, plot: bool = True, **run: Any
              f"table {outcome.table}", *outcome.analysis.lines]
     if spec.plots and plot:
         from encdyn import heatmaps
+        from encdyn.sweep.labels import column_labels
 
-        report = heatmaps.plot_sweep(spec, engine.finished_rows(spec, out), out, outcome.analysis.predictor)
+        report = heatmaps.plot_sweep(spec, engine.finished_rows(spec, out), out, outcome.analysis.predictor,
+                                     column_labels(spec))
         engine.record(out, figures=report.figures)
         lines += report.lines
     return lines

@@ -236,13 +236,30 @@ def evaluate(spec: SweepSpec, rows: list[Row], predictor: PointPredictor) -> dic
     out: dict[str, Any] = {"sources": predictor.sources}
     shown = [r for r in rows if any(matches(r, plot.where) for plot in spec.plots if wants_prediction(plot))]
     for method in METHODS:
-        pairs = []
+        pairs, disagree = [], []
         for r in shown:
             pred = predict_row(predictor, r, method)
             if pred is not None and r.failure not in NOT_RUN:
                 pairs.append((pred.passed, r.passed))
-        out[method] = {"agreement": agreement(pairs), "points": len(pairs)}
+                if pred.passed != r.passed:
+                    disagree.append(point_name(spec, r))
+        out[method] = {"agreement": agreement(pairs), "points": len(pairs),
+                       "disagree": list(dict.fromkeys(disagree))}
     return out
+
+
+def point_name(spec: SweepSpec, row: Row) -> str:
+    """A point by its values on the spec's varying axes (its seed left out: a cell)."""
+    seed = spec.replicate.param if spec.replicate else None
+    return ", ".join(f"{a}={row.get(a, '')}" for a in spec.axes if a not in ("repeat", seed))
+
+
+NAMED_POINTS = 8  # disagreeing points a line names at most
+
+
+def _named(points: list[str]) -> str:
+    more = f"; ... ({len(points) - NAMED_POINTS} more)" if len(points) > NAMED_POINTS else ""
+    return "; ".join(f"({p})" for p in points[:NAMED_POINTS]) + more
 
 
 @dataclass
@@ -267,6 +284,7 @@ def analyse(spec: SweepSpec, rows: list[Row]) -> Analysis:
     for method, label in METHODS.items():
         got = result.prediction[method]
         if got["agreement"] is not None:
+            wrong = f"; it predicts otherwise at {_named(got['disagree'])}" if got["disagree"] else ""
             result.lines.append(f"prediction ({label}) agrees with the measurement on "
-                                f"{got['agreement']:.0%} of {got['points']} grid points")
+                                f"{got['agreement']:.0%} of {got['points']} grid points{wrong}")
     return result
