@@ -69,9 +69,11 @@ class Bound:
         if self.R_sign > 0:
             return f"R > 0; the minimum is {self.minimum}, so M = {self.minimum}."
         return (
-            "R <= 0: p^(1/d)/(n+1) <= kappa^2, so the noise bound (13) cannot hold for any value; "
-            "the absolute value in (1) turns this into a positive M = |R| that no value can "
-            "actually reach. No polynomial of this degree and term count can be evaluated."
+            "R <= 0: p^(1/d)/(n+1) <= kappa^2, so the worst-case noise bound (13) cannot hold for any "
+            "value and eq. (1) guarantees no polynomial of this degree and term count (the absolute "
+            "value in (1) makes M = |R| positive, but no value reaches it). The bound is sufficient, "
+            "not necessary: a run's actual noise can stay below p/2 all the same (docs/reproduction.md, "
+            "Fig. 6)."
         )
 
 

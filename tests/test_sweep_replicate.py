@@ -110,6 +110,22 @@ def test_adaptive_sweep_gives_the_full_count_only_to_edge_cells(sweep_dir):
     assert again.ran == 0 and len(calls(sweep_dir)) == before
 
 
+def test_the_command_says_what_each_wave_runs(sweep_dir, capsys):
+    path = sweep_dir / "s.json"
+    path.write_text(json.dumps({"graph": "g.json", "point_function": FAKE, "timeout": 5,
+                                "grid": {"c.lambda": [40, 50, 60, 70, 80], "c.nu": [6, 8, 10, 12, 14]},
+                                "replicate": {"param": "c.seed", "seeds": 6, "first": 1}}))
+    assert main(["sweep", str(path), "--out", str(sweep_dir / "out"), "--workers", "2", "--quiet"]) == 0
+    rows = table.read(sweep_dir / "out" / "results.csv")
+    edge = sum(1 for c in {_cell(r) for r in rows} if sum(_cell(r) == c for r in rows) == 6)
+    assert edge > 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[:2] == [
+        "sweep s: 25 points (seed 1 of every cell; the edge cells' other seeds follow), 0 already "
+        "finished, on 2 local worker(s)",
+        f"sweep s: the {edge} edge cells over seeds 1-6: {6 * edge} points, {edge} already finished"]
+
+
 def test_first_seeds_that_disagree_make_an_edge_cell(sweep_dir):
     out = sweep_dir / "out"
     engine.run_sweep(_spec(sweep_dir, 2), out, workers=2, progress=False)

@@ -53,9 +53,17 @@ def _run(args: argparse.Namespace) -> int:
 
     paths.check_out_dir(out, (TABLE_NAME, META_NAME))
 
-    def started(total: int, skipped: int) -> None:
+    def started(total: int, skipped: int, wave: int) -> None:
         where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{args.workers} local worker(s)"
-        print(f"sweep {spec.name}: {total} points, {skipped} already finished, on {where}")
+        rep = spec.replicate
+        if wave == 0 or rep is None:
+            seeds = "" if rep is None else "seed 1" if rep.first == 1 else f"seeds 1-{rep.first}"
+            first = (f" ({seeds} of every cell; the edge cells' other seeds follow)"
+                     if rep and rep.first < rep.seeds else "")
+            print(f"sweep {spec.name}: {total} points{first}, {skipped} already finished, on {where}")
+        else:  # seed replication's second wave ([replicate], docs/sweeps.md)
+            print(f"sweep {spec.name}: the {total // rep.seeds} edge cells over seeds 1-{rep.seeds}: "
+                  f"{total} points, {skipped} already finished")
 
     with _locked(out):  # a second sweep on this --out is refused while this one runs
         lines = run_and_draw(spec, out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,

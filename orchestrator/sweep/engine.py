@@ -260,7 +260,7 @@ def run_sweep(
     scheduler: str | None = None,
     resume: bool = False,
     progress: bool = True,
-    on_start: Callable[[int, int], None] | None = None,
+    on_start: Callable[[int, int, int], None] | None = None,
     limit: int | None = None,
 ) -> SweepOutcome:
     """Run the spec's points (the first `limit` of them, in run order, when given). With
@@ -278,7 +278,7 @@ def run_sweep(
             run = _Run(spec, Path(out_dir), resume or i > 0, progress, limit,
                        [p for p in points if select(p)])
             if on_start is not None and (i == 0 or run.total):
-                on_start(run.total, run.skipped)
+                on_start(run.total, run.skipped, i)
             try:
                 if client is not None:
                     _run_dask(run, client)
