@@ -21,6 +21,9 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
+from encdyn import limits
+from encdyn.errors import UserError
+
 
 @dataclass(frozen=True)
 class BfvBound:
@@ -63,6 +66,11 @@ def bfv_bound(security: int, rho: int, rho_prime: int, degree: int, terms: int) 
     of these parameters), so that the rule choosing them is stated once, in C."""
     from encdyn.cipher import Context
 
+    for name, value in (("degree", degree), ("terms", terms)):
+        if not isinstance(value, int) or isinstance(value, bool) or value < 1:
+            raise UserError(f"{name} must be an integer >= 1, not {value!r}")
+    limits.at_most("BOUND_DEGREE", degree, "--degree")
+    limits.at_most("BOUND_TERMS", terms, "--terms")
     with Context("seal-bfv", lambda_=security, rho=rho, rho_prime=rho_prime, resolution=1.0, seed=0,
                  diagnose=False) as ctx:
         ring, data_bits = ctx.public_export("N"), ctx.public_export("data_bits")

@@ -479,6 +479,16 @@ for _opt, _value, _key in (("--degree", "1000000000", "BOUND_DEGREE"), ("--lambd
         args = {"--lambda": "256", "--nu": "35", "--degree": "3", "--terms": "2", opt: value}
         return ["bound", *[x for kv in args.items() for x in kv]]
     case(f"bound-huge{_opt}", _bound, 2, (_opt, f"ENCDYN_MAX_{_key}"))
+case("bound-bfv-huge-degree", lambda d: ["bound", "--scheme", "seal-bfv", "--lambda", "128", "--rho", "20",
+     "--rho-prime", "109", "--degree", "1000000000", "--terms", "1"], 2,
+     ("--degree", "ENCDYN_MAX_BOUND_DEGREE"))
+case("bound-bfv-without-rho", lambda d: ["bound", "--scheme", "seal-bfv", "--lambda", "128", "--degree", "2",
+     "--terms", "1"], 2, ("--scheme seal-bfv", "--rho"))
+case("bound-bfv-insecure-lambda", lambda d: ["bound", "--scheme", "seal-bfv", "--lambda", "80", "--rho",
+     "20", "--rho-prime", "109", "--degree", "2", "--terms", "1"], 2,
+     ("lambda = 80", "128, 192 or 256"))
+case("cipher-info-seal-modulus-too-big", lambda d: ["cipher", "info", "--scheme", "seal-bfv", "--lambda",
+     "128", "--rho", "20", "--rho-prime", "1000"], 2, ("rho_prime = 1000", "HomomorphicEncryption.org"))
 
 
 # ---- 3. SSP import ----------------------------------------------------------------------
