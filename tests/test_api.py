@@ -43,6 +43,13 @@ def test_the_page_lists_every_exported_name(repo_root):
         assert getattr(encdyn, name) is not None
 
 
+def test_importing_encdyn_imports_nothing_heavy(repo_root):
+    script = "import sys, encdyn; print(sorted({'numpy', 'matplotlib', 'fmpy'} & set(sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True,
+                         cwd=repo_root).stdout
+    assert out.strip() == "[]"
+
+
 def test_importing_and_drawing_choose_no_backend(repo_root, tmp_path):
     script = """
 import sys
