@@ -15,8 +15,11 @@ import sys
 from pathlib import Path
 from typing import Any
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from gen_model import CIPHER_PARAMETERS
+
 HEAD = "| FMU | role | parameters | inputs | outputs |\n| --- | --- | --- | --- | --- |\n"
-CIPHER_PARAMETERS = ("cipher", "lambda", "rho", "rhoPrime", "resolution", "seed", "diagnose")
+INSERTED = {v["name"] for v in CIPHER_PARAMETERS}  # what the generator adds to an encrypted model
 
 
 def _names(model: dict[str, Any], causality: str) -> list[str]:
@@ -31,7 +34,7 @@ def row(model: dict[str, Any], twin: dict[str, Any] | None) -> str:
     role = model.get("role", model["description"])
     params, inputs, outputs = (_names(model, c) for c in ("parameter", "input", "output"))
     if twin is not None:  # the twin's parameters, its own, the cipher block
-        own = [p for p in params if p not in _names(twin, "parameter") and p not in CIPHER_PARAMETERS]
+        own = [p for p in params if p not in _names(twin, "parameter") and p not in INSERTED]
         cells = [f"+ {_cell(own)} + cipher parameters" if own else "+ cipher parameters",
                  _cell(inputs), f"{_cell(outputs)} + diagnostics"]
     else:
