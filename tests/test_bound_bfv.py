@@ -50,3 +50,14 @@ def test_cli_bound_names_the_side(available, capsys):
     assert "minimum: noise" in out and "none: the noise budget is spent" in out
     assert cli.main(["bound", "--scheme", "seal-bfv", "--lambda", "128", "--nu", "3", "--degree", "2",
                      "--terms", "1"]) == 2
+
+
+def test_sweep_predictor_uses_the_bfv_bound(available):
+    """A sweep over seal-bfv predicts with the BFV bound (examples/studies/bfv_map.toml): a
+    factor past L is a plaintext overflow, a spent budget a noise overflow whatever the factor."""
+    from encdyn.sweep.predict import Polynomial, Predictor
+
+    torque = Polynomial(2, 6, "test")
+    assert Predictor._bfv(2.0**8, 128, 22, 109, torque).passed  # L = 2^8.19, 6 bits of budget left
+    assert Predictor._bfv(2.0**9, 128, 22, 109, torque).failure == "plaintext_overflow"
+    assert Predictor._bfv(2.0, 128, 30, 100, torque).failure == "noise_overflow"

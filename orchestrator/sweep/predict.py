@@ -117,6 +117,12 @@ class Predictor:
             delta = float(p["resolution"])
             values = {**p, **c.signals}
             factor = max(abs(factor_value(f, values)) for f in c.poly.factors) / delta
+            if str(p.get("cipher")) == "seal-bfv":
+                # BFV's counterpart of (1) for both methods: its noise side has no magnitude
+                pred = self._bfv(factor, int(p["lambda"]), rho, int(p["rhoPrime"]), c.poly)
+                if worst is None or (worst.passed and not pred.passed):
+                    worst = pred
+                continue
             b = bound(int(p["lambda"]), nu, c.poly.degree, c.poly.terms)
             if method == "bounds":
                 pred = self._bounds(c, int(p["lambda"]), nu, delta, b)
@@ -126,6 +132,18 @@ class Predictor:
                 worst = pred
         return worst
 
+
+    @staticmethod
+    def _bfv(factor: float, lam: int, rho: int, rho_prime: int, poly: Polynomial) -> Prediction:
+        """The BFV bound (encdyn.bound_bfv): noise overflow when the budget is spent, plaintext
+        overflow when the largest encoded factor reaches L = t^(1/d)/(n+1)."""
+        from encdyn.bound_bfv import bfv_bound
+
+        bb = bfv_bound(lam, rho, rho_prime, poly.degree, poly.terms)
+        log2_f = math.log2(factor) if factor > 0 else -math.inf
+        failure = ("noise_overflow" if bb.budget_left <= 0 else
+                   "plaintext_overflow" if log2_f >= bb.log2_L else None)
+        return Prediction(failure is None, failure, log2_f, bb.log2_L, bb.minimum, False)
 
     @staticmethod
     def _eq1(factor: float, b: Any) -> Prediction:
