@@ -3,12 +3,12 @@ VendorAnnotations/Tool[@name='EncDyn']/EncryptedOutputs (FMI 2.0) or
 Annotations/Annotation[@type='EncDyn']/EncryptedOutputs (FMI 3.0) (written there from the model's
 model.json by native_fmus/tools/gen_model.py): per encrypted output its degree, scale and number
 of terms; the encrypted factors that eq. (1) bounds; the plaintext twin. Read with the standard
-library only, so `encdyn bound --fmu` stays light."""
+library's parser, within the limits of every model description (encdyn.modeldesc), so
+`encdyn bound --fmu` stays light."""
 
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -45,10 +45,11 @@ class Annotation:
 
 def read_annotation(fmu: Path) -> Annotation | None:
     """The EncDyn annotation of an FMU, None when it has none (a plaintext FMU)."""
+    from encdyn.modeldesc import description_xml
+
     try:
-        with zipfile.ZipFile(fmu) as z:
-            root = ET.fromstring(z.read("modelDescription.xml"))
-    except (OSError, KeyError, zipfile.BadZipFile, ET.ParseError) as exc:
+        root = ET.fromstring(description_xml(fmu, str(fmu)))
+    except ET.ParseError as exc:
         raise UserError(f"{fmu}: cannot read its modelDescription.xml ({exc})") from None
     place = next((p for p in map(root.find, _PLACES) if p is not None), None)
     if place is None:

@@ -4,6 +4,7 @@ so adding one never touches this file."""
 from __future__ import annotations
 
 import argparse
+import errno
 import importlib
 import os
 import pkgutil
@@ -52,14 +53,21 @@ def _terminated(signum: int, frame: object) -> None:
 
 
 def _standard_streams_open() -> None:
-    """/dev/null on a standard stream the command was started without (`<&-`): otherwise the
-    next descriptor opened takes its number, where a child's redirection or the event loop
-    (libuv refuses to own 0-2) would break it."""
-    for fd in (0, 1, 2):
+    """/dev/null on a standard stream the command was started without (`<&-`, `2>&-`): otherwise
+    the next descriptor opened takes its number, where a child's redirection or the event loop
+    (libuv refuses to own 0-2) would break it; and Python's sys.stderr (None then) is opened on
+    it, so that a message has somewhere to go rather than failing the command."""
+    for fd, name, mode in ((0, "stdin", "r"), (1, "stdout", "w"), (2, "stderr", "w")):
         try:
             os.fstat(fd)
         except OSError:
             os.open(os.devnull, os.O_RDWR)  # the lowest free descriptor: this one
+        if getattr(sys, name) is None:
+            setattr(sys, name, open(fd, mode, closefd=False))  # the process's own stream
+
+
+# A write to stdout that fails for these (`> /dev/full`, a full disk, a quota): one line, exit 1.
+_OUTPUT_ERRNOS = (errno.ENOSPC, errno.EDQUOT, errno.EIO, errno.EFBIG)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -75,7 +83,9 @@ def main(argv: list[str] | None = None) -> int:
             backends.allow(path)
         for name in args.allow_point_function:
             functions.allow(name)
-        return int(args.func(args))
+        code = int(args.func(args))
+        sys.stdout.flush()  # a failing write to stdout (`> /dev/full`) is this command's, not the exit's
+        return code
     except UserError as exc:
         print(f"encdyn {args.command}: error: {exc}", file=sys.stderr)
         return 2
@@ -91,6 +101,13 @@ def main(argv: list[str] | None = None) -> int:
         # point stdout at /dev/null so the interpreter's final flush cannot fail again
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141
+    except OSError as exc:
+        if exc.errno not in _OUTPUT_ERRNOS or exc.filename is not None:  # not a standard stream's
+            raise
+        print(f"encdyn {args.command}: cannot write its output: {exc.strerror} "
+              f"({errno.errorcode[exc.errno]})", file=sys.stderr)
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # the final flush fails no more
+        return 1
     finally:
         if here:
             signal.signal(signal.SIGTERM, previous)

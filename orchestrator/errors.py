@@ -20,5 +20,9 @@ def listed(names: list[str], limit: int = NAMES_LIMIT) -> str:
 
 def quoted(value: object, limit: int = QUOTE_LIMIT) -> str:
     """repr of a value for a message, cut to `limit` characters: a huge input is named, not echoed."""
-    text = repr(value)
+    return cut(repr(value), limit)
+
+
+def cut(text: str, limit: int = QUOTE_LIMIT) -> str:
+    """Text for a message, cut to `limit` characters and saying how long it was."""
     return text if len(text) <= limit else f"{text[:limit]}... ({len(text)} characters)"

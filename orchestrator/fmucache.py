@@ -37,12 +37,27 @@ _sinks: dict[int, deque[str]] = {}
 _keys = itertools.count(1)
 
 
+_interrupts: list[KeyboardInterrupt] = []  # taken inside the logger callback, raised after the call
+
+
 def _log(env: Any, instance: bytes, status: int, category: bytes, message: bytes) -> None:
-    sink = _sinks.get(int(env or 0))
-    if sink is not None:
-        label = STATUS_NAMES[status] if 0 <= status < len(STATUS_NAMES) else str(status)
-        cat = (category or b"").decode("utf-8", "replace")
-        sink.append(f"[{label}] {cat}: {(message or b'').decode('utf-8', 'replace')}")
+    try:
+        sink = _sinks.get(int(env or 0))
+        if sink is not None:
+            label = STATUS_NAMES[status] if 0 <= status < len(STATUS_NAMES) else str(status)
+            cat = (category or b"").decode("utf-8", "replace")
+            sink.append(f"[{label}] {cat}: {(message or b'').decode('utf-8', 'replace')}")
+    except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM (encdyn.cli) while the FMU logged:
+        _interrupts.append(exc)  # ctypes would print and drop it, and the run would go on
+
+
+def raise_interrupt() -> None:
+    """Raise the interrupt that arrived while an FMU's logger callback ran, now that the FMU's
+    call has returned (the master asks once per communication point and after a failure)."""
+    if _interrupts:
+        exc = _interrupts.pop()
+        _interrupts.clear()
+        raise exc
 
 
 _LOGGER = fmi2CallbackLoggerTYPE(_log)

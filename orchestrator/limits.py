@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 import zipfile
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 from encdyn.errors import UserError
 
@@ -23,6 +23,8 @@ _DEFAULTS = {
     "ARCHIVE_ENTRIES": 10_000,  # files in one FMU or .ssp
     "ARCHIVE_BYTES": 1 << 30,  # their uncompressed size together
     "XML_BYTES": 16 << 20,  # modelDescription.xml, SystemStructure.ssd
+    "VARIABLES": 100_000,  # model variables of one model description (FMPy's reader keeps each)
+    "COMPONENTS": 1_000,  # components of one graph or SSP (each is described and checked)
     "DATA_BYTES": 16 << 20,  # a graph JSON, a sweep spec (JSON or TOML)
     "DEPTH": 64,  # nesting of JSON/TOML objects and arrays
 }
@@ -50,17 +52,16 @@ def at_most(name: str, value: int | float, what: str) -> None:
                         "docs/cli.md, 'Limits')")
 
 
-def archive(path: Path, what: str = "") -> None:
-    """An FMU or .ssp: entry count and uncompressed size within the limits (a zip bomb is refused
-    before anything is extracted)."""
-    label = f"{what}: " if what else ""
+def archive(source: Path | IO[bytes], label: str) -> None:
+    """An FMU or .ssp (a file, or an archive in memory, named by `label`): entry count and
+    uncompressed size within the limits (a zip bomb is refused before anything is extracted)."""
     try:
-        with zipfile.ZipFile(path) as z:
+        with zipfile.ZipFile(source) as z:
             infos = z.infolist()
     except (zipfile.BadZipFile, OSError) as exc:
-        raise UserError(f"{label}{path}: not a readable zip archive: {exc}") from None
-    at_most("ARCHIVE_ENTRIES", len(infos), f"{label}{path}: number of archive entries")
-    at_most("ARCHIVE_BYTES", sum(i.file_size for i in infos), f"{label}{path}: uncompressed size in bytes")
+        raise UserError(f"{label}: not a readable zip archive: {exc}") from None
+    at_most("ARCHIVE_ENTRIES", len(infos), f"{label}: number of archive entries")
+    at_most("ARCHIVE_BYTES", sum(i.file_size for i in infos), f"{label}: uncompressed size in bytes")
 
 
 def member(z: zipfile.ZipFile, name: str, limit_name: str, what: str) -> bytes:

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from encdyn.fmi2raw import Fmi2Raw
-from encdyn.fmucache import STATUS_NAMES, FmuCache, Instance
+from encdyn.fmucache import STATUS_NAMES, FmuCache, Instance, raise_interrupt
 from encdyn.graph import Component, Graph, VarRef, dependency_order, expand_connection, scalar_links
 from encdyn.limbs import DIAGNOSTIC, FLAGS_LIMB
 from encdyn.modeldesc import variables_of
@@ -311,6 +311,7 @@ def simulate(
         cols, flags = _wire(graph, slots)
         _watch(slots, watch or [])
         _initialize(graph, slots)
+        raise_interrupt()
         trace.times.append(t)
         trace.rows.append(tuple(arr[j] for arr, j, _ in cols))
         trace.diagnostic_ciphertexts = _diagnostic(flags)
@@ -322,6 +323,7 @@ def simulate(
             s.check(s.raw.terminate(s.handle), "fmi2Terminate", t)
         healthy = True
     except FmuError as exc:
+        raise_interrupt()  # a signal the FMU's logger took ends the command, not just the run
         trace.error = exc
         if exc.status == "Fatal":
             cache.poison(slots[exc.component].inst)
@@ -411,6 +413,7 @@ def _steps(graph: Graph, slots: dict[str, _Slot], cols: _Columns, flags: _Flags,
                 s.pull(t + h)
         trace.rows.append(tuple(arr[j] for arr, j, _ in cols))
         trace.macro_ns.append(clock() - t0)
+        raise_interrupt()
         trace.times.append(graph.start + (k + 1) * h)
         if watching:
             watching = [s for s in watching if s.look(k + 1, trace.times[-1], first)]

@@ -7,15 +7,16 @@ none of them needs a graph.
 
 from __future__ import annotations
 
+import io
 import json
-import math
+import stat
 import zipfile
 from functools import cache
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import IO, TYPE_CHECKING, Any
 
-from encdyn import limits
-from encdyn.errors import UserError, quoted
+from encdyn import limits, numeric
+from encdyn.errors import UserError, cut, quoted
 
 if TYPE_CHECKING:  # fmpy is imported where used: `encdyn --help` does not need it
     from fmpy.model_description import ModelDescription, ModelVariable
@@ -40,6 +41,49 @@ def start_value(v: ModelVariable) -> Any:
     return v.start
 
 
+def description_xml(fmu: Path | IO[bytes], label: str) -> bytes:
+    """The modelDescription.xml of an FMU (a file, or an archive in memory, such as one inside an
+    .ssp), within the limits: the archive's entries and size, the XML's size and its number of
+    variables. Every reader of a model description comes through here: an FMU holding a 900 MB
+    XML comment or a million variables is refused before a parser holds it in memory."""
+    limits.archive(fmu, label)
+    with zipfile.ZipFile(fmu) as z:
+        try:
+            data = limits.member(z, "modelDescription.xml", "XML_BYTES", label)
+        except KeyError:
+            raise UserError(f"{label}: no modelDescription.xml in the archive (expected an FMU)") from None
+    check_description(data, label)
+    return data
+
+
+def check_description(data: bytes, label: str) -> None:
+    """A model description's size and variable count within the limits (the children of
+    ModelVariables, FMI 2.0 and 3.0 alike), counted by a streaming parse that stops at the limit."""
+    from lxml import etree
+
+    limits.at_most("XML_BYTES", len(data), f"{label}: size of modelDescription.xml in bytes")
+    top = limits.limit("VARIABLES")
+    depth, count, inside = 0, 0, False  # inside: within ModelVariables, whose children are counted
+    try:
+        for event, el in etree.iterparse(io.BytesIO(data), events=("start", "end"), resolve_entities=False,
+                                         no_network=True, load_dtd=False):
+            if event == "start":
+                depth += 1
+                inside = inside or (depth == 2 and el.tag == "ModelVariables")
+                if inside and depth == 3:
+                    count += 1
+                    if count > top:
+                        raise UserError(f"{label}: modelDescription.xml has more than {top:,} model "
+                                        "variables (ENCDYN_MAX_VARIABLES; docs/cli.md, 'Limits')")
+                continue
+            if depth == 2:
+                inside = False
+            depth -= 1
+            el.clear()
+    except etree.XMLSyntaxError as exc:
+        raise UserError(f"{label}: modelDescription.xml is not well-formed XML: {str(exc)[:200]}") from None
+
+
 @cache
 def _describe_cached(path: str, mtime_ns: int, size: int) -> ModelDescription:
     from fmpy import read_model_description
@@ -48,25 +92,39 @@ def _describe_cached(path: str, mtime_ns: int, size: int) -> ModelDescription:
     return read_model_description(path)
 
 
+@cache
+def _within_limits(path: str, mtime_ns: int, size: int) -> None:
+    """description_xml's checks, once per FMU file (a graph may name one FMU a thousand times);
+    a refusal raises, and is not cached."""
+    del mtime_ns, size
+    description_xml(Path(path), path)
+
+
 def describe_fmu(path: Path, where: str = "") -> ModelDescription:
     """The model description of an FMI 2.0 Co-Simulation FMU, or a UserError saying why not."""
     prefix = f"{where}: " if where else ""
-    if not path.exists():
-        raise UserError(f"{prefix}FMU file '{path}' does not exist (expected a path to an .fmu file)")
-    if not path.is_file():
-        raise UserError(f"{prefix}'{path}' is not a regular file (expected a path to an .fmu file)")
+    shown = quoted(str(path))
+    try:
+        st = path.stat()
+    except OSError as exc:
+        why = "does not exist" if isinstance(exc, FileNotFoundError) else f"cannot be read: {exc.strerror}"
+        raise UserError(f"{prefix}FMU file {shown} {why} (expected a path to an .fmu file)") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise UserError(f"{prefix}{shown} is not a regular file (expected a path to an .fmu file)")
     if not zipfile.is_zipfile(path):
-        raise UserError(f"{prefix}'{path}' is not an FMU (expected a zip archive with modelDescription.xml)")
-    limits.archive(path, where)  # a zip bomb is refused before anything is extracted
-    st = path.stat()
+        raise UserError(f"{prefix}{shown} is not an FMU (expected a zip archive with modelDescription.xml)")
+    try:
+        _within_limits(str(path), st.st_mtime_ns, st.st_size)
+    except UserError as exc:
+        raise UserError(f"{prefix}{exc}") from None
     try:
         md = _describe_cached(str(path.resolve()), st.st_mtime_ns, st.st_size)
     except Exception as exc:
-        raise UserError(f"{prefix}cannot read the model description of '{path}': {str(exc)[:300]}") from None
+        raise UserError(f"{prefix}cannot read the model description of {shown}: {str(exc)[:300]}") from None
     if md.fmiVersion != "2.0":
-        raise UserError(f"{prefix}'{path}' is an FMI {md.fmiVersion} FMU (expected FMI 2.0 Co-Simulation)")
+        raise UserError(f"{prefix}{shown} is an FMI {md.fmiVersion} FMU (expected FMI 2.0 Co-Simulation)")
     if md.coSimulation is None:
-        raise UserError(f"{prefix}'{path}' does not support Co-Simulation (expected FMI 2.0 Co-Simulation)")
+        raise UserError(f"{prefix}{shown} does not support Co-Simulation (expected FMI 2.0 Co-Simulation)")
     return md
 
 
@@ -125,11 +183,9 @@ def convert_value(v: ModelVariable, value: Any, where: str, from_text: bool = Fa
         "String": isinstance(value, str),
     }.get(kind, False)
     if not ok:
-        raise UserError(f"{where}: {v.name} is {article(kind)} parameter, got {json.dumps(value)}")
+        raise UserError(f"{where}: {v.name} is {article(kind)} parameter, got {cut(json.dumps(value))}")
     if kind == "Real":
-        value = float(value)
-        if not math.isfinite(value):
-            raise UserError(f"{where}: {v.name} must be a finite number, got {value}")
+        value = numeric.finite(value, f"{where}: {v.name}")
     elif kind == "String" and any(ord(ch) < 32 or ord(ch) == 127 for ch in value):
         raise UserError(f"{where}: {v.name} must be text without control characters, got {quoted(value)}")
     elif kind in ("Integer", "Enumeration") and not FMI_INT_MIN <= value <= FMI_INT_MAX:
@@ -147,14 +203,14 @@ def parse_text(kind: str, text: str, where: str, name: str) -> Any:
         if kind in ("Integer", "Enumeration"):
             return int(text)
     except ValueError:
-        raise UserError(f"{where}: {name} is {article(kind)} parameter, got '{text}'") from None
+        raise UserError(f"{where}: {name} is {article(kind)} parameter, got {quoted(text)}") from None
     if kind == "Boolean":
         lowered = text.lower()
         if lowered in ("true", "1"):
             return True
         if lowered in ("false", "0"):
             return False
-        raise UserError(f"{where}: {name} is a Boolean parameter (true/false), got '{text}'")
+        raise UserError(f"{where}: {name} is a Boolean parameter (true/false), got {quoted(text)}")
     return text
 
 

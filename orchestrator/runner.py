@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from encdyn import metrics
+from encdyn import metrics, numeric
 from encdyn.errors import UserError
 from encdyn.fmucache import FmuCache
 from encdyn.graph import Graph, VarRef, load_graph
@@ -118,7 +118,8 @@ def reference_table(g: Graph, times: np.ndarray, overrides: dict[str, object],
         cols = {c: np.array([row[i] for row in tr.rows], float) for i, c in enumerate(tr.columns)}
         return {k: cols[v][: len(times)] for k, v in mapping.items()}
     try:
-        values = model_reference(g, times)
+        with numeric.computed(f"the {ref['model']} reference"):
+            values = model_reference(g, times)
     except UserError as exc:  # e.g. parameters the continuous equation cannot be integrated with
         raise UserError(f"{g.name}: $.reference: {exc}") from None
     out = {}

@@ -23,10 +23,10 @@ import fmpy
 from fmpy.ssp.ssd import read_ssd
 from lxml import etree
 
-from encdyn import atomic, limits
+from encdyn import atomic, limits, paths
 from encdyn.errors import UserError, quoted
 from encdyn.graph import Graph, load_graph, scalar_links
-from encdyn.modeldesc import parse_text, variables_of
+from encdyn.modeldesc import description_xml, parse_text, variables_of
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -207,7 +207,9 @@ def import_ssp(ssp: Path, out: Path, step: float | None = None) -> Path:
     as a graph before anything is kept."""
     if not zipfile.is_zipfile(ssp):
         raise UserError(f"{ssp}: expected an .ssp archive (a zip with SystemStructure.ssd)")
-    limits.archive(ssp)
+    fmu_dir = out.parent / f"{out.stem}_fmus"
+    paths.own_dir(fmu_dir, "OUT.json")
+    limits.archive(ssp, str(ssp))
     with zipfile.ZipFile(ssp) as z:
         try:
             text = limits.member(z, "SystemStructure.ssd", "XML_BYTES", str(ssp))
@@ -221,10 +223,10 @@ def import_ssp(ssp: Path, out: Path, step: float | None = None) -> Path:
     except Exception as exc:
         why = " ".join(str(exc).split())  # one line: the schema's report spans several
         raise UserError(f"{ssp}: SystemStructure.ssd is not valid SSP 1.0: {why[:300]}") from None
-    fmu_dir = out.parent / f"{out.stem}_fmus"
     graph = _graph_from_ssd(ssp, ssd, extras, times, fmu_dir, out, step)
     out.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out.stem}_fmus.", dir=out.parent))
+    # absolute: the graph checked below names its FMUs by this path, relative to out.parent
+    staging = Path(tempfile.mkdtemp(prefix=f".{out.stem}_fmus.", dir=out.parent)).resolve()
     placed: list[Path] = []
     made_dir = not fmu_dir.exists()
     try:
@@ -286,6 +288,7 @@ def _graph_from_ssd(ssp: Path, ssd: Any, extras: dict[str, Any], times: dict[str
     components: dict[str, Any] = {}
     names: dict[str, str] = {}  # source in the archive -> its file in fmu_dir, distinct per source
     taken: set[str] = set()
+    limits.at_most("COMPONENTS", len(system.elements), f"{ssp}: number of components")
     for el in system.elements:
         if not hasattr(el, "source") or el.source is None:
             raise UserError(f"{ssp}: element '{el.name}' is not an FMU component "
@@ -297,6 +300,9 @@ def _graph_from_ssd(ssp: Path, ssd: Any, extras: dict[str, Any], times: dict[str
                 for p in pset.parameters:
                     where = f"{ssp}: component '{el.name}'"
                     params[p.name] = _typed(kinds.get(p.name, p.type), p.value, where, p.name)
+        if el.name in components:  # a dict would keep the last of them silently
+            raise UserError(f"{ssp}: two components are named '{el.name}' (expected unique names, as a "
+                            "graph's components have)")
         if el.source not in names:
             names[el.source] = f"{_unique_stem(Path(el.source).stem, taken)}.fmu"
         rel = f"{fmu_dir.name}/{names[el.source]}"
@@ -344,6 +350,7 @@ def _parameter_kinds(ssp: Path, source: str) -> dict[str, str]:
             data = z.read(source)
         except KeyError:
             raise UserError(f"{ssp}: component source '{source}' is not in the archive") from None
+    description_xml(io.BytesIO(data), f"{ssp}: component source '{source}'")
     try:
         md = fmpy.read_model_description(io.BytesIO(data))
     except Exception as exc:

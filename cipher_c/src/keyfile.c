@@ -449,7 +449,9 @@ int cipher_key_load_file(cipher_ctx **out, const char *path, int want, unsigned 
         write_err(err, errlen, "key file: empty path");
         return CIPHER_E_PARAM;
     }
-    int fd = open(path, O_RDONLY | O_CLOEXEC);
+    /* O_NONBLOCK: opening a FIFO waits for a writer, so it is refused below by fstat rather than
+     * blocking the caller (an FMU's fmi2EnterInitializationMode); regular files read as usual */
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
     if (fd < 0) {
         write_err(err, errlen, "%s: cannot open: %s", path, strerror(errno));
         return CIPHER_E_KEYFILE;

@@ -257,6 +257,9 @@ def _write_new(path: Path, text: str, mode: int) -> None:
 
 def run_keygen(args: argparse.Namespace) -> int:
     key: Path = args.out
+    if not key.name:  # "" and "." name no file to write to
+        raise UserError(f"--out: expected the path of a key file to create (a file name, not a directory), "
+                        f"got '{args.out}'")
     pub = key.with_name(key.name + ".pub")
     for path in (key, pub):
         if os.path.lexists(path):

@@ -6,7 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from encdyn import limits
+from encdyn import limits, paths
 from encdyn.errors import UserError
 from encdyn.sweep import spec as specs
 
@@ -38,16 +38,18 @@ def spec_of(out_dir: Path, given: Path | None) -> specs.SweepSpec:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from encdyn import heatmaps
     from encdyn.sweep.engine import TABLE_NAME, finished_rows, record
-    from encdyn.sweep.labels import column_labels
-    from encdyn.sweep.predict import analyse
 
     if not (args.dir / TABLE_NAME).is_file():
         raise UserError(f"{args.dir / TABLE_NAME}: not found (expected a sweep output directory)")
     spec = spec_of(args.dir, args.spec)
     if not spec.plots:
         raise UserError(f"{spec.path}: key 'plot': expected a [plot] table (or [[plot]] tables) to draw")
+    paths.check_figures(args.dir, spec.name, "DIR")
+    from encdyn import heatmaps  # matplotlib: after the checks, which need none of it
+    from encdyn.sweep.labels import column_labels
+    from encdyn.sweep.predict import analyse
+
     rows = finished_rows(spec, args.dir)
     analysis = analyse(spec, rows)
     report = heatmaps.plot_sweep(spec, rows, args.dir, analysis.predictor, column_labels(spec))

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from encdyn import paths
-from encdyn.errors import UserError
+from encdyn.errors import UserError, cut
 from encdyn.graph import ALGORITHMS, ENGINES, load_graph
 
 if TYPE_CHECKING:
@@ -42,7 +42,7 @@ def parse_sets(sets: list[str]) -> dict[str, Any]:
     for item in sets:
         key, eq, value = item.partition("=")
         if not eq or "." not in key or not key.split(".", 1)[1]:
-            raise UserError(f"--set {item}: expected COMP.PARAM=VALUE")
+            raise UserError(f"--set {cut(item)}: expected COMP.PARAM=VALUE")
         out[key.strip()] = value.strip()
     return out
 
@@ -118,7 +118,8 @@ def main(args: argparse.Namespace) -> int:
     out_dir = args.out or Path("results") / args.graph.stem
     from encdyn.results import RESULTS, SUMMARY
 
-    paths.check_out_dir(out_dir, (RESULTS, SUMMARY))
+    figures = ("time_series.png", "phase_*.png") if args.plot else ()
+    paths.check_out_dir(out_dir, (RESULTS, SUMMARY, *figures))
     if graph.engine == "mosaik":
         show_placement()
     with tqdm(total=graph.n_steps(), file=sys.stderr, unit="step", delay=_LONG_RUN_S, leave=False,

@@ -51,7 +51,9 @@ def _run(args: argparse.Namespace) -> int:
     out = args.out or default_out(spec)
     from encdyn.sweep.engine import META_NAME, TABLE_NAME
 
-    paths.check_out_dir(out, (TABLE_NAME, META_NAME))
+    paths.check_out_dir(out, (TABLE_NAME, META_NAME), dirs=("series",))
+    if spec.plots and not args.no_plot:
+        paths.check_figures(out, spec.name)
 
     def started(total: int, skipped: int, wave: int) -> None:
         where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{args.workers} local worker(s)"

@@ -40,6 +40,7 @@ def describe_served(address: str, model: str, where: str) -> ModelDescription:
     from mosaik_api_v3.connection import RemoteException
 
     from encdyn.distributed.address import parse_address
+    from encdyn.modeldesc import check_description
 
     try:
         xml = asyncio.run(_ask(parse_address(address, where), model))
@@ -50,6 +51,7 @@ def describe_served(address: str, model: str, where: str) -> ModelDescription:
     except (RemoteException, ValueError) as exc:
         reason = exc.remote_msg if isinstance(exc, RemoteException) else str(exc)
         raise UserError(f"{where}: the encdyn serve at {address}: {reason}") from None
+    check_description(xml.encode("utf-8"), f"{where}: the model description of '{model}' from {address}")
     with tempfile.TemporaryDirectory(prefix="encdyn-md-") as tmp:
         path = Path(tmp) / "modelDescription.xml"
         path.write_text(xml, encoding="utf-8")

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import json
 import re
-import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -29,7 +28,7 @@ from encdyn.errors import UserError
 from encdyn.fmucache import FmuCache
 from encdyn.graph import Component, ciphertexts_of, is_file_parameter
 from encdyn.master import FmuError, SimulationEnded, _Group, _groups, _index, _Slot
-from encdyn.modeldesc import describe_fmu, variables_of
+from encdyn.modeldesc import describe_fmu, description_xml, variables_of
 
 # The pace ring (engine.py): every entity has an output PACE (its steps done) and an input
 # PACE_IN (ignored), so that the run can chain the sites with time-shifted connections.
@@ -95,8 +94,7 @@ class FmuStore:
 
 
 def model_description_xml(path: Path) -> str:
-    with zipfile.ZipFile(path) as z:
-        return z.read("modelDescription.xml").decode("utf-8")
+    return description_xml(path, str(path)).decode("utf-8")
 
 
 class _Wire:

@@ -10,12 +10,14 @@ from __future__ import annotations
 import copy
 import json
 import math
+import os
+import stat
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from encdyn import backends, limits
+from encdyn import backends, limits, numeric
 from encdyn.distributed.address import parse_address
-from encdyn.errors import UserError, listed
+from encdyn.errors import UserError, cut, listed, quoted
 from encdyn.graph.model import (
     ALGORITHMS,
     EXCHANGED_TYPES,
@@ -25,6 +27,7 @@ from encdyn.graph.model import (
     Graph,
     VarRef,
     as_path,
+    is_file_parameter,
 )
 from encdyn.graph.order import dependency_order, feedthrough_cycle
 from encdyn.graph.schema import first_schema_error
@@ -111,6 +114,9 @@ class _Loader:
         return UserError(f"{self.name}: {path}: {what}")
 
     def load(self, overrides: dict[str, Any], algorithm: str | None) -> Graph:
+        if isinstance(self.data.get("components"), dict):  # before the schema: its cost grows with them
+            limits.at_most("COMPONENTS", len(self.data["components"]), f"{self.name}: $.components: "
+                           "number of components")
         msg = first_schema_error(self.data)
         if msg:
             raise UserError(f"{self.name}: {msg}")
@@ -121,21 +127,12 @@ class _Loader:
         comps = self._components()
         self._apply_overrides(comps, overrides)
         self._check_backends(comps, overrides)
+        self._check_files(comps)
         conns = self._connections(comps)
         exp = self.data["experiment"]
-        start, stop, step = float(exp.get("start", 0.0)), float(exp["stop"]), float(exp["step"])
-        for key, value in (("start", start), ("stop", stop), ("step", step)):
-            if not math.isfinite(value):
-                raise self.fail(f"$.experiment.{key}", f"expected a finite number, got {value}")
-        if stop <= start:
-            raise self.fail("$.experiment.stop", f"expected a stop time > start ({start}), got {stop}")
-        if step > stop - start:
-            raise self.fail("$.experiment.step", f"step {step:.6g} is longer than the run (stop - start = "
-                            f"{stop - start:.6g}): expected a step that divides it")
-        n = (stop - start) / step
-        limits.at_most("STEPS", n, f"{self.name}: $.experiment: communication steps (stop - start)/step")
-        if abs(n - round(n)) > 1e-9 * max(1.0, n):
-            raise self.fail("$.experiment.step", f"expected a step that divides stop - start, got {step}")
+        start, stop, step = (numeric.finite(exp.get(key, 0.0), f"{self.name}: $.experiment.{key}")
+                             for key in ("start", "stop", "step"))
+        numeric.steps(start, stop, step, f"{self.name}: $.experiment")
         self._check_sample_times(comps, step)
         algo = exp.get("algorithm", "jacobi")
         order = self._order(comps, conns, algo)
@@ -164,8 +161,8 @@ class _Loader:
     def _criteria(self) -> dict[str, float]:
         out = dict(self.data["criteria"])
         for key, value in out.items():
-            if isinstance(value, int | float) and not math.isfinite(value):
-                raise self.fail(f"$.criteria.{key}", f"expected a finite number, got {value}")
+            if isinstance(value, int | float) and not isinstance(value, bool):
+                numeric.finite(value, f"{self.name}: $.criteria.{key}")
         return out
 
     def _components(self) -> dict[str, Component]:
@@ -256,17 +253,17 @@ class _Loader:
     def _apply_overrides(self, comps: dict[str, Component], overrides: dict[str, Any]) -> None:
         for key, value in overrides.items():
             ref = VarRef.parse(key)
-            where = f"--set {key}"
+            where = f"--set {cut(key)}"
             if not ref.var:
                 raise UserError(f"{where}: expected COMP.PARAM (a component and one of its parameters)")
             if ref.comp not in comps:
-                raise UserError(f"{where}: no component '{ref.comp}' in {self.name} "
+                raise UserError(f"{where}: no component '{cut(ref.comp)}' in {self.name} "
                                 f"(components: {', '.join(comps)}; expected COMP.PARAM=VALUE)")
             comp = comps[ref.comp]
             v = variables_of(comp.md).get(ref.var)
             if v is None or v.causality != "parameter":
                 what = "not a variable" if v is None else f"{article(v.causality)}"
-                raise UserError(f"{where}: '{ref.var}' of component '{ref.comp}' is {what} (expected "
+                raise UserError(f"{where}: '{cut(ref.var)}' of component '{ref.comp}' is {what} (expected "
                                 f"a parameter of {comp.md.modelName}: {listed(_parameters(comp))})")
             served = "model" in self.data["components"][ref.comp]
             comp.parameters[ref.var] = as_path(ref.var, convert_value(v, value, where, from_text=True),
@@ -289,6 +286,21 @@ class _Loader:
             else:
                 where = f"{self.name}: $.components.{name}: the start value of {v.name} in {comp.fmu}"
             backends.check(str(value or ""), where)
+
+    def _check_files(self, comps: dict[str, Component]) -> None:
+        """A *File parameter that names something other than a regular file (a FIFO, a device, a
+        directory) is refused: the FMU's open() of a FIFO blocked the run inside an FMI call."""
+        for name, comp in comps.items():
+            for pname, value in comp.parameters.items():
+                if not (is_file_parameter(pname, value) and os.path.isabs(value)):
+                    continue  # a served model's relative path is the serve's to find
+                try:
+                    mode = os.stat(value).st_mode
+                except OSError:
+                    continue  # a missing file is the FMU's to report, naming it
+                if not stat.S_ISREG(mode):
+                    raise self.fail(f"$.components.{name}.parameters.{pname}",
+                                    f"{quoted(value)} is not a regular file (expected a file to read)")
 
     def _check_sample_times(self, comps: dict[str, Component], step: float) -> None:
         """A sampled model (a parameter Ts) needs a step that is a whole multiple of Ts: the native

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from encdyn import backends
+from encdyn import backends, numeric
 from encdyn.errors import UserError
 from encdyn.graph import Graph, load_graph
 from encdyn.metrics import COUNTERS
@@ -30,12 +30,21 @@ def check_parameters(spec: SweepSpec, points: list[Point]) -> None:
             continue
         if p.graph not in graphs:
             graphs[p.graph] = load_graph(Path(p.graph))
+            _check_stop_time(spec, graphs[p.graph])
             if (p.function or spec.point_function) == DEFAULT_POINT_FUNCTION:
                 _check_outputs(spec, graphs[p.graph])
         for name, value in p.params.items():
             if (p.graph, name, repr(value)) not in seen:
                 seen.add((p.graph, name, repr(value)))
                 _check(spec, graphs[p.graph], name, value)
+
+
+def _check_stop_time(spec: SweepSpec, g: Graph) -> None:
+    """The spec's stop time with the graph's start and step: too many steps, or steps below the
+    float spacing of the times, fail every point alike, so they are refused before the first."""
+    if spec.stop_time is not None and spec.step_from is None:
+        numeric.steps(g.start, spec.stop_time, g.step,
+                      f"{spec.path}: key 'stop_time' = {spec.stop_time:g} with {g.name}: $.experiment")
 
 
 def _check_outputs(spec: SweepSpec, g: Graph) -> None:

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from encdyn import limits
+from encdyn import limits, numeric
 from encdyn.errors import UserError
 from encdyn.graph.model import ALGORITHMS, ENGINES
 from encdyn.sweep import functions
@@ -151,11 +151,12 @@ class _Checker:
         return UserError(f"{self.path}: key '{key}': expected {expected}{got_s}")
 
     def number(self, key: str, value: object, positive: bool = True) -> float:
-        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        if isinstance(value, bool) or not isinstance(value, int | float):
             raise self.fail(key, "a finite number", value)
-        if positive and value <= 0:
+        x = numeric.finite(value, f"{self.path}: key '{key}'")
+        if positive and x <= 0:
             raise self.fail(key, "a number > 0", value)
-        return float(value)
+        return x
 
     def string(self, key: str, value: object) -> str:
         if not isinstance(value, str) or not value:
@@ -310,7 +311,7 @@ def parse(raw: dict[str, Any], path: Path) -> SweepSpec:
         grid=grid,
         fixed=fixed,
         points=points,
-        timeout=c.number("timeout", raw.get("timeout", 120)),
+        timeout=numeric.seconds(raw.get("timeout", 120), f"{path}: key 'timeout'"),
         engine=_engine(c, raw.get("engine")),
         repeats=repeats,
         criteria=criteria,

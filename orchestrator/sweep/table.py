@@ -108,4 +108,12 @@ def read(path: Path) -> list[Row]:
     """All complete rows of a results table."""
     data = Path(path).read_bytes()
     complete = _text(path, data[: data.rfind(b"\n") + 1])
-    return [Row(row) for row in csv.DictReader(io.StringIO(complete)) if None not in row.values()]
+    reader = csv.DictReader(io.StringIO(complete))
+    try:
+        missing = [c for c in ("id", *RESULT_COLUMNS) if c not in (reader.fieldnames or ())]
+        if missing and complete:
+            raise UserError(f"{path}: expected a sweep's results table (a header with id, ..., "
+                            f"{', '.join(RESULT_COLUMNS)}), its header lacks {', '.join(missing)}")
+        return [Row(row) for row in reader if None not in row.values()]
+    except csv.Error as exc:  # a field over csv's size limit, a NUL byte
+        raise UserError(f"{path}: line {reader.line_num}: {exc} (expected a sweep's results table)") from None

@@ -22,6 +22,8 @@ class Case:
     after: Callable[[Path], None] | None = None  # further checks on the case directory
     env: Callable[[Path], dict[str, str]] = field(default=lambda d: {})
     needs_root: bool = False  # mknod of a device
+    stdout: str | None = None  # a file stdout goes to instead (/dev/full)
+    no_stderr: bool = False  # started with stderr closed (`2>&-`)
 
 
 CASES: list[Case] = []

@@ -2,13 +2,15 @@
 process): the expected exit status, a message naming the culprit, no traceback, a one-line
 message for a user error, and no file outside the case's directory created or changed
 (temporary folders too: the child's TMPDIR is inside the case directory, and must be empty
-when it ends)."""
+when it ends), within bounds of CPU time and memory measured for the command and its children."""
 
 from __future__ import annotations
 
 import os
+import resource
 import subprocess
 import sys
+import threading
 from pathlib import Path
 
 import pytest
@@ -19,6 +21,11 @@ from encdyn.paths import REPO_ROOT
 ENCDYN = str(Path(sys.executable).with_name("encdyn"))
 _SKIP = {".git", ".venv", "__pycache__", ".pytest_cache", ".hypothesis", ".ruff_cache", "asan"}
 MESSAGE_LIMIT = 1000  # characters of a user error's message
+# What docs/cli.md ("Limits") promises a refused input costs at most, with a margin so that a slow,
+# shared machine cannot fail a case: CPU time (not wall time) and peak memory of the command.
+CPU_LIMIT_S = 120
+MEMORY_LIMIT_KB = 2 << 20  # 2 GiB
+WALL_LIMIT_S = 600
 
 
 def snapshot(root: Path) -> dict[str, tuple[int, int, int]]:
@@ -34,13 +41,26 @@ def snapshot(root: Path) -> dict[str, tuple[int, int, int]]:
     return out
 
 
-def run_case(c: Case, d: Path) -> subprocess.CompletedProcess[str]:
+def run_case(c: Case, d: Path, logs: Path) -> tuple[subprocess.CompletedProcess[str], resource.struct_rusage]:
+    """Run the case's command; its exit status, stderr, and its resource usage (os.wait4: the
+    child with the processes it waited for)."""
     tmp = d / "tmp"
     tmp.mkdir()
     argv = c.setup(d)
     env = {k: v for k, v in os.environ.items() if k != "ENCDYN_ALLOW_BACKENDS"}
     env.update(TMPDIR=str(tmp), HOME=str(d), **c.env(d))
-    return subprocess.run([ENCDYN, *argv], cwd=d, env=env, capture_output=True, text=True, timeout=300)
+    err_path = logs / "stderr"
+    with open(c.stdout or logs / "stdout", "w") as out, open(err_path, "w") as err:
+        proc = subprocess.Popen([ENCDYN, *argv], cwd=d, env=env, stdout=out, stderr=err,
+                                preexec_fn=(lambda: os.close(2)) if c.no_stderr else None)  # `2>&-`
+        killer = threading.Timer(WALL_LIMIT_S, proc.kill)  # a hang fails the case, never the suite
+        killer.start()
+        try:
+            _, status, usage = os.wait4(proc.pid, 0)
+        finally:
+            killer.cancel()
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    return subprocess.CompletedProcess(argv, proc.returncode, "", err_path.read_text()), usage
 
 
 @pytest.mark.parametrize("c", CASES, ids=[c.id for c in CASES])
@@ -50,9 +70,14 @@ def test_hostile_case(c: Case, tmp_path: Path) -> None:
     d = tmp_path / "case"
     d.mkdir()
     before = snapshot(REPO_ROOT)
-    done = run_case(c, d)
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    done, usage = run_case(c, d, logs)
     err = done.stderr
     assert done.returncode == c.code, f"exit {done.returncode}, stderr:\n{err[-3000:]}"
+    cpu = usage.ru_utime + usage.ru_stime
+    assert cpu <= CPU_LIMIT_S, f"{cpu:.1f} s of CPU (limit {CPU_LIMIT_S} s)"
+    assert usage.ru_maxrss <= MEMORY_LIMIT_KB, f"{usage.ru_maxrss} KB of memory (limit {MEMORY_LIMIT_KB} KB)"
     assert "Traceback" not in err, err[-3000:]
     for name in c.names:
         assert name in err, f"{name!r} not in the message: {err[-2000:]}"
