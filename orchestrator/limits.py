@@ -59,7 +59,9 @@ def archive(source: Path | IO[bytes], label: str) -> None:
         with zipfile.ZipFile(source) as z:
             infos = z.infolist()
     except (zipfile.BadZipFile, OSError) as exc:
-        raise UserError(f"{label}: not a readable zip archive: {exc}") from None
+        # the OSError's reason, not its file name again (a path of 5000 characters)
+        why = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)[:200]
+        raise UserError(f"{label}: not a readable zip archive: {why}") from None
     at_most("ARCHIVE_ENTRIES", len(infos), f"{label}: number of archive entries")
     at_most("ARCHIVE_BYTES", sum(i.file_size for i in infos), f"{label}: uncompressed size in bytes")
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from ctypes import Array, addressof, c_char_p, c_double, c_int, c_uint, memmove, sizeof
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from encdyn.fmi2raw import Fmi2Raw
@@ -27,7 +27,7 @@ from encdyn.fmucache import STATUS_NAMES, FmuCache, Instance, raise_interrupt
 from encdyn.graph import Component, Graph, VarRef, dependency_order, expand_connection, scalar_links
 from encdyn.limbs import DIAGNOSTIC, FLAGS_LIMB
 from encdyn.modeldesc import variables_of
-from encdyn.termination import RunEnd, termination_requested
+from encdyn.termination import RunEnd, final_row, termination_requested
 
 _CTYPE = {"Real": c_double, "Integer": c_int, "Boolean": c_int}
 _OK_UP_TO = 1  # fmi2Warning: the step went through
@@ -382,8 +382,23 @@ def _run_steps(graph: Graph, slots: dict[str, _Slot], cols: _Columns, flags: _Fl
     try:
         _steps(graph, slots, cols, flags, trace, progress)
     except SimulationEnded as ended:
-        return ended.end
+        return _final_sample(graph, slots[ended.end.component], cols, trace, ended.end)
     return None
+
+
+def _final_sample(graph: Graph, s: _Slot, cols: _Columns, trace: Trace, end: RunEnd) -> RunEnd:
+    """The sample FMPy records when a component ends the run: its recorded variables at the
+    time it reached, when that lies past the last complete point (and it still answers)."""
+    if end.time is None or not end.time > trace.times[-1]:
+        return end
+    try:
+        s.pull(end.time)
+    except FmuError:
+        return end
+    values = {r.var: arr[j] for (arr, j, _), r in zip(cols, graph.record, strict=True) if r.comp == s.name}
+    trace.times.append(end.time)
+    trace.rows.append(final_row(trace.columns, s.name, values))
+    return replace(end, final_sample=True)
 
 
 def _steps(graph: Graph, slots: dict[str, _Slot], cols: _Columns, flags: _Flags, trace: Trace,

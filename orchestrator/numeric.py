@@ -81,8 +81,11 @@ def seconds(value: object, what: str) -> float:
 def computed(what: str) -> Iterator[None]:
     """A computation on a user's numbers (a reference model at the graph's times and parameters):
     an overflow or a value outside a function's domain there is a UserError naming `what`."""
+    import numpy as np
+
     try:
-        yield
+        with np.errstate(over="raise", divide="raise", invalid="raise"):  # numpy's warnings too
+            yield
     except (ArithmeticError, ValueError) as exc:
         raise UserError(f"{what}: cannot be computed with these numbers: {str(exc)[:200]} (expected "
                         "parameters and times whose values stay within the float range)") from None

@@ -62,6 +62,12 @@ def run_graph(
         diagnostics = diagnostics_of(g)
         counters = [r for r in diagnostics if r.var in metrics.COUNTERS]
         trace = _engine(g)(g, cache, diagnostics, progress, watch=counters)
+        if ref is not None and trace.ended is not None and trace.ended.final_sample:
+            # judged where FMPy's table is: up to the sample at the time the component reached,
+            # which holds only that component's variables
+            ref = reference_table(g, np.asarray(trace.times), overrides or {}, cache)
+            ending = f"{trace.ended.component}."
+            ref = {k: v if k.startswith(ending) else v[:len(trace.times) - 1] for k, v in ref.items()}
     finally:
         if own:
             cache.close()
@@ -116,7 +122,8 @@ def reference_table(g: Graph, times: np.ndarray, overrides: dict[str, object],
             raise UserError(f"{g.name}: $.reference.graph: the reference graph {ref['graph']} failed: "
                             f"{tr.error}")
         cols = {c: np.array([row[i] for row in tr.rows], float) for i, c in enumerate(tr.columns)}
-        return {k: cols[v][: len(times)] for k, v in mapping.items()}
+        same = _same_times(tr.times, times, g.step)
+        return {k: cols[v][:same] for k, v in mapping.items()}
     try:
         with numeric.computed(f"the {ref['model']} reference"):
             values = model_reference(g, times)
@@ -129,6 +136,14 @@ def reference_table(g: Graph, times: np.ndarray, overrides: dict[str, object],
                             f"{ref['model']} reference (expected one of: {', '.join(values)})")
         out[key] = values[var]
     return out
+
+
+def _same_times(ref_times: list[float], times: np.ndarray, step: float) -> int:
+    """How many of the first communication times the reference shares with the run: both step
+    from the start alike, until one of them ended early, perhaps with a sample between points."""
+    n = min(len(ref_times), len(times))
+    differ = np.flatnonzero(np.abs(np.asarray(ref_times[:n]) - times[:n]) > 1e-9 * step)
+    return int(differ[0]) if differ.size else n
 
 
 def _has_parameter(g: Graph, key: str) -> bool:
@@ -148,8 +163,8 @@ def _result(g: Graph, trace: Trace, ref: dict[str, np.ndarray] | None) -> RunRes
             table[col + REF_SUFFIX] = np.pad(np.asarray(ref[col], float), (0, done - len(ref[col])),
                                              constant_values=np.nan)
     if ref is not None and span > 1:
-        ref = {k: v[:span] for k, v in ref.items()}
-        y = {k: table[k][:span] for k in ref}
+        ref = {k: v[:done] for k, v in ref.items()}
+        y = {k: table[k][:len(v)] for k, v in ref.items()}
         error: float | None = metrics.l2_error_percent(y, ref)
         max_abs: dict[str, float] = metrics.max_abs_errors(y, ref)
     else:

@@ -460,7 +460,8 @@ def test_an_fmu_that_terminates_ends_the_mosaik_run_as_the_local_one(test_fmus, 
     }
     local, remote = run_graph(graph), run_graph(graph, engine="mosaik")
     assert table_csv(remote.table) == table_csv(local.table)
-    end = {"component": "stair", "model": "TestStair", "time": 9.0, "last_point": 8.8}
+    end = {"component": "stair", "model": "TestStair", "time": 9.0, "last_point": 8.8, "final_sample": True,
+           "results_end": 9.0}
     assert remote.summary["ended_by"] == local.summary["ended_by"] == end
     s = remote.summary
     assert len(s["component_step_us"]) == 1 and s["component_step_us"]["stair"]["median"] > 0

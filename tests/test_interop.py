@@ -43,23 +43,43 @@ def fmpy_run(fmu, step, stop=10.0):
     return fmpy.simulate_fmu(str(fmu), stop_time=stop, output_interval=step)
 
 
+ENDED_AT_9 = {"component": "stair", "model": "TestStair", "time": 9.0, "final_sample": True,
+              "results_end": 9.0}
+
+
 @pytest.mark.parametrize("step, last", [(0.2, 8.8), (0.4, 8.8), (0.25, 8.75)])
 def test_an_fmu_that_terminates_ends_the_run_with_fmpys_results(fmus, step, last):
     # counter reaches 10 at t = 9, inside the step from `last` (0.4, 0.25) or at its end (0.2)
     result = run_graph(stair_graph(fmus, step))
     s, t = result.summary, result.table["time"]
-    assert s["ended_by"] == {"component": "stair", "model": "TestStair", "time": 9.0, "last_point": last}
+    assert s["ended_by"] == {**ENDED_AT_9, "last_point": last}
     assert (s["pass"], s["failure"], s["message"]) == (True, None, None)
-    assert t[-1] == pytest.approx(last) and s["steps_done"] == len(t) - 1 == round(last / step)
+    # the complete steps up to `last`, then the sample at the time the FMU reached, as FMPy's
+    assert t[-2] == pytest.approx(last) and t[-1] == 9.0
+    assert s["steps_done"] == len(t) - 2 == round(last / step)
     assert np.array_equal(result.table["stair.counter"], 1 + np.floor(t + 1e-9))
     assert not fmucache._sinks  # every instance freed
     ref = fmpy_run(fmus["TestStair"], step)
-    # FMPy adds the point the FMU reached (t = 9, counter 10); up to `last` both are the same
     assert (ref["time"][-1], ref["counter"][-1]) == (9.0, 10)
-    same = ref[ref["time"] <= last + 1e-9]
-    assert np.array_equal(same["time"], t)
-    assert np.array_equal(same["counter"], result.table["stair.counter"])
-    assert np.array_equal(same["y"], result.table["stair.y"])
+    assert np.array_equal(ref["time"], t)
+    assert np.array_equal(ref["counter"], result.table["stair.counter"])
+    assert np.array_equal(ref["y"], result.table["stair.y"])
+
+
+def test_the_sample_where_an_fmu_ended_is_judged_against_the_reference(fmus, tmp_path):
+    # the run's last sample (t = 9, counter 10, between two communication points) is compared
+    # with the reference's; a reference without a sample at 9 is compared up to 8.8
+    ref_path = tmp_path / "ref.json"
+    ref_path.write_text(json.dumps(stair_graph(fmus, 0.4)))
+    g = stair_graph(fmus, 0.4)
+    g["reference"] = {"graph": str(ref_path), "map": {"stair.y": "stair.y"}}
+    result = run_graph(g)
+    assert result.summary["error_l2_percent"] == 0.0 and result.summary["pass"]
+    assert result.table["stair.y:ref"][-1] == 10.0 == result.table["stair.y"][-1]
+    g["reference"]["graph"] = str(ref_path.with_name("shorter.json"))
+    ref_path.with_name("shorter.json").write_text(json.dumps(stair_graph(fmus, 0.4, stop_count=11)))
+    again = run_graph(g)  # the reference goes on to 9.2 (counter 10): no value at 9
+    assert again.summary["error_l2_percent"] == 0.0 and np.isnan(again.table["stair.y:ref"][-1])
 
 
 @pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel"])
@@ -79,9 +99,12 @@ def test_every_component_is_terminated_and_freed_when_one_ends_the_run(fmus, alg
     s = result.summary
     assert s["ended_by"]["component"] == "stair" and s["ended_by"]["last_point"] == pytest.approx(2.8)
     # hold.y = 2 u: the staircase one step late (Jacobi) or at once (Gauss-Seidel, stair first)
-    y = result.table["stair.y"]
+    y = result.table["stair.y"][:-1]
     expected = 2 * (np.concatenate([[1.0], y[:-1]]) if algorithm == "jacobi" else y)
-    assert np.array_equal(result.table["hold.y"], expected)
+    assert np.array_equal(result.table["hold.y"][:-1], expected)
+    # the last row, at t = 3 where stair ended: its values; hold has none there
+    assert result.table["time"][-1] == 3.0 and result.table["stair.y"][-1] == 4.0
+    assert np.isnan(result.table["hold.y"][-1])
 
 
 def test_a_graph_reference_is_compared_over_the_span_that_ran(fmus, tmp_path):
@@ -91,10 +114,10 @@ def test_a_graph_reference_is_compared_over_the_span_that_ran(fmus, tmp_path):
     g["reference"] = {"graph": str(ref_path), "map": {"stair.y": "stair.y"}}
     result = run_graph(g)
     s, table_ = result.summary, result.table
-    # the reference has the points up to 4.8, where it equals the run exactly; after: nothing
+    # the reference has the points up to 5 (its last sample), where it equals the run exactly
     assert s["error_l2_percent"] == 0.0 and s["pass"]
     known = ~np.isnan(table_["stair.y:ref"])
-    assert known.sum() == 25 and np.all(known[:25]) and table_["time"][24] == pytest.approx(4.8)
+    assert known.sum() == 26 and np.all(known[:26]) and table_["time"][25] == pytest.approx(5.0)
     g["components"]["stair"]["parameters"] = {"stopCount": 5}  # the run ends first (t = 4)
     s = run_graph(g).summary
     assert s["ended_by"]["last_point"] == pytest.approx(3.8) and s["error_l2_percent"] == 0.0
@@ -107,11 +130,11 @@ def test_encdyn_run_says_who_ended_the_run_and_what_was_judged(fmus, tmp_path, c
     assert cli.main(["run", str(graph), "--out", str(out)]) == 0
     line = capsys.readouterr().out
     assert line.startswith(f"PASS {graph}: ended by component 'stair' at t=9 (fmi2Terminated), "
-                           "judged over 0 .. 8.8 s; no reference")
+                           "judged over 0 .. 9 s; no reference")
     summary = json.loads((out / "summary.json").read_text())
     assert summary["ended_by"]["time"] == 9.0 and summary["steps_done"] == 44
     rows = (out / "results.csv").read_text().splitlines()
-    assert len(rows) == 1 + 45 and float(rows[-1].split(",")[0]) == pytest.approx(8.8)
+    assert len(rows) == 1 + 46 and float(rows[-1].split(",")[0]) == 9.0
 
 
 def test_a_pooled_instance_runs_again_after_it_ended_a_run(fmus):
@@ -135,7 +158,7 @@ def test_a_sweep_row_for_each_run_an_fmu_ended(fmus, tmp_path):
     assert cli.main(["sweep", str(spec), "--out", str(out), "--workers", "1", "--quiet", "--no-plot"]) == 0
     rows = {int(r["stair.stopCount"]): r for r in table.read(out / "results.csv")}
     assert {k: r["pass"] for k, r in rows.items()} == {3: "true", 10: "true", 20: "true"}
-    assert "ended by component 'stair' at t=2 (fmi2Terminated), judged over 0 .. 1.8 s" in rows[3]["reason"]
+    assert "ended by component 'stair' at t=2 (fmi2Terminated), judged over 0 .. 2 s" in rows[3]["reason"]
     assert "at t=9" in rows[10]["reason"]
     assert rows[20]["reason"] == ""  # counter 11 at t = 10: the run reached its stop time
     for count, row in rows.items():  # each point's series is FMPy's over the span that ran
@@ -191,8 +214,9 @@ def test_the_mosaik_engine_runs_each_once_per_process_component_in_a_process_of_
     assert s["ended_by"]["component"] == "b" and s["ended_by"]["time"] == 4.0  # b stops first
     ref = fmpy_run(fmus["TestOnce"], 0.2)
     same = ref[ref["time"] <= t[-1] + 1e-9]
-    assert np.array_equal(same["counter"], result.table["a.counter"])
-    assert np.array_equal(same["counter"], result.table["b.counter"])  # equal up to 3.8
+    assert np.array_equal(same["counter"][:-1], result.table["a.counter"][:-1])  # a: none at b's end
+    assert np.isnan(result.table["a.counter"][-1])
+    assert np.array_equal(same["counter"], result.table["b.counter"])  # equal up to 4
     g["components"]["a"]["at"] = g["components"]["b"]["at"] = "127.0.0.1:1"  # one serve: refused
     with pytest.raises(UserError, match=re.escape("both would run in one process, the serve at 127.0.0.1:1")):
         run_graph(g, engine="mosaik")

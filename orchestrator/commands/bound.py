@@ -10,7 +10,7 @@ from encdyn.annotation import read_annotation
 from encdyn.bound import Bound, bound
 from encdyn.bound_bfv import BfvBound, bfv_bound
 from encdyn.cipher import CipherError
-from encdyn.errors import UserError
+from encdyn.errors import UserError, quoted
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -71,7 +71,12 @@ def _polynomial(args: argparse.Namespace) -> tuple[int, int]:
         raise UserError("--fmu: give either --fmu with --output, or --degree and --terms, not both")
     if args.output is None:
         raise UserError(f"--fmu {args.fmu}: expected --output NAME, the encrypted output to bound")
-    if not args.fmu.is_file():
+    try:
+        found_file = args.fmu.is_file()
+    except OSError as exc:  # a path too long to look up
+        raise UserError(f"--fmu {quoted(str(args.fmu))}: {exc.strerror} (expected an encrypted "
+                        "FMU)") from None
+    if not found_file:
         raise UserError(f"--fmu {args.fmu}: no such file (expected an encrypted FMU)")
     found = read_annotation(args.fmu)
     if found is None:

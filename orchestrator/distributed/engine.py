@@ -28,7 +28,7 @@ import asyncio
 import logging
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import uvloop
@@ -44,7 +44,7 @@ from encdyn.graph import Graph, VarRef, dependency_order
 from encdyn.limbs import DIAGNOSTIC, FLAGS_LIMB
 from encdyn.master import KEY_ID, FmuError, KeyMismatch, Trace
 from encdyn.modeldesc import variables_of
-from encdyn.termination import RunEnd
+from encdyn.termination import RunEnd, final_row
 
 DEFAULT_CALL_TIMEOUT_S = 30.0
 MOSAIK_MARGIN_S = 10.0
@@ -220,7 +220,12 @@ class _Run:
             if not f.ended or f.component is None:
                 raise
             model = g.components[f.component].md.modelName  # ended as the local master ends it
-            self.trace.ended = RunEnd(f.component, model, f.reached, self.trace.times[-1])
+            tr = self.trace
+            tr.ended = RunEnd(f.component, model, f.reached, tr.times[-1])
+            if f.sample is not None and f.reached is not None and f.reached > tr.times[-1]:
+                tr.times.append(f.reached)
+                tr.rows.append(final_row(tr.columns, f.component, f.sample))
+                tr.ended = replace(tr.ended, final_sample=True)
         finally:
             # the other simulators' step loops still wait on a failed one: end them, then the connections
             for task in asyncio.all_tasks():

@@ -46,12 +46,15 @@ _MODEL_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
 
 class SimFailure(Exception):
     """What the master needs to report a failure: the FMI function, why, when, the FMU log; or,
-    with `reached`, that the FMU ended the simulation (Discard + fmi2Terminated) at that time."""
+    with `reached`, that the FMU ended the simulation (Discard + fmi2Terminated) at that time, and
+    `sample`, its outputs read there (the master's last row, as FMPy records it)."""
 
     def __init__(self, component: str | None, function: str, reason: str, t: float,
-                 log: list[str] | None = None, ended: bool = False, reached: float | None = None) -> None:
+                 log: list[str] | None = None, ended: bool = False, reached: float | None = None,
+                 sample: dict[str, Any] | None = None) -> None:
         super().__init__(json.dumps({"component": component, "function": function, "reason": reason,
-                                     "time": t, "log": log or [], "ended": ended, "reached": reached}))
+                                     "time": t, "log": log or [], "ended": ended, "reached": reached,
+                                     "sample": sample}))
 
 
 class FmuStore:
@@ -273,10 +276,21 @@ class FmuSimulator(mosaik_api_v3.Simulator):
     def _failure(self, exc: FmuError) -> SimFailure:
         if isinstance(exc, SimulationEnded):
             return SimFailure(exc.component, "fmi2DoStep", "ended the simulation (fmi2Terminated)", exc.time,
-                              ended=True, reached=exc.end.time)
+                              ended=True, reached=exc.end.time, sample=self._sample(exc))
         if exc.status == "Fatal" and self.cache is not None and exc.component in self.members:
             self.cache.poison(self.members[exc.component].slot.inst)  # FMI 2.0: no further call, not a free
         return SimFailure(exc.component, exc.function, f"returned {exc.status}", exc.time, exc.log)
+
+    def _sample(self, exc: SimulationEnded) -> dict[str, Any] | None:
+        """The ending component's outputs at the time it reached, when past its last step's start."""
+        m = self.members.get(exc.component)
+        if m is None or exc.end.time is None or not exc.end.time > exc.time:
+            return None
+        try:
+            m.slot.pull(exc.end.time)
+        except FmuError:
+            return None
+        return m.values()
 
     def member(self, name: str) -> _Member:
         if name not in self.members:

@@ -40,6 +40,7 @@ class Fault:
     log: list[str] = field(default_factory=list)
     ended: bool = False  # not a fault: the component ended the simulation (fmi2Terminated)
     reached: float | None = None  # then: its last successful time, if it said
+    sample: dict[str, Any] | None = None  # and its outputs there (encdyn.termination.final_row)
 
     def describe(self) -> dict[str, Any]:
         return {"component": self.component, "site": self.site, "address": self.address,
@@ -82,12 +83,14 @@ class Link:
         return self.start + self.steps * self.step
 
     def fail(self, function: str, reason: str, t: float | None = None, log: list[str] | None = None,
-             ended: bool = False, reached: float | None = None, component: str | None = None) -> LinkFault:
+             ended: bool = False, reached: float | None = None, component: str | None = None,
+             sample: dict[str, Any] | None = None) -> LinkFault:
         """The fault of `component`, or of the simulator (then: of its component, if it has one)."""
         when = self.now() if t is None else t
         members = self.site.members
         who = component if component is not None else (members[0] if len(members) == 1 else None)
-        fault = Fault(who, self.site.name, self.address, function, reason, when, log or [], ended, reached)
+        fault = Fault(who, self.site.name, self.address, function, reason, when, log or [], ended, reached,
+                      sample)
         self.faults.append(fault)
         return LinkFault(fault)
 
@@ -252,8 +255,10 @@ def _expire(answer: asyncio.Future[Any]) -> None:
 def _remote_fault(link: Link, function: str, exc: RemoteException) -> LinkFault:
     try:  # a failure of encdyn.distributed.fmusim: JSON with the FMU's own account
         info = json.loads(exc.remote_msg)
+        sample = info.get("sample")
         return link.fail(info["function"], info["reason"], float(info["time"]), list(info["log"]),
-                         bool(info["ended"]), info["reached"], info["component"])
+                         bool(info["ended"]), info["reached"], info["component"],
+                         dict(sample) if isinstance(sample, dict) else None)
     except (ValueError, KeyError, TypeError):
         return link.fail(function, f"failed in the simulator: {exc.remote_type}: {exc.remote_msg}")
 

@@ -13,6 +13,7 @@ import sys
 import threading
 from pathlib import Path
 
+import corpus_round2  # noqa: F401  # adds the second round's cases to CASES
 import pytest
 from corpus import CASES, Case
 
@@ -81,7 +82,7 @@ def test_hostile_case(c: Case, tmp_path: Path) -> None:
     assert "Traceback" not in err, err[-3000:]
     for name in c.names:
         assert name in err, f"{name!r} not in the message: {err[-2000:]}"
-    if c.code == 2:
+    if c.code == 2 and not c.no_stderr:
         lines = err.strip().splitlines()
         assert len(lines) == 1 and len(lines[0]) <= MESSAGE_LIMIT, err[:3000]
     assert snapshot(REPO_ROOT) == before, "a file outside the case directory was created or changed"
