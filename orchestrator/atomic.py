@@ -30,17 +30,22 @@ def check_target(path: Path, label: str = "") -> None:
     """Refuse, before any work, a result path that exists and is not a regular file.
     `label` names where the path came from (an option such as "--out"), for the message."""
     path = Path(path)
-    try:
-        mode = os.lstat(path).st_mode
-    except FileNotFoundError:
-        return
-    except OSError as exc:
-        raise UserError(f"{label + ' ' if label else ''}{path}: cannot check it: {exc.strerror}") from None
-    if stat.S_ISREG(mode):
+    mode = mode_of(path, label)
+    if mode is None or stat.S_ISREG(mode):
         return
     kind = next((name for test, name in _KINDS if test(mode)), "not a regular file")
     prefix = f"{label} {path}" if label else str(path)
     raise UserError(f"{prefix}: is {kind} (expected a regular file, or no file, to write a result to)")
+
+
+def mode_of(path: Path, label: str = "") -> int | None:
+    """The file type and mode of path itself (a symlink is not followed), None when nothing is there."""
+    try:
+        return os.lstat(path).st_mode
+    except FileNotFoundError:
+        return None
+    except OSError as exc:
+        raise UserError(f"{label + ' ' if label else ''}{path}: cannot check it: {exc.strerror}") from None
 
 
 def _umask() -> int:

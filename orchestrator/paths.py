@@ -53,13 +53,8 @@ def check_out_dir(out_dir: Path, files: tuple[str, ...] = (), dirs: tuple[str, .
 
 def own_dir(path: Path, label: str) -> None:
     """A directory a command creates and writes into: absent, or a directory that is no symlink."""
-    try:
-        mode = os.lstat(path).st_mode
-    except FileNotFoundError:
-        return
-    except OSError as exc:
-        raise UserError(f"{label} {path}: cannot check it: {exc.strerror}") from None
-    if stat.S_ISDIR(mode):
+    mode = atomic.mode_of(path, label)
+    if mode is None or stat.S_ISDIR(mode):
         return
     kind = "a symlink" if stat.S_ISLNK(mode) else "not a directory"
     raise UserError(f"{label} {path}: is {kind} (expected a directory of its own, or nothing, to write "

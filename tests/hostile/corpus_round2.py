@@ -730,41 +730,30 @@ case(
 
 # ---- long values are quoted in part -----------------------------------------------------------
 _LONG_VALUE = "x" * 100_000
-case(
-    "run-set-value-of-100k-characters",
-    lambda d: _set(d, f"osc.x0={_LONG_VALUE}"),
-    2,
-    ("--set osc.x0", "x0 is a Real parameter", "(100002 characters)"),
-    after=_absent("out"),
-)
-case(
-    "run-set-name-of-100k-characters",
-    lambda d: _set(d, f"osc.{_LONG_VALUE}=1"),
-    2,
-    ("--set osc.", "characters)", "is not a variable"),
-    after=_absent("out"),
-)
-case(
-    "run-set-component-of-100k-characters",
-    lambda d: _set(d, f"{_LONG_VALUE}.x0=1"),
-    2,
-    ("--set ", "characters)", "no component"),
-    after=_absent("out"),
-)
-case(
-    "run-set-without-equals-of-100k-characters",
-    lambda d: _set(d, _LONG_VALUE),
-    2,
-    ("--set ", "characters)", "expected COMP.PARAM=VALUE"),
-    after=_absent("out"),
-)
-case(
-    "run-set-boolean-of-100k-characters",
-    lambda d: _set(d, f"osc.diagnose={_LONG_VALUE}", "duffing_encrypted"),
-    2,
-    ("--set osc.diagnose", "Boolean", "characters)"),
-    after=_absent("out"),
-)
+for _label, _assignment, _example, _words in (
+    (
+        "value",
+        f"osc.x0={_LONG_VALUE}",
+        "duffing_plain",
+        ("--set osc.x0", "x0 is a Real parameter", "(100002 characters)"),
+    ),
+    ("name", f"osc.{_LONG_VALUE}=1", "duffing_plain", ("--set osc.", "characters)", "is not a variable")),
+    ("component", f"{_LONG_VALUE}.x0=1", "duffing_plain", ("--set ", "characters)", "no component")),
+    ("without-equals", _LONG_VALUE, "duffing_plain", ("--set ", "characters)", "expected COMP.PARAM=VALUE")),
+    (
+        "boolean",
+        f"osc.diagnose={_LONG_VALUE}",
+        "duffing_encrypted",
+        ("--set osc.diagnose", "Boolean", "characters)"),
+    ),
+):
+    case(
+        f"run-set-{_label}-of-100k-characters",
+        lambda d, a=_assignment, e=_example: _set(d, a, e),
+        2,
+        _words,
+        after=_absent("out"),
+    )
 case(
     "sweep-grid-value-of-100k-characters",
     _spec(f'graph = "g.json"\n[grid]\n"osc.x0" = ["{_LONG_VALUE}"]\n'),
