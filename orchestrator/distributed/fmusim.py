@@ -196,11 +196,19 @@ class FmuSimulator(mosaik_api_v3.Simulator):
                                for spec in p.get("components", [])}
         try:
             if p.get("describe"):  # the master reads the model description of a model it does not have
-                return {**self.meta, "model_description": model_description_xml(self._find(p, None))}
+                return {**self.meta, "model_description": self._description(p)}
             return self._init(p)
         except SimFailure as exc:
             self.failure = exc
             return {**self.meta, "refused": str(exc)} if p.get("describe") else self.meta
+
+    def _description(self, p: dict[str, Any]) -> str:
+        """The asked model's description, within the limits every reader of one applies."""
+        path = self._find(p, None)
+        try:
+            return model_description_xml(path)
+        except UserError as exc:
+            raise SimFailure(None, "describe", f"refused: {exc}", p.get("start", 0.0)) from None
 
     def _find(self, p: dict[str, Any], component: str | None) -> Path:
         try:

@@ -198,3 +198,27 @@ def test_serve_fd_refuses_a_socket_that_is_not_a_connection(kind, why):
     assert done.returncode == 2 and done.stdout == ""  # never ready: nothing to wait for
     assert done.stderr == (f"encdyn serve: error: --fd {fd}: {why} (expected a connected stream socket "
                            "this process inherited, above 2)\n")
+
+
+def test_a_served_model_description_over_the_limits_is_refused_by_the_serve(tmp_path, capsys):
+    # the serve reads its model descriptions through the same limits as every other reader: one
+    # of more than ENCDYN_MAX_VARIABLES variables is refused there, and the run names it (exit 2)
+    repo = tmp_path / "repository"
+    repo.mkdir()
+    extra = "".join(f'<ScalarVariable name="extra{i}" valueReference="{90_000 + i}" causality="local">'
+                    "<Real/></ScalarVariable>" for i in range(100_001))
+    mk.fmu_with(repo, "DuffingPlain.fmu", "Big.fmu",
+                lambda xml: xml.replace("<ModelVariables>", "<ModelVariables>" + extra))
+    with Serve("--fmus", str(repo)) as serve:
+        def edit(g: dict) -> None:
+            osc = g["components"]["osc"]
+            del osc["fmu"]
+            osc.update(model="Big", at=serve.address)
+            g["experiment"]["engine"] = "mosaik"
+        graph = mk.graph(tmp_path, edit=edit)
+        assert cli.main(["run", str(graph), "--out", str(tmp_path / "out")]) == 2
+        serve.stop()
+    err = capsys.readouterr().err.strip()
+    assert f"$.components.osc.model: the encdyn serve at {serve.address}: refused: " in err
+    assert "Big.fmu: modelDescription.xml has more than 100,000 model variables (ENCDYN_MAX_VARIABLES" in err
+    assert len(err.splitlines()) == 1 and not (tmp_path / "out").exists()
