@@ -137,6 +137,11 @@ static void test_file_mode(void)
     unlink(path);
     CHECK(cipher_key_load_file(&ctx, path, 0, 0, err, sizeof err) == CIPHER_E_KEYFILE);
     CHECK(strstr(err, path) && strstr(err, "cannot open"));
+    /* a FIFO with no writer: refused at once (a blocking open would hang this test) */
+    CHECK(mkfifo(path, 0600) == 0);
+    CHECK(cipher_key_load_file(&ctx, path, 0, 0, err, sizeof err) == CIPHER_E_KEYFILE);
+    CHECK(ctx == NULL && strstr(err, path) && strstr(err, "not a regular file"));
+    unlink(path);
     cipher_free(gen);
 }
 
