@@ -61,7 +61,11 @@ def test_variables_are_the_contract(built_fmu_dir, repo_root, name):
     plain = {"cipher", "lambda", "rho", "rhoPrime", "resolution", "seed", "diagnose"}
     plain |= {"overflowPlaintext", "overflowNoise", "overflowEvents", "maxPlaintextBits", "maxNoiseBits",
               "unclassifiedDecryptions"}
-    for causality, names in contract_rows(repo_root)[name].items():
+    rows = contract_rows(repo_root)
+    if name not in rows:
+        pytest.fail(f"{name}: no row in the Split-key models table of docs/fmu_contract.md (run python3 "
+                    "native_fmus/tools/contract_table.py docs/fmu_contract.md native_fmus/*/model.json)")
+    for causality, names in rows[name].items():
         got = {re.sub(r"\[\d+\]$", "[]", v.name) for v in md.modelVariables if v.causality == causality}
         assert got - plain == names, causality
     assert md.coSimulation.canGetAndSetFMUstate is False

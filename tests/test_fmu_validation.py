@@ -59,7 +59,7 @@ def test_the_contract_table_is_generated_and_current(repo_root, tmp_path):
     subprocess.run([sys.executable, str(repo_root / "native_fmus" / "tools" / "contract_table.py"), str(doc),
                     *models], check=True)
     assert doc.read_text() == (repo_root / "docs" / "fmu_contract.md").read_text(), \
-        f"docs/fmu_contract.md: the Models table is stale (run {CONTRACT_TOOL})"
+        f"docs/fmu_contract.md: its model tables are stale (run {CONTRACT_TOOL})"
 
 
 @pytest.mark.parametrize("name", MODELS)
