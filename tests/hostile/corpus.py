@@ -81,6 +81,12 @@ for _kind in _KINDS:
         case(f"run-{_file}-is-{_kind}", _run_setup, 2, (f"out/{_file}", "expected a regular file"),
              after=_after_target(f"out/{_file}", _kind), needs_root=_kind == "device")
 
+    def _audit_setup(d: Path, kind: str = _kind) -> list[str]:
+        _target(d, "findings.json", kind)
+        return ["audit", str(mk.EXAMPLES / "duffing_split.json"), "--json", str(d / "findings.json")]
+    case(f"audit-json-to-{_kind}", _audit_setup, 2, ("--json", "findings.json", "expected a regular file"),
+         after=_after_target("findings.json", _kind), needs_root=_kind == "device")
+
     def _export_setup(d: Path, kind: str = _kind) -> list[str]:
         g = mk.graph(d)
         _target(d, "x.ssp", kind)
