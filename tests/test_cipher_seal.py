@@ -163,3 +163,22 @@ def test_cipher_info_reports_the_ring_and_sizes(bfv, capsys):
     assert cli.main(["cipher", "info", "--scheme", "seal-bfv", "--lambda", "80", "--rho", "20",
                      "--rho-prime", "109"]) == 2
     assert "lambda = 80" in capsys.readouterr().err
+
+
+def test_key_files_carry_a_working_evaluator(bfv, tmp_path, capsys):
+    """encdyn cipher keygen for seal-bfv: the public file (public and relinearization keys) gives
+    an evaluator that multiplies; the secret file decrypts what it computed."""
+    from encdyn import cli
+
+    key = tmp_path / "k"
+    assert cli.main(["cipher", "keygen", "--scheme", "seal-bfv", "--lambda", "128", "--rho", "22",
+                     "--rho-prime", "109", "--resolution", "0.01", "--out", str(key)]) == 0
+    assert oct(key.stat().st_mode & 0o777) == "0o600"
+    evaluator = Context.from_key_file(key.with_name("k.pub"), want="public")
+    holder = Context.from_key_file(key, want="secret")
+    assert evaluator.is_public and evaluator.key_id == holder.key_id
+    product = evaluator.encrypt(1.5) * evaluator.encrypt(-0.25) + evaluator.encrypt(0.1, scale=2)
+    assert holder.ciphertext(product.limbs).decrypt_verdict() == (150 * -25 * 1e-4 + 0.1, Verdict.EXACT)
+    with pytest.raises(CipherError) as e:
+        product.decrypt()
+    assert e.value.code == Code.KEY

@@ -16,25 +16,37 @@ using namespace encdyn_seal;
 
 namespace {
 
-int create(void **out, const cipher_params *p, const cipher_services *svc, cipher_rng *key_rng,
-           char *err, size_t errlen)
+bool check(const cipher_params *p, char *e, size_t n)
 {
-    auto check = [p](char *e, size_t n) {
-        if (p->rho < 2 || p->rho > kMaxPrimeBits - 1)
-            snprintf(e, n, "rho = %d: the plaintext modulus t = 2^rho needs 2 <= rho <= %d", p->rho,
-                     kMaxPrimeBits - 1);
-        else if (p->rho_prime < p->rho + 20 || p->rho_prime > 2000)
-            snprintf(e, n, "rho_prime = %d: the coefficient modulus needs rho + 20 = %d to 2000 bits",
-                     p->rho_prime, p->rho + 20);
-        else
-            return true;
-        return false;
-    };
-    auto finish = [p](State &s) {
-        mpz_set_ui(s.t, 1);
-        mpz_mul_2exp(s.t, s.t, mp_bitcnt_t(p->rho));
-    };
-    return create_state(out, seal::scheme_type::bfv, p, svc, key_rng, err, errlen, check, finish);
+    if (p->rho < 2 || p->rho > kMaxPrimeBits - 1)
+        snprintf(e, n, "rho = %d: the plaintext modulus t = 2^rho needs 2 <= rho <= %d", p->rho,
+                 kMaxPrimeBits - 1);
+    else if (p->rho_prime < p->rho + 20 || p->rho_prime > 2000)
+        snprintf(e, n, "rho_prime = %d: the coefficient modulus needs rho + 20 = %d to 2000 bits",
+                 p->rho_prime, p->rho + 20);
+    else
+        return true;
+    return false;
+}
+
+void finish(const cipher_params *p, State &s)
+{
+    mpz_set_ui(s.t, 1);
+    mpz_mul_2exp(s.t, s.t, mp_bitcnt_t(p->rho));
+}
+
+const Scheme bfv = {seal::scheme_type::bfv, check, finish};
+
+int create_bfv(void **out, const cipher_params *p, const cipher_services *svc, cipher_rng *key_rng,
+               char *err, size_t errlen)
+{
+    return create(bfv, out, p, svc, key_rng, err, errlen);
+}
+
+int load_bfv(void **out, const cipher_params *p, const cipher_services *svc, mpz_srcptr const *values,
+             const unsigned char *const *blobs, const size_t *lens, int secret, char *err, size_t errlen)
+{
+    return load(bfv, out, p, svc, values, blobs, lens, secret, err, errlen);
 }
 
 /* The plaintext m mod t, constant coefficient. */
@@ -111,7 +123,7 @@ int mul_int(void *state, int32_t *out, int *used, const int32_t *a, int la, int6
 }
 
 const cipher_backend table =
-    make_table("seal-bfv", CIPHER_SCHEME_SEAL_BFV, 0, create, encrypt, decrypt, op, mul_int);
+    make_table("seal-bfv", CIPHER_SCHEME_SEAL_BFV, 0, create_bfv, load_bfv, encrypt, decrypt, op, mul_int);
 
 } // namespace
 

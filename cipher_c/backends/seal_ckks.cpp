@@ -18,25 +18,36 @@ using namespace encdyn_seal;
 
 namespace {
 
-int create(void **out, const cipher_params *p, const cipher_services *svc, cipher_rng *key_rng,
-           char *err, size_t errlen)
+bool check(const cipher_params *p, char *e, size_t n)
 {
-    auto check = [p](char *e, size_t n) {
-        if (p->rho < 20 || p->rho > kMaxPrimeBits - 8)
-            snprintf(e, n, "rho = %d: the CKKS scale 2^rho needs 20 <= rho <= %d", p->rho,
-                     kMaxPrimeBits - 8);
-        else if (p->rho_prime > 2000)
-            snprintf(e, n, "rho_prime = %d: at most 2000 bits of coefficient modulus", p->rho_prime);
-        else
-            return true;
-        return false;
-    };
-    auto finish = [p](State &s) {
-        int first = s.context->first_context_data()->parms().coeff_modulus().front().bit_count();
-        mpz_set_ui(s.t, 1);
-        mpz_mul_2exp(s.t, s.t, mp_bitcnt_t(first - p->rho));
-    };
-    return create_state(out, seal::scheme_type::ckks, p, svc, key_rng, err, errlen, check, finish);
+    if (p->rho < 20 || p->rho > kMaxPrimeBits - 8)
+        snprintf(e, n, "rho = %d: the CKKS scale 2^rho needs 20 <= rho <= %d", p->rho, kMaxPrimeBits - 8);
+    else if (p->rho_prime > 2000)
+        snprintf(e, n, "rho_prime = %d: at most 2000 bits of coefficient modulus", p->rho_prime);
+    else
+        return true;
+    return false;
+}
+
+void finish(const cipher_params *p, State &s)
+{
+    int first = s.context->first_context_data()->parms().coeff_modulus().front().bit_count();
+    mpz_set_ui(s.t, 1);
+    mpz_mul_2exp(s.t, s.t, mp_bitcnt_t(first - p->rho));
+}
+
+const Scheme ckks = {seal::scheme_type::ckks, check, finish};
+
+int create_ckks(void **out, const cipher_params *p, const cipher_services *svc, cipher_rng *key_rng,
+                char *err, size_t errlen)
+{
+    return create(ckks, out, p, svc, key_rng, err, errlen);
+}
+
+int load_ckks(void **out, const cipher_params *p, const cipher_services *svc, mpz_srcptr const *values,
+              const unsigned char *const *blobs, const size_t *lens, int secret, char *err, size_t errlen)
+{
+    return load(ckks, out, p, svc, values, blobs, lens, secret, err, errlen);
 }
 
 double scale(const State &s)
@@ -123,7 +134,7 @@ int mul_int(void *state, int32_t *out, int *used, const int32_t *a, int la, int6
 }
 
 const cipher_backend table = make_table("seal-ckks", CIPHER_SCHEME_SEAL_CKKS, CIPHER_CAP_APPROXIMATE,
-                                        create, encrypt, decrypt, op, mul_int);
+                                        create_ckks, load_ckks, encrypt, decrypt, op, mul_int);
 
 } // namespace
 

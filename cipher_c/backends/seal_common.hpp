@@ -83,6 +83,7 @@ struct State {
     int log_n = 0, q_bits = 0, data_bits = 0, blob_limbs = 0, security = 0, rho = 0;
     bool has_secret = false, diagnose = false;
     std::string msg;
+    std::vector<unsigned char> bytes[3]; /* public_key, relin_keys, secret_key as saved */
 
     State() { mpz_init(t); for (auto &v : values) mpz_init(v); }
     ~State() { mpz_clear(t); for (auto &v : values) mpz_clear(v); }
@@ -185,7 +186,18 @@ inline int make_context(State &s, seal::scheme_type scheme, const cipher_params 
     return CIPHER_OK;
 }
 
-/* Keys from the key stream, then the encryptor, decryptor and evaluator. */
+/* The encryptor, decryptor (a key holder's state only) and evaluator of the keys in s. */
+inline void make_tools(State &s)
+{
+    s.encryptor = std::make_unique<seal::Encryptor>(*s.context, s.public_key);
+    if (s.has_secret)
+        s.decryptor = std::make_unique<seal::Decryptor>(*s.context, s.secret_key);
+    s.evaluator = std::make_unique<seal::Evaluator>(*s.context);
+    if (s.context->first_context_data()->parms().scheme() == seal::scheme_type::ckks)
+        s.encoder = std::make_unique<seal::CKKSEncoder>(*s.context);
+}
+
+/* Keys from the key stream. */
 inline void make_keys(State &s, cipher_rng *key_rng)
 {
     s.factory->rng = key_rng;
@@ -195,11 +207,19 @@ inline void make_keys(State &s, cipher_rng *key_rng)
     keygen.create_relin_keys(s.relin_keys);
     s.factory->rng = nullptr;
     s.has_secret = true;
-    s.encryptor = std::make_unique<seal::Encryptor>(*s.context, s.public_key);
-    s.decryptor = std::make_unique<seal::Decryptor>(*s.context, s.secret_key);
-    s.evaluator = std::make_unique<seal::Evaluator>(*s.context);
-    if (s.context->first_context_data()->parms().scheme() == seal::scheme_type::ckks)
-        s.encoder = std::make_unique<seal::CKKSEncoder>(*s.context);
+}
+
+/* Key-file byte values: SEAL's own serialization (uncompressed; SEAL's load checks each
+ * object against the context). */
+inline const char *const public_blob_names[] = {"public_key", "relin_keys", nullptr};
+inline const char *const secret_blob_names[] = {"secret_key", nullptr};
+
+template <class T>
+void save_bytes(const T &object, std::vector<unsigned char> &out)
+{
+    auto none = seal::compr_mode_type::none;
+    out.resize(std::size_t(object.save_size(none)));
+    out.resize(std::size_t(object.save(reinterpret_cast<seal::seal_byte *>(out.data()), out.size(), none)));
 }
 
 inline void put_u64(int32_t *dst, std::uint64_t v)
@@ -288,21 +308,30 @@ int guarded(State &s, int code, F f)
  * context and keys, then finish (the scheme's bound t), and the key hash: BLAKE2b-128 of the
  * public key's coefficients, so the key id (and the fingerprint in ct[3]) tells one key from
  * another of the same parameters. */
-template <class Check, class Finish>
-int create_state(void **out, seal::scheme_type scheme, const cipher_params *p,
-                 const cipher_services *svc, cipher_rng *key_rng, char *err, size_t errlen,
-                 Check check_params, Finish finish)
+/* A scheme's own parameter checks and its bound t (seal_bfv.cpp, seal_ckks.cpp). */
+struct Scheme {
+    seal::scheme_type type;
+    bool (*check)(const cipher_params *p, char *err, size_t errlen);
+    void (*finish)(const cipher_params *p, State &s);
+};
+
+template <class Keys>
+int create_state(void **out, const Scheme &scheme, const cipher_params *p, const cipher_services *svc,
+                 char *err, size_t errlen, Keys keys)
 {
     *out = nullptr;
-    if (!check_params(err, errlen))
+    if (!scheme.check(p, err, errlen))
         return CIPHER_E_PARAM;
     try {
         auto s = std::make_unique<State>();
-        int rc = make_context(*s, scheme, p, svc, err, errlen);
+        int rc = make_context(*s, scheme.type, p, svc, err, errlen);
         if (rc != CIPHER_OK)
             return rc;
-        make_keys(*s, key_rng);
-        finish(*s);
+        rc = keys(*s);
+        if (rc != CIPHER_OK)
+            return rc;
+        make_tools(*s);
+        scheme.finish(p, *s);
         unsigned char h[16];
         const auto &pk = s->public_key.data();
         blake2b(h, sizeof h, pk.data(), pk.dyn_array().size() * sizeof(std::uint64_t), nullptr, 0);
@@ -311,10 +340,10 @@ int create_state(void **out, seal::scheme_type scheme, const cipher_params *p,
         const std::int64_t sizes[] = {
             p->lambda == 128 || p->lambda == 192 || p->lambda == 256 ? p->lambda : 0,
             std::int64_t(1) << s->log_n, s->q_bits, s->data_bits,
-            scheme == seal::scheme_type::ckks
+            scheme.type == seal::scheme_type::ckks
                 ? std::int64_t(s->context->first_context_data()->chain_index()) : 0,
             s->public_key.save_size(none), s->relin_keys.save_size(none),
-            s->secret_key.save_size(none)};
+            s->has_secret ? s->secret_key.save_size(none) : 0};
         for (int i = 1; i < kValueCount; i++)
             cipher_mpz_set_i64(s->values[i], sizes[i - 1]);
         *out = s.release();
@@ -326,6 +355,64 @@ int create_state(void **out, seal::scheme_type scheme, const cipher_params *p,
         snprintf(err, errlen, "SEAL: %s", e.what());
         return CIPHER_E_PARAM;
     }
+}
+
+/* A backend's create(): keys from the key stream. */
+inline int create(const Scheme &scheme, void **out, const cipher_params *p, const cipher_services *svc,
+                  cipher_rng *key_rng, char *err, size_t errlen)
+{
+    return create_state(out, scheme, p, svc, err, errlen, [key_rng](State &s) {
+        make_keys(s, key_rng);
+        return CIPHER_OK;
+    });
+}
+
+/* A backend's load_blobs(): the keys of a key file, checked by SEAL against the parameters'
+ * context; the file's key hash must be that of the public key it holds. */
+inline int load(const Scheme &scheme, void **out, const cipher_params *p, const cipher_services *svc,
+                mpz_srcptr const *values, const unsigned char *const *blobs, const size_t *lens,
+                int secret, char *err, size_t errlen)
+{
+    auto bytes = [](const unsigned char *b) { return reinterpret_cast<const seal::seal_byte *>(b); };
+    int rc = create_state(out, scheme, p, svc, err, errlen, [&](State &s) {
+        s.public_key.load(*s.context, bytes(blobs[0]), lens[0]);
+        s.relin_keys.load(*s.context, bytes(blobs[1]), lens[1]);
+        if (secret)
+            s.secret_key.load(*s.context, bytes(blobs[2]), lens[2]);
+        s.has_secret = secret != 0;
+        return CIPHER_OK;
+    });
+    if (rc == CIPHER_OK && mpz_cmp(static_cast<State *>(*out)->values[0], values[0]) != 0) {
+        delete static_cast<State *>(*out);
+        *out = nullptr;
+        snprintf(err, errlen, "key_hash does not match the public key in the file");
+        return CIPHER_E_PARAM;
+    }
+    return rc;
+}
+
+inline int blob_value(void *state, const char *which, const unsigned char **data, size_t *len)
+{
+    State &s = *static_cast<State *>(state);
+    const char *const names[] = {"public_key", "relin_keys", "secret_key"};
+    for (int i = 0; i < 3; i++) {
+        if (std::strcmp(which, names[i]) != 0 || (i == 2 && !s.has_secret))
+            continue;
+        return guarded(s, CIPHER_E_NOMEM, [&] {
+            if (s.bytes[i].empty()) {
+                if (i == 0)
+                    save_bytes(s.public_key, s.bytes[i]);
+                else if (i == 1)
+                    save_bytes(s.relin_keys, s.bytes[i]);
+                else
+                    save_bytes(s.secret_key, s.bytes[i]);
+            }
+            *data = s.bytes[i].data();
+            *len = s.bytes[i].size();
+            return CIPHER_OK;
+        });
+    }
+    return CIPHER_E_PARAM;
 }
 
 inline mpz_srcptr plaintext_modulus(void *state)
@@ -372,6 +459,7 @@ inline void destroy(void *state)
 /* The table every SEAL backend exports: the shared members and the scheme's own. */
 inline cipher_backend make_table(const char *name, int tag, unsigned caps,
                                  decltype(cipher_backend::create) create,
+                                 decltype(cipher_backend::load_blobs) load_blobs,
                                  decltype(cipher_backend::blob_encrypt) encrypt,
                                  decltype(cipher_backend::blob_decrypt) decrypt,
                                  decltype(cipher_backend::blob_op) op,
@@ -394,6 +482,10 @@ inline cipher_backend make_table(const char *name, int tag, unsigned caps,
     t.blob_op = op;
     t.blob_mul_int = mul_int;
     t.message = message;
+    t.public_blob_names = public_blob_names;
+    t.secret_blob_names = secret_blob_names;
+    t.blob_value = blob_value;
+    t.load_blobs = load_blobs;
     return t;
 }
 

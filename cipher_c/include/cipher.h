@@ -250,7 +250,9 @@ CIPHER_API CIPHER_CHECK int cipher_secret_export(cipher_ctx *ctx, const char *wh
 #define CIPHER_KEY_SECRET 2
 #define CIPHER_KEY_VERSION 1
 #define CIPHER_KEY_ID_CHARS 32
-#define CIPHER_KEY_MAX_BYTES 65536 /* larger key texts and files are refused */
+#define CIPHER_KEY_MAX_BYTES (64 << 20) /* larger key texts and files are refused (a seal-bfv
+                                        * public file with relinearization keys at N = 8192:
+                                        * 4.4 MB) */
 /* The text of the public or secret key into buf (NUL-terminated); a secret
  * one only from a context created with CIPHER_EXPOSE_KEY (else
  * CIPHER_E_STATE), never from a public one (CIPHER_E_KEY). */

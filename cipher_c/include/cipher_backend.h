@@ -143,6 +143,19 @@ typedef struct cipher_backend {
                         int64_t v);
     /* What the last failing member found (SEAL's own reason), or NULL. */
     const char *(*message)(void *state);
+    /* ---- ABI 3: byte values in key files (lattice keys: public, relinearization, secret) ----
+     * NULL-terminated names of the byte values a public / a secret key file holds after its
+     * decimal ones (base64 lines). They are not in the key id: the public decimal values must
+     * identify the key (seal-*: a hash of the public key). */
+    const char *const *public_blob_names;
+    const char *const *secret_blob_names;
+    /* The bytes of the named value (valid while the state lives), CIPHER_OK; or a failure. */
+    int (*blob_value)(void *state, const char *which, const unsigned char **data, size_t *len);
+    /* load() for such a backend: the decimal values, then blobs[i] of lens[i] bytes in the
+     * order of public_blob_names (then, secret = 1, secret_blob_names). */
+    int (*load_blobs)(void **state, const cipher_params *params, const cipher_services *svc,
+                      mpz_srcptr const *values, const unsigned char *const *blobs,
+                      const size_t *lens, int secret, char *err, size_t errlen);
 } cipher_backend;
 
 typedef const cipher_backend *(*cipher_backend_entry)(void);

@@ -61,12 +61,49 @@ static size_t count_names(const char *const *names)
     return n;
 }
 
+/* Bytes of the blob value `name` as a key-file line, 0 when the state does not hold it. */
+static size_t blob_line_bytes(cipher_ctx *ctx, const char *name)
+{
+    const unsigned char *data = NULL;
+    size_t len = 0;
+    if (ctx->be->blob_value(ctx->state, name, &data, &len) != CIPHER_OK)
+        return 0;
+    return strlen(name) + 2 + sodium_base64_ENCODED_LEN(len, sodium_base64_VARIANT_ORIGINAL);
+}
+
 int cipher_key_text_bytes(const cipher_ctx *ctx)
 {
     if (!ctx)
         return -1;
     size_t n = count_names(ctx->be->public_names) + count_names(ctx->be->secret_names);
-    return 1024 + (int)n * (ctx->dec_bytes + 16);
+    size_t bytes = 1024 + n * ((size_t)ctx->dec_bytes + 16);
+    const char *const *lists[] = {ctx->be->public_blob_names, ctx->be->secret_blob_names};
+    for (int l = 0; l < 2 && ctx->be->blob_value; l++)
+        for (const char *const *b = lists[l]; b && *b; b++)
+            bytes += blob_line_bytes((cipher_ctx *)ctx, *b);
+    return bytes > CIPHER_KEY_MAX_BYTES ? CIPHER_KEY_MAX_BYTES : (int)bytes;
+}
+
+/* The blob values of `names` as "name base64" lines; a value the state lacks fails the text. */
+static void put_blobs(text_out *t, cipher_ctx *ctx, const char *const *names)
+{
+    for (; names && *names && !t->failed; names++) {
+        const unsigned char *data = NULL;
+        size_t len = 0;
+        if (ctx->be->blob_value(ctx->state, *names, &data, &len) != CIPHER_OK) {
+            t->failed = 1;
+            return;
+        }
+        size_t need = sodium_base64_ENCODED_LEN(len, sodium_base64_VARIANT_ORIGINAL);
+        put(t, "%s ", *names);
+        if (t->failed || need + 1 > t->cap - t->len) {
+            t->failed = 1;
+            return;
+        }
+        sodium_bin2base64(t->buf + t->len, need, data, len, sodium_base64_VARIANT_ORIGINAL);
+        t->len += need - 1;
+        put(t, "\n");
+    }
 }
 
 static void put_public(text_out *t, cipher_ctx *ctx)
@@ -128,10 +165,14 @@ int cipher_key_export(cipher_ctx *ctx, int kind, char *buf, size_t buflen)
     put(&t, "%s %d\nkind %s\n", KEY_MAGIC, CIPHER_KEY_VERSION,
         kind == CIPHER_KEY_SECRET ? "secret" : "public");
     put_public(&t, ctx);
+    if (ctx->be->blob_value)
+        put_blobs(&t, ctx, ctx->be->public_blob_names);
     put(&t, "key_id %s\n", ctx->key_id);
     if (kind == CIPHER_KEY_SECRET)
         for (const char *const *n = ctx->be->secret_names; n && *n; n++)
             put_value(&t, *n, ctx->be->key_value(ctx->state, *n, 1));
+    if (kind == CIPHER_KEY_SECRET && ctx->be->blob_value)
+        put_blobs(&t, ctx, ctx->be->secret_blob_names);
     char sum[CIPHER_KEY_ID_CHARS + 1];
     if (!t.failed)
         checksum(buf, t.len, sum);
@@ -251,6 +292,8 @@ typedef struct {
     double resolution;
     mpz_t values[KEY_MAX_VALUES];
     size_t n_values;
+    unsigned char *blobs[KEY_MAX_VALUES];
+    size_t blob_lens[KEY_MAX_VALUES], n_blobs;
 } parsed_key;
 
 static int parse_resolution(text_in *in, double *out)
@@ -276,6 +319,32 @@ static int parse_values(text_in *in, const char *const *names, parsed_key *k)
         k->n_values++;
         if (rc != CIPHER_OK)
             return rc;
+    }
+    return CIPHER_OK;
+}
+
+/* "name base64" lines of `names` into k->blobs. */
+static int parse_blobs(text_in *in, const char *const *names, parsed_key *k)
+{
+    for (; names && *names; names++) {
+        if (k->n_blobs >= KEY_MAX_VALUES)
+            return bad(in, "too many key values");
+        const char *v = NULL, *e = NULL;
+        int rc = field(in, *names, &v, &e);
+        if (rc != CIPHER_OK)
+            return rc;
+        size_t cap = (size_t)(e - v) / 4 * 3 + 3, len = 0;
+        unsigned char *buf = malloc(cap);
+        if (!buf)
+            return bad(in, "out of memory");
+        k->blobs[k->n_blobs] = buf;
+        k->blob_lens[k->n_blobs] = cap; /* what to wipe */
+        k->n_blobs++;
+        const char *stop = NULL;
+        if (sodium_base642bin(buf, cap, v, (size_t)(e - v), NULL, &len, &stop,
+                              sodium_base64_VARIANT_ORIGINAL) != 0 || stop != e)
+            return bad(in, "line %d: '%s' is not base64", in->line, *names);
+        k->blob_lens[k->n_blobs - 1] = len;
     }
     return CIPHER_OK;
 }
@@ -321,9 +390,13 @@ static int parse_rest(text_in *in, parsed_key *k, const cipher_backend *be, int 
 {
     int rc = parse_values(in, be->public_names, k);
     if (rc == CIPHER_OK)
+        rc = parse_blobs(in, be->public_blob_names, k);
+    if (rc == CIPHER_OK)
         rc = word_field(in, "key_id", k->key_id, sizeof k->key_id);
     if (rc == CIPHER_OK && secret)
         rc = parse_values(in, be->secret_names, k);
+    if (rc == CIPHER_OK && secret)
+        rc = parse_blobs(in, be->secret_blob_names, k);
     if (rc != CIPHER_OK)
         return rc;
     size_t checked = (size_t)(in->pos - in->text);
@@ -352,10 +425,15 @@ static int key_context(text_in *in, parsed_key *k, int secret, unsigned flags, c
     for (size_t i = 0; i < k->n_values; i++)
         vals[i] = k->values[i];
     char msg[CIPHER_ERROR_BYTES] = "";
-    if (!ctx->be->load)
+    if (!ctx->be->load && !ctx->be->load_blobs)
         return bad(in, "backend %s cannot load keys", ctx->be->name);
-    rc = ctx->be->load(&ctx->state, &ctx->params, &cipher_services_table, vals, secret, msg,
-                       sizeof msg);
+    if (ctx->be->load_blobs)
+        rc = ctx->be->load_blobs(&ctx->state, &ctx->params, &cipher_services_table, vals,
+                                 (const unsigned char *const *)k->blobs, k->blob_lens, secret,
+                                 msg, sizeof msg);
+    else
+        rc = ctx->be->load(&ctx->state, &ctx->params, &cipher_services_table, vals, secret, msg,
+                           sizeof msg);
     if (rc != CIPHER_OK) {
         ctx->state = NULL;
         return bad(in, "not a valid %s key: %s", ctx->be->name, msg[0] ? msg : cipher_strerror(rc));
@@ -430,6 +508,10 @@ static int key_load(cipher_ctx **out, const char *text, size_t len, int want, un
     for (int i = 0; i < KEY_MAX_VALUES; i++) {
         mpz_set_ui(k.values[i], 0);
         mpz_clear(k.values[i]);
+    }
+    for (size_t i = 0; i < k.n_blobs; i++) {
+        sodium_memzero(k.blobs[i], k.blob_lens[i]);
+        free(k.blobs[i]);
     }
     return rc;
 }

@@ -182,6 +182,55 @@ static void test_keys_and_checks(void)
     cipher_free(other);
 }
 
+/* Key files: the public one (with the relinearization keys) makes a public context that
+ * encrypts and multiplies, the secret one a key holder's that decrypts it; the key id is the
+ * same in all three; a changed byte is refused. */
+static void test_key_files(void)
+{
+    cipher_ctx *gen = test_ctx("seal-bfv", test_params(128, 20, 109, 1.0, 1, 8, CIPHER_EXPOSE_KEY));
+    size_t cap = (size_t)cipher_key_text_bytes(gen);
+    char *pub = malloc(cap), *sec = malloc(cap), err[CIPHER_ERROR_BYTES];
+    CHECK(pub && sec && cap > 400000); /* the public and relinearization keys in base64 */
+    CHECK_OK(gen, cipher_key_export(gen, CIPHER_KEY_PUBLIC, pub, cap));
+    CHECK_OK(gen, cipher_key_export(gen, CIPHER_KEY_SECRET, sec, cap));
+    CHECK(strstr(pub, "\nrelin_keys ") && !strstr(pub, "secret_key") && strstr(sec, "\nsecret_key "));
+    cipher_ctx *pc = NULL, *sc = NULL;
+    CHECK(cipher_key_load(&pc, pub, strlen(pub), CIPHER_KEY_PUBLIC, 0, "k.pub", err, sizeof err) ==
+          CIPHER_OK);
+    CHECK(cipher_key_load(&sc, sec, strlen(sec), CIPHER_KEY_SECRET, 0, "k", err, sizeof err) == CIPHER_OK);
+    if (pc && sc) {
+        char id[3][CIPHER_KEY_ID_CHARS + 1];
+        CHECK_OK(gen, cipher_key_id(gen, id[0], sizeof id[0]));
+        CHECK_OK(pc, cipher_key_id(pc, id[1], sizeof id[1]));
+        CHECK_OK(sc, cipher_key_id(sc, id[2], sizeof id[2]));
+        CHECK(strcmp(id[0], id[1]) == 0 && strcmp(id[0], id[2]) == 0);
+        int n = cipher_ct_limbs(pc);
+        int32_t *a = buf(pc), *b = buf(pc);
+        CHECK_OK(pc, cipher_encrypt_integer(pc, "-3", 0, a, n));
+        CHECK_OK(pc, cipher_encrypt_integer(pc, "41", 0, b, n));
+        CHECK_OK(pc, cipher_mul(pc, a, b, b, n)); /* relinearized with the file's keys */
+        CHECK_FAILS(pc, cipher_decrypt_integer(pc, b, n, (char[64]){0}, 64, NULL, NULL), CIPHER_E_KEY,
+                    "public context");
+        CHECK(dec(sc, b, NULL) == -123);
+        CHECK_OK(gen, cipher_encrypt_integer(gen, "77", 0, a, n));
+        CHECK(dec(sc, a, NULL) == 77);
+        free(a);
+        free(b);
+    }
+    cipher_free(pc);
+    cipher_free(sc);
+    char *rk = strstr(pub, "\nrelin_keys ");
+    if (rk) {
+        rk[100] = rk[100] == 'A' ? 'B' : 'A';
+        pc = NULL;
+        CHECK(cipher_key_load(&pc, pub, strlen(pub), 0, 0, "k.pub", err, sizeof err) == CIPHER_E_KEYFILE);
+        CHECK(pc == NULL && strstr(err, "checksum"));
+    }
+    free(pub);
+    free(sec);
+    cipher_free(gen);
+}
+
 int main(void)
 {
     test_against_plain();
@@ -189,5 +238,6 @@ int main(void)
     test_noise_overflow();
     test_security();
     test_keys_and_checks();
+    test_key_files();
     return check_report("test_seal");
 }

@@ -58,7 +58,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Generate a key and write it as KEY (secret, mode 0600) and KEY.pub (public: "
         "scheme, N, lambda, rho, rho', resolution, wire limbs, key id). Never overwrites a file.",
     )
-    keygen.add_argument("--scheme", required=True, choices=("dyer", "paillier", "plain"), help="backend")
+    keygen.add_argument("--scheme", required=True, help="backend",
+                        choices=("dyer", "paillier", "plain", "seal-bfv", "seal-ckks"))
     keygen.add_argument(
         "--lambda", dest="lambda_", type=int, default=256, help="dyer: bits of p; paillier: bits of N"
     )
