@@ -26,6 +26,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import socket
 import statistics
 import subprocess
@@ -45,7 +46,7 @@ from encdyn.distributed.processes import Lines
 from encdyn.distributed.serve import READY, serve
 from encdyn.distributed.wire import LIMB_BYTES, text_of
 from encdyn.graph import load_graph
-from encdyn.paths import REPO_ROOT
+from encdyn.paths import REPO_ROOT, fmu_dir
 from encdyn.runner import run_graph
 from encdyn.sweep.point import files_from
 
@@ -152,11 +153,12 @@ def the_graph() -> Path:
 def shortened(graph: Path, stop: float, dest: Path, at: dict[str, str] | None = None, kind: str = "") -> Path:
     g = json.loads(graph.read_text())
     g["experiment"]["stop"] = g["experiment"].get("start", 0.0) + stop
-    for comp in g["components"].values():
+    for name, comp in g["components"].items():
         comp["fmu"] = str((graph.parent / comp["fmu"]).resolve())
-        comp["parameters"] = files_from(graph.parent, comp.get("parameters", {}))  # graph-relative
-    for name, address in (at or {}).items():
-        g["components"][name]["at"] = address
+        if name in (at or {}):  # its files are the serve's, in its repository as beside the graph
+            comp["at"] = at[name]
+        else:
+            comp["parameters"] = files_from(graph.parent, comp.get("parameters", {}))  # graph-relative
     ref = g.get("reference", {})
     if "graph" in ref:
         ref["graph"] = str((graph.parent / ref["graph"]).resolve())
@@ -169,14 +171,25 @@ def median_step_us(graph: Path, engine: str) -> float:
     return float(run_graph(graph, engine=engine).summary["cycle_time_us"]["median"])
 
 
-def start_servers(names: list[str], listen: list[str], noop: bool,
+def repository(graph: Path, dest: Path) -> Path:
+    """A serve's repository for the graph: the built FMUs, and the graph's files (its keys/)."""
+    repo = dest / "repository"
+    shutil.copytree(fmu_dir(), repo)
+    if (graph.parent / "keys").is_dir():
+        shutil.copytree(graph.parent / "keys", repo / "keys")
+    return repo
+
+
+def start_servers(names: list[str], listen: list[str], noop: bool, repo: Path,
                   procs: list[subprocess.Popen[bytes]]) -> dict[str, str]:
-    """A serve per name, listening there (no-op simulators, or `encdyn serve`), each added to
-    `procs` as it starts (the caller stops them, also when a later one fails); where each is."""
+    """A serve per name, listening there (no-op simulators, or `encdyn serve` of `repo`), each
+    added to `procs` as it starts (the caller stops them, also when a later one fails); where
+    each is."""
     at = {}
     for name, address in zip(names, listen, strict=True):
         cmd = ([sys.executable, __file__, "--noop-serve", address] if noop else
-               [sys.executable, "-m", "encdyn.cli", "serve", "--listen", address, "--quiet"])
+               [sys.executable, "-m", "encdyn.cli", "serve", "--listen", address, "--fmus", str(repo),
+                "--insecure-loopback", "--quiet"])
         p = subprocess.Popen(cmd, stdout=subprocess.PIPE)
         procs.append(p)
         assert p.stdout is not None
@@ -209,11 +222,12 @@ def main() -> None:
         try:
             graphs = {"local": shortened(source, args.stop, Path(tmp))}
             graphs["mosaik"] = graphs["local"]
+            repo = repository(source, Path(tmp))
             sockets = [f"unix:{tmp}/noop{i}.sock" for i in range(len(names))]
             ports = ["127.0.0.1:0"] * len(names)
             for kind, noop, listen in (("floor", True, sockets), ("floor/tcp", True, ports),
                                        ("mosaik/tcp", False, ports)):
-                at_site = start_servers(names, listen, noop, procs)
+                at_site = start_servers(names, listen, noop, repo, procs)
                 at = {name: at_site[s.name] for s in sites for name in s.members}
                 graphs[kind] = shortened(source, args.stop, Path(tmp), at, kind.replace("/", "_"))
             runs: dict[str, list[float]] = {k: [] for k in KINDS}

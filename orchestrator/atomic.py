@@ -112,3 +112,19 @@ def write_text(path: Path, text: str) -> None:
 def copy_file(src: Path, dst: Path) -> None:
     """Copy a file's bytes to a result path, atomically."""
     write_bytes(dst, Path(src).read_bytes())
+
+
+def write_new(path: Path, text: str, mode: int) -> None:
+    """Write text to path atomically (a temporary file linked into place) with the given mode
+    from its creation; FileExistsError if path exists: a key file is never overwritten."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, mode)
+    try:
+        os.fchmod(fd, mode)
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.link(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)

@@ -14,7 +14,7 @@ import threading
 
 from encdyn import backends, commands
 from encdyn.atomic import WriteError
-from encdyn.errors import UserError
+from encdyn.errors import PeerError, UserError
 from encdyn.sweep import functions
 
 
@@ -89,7 +89,7 @@ def main(argv: list[str] | None = None) -> int:
     except UserError as exc:
         print(f"encdyn {args.command}: error: {exc}", file=sys.stderr)
         return 2
-    except WriteError as exc:
+    except (WriteError, PeerError) as exc:
         print(f"encdyn {args.command}: {exc}", file=sys.stderr)
         return 1
     except KeyboardInterrupt as exc:

@@ -26,3 +26,8 @@ def quoted(value: object, limit: int = QUOTE_LIMIT) -> str:
 def cut(text: str, limit: int = QUOTE_LIMIT) -> str:
     """Text for a message, cut to `limit` characters and saying how long it was."""
     return text if len(text) <= limit else f"{text[:limit]}... ({len(text)} characters)"
+
+
+class PeerError(Exception):
+    """A peer the command needs failed (a serve unreachable, silent or breaking the protocol),
+    not the input: the CLI prints it and exits 1, as for the same fault during a run."""

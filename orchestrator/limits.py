@@ -27,6 +27,9 @@ _DEFAULTS = {
     "COMPONENTS": 1_000,  # components of one graph or SSP (each is described and checked)
     "DATA_BYTES": 16 << 20,  # a graph JSON, a sweep spec (JSON or TOML)
     "DEPTH": 64,  # nesting of JSON/TOML objects and arrays
+    "SERVE_CONNECTIONS": 32,  # connections an `encdyn serve` holds at once (in their handshake too)
+    "SERVE_IDLE_S": 600,  # seconds a serve's connection may send nothing before it is closed
+    "SERVE_REQUEST_BYTES": 8 << 20,  # one request to a serve (a site's init is some kB)
 }
 
 

@@ -172,8 +172,12 @@ def _result(g: Graph, trace: Trace, ref: dict[str, np.ndarray] | None) -> RunRes
     events, pt_bits, noise_bits = metrics.overflow_summary(trace.final)
     first = metrics.first_overflow(trace.first_positive, trace.times)
     cycle = metrics.time_stats_us(trace.macro_ns)
-    ok, failure = metrics.verdict(error, events, cycle["median"], g.criteria, trace.error is not None,
-                                  first["kind"] if first else None, compared=g.reference is None or span > 1)
+    # a cycle-time criterion measured for one engine judges runs on that engine only
+    timed = g.criteria.get("cycle_time_engine", g.engine) == g.engine
+    criteria_us = g.criteria["cycle_time_us"]
+    ok, failure = metrics.verdict(error, events, cycle["median"] if timed else None, g.criteria,
+                                  trace.error is not None, first["kind"] if first else None,
+                                  compared=g.reference is None or span > 1)
     summary = {
         "graph": g.name,
         "algorithm": g.algorithm,
@@ -196,7 +200,9 @@ def _result(g: Graph, trace: Trace, ref: dict[str, np.ndarray] | None) -> RunRes
         "diagnostic_ciphertexts": trace.diagnostic_ciphertexts,
         "cycle_time_us": cycle,
         "component_step_us": {n: metrics.time_stats_us(ns) for n, ns in trace.component_ns.items()},
-        "criteria": {k: float(v) for k, v in g.criteria.items()},
+        "criteria": {k: v if isinstance(v, str) else float(v) for k, v in g.criteria.items()},
+        "timing": {"engine": g.engine, "judged": timed,  # judged or not: did the median meet it?
+                   "pass": None if cycle["median"] is None else cycle["median"] <= criteria_us},
         "pass": ok,
         "failure": failure,
         "message": None if trace.error is None else str(trace.error),

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import pytest
 from fmus.build import build_all, build_interop
+from serve_support import EXAMPLES, Serve, copy_examples, moving
 from serve_support import READY_S as _READY_S
-from serve_support import Serve
 
 from encdyn import cli
 from encdyn.distributed.address import Address
@@ -28,8 +28,6 @@ from encdyn.distributed.serve import READY
 from encdyn.graph import ALGORITHMS
 from encdyn.results import table_csv
 from encdyn.runner import run_graph
-
-EXAMPLES = ("duffing_plain", "duffing_encrypted", "teleop_plain", "teleop_encrypted")
 
 
 def children() -> set[int]:
@@ -41,29 +39,9 @@ def children() -> set[int]:
     return out
 
 
-def copy_examples(repo_root: Path, fmu_dir: Path, dest: Path) -> dict[str, Path]:
-    """The examples with absolute FMU paths and short runs of 200 steps (teleoperation: to 0.8 s, the
-    operator's force starts at 0.5 s)."""
-    out = {}
-    for name in EXAMPLES:
-        g = json.loads((repo_root / "examples" / f"{name}.json").read_text())
-        for c in g["components"].values():
-            c["fmu"] = str(fmu_dir / Path(c["fmu"]).name)
-        g["experiment"]["stop"] = g["experiment"].get("start", 0.0) + 200 * g["experiment"]["step"]
-        g["criteria"]["cycle_time_us"] = 1e6  # verdicts on the error alone: timings are not asserted
-        out[name] = dest / f"{name}.json"
-        out[name].write_text(json.dumps(g))
-    return out
-
-
 @pytest.fixture(scope="module")
 def examples(built_fmu_dir, repo_root, tmp_path_factory):
     return copy_examples(repo_root, built_fmu_dir, tmp_path_factory.mktemp("examples"))
-
-
-def moving(table: dict) -> bool:
-    """Some recorded column changes: a comparison of two runs says something."""
-    return any(float(values.max()) != float(values.min()) for col, values in table.items() if col != "time")
 
 
 def placed(graph: Path, dest: Path, at: dict[str, str]) -> Path:
@@ -363,11 +341,12 @@ def test_an_fmu_error_in_a_remote_simulator_carries_the_fmus_log(examples, tmp_p
     assert steps["local"]["median"] > 0 and steps["controller"]["median"] > 0
 
 
-def stepping_run(examples: dict[str, Path], tmp: Path) -> tuple[subprocess.Popen[bytes], list[int]]:
+def stepping_run(examples: dict[str, Path], tmp: Path,
+                 call_timeout: float = 30) -> tuple[subprocess.Popen[bytes], list[int]]:
     """teleop_plain on mosaik for far longer than a test, in a child process with its own TMPDIR,
     once it is stepping; the pids of the simulators it started."""
     g = json.loads(examples["teleop_plain"].read_text())
-    g["experiment"]["stop"] = 1000.0
+    g["experiment"].update(stop=1000.0, call_timeout=call_timeout)
     path = examples["teleop_plain"].parent / "long.json"
     path.write_text(json.dumps(g))
     cmd = [sys.executable, "-m", "encdyn.cli", "run", str(path), "--engine", "mosaik", "--out",
@@ -399,6 +378,15 @@ def test_ctrl_c_or_sigterm_stops_the_run_and_every_simulator_it_started(examples
     assert proc.returncode == code and said in err
     assert len(pids) == 3 and all(gone(pid) for pid in pids)
     assert list((tmp_path / "tmp").iterdir()) == []  # their unpacked FMUs and the run's: removed
+
+
+def test_a_stopped_simulator_the_run_started_is_continued_then_ended_and_leaves_no_files(examples, tmp_path):
+    proc, pids = stepping_run(examples, tmp_path, call_timeout=2)
+    os.kill(pids[-1], signal.SIGSTOP)  # the controller's: the run times out on it
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 1 and " got no answer within 2 s (call timeout" in err.decode()
+    assert all(gone(pid) for pid in pids)
+    assert list((tmp_path / "tmp").iterdir()) == []  # its unpacked FMUs too: it was continued, so it ended
 
 
 def test_a_simulator_the_run_started_killed_mid_run_is_a_lost_connection(examples, tmp_path):
@@ -561,11 +549,6 @@ def test_a_model_the_serve_does_not_have_is_a_named_error(examples, built_fmu_di
     with Serve("--fmus", str(built_fmu_dir)) as serve:
         graph = served(examples["teleop_encrypted"], tmp_path, serve.address, "controller", "NoSuchModel")
         assert cli.main(["run", str(graph), "--out", str(tmp_path / "out")]) == 2
-        # and an FMU path sent to a serve that runs only its own models is refused
-        (tmp_path / "p").mkdir()
-        plain = placed(examples["teleop_plain"], tmp_path / "p", {"controller": serve.address})
-        stopped = run_graph(plain, engine="mosaik").summary["distributed"]["stopped"]
-        assert stopped["reason"].startswith(f"refused: this serve runs only the models in {built_fmu_dir}")
         serve.stop()
     err = capsys.readouterr().err
     assert f"$.components.controller.model: the encdyn serve at {serve.address}: refused: model " in err
@@ -669,10 +652,15 @@ def _bytes(ns: str, dev: str) -> int:
     return int(out[0]) + int(out[1])
 
 
-def test_a_component_served_from_its_own_network_namespace(examples, tmp_path, namespace):
+def test_a_component_served_over_mutual_tls_from_its_own_network_namespace(examples, built_fmu_dir, tmp_path,
+                                                                          namespace):
+    from encdyn.distributed.tls import init_ca, issue
+
     ns, address, dev = namespace
+    init_ca(tmp_path / "pki")
+    serve_cert, run_cert = issue(tmp_path / "pki", "serve", [address]), issue(tmp_path / "pki", "run", [])
     cmd = ["ip", "netns", "exec", ns, sys.executable, "-m", "encdyn.cli", "serve", "--listen",
-           f"{address}:0", "--quiet"]
+           f"{address}:0", "--fmus", str(built_fmu_dir), "--tls", str(serve_cert), "--quiet"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     try:
         assert proc.stdout is not None
@@ -681,6 +669,9 @@ def test_a_component_served_from_its_own_network_namespace(examples, tmp_path, n
         at = line[len(READY):].split()[0]
         before = _bytes(ns, dev)
         graph = placed(examples["teleop_encrypted"], tmp_path, {"controller": at})
+        g = json.loads(graph.read_text())
+        g["experiment"]["tls"] = str(run_cert)
+        graph.write_text(json.dumps(g))
         remote = run_graph(graph, engine="mosaik")
         crossed = _bytes(ns, dev) - before
     finally:
@@ -688,9 +679,9 @@ def test_a_component_served_from_its_own_network_namespace(examples, tmp_path, n
         proc.communicate(timeout=30)
     assert table_csv(remote.table) == table_csv(run_graph(examples["teleop_encrypted"]).table)
     comp = remote.summary["distributed"]["simulators"]["controller"]
-    assert comp["address"] == at
-    # everything that crossed into the namespace is that one TCP connection: its mosaik frames
-    # (counted by the run) plus TCP/IP headers, no other traffic
+    assert comp["address"] == at and comp["channel"] == "mutual TLS 1.3"
+    # everything that crossed into the namespace is that one TLS connection: its mosaik frames
+    # (counted by the run, before encryption) plus TLS records and TCP/IP headers, no other traffic
     steps = remote.summary["steps_done"]
     frames = (comp["bytes_sent_per_step"] + comp["bytes_received_per_step"]) * steps
     assert frames < crossed < 3 * frames + 200_000
@@ -735,8 +726,14 @@ def test_a_split_example_runs_with_its_evaluator_in_a_serve_of_its_own(repo_root
     path = split_copy(repo_root / "examples" / f"{name}.json", tmp_path)
     g = json.loads(path.read_text())
     local = run_graph(path, algorithm=algorithm)
-    with Serve() as serve:
-        evaluator = evaluator_of(g)
+    evaluator = evaluator_of(g)
+    repo = tmp_path / "repository"  # the evaluator's FMU and its public file: the serve's own
+    repo.mkdir()
+    shutil.copy(g["components"][evaluator]["fmu"], repo)
+    parameters = g["components"][evaluator]["parameters"]
+    shutil.copy(parameters["publicFile"], repo)
+    parameters["publicFile"] = Path(parameters["publicFile"]).name
+    with Serve("--fmus", str(repo)) as serve:
         g["components"][evaluator]["at"] = serve.address
         path.write_text(json.dumps(g))
         remote = run_graph(path, algorithm=algorithm, engine="mosaik")
@@ -894,3 +891,28 @@ def test_a_sweep_leaves_a_served_models_file_values_to_the_serve(repo_root, buil
         serve.stop()
     rows = table.read(out.table)
     assert [(r["pass"], r["failure"]) for r in rows] == [("true", "")], rows[0]["reason"]
+
+
+# --- verdicts: a timing criterion judges the engine it was measured for
+
+
+@pytest.mark.parametrize("name", ["teleop_plain", "teleop_encrypted"])
+def test_the_teleop_examples_pass_on_both_engines(repo_root, built_fmu_dir, name):
+    verdicts = {engine: run_graph(repo_root / "examples" / f"{name}.json", engine=engine).summary
+                for engine in ("local", "mosaik")}
+    assert verdicts["local"]["error_l2_percent"] == verdicts["mosaik"]["error_l2_percent"]
+    assert [s["pass"] for s in verdicts.values()] == [True, True], [s["failure"] for s in verdicts.values()]
+    assert verdicts["local"]["timing"]["judged"] and not verdicts["mosaik"]["timing"]["judged"]
+
+
+def test_a_cycle_time_criterion_for_one_engine_is_reported_not_judged_on_another(examples, tmp_path):
+    g = json.loads(examples["duffing_plain"].read_text())
+    g["criteria"].update(cycle_time_us=0.001, cycle_time_engine="local")  # no macro step is that fast
+    path = examples["duffing_plain"].with_name("duffing_timed.json")
+    path.write_text(json.dumps(g))
+    local, remote = (run_graph(path, engine=e).summary for e in ("local", "mosaik"))
+    assert (local["pass"], local["failure"]) == (False, "cycle_time_above_tolerance")
+    assert local["timing"] == {"engine": "local", "judged": True, "pass": False}
+    assert (remote["pass"], remote["failure"]) == (True, None)
+    assert remote["timing"] == {"engine": "mosaik", "judged": False, "pass": False}
+    assert remote["criteria"]["cycle_time_engine"] == "local"

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from encdyn import backends, security
+from encdyn.atomic import write_new
 from encdyn.errors import UserError
 
 if TYPE_CHECKING:
@@ -240,22 +241,6 @@ def run_info(args: argparse.Namespace) -> int:
     return 0
 
 
-def _write_new(path: Path, text: str, mode: int) -> None:
-    """Write text to path atomically (a temporary file linked into place) with the given mode;
-    FileExistsError if path exists: a key file is never overwritten."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, mode)
-    try:
-        os.fchmod(fd, mode)
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.link(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-
-
 def run_keygen(args: argparse.Namespace) -> int:
     key: Path = args.out
     if not key.name:  # "" and "." name no file to write to
@@ -271,8 +256,8 @@ def run_keygen(args: argparse.Namespace) -> int:
     with _context(args, expose_key=True) as ctx:
         public = ctx.key_text()
         try:
-            _write_new(pub, public, 0o644)
-            _write_new(key, ctx.key_text(secret=True), 0o600)
+            write_new(pub, public, 0o644)
+            write_new(key, ctx.key_text(secret=True), 0o600)
         except FileExistsError as exc:
             raise UserError(f"--out: {exc.filename} appeared while writing; nothing overwritten") from None
         except OSError as exc:

@@ -17,6 +17,7 @@ from encdyn.errors import UserError, quoted
 
 if TYPE_CHECKING:
     import asyncio
+    import ssl
 
 UNIX = "unix:"
 MAX_SOCKET_PATH_BYTES = 107  # sun_path holds 108 bytes with the terminating NUL (Linux)
@@ -42,22 +43,28 @@ class Address:
         """The simulator shares this host's CPUs."""
         return self.path is not None or self.pair is not None or is_loopback(self.host)
 
-    async def connect(self, protocol: Callable[[], _P]) -> tuple[asyncio.BaseTransport, _P]:
+    @property
+    def tcp(self) -> bool:
+        return self.path is None and self.pair is None
+
+    async def connect(self, protocol: Callable[[], _P],
+                      tls: ssl.SSLContext | None = None) -> tuple[asyncio.BaseTransport, _P]:
+        """A connection; over TCP with `tls`, whose handshake checks the serve's certificate
+        against this address."""
         import asyncio
+
+        from encdyn.distributed.tls import HANDSHAKE_TIMEOUT_S
 
         loop = asyncio.get_running_loop()
         if self.pair is not None:
             return await loop.create_unix_connection(protocol, sock=self.pair)
         if self.path is not None:
             return await loop.create_unix_connection(protocol, self.path)
-        return await loop.create_connection(protocol, self.host, self.port)
-
-    async def streams(self) -> tuple[asyncio.StreamReader, asyncio.StreamWriter]:
-        import asyncio
-
-        if self.path is not None:
-            return await asyncio.open_unix_connection(self.path)
-        return await asyncio.open_connection(self.host, self.port)
+        if tls is None:
+            return await loop.create_connection(protocol, self.host, self.port)
+        return await loop.create_connection(protocol, self.host, self.port, ssl=tls,
+                                            server_hostname=self.host,
+                                            ssl_handshake_timeout=HANDSHAKE_TIMEOUT_S)
 
 
 def parse_address(text: str, where: str) -> Address:

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import ssl
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -40,6 +41,8 @@ from encdyn.distributed.links import Fault, Link, LinkFault, LinkStarter
 from encdyn.distributed.placement import Site, sites_of
 from encdyn.distributed.processes import Spawned
 from encdyn.distributed.spin import Spinner
+from encdyn.distributed.tls import graph_tls
+from encdyn.errors import UserError
 from encdyn.graph import Graph, VarRef, dependency_order
 from encdyn.limbs import DIAGNOSTIC, FLAGS_LIMB
 from encdyn.master import KEY_ID, FmuError, KeyMismatch, Trace
@@ -57,6 +60,7 @@ class DistributedTrace(Trace):
     sites: list[Site] = field(default_factory=list)
     addresses: dict[str, str] = field(default_factory=dict)  # per site
     spawned: dict[str, bool] = field(default_factory=dict)
+    channels: dict[str, str] = field(default_factory=dict)  # per site: how its channel is protected
     wire: dict[str, dict[str, int]] = field(default_factory=dict)  # per site: bytes in the steps
     stopped: Fault | None = None
 
@@ -77,6 +81,22 @@ class RemoteFault(FmuError):
         self.fault = fault
 
 
+def client_tls(graph: Graph, sites: list[Site]) -> ssl.SSLContext | None:
+    """The run's TLS context for its serves over TCP (experiment.tls); without one, a serve over
+    TCP must be on loopback (an `encdyn serve --insecure-loopback`)."""
+    files = graph_tls(graph.data["experiment"], graph.base_dir)
+    if files is not None:
+        return files.context(server=False, where=f"{graph.name}: $.experiment.tls")
+    for site in sites:
+        if site.at is not None:
+            at = parse_address(site.at, f"$.components.{site.members[0]}.at")
+            if at.tcp and not at.here:
+                raise UserError(f"{graph.name}: $.components.{site.members[0]}.at: {at} is reached over TCP "
+                                "without TLS (expected experiment.tls, the folder of `encdyn cert issue`; "
+                                "plain TCP only on loopback)")
+    return None
+
+
 def call_timeout(graph: Graph) -> float:
     return float(graph.data["experiment"].get("call_timeout", DEFAULT_CALL_TIMEOUT_S))
 
@@ -88,6 +108,7 @@ def simulate(graph: Graph, cache: object = None, final_vars: list[VarRef] | None
     del cache
     trace = DistributedTrace(columns=[str(r) for r in graph.record])
     trace.sites = sites = sites_of(graph.data, graph.order, graph.connections, graph.algorithm, graph.name)
+    tls = client_tls(graph, sites)
     spawned = Spawned()
     try:
         spawned.start([s.name for s in sites if s.at is None])
@@ -98,13 +119,18 @@ def simulate(graph: Graph, cache: object = None, final_vars: list[VarRef] | None
             at = site.at
             where = (parse_address(at, f"$.components.{site.members[0]}.at") if at is not None
                      else spawned.address(site.name))
-            link = Link(site, where, call_timeout(graph), graph.start, graph.step, faults)
+            link = Link(site, where, call_timeout(graph), graph.start, graph.step, faults,
+                        tls=tls if where.tcp else None)
             links[site.name] = link
             trace.addresses[site.name], trace.spawned[site.name] = link.address, at is None
+            trace.channels[site.name] = link.channel
             if site.name in not_ready:
                 raise link.fail("start", not_ready[site.name])
-            log.info("%s at %s (%s)", site.describe(), link.address,
-                     "started by this run" if at is None else "placed there")
+            log.info("%s at %s (%s), %s", site.describe(), link.address,
+                     "started by this run" if at is None else "placed there", link.channel)
+            if where.tcp and tls is None:
+                log.warning("warning: the channel to %s at %s is unauthenticated and unencrypted (no "
+                            "experiment.tls)", site.describe(), link.address)
         # uvloop: the master's event loop is most of a macro step's cost (benchmarks/bench_distributed.py)
         uvloop.run(_Run(graph, links, trace, final_vars or [], watch or [], progress).main())
     except LinkFault as exc:
@@ -153,8 +179,15 @@ class _Run:
     def spec(self, name: str) -> dict[str, Any]:
         """What a site's simulator needs of one of its components."""
         comp, spec = self.g.components[name], self.g.data["components"][name]
-        # a model of the serve's directory, or this FMU file
-        source = {"model": spec["model"]} if "model" in spec else {"fmu": str(comp.fmu)}
+        # a model of the serve's directory (by name: a serve opens nothing else), or, in a
+        # simulator this run started, this FMU file
+        source: dict[str, str]
+        if "model" in spec:
+            source = {"model": spec["model"]}
+        elif "at" in spec:  # the serve's copy of this FMU, which must be this one
+            source = {"model": comp.fmu.stem, "guid": comp.md.guid}
+        else:
+            source = {"fmu": str(comp.fmu)}
         ends = [(c.dst, c.limbs) for c in self.g.connections] + [(c.src, c.limbs) for c in self.g.connections]
         return {"component": name, **source, "parameters": comp.parameters,
                 "inputs": [c.dst.var for c in self.g.connections if c.dst.comp == name],
@@ -348,6 +381,7 @@ def engine_summary(trace: DistributedTrace) -> dict[str, Any]:
             comps[name] = {"address": address, "started_by_run": spawned, "site": site.name}
         w = trace.wire.get(site.name)
         sims[site.name] = {"components": list(site.members), "address": address, "started_by_run": spawned,
+                           "channel": trace.channels.get(site.name),
                            "bytes_sent_per_step": w["sent"] / steps if w and steps else None,
                            "bytes_received_per_step": w["received"] / steps if w and steps else None}
     total = sum(w["sent"] + w["received"] for w in trace.wire.values())

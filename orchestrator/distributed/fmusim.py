@@ -24,7 +24,7 @@ from typing import Any
 import mosaik_api_v3
 
 from encdyn.distributed.wire import LIMB_BYTES, limbs_of, text_of
-from encdyn.errors import UserError
+from encdyn.errors import UserError, quoted
 from encdyn.fmucache import FmuCache
 from encdyn.graph import Component, ciphertexts_of, is_file_parameter
 from encdyn.master import FmuError, SimulationEnded, _Group, _groups, _index, _Slot
@@ -42,6 +42,21 @@ STEP_NS = "_step_ns"
 # mosaik's "extra methods" of a site's simulator: initialization, termination
 EXTRA_METHODS = ["outputs_now", "exit_init", "finish"]
 _MODEL_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
+# What each file parameter of EncDyn's FMUs takes (docs/fmu_contract.md): a key file by the kind
+# its own header says (`encdyn-key 1`, then `kind public` or `kind secret`); any other *File
+# parameter takes data, which is never a key file.
+FILE_ROLES = {"publicFile": "public", "keyFile": "secret"}
+_KEY_HEADER = "encdyn-key 1\nkind "
+
+
+def key_kind(path: Path) -> str | None:
+    """'public' or 'secret' for an EncDyn key file (by its first line and kind), else None."""
+    with path.open("rb") as f:
+        head = f.read(len(_KEY_HEADER) + 8).decode("ascii", "replace")
+    if not head.startswith(_KEY_HEADER):
+        return None
+    kind = head[len(_KEY_HEADER):].split("\n", 1)[0]
+    return kind if kind in ("public", "secret") else "unknown"
 
 
 class SimFailure(Exception):
@@ -58,40 +73,65 @@ class SimFailure(Exception):
 
 
 class FmuStore:
-    """Where a serve finds FMUs: a directory of models (the graph names one; paths are refused),
-    or, without a directory, the FMU paths the master sends."""
+    """Where a serve finds FMUs: its repository, a directory of models that a peer names (never
+    a path: nothing outside the directory is opened, unpacked or loaded, symlinks resolved); or,
+    for the simulator a run starts on a socket pair of its own (`encdyn serve --fd`, whose one
+    peer is that run), the FMU paths the run sends (directory None)."""
 
-    def __init__(self, directory: Path | None) -> None:
-        self.directory = directory
+    def __init__(self, directory: Path | None, secrets: dict[str, str] | None = None) -> None:
+        self.directory = directory.resolve() if directory is not None else None
+        self.secrets = secrets or {}  # model: the one secret key file it may be given (--secret)
 
     def models(self) -> list[str]:
         assert self.directory is not None
         return sorted(p.stem for p in self.directory.glob("*.fmu"))
 
-    def file(self, parameter: str, value: str) -> str:
-        """A served model's *File parameter: a relative path naming a file in this serve's
-        directory, which it may not leave (as it runs only the models there, it opens only the
-        files there: a peer cannot point an FMU at another file of this host)."""
+    def inside(self, relative: str) -> Path | None:
+        """The file that `relative` names in the directory, its symlinks resolved, if it stays
+        there; else None."""
         assert self.directory is not None
-        path = (self.directory / value).resolve()
-        inside = not Path(value).is_absolute() and path.is_relative_to(self.directory.resolve())
-        if not inside or not path.is_file():
-            raise UserError(f"parameter '{parameter}' = '{value}' is not a file in {self.directory} (a "
+        if not relative or "\0" in relative or Path(relative).is_absolute():
+            return None
+        path = (self.directory / relative).resolve()
+        return path if path.is_relative_to(self.directory) and path.is_file() else None
+
+    def file(self, model: str, parameter: str, value: str) -> str:
+        """A served model's *File parameter: a relative path naming a file in this serve's
+        directory (as it runs only the models there, it opens only the files there: a peer cannot
+        point an FMU at another file of this host), of the kind the parameter takes: a
+        publicFile a public key file, a keyFile the secret key file this serve grants this model
+        (--secret), any other parameter no key file."""
+        assert self.directory is not None
+        path = self.inside(value)
+        if path is None:
+            raise UserError(f"parameter '{parameter}' = {quoted(value)} is not a file in {self.directory} (a "
                             "served model's *File parameters name files in the serve's directory)")
+        role, kind = FILE_ROLES.get(parameter, "data"), key_kind(path)
+        granted = self.inside(self.secrets[model]) if model in self.secrets else None
+        named = f"parameter '{parameter}' = {quoted(value)}"
+        if role == "public" and kind != "public":
+            raise UserError(f"{named}: not a public key file (expected one of `encdyn cipher keygen`'s .pub "
+                            "files: a serve hands a publicFile only a public key)")
+        if role == "secret" and (kind != "secret" or granted != path):
+            raise UserError(f"{named}: this serve grants model {model} no such secret key file (expected the "
+                            "one `encdyn serve --secret MODEL=FILE` names)")
+        if role == "data" and kind is not None:
+            raise UserError(f"{named}: a key file, where the parameter takes data (a serve hands keys only "
+                            "to publicFile and, as granted, keyFile)")
         return str(path)
 
     def find(self, fmu: str | None, model: str | None) -> Path:
         if self.directory is None:
             if fmu is None:
-                raise UserError(f"model '{model}' was asked for, but this serve has no --fmus directory "
-                                "(expected an FMU path)")
+                raise UserError(f"model {quoted(model)} was asked for, but this simulator runs the run's "
+                                "FMU paths (expected an FMU path)")
             return Path(fmu)
         if model is None:
             raise UserError(f"this serve runs only the models in {self.directory}, not FMU paths "
-                            f"(got '{fmu}'; expected a model name)")
-        path = self.directory / f"{model}.fmu"
-        if not _MODEL_NAME.match(model) or not path.is_file():
-            raise UserError(f"model '{model}' is not in {self.directory} "
+                            f"(got {quoted(fmu)}; expected a model name)")
+        path = self.inside(f"{model}.fmu") if isinstance(model, str) and _MODEL_NAME.match(model) else None
+        if path is None:
+            raise UserError(f"model {quoted(model)} is not in {self.directory} "
                             f"(it has: {', '.join(self.models()) or 'none'})")
         return path
 
@@ -243,9 +283,12 @@ class FmuSimulator(mosaik_api_v3.Simulator):
             for pname, value in parameters.items():
                 if is_file_parameter(pname, value):
                     try:
-                        parameters[pname] = self.store.file(pname, value)
+                        parameters[pname] = self.store.file(path.stem, pname, value)
                     except UserError as exc:
                         raise SimFailure(name, "fmi2Instantiate", f"refused: {exc}", self.start) from None
+        if spec.get("guid") not in (None, md.guid):  # the run checked the graph against another FMU
+            raise SimFailure(name, "fmi2Instantiate", f"refused: model {md.modelName} here has GUID "
+                             f"{md.guid}, not {quoted(spec['guid'])} as the run's copy of it", self.start)
         comp = Component(name=name, fmu=path, md=md, parameters=parameters)
         cts = ciphertexts_of(md)
         unknown = [n for n in [*spec["inputs"], *spec["outputs"], *comp.parameters]

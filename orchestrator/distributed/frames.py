@@ -12,10 +12,15 @@ MAX_FRAME_BYTES = 256 << 20  # a request or an answer: far above a site's larges
 
 
 class Frames:
-    """The frames of one direction of a connection, bounded by MAX_FRAME_BYTES each."""
+    """The frames of one direction of a connection, bounded by `most` bytes each (a serve's
+    requests: ENCDYN_MAX_SERVE_REQUEST_BYTES)."""
 
-    def __init__(self, what: str) -> None:
+    def __init__(self, what: str, most: int = MAX_FRAME_BYTES) -> None:
         self.what = what  # "a request", "an answer": for the message about a frame too long
+        self.most = most
+        self._buffer = bytearray()
+
+    def clear(self) -> None:
         self._buffer = bytearray()
 
     def feed(self, data: bytes) -> list[Any]:
@@ -26,8 +31,8 @@ class Frames:
         out = []
         while len(buf) >= 4:
             size = int.from_bytes(buf[:4], "big")
-            if size > MAX_FRAME_BYTES:
-                raise ValueError(f"{self.what} of {size} bytes (at most {MAX_FRAME_BYTES})")
+            if size > self.most:
+                raise ValueError(f"{self.what} of {size} bytes (at most {self.most})")
             if len(buf) < 4 + size:
                 break
             try:

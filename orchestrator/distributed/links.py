@@ -10,6 +10,7 @@ import asyncio
 import contextlib
 import itertools
 import json
+import ssl
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, cast
@@ -24,6 +25,7 @@ from encdyn.distributed.fmusim import STEP_NS
 from encdyn.distributed.frames import Frames
 from encdyn.distributed.placement import Site
 from encdyn.distributed.spin import Spinner
+from encdyn.distributed.tls import handshake_failure
 
 
 @dataclass
@@ -70,6 +72,7 @@ class Link:
     proxy: _TimedProxy | None = None
     answered: Callable[[int, dict[str, dict[str, Any]]], None] | None = None  # (point, its step's outputs)
     spinner: Spinner | None = None
+    tls: ssl.SSLContext | None = None  # over TCP: mutual TLS (encdyn.distributed.tls)
     here: bool = field(init=False)  # the simulator shares this host's cores
 
     @property
@@ -78,6 +81,15 @@ class Link:
 
     def __post_init__(self) -> None:
         self.here = self.at.here
+
+    @property
+    def channel(self) -> str:
+        """How the channel is protected (summary.json, the run's log)."""
+        if self.at.pair is not None:
+            return "socket pair"
+        if not self.at.tcp:
+            return "unix socket"
+        return "mutual TLS 1.3" if self.tls is not None else "plain TCP, unauthenticated"
 
     def now(self) -> float:
         return self.start + self.steps * self.step
@@ -110,6 +122,7 @@ class _Stream(asyncio.Protocol):
         self.waiting: asyncio.Future[Any] | None = None
         self.lost: asyncio.Future[None] = asyncio.get_running_loop().create_future()
         self.broken: Exception | None = None  # why this connection cannot carry another request
+        self.answers = 0
 
     def connection_made(self, transport: asyncio.BaseTransport) -> None:
         self.transport = cast(asyncio.Transport, transport)  # uvloop's is not a subclass
@@ -125,6 +138,7 @@ class _Stream(asyncio.Protocol):
             if self.waiting is None or self.waiting.done():
                 self.cut(ValueError("an answer to no request"))
                 return
+            self.answers += 1
             self.waiting.set_result(answer)
 
     def cut(self, why: Exception) -> None:
@@ -205,6 +219,10 @@ class _TimedProxy(BaseProxy):
             raise link.fail(function, f"got no answer within {link.timeout:g} s (call timeout; the "
                             "simulator hangs or is stopped)") from None
         except OSError:
+            # under TLS 1.3 a serve that refuses the run's certificate does so after the handshake
+            if link.tls is not None and self.stream.answers == 0:
+                raise link.fail(function, "lost the connection before any answer (the serve may have refused "
+                                "this run's certificate: its log says why)") from None
             raise link.fail(function, "lost the connection (the simulator process died or closed it)") \
                 from None
         except ValueError as exc:  # a frame that is not mosaik's, or not this request's answer
@@ -273,9 +291,12 @@ class LinkStarter(Starter):
     async def start(self, sim_id: str, mosaik_remote: Any, mosaik_config: Any) -> BaseProxy:
         link = self.link
         try:
-            _, stream = await asyncio.wait_for(link.at.connect(lambda: _Stream(link)), link.timeout)
+            _, stream = await asyncio.wait_for(link.at.connect(lambda: _Stream(link), link.tls), link.timeout)
+        except ssl.SSLError as exc:
+            raise link.fail("connect", f"TLS: {handshake_failure(exc)} (expected a serve with a certificate "
+                            f"of this run's CA for {link.at.host})") from None
         except (OSError, TimeoutError) as exc:
-            why = "timed out" if isinstance(exc, TimeoutError) else (exc.strerror or str(exc))
+            why = "timed out" if isinstance(exc, TimeoutError) else (exc.strerror or str(exc) or repr(exc))
             raise link.fail("connect", f"cannot reach the simulator: {why} (is `encdyn serve` running "
                             "there?)") from None
         link.proxy = _TimedProxy(stream, link)

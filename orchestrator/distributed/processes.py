@@ -10,10 +10,12 @@ import contextlib
 import ctypes
 import os
 import selectors
+import shutil
 import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 
 from encdyn.distributed.address import Address
@@ -32,8 +34,12 @@ class Spawned:
     def __init__(self) -> None:
         self.procs: dict[str, subprocess.Popen[bytes]] = {}
         self.ends: dict[str, socket.socket] = {}  # the run's end of each one's connection
+        self.tmp: str | None = None  # their TMPDIR (their unpacked FMUs), removed when they are gone
 
     def start(self, names: list[str]) -> None:
+        if names:
+            self.tmp = tempfile.mkdtemp(prefix="encdyn-sims-")
+        env = {**os.environ, "TMPDIR": self.tmp or ""}
         for name in names:
             self.ends[name], theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
             with theirs:  # the child's now: this process keeps no copy
@@ -41,7 +47,7 @@ class Spawned:
                        "--quiet"]
                 self.procs[name] = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                                                     pass_fds=(theirs.fileno(),), start_new_session=True,
-                                                    preexec_fn=_die_with_parent)
+                                                    preexec_fn=_die_with_parent, env=env)
 
     def not_ready(self, timeout: float) -> dict[str, str]:
         """Why each process that did not get ready within `timeout` s did not (none: all did)."""
@@ -63,10 +69,12 @@ class Spawned:
         return Address(pair=self.ends[name], pid=self.procs[name].pid)
 
     def stop(self) -> None:
-        """SIGTERM, then SIGKILL what is still there (a stopped or hung process) after a grace."""
+        """SIGTERM (and SIGCONT: a stopped process acts on it only once continued), then SIGKILL
+        what is still there (a hung process) after a grace; then their temporary folder goes."""
         for proc in self.procs.values():
             if proc.poll() is None:
                 proc.send_signal(signal.SIGTERM)
+                proc.send_signal(signal.SIGCONT)
         for proc in self.procs.values():
             try:
                 proc.wait(_STOP_WAIT_S)
@@ -79,6 +87,9 @@ class Spawned:
         for end in self.ends.values():  # those no connection took over (a connection closes its own)
             end.close()
         self.ends.clear()
+        if self.tmp is not None:  # what a killed one could not remove
+            shutil.rmtree(self.tmp, ignore_errors=True)
+            self.tmp = None
 
 
 class Lines:

@@ -13,6 +13,7 @@ import itertools
 import os
 import signal
 import socket
+import ssl
 import struct
 import sys
 import traceback
@@ -25,7 +26,9 @@ from mosaik_api_v3.connection import FAILURE, SUCCESS, encode
 
 from encdyn.distributed.address import Address
 from encdyn.distributed.frames import Frames
+from encdyn.distributed.tls import HANDSHAKE_TIMEOUT_S, handshake_failure
 from encdyn.errors import UserError
+from encdyn.limits import limit
 
 READY = "encdyn serve: listening on "  # the line a starter waits for, then where
 Log = Callable[[str], None]
@@ -39,27 +42,46 @@ class _Session(asyncio.Protocol):
     (mosaik-api-v3's own loop passes each through two tasks and formats it into a debug line it
     never prints). The simulator never calls back into mosaik, which is all this leaves out."""
 
-    def __init__(self, serving: _Serving) -> None:
-        self.serving = serving
-        self.frames = Frames("a request")
+    def __init__(self, serving: _Serving, peer: str, tls: bool = False) -> None:
+        self.serving, self.peer, self.tls = serving, peer, tls
+        self.frames = Frames("a request", limit("SERVE_REQUEST_BYTES"))
         self.closed: asyncio.Future[None] = asyncio.get_running_loop().create_future()
+        self.idle: asyncio.TimerHandle | None = None
 
     def connection_made(self, transport: asyncio.BaseTransport) -> None:
         self.transport = cast(asyncio.Transport, transport)  # uvloop's is not a subclass
-        self.peer = _peer(transport, self.serving.accepted)
         say = self.serving.say
-        say(f"connection from {self.peer}")
+        if self.tls:  # its certificate's name: who it is
+            cert = transport.get_extra_info("peercert") or {}
+            subject = dict(pair[0] for pair in cert.get("subject", ()))
+            say(f"connection from {self.peer} (certificate {subject.get('commonName', '?')!r})")
+        else:
+            say(f"connection from {self.peer}")
         self.sim = self.serving.simulator(lambda text: say(f"{self.peer}: {text}"))
         self.methods = {name: getattr(self.sim, name) for name in ("init", "create", "setup_done", "step",
                         "get_data", *self.sim.meta.get("extra_methods", []))}
         self.serving.sessions.add(self)
+        self.awake()
+
+    def awake(self) -> None:
+        """Restart the idle timer: a connection that sends nothing for the idle limit is closed."""
+        if self.idle is not None:
+            self.idle.cancel()
+        self.idle = asyncio.get_running_loop().call_later(limit("SERVE_IDLE_S"), self.expire)
+
+    def expire(self) -> None:
+        self.serving.say(f"{self.peer}: session ended: idle for {limit('SERVE_IDLE_S')} s "
+                         "(ENCDYN_MAX_SERVE_IDLE_S)")
+        self.transport.close()
 
     def data_received(self, data: bytes) -> None:
+        self.awake()
         try:
             requests = [(msg_id, method, args, kwargs)
                         for _, msg_id, (method, args, kwargs) in self.frames.feed(data)]
         except Exception as exc:  # a broken connection ends this session, never the serve
             self.serving.say(f"{self.peer}: session ended: {type(exc).__name__}: {exc}")
+            self.frames.clear()
             self.transport.close()
             return
         for msg_id, method, args, kwargs in requests:
@@ -84,6 +106,8 @@ class _Session(asyncio.Protocol):
         self.transport.resume_reading()
 
     def connection_lost(self, exc: Exception | None) -> None:
+        if self.idle is not None:
+            self.idle.cancel()
         try:
             self.sim.finalize()
         except Exception as failed:  # freeing this session's instances failed: say so, keep serving
@@ -94,6 +118,58 @@ class _Session(asyncio.Protocol):
             self.closed.set_result(None)
             if self.serving.once:
                 self.serving.stop.set()
+
+
+class _Door(asyncio.Protocol):
+    """A plain connection (Unix socket, socket pair, TCP on loopback without TLS) before its
+    session: counted against the serve's bound on connections."""
+
+    def __init__(self, serving: _Serving) -> None:
+        self.serving = serving
+
+    def connection_made(self, transport: asyncio.BaseTransport) -> None:
+        peer = _peer(transport, self.serving.accepted)
+        if self.serving.full(peer):
+            transport.close()
+            return
+        session = _Session(self.serving, peer)
+        transport.set_protocol(session)
+        session.connection_made(transport)
+
+    def connection_lost(self, exc: Exception | None) -> None:
+        pass
+
+
+async def _accept_tls(listener: socket.socket, serving: _Serving, tls: ssl.SSLContext) -> None:
+    """Accept TCP connections, each admitted only through a TLS handshake that ends within its
+    timeout with a client certificate of the deployment's CA (own accept loop: asyncio's server
+    drops a failed handshake without a word; here each refusal is one line naming the peer and
+    why)."""
+    loop = asyncio.get_running_loop()
+    admitting: set[asyncio.Task[None]] = set()
+    while True:
+        sock, address = await loop.sock_accept(listener)
+        peer = "{}:{}".format(*address[:2])
+        if serving.full(peer):
+            sock.close()
+            continue
+        task = loop.create_task(_admit(sock, peer, serving, tls))
+        admitting.add(task)
+        task.add_done_callback(admitting.discard)
+
+
+async def _admit(sock: socket.socket, peer: str, serving: _Serving, tls: ssl.SSLContext) -> None:
+    loop = asyncio.get_running_loop()
+    serving.opening += 1
+    try:
+        await loop.connect_accepted_socket(lambda: _Session(serving, peer, tls=True), sock, ssl=tls,
+                                           ssl_handshake_timeout=HANDSHAKE_TIMEOUT_S)
+    except (OSError, TimeoutError) as exc:
+        why = "no handshake in time" if isinstance(exc, TimeoutError) else handshake_failure(exc)
+        serving.say(f"{peer}: refused: TLS: {why}")
+        sock.close()
+    finally:
+        serving.opening -= 1
 
 
 def _peer(transport: asyncio.BaseTransport, accepted: itertools.count) -> str:
@@ -111,9 +187,18 @@ class _Serving:
     simulator: Callable[[Log], mosaik_api_v3.Simulator]
     say: Log
     once: bool
+    opening: int = 0  # connections in their TLS handshake
     stop: asyncio.Event = field(default_factory=asyncio.Event)
     sessions: set[_Session] = field(default_factory=set)
     accepted: itertools.count = field(default_factory=itertools.count)
+
+    def full(self, peer: str) -> bool:
+        """At the bound on connections (handshakes included): then this one is refused, logged."""
+        if len(self.sessions) + self.opening < limit("SERVE_CONNECTIONS"):
+            return False
+        self.say(f"{peer}: refused: already {limit('SERVE_CONNECTIONS')} connections "
+                 "(ENCDYN_MAX_SERVE_CONNECTIONS)")
+        return True
 
 
 @dataclass
@@ -124,20 +209,33 @@ class _Listening:
     shown: str  # for the ready line
     server: asyncio.Server | None = None
     socket_file: tuple[str, int, int] | None = None  # path, st_dev, st_ino
+    accepting: asyncio.Task[None] | None = None  # with TLS: the accept loop, on `listener`
+    listener: socket.socket | None = None
 
     def close(self) -> None:
         if self.server is not None:
             self.server.close()
+        if self.accepting is not None:
+            self.accepting.cancel()
 
     async def closed(self) -> None:
         if self.server is not None:
             await self.server.wait_closed()
+        if self.accepting is not None:
+            with contextlib.suppress(asyncio.CancelledError):
+                await self.accepting
+        if self.listener is not None:
+            self.listener.close()
         if self.socket_file is not None:
             path, dev, ino = self.socket_file
             with contextlib.suppress(OSError):
                 st = os.lstat(path)
                 if (st.st_dev, st.st_ino) == (dev, ino):
                     os.unlink(path)
+
+
+def _family(host: str) -> socket.AddressFamily:
+    return socket.AF_INET6 if ":" in host else socket.AF_INET
 
 
 def _unix_socket(path: str) -> socket.socket:
@@ -154,13 +252,19 @@ def _unix_socket(path: str) -> socket.socket:
     return sock
 
 
-async def _listen(at: Address | socket.socket, serving: _Serving) -> _Listening:
+async def _listen(at: Address | socket.socket, serving: _Serving, tls: ssl.SSLContext | None) -> _Listening:
     loop = asyncio.get_running_loop()
-    factory = functools.partial(_Session, serving)
+    factory = functools.partial(_Door, serving)
     if isinstance(at, socket.socket):  # the connection of the run that started this serve
         await loop.connect_accepted_socket(factory, at)
         return _Listening(f"an inherited connection (fd {at.fileno()})")
     try:
+        if at.path is None and tls is not None:
+            listener = socket.create_server((at.host, at.port), family=_family(at.host))
+            listener.setblocking(False)
+            accepting = loop.create_task(_accept_tls(listener, serving, tls))
+            shown = str(Address(*listener.getsockname()[:2]))
+            return _Listening(shown, accepting=accepting, listener=listener)
         if at.path is None:
             server = await loop.create_server(factory, at.host, at.port)
             return _Listening(str(Address(*server.sockets[0].getsockname()[:2])), server)
@@ -176,21 +280,23 @@ async def _listen(at: Address | socket.socket, serving: _Serving) -> _Listening:
 
 
 async def serve(at: Address | socket.socket, simulator: Callable[[Log], mosaik_api_v3.Simulator],
-                what: str = "", once: bool = False, log: Log | None = None) -> None:
+                what: str = "", once: bool = False, log: Log | None = None,
+                tls: ssl.SSLContext | None = None) -> None:
     """Serve `simulator(log)` per connection until SIGTERM/SIGINT (or, `once`, the first
-    connection's end), at an address or on one connected socket (then `once`); the ready line
-    says where and `what`."""
+    connection's end), at an address or on one connected socket (then `once`), over TCP with
+    `tls` (a server context that requires a client certificate) if given; the ready line says
+    where and `what`."""
     say = log or (lambda text: print(f"encdyn serve: {text}", file=sys.stderr, flush=True))
     serving = _Serving(simulator, say, once or isinstance(at, socket.socket))
     loop = asyncio.get_running_loop()
-    listening = await _listen(at, serving)
+    listening = await _listen(at, serving, tls)
     try:
         for sig in (signal.SIGTERM, signal.SIGINT):
             loop.add_signal_handler(sig, serving.stop.set)
         print(f"{READY}{listening.shown}" + (f" ({what})" if what else ""), flush=True)
-        if isinstance(at, Address) and not at.here:
-            say("warning: mosaik's channel is unauthenticated plain TCP: anyone who reaches this port "
-                "can run these FMUs; listen only on loopback or a private network")
+        if isinstance(at, Address) and at.path is None and tls is None:
+            say("warning: this channel is unauthenticated plain TCP (--insecure-loopback): every local "
+                "user can run these FMUs")
         await serving.stop.wait()
     finally:
         listening.close()

@@ -187,7 +187,7 @@ class _Loader:
             if "at" not in spec:  # a serve elsewhere runs it on its own platform
                 check_binary(path, md, where)
             comp = Component(name=name, fmu=path, md=md, parameters={}, ciphertexts=ciphertexts_of(md))
-            base = None if "model" in spec else self.base  # a served model's files are the serve's
+            base = None if "at" in spec else self.base  # a placed component's files are its serve's
             for pname, value in spec.get("parameters", {}).items():
                 ppath = f"$.components.{name}.parameters.{pname}"
                 typed = self._parameter_value(comp, pname, value, ppath)
@@ -211,7 +211,8 @@ class _Loader:
                             "(expected experiment.engine \"mosaik\" or --engine mosaik)")
         from encdyn.distributed.describe import describe_served
 
-        md = describe_served(spec["at"], spec["model"], f"{self.name}: {where}.model")
+        md = describe_served(spec["at"], spec["model"], f"{self.name}: {where}.model",
+                             self.data["experiment"], self.base)
         return Path(f"{spec['model']}.fmu"), md
 
     def _once_per_process(self, comps: dict[str, Component]) -> None:
@@ -265,7 +266,7 @@ class _Loader:
                 what = "not a variable" if v is None else f"{article(v.causality)}"
                 raise UserError(f"{where}: '{cut(ref.var)}' of component '{ref.comp}' is {what} (expected "
                                 f"a parameter of {comp.md.modelName}: {listed(_parameters(comp))})")
-            served = "model" in self.data["components"][ref.comp]
+            served = "at" in self.data["components"][ref.comp]
             comp.parameters[ref.var] = as_path(ref.var, convert_value(v, value, where, from_text=True),
                                                None if served else Path.cwd())
             self.data["components"][ref.comp].setdefault("parameters", {})[ref.var] = comp.parameters[ref.var]

@@ -46,7 +46,8 @@ def prepared_graph(graph_file: str | Path, stop_time: float | None = None, step:
     for comp in graph.get("components", {}).values():
         if isinstance(comp, dict) and "fmu" in comp:  # loading the graph says what is missing
             comp["fmu"] = str((path.parent / comp["fmu"]).resolve())
-            comp["parameters"] = files_from(path.parent, comp.get("parameters", {}))
+            if "at" not in comp:  # a placed component's files are its serve's
+                comp["parameters"] = files_from(path.parent, comp.get("parameters", {}))
     if stop_time is not None:
         graph["experiment"]["stop"] = stop_time
     if step is not None:
@@ -62,6 +63,11 @@ def prepared_graph(graph_file: str | Path, stop_time: float | None = None, step:
     ref = graph.get("reference")
     if isinstance(ref, dict) and "graph" in ref:
         ref["graph"] = str((path.parent / ref["graph"]).resolve())
+    tls = graph["experiment"].get("tls")  # the run's certificate files, as the FMUs: absolute
+    if isinstance(tls, str):
+        graph["experiment"]["tls"] = str((path.parent / tls).resolve())
+    elif isinstance(tls, dict):
+        graph["experiment"]["tls"] = {k: str((path.parent / v).resolve()) for k, v in tls.items()}
     return graph
 
 
@@ -73,14 +79,14 @@ def files_from(folder: Path, parameters: dict[str, Any]) -> dict[str, Any]:
 
 @functools.lru_cache(maxsize=64)
 def _served(graph: str) -> frozenset[str]:
-    """The components of a graph file that a serve runs from its own directory (`model`)."""
+    """The components of a graph file that a serve runs from its own directory (placed: `at`)."""
     comps = read_json(Path(graph)).get("components", {})
-    return frozenset(n for n, c in comps.items() if isinstance(c, dict) and "model" in c)
+    return frozenset(n for n, c in comps.items() if isinstance(c, dict) and "at" in c)
 
 
 def spec_files(folder: Path, values: dict[str, Any], graph: str) -> dict[str, Any]:
     """A spec's parameter values ("comp.param") with each *File path made absolute against the
-    spec's folder, except a served model's: those name files of the serve's own directory."""
+    spec's folder, except a placed component's: those name files of the serve's own directory."""
     served = _served(graph)
     mine = {k: v for k, v in values.items() if k.partition(".")[0] not in served}
     return {**values, **files_from(folder, mine)}

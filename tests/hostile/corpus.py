@@ -376,12 +376,12 @@ case("run-at-a-unix-socket-path-with-a-space", _sites({}, {"local": "unix:/tmp/a
 
 
 def _listen_over_victim(d: Path) -> list[str]:
-    return ["serve", "--listen", f"unix:{_victim(d)}", "--once"]
+    return ["serve", "--fmus", str(d), "--listen", f"unix:{_victim(d)}", "--once"]
 
 
 def _listen_over_symlink(d: Path) -> list[str]:
     (d / "link.sock").symlink_to(_victim(d))
-    return ["serve", "--listen", f"unix:{d / 'link.sock'}", "--once"]
+    return ["serve", "--fmus", str(d), "--listen", f"unix:{d / 'link.sock'}", "--once"]
 
 
 case("serve-listen-on-a-unix-path-that-is-a-file", _listen_over_victim, 2,
@@ -393,9 +393,10 @@ def _link_and_victim_intact(d: Path) -> None:
 
 case("serve-listen-on-a-unix-path-that-is-a-symlink", _listen_over_symlink, 2,
      ("--listen unix:", "link.sock exists"), after=_link_and_victim_intact)
-case("serve-listen-on-an-empty-unix-path", lambda d: ["serve", "--listen", "unix:"], 2,
+case("serve-listen-on-an-empty-unix-path", lambda d: ["serve", "--fmus", str(d), "--listen", "unix:"], 2,
      ("--listen: expected unix:PATH",))
-case("serve-listen-on-a-unix-path-too-long", lambda d: ["serve", "--listen", "unix:/" + "s" * 200], 2,
+case("serve-listen-on-a-unix-path-too-long",
+     lambda d: ["serve", "--fmus", str(d), "--listen", "unix:/" + "s" * 200], 2,
      ("--listen: expected unix:PATH, a socket path of 1..107 bytes", "(208 characters)"))
 
 
@@ -403,20 +404,76 @@ def _stale_socket(d: Path) -> list[str]:
     """The socket a killed serve left: bound, never removed."""
     with socket.socket(socket.AF_UNIX) as s:
         s.bind(str(d / "stale.sock"))
-    return ["serve", "--listen", f"unix:{d / 'stale.sock'}", "--once"]
+    return ["serve", "--fmus", str(d), "--listen", f"unix:{d / 'stale.sock'}", "--once"]
 
 
 case("serve-listen-on-a-stale-socket", _stale_socket, 2, ("--listen unix:", "stale.sock exists", "remove it"),
      after=_still("stale.sock", "socket"))
 case("serve-fd-a-standard-stream", lambda d: ["serve", "--fd", "1"], 2,
      ("--fd 1: a standard stream or none", "above 2"))
-case("serve-listen-on-a-unix-path-with-a-space", lambda d: ["serve", "--listen", f"unix:{d}/a b.sock"], 2,
+case("serve-listen-on-a-unix-path-with-a-space",
+     lambda d: ["serve", "--fmus", str(d), "--listen", f"unix:{d}/a b.sock"], 2,
      ("--listen: expected unix:PATH, a socket path of 1..107 bytes without spaces",),
      after=_absent("a b.sock"))
 case("serve-fd-not-open", lambda d: ["serve", "--fd", "99"], 2, ("--fd 99: Bad file descriptor",))
 case("serve-listen-on-a-unix-path-in-a-missing-directory",
-     lambda d: ["serve", "--listen", f"unix:{d}/no/such.sock"], 2,
+     lambda d: ["serve", "--fmus", str(d), "--listen", f"unix:{d}/no/such.sock"], 2,
      ("--listen unix:", "cannot listen there: No such file or directory"), after=_absent("no"))
+# ---- who may make a serve do what (docs/distributed.md, "Security") --------------------------
+
+case("serve-listen-without-its-repository", lambda d: ["serve", "--listen", "unix:" + str(d / "s.sock")], 2,
+     ("--fmus: missing", "loads nothing from outside its repository"), after=_absent("s.sock"))
+case("serve-listen-tcp-without-tls", lambda d: ["serve", "--fmus", str(d), "--listen", "127.0.0.1:0"], 2,
+     ("--listen 127.0.0.1:0: TCP without TLS", "--insecure-loopback"))
+case("serve-insecure-off-loopback",
+     lambda d: ["serve", "--fmus", str(d), "--listen", "0.0.0.0:0", "--insecure-loopback"], 2,
+     ("--listen 0.0.0.0:0: TCP without TLS", "on a loopback address only"))
+case("serve-tls-on-a-unix-socket",
+     lambda d: ["serve", "--fmus", str(d), "--listen", "unix:" + str(d / "s.sock"), "--tls", str(d)], 2,
+     ("--tls: only for a TCP --listen",), after=_absent("s.sock"))
+case("serve-tls-folder-without-certificates", lambda d: ["serve", "--fmus", str(d), "--tls", str(d)], 2,
+     ("encdyn serve --tls", "ca.pem is not a file", "encdyn cert issue"))
+case("serve-tls-files-not-all-three",
+     lambda d: ["serve", "--fmus", str(d), "--tls-cert", str(d / "cert.pem")], 2,
+     ("--tls-cert, --tls-key and --tls-ca go together",))
+
+
+def _not_a_secret(d: Path) -> list[str]:
+    (d / "data.txt").write_text("not a key\n")
+    return ["serve", "--fmus", str(d), "--listen", "unix:" + str(d / "s.sock"), "--secret", "M=data.txt"]
+
+
+case("serve-secret-that-is-no-secret-key", _not_a_secret, 2,
+     ("--secret M=data.txt", "is not a secret key file in"), after=_absent("s.sock"))
+case("serve-secret-outside-its-repository",
+     lambda d: ["serve", "--fmus", str(d), "--listen", "unix:" + str(d / "s.sock"), "--secret",
+                "M=/etc/passwd"], 2, ("--secret M=/etc/passwd", "is not a secret key file in"),
+     after=_absent("s.sock"))
+
+
+def _second_ca(d: Path) -> list[str]:
+    from encdyn.distributed.tls import init_ca
+
+    init_ca(d / "pki")
+    (d / "before").write_bytes((d / "pki" / "ca-key.pem").read_bytes())
+    return ["cert", "init", str(d / "pki")]
+
+
+def _ca_key_unchanged(d: Path) -> None:
+    assert (d / "pki" / "ca-key.pem").read_bytes() == (d / "before").read_bytes()
+    assert (d / "pki" / "ca-key.pem").stat().st_mode & 0o777 == 0o600
+
+
+case("cert-init-over-a-ca", _second_ca, 2, ("pki/ca.pem exists", "never overwritten"),
+     after=_ca_key_unchanged)
+case("cert-issue-without-a-ca", lambda d: ["cert", "issue", "s", "--ca", str(d)], 2,
+     ("encdyn cert issue s: --ca", "no CA there"), after=_absent("s"))
+case("cert-issue-a-name-with-a-slash", lambda d: ["cert", "issue", "../s", "--ca", str(d)], 2,
+     ("expected a name for a folder (no '/')",))
+case("run-over-tcp-off-loopback-without-tls", _sites({}, {"controller": "192.0.2.1:7001"}), 2,
+     ("$.components.controller.at: 192.0.2.1:7001 is reached over TCP without TLS", "experiment.tls"),
+     after=_absent("out"))
+
 case("run-site-name-not-an-identifier", _sites({"local": "a b"}), 2, ("$.components.local.site",),
      after=_absent("out"))
 

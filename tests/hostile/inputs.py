@@ -145,3 +145,13 @@ def full_disk_shim(d: Path, match: str) -> Path:
     lib = d / "full.so"
     subprocess.run(["cc", "-shared", "-fPIC", "-o", str(lib), str(src), "-ldl"], check=True)
     return lib
+
+
+def evil_fmu(d: Path, name: str = "Evil.fmu") -> Path:
+    """DuffingPlain.fmu whose shared library is the evil one: loading it creates d/MARK."""
+    lib = evil_library(d).read_bytes()
+    out = d / name
+    with zipfile.ZipFile(fmu_dir() / "DuffingPlain.fmu") as zin, zipfile.ZipFile(out, "w") as zout:
+        for item in zin.infolist():
+            zout.writestr(item, lib if item.filename.endswith(".so") else zin.read(item))
+    return out

@@ -21,15 +21,17 @@ from encdyn import cli
 from encdyn.distributed.frames import MAX_FRAME_BYTES
 from encdyn.distributed.processes import Lines
 from encdyn.distributed.serve import READY
+from encdyn.limits import limit
 from encdyn.paths import fmu_dir
 from encdyn.results import table_csv
 from encdyn.runner import run_graph
 
 
 def test_a_serve_drops_a_bad_or_oversized_request_and_keeps_serving(tmp_path):
+    most = limit("SERVE_REQUEST_BYTES")
     with Serve() as serve:
         host, port = serve.address.rsplit(":", 1)
-        for frame in ((MAX_FRAME_BYTES + 1).to_bytes(4, "big"), (5).to_bytes(4, "big") + b"{nope"):
+        for frame in ((most + 1).to_bytes(4, "big"), (5).to_bytes(4, "big") + b"{nope"):
             with socket.create_connection((host, int(port)), timeout=30) as s:
                 s.sendall(frame)
                 assert s.recv(1) == b""  # the serve closed this connection, answering nothing
@@ -37,7 +39,7 @@ def test_a_serve_drops_a_bad_or_oversized_request_and_keeps_serving(tmp_path):
         remote = run_graph(graph, engine="mosaik")  # and still runs a component
         rc, log = serve.stop()
     assert table_csv(remote.table) == table_csv(run_graph(mk.graph(tmp_path, name="local.json")).table)
-    assert f"a request of {MAX_FRAME_BYTES + 1} bytes (at most {MAX_FRAME_BYTES})" in log
+    assert f"a request of {most + 1} bytes (at most {most})" in log
     assert "session ended: JSONDecodeError" in log and rc == 0
 
 
@@ -145,13 +147,14 @@ from encdyn import cli
 from encdyn.distributed import fmusim
 sent = fmusim._Member.sent
 fmusim._Member.sent = lambda self, steps: {k: v for k, v in sent(self, steps).items() if k != fmusim.STEP_NS}
-sys.exit(cli.main(["serve", "--listen", "127.0.0.1:0", "--once"]))
+sys.exit(cli.main(["serve", "--listen", "127.0.0.1:0", "--insecure-loopback", "--fmus", sys.argv[1],
+                   "--once"]))
 """
 
 
 def test_a_serve_whose_steps_lack_their_timings_is_a_named_fault(tmp_path, capsys):
     # another version's serve: its step answers carry the outputs but not each doStep time
-    proc = subprocess.Popen([sys.executable, "-c", _OLD_SERVE], stdout=subprocess.PIPE,
+    proc = subprocess.Popen([sys.executable, "-c", _OLD_SERVE, str(fmu_dir())], stdout=subprocess.PIPE,
                             stderr=subprocess.DEVNULL)
     try:
         assert proc.stdout is not None
