@@ -24,6 +24,7 @@ ratios (targets: mosaik <= 1.3 x floor, and >= 1 kHz on this host; both transpor
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import shutil
@@ -33,6 +34,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -171,6 +173,47 @@ def median_step_us(graph: Path, engine: str) -> float:
     return float(run_graph(graph, engine=engine).summary["cycle_time_us"]["median"])
 
 
+SITES = (1, 2, 4, 8)
+
+
+def independent(n: int, stop: float, dest: Path, at: list[str] | None = None) -> Path:
+    """n independent sites: copies of duffing_plain's oscillator, unconnected, each a site of its
+    own (a simulator the run starts, or placed at at[i]), each recorded; no reference."""
+    source = _EXAMPLES / "duffing_plain.json"
+    base = json.loads(source.read_text())
+    osc = base["components"]["osc"]
+    osc["fmu"] = str((source.parent / osc["fmu"]).resolve())
+    comps = {f"osc{i}": {**osc, **({"at": at[i]} if at else {})} for i in range(n)}
+    g = {"components": comps, "connections": [], "record": [f"osc{i}.x" for i in range(n)],
+         "experiment": {**base["experiment"], "stop": stop, "engine": "mosaik"},
+         "criteria": {"error_percent": 100.0, "cycle_time_us": 1e6}}
+    out = dest / f"sites{n}{'_floor' if at else ''}.json"
+    out.write_text(json.dumps(g))
+    return out
+
+
+def sites_axis(stop: float, rounds: int, dest: Path, procs: list[subprocess.Popen[bytes]]) -> None:
+    """The macro step of n independent sites on the engine (socket pairs) against mosaik's floor
+    for the same scenario (no-op simulators on Unix sockets), both in this run, n in SITES."""
+    runs: dict[tuple[int, str], list[float]] = {}
+    graphs = {}
+    for n in SITES:
+        sockets = [f"unix:{dest}/sites{n}_{i}.sock" for i in range(n)]
+        names = [f"osc{i}" for i in range(n)]
+        at = start_servers(names, sockets, True, dest, procs)
+        graphs[n, "mosaik"] = independent(n, stop, dest)
+        graphs[n, "floor"] = independent(n, stop, dest, [at[name] for name in names])
+    for _ in range(rounds):
+        for key, graph in graphs.items():
+            runs.setdefault(key, []).append(median_step_us(graph, "mosaik"))
+    print(f"independent sites (duffing_plain's oscillator each), {round(stop / 0.01)} macro steps, {rounds} "
+          "rounds")
+    print(f"{'sites':>5} {'mosaik (us)':>12} {'floor (us)':>11} {'ratio':>6}")
+    for n in SITES:
+        m, f = statistics.median(runs[n, "mosaik"]), statistics.median(runs[n, "floor"])
+        print(f"{n:>5} {m:>12.1f} {f:>11.1f} {m / f:>6.2f}  (target <= 1.3)")
+
+
 def repository(graph: Path, dest: Path) -> Path:
     """A serve's repository for the graph: the built FMUs, and the graph's files (its keys/)."""
     repo = dest / "repository"
@@ -178,6 +221,18 @@ def repository(graph: Path, dest: Path) -> Path:
     if (graph.parent / "keys").is_dir():
         shutil.copytree(graph.parent / "keys", repo / "keys")
     return repo
+
+
+@contextlib.contextmanager
+def serves() -> Iterator[list[subprocess.Popen[bytes]]]:
+    """The serve processes a measurement starts, each stopped at the end, also on a failure."""
+    procs: list[subprocess.Popen[bytes]] = []
+    try:
+        yield procs
+    finally:
+        for p in procs:
+            p.terminate()
+            p.wait(10)
 
 
 def start_servers(names: list[str], listen: list[str], noop: bool, repo: Path,
@@ -207,19 +262,24 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--stop", type=float, default=2.0, help="simulated seconds per run")
+    ap.add_argument("--sites", action="store_true", help="the sites axis instead: 1, 2, 4, 8 independent "
+                    "sites against mosaik's floor for each")
     ap.add_argument("--noop-serve", metavar="ADDRESS", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.noop_serve:
         at = parse_address(args.noop_serve, "--noop-serve")
         uvloop.run(serve(at, NoopSimulator, log=lambda text: None))
         return
+    if args.sites:
+        with tempfile.TemporaryDirectory() as tmp, serves() as procs:
+            sites_axis(args.stop, args.rounds, Path(tmp), procs)
+        return
     source = the_graph()
-    procs: list[subprocess.Popen[bytes]] = []
     with tempfile.TemporaryDirectory() as tmp:
         g = load_graph(source, engine="mosaik")
         sites = sites_of(g.data, g.order, g.connections, g.algorithm, g.name)  # the simulators the run has
         names = [s.name for s in sites]
-        try:
+        with serves() as procs:
             graphs = {"local": shortened(source, args.stop, Path(tmp))}
             graphs["mosaik"] = graphs["local"]
             repo = repository(source, Path(tmp))
@@ -234,10 +294,6 @@ def main() -> None:
             for _ in range(args.rounds):
                 for kind in runs:
                     runs[kind].append(median_step_us(graphs[kind], "local" if kind == "local" else "mosaik"))
-        finally:
-            for p in procs:
-                p.terminate()
-                p.wait(10)
     cpus = sorted(os.sched_getaffinity(0))
     pairs = {"one CPU": (cpus[0], cpus[0])} | ({"two CPUs": (cpus[0], cpus[1])} if len(cpus) > 1 else {})
     wake = {f"{where} {'unix' if unix else 'tcp'}": round_trip_us(pair, unix)

@@ -165,6 +165,7 @@ class _Run:
         self.flag_keys = [str(f) for f in self.flags]
         self.tick = max(1, graph.n_steps() // 100)
         self.pending: dict[int, dict[str, dict[str, Any]]] = {}  # point: outputs of the sites that answered
+        self.before_run: set[asyncio.Task[Any]] | None = None  # the tasks there were before mosaik's run
         self.last_ns = 0
 
     def reads(self, name: str) -> list[str]:
@@ -260,9 +261,10 @@ class _Run:
                 tr.rows.append(final_row(tr.columns, f.component, f.sample))
                 tr.ended = replace(tr.ended, final_sample=True)
         finally:
-            # the other simulators' step loops still wait on a failed one: end them, then the connections
-            for task in asyncio.all_tasks():
-                if task.get_name().startswith("Runner for "):
+            # the other simulators' step loops (the tasks mosaik's run started) still wait on a
+            # failed one: end them, then the connections
+            if self.before_run is not None:
+                for task in asyncio.all_tasks() - self.before_run - {asyncio.current_task()}:
                     task.cancel()
             await world.shutdown()
             for link in self.links.values():  # those whose initialization failed too
@@ -328,6 +330,7 @@ class _Run:
             # not yet complete stay few
             spinning = asyncio.create_task(spinner.run()) if spinner is not None else None
             try:
+                self.before_run = asyncio.all_tasks()
                 await world.run(until=g.n_steps(), print_progress=False)
             finally:
                 if spinning is not None:

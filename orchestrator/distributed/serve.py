@@ -61,21 +61,23 @@ class _Session(asyncio.Protocol):
         self.methods = {name: getattr(self.sim, name) for name in ("init", "create", "setup_done", "step",
                         "get_data", *self.sim.meta.get("extra_methods", []))}
         self.serving.sessions.add(self)
-        self.awake()
-
-    def awake(self) -> None:
-        """Restart the idle timer: a connection that sends nothing for the idle limit is closed."""
-        if self.idle is not None:
-            self.idle.cancel()
-        self.idle = asyncio.get_running_loop().call_later(limit("SERVE_IDLE_S"), self.expire)
+        self.loop = asyncio.get_running_loop()
+        self.idle_s = limit("SERVE_IDLE_S")
+        self.last = self.loop.time()
+        self.idle = self.loop.call_later(self.idle_s, self.expire)
 
     def expire(self) -> None:
-        self.serving.say(f"{self.peer}: session ended: idle for {limit('SERVE_IDLE_S')} s "
-                         "(ENCDYN_MAX_SERVE_IDLE_S)")
+        """A connection that sent nothing for the idle limit is closed (one timer, re-armed for
+        what is left when requests came meanwhile: a request only notes its time)."""
+        left = self.last + self.idle_s - self.loop.time()
+        if left > 0:
+            self.idle = self.loop.call_later(left, self.expire)
+            return
+        self.serving.say(f"{self.peer}: session ended: idle for {self.idle_s} s (ENCDYN_MAX_SERVE_IDLE_S)")
         self.transport.close()
 
     def data_received(self, data: bytes) -> None:
-        self.awake()
+        self.last = self.loop.time()
         try:
             requests = [(msg_id, method, args, kwargs)
                         for _, msg_id, (method, args, kwargs) in self.frames.feed(data)]
