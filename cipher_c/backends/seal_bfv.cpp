@@ -35,22 +35,8 @@ void finish(const cipher_params *p, State &s)
     mpz_mul_2exp(s.t, s.t, mp_bitcnt_t(p->rho));
 }
 
-const Scheme bfv = {seal::scheme_type::bfv, check, finish};
-
-int create_bfv(void **out, const cipher_params *p, const cipher_services *svc, cipher_rng *key_rng,
-               char *err, size_t errlen)
-{
-    return create(bfv, out, p, svc, key_rng, err, errlen);
-}
-
-int load_bfv(void **out, const cipher_params *p, const cipher_services *svc, mpz_srcptr const *values,
-             const unsigned char *const *blobs, const size_t *lens, int secret, char *err, size_t errlen)
-{
-    return load(bfv, out, p, svc, values, blobs, lens, secret, err, errlen);
-}
-
 /* The plaintext m mod t, constant coefficient. */
-void set_plain(State &s, mpz_srcptr m)
+void encode(State &s, mpz_srcptr m, double)
 {
     mpz_t r;
     mpz_init(r);
@@ -60,70 +46,27 @@ void set_plain(State &s, mpz_srcptr m)
     mpz_clear(r);
 }
 
-int encrypt(void *state, int32_t *out, int *used, mpz_srcptr m, double, cipher_rng *noise_rng)
+void encode_int(State &s, int64_t v)
 {
-    State &s = *static_cast<State *>(state);
-    return guarded(s, CIPHER_E_RANGE, [&] {
-        set_plain(s, m);
-        return encrypt_pt(s, out, used, noise_rng);
-    });
+    mpz_t z;
+    mpz_init(z);
+    cipher_mpz_set_i64(z, v);
+    encode(s, z, 0.0);
+    mpz_clear(z);
 }
 
-int decrypt(void *state, mpz_ptr m, double *, int *noise_bits, const int32_t *in, int used)
+void decode(State &s, mpz_ptr m, double *, int *noise_bits)
 {
-    State &s = *static_cast<State *>(state);
-    return guarded(s, CIPHER_E_RANGE, [&] {
-        if (!load_blob(s, in, used, s.a, false))
-            return CIPHER_E_HEADER;
-        s.decryptor->decrypt(s.a, s.pt);
-        mpz_set_ui(m, s.pt.coeff_count() > 0 ? s.pt[0] : 0);
-        if (mpz_sizeinbase(m, 2) >= std::size_t(s.rho)) /* m >= t/2: centre it */
-            mpz_sub(m, m, s.t);
-        /* the budget costs about a decryption more: only the test bed asks for it */
-        *noise_bits = s.diagnose ? s.data_bits - s.rho - s.decryptor->invariant_noise_budget(s.a) : 0;
-        return CIPHER_OK;
-    });
+    mpz_set_ui(m, s.pt.coeff_count() > 0 ? s.pt[0] : 0);
+    if (mpz_sizeinbase(m, 2) >= std::size_t(s.rho)) /* m >= t/2: centre it */
+        mpz_sub(m, m, s.t);
+    /* the budget costs about a decryption more: only the test bed asks for it */
+    *noise_bits = s.diagnose ? s.data_bits - s.rho - s.decryptor->invariant_noise_budget(s.a) : 0;
 }
 
-int op(void *state, int which, int32_t *out, int *used, const int32_t *a, int la, const int32_t *b,
-       int lb)
-{
-    State &s = *static_cast<State *>(state);
-    return guarded(s, CIPHER_E_RANGE, [&] {
-        if (!load_blob(s, a, la, s.a, false) || !load_blob(s, b, lb, s.b, false))
-            return CIPHER_E_HEADER;
-        if (which == 0) {
-            s.evaluator->add(s.a, s.b, s.r);
-        } else if (which == 1) {
-            s.evaluator->sub(s.a, s.b, s.r);
-        } else {
-            s.evaluator->multiply(s.a, s.b, s.r);
-            s.evaluator->relinearize_inplace(s.r, s.relin_keys);
-        }
-        *used = store_blob(s, s.r, out);
-        return CIPHER_OK;
-    });
-}
-
-int mul_int(void *state, int32_t *out, int *used, const int32_t *a, int la, int64_t v)
-{
-    State &s = *static_cast<State *>(state);
-    return guarded(s, CIPHER_E_RANGE, [&] {
-        if (!load_blob(s, a, la, s.a, false))
-            return CIPHER_E_HEADER;
-        mpz_t z;
-        mpz_init(z);
-        cipher_mpz_set_i64(z, v);
-        set_plain(s, z);
-        mpz_clear(z);
-        s.evaluator->multiply_plain(s.a, s.pt, s.r);
-        *used = store_blob(s, s.r, out);
-        return CIPHER_OK;
-    });
-}
-
-const cipher_backend table =
-    make_table("seal-bfv", CIPHER_SCHEME_SEAL_BFV, 0, create_bfv, load_bfv, encrypt, decrypt, op, mul_int);
+const Scheme bfv = {seal::scheme_type::bfv, false, check, finish, encode, encode_int, decode, nullptr,
+                    nullptr};
+const cipher_backend table = make_table<bfv>("seal-bfv", CIPHER_SCHEME_SEAL_BFV, 0);
 
 } // namespace
 

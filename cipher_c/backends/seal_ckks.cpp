@@ -36,51 +36,28 @@ void finish(const cipher_params *p, State &s)
     mpz_mul_2exp(s.t, s.t, mp_bitcnt_t(first - p->rho));
 }
 
-const Scheme ckks = {seal::scheme_type::ckks, check, finish};
-
-int create_ckks(void **out, const cipher_params *p, const cipher_services *svc, cipher_rng *key_rng,
-                char *err, size_t errlen)
+void encode(State &s, mpz_srcptr, double x)
 {
-    return create(ckks, out, p, svc, key_rng, err, errlen);
+    s.encoder->encode(x, std::ldexp(1.0, s.rho), s.pt);
 }
 
-int load_ckks(void **out, const cipher_params *p, const cipher_services *svc, mpz_srcptr const *values,
-              const unsigned char *const *blobs, const size_t *lens, int secret, char *err, size_t errlen)
+/* A product with an integer keeps the scale: v is encoded at scale 1. */
+void encode_int(State &s, int64_t v)
 {
-    return load(ckks, out, p, svc, values, blobs, lens, secret, err, errlen);
+    s.encoder->encode(double(v), s.a.parms_id(), 1.0, s.pt);
 }
 
-double scale(const State &s)
+void decode(State &s, mpz_ptr, double *x, int *noise_bits)
 {
-    return std::ldexp(1.0, s.rho);
+    std::vector<double> slots;
+    s.encoder->decode(s.pt, slots);
+    *x = slots.empty() ? 0.0 : slots[0];
+    *noise_bits = 0; /* CKKS's error is measured against the shadow instead */
 }
 
-int encrypt(void *state, int32_t *out, int *used, mpz_srcptr, double x, cipher_rng *noise_rng)
-{
-    State &s = *static_cast<State *>(state);
-    return guarded(s, CIPHER_E_RANGE, [&] {
-        s.encoder->encode(x, scale(s), s.pt);
-        return encrypt_pt(s, out, used, noise_rng);
-    });
-}
-
-int decrypt(void *state, mpz_ptr, double *x, int *noise_bits, const int32_t *in, int used)
-{
-    State &s = *static_cast<State *>(state);
-    return guarded(s, CIPHER_E_RANGE, [&] {
-        if (!load_blob(s, in, used, s.a, true))
-            return CIPHER_E_HEADER;
-        s.decryptor->decrypt(s.a, s.pt);
-        std::vector<double> slots;
-        s.encoder->decode(s.pt, slots);
-        *x = slots.empty() ? 0.0 : slots[0];
-        *noise_bits = 0; /* CKKS's error is measured against the shadow instead */
-        return CIPHER_OK;
-    });
-}
-
-/* Bring a and b to one level (the lower) and, for a sum, one scale. */
-void align(State &s, bool same_scale)
+/* Bring a and b to one level (the lower) and, for a sum, one scale; a product needs a level
+ * left to rescale. */
+int prepare(State &s, int which)
 {
     auto la = s.context->get_context_data(s.a.parms_id())->chain_index();
     auto lb = s.context->get_context_data(s.b.parms_id())->chain_index();
@@ -88,53 +65,24 @@ void align(State &s, bool same_scale)
         s.evaluator->mod_switch_to_inplace(s.a, s.b.parms_id());
     else if (lb > la)
         s.evaluator->mod_switch_to_inplace(s.b, s.a.parms_id());
-    if (same_scale)
+    if (which != 2) {
         s.b.scale() = s.a.scale();
+    } else if (la == 0 || lb == 0) {
+        s.msg = "out of levels: a product needs a level to rescale, and this operand is at the "
+                "last one (raise rho_prime for more levels, or lower the degree)";
+        return CIPHER_E_DEPTH;
+    }
+    return CIPHER_OK;
 }
 
-int op(void *state, int which, int32_t *out, int *used, const int32_t *a, int la, const int32_t *b,
-       int lb)
+void rescale(State &s)
 {
-    State &s = *static_cast<State *>(state);
-    return guarded(s, CIPHER_E_RANGE, [&] {
-        if (!load_blob(s, a, la, s.a, true) || !load_blob(s, b, lb, s.b, true))
-            return CIPHER_E_HEADER;
-        align(s, which != 2);
-        if (which == 2 && s.context->get_context_data(s.a.parms_id())->chain_index() == 0) {
-            s.msg = "out of levels: a product needs a level to rescale, and this operand is at the "
-                    "last one (raise rho_prime for more levels, or lower the degree)";
-            return CIPHER_E_DEPTH;
-        }
-        if (which == 0) {
-            s.evaluator->add(s.a, s.b, s.r);
-        } else if (which == 1) {
-            s.evaluator->sub(s.a, s.b, s.r);
-        } else {
-            s.evaluator->multiply(s.a, s.b, s.r);
-            s.evaluator->relinearize_inplace(s.r, s.relin_keys);
-            s.evaluator->rescale_to_next_inplace(s.r);
-        }
-        *used = store_blob(s, s.r, out);
-        return CIPHER_OK;
-    });
+    s.evaluator->rescale_to_next_inplace(s.r);
 }
 
-/* A product with an integer keeps the scale: v is encoded at scale 1. */
-int mul_int(void *state, int32_t *out, int *used, const int32_t *a, int la, int64_t v)
-{
-    State &s = *static_cast<State *>(state);
-    return guarded(s, CIPHER_E_RANGE, [&] {
-        if (!load_blob(s, a, la, s.a, true))
-            return CIPHER_E_HEADER;
-        s.encoder->encode(double(v), s.a.parms_id(), 1.0, s.pt);
-        s.evaluator->multiply_plain(s.a, s.pt, s.r);
-        *used = store_blob(s, s.r, out);
-        return CIPHER_OK;
-    });
-}
-
-const cipher_backend table = make_table("seal-ckks", CIPHER_SCHEME_SEAL_CKKS, CIPHER_CAP_APPROXIMATE,
-                                        create_ckks, load_ckks, encrypt, decrypt, op, mul_int);
+const Scheme ckks = {seal::scheme_type::ckks, true, check, finish, encode, encode_int, decode, prepare,
+                     rescale};
+const cipher_backend table = make_table<ckks>("seal-ckks", CIPHER_SCHEME_SEAL_CKKS, CIPHER_CAP_APPROXIMATE);
 
 } // namespace
 

@@ -308,11 +308,19 @@ int guarded(State &s, int code, F f)
  * context and keys, then finish (the scheme's bound t), and the key hash: BLAKE2b-128 of the
  * public key's coefficients, so the key id (and the fingerprint in ct[3]) tells one key from
  * another of the same parameters. */
-/* A scheme's own parameter checks and its bound t (seal_bfv.cpp, seal_ckks.cpp). */
+/* What differs between the schemes (seal_bfv.cpp, seal_ckks.cpp); the members below are
+ * shared. */
 struct Scheme {
     seal::scheme_type type;
+    bool ntt; /* ciphertexts in NTT form (CKKS) */
     bool (*check)(const cipher_params *p, char *err, size_t errlen);
-    void (*finish)(const cipher_params *p, State &s);
+    void (*finish)(const cipher_params *p, State &s); /* sets the bound t */
+    void (*encode)(State &s, mpz_srcptr m, double x); /* s.pt for encrypt */
+    void (*encode_int)(State &s, int64_t v);          /* s.pt for mul_int */
+    /* the plaintext s.pt of the ciphertext s.a to m (exact) or x (approximate) */
+    void (*decode)(State &s, mpz_ptr m, double *x, int *noise_bits);
+    int (*prepare)(State &s, int which); /* s.a, s.b before an operation; NULL: nothing */
+    void (*after_mul)(State &s);         /* after a product's relinearization; NULL: nothing */
 };
 
 template <class Keys>
@@ -391,6 +399,21 @@ inline int load(const Scheme &scheme, void **out, const cipher_params *p, const 
     return rc;
 }
 
+/* The table's create and load_blobs members for one scheme. */
+template <const Scheme &S>
+int create_for(void **out, const cipher_params *p, const cipher_services *svc, cipher_rng *key_rng,
+               char *err, size_t errlen)
+{
+    return create(S, out, p, svc, key_rng, err, errlen);
+}
+
+template <const Scheme &S>
+int load_for(void **out, const cipher_params *p, const cipher_services *svc, mpz_srcptr const *values,
+             const unsigned char *const *blobs, const size_t *lens, int secret, char *err, size_t errlen)
+{
+    return load(S, out, p, svc, values, blobs, lens, secret, err, errlen);
+}
+
 inline int blob_value(void *state, const char *which, const unsigned char **data, size_t *len)
 {
     State &s = *static_cast<State *>(state);
@@ -446,6 +469,70 @@ inline int encrypt_pt(State &s, int32_t *out, int *used, cipher_rng *noise_rng)
     return CIPHER_OK;
 }
 
+template <const Scheme &S>
+int encrypt_for(void *state, int32_t *out, int *used, mpz_srcptr m, double x, cipher_rng *noise_rng)
+{
+    State &s = *static_cast<State *>(state);
+    return guarded(s, CIPHER_E_RANGE, [&] {
+        S.encode(s, m, x);
+        return encrypt_pt(s, out, used, noise_rng);
+    });
+}
+
+template <const Scheme &S>
+int decrypt_for(void *state, mpz_ptr m, double *x, int *noise_bits, const int32_t *in, int used)
+{
+    State &s = *static_cast<State *>(state);
+    return guarded(s, CIPHER_E_RANGE, [&] {
+        if (!load_blob(s, in, used, s.a, S.ntt))
+            return CIPHER_E_HEADER;
+        s.decryptor->decrypt(s.a, s.pt);
+        S.decode(s, m, x, noise_bits);
+        return CIPHER_OK;
+    });
+}
+
+/* op: 0 add, 1 sub, 2 mul (relinearized). */
+template <const Scheme &S>
+int op_for(void *state, int which, int32_t *out, int *used, const int32_t *a, int la, const int32_t *b,
+           int lb)
+{
+    State &s = *static_cast<State *>(state);
+    return guarded(s, CIPHER_E_RANGE, [&] {
+        if (!load_blob(s, a, la, s.a, S.ntt) || !load_blob(s, b, lb, s.b, S.ntt))
+            return CIPHER_E_HEADER;
+        int rc = S.prepare ? S.prepare(s, which) : CIPHER_OK;
+        if (rc != CIPHER_OK)
+            return rc;
+        if (which == 0) {
+            s.evaluator->add(s.a, s.b, s.r);
+        } else if (which == 1) {
+            s.evaluator->sub(s.a, s.b, s.r);
+        } else {
+            s.evaluator->multiply(s.a, s.b, s.r);
+            s.evaluator->relinearize_inplace(s.r, s.relin_keys);
+            if (S.after_mul)
+                S.after_mul(s);
+        }
+        *used = store_blob(s, s.r, out);
+        return CIPHER_OK;
+    });
+}
+
+template <const Scheme &S>
+int mul_int_for(void *state, int32_t *out, int *used, const int32_t *a, int la, int64_t v)
+{
+    State &s = *static_cast<State *>(state);
+    return guarded(s, CIPHER_E_RANGE, [&] {
+        if (!load_blob(s, a, la, s.a, S.ntt))
+            return CIPHER_E_HEADER;
+        S.encode_int(s, v);
+        s.evaluator->multiply_plain(s.a, s.pt, s.r);
+        *used = store_blob(s, s.r, out);
+        return CIPHER_OK;
+    });
+}
+
 inline const char *message(void *state)
 {
     return static_cast<State *>(state)->msg.c_str();
@@ -456,14 +543,9 @@ inline void destroy(void *state)
     delete static_cast<State *>(state);
 }
 
-/* The table every SEAL backend exports: the shared members and the scheme's own. */
-inline cipher_backend make_table(const char *name, int tag, unsigned caps,
-                                 decltype(cipher_backend::create) create,
-                                 decltype(cipher_backend::load_blobs) load_blobs,
-                                 decltype(cipher_backend::blob_encrypt) encrypt,
-                                 decltype(cipher_backend::blob_decrypt) decrypt,
-                                 decltype(cipher_backend::blob_op) op,
-                                 decltype(cipher_backend::blob_mul_int) mul_int)
+/* The table every SEAL backend exports. */
+template <const Scheme &S>
+cipher_backend make_table(const char *name, int tag, unsigned caps)
 {
     cipher_backend t{};
     t.abi_version = CIPHER_BACKEND_ABI;
@@ -471,21 +553,21 @@ inline cipher_backend make_table(const char *name, int tag, unsigned caps,
     t.scheme_tag = tag;
     t.capabilities = caps | CIPHER_CAP_ENCRYPTED | CIPHER_CAP_ADD | CIPHER_CAP_SUB |
                      CIPHER_CAP_MUL | CIPHER_CAP_MUL_INT | CIPHER_CAP_PUBLIC_ENCRYPT;
-    t.create = create;
+    t.create = create_for<S>;
     t.destroy = destroy;
     t.plaintext_modulus = plaintext_modulus;
     t.public_names = public_names;
     t.key_value = key_value;
     t.blob_limbs = blob_limbs;
-    t.blob_encrypt = encrypt;
-    t.blob_decrypt = decrypt;
-    t.blob_op = op;
-    t.blob_mul_int = mul_int;
+    t.blob_encrypt = encrypt_for<S>;
+    t.blob_decrypt = decrypt_for<S>;
+    t.blob_op = op_for<S>;
+    t.blob_mul_int = mul_int_for<S>;
     t.message = message;
     t.public_blob_names = public_blob_names;
     t.secret_blob_names = secret_blob_names;
     t.blob_value = blob_value;
-    t.load_blobs = load_blobs;
+    t.load_blobs = load_for<S>;
     return t;
 }
 
