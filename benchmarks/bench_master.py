@@ -7,7 +7,10 @@
    FMU, whole run wall time (ratio).
 4. The split systems (docs/split.md): the teleop_split macro step against teleop_encrypted's,
    measured in alternation here (target: at most 1.5x), and each split system's ciphertext bytes
-   per macro step against the floor, ciphertexts per step x ceil(bits(N)/8) (target: 1.15x).
+   per macro step, FMI 2.0 limb arrays and FMI 3.0 Binary values (measured), against the floor:
+   the ciphertexts that must cross per step (the signals; the gains cross once, at
+   initialization) x the serialized size of one, 4 (4 + ceil(bits(N)/32)) bytes, header and
+   value as cipher_ct_serialize makes them (target: 1.15x).
 Every figure is a median over the steps of a run, then over repeated runs, all measured here.
 """
 
@@ -60,18 +63,24 @@ def split_versus_monolithic(cache: FmuCache, repeats: int) -> dict[str, tuple[fl
             for k, v in runs.items()}
 
 
-def bytes_versus_floor(name: str) -> tuple[int, int]:
-    """(bytes per macro step on the wire, the floor): the floor counts each ciphertext as
-    ceil(bits(N)/8) bytes, N read from the evaluator's public file."""
+def bytes_versus_floor(name: str, cache: FmuCache) -> tuple[float, int]:
+    """(bytes per macro step on the wire, the floor): the floor counts each ciphertext crossing
+    in a step as the serialized size of a fresh one, header and ceil(bits(N)/32) value limbs, N
+    read from the evaluator's public file. A Binary graph's bytes are measured by a run."""
     from encdyn.audit import PUBLIC_FILE, evaluator_of
     from encdyn.cipher import Context
+    from encdyn.limbs import HEADER_LIMBS
 
     graph = load_graph(EXAMPLES / f"{name}.json")
     comp = graph.components[evaluator_of(graph, None)]
     with Context.from_key_file(comp.parameters[PUBLIC_FILE], want="public") as ctx:
-        n_bytes = -(-ctx.key_bits("N") // 8)
-    ciphertexts = sum(1 for c in graph.connections if c.limbs)
-    return graph.ciphertext_bytes_per_step(), ciphertexts * n_bytes
+        n_bytes = 4 * (HEADER_LIMBS + -(-ctx.key_bits("N") // 32))
+    crossing = [c for c in graph.connections if (c.limbs or c.binary) and not c.initial]
+    if any(c.binary for c in crossing):
+        tr = simulate(graph, cache)
+        assert tr.binary_bytes is not None
+        return tr.binary_bytes / len(tr.macro_ns), len(crossing) * n_bytes
+    return graph.ciphertext_bytes_per_step(), len(crossing) * n_bytes
 
 
 def versus_fmpy(cache: FmuCache, repeats: int) -> tuple[float, float]:
@@ -99,8 +108,8 @@ def main() -> None:
               "overhead per component (us) | overhead / doStep |")
         print("| --- | --- | --- | --- | --- | --- |")
         rows = {}
-        systems = ("duffing_plain", "duffing_encrypted", "duffing_split", "teleop_plain", "teleop_encrypted",
-                   "teleop_split")
+        systems = ("duffing_plain", "duffing_encrypted", "duffing_split", "duffing_split_fmi3",
+                   "teleop_plain", "teleop_encrypted", "teleop_split", "teleop_split_fmi3")
         for name in systems:
             r = rows[name] = step_profile(name, cache, args.repeats)
             print(f"| {name} | {r['components']} | {r['macro_us']:.2f} | {r['dostep_us']:.2f} | "
@@ -120,9 +129,9 @@ def main() -> None:
               f"{split_own:.1f} us (5 FMUs) and {mono_own:.1f} us (3 FMUs), ratio {split_own / mono_own:.2f}")
         print("| split system | ciphertext bytes per macro step | floor | ratio |")
         print("| --- | --- | --- | --- |")
-        for name in ("teleop_split", "duffing_split"):
-            wire, floor = bytes_versus_floor(name)
-            print(f"| {name} | {wire} | {floor} | {wire / floor:.3f} "
+        for name in ("teleop_split", "teleop_split_fmi3", "duffing_split", "duffing_split_fmi3"):
+            wire, floor = bytes_versus_floor(name, cache)
+            print(f"| {name} | {wire:.1f} | {floor} | {wire / floor:.3f} "
                   f"({'met' if wire / floor <= BYTES_TARGET else 'missed'} {BYTES_TARGET}) |")
 
 

@@ -103,6 +103,11 @@ def observe(g: Graph, evaluator: str, public: Public, cache: FmuCache) -> Eviden
     with its finding (nothing can be certified)."""
     into = [c for c in g.connections if c.dst.comp == evaluator]
     out = [c for c in g.connections if c.src.comp == evaluator]
+    binary = [c for c in into + out if c.binary]
+    if binary:  # an audit that did not read them would certify what it never attacked
+        raise UserError(f"{g.name}: '{binary[0].src}' -> '{binary[0].dst}' is an FMI 3.0 Binary ciphertext "
+                        "connection, which the audit does not read yet (expected the FMI 2.0 graph of "
+                        "this system: its Integer limb arrays)")
     extra = [link.src for c in into + out for link in expand_connection(g.components, c)]
     g.record = [*g.record, *(r for r in dict.fromkeys(extra) if r not in g.record)]
     comp = g.components[evaluator]
@@ -115,7 +120,8 @@ def observe(g: Graph, evaluator: str, public: Public, cache: FmuCache) -> Eviden
 
     def series(c: Any) -> list[list[int]]:
         idx = [col[str(link.src)] for link in expand_connection(g.components, c)]
-        return [[int(row[i]) for i in idx] for row in trace.rows]
+        rows = trace.rows[:1] if c.initial else trace.rows  # an initial connection crossed once
+        return [[int(row[i]) for i in idx] for row in rows]
 
     return Evidence(
         entering={c: series(c) for c in into if c.limbs},

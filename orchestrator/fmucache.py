@@ -26,6 +26,7 @@ from fmpy.fmi2 import (
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
 )
+from fmpy.fmi3 import FMU3Slave
 from fmpy.model_description import ModelDescription
 
 from encdyn.modeldesc import describe_fmu
@@ -40,13 +41,17 @@ _keys = itertools.count(1)
 _interrupts: list[KeyboardInterrupt] = []  # taken inside the logger callback, raised after the call
 
 
+def _line(status: int, category: bytes, message: bytes) -> str:
+    label = STATUS_NAMES[status] if 0 <= status < len(STATUS_NAMES) else str(status)
+    cat = (category or b"").decode("utf-8", "replace")
+    return f"[{label}] {cat}: {(message or b'').decode('utf-8', 'replace')}"
+
+
 def _log(env: Any, instance: bytes, status: int, category: bytes, message: bytes) -> None:
     try:
         sink = _sinks.get(int(env or 0))
         if sink is not None:
-            label = STATUS_NAMES[status] if 0 <= status < len(STATUS_NAMES) else str(status)
-            cat = (category or b"").decode("utf-8", "replace")
-            sink.append(f"[{label}] {cat}: {(message or b'').decode('utf-8', 'replace')}")
+            sink.append(_line(status, category, message))
     except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM (encdyn.cli) while the FMU logged:
         _interrupts.append(exc)  # ctypes would print and drop it, and the run would go on
 
@@ -61,6 +66,20 @@ def raise_interrupt() -> None:
 
 
 _LOGGER = fmi2CallbackLoggerTYPE(_log)
+
+
+def _log3(sink: deque[str]) -> Any:
+    """An FMI 3.0 instance's logMessage callback (FMPy passes no instanceEnvironment: one
+    callback per instance, which FMU3Slave keeps alive)."""
+
+    def log(env: Any, status: int, category: bytes, message: bytes) -> None:
+        del env
+        try:
+            sink.append(_line(status, category, message))
+        except KeyboardInterrupt as exc:  # as _log: raised after the FMU's call
+            _interrupts.append(exc)
+
+    return log
 
 
 def _callbacks(key: int) -> fmi2CallbackFunctions:
@@ -93,7 +112,7 @@ class Unpacked:
 class Instance:
     """A live FMU instance with its log buffer."""
 
-    fmu: FMU2Slave
+    fmu: FMU2Slave | FMU3Slave
     unpacked: Unpacked
     name: str
     key: int
@@ -146,15 +165,21 @@ class FmuCache:
         key = next(_keys)
         log: deque[str] = deque(maxlen=_LOG_LINES)
         _sinks[key] = log
+        fmi3 = u.md.fmiVersion == "3.0"
         try:
-            fmu = FMU2Slave(guid=u.md.guid, unzipDirectory=str(u.unzipdir),
-                            modelIdentifier=u.md.coSimulation.modelIdentifier, instanceName=name)
+            kind = FMU3Slave if fmi3 else FMU2Slave
+            fmu = kind(guid=u.md.guid, unzipDirectory=str(u.unzipdir),
+                       modelIdentifier=u.md.coSimulation.modelIdentifier, instanceName=name)
         except BaseException:
             _sinks.pop(key, None)
             raise
-        inst = Instance(fmu=fmu, unpacked=u, name=name, key=key, log=log, callbacks=_callbacks(key))
+        inst = Instance(fmu=fmu, unpacked=u, name=name, key=key, log=log,
+                        callbacks=None if fmi3 else _callbacks(key))
         try:
-            fmu.instantiate(callbacks=inst.callbacks)
+            if fmi3:  # fixed-step Co-Simulation: never event mode; the log goes to this instance's sink
+                fmu.instantiate(eventModeUsed=False, logMessage=_log3(log))
+            else:
+                fmu.instantiate(callbacks=inst.callbacks)
         except BaseException:
             _sinks.pop(key, None)
             fmu.freeLibrary()

@@ -11,25 +11,39 @@ A macro step from t to t+h:
                 t+h for components earlier in the order), step it, read it.
 The values of the FMU calls travel in preallocated ctypes arrays and the raw FMI functions are
 called directly (orchestrator/fmi2raw.py), so the master adds little to each doStep
-(benchmarks/bench_master.py).
+(benchmarks/bench_master.py). FMI 2.0 and FMI 3.0 components mix in one graph (fixed-step
+Co-Simulation, never event mode): an FMI 3.0 Binary output is copied once per read into a
+buffer of its maxSize preallocated here, and every input it feeds is set from that buffer
+(a size and a pointer per connection); Trace.binary_bytes counts what they moved.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from ctypes import Array, addressof, c_char_p, c_double, c_int, c_uint, memmove, sizeof
+from ctypes import (
+    POINTER,
+    Array,
+    addressof,
+    c_char_p,
+    c_int32,
+    c_size_t,
+    c_uint,
+    c_uint8,
+    cast,
+    memmove,
+    sizeof,
+)
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from encdyn.fmi2raw import Fmi2Raw
+from encdyn import fmi2raw
 from encdyn.fmucache import STATUS_NAMES, FmuCache, Instance, raise_interrupt
-from encdyn.graph import Component, Graph, VarRef, dependency_order, expand_connection, scalar_links
+from encdyn.graph import Component, Graph, VarRef, dependency_order, expand_connection
 from encdyn.limbs import DIAGNOSTIC, FLAGS_LIMB
-from encdyn.modeldesc import variables_of
-from encdyn.termination import RunEnd, final_row, termination_requested
+from encdyn.modeldesc import binary_variables, exchange_kind, variables_of
+from encdyn.termination import RunEnd, final_row
 
-_CTYPE = {"Real": c_double, "Integer": c_int, "Boolean": c_int}
 _OK_UP_TO = 1  # fmi2Warning: the step went through
 _DISCARD = 2
 
@@ -87,15 +101,36 @@ class Trace:
     diagnostic_ciphertexts: bool = False
     error: FmuError | None = None
     ended: RunEnd | None = None
+    # bytes of Binary values the connections moved in the macro steps (the local master counts
+    # them; over mosaik the wire's own count is in summary.json's "distributed")
+    binary_bytes: int | None = None
 
 
 class _Group:
     """Value references of one type and the array their values travel in."""
 
-    def __init__(self, kind: str, vrs: list[int]) -> None:
+    def __init__(self, kind: str, vrs: list[int], ctype: Any) -> None:
         self.kind, self.n = kind, len(vrs)
         self.vr = (c_uint * self.n)(*vrs)
-        self.values: Array[Any] = (_CTYPE[kind] * self.n)()
+        self.values: Array[Any] = (ctype * self.n)()
+
+
+class _Binaries:
+    """Binary variables of one component (FMI 3.0): their sizes and value pointers as the FMU's
+    get/set take them. A read group also owns one buffer per variable, of its maxSize (in int32
+    limbs, for the ciphertext header), that each read copies into: its connections' inputs are set
+    from there. `limit` is the largest value each may send (its maxSize and its inputs')."""
+
+    def __init__(self, names: list[str], vrs: list[int], max_sizes: list[int] | None = None) -> None:
+        self.names, self.n = names, len(vrs)
+        self.vr = (c_uint * self.n)(*vrs)
+        self.sizes: Array[Any] = (c_size_t * self.n)()
+        self.values: Array[Any] = (POINTER(c_uint8) * self.n)()
+        self.limit = list(max_sizes or [])
+        self.buffers = [(c_int32 * -(-m // 4))() for m in self.limit]
+
+    def pointer(self, j: int) -> Any:
+        return cast(self.buffers[j], POINTER(c_uint8))
 
 
 class _Slot:
@@ -103,11 +138,15 @@ class _Slot:
 
     def __init__(self, comp: Component, inst: Instance) -> None:
         self.comp, self.inst, self.name = comp, inst, comp.name
-        self.raw = raw = Fmi2Raw.of(inst.fmu)
+        self.raw = raw = fmi2raw.of(inst.fmu)
         self.handle, self.do_step, self.get, self.set = raw.handle, raw.do_step, raw.get, raw.set
         self.reads: dict[str, _Group] = {}
         self.writes: dict[str, _Group] = {}
+        self.binary_reads: _Binaries | None = None
+        self.binary_writes: _Binaries | None = None
         self.links: list[tuple[Array[Any], int, Array[Any], int]] = []  # dst, i, src, j
+        self.sizes: list[tuple[Array[Any], int, Array[Any], int]] = []  # Binary: dst sizes, i, src sizes, j
+        self.moved = 0  # bytes of Binary values set on this component
         self.runs: list[tuple[int, int, int]] = []  # dst address, src address, bytes: ciphertext limbs
         self.step_ns: list[int] = []
         self.watch: _Group | None = None  # Integer counters still at zero, read every point
@@ -125,16 +164,38 @@ class _Slot:
             dst[i] = src[j]
         for dst_addr, src_addr, size in self.runs:
             memmove(dst_addr, src_addr, size)
-        for g in self.writes.values():
+        for dst, i, src, j in self.sizes:
+            dst[i] = n = src[j]
+            self.moved += n
+        self.set_groups(self.writes, self.binary_writes, t)
+
+    def set_groups(self, writes: dict[str, _Group], b: _Binaries | None, t: float) -> None:
+        for g in writes.values():
             status = self.set[g.kind](self.handle, g.vr, g.n, g.values)
             if status > _OK_UP_TO:  # inline: this runs every step
-                raise self.fail(f"fmi2Set{g.kind}", t, status)
+                raise self.fail(self.raw.name(f"Set{g.kind}"), t, status)
+        if b is not None:
+            status = self.set["Binary"](self.handle, b.vr, b.n, b.sizes, b.values)
+            if status > _OK_UP_TO:
+                raise self.fail(self.raw.name("SetBinary"), t, status)
 
     def pull(self, t: float) -> None:
         for g in self.reads.values():
             status = self.get[g.kind](self.handle, g.vr, g.n, g.values)
             if status > _OK_UP_TO:
-                raise self.fail(f"fmi2Get{g.kind}", t, status)
+                raise self.fail(self.raw.name(f"Get{g.kind}"), t, status)
+        b = self.binary_reads
+        if b is not None:
+            status = self.get["Binary"](self.handle, b.vr, b.n, b.sizes, b.values)
+            if status > _OK_UP_TO:
+                raise self.fail(self.raw.name("GetBinary"), t, status)
+            for j in range(b.n):
+                size, buf = b.sizes[j], b.buffers[j]
+                if size > b.limit[j]:  # the sender's error: nothing is copied past a buffer
+                    raise self.fail(self.raw.name("GetBinary"), t, f"a value of {size} bytes for "
+                                    f"'{b.names[j]}', more than the {b.limit[j]} bytes of its maxSize "
+                                    "and its connected inputs' (the sender's error)")
+                memmove(buf, b.values[j], size)  # the inputs take `size` bytes (zeros after them)
 
     def step(self, t: float, h: float) -> None:
         t0 = time.perf_counter_ns()
@@ -142,11 +203,11 @@ class _Slot:
         self.step_ns.append(time.perf_counter_ns() - t0)
         if status > _OK_UP_TO:
             if status == _DISCARD:
-                ends, reached = termination_requested(self.inst.fmu)
+                ends, reached = self.raw.termination()
                 if ends:
                     raise SimulationEnded(RunEnd(self.name, self.comp.md.modelName, reached, t),
                                           list(self.inst.log))
-            raise self.fail("fmi2DoStep", t, status)
+            raise self.fail(self.raw.name("DoStep"), t, status)
 
     def look(self, k: int, t: float, first: dict[str, int]) -> bool:
         """Read the watched counters at communication point k (one fmi2GetInteger); note those
@@ -155,7 +216,7 @@ class _Slot:
         assert g is not None
         status = self.get["Integer"](self.handle, g.vr, g.n, g.values)
         if status > _OK_UP_TO:
-            raise self.fail("fmi2GetInteger", t, status)
+            raise self.fail(self.raw.name("GetInteger"), t, status)
         hit = [i for i in range(g.n) if g.values[i] > 0]
         if not hit:
             return True
@@ -164,7 +225,7 @@ class _Slot:
         keep = [i for i in range(g.n) if i not in hit]
         vrs = [g.vr[i] for i in keep]
         self.watch_keys = [self.watch_keys[i] for i in keep]
-        self.watch = _Group("Integer", vrs) if vrs else None
+        self.watch = _Group("Integer", vrs, self.raw.ctype["Integer"]) if vrs else None
         return self.watch is not None
 
     def set_parameters(self, t: float) -> None:
@@ -177,9 +238,9 @@ class _Slot:
                 fn = self.raw.set_string
             else:
                 kind = kind_of(v.type)
-                arr = (_CTYPE[kind] * 1)(value)
+                arr = (self.raw.ctype[kind] * 1)(value)
                 fn = self.set[kind]
-            self.check(fn(self.handle, vr, 1, arr), f"fmi2Set{kind}({name}={value!r})", t)
+            self.check(fn(self.handle, vr, 1, arr), f"{self.raw.name(f'Set{kind}')}({name}={value!r})", t)
 
     def read_now(self, names: list[str], t: float) -> dict[str, Any]:
         variables = variables_of(self.comp.md)
@@ -187,24 +248,27 @@ class _Slot:
         for name in names:
             v = variables[name]
             kind = kind_of(v.type)
-            arr = (_CTYPE[kind] * 1)()
+            arr = (self.raw.ctype[kind] * 1)()
             status = self.get[kind](self.handle, (c_uint * 1)(v.valueReference), 1, arr)
-            self.check(status, f"fmi2Get{kind}", t)
+            self.check(status, self.raw.name(f"Get{kind}"), t)
             out[name] = bool(arr[0]) if kind == "Boolean" else arr[0]
         return out
 
 
 def kind_of(fmi_type: str) -> str:
-    """The FMI 2.0 get/set family of a variable type (an Enumeration travels as an Integer)."""
-    return "Integer" if fmi_type == "Enumeration" else fmi_type
+    """The get/set family of a variable type (an Enumeration travels as an Integer, FMI 3.0's
+    Float64 and Int32 as Real and Integer)."""
+    return exchange_kind(fmi_type)
 
 
-def _groups(comp: Component, names: list[str]) -> dict[str, _Group]:
-    variables = variables_of(comp.md)
+def _groups(s: _Slot, names: list[str]) -> dict[str, _Group]:
+    """The scalar groups of these variables (Binary ones are _Binaries)."""
+    variables = variables_of(s.comp.md)
     by_kind: dict[str, list[str]] = {}
     for n in names:
         by_kind.setdefault(kind_of(variables[n].type), []).append(n)
-    return {k: _Group(k, [variables[n].valueReference for n in ns]) for k, ns in by_kind.items()}
+    return {k: _Group(k, [variables[n].valueReference for n in ns], s.raw.ctype[k])
+            for k, ns in by_kind.items() if k != "Binary"}
 
 
 def _index(comp: Component, groups: dict[str, _Group], names: list[str]) -> dict[str, tuple[_Group, int]]:
@@ -213,6 +277,8 @@ def _index(comp: Component, groups: dict[str, _Group], names: list[str]) -> dict
     counters: dict[str, int] = {}
     for n in names:
         k = kind_of(variables[n].type)
+        if k == "Binary":
+            continue
         pos[n] = (groups[k], counters.get(k, 0))
         counters[k] = counters.get(k, 0) + 1
     return pos
@@ -227,7 +293,7 @@ def _wire(graph: Graph, slots: dict[str, _Slot]) -> tuple[_Columns, _Flags]:
     where the flags limb of each ciphertext leaving a component is."""
     reads: dict[str, dict[str, None]] = {n: {} for n in slots}  # ordered sets: limbs stay adjacent
     writes: dict[str, dict[str, None]] = {n: {} for n in slots}
-    links = scalar_links(graph)
+    links = [x for c in graph.connections if not c.initial for x in expand_connection(graph.components, c)]
     for c in links:
         reads[c.src.comp][c.src.var] = None
         writes[c.dst.comp][c.dst.var] = None
@@ -235,11 +301,16 @@ def _wire(graph: Graph, slots: dict[str, _Slot]) -> tuple[_Columns, _Flags]:
         reads[r.comp][r.var] = None
     read_pos, write_pos, flags = {}, {}, []
     for n, s in slots.items():
-        s.reads = _groups(s.comp, list(reads[n]))
-        s.writes = _groups(s.comp, list(writes[n]))
+        s.reads = _groups(s, list(reads[n]))
+        s.writes = _groups(s, list(writes[n]))
         read_pos[n] = _index(s.comp, s.reads, list(reads[n]))
         write_pos[n] = _index(s.comp, s.writes, list(writes[n]))
+    binaries = [c for c in graph.connections if c.binary and not c.initial]
+    if binaries:
+        flags += _wire_binaries(graph, slots, binaries)
     for c in graph.connections:
+        if c.binary or c.initial:
+            continue
         scalars = [(write_pos[x.dst.comp][x.dst.var], read_pos[x.src.comp][x.src.var])
                    for x in expand_connection(graph.components, c)]
         (dst_g, i), (src_g, j) = scalars[0]
@@ -258,6 +329,64 @@ def _wire(graph: Graph, slots: dict[str, _Slot]) -> tuple[_Columns, _Flags]:
         g, j = read_pos[r.comp][r.var]
         cols.append((g.values, j, g.kind))
     return cols, flags
+
+
+def _wire_binaries(graph: Graph, slots: dict[str, _Slot], conns: list[Any]) -> _Flags:
+    """The Binary groups: each output read into its buffer, each input set from its source's
+    buffer. Returns where the flags limb of each ciphertext in EncDyn's wire layout is."""
+    from encdyn.graph.wiring import WIRE_LAYOUT
+
+    facts = {n: binary_variables(c.fmu, c.md) for n, c in graph.components.items()}
+    outs: dict[str, dict[str, int]] = {}  # component -> output -> the least maxSize it may send
+    for c in conns:
+        limit = outs.setdefault(c.src.comp, {}).setdefault(c.src.var, _max(facts, c.src))
+        outs[c.src.comp][c.src.var] = min(limit, _max(facts, c.dst))
+    for name, limits in outs.items():
+        vs = variables_of(slots[name].comp.md)
+        slots[name].binary_reads = _Binaries(list(limits), [vs[v].valueReference for v in limits],
+                                             list(limits.values()))
+    flags: _Flags = []
+    for name in {c.dst.comp for c in conns}:
+        mine = [c for c in conns if c.dst.comp == name]
+        vs = variables_of(slots[name].comp.md)
+        b = slots[name].binary_writes = _Binaries([c.dst.var for c in mine],
+                                                  [vs[c.dst.var].valueReference for c in mine])
+        for i, c in enumerate(mine):
+            src = slots[c.src.comp].binary_reads
+            assert src is not None
+            j = src.names.index(c.src.var)
+            b.values[i] = src.pointer(j)
+            slots[name].sizes.append((b.sizes, i, src.sizes, j))
+            if facts[c.src.comp][c.src.var].mime_type.startswith(WIRE_LAYOUT):
+                flags.append((src.buffers[j], FLAGS_LIMB))
+    return flags
+
+
+_UNBOUNDED = 1 << 26  # a Binary without maxSize: 64 MiB, the bound docs/graph.md states
+
+
+def _max(facts: dict[str, Any], ref: VarRef) -> int:
+    size = facts[ref.comp][ref.var].max_size
+    return _UNBOUNDED if size is None else min(size, _UNBOUNDED)
+
+
+def _move_once(graph: Graph, src: _Slot, dst: _Slot, c: Any, t: float) -> None:
+    """An initial connection: the producer's calculated parameter (it has initialized) into the
+    consumer's parameter (still in initialization mode), value by value, once."""
+    if c.binary:
+        vr_src = (c_uint * 1)(src.comp.variable(c.src.var).valueReference)
+        vr_dst = (c_uint * 1)(dst.comp.variable(c.dst.var).valueReference)
+        sizes, values = (c_size_t * 1)(), (POINTER(c_uint8) * 1)()
+        src.check(src.get["Binary"](src.handle, vr_src, 1, sizes, values), src.raw.name("GetBinary"), t)
+        dst.check(dst.set["Binary"](dst.handle, vr_dst, 1, sizes, values), dst.raw.name("SetBinary"), t)
+        return
+    links = expand_connection(graph.components, c)
+    kind = kind_of(src.comp.variable(links[0].src.var).type)
+    values = (src.raw.ctype[kind] * len(links))()
+    got = src.get[kind](src.handle, (c_uint * len(links))(*[x.src_vr for x in links]), len(links), values)
+    src.check(got, src.raw.name(f"Get{kind}"), t)
+    put = dst.set[kind](dst.handle, (c_uint * len(links))(*[x.dst_vr for x in links]), len(links), values)
+    dst.check(put, dst.raw.name(f"Set{kind}"), t)
 
 
 def _add_run(runs: list[tuple[int, int, int]], dst: int, src: int, size: int) -> None:
@@ -312,6 +441,8 @@ def simulate(
         _watch(slots, watch or [])
         _initialize(graph, slots)
         raise_interrupt()
+        for s in slots.values():
+            s.moved = 0  # the bytes of the macro steps only
         trace.times.append(t)
         trace.rows.append(tuple(arr[j] for arr, j, _ in cols))
         trace.diagnostic_ciphertexts = _diagnostic(flags)
@@ -334,6 +465,7 @@ def simulate(
         for s in slots.values():
             cache.release(s.inst, healthy)
         trace.component_ns = {n: s.step_ns for n, s in slots.items()}
+        trace.binary_bytes = sum(s.moved for s in slots.values())
     return trace
 
 
@@ -343,7 +475,7 @@ def _watch(slots: dict[str, _Slot], watch: list[VarRef]) -> None:
         names = [r.var for r in watch if r.comp == name]
         if names:
             variables = variables_of(s.comp.md)
-            s.watch = _Group("Integer", [variables[n].valueReference for n in names])
+            s.watch = _Group("Integer", [variables[n].valueReference for n in names], s.raw.ctype["Integer"])
             s.watch_keys = [f"{name}.{n}" for n in names]
 
 
@@ -369,6 +501,9 @@ def _initialize(graph: Graph, slots: dict[str, _Slot]) -> None:
         s.pull(t)
     for name in dependency_order(list(graph.components), graph.connections):
         s = slots[name]
+        for c in graph.connections:
+            if c.initial and c.dst.comp == name:
+                _move_once(graph, slots[c.src.comp], s, c, t)
         s.push(t)
         s.check(s.raw.exit_initialization_mode(s.handle), "fmi2ExitInitializationMode", t)
         s.pull(t)

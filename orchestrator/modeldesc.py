@@ -10,7 +10,9 @@ from __future__ import annotations
 import io
 import json
 import stat
+import xml.etree.ElementTree as ET
 import zipfile
+from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
@@ -32,13 +34,14 @@ def start_value(v: ModelVariable) -> Any:
     """The model description's start value of a variable, typed, or None."""
     if v.start is None:
         return None
-    if v.type == "Real":
+    kind = exchange_kind(v.type)
+    if kind == "Real":
         return float(v.start)
-    if v.type in ("Integer", "Enumeration"):
+    if kind == "Integer":
         return int(v.start)
-    if v.type == "Boolean":
+    if kind == "Boolean":
         return v.start in ("true", "1")
-    return v.start
+    return v.start  # a String, or a Binary's start as hex text
 
 
 def description_xml(fmu: Path | IO[bytes], label: str) -> bytes:
@@ -101,7 +104,7 @@ def _within_limits(path: str, mtime_ns: int, size: int) -> None:
 
 
 def describe_fmu(path: Path, where: str = "") -> ModelDescription:
-    """The model description of an FMI 2.0 Co-Simulation FMU, or a UserError saying why not."""
+    """The model description of an FMI 2.0 or 3.0 Co-Simulation FMU, or a UserError saying why not."""
     prefix = f"{where}: " if where else ""
     shown = quoted(str(path))
     try:
@@ -121,11 +124,72 @@ def describe_fmu(path: Path, where: str = "") -> ModelDescription:
         md = _describe_cached(str(path.resolve()), st.st_mtime_ns, st.st_size)
     except Exception as exc:
         raise UserError(f"{prefix}cannot read the model description of {shown}: {str(exc)[:300]}") from None
-    if md.fmiVersion != "2.0":
-        raise UserError(f"{prefix}{shown} is an FMI {md.fmiVersion} FMU (expected FMI 2.0 Co-Simulation)")
+    if md.fmiVersion not in ("2.0", "3.0"):
+        raise UserError(f"{prefix}{shown} is an FMI {md.fmiVersion} FMU (expected FMI 2.0 or 3.0 "
+                        "Co-Simulation)")
     if md.coSimulation is None:
-        raise UserError(f"{prefix}{shown} does not support Co-Simulation (expected FMI 2.0 Co-Simulation)")
+        raise UserError(f"{prefix}{shown} does not support Co-Simulation (expected FMI 2.0 or 3.0 "
+                        "Co-Simulation)")
+    if md.fmiVersion == "3.0":
+        _fixed_step_only(md, f"{prefix}{shown}")
     return md
+
+
+def _fixed_step_only(md: ModelDescription, where: str) -> None:
+    """What the masters run of FMI 3.0: fixed-step Co-Simulation of scalars and Binary values,
+    never entering event mode (every CS FMU allows that). Clocks need event mode, and array
+    variables a per-element exchange neither master has: refused, naming the first."""
+    for v in md.modelVariables:
+        if v.type == "Clock" or v.clocks:
+            what = "a Clock" if v.type == "Clock" else "clocked"
+            raise UserError(f"{where}: variable '{v.name}' is {what} "
+                            "(expected an FMU without clocks: EncDyn runs FMI 3.0 as fixed-step "
+                            "Co-Simulation without event mode)")
+        if v.dimensions:
+            raise UserError(f"{where}: variable '{v.name}' is an array (expected scalar and Binary "
+                            "variables: EncDyn's masters exchange no FMI 3.0 arrays)")
+
+
+# The FMI 3.0 types and the FMI 2.0 family each travels as in the masters (docs/graph.md).
+FMI3_KINDS = {"Float64": "Real", "Int32": "Integer", "Boolean": "Boolean", "String": "String",
+              "Binary": "Binary"}
+
+
+def exchange_kind(fmi_type: str) -> str:
+    """The get/set family a variable type travels in: an Enumeration as an Integer, FMI 3.0's
+    Float64 and Int32 as FMI 2.0's Real and Integer (so the two versions connect); other FMI 3.0
+    types (Float32, Int8, ...) keep their name, which no family accepts."""
+    if fmi_type == "Enumeration":
+        return "Integer"
+    return FMI3_KINDS.get(fmi_type, fmi_type)
+
+
+@dataclass(frozen=True)
+class BinaryVariable:
+    """What FMPy's model description leaves out of an FMI 3.0 Binary variable."""
+
+    mime_type: str
+    max_size: int | None  # None: the FMU sets no bound
+
+
+@cache
+def _binaries_cached(path: str, mtime_ns: int, size: int) -> dict[str, BinaryVariable]:
+    del mtime_ns, size
+    root = ET.fromstring(description_xml(Path(path), path))  # within the limits
+    out = {}
+    for v in root.iter("Binary"):
+        size_text = v.get("maxSize")
+        out[v.get("name", "")] = BinaryVariable(v.get("mimeType", "application/octet-stream"),
+                                                int(size_text) if size_text and size_text.isdigit() else None)
+    return out
+
+
+def binary_variables(path: Path, md: ModelDescription) -> dict[str, BinaryVariable]:
+    """The Binary variables of an FMU (none in FMI 2.0), by name, with mimeType and maxSize."""
+    if md.fmiVersion != "3.0":
+        return {}
+    st = path.stat()
+    return _binaries_cached(str(path.resolve()), st.st_mtime_ns, st.st_size)
 
 
 def check_binary(path: Path, md: ModelDescription, where: str) -> None:
@@ -134,7 +198,8 @@ def check_binary(path: Path, md: ModelDescription, where: str) -> None:
     had begun). `encdyn inspect` does not ask: describing another platform's FMU is fine."""
     import fmpy
 
-    member = f"binaries/{fmpy.platform}/{md.coSimulation.modelIdentifier}{fmpy.sharedLibraryExtension}"
+    platform = fmpy.platform_tuple if md.fmiVersion == "3.0" else fmpy.platform
+    member = f"binaries/{platform}/{md.coSimulation.modelIdentifier}{fmpy.sharedLibraryExtension}"
     with zipfile.ZipFile(path) as z:
         names = z.namelist()
     if member in names:
@@ -155,7 +220,7 @@ CAPABILITIES = ("needsExecutionTool", "canBeInstantiatedOnlyOncePerProcess",
 
 
 def capabilities(md: ModelDescription) -> dict[str, bool]:
-    return {flag: bool(getattr(md.coSimulation, flag)) for flag in CAPABILITIES}
+    return {flag: bool(getattr(md.coSimulation, flag, False)) for flag in CAPABILITIES}
 
 
 def feedthrough(md: ModelDescription) -> dict[str, set[str]]:
@@ -172,7 +237,7 @@ def feedthrough(md: ModelDescription) -> dict[str, set[str]]:
 
 def convert_value(v: ModelVariable, value: Any, where: str, from_text: bool = False) -> Any:
     """Check a value for variable v; with from_text (--set), parse a string by v's type."""
-    kind = v.type
+    kind = "Enumeration" if v.type == "Enumeration" else exchange_kind(v.type)
     if from_text and isinstance(value, str) and kind != "String":
         value = parse_text(kind, value, where, v.name)
     ok = {

@@ -197,6 +197,7 @@ def _result(g: Graph, trace: Trace, ref: dict[str, np.ndarray] | None) -> RunRes
         "max_noise_bits": noise_bits,
         "unclassified_decryptions": metrics.unclassified_decryptions(trace.final),
         "ciphertext_bytes_per_step": g.ciphertext_bytes_per_step(),
+        "binary_bytes_per_step": _binary_per_step(g, trace),
         "diagnostic_ciphertexts": trace.diagnostic_ciphertexts,
         "cycle_time_us": cycle,
         "component_step_us": {n: metrics.time_stats_us(ns) for n, ns in trace.component_ns.items()},
@@ -208,6 +209,15 @@ def _result(g: Graph, trace: Trace, ref: dict[str, np.ndarray] | None) -> RunRes
         "message": None if trace.error is None else str(trace.error),
     }
     return RunResult(summary=summary, table=table, graph=g, message=summary["message"])
+
+
+def _binary_per_step(g: Graph, trace: Trace) -> float | None:
+    """The bytes of Binary values the connections moved per macro step, on average (each value
+    is as long as its ciphertext); None without Binary connections."""
+    if trace.binary_bytes is None or not any(c.binary for c in g.connections):
+        return None
+    steps = len(trace.macro_ns)
+    return trace.binary_bytes / steps if steps else 0.0
 
 
 def _finite(x: float | None) -> float | None:

@@ -43,9 +43,11 @@ def variant(repo_root, tmp_path, name: str, edit) -> str:
     return str(write_graph(tmp_path / f"{name}_variant.json", g))
 
 
-# (ciphertext connections in and out) x (points), N's bits, the lattice's t and nu = rho' - rho
+# (ciphertext connections in and out) x (points), N's bits, the lattice's t and nu = rho' - rho;
+# teleop_split's 6 gains cross once, at initialization: no signal of it repeats a constant
+# plaintext, so its kappa (a gcd over such repeats) is not found, N is factored only
 @pytest.mark.parametrize("name, seen, wire_bits, t, nu",
-                         [("teleop_split", 16 * 1001, 512, 8, 31),
+                         [("teleop_split", None, 512, 8, None),
                           ("duffing_split", 13 * 2001, 1820, 11, 35)])
 def test_the_dyer_key_falls_on_both_split_examples(repo_root, tmp_path, capsys, name, seen, wire_bits, t,
                                                    nu):
@@ -60,8 +62,12 @@ def test_the_dyer_key_falls_on_both_split_examples(repo_root, tmp_path, capsys, 
     assert found.startswith(f"  FOUND  {LATTICE}: key recovered from {t} ciphertexts in ")
     # the recovered p and kappa equal the key holders' (from their seed); every ciphertext in and
     # out decrypts with them to what the key holders' own key gives
-    assert found.endswith(f"N = p·q, κ of {nu} bits; p and κ are the key holders'; all {seen} recorded "
-                          "ciphertexts decrypt to what the key holders encrypted")
+    if nu is None:
+        assert found.endswith("N = p·q; κ not found (no signal with a constant plaintext), so N is "
+                              "factored only")
+    else:
+        assert found.endswith(f"N = p·q, κ of {nu} bits; p and κ are the key holders'; all {seen} recorded "
+                              "ciphertexts decrypt to what the key holders encrypted")
     assert lines[-1] == "1 finding"
     written = json.loads(report.read_text())
     assert written["findings"] == 1 and written["checks"][-1]["finding"] == found.split(f"{LATTICE}: ")[1]
@@ -75,8 +81,8 @@ def test_a_key_holder_in_test_bed_mode_is_a_finding_not_overridden(repo_root, tm
     assert code == 1
     assert (f"  FOUND  {GENERIC[0]}: site_m.diagnose = true: its ciphertexts carry their plaintext as a "
             "shadow to whoever receives them") in lines
-    assert (f"  FOUND  {GENERIC[2]}: 408 ciphertexts carry the diagnostic flag, the first entering on "
-            "'site_m.cxm' at point 0: its shadow holds the plaintext") in lines  # 8 signals, 51 points
+    assert (f"  FOUND  {GENERIC[2]}: 208 ciphertexts carry the diagnostic flag, the first entering on "
+            "'site_m.cxm' at point 0: its shadow holds the plaintext") in lines  # 4 signals x 51, 4 gains
 
 
 def test_one_ciphertext_wired_to_two_inputs_is_a_repeat(repo_root, tmp_path, capsys):

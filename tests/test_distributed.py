@@ -689,7 +689,8 @@ def test_a_component_served_over_mutual_tls_from_its_own_network_namespace(examp
 
 # --- the split-key examples: the keyless evaluator in its own serve, the key holders in the run
 
-SPLIT = ("teleop_split", "duffing_split")
+# and their FMI 3.0 twins, whose ciphertexts cross as one Binary value (a base64 text) each
+SPLIT = ("teleop_split", "duffing_split", "teleop_split_fmi3", "duffing_split_fmi3")
 
 
 def evaluator_of(graph: dict) -> str:

@@ -43,8 +43,12 @@ def contract_rows(repo_root: Path) -> dict[str, dict[str, set[str]]]:
     for line in text.split("\n## Split-key models\n", 1)[1].split("\n#", 1)[0].splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
         if len(cells) == 5 and cells[0].strip("`") in SPLIT_MODELS:
-            sets = [{n for group in re.findall(r"`([^`]+)`", c) for n in group.split()} for c in cells[2:]]
-            rows[cells[0].strip("`")] = dict(zip(("parameter", "input", "output"), sets, strict=True))
+            # the outputs cell may end "; calculated parameters `...`": those of that causality
+            outputs, _, calculated = cells[4].partition("calculated parameters")
+            sets = [{n for group in re.findall(r"`([^`]+)`", c) for n in group.split()}
+                    for c in (*cells[2:4], outputs, calculated)]
+            kinds = ("parameter", "input", "output", "calculatedParameter")
+            rows[cells[0].strip("`")] = dict(zip(kinds, sets, strict=True))
     return rows
 
 
@@ -340,21 +344,23 @@ def test_annotated_degree_scale_and_terms_are_what_the_evaluator_computes(
     pub.write_text(ctx.key_text())
     cloud = Instance(built_fmu_dir / f"{evaluator}.fmu", "cloud")
     try:
-        cloud.init(publicFile=str(pub))
-        wanted, steps = _ciphertexts(cloud, "input"), set()
+        # its ciphertext inputs, and the ciphertext parameters (the teleoperation's gains) that its
+        # key holders compute as calculated parameters: all set before it initializes
+        wanted, steps, given = _ciphertexts(cloud, "input") | _ciphertexts(cloud, "parameter"), set(), {}
         for name in SPLIT_MODELS:  # the key holders whose ciphertexts it takes
             holder = Instance(built_fmu_dir / f"{name}.fmu", name)
             try:
-                sent = _ciphertexts(holder, "output") & wanted
+                sent = (_ciphertexts(holder, "output") | _ciphertexts(holder, "calculatedParameter")) & wanted
                 if sent:  # a key holder sends its first ciphertexts at fmi2ExitInitializationMode
                     holder.init(cipher="monomials", resolution=0.005, keyFile=str(key), diagnose=False)
                     for c in sent:
-                        cloud.set(**dict(zip(_wire(cloud, c), holder.get(*_wire(holder, c)), strict=True)))
+                        given.update(zip(_wire(cloud, c), holder.get(*_wire(holder, c)), strict=True))
                     wanted -= sent
                     steps.add(holder.get("Ts")[0])
             finally:
                 holder.close()
         assert not wanted and len(steps) == 1
+        cloud.init(publicFile=str(pub), **given)
         cloud.step(steps.pop())
         measured = {}
         for c in _ciphertexts(cloud, "output"):

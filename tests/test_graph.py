@@ -79,7 +79,8 @@ CASES = {
     "output to output": (_set(["connections", 0, "to"], "b.y"),
                          ["$.connections[0].to: 'b.y' is an output (expected an input)"]),
     "from an input": (_set(["connections", 0, "from"], "c.u"),
-                      ["$.connections[0].from: 'c.u' is an input (expected an output)"]),
+                      ["$.connections[0].from: 'c.u' is an input (expected an output, or a calculated "
+                       "parameter into a parameter)"]),
     "input fed twice": (_connect("src.y", "c.u"),
                         ["$.connections[2].to: input 'c.u' is already fed by $.connections[1]"]),
     "value on a non-parameter": (_set(["components", "b", "parameters"], {"y": 1.0}),

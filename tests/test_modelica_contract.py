@@ -130,8 +130,13 @@ def declared(name: str, mods: dict[str, str] | None = None) -> tuple[dict[str, V
         assert m, f"{class_file(name)}: cannot read the declaration '{stmt}'"
         causality, type_, var, size, attrs, binding = m.groups()
         attrs_ = modifiers(attrs)
+        if causality == "parameter" and attrs_.get("fixed") == "false":  # computed by an initial algorithm
+            causality = "calculatedParameter"
         # Outputs are calculated (FMI initial="calculated"): their start is not part of the contract.
-        value = {"parameter": binding, "input": attrs_.get("start"), "output": None}[causality]
+        value = {"parameter": binding, "input": attrs_.get("start"), "output": None,
+                 "calculatedParameter": None}[causality]
+        if value is not None and (each := re.fullmatch(r"fill\((.+),\s*\w+\)", value)):
+            value = each.group(1)  # an array parameter c[n] = fill(x, n): each element starts at x
         decl = Var(causality, "", type_, None if value is None else literal(value, type_),
                    literal(attrs_["unit"], "String") if "unit" in attrs_ else None)
         # An array c[n] is exported as the scalar variables c[1]..c[n] (a ciphertext on a wire).
@@ -148,7 +153,7 @@ def modelica_interface(model: str) -> dict[str, Var]:
     found, discrete = declared(f"EncDyn.FMUs.{model}")
     out = {}
     for var, v in found.items():
-        if v.causality == "parameter":
+        if v.causality in ("parameter", "calculatedParameter"):
             variability = "fixed"
         elif v.type != "Real" or var.split("[")[0] in discrete:
             variability = "discrete"
@@ -161,9 +166,10 @@ def modelica_interface(model: str) -> dict[str, Var]:
 def native_interface(fmu: Path) -> dict[str, Var]:
     out = {}
     for v in read_model_description(str(fmu)).modelVariables:
-        if v.causality not in ("parameter", "input", "output"):
+        if v.causality not in ("parameter", "calculatedParameter", "input", "output"):
             continue
-        start = None if v.causality == "output" or v.start is None else literal(
+        computed = v.causality in ("output", "calculatedParameter")
+        start = None if computed or v.start is None else literal(
             f'"{v.start}"' if v.type == "String" else str(v.start), v.type)
         out[v.name] = Var(v.causality, v.variability, v.type, start, v.unit)
     return out
@@ -373,7 +379,9 @@ def test_split_formulation_matches_the_native_fmu(evaluator: str, function: str,
     # The evaluator computes, from what the key holders send at their scales, outputs of the scale,
     # degree, terms and products the native evaluator declares; every ciphertext sent is used.
     received = {wire: enc for holder in holders for wire, enc in sent(holder).items()}
-    inputs = {v.split("[")[0] for v, d in modelica_interface(evaluator).items() if d.causality == "input"}
+    # (its ciphertext inputs, and its ciphertext parameters: the gains, set once at initialization)
+    inputs = {v.split("[")[0] for v, d in modelica_interface(evaluator).items()
+              if d.causality == "input" or (d.causality == "parameter" and "[" in v)}
     assert set(received) == inputs, f"{evaluator}: inputs vs what the key holders send"
     native = native_encrypted_outputs(built_fmu_dir / f"{evaluator}.fmu")
     assert computed(function, "pack", received) == native

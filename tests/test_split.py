@@ -25,8 +25,9 @@ CASES = {
     "duffing_split": ("duffing_encrypted", {"sensor.x": "osc.x", "sensor.v": "osc.v"},
                       ("sensor",), "osc", dict(lambda_=256, rho_prime=36)),
 }
-# limbs of one ciphertext variable (docs/fmu_contract.md) x ciphertext connections x 4 bytes
-BYTES = {"teleop_split": 22 * (8 + 6 + 2) * 4, "duffing_split": 63 * (11 + 2) * 4}
+# limbs of one ciphertext variable (docs/fmu_contract.md) x ciphertext connections in a step x 4 bytes
+# (the teleoperation's 6 gains cross once, at initialization: its 8 signals and 2 commands per step)
+BYTES = {"teleop_split": 22 * (4 + 4 + 2) * 4, "duffing_split": 63 * (11 + 2) * 4}
 
 
 def keygen(out: Path, scheme: str, lambda_: int, rho_prime: int, seed: int = 1) -> Path:
@@ -101,4 +102,7 @@ def test_inspect_lists_an_evaluator_whose_inputs_are_all_ciphertexts(built_fmu_d
     lines = capsys.readouterr().out.splitlines()
     inputs = lines.index("inputs:")
     cts = lines[inputs + 1:lines.index("outputs:")]
-    assert len(cts) == 14 and all(": ciphertext, 22 Integer limbs " in line for line in cts)
+    assert len(cts) == 8 and all(": ciphertext, 22 Integer limbs " in line for line in cts)
+    # the gains are ciphertext parameters, set once from the key holders' calculated parameters
+    params = lines[lines.index("parameters:") + 1:inputs]
+    assert sum(": ciphertext, 22 Integer limbs " in line for line in params) == 6

@@ -10,12 +10,13 @@ void teleop_side(FmuInstance *fmu, TeleopSide *s) {
                       .values = {{m->xm, 1, m->cxm, "encrypting xm"},
                                  {m->vm, 1, m->cvm, "encrypting vm"},
                                  {m->am, 1, m->cam, "encrypting am"},
-                                 {TELEOP_SIGN(m->vm), 1, m->csm, "encrypting sign(vm)"},
-                                 {m->mm - m->mms, 1, m->cgm, "encrypting mm - mms"},
-                                 {m->kp, 1, m->ckp, "encrypting kp"},
-                                 {m->kd, 1, m->ckd, "encrypting kd"},
-                                 {m->cf * m->mu_m, 1, m->cfm, "encrypting cf mu_m"}},
-                      .n_values = 8};
+                                 {TELEOP_SIGN(m->vm), 1, m->csm, "encrypting sign(vm)"}},
+                      .n_values = 4,
+                      .gains = {{m->mm - m->mms, 1, m->cgm, "encrypting mm - mms"},
+                                {m->kp, 1, m->ckp, "encrypting kp"},
+                                {m->kd, 1, m->ckd, "encrypting kd"},
+                                {m->cf * m->mu_m, 1, m->cfm, "encrypting cf mu_m"}},
+                      .n_gains = 4};
 }
 
 TELEOP_KEYHOLDER_MODEL;

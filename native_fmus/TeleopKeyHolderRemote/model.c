@@ -10,10 +10,11 @@ void teleop_side(FmuInstance *fmu, TeleopSide *s) {
                       .values = {{m->xs, 1, m->cxs, "encrypting xs"},
                                  {m->vs, 1, m->cvs, "encrypting vs"},
                                  {m->as, 1, m->cas, "encrypting as"},
-                                 {TELEOP_SIGN(m->vs), 1, m->css, "encrypting sign(vs)"},
-                                 {m->ms - m->mms, 1, m->cgs, "encrypting ms - mms"},
-                                 {m->cf * m->mu_s, 1, m->cfs, "encrypting cf mu_s"}},
-                      .n_values = 6};
+                                 {TELEOP_SIGN(m->vs), 1, m->css, "encrypting sign(vs)"}},
+                      .n_values = 4,
+                      .gains = {{m->ms - m->mms, 1, m->cgs, "encrypting ms - mms"},
+                                {m->cf * m->mu_s, 1, m->cfs, "encrypting cf mu_s"}},
+                      .n_gains = 2};
 }
 
 TELEOP_KEYHOLDER_MODEL;

@@ -52,11 +52,13 @@ def split_row(model: dict[str, Any]) -> str:
     params, inputs, outputs = (_names(model, c) for c in ("parameter", "input", "output"))
     added = [v["name"] for v in SPLIT_PARAMETERS[model["split"]]]
     outputs += [v["name"] for v in SPLIT_OUTPUTS[model["split"]]]
+    calculated = _names(model, "calculatedParameter")  # computed once, at initialization
+    more = f"; calculated parameters {_cell(calculated)}" if calculated else ""
     if "cipher" in model:  # a key holder: the cipher parameters, then its key file
         cells = [f"{_cell(params)} + cipher parameters + {_cell(added)}", _cell(inputs),
-                 f"{_cell(outputs)} + diagnostics"]
+                 f"{_cell(outputs)} + diagnostics{more}"]
     else:
-        cells = [_cell(params + added), _cell(inputs), _cell(outputs)]
+        cells = [_cell(params + added), _cell(inputs), _cell(outputs) + more]
     return _row(model, cells)
 
 

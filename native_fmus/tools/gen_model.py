@@ -130,7 +130,10 @@ LIMB_BYTES = 4  # a limb of the packed wire form is an int32, little-endian in a
 # The mimeType of a ciphertext Binary (docs/fmu_contract.md): the layout of its bytes. The scheme
 # and key are in the value's own header (docs/ciphers.md), fixed by the FMU's parameters and files.
 WIRE_MIME_TYPE = "application/x-encdyn-ciphertext; layout=wire-limbs32"
-CAUSALITIES = {"parameter": "FMU_PARAMETER", "input": "FMU_INPUT", "output": "FMU_OUTPUT"}
+# A calculated parameter (computed at initialization, fixed from then on) is read like an output.
+CAUSALITIES = {"parameter": "FMU_PARAMETER", "input": "FMU_INPUT", "output": "FMU_OUTPUT",
+               "calculatedParameter": "FMU_OUTPUT"}
+COMPUTED = ("output", "calculatedParameter")  # the FMU sets them: no start, initial="calculated"
 LOG_CATEGORIES = ["logStatusWarning", "logStatusError", "logAll"]
 FLAGS = ("canBeInstantiatedOnlyOncePerProcess", "needsExecutionTool")  # optional, false by default
 
@@ -158,7 +161,7 @@ def load(path: Path, fmi: int = 2) -> dict[str, Any]:
         first_output = next(i for i, v in enumerate(variables) if v["causality"] == "output")
         variables[first_output:first_output] = [dict(v, causality="parameter") for v in params]
         # Conservatively, the initial diagnostics depend on every parameter and input.
-        knowns = [v["name"] for v in variables if v["causality"] != "output"]
+        knowns = [v["name"] for v in variables if v["causality"] not in COMPUTED]
         variables += [
             dict(v, type="Integer", causality="output", variability="discrete", initialDependencies=knowns)
             for v in DIAGNOSTICS
@@ -176,6 +179,10 @@ def load(path: Path, fmi: int = 2) -> dict[str, Any]:
             for v in SPLIT_OUTPUTS[role]
         ]
     names = [v["name"] for v in variables]
+    parameters = [v["name"] for v in variables if v["causality"] == "parameter"]
+    for v in variables:  # computed at initialization from the parameters (and the key)
+        if v["causality"] == "calculatedParameter":
+            v.setdefault("initialDependencies", parameters)
     for i, v in enumerate(variables):
         v.setdefault("type", "Real")
         v["vr"] = i + 1
@@ -184,12 +191,12 @@ def load(path: Path, fmi: int = 2) -> dict[str, Any]:
             raise DescriptionError(f"{where} is declared more than once")
         if v["causality"] not in CAUSALITIES:
             raise DescriptionError(f"{where}: causality must be one of {sorted(CAUSALITIES)}")
-        if v["causality"] != "output" and v.get("start") is None:
+        if v["causality"] not in COMPUTED and v.get("start") is None:
             raise DescriptionError(f"{where}: a {v['causality']} needs a start value")
         if v.get("unit") is not None and v["unit"] not in UNITS:
             raise DescriptionError(f"{where}: unit '{v['unit']}' is not one of {sorted(UNITS)}")
         for dep in v.get("initialDependencies", []):
-            if dep not in names or variables[names.index(dep)]["causality"] == "output":
+            if dep not in names or variables[names.index(dep)]["causality"] in COMPUTED:
                 raise DescriptionError(f"{where}: initial dependency '{dep}' is not a parameter or input")
     model["variables"] = variables
     for factor in model.get("encryptedFactors", []):
@@ -229,13 +236,13 @@ def expand_ciphertexts(
             continue
         if fmi == 3:
             binary = dict(v, type="Binary", array=v["name"], index=1, maxSize=LIMB_BYTES * n)
-            if v["causality"] == "input":
+            if v["causality"] in ("input", "parameter"):
                 binary["start"] = ""
             out.append(binary)
             continue
         for i in range(1, n + 1):
             element = dict(v, name=f"{v['name']}[{i}]", type="Integer", array=v["name"], index=i)
-            if v["causality"] == "input":
+            if v["causality"] in ("input", "parameter"):
                 element["start"] = 0
             out.append(element)
     return out
@@ -251,7 +258,7 @@ def fmt_start(v: dict[str, Any]) -> str:
 
 
 def variability(v: dict[str, Any], model: dict[str, Any]) -> str:
-    if v["causality"] == "parameter":
+    if v["causality"] in ("parameter", "calculatedParameter"):
         return "fixed"
     if v["type"] != "Real":
         return "discrete"
@@ -281,13 +288,13 @@ def model_description(model: dict[str, Any]) -> str:
             f'name="{q(v["name"])}" valueReference="{v["vr"]}" causality="{v["causality"]}"'
             f' variability="{variability(v, model)}"'
         )
-        if v["causality"] == "output":
+        if v["causality"] in COMPUTED:
             attrs += ' initial="calculated"'
         elif v["causality"] == "parameter":
             attrs += ' initial="exact"'
         attrs += f' description="{q(v["description"])}"'
         type_attrs = f' unit="{q(v["unit"])}"' if v.get("unit") else ""
-        if v["causality"] != "output":
+        if v["causality"] not in COMPUTED:
             type_attrs += f' start="{q(fmt_start(v))}"'
         out.append(f"    <ScalarVariable {attrs}>")
         out.append(f"      <{v['type']}{type_attrs}/>")
@@ -298,7 +305,7 @@ def model_description(model: dict[str, Any]) -> str:
     # No direct feedthrough: no output depends on an input at the same communication point.
     out += [f'      <Unknown index="{v["vr"]}" dependencies=""/>' for v in outputs]
     out += ["    </Outputs>", "    <InitialUnknowns>"]
-    for v in outputs:
+    for v in initial_unknowns(model):
         deps = " ".join(str(i) for i in sorted(index[d] for d in v.get("initialDependencies", [])))
         out.append(f'      <Unknown index="{v["vr"]}" dependencies="{deps}"/>')
     out += ["    </InitialUnknowns>", "  </ModelStructure>", "</fmiModelDescription>", ""]
@@ -379,7 +386,7 @@ def model_description3(model: dict[str, Any]) -> str:
             f'name="{q(v["name"])}" valueReference="{v["vr"]}" causality="{v["causality"]}"'
             f' variability="{variability(v, model)}"'
         )
-        if v["causality"] == "output":
+        if v["causality"] in COMPUTED:
             attrs += ' initial="calculated"'
         elif v["causality"] == "parameter":
             attrs += ' initial="exact"'
@@ -388,7 +395,7 @@ def model_description3(model: dict[str, Any]) -> str:
             attrs += f' unit="{q(v["unit"])}"'
         if kind == "Binary":
             attrs += f' mimeType="{q(WIRE_MIME_TYPE)}" maxSize="{v["maxSize"]}"'
-        has_start = v["causality"] != "output"
+        has_start = v["causality"] not in COMPUTED
         if kind in ("String", "Binary"):  # FMI 3.0: their start values are <Start> elements
             start = f'<Start value="{q(fmt_start(v))}"/>' if has_start else ""
             out.append(f"    <{kind} {attrs}>{start}</{kind}>" if start else f"    <{kind} {attrs}/>")
@@ -400,7 +407,7 @@ def model_description3(model: dict[str, Any]) -> str:
     outputs = [v for v in model["variables"] if v["causality"] == "output"]
     # No direct feedthrough: no output depends on an input at the same communication point.
     out += [f'    <Output valueReference="{v["vr"]}" dependencies=""/>' for v in outputs]
-    for v in outputs:
+    for v in initial_unknowns(model):
         deps = " ".join(str(i) for i in sorted(index[d] for d in v.get("initialDependencies", [])))
         out.append(f'    <InitialUnknown valueReference="{v["vr"]}" dependencies="{deps}"/>')
     out.append("  </ModelStructure>")
@@ -409,6 +416,12 @@ def model_description3(model: dict[str, Any]) -> str:
                 "    </Annotation>", "  </Annotations>"]
     out += ["</fmiModelDescription>", ""]
     return "\n".join(out)
+
+
+def initial_unknowns(model: dict[str, Any]) -> list[dict[str, Any]]:
+    """What initialization computes, in value reference order: the outputs and the calculated
+    parameters."""
+    return [v for v in model["variables"] if v["causality"] in COMPUTED]
 
 
 def c_string(s: str) -> str:
@@ -479,7 +492,7 @@ def variable_rows(model: dict[str, Any]) -> list[list[str]]:
     for v in model["variables"]:
         if v.get("index", 1) != 1:
             continue
-        start = fmt_start(v) if v["causality"] != "output" else ""
+        start = fmt_start(v) if v["causality"] not in COMPUTED else ""
         name, vr = v["name"], str(v["vr"])
         kind = v["type"]
         if kind == "Binary":

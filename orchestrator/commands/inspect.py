@@ -10,7 +10,7 @@ from typing import Any
 
 from encdyn.errors import UserError
 from encdyn.graph import Graph, ciphertexts_of, limb_of, load_graph
-from encdyn.modeldesc import capabilities, describe_fmu, feedthrough, start_value
+from encdyn.modeldesc import binary_variables, capabilities, describe_fmu, feedthrough, start_value
 
 # What a capability flag that is true means for a graph (docs/graph.md, "Capability flags").
 _FLAG_NOTES = {
@@ -32,6 +32,7 @@ def fmu_info(path: Path) -> dict[str, Any]:
     md = describe_fmu(path)
     direct = feedthrough(md)
     cts = ciphertexts_of(md)
+    binaries = binary_variables(path, md)
     return {
         "fmu": str(path),
         "model": md.modelName,
@@ -42,7 +43,9 @@ def fmu_info(path: Path) -> dict[str, Any]:
         "variables": [
             {"name": v.name, "causality": v.causality, "variability": v.variability, "type": v.type,
              "start": start_value(v), "unit": v.unit, "description": v.description,
-             **({"direct_feedthrough": sorted(direct.get(v.name, ()))} if v.causality == "output" else {})}
+             **({"direct_feedthrough": sorted(direct.get(v.name, ()))} if v.causality == "output" else {}),
+             **({"mimeType": binaries[v.name].mime_type, "maxSize": binaries[v.name].max_size}
+                if v.name in binaries else {})}
             for v in md.modelVariables if not limb_of(cts, v.name)
         ],
         "ciphertexts": [{"name": c.name, "causality": c.causality, "limbs": len(c.limbs),
@@ -63,8 +66,8 @@ def graph_info(g: Graph) -> dict[str, Any]:
                                for k, v in c.resolved_parameters().items()}}
             for n, c in g.components.items()
         },
-        "connections": [{"from": str(c.src), "to": str(c.dst), **({"limbs": c.limbs} if c.limbs else {})}
-                        for c in g.connections],
+        "connections": [{"from": str(c.src), "to": str(c.dst), **({"limbs": c.limbs} if c.limbs else {}),
+                         **({"binary": True} if c.binary else {})} for c in g.connections],
         "experiment": {"start": g.start, "stop": g.stop, "step": g.step, "steps": g.n_steps(),
                        "algorithm": g.algorithm, "order": g.order},
         "record": [str(r) for r in g.record],
@@ -94,7 +97,12 @@ def _text_fmu(info: dict[str, Any]) -> str:
             if v.get("direct_feedthrough"):
                 ft = f" (direct feedthrough from {', '.join(v['direct_feedthrough'])})"
             desc = f"  -- {v['description']}" if v["description"] else ""
-            lines.append(f"  {v['name']}: {v['type']}{start}{unit}{ft}{desc}")
+            kind = v["type"]
+            if "maxSize" in v:  # a Binary: its bound and layout, never its start bytes
+                start = ""
+                size = "no maxSize" if v["maxSize"] is None else f"maxSize {v['maxSize']} bytes"
+                kind = f"Binary ({size}, {v['mimeType']})"
+            lines.append(f"  {v['name']}: {kind}{start}{unit}{ft}{desc}")
         for c in cts:
             desc = f"  -- {c['description']}" if c["description"] else ""
             lines.append(f"  {c['name']}: ciphertext, {c['limbs']} Integer limbs "
@@ -112,7 +120,7 @@ def _text_graph(info: dict[str, Any]) -> str:
             lines.append(f"    {k} = {json.dumps(p['value'])}{mark}")
     lines.append("connections:")
     lines += [f"  {c['from']} -> {c['to']}" + (f" (ciphertext, {c['limbs']} limbs)" if "limbs" in c else "")
-              for c in info["connections"]] or ["  (none)"]
+              + (" (Binary)" if c.get("binary") else "") for c in info["connections"]] or ["  (none)"]
     lines.append(f"experiment: {e['start']:g} .. {e['stop']:g} s, step {e['step']:g} s ({e['steps']} steps), "
                  f"{e['algorithm']}, order {' -> '.join(e['order'])}")
     lines.append(f"record: {', '.join(info['record'])}")

@@ -74,9 +74,13 @@ def one_line(result: RunResult, out_dir: Path) -> str:
 def ciphertext_text(s: dict[str, Any]) -> str:
     """What crossed FMU boundaries as ciphertexts, and whether their shadows showed plaintext."""
     n = s["ciphertext_bytes_per_step"]
-    if n == 0:
+    binary = s.get("binary_bytes_per_step")
+    if n == 0 and binary is None:
         return ""
     shown = " (diagnostic: the shadows carried plaintext across)" if s["diagnostic_ciphertexts"] else ""
+    if binary is not None:  # measured: each Binary value is as long as its ciphertext
+        mean = f"{n + binary:.1f}".removesuffix(".0")
+        return f", ciphertexts {mean} B/step as Binary{shown}"
     return f", ciphertexts {n} B/step{shown}"
 
 

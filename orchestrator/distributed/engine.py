@@ -25,6 +25,7 @@ and, after a fault, where and why the run stopped.
 from __future__ import annotations
 
 import asyncio
+import binascii
 import logging
 import ssl
 import time
@@ -152,13 +153,16 @@ class _Run:
         self.g, self.links, self.trace, self.progress = graph, links, trace, progress
         self.site = {m: s.name for s in trace.sites for m in s.members}
         # between sites: mosaik connections; inside one: the site's own
-        self.inside = [c for c in graph.connections if self.site[c.src.comp] == self.site[c.dst.comp]]
-        self.between = [c for c in graph.connections if c not in self.inside]
+        # (an initial connection moves once, in the initialization the master drives)
+        steps = [c for c in graph.connections if not c.initial]
+        self.inside = [c for c in steps if self.site[c.src.comp] == self.site[c.dst.comp]]
+        self.between = [c for c in steps if c not in self.inside]
         self.final_keys = [str(r) for r in final_vars]
         self.watching = [str(r) for r in watch]
         # the flags limb of each ciphertext on a wire: does it carry its shadow (plaintext)?
         self.flags = [VarRef(c.src.comp, f"{c.src.var}[{FLAGS_LIMB + 1}]")
                       for c in graph.connections if c.limbs]
+        self.flags += [c.src for c in graph.connections if c.binary]  # the flags limb read from its text
         collected = [*graph.record, *final_vars, *watch, *self.flags]
         self.collected = list(dict.fromkeys(collected))  # each once, in order
         self.keys = [(str(r), r.comp, r.var) for r in self.collected]
@@ -191,7 +195,8 @@ class _Run:
             source = {"fmu": str(comp.fmu)}
         ends = [(c.dst, c.limbs) for c in self.g.connections] + [(c.src, c.limbs) for c in self.g.connections]
         return {"component": name, **source, "parameters": comp.parameters,
-                "inputs": [c.dst.var for c in self.g.connections if c.dst.comp == name],
+                "inputs": [c.dst.var for c in self.g.connections if c.dst.comp == name and not c.initial],
+                "initial_inputs": [c.dst.var for c in self.g.connections if c.dst.comp == name and c.initial],
                 "outputs": self.reads(name),
                 "sends": self.sends(name),
                 "limbs": {end.var: n for end, n in ends if end.comp == name and n}}  # its ciphertexts
@@ -232,7 +237,7 @@ class _Run:
         for key in self.final_keys:
             tr.final[key] = values[key]
         if not tr.diagnostic_ciphertexts:
-            tr.diagnostic_ciphertexts = any(values[key] & DIAGNOSTIC for key in self.flag_keys)
+            tr.diagnostic_ciphertexts = any(_flags_of(values[key]) & DIAGNOSTIC for key in self.flag_keys)
         hit = [key for key in self.watching if values[key] > 0]
         for key in hit:
             tr.first_positive[key] = k
@@ -391,3 +396,12 @@ def engine_summary(trace: DistributedTrace) -> dict[str, Any]:
     return {"engine": "mosaik", "components": comps, "simulators": sims,
             "bytes_per_step": total / steps if steps and trace.wire else None,
             "stopped": None if trace.stopped is None else trace.stopped.describe()}
+
+
+def _flags_of(value: Any) -> int:
+    """A ciphertext's flags limb: collected as an Integer limb, or read from a Binary's base64
+    text (its fourth little-endian int32; an empty or short value has none)."""
+    if not isinstance(value, str):
+        return int(value)
+    raw = binascii.a2b_base64(value[:24])  # 24 characters: the first 18 bytes, the header's 16
+    return int.from_bytes(raw[4 * FLAGS_LIMB:4 * FLAGS_LIMB + 4], "little") if len(raw) >= 16 else 0

@@ -4,7 +4,8 @@ step): each component an entity, of a model named after it.
 The master sends everything at `init`: the experiment and the algorithm, and for each component
 (in stepping order) its name, its FMU (a path, or a model name looked up in the serve's own
 directory), parameters, and the inputs it will set and the outputs it will read; a ciphertext
-is one value (encdyn.distributed.wire). The connections between the site's own components
+is one value (encdyn.distributed.wire), and so is an FMI 3.0 Binary (the base64 text of its bytes,
+at most its maxSize). The connections between the site's own components
 never leave it: a step runs them as the local master does (encdyn.master), whose FMU calls these are,
 so a component computes here exactly what it computes in-process. Initialization is driven by
 the master through extra methods, in the local master's order: `outputs_now` after entering
@@ -16,6 +17,7 @@ the exception's message, so the master can name the component and its address.
 
 from __future__ import annotations
 
+import binascii
 import json
 import re
 from pathlib import Path
@@ -27,8 +29,8 @@ from encdyn.distributed.wire import LIMB_BYTES, limbs_of, text_of
 from encdyn.errors import UserError, quoted
 from encdyn.fmucache import FmuCache
 from encdyn.graph import Component, ciphertexts_of, is_file_parameter
-from encdyn.master import FmuError, SimulationEnded, _Group, _groups, _index, _Slot
-from encdyn.modeldesc import describe_fmu, description_xml, variables_of
+from encdyn.master import FmuError, SimulationEnded, _Binaries, _Group, _groups, _index, _Slot
+from encdyn.modeldesc import binary_variables, describe_fmu, description_xml, exchange_kind, variables_of
 
 # The pace ring (engine.py): every entity has an output PACE (its steps done) and an input
 # PACE_IN (ignored), so that the run can chain the sites with time-shifted connections.
@@ -167,16 +169,57 @@ class _Wire:
             self.values[self.i] = src.values[src.i]
 
 
+class _BinaryWire:
+    """An FMI 3.0 Binary value in its component's Binary group: the first sizes[j] bytes of buffer
+    j. Between sites one base64 text, refused past the buffer (the variable's maxSize)."""
+
+    def __init__(self, group: _Binaries, j: int, what: str) -> None:
+        self.group, self.j, self.what = group, j, what
+        self.bytes = memoryview(group.buffers[j]).cast("B")
+        self.limbs = 0
+
+    def get(self) -> str:
+        return binascii.b2a_base64(self.bytes[:self.group.sizes[self.j]], newline=False).decode("ascii")
+
+    def put(self, value: Any) -> None:
+        cap = len(self.bytes)
+        raw = b""
+        # the text is bounded before it is decoded: 4 characters per 3 bytes of maxSize
+        if isinstance(value, str) and len(value) <= 4 * (cap // 3 + 1):
+            try:
+                raw = binascii.a2b_base64(value, strict_mode=True)
+            except (binascii.Error, ValueError):
+                value = None
+        if not isinstance(value, str) or len(raw) > cap:
+            raise ValueError(f"{self.what}: expected the base64 text of a Binary of at most {cap} bytes "
+                             f"(its maxSize), got {str(value)[:40]!r}")
+        self._set(raw)
+
+    def take(self, src: Any) -> None:
+        self._set(src.bytes[:src.group.sizes[src.j]])
+
+    def _set(self, raw: bytes | memoryview) -> None:
+        if len(raw) > len(self.bytes):
+            raise ValueError(f"{self.what}: a Binary of {len(raw)} bytes, more than its maxSize of "
+                             f"{len(self.bytes)} bytes")
+        self.bytes[:len(raw)] = raw
+        self.group.sizes[self.j] = len(raw)
+
+
 class _Member:
     """One component of the site: its instance, the values it exchanges by name, and the
     connections into it from the site's other components."""
 
-    def __init__(self, slot: _Slot, inputs: list[str], outputs: list[str], sends: list[str]) -> None:
+    def __init__(self, slot: _Slot, inputs: list[str], outputs: list[str], sends: list[str],
+                 initial: list[str]) -> None:
         self.slot, self.name = slot, slot.name
-        slot.writes, self.inputs = _wires(slot.comp, inputs)
-        slot.reads, self.outputs = _wires(slot.comp, outputs)
+        slot.writes, slot.binary_writes, self.inputs = _wires(slot, inputs)
+        slot.reads, slot.binary_reads, self.outputs = _wires(slot, outputs)
+        # parameters set once, from calculated parameters, before initialization ends
+        self.initial, self.initial_binary, wires = _wires(slot, initial)
+        self.at_init = {**self.inputs, **wires}
         self.sending = [(n, self.outputs[n]) for n in sends]  # what a step answers with
-        self.links: list[tuple[_Wire, _Wire]] = []  # (into this one, from a site member)
+        self.links: list[tuple[Any, Any]] = []  # (into this one, from a site member): _Wire or _BinaryWire
 
     def values(self) -> dict[str, Any]:
         return {n: w.get() for n, w in self.outputs.items()}
@@ -189,8 +232,9 @@ class _Member:
         return out
 
     def take(self, values: dict[str, Any]) -> None:
+        """The values at initialization: inputs and the parameters of initial connections."""
         for name, value in values.items():
-            self.inputs[name].put(value)
+            self.at_init[name].put(value)
 
     def push(self, t: float) -> None:
         for dst, src in self.links:
@@ -198,16 +242,33 @@ class _Member:
         self.slot.push(t)
 
 
-def _wires(comp: Component, names: list[str]) -> tuple[dict[str, _Group], dict[str, _Wire]]:
-    """The read or write groups for these names (a ciphertext as its limbs, adjacent) and where
-    each name's value is in them."""
+def _wires(slot: _Slot, names: list[str]) -> tuple[dict[str, _Group], _Binaries | None, dict[str, Any]]:
+    """The read or write groups for these names (a ciphertext as its limbs, adjacent; the Binary
+    ones in one group, each with a buffer of its maxSize) and where each name's value is in them."""
+    comp = slot.comp
     cts = ciphertexts_of(comp.md)
+    variables = variables_of(comp.md)
+    binaries = [n for n in names if n in variables and exchange_kind(variables[n].type) == "Binary"]
     scalars = [limb.name for n in names if n in cts for limb in cts[n].limbs]
-    scalars = list(dict.fromkeys([*scalars, *(n for n in names if n not in cts)]))
-    groups = _groups(comp, scalars)
+    scalars = list(dict.fromkeys([*scalars, *(n for n in names if n not in cts and n not in binaries)]))
+    groups = _groups(slot, scalars)
     index = _index(comp, groups, scalars)
-    out = {}
+    out: dict[str, Any] = {}
+    binary = None
+    if binaries:
+        facts = binary_variables(comp.fmu, comp.md)
+        sizes = [facts[n].max_size for n in binaries]
+        if None in sizes:
+            raise SimFailure(comp.name, "fmi3InstantiateCoSimulation", f"refused: Binary variable "
+                             f"'{binaries[sizes.index(None)]}' has no maxSize (expected a bound for what "
+                             "crosses between sites)", 0.0)
+        binary = _Binaries(binaries, [variables[n].valueReference for n in binaries], sizes)  # type: ignore[arg-type]
+        for j, n in enumerate(binaries):
+            binary.values[j] = binary.pointer(j)  # as an input, set from its own buffer
+            out[n] = _BinaryWire(binary, j, f"{comp.name}.{n}")
     for n in names:
+        if n in binaries:
+            continue
         if n in cts:
             group, i = index[cts[n].limbs[0].name]
             assert all(index[limb.name] == (group, i + k) for k, limb in enumerate(cts[n].limbs))
@@ -215,7 +276,7 @@ def _wires(comp: Component, names: list[str]) -> tuple[dict[str, _Group], dict[s
         else:
             group, i = index[n]
             out[n] = _Wire(group.values, i, 0, f"{comp.name}.{n}")
-    return groups, out
+    return groups, binary, out
 
 
 class FmuSimulator(mosaik_api_v3.Simulator):
@@ -291,7 +352,7 @@ class FmuSimulator(mosaik_api_v3.Simulator):
                              f"{md.guid}, not {quoted(spec['guid'])} as the run's copy of it", self.start)
         comp = Component(name=name, fmu=path, md=md, parameters=parameters)
         cts = ciphertexts_of(md)
-        unknown = [n for n in [*spec["inputs"], *spec["outputs"], *comp.parameters]
+        unknown = [n for n in [*spec["inputs"], *spec["initial_inputs"], *spec["outputs"], *comp.parameters]
                  if n not in variables_of(md) and n not in cts]
         if unknown:
             raise SimFailure(name, "fmi2Instantiate", f"refused: '{unknown[0]}' is not a variable of "
@@ -308,7 +369,8 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         slot = _Slot(comp, inst)
         if any(n not in spec["outputs"] for n in spec["sends"]):
             raise SimFailure(name, "fmi2Instantiate", "refused: a value to send that is not read", self.start)
-        self.members[name] = _Member(slot, spec["inputs"], spec["outputs"], spec["sends"])
+        self.members[name] = _Member(slot, spec["inputs"], spec["outputs"], spec["sends"],
+                                     spec["initial_inputs"])
         self.say(f"instantiated component '{name}' ({md.modelName}) from {path}")
         try:
             slot.set_parameters(self.start)
@@ -360,6 +422,7 @@ class FmuSimulator(mosaik_api_v3.Simulator):
         m, t = self.member(component), self.start
         m.take(inputs)
         try:
+            m.slot.set_groups(m.initial, m.initial_binary, t)
             m.slot.push(t)
             m.slot.check(m.slot.raw.exit_initialization_mode(m.slot.handle), "fmi2ExitInitializationMode", t)
             m.slot.pull(t)

@@ -8,6 +8,7 @@ and what was expected.
 from __future__ import annotations
 
 import copy
+import functools
 import json
 import math
 import os
@@ -32,6 +33,7 @@ from encdyn.graph.model import (
 from encdyn.graph.order import dependency_order, feedthrough_cycle
 from encdyn.graph.schema import first_schema_error
 from encdyn.graph.wiring import (
+    binary_wire,
     ciphertexts_of,
     expand_connection,
     limb_of,
@@ -39,7 +41,15 @@ from encdyn.graph.wiring import (
     variable_names,
     whole_ciphertexts,
 )
-from encdyn.modeldesc import article, check_binary, convert_value, describe_fmu, start_value, variables_of
+from encdyn.modeldesc import (
+    article,
+    check_binary,
+    convert_value,
+    describe_fmu,
+    exchange_kind,
+    start_value,
+    variables_of,
+)
 
 if TYPE_CHECKING:  # fmpy is imported where used: `encdyn --help` does not need it
     from fmpy.model_description import ModelDescription, ModelVariable
@@ -339,9 +349,9 @@ class _Loader:
         out = []
         for i, t in enumerate(texts):
             ref, v = self._varref(comps, t, f"{where}[{i}]")
-            if v.type not in EXCHANGED_TYPES:
+            if exchange_kind(v.type) not in EXCHANGED_TYPES:
                 raise self.fail(f"{where}[{i}]", f"'{ref}' is {article(v.type)} (expected a Real, Integer, "
-                                "Boolean or Enumeration variable)")
+                                "Boolean or Enumeration variable, or FMI 3.0's Float64 or Int32)")
             out.append(ref)
         return out
 
@@ -360,19 +370,28 @@ class _Loader:
             where = f"$.connections[{i}]"
             src, stype, scaus, sn = self._endpoint(comps, c["from"], where + ".from")
             dst, dtype, dcaus, dn = self._endpoint(comps, c["to"], where + ".to")
-            if scaus != "output":
-                raise self.fail(where + ".from", f"'{src}' is {article(scaus)} (expected an output)")
-            if dcaus != "input":
-                raise self.fail(where + ".to", f"'{dst}' is {article(dcaus)} (expected an input)")
-            if stype not in EXCHANGED_TYPES:
+            initial = scaus == "calculatedParameter"  # moved once, at initialization
+            if scaus not in ("output", "calculatedParameter"):
+                raise self.fail(where + ".from", f"'{src}' is {article(scaus)} (expected an output, or a "
+                                "calculated parameter into a parameter)")
+            if dcaus != ("parameter" if initial else "input"):
+                raise self.fail(where + ".to", f"'{dst}' is {article(dcaus)} (expected "
+                                f"{'a parameter: from a calculated parameter' if initial else 'an input'})")
+            if initial and dst.var in comps[dst.comp].parameters:
+                raise self.fail(where + ".to", f"parameter '{dst}' is given a value in "
+                                f"$.components.{dst.comp}.parameters and by this connection (expected one)")
+            binary = "Binary" in (stype, dtype)
+            if binary:
+                binary_wire(comps, (src, stype, sn), (dst, dtype, dn), functools.partial(self.fail, where))
+            elif exchange_kind(stype) not in EXCHANGED_TYPES:
                 raise self.fail(where + ".from", f"'{src}' is {article(stype)} (expected a Real, Integer, "
-                                "Boolean or Enumeration variable)")
+                                "Boolean or Enumeration variable, FMI 3.0's Float64, Int32 or a Binary)")
             if sn != dn:
                 raise self.fail(where, mismatch(src, sn, stype, dst, dn, dtype))
-            if stype != dtype:
+            if exchange_kind(stype) != exchange_kind(dtype):
                 raise self.fail(where, f"'{src}' is {stype} but '{dst}' is {dtype} "
                                 "(expected the same type on both ends)")
-            conn = Connection(src, dst, sn)
+            conn = Connection(src, dst, sn, binary, initial)
             for link in expand_connection(comps, conn):
                 if link.dst in fed:
                     raise self.fail(where + ".to", f"input '{link.dst}' is already fed by "

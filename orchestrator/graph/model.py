@@ -36,11 +36,16 @@ class VarRef:
 
 @dataclass(frozen=True)
 class Connection:
-    """src -> dst; with `limbs` > 0 both are ciphertexts and every limb name[i] is connected."""
+    """src -> dst; with `limbs` > 0 both are ciphertexts and every limb name[i] is connected;
+    `binary`: both are FMI 3.0 Binary variables (one value, of its own size, per move);
+    `initial`: a calculated parameter into a parameter, moved once, at initialization (the
+    producer has initialized, the consumer not yet), never in a step."""
 
     src: VarRef
     dst: VarRef
     limbs: int = 0
+    binary: bool = False
+    initial: bool = False
 
 
 @dataclass(frozen=True)
@@ -115,8 +120,8 @@ class Graph:
 
     def ciphertext_bytes_per_step(self) -> int:
         """Bytes of ciphertext limbs crossing FMU boundaries in one macro step (every connection
-        moves its value once per step, whatever the algorithm)."""
-        return LIMB_BYTES * sum(c.limbs for c in self.connections)
+        moves its value once per step, whatever the algorithm; an initial connection only once)."""
+        return LIMB_BYTES * sum(c.limbs for c in self.connections if not c.initial)
 
 
 

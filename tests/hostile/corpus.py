@@ -823,3 +823,53 @@ case("run-record-of-500k-entries-not-echoed",
 case("run-component-name-with-a-space",
      _graph_edit(lambda g: g.update(components={"my osc": g["components"]["osc"]})), 2,
      ("$.components", "a name of letters", "my osc"))
+
+
+# ---- 12. Binary ciphertext wires (FMI 3.0): Binary to Binary, one scheme, one key -----------
+def _binary_split(edit: Callable[[dict], None]) -> Callable[[Path], list[str]]:
+    """teleop_split_fmi3.json in d (its public file made absolute, no reference), then `edit`."""
+    def setup(d: Path) -> list[str]:
+        def change(g: dict) -> None:
+            g.pop("reference")
+            public = mk.EXAMPLES / "keys" / "teleop_split.pub"
+            g["components"]["cloud"]["parameters"]["publicFile"] = str(public)
+            edit(g)
+        return ["run", str(mk.graph(d, "teleop_split_fmi3", edit=change)), "--out", str(d / "out")]
+    return setup
+
+
+def _connect(g: dict, src: str, dst: str) -> None:
+    g["connections"] = [c for c in g["connections"] if c["to"] != dst] + [{"from": src, "to": dst}]
+
+
+def _other_key(g: dict, d: Path) -> None:
+    from encdyn import cli
+
+    assert cli.main(["cipher", "keygen", "--scheme", "dyer", "--lambda", "128", "--rho-prime", "32",
+                     "--seed", "5", "--out", str(d / "other.key")]) == 0
+    g["components"]["site_m"]["parameters"]["keyFile"] = str(d / "other.key")
+
+
+def _binary_other_key(d: Path) -> list[str]:
+    return _binary_split(lambda g: _other_key(g, d))(d)
+
+
+case("binary-wired-to-a-float", _binary_split(lambda g: _connect(g, "site_m.cxm", "local.tau")), 2,
+     ("g.json", "$.connections", "'site_m.cxm' is a Binary ciphertext", "'local.tau' is a Float64",
+      "expected Binary to Binary"), after=_absent("out"))
+case("binary-wired-to-integer-limbs",
+     _binary_split(lambda g: g["components"]["cloud"].update(
+         fmu=str(mk.fmu_dir() / "TeleopControllerCloud.fmu"))),
+     2, ("'site_m.cxm' is a Binary ciphertext", "'cloud.cxm' is a ciphertext of 22 Integer limbs"),
+     after=_absent("out"))
+case("binary-wired-across-schemes",
+     _binary_split(lambda g: g["components"]["site_m"]["parameters"].update(cipher="plain")), 2,
+     ("'site_m.cxm' carries plain ciphertexts (cipher = plain)", "'cloud.cxm' takes dyer ones",
+      "publicFile"), after=_absent("out"))
+case("binary-wired-across-keys", _binary_other_key, 2,
+     ("'site_m.cxm' carries ciphertexts of key", "'cloud.cxm' holds key 7d64190b9df4ae96a1bae058f1d639c4",
+      "keyFile"), after=_absent("out"))
+case("calculated-parameter-wired-to-an-input",
+     _binary_split(lambda g: _connect(g, "site_m.cgm", "cloud.cxm")), 2,
+     ("$.connections", "'cloud.cxm' is an input", "expected a parameter: from a calculated parameter"),
+     after=_absent("out"))

@@ -18,12 +18,22 @@ block TeleopKeyHolderLocal "Key holder at the local (master) site of the split t
   output Integer cvm[wireLimbs](each start=0, each fixed=true) "Enc_1(vm)";
   output Integer cam[wireLimbs](each start=0, each fixed=true) "Enc_1(am)";
   output Integer csm[wireLimbs](each start=0, each fixed=true) "Enc_1(sign(vm)), -1/0/+1";
-  output Integer cgm[wireLimbs](each start=0, each fixed=true) "Enc_1(mm - mms)";
-  output Integer ckp[wireLimbs](each start=0, each fixed=true) "Enc_1(kp)";
-  output Integer ckd[wireLimbs](each start=0, each fixed=true) "Enc_1(kd)";
-  output Integer cfm[wireLimbs](each start=0, each fixed=true) "Enc_1(cf mu_m)";
+  parameter Integer cgm[wireLimbs](each fixed=false)
+    "Enc_1(mm - mms), encrypted once at initialization (a calculated parameter: the evaluator's parameter cgm)";
+  parameter Integer ckp[wireLimbs](each fixed=false)
+    "Enc_1(kp), encrypted once at initialization (a calculated parameter: the evaluator's parameter ckp)";
+  parameter Integer ckd[wireLimbs](each fixed=false)
+    "Enc_1(kd), encrypted once at initialization (a calculated parameter: the evaluator's parameter ckd)";
+  parameter Integer cfm[wireLimbs](each fixed=false)
+    "Enc_1(cf mu_m), encrypted once at initialization (a calculated parameter: the evaluator's parameter cfm)";
 protected
   Boolean trigger = sample(0.5*Ts, Ts) "Samples at t = (k + 1/2) Ts";
+initial algorithm
+  // the gains cross once: the evaluator takes them as parameters before its initialization ends
+  cgm := EncDyn.Cipher.encryptToWire(ctx, mm - mms, 1, wireLimbs);
+  ckp := EncDyn.Cipher.encryptToWire(ctx, kp, 1, wireLimbs);
+  ckd := EncDyn.Cipher.encryptToWire(ctx, kd, 1, wireLimbs);
+  cfm := EncDyn.Cipher.encryptToWire(ctx, cf*mu_m, 1, wireLimbs);
 algorithm
   when {initial(), trigger} then
     // At initialization the command is decrypted only once one has arrived.
@@ -34,10 +44,6 @@ algorithm
     cvm := EncDyn.Cipher.encryptToWire(ctx, vm, 1, wireLimbs);
     cam := EncDyn.Cipher.encryptToWire(ctx, am, 1, wireLimbs);
     csm := EncDyn.Cipher.encryptToWire(ctx, sign(vm), 1, wireLimbs);
-    cgm := EncDyn.Cipher.encryptToWire(ctx, mm - mms, 1, wireLimbs);
-    ckp := EncDyn.Cipher.encryptToWire(ctx, kp, 1, wireLimbs);
-    ckd := EncDyn.Cipher.encryptToWire(ctx, kd, 1, wireLimbs);
-    cfm := EncDyn.Cipher.encryptToWire(ctx, cf*mu_m, 1, wireLimbs);
     (overflowPlaintext, overflowNoise, overflowEvents, maxPlaintextBits, maxNoiseBits,
       unclassifiedDecryptions) :=
       EncDyn.Cipher.diagnostics(ctx);
@@ -46,9 +52,10 @@ algorithm
 <p>At initialization and at every sample it decrypts the command <code>ctau</code> that
 <a href=\"modelica://EncDyn.Split.TeleopControllerCloud\">TeleopControllerCloud</a> computed (at initialization
 only once one has arrived; until then <code>tau</code> = 0) and sends, each freshly encrypted at scale 1,
-xm, vm, am, sign(vm) and the local gains mm - mms, kp, kd, cf mu_m: the encodings, and the order of
-encryptions, of <a href=\"modelica://EncDyn.Controllers.TeleopEncrypted\">TeleopEncrypted</a>, so that the
-evaluator computes eqs. (8)-(9) with the same values. The diagnostics count the decryptions of the command:
+xm, vm, am, sign(vm); the local gains mm - mms, kp, kd, cf mu_m it encrypts once, at initialization, into
+calculated parameters that the evaluator takes as its parameters: the encodings of
+<a href=\"modelica://EncDyn.Controllers.TeleopEncrypted\">TeleopEncrypted</a>, so that the evaluator computes
+eqs. (8)-(9) with the same values, while only the signals cross at every sample. The diagnostics count the decryptions of the command:
 an overflow is found here. Keys and key id: <a href=\"modelica://EncDyn.Cipher.PartialKeyHolder\">PartialKeyHolder</a>.</p>
 </html>"));
 end TeleopKeyHolderLocal;

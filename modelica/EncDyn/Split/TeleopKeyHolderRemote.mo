@@ -16,10 +16,16 @@ block TeleopKeyHolderRemote "Key holder at the remote (slave) site of the split 
   output Integer cvs[wireLimbs](each start=0, each fixed=true) "Enc_1(vs)";
   output Integer cas[wireLimbs](each start=0, each fixed=true) "Enc_1(as)";
   output Integer css[wireLimbs](each start=0, each fixed=true) "Enc_1(sign(vs)), -1/0/+1";
-  output Integer cgs[wireLimbs](each start=0, each fixed=true) "Enc_1(ms - mms)";
-  output Integer cfs[wireLimbs](each start=0, each fixed=true) "Enc_1(cf mu_s)";
+  parameter Integer cgs[wireLimbs](each fixed=false)
+    "Enc_1(ms - mms), encrypted once at initialization (a calculated parameter: the evaluator's parameter cgs)";
+  parameter Integer cfs[wireLimbs](each fixed=false)
+    "Enc_1(cf mu_s), encrypted once at initialization (a calculated parameter: the evaluator's parameter cfs)";
 protected
   Boolean trigger = sample(0.5*Ts, Ts) "Samples at t = (k + 1/2) Ts";
+initial algorithm
+  // the gains cross once: the evaluator takes them as parameters before its initialization ends
+  cgs := EncDyn.Cipher.encryptToWire(ctx, ms - mms, 1, wireLimbs);
+  cfs := EncDyn.Cipher.encryptToWire(ctx, cf*mu_s, 1, wireLimbs);
 algorithm
   when {initial(), trigger} then
     // At initialization the command is decrypted only once one has arrived.
@@ -30,15 +36,14 @@ algorithm
     cvs := EncDyn.Cipher.encryptToWire(ctx, vs, 1, wireLimbs);
     cas := EncDyn.Cipher.encryptToWire(ctx, as, 1, wireLimbs);
     css := EncDyn.Cipher.encryptToWire(ctx, sign(vs), 1, wireLimbs);
-    cgs := EncDyn.Cipher.encryptToWire(ctx, ms - mms, 1, wireLimbs);
-    cfs := EncDyn.Cipher.encryptToWire(ctx, cf*mu_s, 1, wireLimbs);
     (overflowPlaintext, overflowNoise, overflowEvents, maxPlaintextBits, maxNoiseBits,
       unclassifiedDecryptions) :=
       EncDyn.Cipher.diagnostics(ctx);
   end when;
   annotation (Documentation(info="<html>
 <p>The remote counterpart of <a href=\"modelica://EncDyn.Split.TeleopKeyHolderLocal\">TeleopKeyHolderLocal</a>:
-it decrypts <code>ctau</code> (tau_s) and sends Enc_1 of xs, vs, as, sign(vs) and the remote gains
-ms - mms and cf mu_s (the coupling gains kp, kd come from the local key holder).</p>
+it decrypts <code>ctau</code> (tau_s) and sends Enc_1 of xs, vs, as, sign(vs); the remote gains
+ms - mms and cf mu_s are calculated parameters, encrypted once at initialization (the coupling gains kp, kd
+come from the local key holder).</p>
 </html>"));
 end TeleopKeyHolderRemote;

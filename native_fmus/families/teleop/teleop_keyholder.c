@@ -24,7 +24,9 @@ fmi2Status teleop_keyholder_exit_init(FmuInstance *fmu) {
     if (split_holder_start(fmu, e, &s.params, s.key_file, 1, s.wire_limbs) != fmi2OK) return fmi2Error;
     *s.key_id = split_key_id(e);
     *s.tau = 0.0;
-    fmi2Status st = exchange(fmu, e, &s, 1);
+    /* The gains cross once: the evaluator takes them as parameters before its initialization ends. */
+    fmi2Status st = split_encrypt_all(fmu, e, s.gains, s.n_gains, s.wire_limbs);
+    if (st == fmi2OK) st = exchange(fmu, e, &s, 1);
     diagnostics(e, &s);
     return st;
 }

@@ -9,7 +9,8 @@
 
 #include "split.h"
 
-#define TELEOP_MAX_VALUES 8
+#define TELEOP_MAX_VALUES 4
+#define TELEOP_MAX_GAINS 4
 
 typedef struct {
     EncParams params;
@@ -20,8 +21,11 @@ typedef struct {
     double *tau;     /* where the decrypted command goes */
     int *key_id;
     int *diagnostics[6]; /* overflowPlaintext .. unclassifiedDecryptions, as ENC_DIAGNOSTICS */
-    SplitValue values[TELEOP_MAX_VALUES];
+    SplitValue values[TELEOP_MAX_VALUES]; /* the measurements, encrypted at every evaluation */
     size_t n_values;
+    /* the gains, encrypted once at initialization into calculated parameters (docs/split.md) */
+    SplitValue gains[TELEOP_MAX_GAINS];
+    size_t n_gains;
 } TeleopSide;
 
 /* Each key holder's model.c: its variables as a TeleopSide. */
