@@ -11,12 +11,15 @@
    the ciphertexts that must cross per step (the signals; the gains cross once, at
    initialization) x the serialized size of one, 4 (4 + ceil(bits(N)/32)) bytes, header and
    value as cipher_ct_serialize makes them (target: 1.15x).
+5. With --lattice STEPS instead: the four SEAL examples at 128 bits (examples/*_bfv.json,
+   *_ckks.json), their median macro step over the first STEPS steps against the sample time.
 Every figure is a median over the steps of a run, then over repeated runs, all measured here.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
 import time
 
@@ -47,6 +50,27 @@ def step_profile(name: str, cache: FmuCache, repeats: int) -> dict[str, float]:
     m, o, over = (statistics.median(x) for x in (macro, own, overhead))
     return {"components": len(graph.components), "macro_us": m, "dostep_us": o, "overhead_us": over,
             "ratio": over / o}
+
+
+# The SEAL examples against their sample times (the real-time question of issue 20).
+LATTICE = {"teleop_bfv": 4.0, "teleop_ckks": 4.0, "duffing_bfv": 10.0, "duffing_ckks": 10.0}
+
+
+def lattice_step_ms(name: str, cache: FmuCache, steps: int) -> tuple[float, float]:
+    """Median macro step (ms, wall clock) of the first `steps` steps of a SEAL example (a full run
+    takes minutes), and this process's CPU time per step (ms, key generation included), which a
+    loaded machine inflates far less; the operator's force from t = 0 so that the teleoperation
+    torques are not zero."""
+    g = json.loads((EXAMPLES / f"{name}.json").read_text())
+    for comp in g["components"].values():
+        comp["fmu"] = str((EXAMPLES / comp["fmu"]).resolve())
+    g["experiment"]["stop"] = steps * g["experiment"]["step"]
+    g.pop("reference")  # only the timing is measured here
+    overrides = {"local.f_start": 0.0} if "local" in g["components"] else None
+    cpu = time.process_time()
+    tr = simulate(load_graph(g, overrides), cache)
+    cpu_ms = (time.process_time() - cpu) * 1e3 / steps
+    return float(np.median(np.asarray(tr.macro_ns, float))) / 1e6, cpu_ms
 
 
 def split_versus_monolithic(cache: FmuCache, repeats: int) -> dict[str, tuple[float, float]]:
@@ -102,7 +126,18 @@ def versus_fmpy(cache: FmuCache, repeats: int) -> tuple[float, float]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--lattice", type=int, default=0, metavar="STEPS",
+                    help="only the four SEAL examples, over their first STEPS macro steps")
     args = ap.parse_args()
+    if args.lattice:
+        with FmuCache() as cache:
+            print("| system (128 bits) | macro step (ms) | CPU per step (ms) | sample time (ms) "
+                  "| CPU per step / sample time |")
+            print("| --- | --- | --- | --- | --- |")
+            for name, sample in LATTICE.items():
+                ms, cpu = lattice_step_ms(name, cache, args.lattice)
+                print(f"| {name} | {ms:.1f} | {cpu:.1f} | {sample:.0f} | {cpu / sample:.1f} |")
+        return
     with FmuCache() as cache:
         print("| system | components | macro step (us) | doStep per component (us) | "
               "overhead per component (us) | overhead / doStep |")
