@@ -61,3 +61,13 @@ def test_sweep_predictor_uses_the_bfv_bound(available):
     assert Predictor._bfv(2.0**8, 128, 22, 109, torque).passed  # L = 2^8.19, 6 bits of budget left
     assert Predictor._bfv(2.0**9, 128, 22, 109, torque).failure == "plaintext_overflow"
     assert Predictor._bfv(2.0, 128, 30, 100, torque).failure == "noise_overflow"
+
+
+def test_sweep_rows_report_seal_security():
+    """A sweep row of a SEAL point gives q's bits and the level SEAL checked, not Dyer's sizes."""
+    from encdyn.sweep.point import key_sizes
+
+    seal = {"controller.cipher": "seal-bfv", "controller.lambda": 128, "controller.rhoPrime": 109}
+    assert key_sizes(seal) == (109, 128.0)
+    dyer = {"controller.cipher": "dyer", "controller.lambda": 128, "controller.rhoPrime": 32}
+    assert key_sizes(dyer)[0] == 128**2 // 32

@@ -112,10 +112,13 @@ def point_graph(task: PointTask) -> Graph:
 
 def key_sizes(parameters: dict[str, Any]) -> tuple[int | None, float | None]:
     """Modulus bits floor(lambda^2/rho') (= lambda + eta, eq. (11)) of the encrypted component,
-    and its security estimate (encdyn.security: NIST SP 800-57 anchored, ECM on p)."""
+    and its security estimate (encdyn.security: NIST SP 800-57 anchored, ECM on p). For the SEAL
+    backends: the coefficient modulus bits rho' and lambda, the level SEAL's check confirmed."""
     for name, lam in parameters.items():
         comp, _, pname = name.rpartition(".")
         rho_prime = parameters.get(f"{comp}.rhoPrime")
+        if pname == "lambda" and rho_prime and str(parameters.get(f"{comp}.cipher", "")).startswith("seal-"):
+            return int(rho_prime), float(lam)
         if pname == "lambda" and rho_prime:
             modulus = int(lam) ** 2 // int(rho_prime)
             eta = modulus - int(lam)
