@@ -69,34 +69,16 @@ OPS: dict[str, Callable] = {
     "mul": lambda a, b: a * b,
     "mul_int": lambda a, v: a * v,
 }
-# scales: every input at scale 1, so a sum needs equal degrees; evaluate the degree alongside
-DEGREE: dict[str, Callable] = {
-    "add": lambda a, b: a if a == b else None,
-    "sub": lambda a, b: a if a == b else None,
-    "mul": lambda a, b: None if a is None or b is None else a + b,
-    "mul_int": lambda a, v: a,
-}
-
-
-def _degree(expr: Expr) -> int | None:
-    if expr[0] == "x":
-        return 1
-    if expr[0] == "mul_int":
-        return _degree(expr[1])
-    a, b = _degree(expr[1]), _degree(expr[2])
-    return None if a is None or b is None else DEGREE[expr[0]](a, b)
-
-
 @SETTINGS
 @given(chains())
 def test_bfv_equals_plain_while_nothing_overflows(bfv, plain, chain):
     inputs, expr = chain
-    degree = _degree(expr)
-    if degree is None or depth(expr) > 2:
-        return  # mixed scales are refused alike on every backend; depth 2 is what N = 8192 holds
+    if depth(expr) > 2:
+        return  # depth 2 is what N = 8192 at t = 2^40 holds (the BFV bound)
+    # every input at scale 0, so that any sum is of equal scales: scales are the dispatcher's
     exact = evaluate(expr, inputs, OPS)
-    got, verdict = evaluate(expr, [bfv.encrypt_integer(m, 1) for m in inputs], OPS).decrypt_integer()
-    want, _ = evaluate(expr, [plain.encrypt_integer(m, 1) for m in inputs], OPS).decrypt_integer()
+    got, verdict = evaluate(expr, [bfv.encrypt_integer(m, 0) for m in inputs], OPS).decrypt_integer()
+    want, _ = evaluate(expr, [plain.encrypt_integer(m, 0) for m in inputs], OPS).decrypt_integer()
     assert want == exact
     if 2 * abs(exact) < 2**RHO:
         assert (got, verdict) == (exact, Verdict.EXACT)
