@@ -179,11 +179,14 @@ def rms(values: Iterable[float]) -> float:
 
 
 def driver_args(unzipdir: str, params: dict[str, object]) -> list[str]:
+    """fmu_driver's arguments for an extracted FMU, FMI 2.0 or 3.0 (which the driver tells apart)."""
     md = read_model_description(unzipdir)
     vrs = {v.name: v for v in md.modelVariables}
-    args = [str(Path(unzipdir, "binaries", "linux64", f"{md.coSimulation.modelIdentifier}.so")), md.guid]
+    platform = "x86_64-linux" if md.fmiVersion == "3.0" else "linux64"
+    args = [str(Path(unzipdir, "binaries", platform, f"{md.coSimulation.modelIdentifier}.so")), md.guid]
     for name, value in params.items():
-        kind = {"Real": "--real", "Integer": "--int", "String": "--string"}[vrs[name].type]
+        kind = {"Real": "--real", "Float64": "--real", "Integer": "--int", "Int32": "--int",
+                "String": "--string"}[vrs[name].type]
         args += [kind, f"{vrs[name].valueReference}={value}"]
     return args
 

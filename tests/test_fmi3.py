@@ -16,6 +16,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 from fmu_helpers import ENCRYPTED, MODELS, SPLIT_MODELS
+from fmu_support import valgrind_driver
 
 ALL = MODELS + SPLIT_MODELS
 MIME = "application/x-encdyn-ciphertext; layout=wire-limbs32"
@@ -115,3 +116,16 @@ def test_what_these_fmus_lack_is_refused_naming_it(built_fmu_dir):
     assert "fmi3EnterEventMode is not supported: Co-Simulation without event mode" in s.log[1]
     s.slave.terminate()
     s.slave.freeInstance()
+
+
+@pytest.mark.parametrize(("name", "public", "steps"), [
+    ("DuffingPlain", False, 100), ("TeleopControllerEncrypted", False, 20),
+    ("TeleopKeyHolderLocal", False, 0), ("TeleopControllerCloud", True, 5)])
+def test_fmi3_life_cycles_leak_nothing(built_fmu_dir, built_lib_dir, repo_root, name, public, steps):
+    """fmu_driver through the FMI 3.0 functions under valgrind: three instantiate-to-free cycles, a
+    key holder without a step (nothing to decrypt), an evaluator stepping on empty inputs."""
+    params = {"publicFile": str(repo_root / "examples" / "keys" / "teleop_split.pub")} if public else {}
+    h = read_model_description(str(built_fmu_dir / f"{name}_fmi3.fmu")).defaultExperiment.stepSize
+    out = valgrind_driver(built_fmu_dir, built_lib_dir, repo_root, f"{name}_fmi3", params,
+                          "--cycles", "3", "--steps", str(steps), "--h", str(h))
+    assert out.strip() == '{"cycles": 3}'

@@ -126,3 +126,21 @@ def test_an_fmu_with_clocks_is_refused_naming_the_clock(built_fmu_dir, tmp_path)
     with pytest.raises(UserError, match=r"variable 'tick' is a Clock \(expected an FMU without clocks: "
                                         "EncDyn runs FMI 3.0 as fixed-step Co-Simulation without event mode"):
         describe_fmu(fmu)
+
+
+def test_over_mosaik_a_binary_is_one_bounded_text():
+    """Between sites a Binary is the base64 text of its bytes: set as sent, at most its maxSize,
+    and a longer text is refused naming the variable before it is decoded."""
+    import base64
+
+    from encdyn.distributed.fmusim import _BinaryWire
+    from encdyn.master import _Binaries
+
+    group = _Binaries(["cx"], [7], [8])
+    wire = _BinaryWire(group, 0, "cloud.cx")
+    wire.put(base64.b64encode(b"\x01\x02\x03\x04\x05").decode())
+    assert group.sizes[0] == 5 and wire.get() == base64.b64encode(b"\x01\x02\x03\x04\x05").decode()
+    for text in (base64.b64encode(bytes(9)).decode(), "A" * 10**6, "not base64!", 42):
+        with pytest.raises(ValueError, match=r"cloud\.cx: expected the base64 text of a Binary of at most 8"):
+            wire.put(text)
+    assert group.sizes[0] == 5  # the value before stays

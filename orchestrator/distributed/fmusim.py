@@ -183,14 +183,14 @@ class _BinaryWire:
 
     def put(self, value: Any) -> None:
         cap = len(self.bytes)
-        raw = b""
+        raw = None
         # the text is bounded before it is decoded: 4 characters per 3 bytes of maxSize
         if isinstance(value, str) and len(value) <= 4 * (cap // 3 + 1):
             try:
                 raw = binascii.a2b_base64(value, strict_mode=True)
             except (binascii.Error, ValueError):
-                value = None
-        if not isinstance(value, str) or len(raw) > cap:
+                raw = None
+        if raw is None or len(raw) > cap:
             raise ValueError(f"{self.what}: expected the base64 text of a Binary of at most {cap} bytes "
                              f"(its maxSize), got {str(value)[:40]!r}")
         self._set(raw)
