@@ -1,9 +1,10 @@
 """The ciphertext-only lattice attack on Dyer's scheme (encdyn.attacks.lattice) over key sizes,
 at the paper's rho = 1, rho' = 36 (nu = 35): for each lambda, 5 keys of the cipher library (seeds
-1..5), each attacked with the dimension the audit chooses from lambda, rho and rho'. The library
-refuses eta > 8192 bits (lambda >= 768 at rho' = 36); there the keys are drawn here as the library
-draws them (p a lambda-bit and kappa a nu-bit prime) except that q is a random odd eta-bit number,
-not a prime: the lattice does not see whether q is prime, and a 15000-bit prime costs minutes.
+1..5), each attacked with the dimension the audit chooses from lambda, rho and rho'. Past
+eta = 2048 bits (lambda >= 384 at rho' = 36) the keys are drawn here as the library draws them
+(p a lambda-bit and kappa a nu-bit prime) except that q is a random odd eta-bit number, not a
+prime: the lattice does not see whether q is prime, a prime q of 3712 to 28103 bits costs minutes
+to hours on the shared machine, and the library refuses eta > 8192 (lambda >= 768) anyway.
 
     .venv/bin/python benchmarks/bench_dyer_lattice.py [--lambdas 128,192,...] [--docs docs/ciphers.md]
 
@@ -28,7 +29,7 @@ RHO, RHO_PRIME, KEYS = 1, 36, 5
 BEGIN, END = "<!-- bench_dyer_lattice.py table -->", "<!-- end of the table -->"
 
 
-LIBRARY_MAX_ETA = 8192  # cipher_c/backends/dyer.c DYER_MAX_ETA
+LIBRARY_MAX_ETA = 2048  # larger: a stand-in key (the module's doc); the library's own limit is 8192
 
 
 def _probable_prime(n: int, rng: random.Random) -> bool:

@@ -175,6 +175,7 @@ _SIGNATURES: dict[str, tuple[Any, tuple[Any, ...]]] = {
         ),
     ),
     "cipher_key_id": (ctypes.c_int, (_CTX, ctypes.c_char_p, ctypes.c_size_t)),
+    "cipher_secret_id": (ctypes.c_int, (_CTX, ctypes.c_char_p, ctypes.c_size_t)),
     "cipher_is_public": (ctypes.c_int, (_CTX,)),
     "cipher_wire_limbs": (ctypes.c_int, (_CTX,)),
     "cipher_pack": (ctypes.c_int, (_CTX, _I32P, ctypes.c_int, _I32P, ctypes.c_int)),
@@ -312,6 +313,10 @@ class Context:
         buf = ctypes.create_string_buffer(KEY_ID_CHARS + 1)
         _lib().cipher_key_id(self._handle, buf, len(buf))
         self.key_id: str = buf.value.decode()
+        secret = ctypes.create_string_buffer(KEY_ID_CHARS + 1)
+        has_secret = _lib().cipher_secret_id(self._handle, secret, len(secret)) == 0
+        # a hash of the secret part, not the secret: key holders of one system compare it
+        self.secret_id: str | None = secret.value.decode() if has_secret else None
 
     @classmethod
     def from_key_file(

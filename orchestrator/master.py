@@ -71,16 +71,39 @@ class SimulationEnded(FmuError):
 
 
 KEY_ID = "keyId"  # output of the split FMUs: the first 32 bits of their key's id (docs/fmu_contract.md)
+SECRET_ID = "secretId"  # output of the key holders: the first 32 bits of their secret part's id
+# what each id tells apart, for the message
+_IDS = {KEY_ID: "the key holders' key file or seed, the evaluator's public file of it",
+        SECRET_ID: "their public parts may agree, their secret values do not: one key file for all key "
+                   "holders"}
 
 
 class KeyMismatch(FmuError):
     """Two components of one system hold different keys: their ciphertexts cannot be combined."""
 
-    def __init__(self, first: str, second: str, ids: tuple[int, int], model: str, t: float) -> None:
+    def __init__(self, first: str, second: str, ids: tuple[int, int], model: str, t: float,
+                 var: str = KEY_ID) -> None:
         super().__init__(second, model, "fmi2ExitInitializationMode", t, "a key mismatch", [])
-        Exception.__init__(self, f"components '{first}' and '{second}' hold different keys: {KEY_ID} "
+        Exception.__init__(self, f"components '{first}' and '{second}' hold different keys: {var} "
                            f"{ids[0] & 0xFFFFFFFF:08x} and {ids[1] & 0xFFFFFFFF:08x} (expected one key in a "
-                           "system: the key holders' key file or seed, the evaluator's public file of it)")
+                           f"system: {_IDS[var]})")
+
+
+def key_ids_of(md: Any) -> list[str]:
+    """The key ids a split component shows (keyId; a key holder also secretId)."""
+    return [n for n in (KEY_ID, SECRET_ID) if (v := variables_of(md).get(n)) is not None
+            and v.causality == "output"]
+
+
+def check_keys(name: str, shown: dict[str, int], seen: dict[str, dict[str, int]], model: str,
+               t: float) -> None:
+    """A component just initialized shows the ids of those before it that show them too."""
+    for var, value in shown.items():
+        ids = seen.setdefault(var, {})
+        for other, other_value in ids.items():
+            if other_value != value:
+                raise KeyMismatch(other, name, (other_value, value), model, t, var)
+        ids[name] = value
 
 
 @dataclass
@@ -400,16 +423,11 @@ def _diagnostic(flags: _Flags) -> bool:
     return any(arr[i] & DIAGNOSTIC for arr, i in flags)
 
 
-def _check_one_key(s: _Slot, seen: dict[str, int], t: float) -> None:
-    """A component just initialized holds the key of those before it (when it shows its keyId)."""
-    v = variables_of(s.comp.md).get(KEY_ID)
-    if v is None or v.causality != "output":
-        return
-    key = s.read_now([KEY_ID], t)[KEY_ID]
-    for other, other_key in seen.items():
-        if other_key != key:
-            raise KeyMismatch(other, s.name, (other_key, key), s.comp.md.modelName, t)
-    seen[s.name] = key
+def _check_one_key(s: _Slot, seen: dict[str, dict[str, int]], t: float) -> None:
+    """A component just initialized holds the key of those before it (when it shows its ids)."""
+    names = key_ids_of(s.comp.md)
+    if names:
+        check_keys(s.name, s.read_now(names, t), seen, s.comp.md.modelName, t)
 
 
 def simulate(
@@ -492,7 +510,7 @@ def _salvage(slots: dict[str, _Slot], final_vars: list[VarRef]) -> dict[str, Any
 
 def _initialize(graph: Graph, slots: dict[str, _Slot]) -> None:
     t = graph.start
-    keys: dict[str, int] = {}
+    keys: dict[str, dict[str, int]] = {}
     for s in slots.values():
         s.set_parameters(t)
         s.check(s.raw.setup_experiment(s.handle, 0, 0.0, t, 1, graph.stop), "fmi2SetupExperiment", t)

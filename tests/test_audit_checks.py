@@ -216,3 +216,23 @@ def test_a_named_noise_stream_is_reproducible_and_survives_a_restart():
     assert draws(None) == draws("")  # the default stream: what cipher_create draws (golden tests)
     assert not set(draws("keyholder/site_m")) & set(draws("keyholder/site_s"))
     assert not set(draws("keyholder/site_m")) & set(draws(None))
+
+
+def test_the_docs_table_is_the_benchmarks_and_its_sizes_are_the_audits(repo_root):
+    # benchmarks/bench_dyer_lattice.py --docs docs/ciphers.md writes the table between its markers;
+    # its deterministic columns follow from lambda at rho = 1, rho' = 36 as the audit computes them
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("bench", repo_root / "benchmarks" / "bench_dyer_lattice.py")
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    text = (repo_root / "docs" / "ciphers.md").read_text()
+    table = text.split(bench.BEGIN + "\n", 1)[1].split(bench.END, 1)[0].splitlines()[2:]
+    rows = [[cell.strip() for cell in line.strip("|").split("|")] for line in table]
+    assert [int(r[0]) for r in rows] == list(bench.LAMBDAS)
+    for lam, eta, t, dim, _, recovered, keys, _ in rows:
+        d = lattice.Dyer(1, int(lam), bench.RHO, bench.RHO_PRIME)
+        need = lattice.ciphertexts_needed(d)
+        assert (int(eta), int(t), int(dim)) == (d.eta, need, need + 1)
+        assert recovered == f"5/{bench.KEYS}"
+        assert keys == ("library" if d.eta <= bench.LIBRARY_MAX_ETA else "q not prime")

@@ -45,6 +45,10 @@ def test_keygen_files_match_the_generator_and_the_format(dyer_files, capsys):
         assert (int(rows["p"]), int(rows["kappa"]), int(rows["q"])) == (model.p, model.kappa, model.q)
         assert int(rows["N"]) == model.n and rows["limbs"] == str(4 + twin.value_limbs)
         assert rows["key_id"] == keyfile.key_id(text) == keyfile.key_id(public) == twin.key_id
+        # the secret part's own check: after the secret values, in secret files only
+        assert [k for k, _ in keyfile.fields(text)][-5:] == ["p", "kappa", "q", "secret_id", "check"]
+        assert rows["secret_id"] == keyfile.secret_id(text) == twin.secret_id
+        assert rows["encdyn-key"] == "2" and "secret_id" not in dict(keyfile.fields(public))
         assert rows["check"] == keyfile.checksum(text)
         assert dict(keyfile.fields(public))["check"] == keyfile.checksum(public)
     # the secret values never reach the output, and info of the public file shows the key id
@@ -173,3 +177,28 @@ def test_public_arithmetic_matches_the_model(split_pair, a, b, k):
         assert model.decrypt(bridge.decode(ct).value) == want[name]
         m, _ = holder.unpack(ev.pack(ct, holder.ct_limbs)).decrypt_integer()
         assert m == want[name]
+
+
+def test_the_secret_id_binds_the_secret_part(dyer_files, tmp_path):
+    key, pub = dyer_files
+    text = key.read_text()
+    with Context("dyer", lambda_=256, rho=1, rho_prime=36, seed=10, expose_key=True) as other:
+        kappa = str(other.secret_export("kappa"))  # another 35-bit prime: a valid key of the same N
+    forged = tmp_path / "forged.key"
+    forged.write_text(keyfile.with_secret(text, "kappa", kappa))
+    os.chmod(forged, 0o600)
+    with Context.from_key_file(key) as a, Context.from_key_file(forged) as b, \
+            Context.from_key_file(pub) as ev:
+        assert a.key_id == b.key_id == ev.key_id  # the public parts agree
+        assert a.secret_id != b.secret_id and ev.secret_id is None
+    # an edited secret id (checksum recomputed) is named; a version 1 file still loads, same key
+    edited = tmp_path / "edited.key"
+    edited.write_text(keyfile.with_field(text, "secret_id", "0" * 32))
+    os.chmod(edited, 0o600)
+    assert "secret id 00000000000000000000000000000000 does not match the key's secret part" in \
+        _load_error(edited).message
+    old = tmp_path / "v1.key"
+    old.write_text(keyfile.as_version_1(text))
+    os.chmod(old, 0o600)
+    with Context.from_key_file(old) as v1, Context.from_key_file(key) as v2:
+        assert v1.secret_id == v2.secret_id == keyfile.secret_id(text)

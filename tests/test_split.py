@@ -11,8 +11,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from pyref import keyfile
 
 from encdyn import cli
+from encdyn.cipher import Context
 from encdyn.runner import run_graph
 
 # split example -> (its twin, {split column: twin column}, {split overrides for plain},
@@ -95,6 +97,26 @@ def test_two_keys_in_one_system_fail_initialization_naming_both_holders(repo_roo
     assert "components 'site_m' and 'site_s' hold different keys: keyId" in err
     summary = json.loads((elsewhere / "out" / "summary.json").read_text())
     assert (summary["failure"], summary["steps_done"]) == ("fmu_error", 0)
+
+
+def test_secrets_that_differ_under_one_public_part_fail_initialization_naming_both(repo_root, elsewhere,
+                                                                                  capsys):
+    # a second secret file of the same N and key id, with another 31-bit prime kappa (a valid key,
+    # consistent checksums): the key id alone would pass it, and site_s would decrypt garbage
+    public = keygen(elsewhere / "site.key", "dyer", 128, 32)
+    key = elsewhere / "site.key"
+    with Context("dyer", lambda_=128, rho=1, rho_prime=32, seed=2, expose_key=True) as other:
+        forged = keyfile.with_secret(key.read_text(), "kappa", str(other.secret_export("kappa")))
+    (elsewhere / "forged.key").write_text(forged)
+    (elsewhere / "forged.key").chmod(0o600)
+    graph = repo_root / "examples" / "teleop_split.json"
+    sets = {"site_m.keyFile": str(key), "site_s.keyFile": str(elsewhere / "forged.key"),
+            "cloud.publicFile": str(public)}
+    argv = [arg for k, v in sets.items() for arg in ("--set", f"{k}={v}")]
+    assert cli.main(["run", str(graph), *argv, "--out", str(elsewhere / "out")]) == 1
+    err = capsys.readouterr().err
+    assert "components 'site_m' and 'site_s' hold different keys: secretId" in err
+    assert "their public parts may agree, their secret values do not" in err
 
 
 def test_inspect_lists_an_evaluator_whose_inputs_are_all_ciphertexts(built_fmu_dir, capsys):

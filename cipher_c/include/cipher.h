@@ -248,7 +248,8 @@ CIPHER_API CIPHER_CHECK int cipher_secret_export(cipher_ctx *ctx, const char *wh
  * in a secret file the secret values, and a checksum over all of it. */
 #define CIPHER_KEY_PUBLIC 1
 #define CIPHER_KEY_SECRET 2
-#define CIPHER_KEY_VERSION 1
+/* 2: secret files end their secret values with secret_id (version 1 files still load) */
+#define CIPHER_KEY_VERSION 2
 #define CIPHER_KEY_ID_CHARS 32
 #define CIPHER_KEY_MAX_BYTES (64 << 20) /* larger key texts and files are refused (a seal-bfv
                                         * public file with relinearization keys at N = 8192:
@@ -274,6 +275,11 @@ CIPHER_API CIPHER_CHECK int cipher_key_load_file(cipher_ctx **ctx, const char *p
 /* The key id in hex (CIPHER_KEY_ID_CHARS + 1 bytes), the same for a key's
  * secret context, its public context and every context made from its files. */
 CIPHER_API CIPHER_CHECK int cipher_key_id(const cipher_ctx *ctx, char *buf, size_t buflen);
+/* The secret id in hex (CIPHER_KEY_ID_CHARS + 1 bytes): BLAKE2b-128 of the key
+ * id and the secret values, so that two key holders whose public parts agree
+ * but whose secrets differ show different ones. CIPHER_E_KEY for a public
+ * context (or a scheme with no secret values). */
+CIPHER_API CIPHER_CHECK int cipher_secret_id(const cipher_ctx *ctx, char *buf, size_t buflen);
 /* 1 for a public context, 0 for a key holder's, -1 for NULL. */
 CIPHER_API int cipher_is_public(const cipher_ctx *ctx);
 

@@ -285,7 +285,8 @@ int ctx_finish(cipher_ctx *ctx, char *err, size_t errlen)
     ctx->caps = ctx->be->capabilities | CIPHER_CAP_DIAGNOSE;
     ctx->wire_tmp = calloc((size_t)ctx->nlimbs, sizeof(int32_t));
     ctx->blob_tmp = ctx->blob ? calloc((size_t)ctx->V, sizeof(int32_t)) : NULL;
-    if (!ctx->wire_tmp || (ctx->blob && !ctx->blob_tmp) || make_key_id(ctx) != CIPHER_OK) {
+    if (!ctx->wire_tmp || (ctx->blob && !ctx->blob_tmp) || make_key_id(ctx) != CIPHER_OK ||
+        make_secret_id(ctx) != CIPHER_OK) {
         free(ctx->wire_tmp);
         free(ctx->blob_tmp);
         ctx->wire_tmp = ctx->blob_tmp = NULL;
@@ -472,6 +473,18 @@ int cipher_key_id(const cipher_ctx *ctx, char *buf, size_t buflen)
     if (!buf || buflen < sizeof ctx->key_id)
         return CIPHER_E_BUFFER;
     memcpy(buf, ctx->key_id, sizeof ctx->key_id);
+    return CIPHER_OK;
+}
+
+int cipher_secret_id(const cipher_ctx *ctx, char *buf, size_t buflen)
+{
+    if (!ctx)
+        return CIPHER_E_PARAM;
+    if (!buf || buflen < sizeof ctx->secret_id)
+        return CIPHER_E_BUFFER;
+    if (!ctx->secret_id[0])
+        return CIPHER_E_KEY;
+    memcpy(buf, ctx->secret_id, sizeof ctx->secret_id);
     return CIPHER_OK;
 }
 

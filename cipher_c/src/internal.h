@@ -64,6 +64,7 @@ struct cipher_ctx {
     mpz_srcptr ptmod;   /* NULL: always exact */
     uint32_t fingerprint;
     char key_id[CIPHER_KEY_ID_CHARS + 1];
+    char secret_id[CIPHER_KEY_ID_CHARS + 1]; /* "" for a public context */
     cipher_rng key_rng;
     cipher_rng noise_rng;
     char noise_stream[CIPHER_NOISE_STREAM_MAX + 1]; /* "" unless cipher_noise_stream named one */
@@ -109,6 +110,8 @@ int valid_name(const char *s);
 /* keyfile.c: the canonical public text (what the key id hashes) */
 int public_text(cipher_ctx *ctx, char **out, size_t *len);
 /* hex of BLAKE2b-128 over label and text (key ids, checksums) */
+/* ctx->secret_id: BLAKE2b-128 of the key id and the secret values ("" without a secret). */
+int make_secret_id(cipher_ctx *ctx);
 void labelled_hash(const char *label, const char *text, size_t len, char hex[CIPHER_KEY_ID_CHARS + 1]);
 
 #endif

@@ -17,6 +17,7 @@
 #define KEY_MAGIC "encdyn-key"
 #define KEY_MAX_VALUES 16
 static const char check_label[] = "encdyn/cipher/v1/key-check\n";
+static const char secret_label[] = "encdyn/cipher/v2/secret-id\n";
 
 /* ---- writing -------------------------------------------------------------- */
 
@@ -116,6 +117,33 @@ static void put_public(text_out *t, cipher_ctx *ctx)
         put_value(t, *n, ctx->be->key_value(ctx->state, *n, 0));
 }
 
+/* The secret values' lines and (SEAL) the secret key blobs. */
+static void put_secret(text_out *t, cipher_ctx *ctx)
+{
+    for (const char *const *n = ctx->be->secret_names; n && *n; n++)
+        put_value(t, *n, ctx->be->key_value(ctx->state, *n, 1));
+    if (ctx->be->blob_value)
+        put_blobs(t, ctx, ctx->be->secret_blob_names);
+}
+
+int make_secret_id(cipher_ctx *ctx)
+{
+    ctx->secret_id[0] = '\0';
+    if (ctx->is_public || !ctx->be->secret_names)
+        return CIPHER_OK;
+    text_out t = {NULL, 0, (size_t)cipher_key_text_bytes(ctx), 0};
+    t.buf = malloc(t.cap);
+    if (!t.buf)
+        return CIPHER_E_NOMEM;
+    put(&t, "key_id %s\n", ctx->key_id);
+    put_secret(&t, ctx);
+    if (!t.failed)
+        labelled_hash(secret_label, t.buf, t.len, ctx->secret_id);
+    sodium_memzero(t.buf, t.cap);
+    free(t.buf);
+    return t.failed ? CIPHER_E_NOMEM : CIPHER_OK;
+}
+
 int public_text(cipher_ctx *ctx, char **out, size_t *len)
 {
     text_out t = {NULL, 0, (size_t)cipher_key_text_bytes(ctx), 0};
@@ -168,11 +196,10 @@ int cipher_key_export(cipher_ctx *ctx, int kind, char *buf, size_t buflen)
     if (ctx->be->blob_value)
         put_blobs(&t, ctx, ctx->be->public_blob_names);
     put(&t, "key_id %s\n", ctx->key_id);
-    if (kind == CIPHER_KEY_SECRET)
-        for (const char *const *n = ctx->be->secret_names; n && *n; n++)
-            put_value(&t, *n, ctx->be->key_value(ctx->state, *n, 1));
-    if (kind == CIPHER_KEY_SECRET && ctx->be->blob_value)
-        put_blobs(&t, ctx, ctx->be->secret_blob_names);
+    if (kind == CIPHER_KEY_SECRET) {
+        put_secret(&t, ctx);
+        put(&t, "secret_id %s\n", ctx->secret_id);
+    }
     char sum[CIPHER_KEY_ID_CHARS + 1];
     if (!t.failed)
         checksum(buf, t.len, sum);
@@ -288,6 +315,7 @@ static int mpz_field(text_in *in, const char *name, mpz_ptr z)
 
 typedef struct {
     char scheme[64], kind[16], key_id[CIPHER_KEY_ID_CHARS + 2], check[CIPHER_KEY_ID_CHARS + 2];
+    char secret_id[CIPHER_KEY_ID_CHARS + 2]; /* version 2 secret files; "" in version 1 */
     long version, lambda, rho, rho_prime, limbs;
     double resolution;
     mpz_t values[KEY_MAX_VALUES];
@@ -357,8 +385,8 @@ static int parse_head(text_in *in, parsed_key *k, int want)
                    ? bad(in, "not an EncDyn key file (its first line must be '%s %d')",
                          KEY_MAGIC, CIPHER_KEY_VERSION)
                    : rc;
-    if (k->version != CIPHER_KEY_VERSION)
-        return bad(in, "key format version %ld; this library reads version %d", k->version,
+    if (k->version < 1 || k->version > CIPHER_KEY_VERSION)
+        return bad(in, "key format version %ld; this library reads versions 1 to %d", k->version,
                    CIPHER_KEY_VERSION);
     rc = word_field(in, "kind", k->kind, sizeof k->kind);
     if (rc != CIPHER_OK)
@@ -397,6 +425,8 @@ static int parse_rest(text_in *in, parsed_key *k, const cipher_backend *be, int 
         rc = parse_values(in, be->secret_names, k);
     if (rc == CIPHER_OK && secret)
         rc = parse_blobs(in, be->secret_blob_names, k);
+    if (rc == CIPHER_OK && secret && k->version >= 2) /* version 1 secret files have no secret id */
+        rc = word_field(in, "secret_id", k->secret_id, sizeof k->secret_id);
     if (rc != CIPHER_OK)
         return rc;
     size_t checked = (size_t)(in->pos - in->text);
@@ -446,6 +476,9 @@ static int key_context(text_in *in, parsed_key *k, int secret, unsigned flags, c
     if (strcmp(ctx->key_id, k->key_id) != 0)
         return bad(in, "key id %.32s does not match the key's public part (%s): a foreign or "
                    "edited key", k->key_id, ctx->key_id);
+    if (k->secret_id[0] && strcmp(ctx->secret_id, k->secret_id) != 0)
+        return bad(in, "secret id %.32s does not match the key's secret part (%s): an edited key",
+                   k->secret_id, ctx->secret_id);
     if (k->limbs != CIPHER_HEADER_LIMBS + ctx->V)
         return bad(in, "limbs %ld, but this key's ciphertexts need %d", k->limbs,
                    CIPHER_HEADER_LIMBS + ctx->V);

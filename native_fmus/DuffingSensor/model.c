@@ -37,6 +37,7 @@ static fmi2Status exit_init(FmuInstance *fmu) {
     if (fmu_check_sample_time(fmu, m->Ts) != fmi2OK) return fmi2Error;
     if (split_holder_start(fmu, &p->enc, &ep, m->keyFile, 1, WIRE_LIMBS) != fmi2OK) return fmi2Error;
     m->keyId = split_key_id(&p->enc);
+    m->secretId = split_secret_id(&p->enc);
     p->k = 0;
     m->x = m->x0;
     m->v = m->v0;

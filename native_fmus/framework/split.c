@@ -89,11 +89,23 @@ fmi2Status split_evaluator_start(FmuInstance *fmu, EncCipher *e, const char *pub
     return fmi2OK;
 }
 
+static int first_32_bits(const char *hex) {
+    char id[9];
+    memcpy(id, hex, 8);
+    id[8] = '\0';
+    return (int)(int32_t)(uint32_t)strtoul(id, NULL, 16);
+}
+
 int split_key_id(const EncCipher *e) {
     char id[CIPHER_KEY_ID_CHARS + 1];
     if (e->ctx == NULL || cipher_key_id(e->ctx, id, sizeof id) != CIPHER_OK) return 0;
-    id[8] = '\0';
-    return (int)(int32_t)(uint32_t)strtoul(id, NULL, 16);
+    return first_32_bits(id);
+}
+
+int split_secret_id(const EncCipher *e) {
+    char id[CIPHER_KEY_ID_CHARS + 1];
+    if (e->ctx == NULL || cipher_secret_id(e->ctx, id, sizeof id) != CIPHER_OK) return 0;
+    return first_32_bits(id);
 }
 
 fmi2Status split_send(FmuInstance *fmu, EncCipher *e, int buf, int *wire, int wire_limbs, const char *name) {

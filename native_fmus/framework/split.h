@@ -22,6 +22,8 @@ fmi2Status split_evaluator_start(FmuInstance *fmu, EncCipher *e, const char *pub
                                  int wire_limbs);
 /* The first 32 bits of the key id as a signed Integer. */
 int split_key_id(const EncCipher *e);
+/* The first 32 bits of the secret id (a key holder's), 0 without a secret. */
+int split_secret_id(const EncCipher *e);
 /* Pack buffer `buf` into the wire array of variable `name`. */
 fmi2Status split_send(FmuInstance *fmu, EncCipher *e, int buf, int *wire, int wire_limbs, const char *name);
 

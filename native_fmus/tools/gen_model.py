@@ -96,7 +96,12 @@ SPLIT_PARAMETERS: dict[str, list[dict[str, Any]]] = {
     ],
 }
 SPLIT_OUTPUTS: dict[str, list[dict[str, Any]]] = {
-    "keyHolder": [{"name": "keyId", "description": "the first 32 bits of the key id, as a signed Integer"}],
+    "keyHolder": [
+        {"name": "keyId", "description": "the first 32 bits of the key id, as a signed Integer"},
+        {"name": "secretId",
+         "description": "the first 32 bits of the secret id (a hash of the key id and the secret values), "
+         "as a signed Integer: key holders of one system show the same"},
+    ],
     "evaluator": [
         {"name": "keyId",
          "description": "the first 32 bits of the public file's key id, as a signed Integer"},

@@ -46,8 +46,7 @@ from encdyn.distributed.tls import graph_tls
 from encdyn.errors import UserError
 from encdyn.graph import Graph, VarRef, dependency_order
 from encdyn.limbs import DIAGNOSTIC, FLAGS_LIMB
-from encdyn.master import KEY_ID, FmuError, KeyMismatch, Trace
-from encdyn.modeldesc import variables_of
+from encdyn.master import FmuError, Trace, check_keys, key_ids_of
 from encdyn.termination import RunEnd, final_row
 
 DEFAULT_CALL_TIMEOUT_S = 30.0
@@ -177,8 +176,7 @@ class _Run:
         collected variables."""
         names = [c.src.var for c in self.g.connections if c.src.comp == name]
         names += [r.var for r in self.collected if r.comp == name]
-        if self.shows_key(name):
-            names.append(KEY_ID)
+        names += key_ids_of(self.g.components[name].md)
         return list(dict.fromkeys(names))
 
     def spec(self, name: str) -> dict[str, Any]:
@@ -207,10 +205,6 @@ class _Run:
         names = [c.src.var for c in self.between if c.src.comp == name]
         names += [r.var for r in self.collected if r.comp == name]
         return list(dict.fromkeys(names))
-
-    def shows_key(self, name: str) -> bool:
-        v = variables_of(self.g.components[name].md).get(KEY_ID)
-        return v is not None and v.causality == "output"
 
     def answered(self, k: int, outputs: dict[str, dict[str, Any]]) -> None:
         """A site answered its step from point k with its components' outputs; the row of point
@@ -290,17 +284,14 @@ class _Run:
                 entities[name] = (await factory.models[name].create(1))[0]
         for name in g.components:
             outputs[name] = await self.links[self.site[name]].call("outputs_now", name)
-        keys: dict[str, int] = {}
+        keys: dict[str, dict[str, int]] = {}
         for name in dependency_order(list(g.components), g.connections):
             feed = {c.dst.var: outputs[c.src.comp][c.src.var] for c in g.connections if c.dst.comp == name}
             outputs[name] = await self.links[self.site[name]].call("exit_init", name, feed)
-            if self.shows_key(name):  # one key in a system, checked as the local master checks it
-                key = outputs[name][KEY_ID]
-                for other, other_key in keys.items():
-                    if other_key != key:
-                        model = g.components[name].md.modelName
-                        raise KeyMismatch(other, name, (other_key, key), model, g.start)
-                keys[name] = key
+            # one key in a system, checked as the local master checks it
+            md = g.components[name].md
+            shown = {var: outputs[name][var] for var in key_ids_of(md)}
+            check_keys(name, shown, keys, md.modelName, g.start)
         self.row(0, {str(r): outputs[r.comp][r.var] for r in self.collected})
         jacobi = g.algorithm == "jacobi"
         shifts: dict[tuple[str, str], int] = {}  # between two sites: 0 if one connection is direct, else 1

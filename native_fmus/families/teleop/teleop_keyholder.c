@@ -23,6 +23,7 @@ fmi2Status teleop_keyholder_exit_init(FmuInstance *fmu) {
     if (fmu_check_sample_time(fmu, s.Ts) != fmi2OK) return fmi2Error;
     if (split_holder_start(fmu, e, &s.params, s.key_file, 1, s.wire_limbs) != fmi2OK) return fmi2Error;
     *s.key_id = split_key_id(e);
+    *s.secret_id = split_secret_id(e);
     *s.tau = 0.0;
     /* The gains cross once: the evaluator takes them as parameters before its initialization ends. */
     fmi2Status st = split_encrypt_all(fmu, e, s.gains, s.n_gains, s.wire_limbs);

@@ -19,7 +19,7 @@ typedef struct {
     const int *ctau; /* the command's wire array */
     int wire_limbs;
     double *tau;     /* where the decrypted command goes */
-    int *key_id;
+    int *key_id, *secret_id;
     int *diagnostics[6]; /* overflowPlaintext .. unclassifiedDecryptions, as ENC_DIAGNOSTICS */
     SplitValue values[TELEOP_MAX_VALUES]; /* the measurements, encrypted at every evaluation */
     size_t n_values;
@@ -39,6 +39,7 @@ fmi2Status teleop_keyholder_do_step(FmuInstance *fmu, double t, double h);
 #define TELEOP_SIDE_COMMON(m)                                                                        \
     .params = ENC_PARAMS(m), .key_file = (m)->keyFile, .Ts = (m)->Ts, .ctau = (m)->ctau,              \
     .wire_limbs = WIRE_LIMBS, .tau = &(m)->tau, .key_id = &(m)->keyId,                                \
+    .secret_id = &(m)->secretId,                                                                      \
     .diagnostics = {&(m)->overflowPlaintext, &(m)->overflowNoise, &(m)->overflowEvents,              \
                     &(m)->maxPlaintextBits, &(m)->maxNoiseBits, &(m)->unclassifiedDecryptions}
 

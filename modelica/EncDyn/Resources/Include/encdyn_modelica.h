@@ -300,22 +300,35 @@ static inline int encdyn_mo_refused(void *ctx)
     return v > INT_MAX ? INT_MAX : (int)v;
 }
 
-/* The first 32 bits of the key id (its first 8 hex digits) as a signed
- * Integer: the keyId output by which the FMUs of one split system show that
- * they hold the same key. */
+/* The first 32 bits (8 hex digits) of a key or secret id as a signed Integer. */
+static inline int encdyn_mo_first_32_bits(const char *hex)
+{
+    char first[9];
+    memcpy(first, hex, 8);
+    first[8] = '\0';
+    return (int)(int32_t)(uint32_t)strtoul(first, NULL, 16);
+}
+
+/* The first 32 bits of the key id as a signed Integer: the keyId output by
+ * which the FMUs of one split system show that they hold the same key. */
 static inline int encdyn_mo_key_id(void *ctx)
 {
     char buf[CIPHER_KEY_ID_CHARS + 1];
-    const size_t buflen = sizeof buf;
-    char first[9];
-    int rc = cipher_key_id((const cipher_ctx *)ctx, buf, buflen);
+    int rc = cipher_key_id((const cipher_ctx *)ctx, buf, sizeof buf);
     if (rc != CIPHER_OK) {
         encdyn_mo_fail(ctx, "keyId", rc);
         return 0;
     }
-    memcpy(first, buf, 8);
-    first[8] = '\0';
-    return (int)(int32_t)(uint32_t)strtoul(first, NULL, 16);
+    return encdyn_mo_first_32_bits(buf);
+}
+
+/* The first 32 bits of the secret id (0 without a secret): the secretId output
+ * by which the key holders of one system show that their secrets agree. */
+static inline int encdyn_mo_secret_id(void *ctx)
+{
+    char buf[CIPHER_KEY_ID_CHARS + 1];
+    return cipher_secret_id((const cipher_ctx *)ctx, buf, sizeof buf) == CIPHER_OK
+               ? encdyn_mo_first_32_bits(buf) : 0;
 }
 
 /* Statistics are int64_t in C and Integer (int) in Modelica: clamped. */
