@@ -63,13 +63,16 @@ def public_file(evaluator: str, parameters: dict[str, Any]) -> Public:
         return Public(path, ctx.scheme, _ciphertext_modulus(ctx), encrypts, sizes)
 
 
-def _ciphertext_modulus(ctx: Any) -> int:
-    """What every ciphertext value is below: N for dyer, N² for paillier, plain's capacity."""
+def _ciphertext_modulus(ctx: Any) -> int | None:
+    """What every ciphertext value is below: N for dyer, N² for paillier, plain's capacity; None
+    for a scheme whose ciphertexts are no integer (the SEAL schemes' polynomials)."""
     if ctx.scheme == "dyer":
         return int(ctx.public_export("N"))
     if ctx.scheme == "paillier":
         return int(ctx.public_export("N2"))
-    return 1 << int(ctx.key_bits("modulus"))
+    if ctx.scheme == "plain":
+        return 1 << int(ctx.key_bits("modulus"))
+    return None
 
 
 def key_holders_secret(g: Graph, key_id: str) -> Any:

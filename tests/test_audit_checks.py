@@ -62,7 +62,7 @@ def test_a_ciphertext_anywhere_twice_is_a_repeat(key):
     other = [wire_of(ctx, 0.2) for _ in range(5)]
     other[3] = list(series[2])  # on another signal, at another point
     f = finding(reuse.repeats, evidence(key, series, entering={SIGNAL: series, GAIN: other}))
-    assert f == ("1 pairs of equal ciphertexts: 'site.cx' at point 2 = 'site.ck' at point 3: the encryption "
+    assert f == ("1 pair of equal ciphertexts: 'site.cx' at point 2 = 'site.ck' at point 3: the encryption "
                  "is not fresh, equal plaintexts show as equal")
 
 
@@ -71,7 +71,7 @@ def test_a_producer_holding_its_sample_is_no_repeat(key):
     fresh = [wire_of(ctx, 0.25) for _ in range(4)]
     held = [fresh[k // 3] for k in range(12)]  # sampled every 3 points
     assert finding(reuse.repeats, evidence(key, held, holds={SIGNAL: 3})) is None
-    assert finding(reuse.repeats, evidence(key, held)).startswith("12 pairs of equal ciphertexts")
+    assert finding(reuse.repeats, evidence(key, held)).startswith("8 pairs of equal ciphertexts")
 
 
 def test_two_contexts_of_one_seed_share_noise_unless_each_has_its_stream(key):
@@ -92,7 +92,7 @@ def test_two_contexts_of_one_seed_share_noise_unless_each_has_its_stream(key):
         if shared:
             # point k of both signals: Enc(1.5) - Enc(0.1 k), 300 - 20 k in units of 0.005
             assert f.startswith("6 pairs of ciphertexts differ by little: ")
-            _, pairs = reuse._pairs(ev, 1 << 128)
+            _, pairs = reuse._pairs(ev, ev.public.modulus, 1 << 128)
             expected = [(k, k, 300 - 20 * k) for k in range(6)]
             assert sorted((b.point, a.point, d) for a, b, d in pairs) == expected
             assert all((a.connection, b.connection) == (SIGNAL, GAIN) for a, b, _ in pairs)

@@ -42,6 +42,7 @@ ROLE = {
     "encdyn_mo_unpack": "cipher_unpack",
     "encdyn_mo_public": "cipher_key_load_file",
     "encdyn_mo_key_id": "cipher_key_id",
+    "encdyn_mo_secret_id": "cipher_secret_id",
     "encdyn_mo_refused": "cipher_stat",
 }
 # Wrappers of functions without a return code (cipher_free, cipher_stat).

@@ -278,7 +278,7 @@ CIPHER_API CIPHER_CHECK int cipher_key_id(const cipher_ctx *ctx, char *buf, size
 /* The secret id in hex (CIPHER_KEY_ID_CHARS + 1 bytes): BLAKE2b-128 of the key
  * id and the secret values, so that two key holders whose public parts agree
  * but whose secrets differ show different ones. CIPHER_E_KEY for a public
- * context (or a scheme with no secret values). */
+ * context. */
 CIPHER_API CIPHER_CHECK int cipher_secret_id(const cipher_ctx *ctx, char *buf, size_t buflen);
 /* 1 for a public context, 0 for a key holder's, -1 for NULL. */
 CIPHER_API int cipher_is_public(const cipher_ctx *ctx);

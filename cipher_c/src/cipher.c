@@ -482,7 +482,7 @@ int cipher_secret_id(const cipher_ctx *ctx, char *buf, size_t buflen)
         return CIPHER_E_PARAM;
     if (!buf || buflen < sizeof ctx->secret_id)
         return CIPHER_E_BUFFER;
-    if (!ctx->secret_id[0])
+    if (ctx->is_public)
         return CIPHER_E_KEY;
     memcpy(buf, ctx->secret_id, sizeof ctx->secret_id);
     return CIPHER_OK;

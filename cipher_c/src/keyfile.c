@@ -129,8 +129,8 @@ static void put_secret(text_out *t, cipher_ctx *ctx)
 int make_secret_id(cipher_ctx *ctx)
 {
     ctx->secret_id[0] = '\0';
-    if (ctx->is_public || !ctx->be->secret_names)
-        return CIPHER_OK;
+    if (ctx->is_public)
+        return CIPHER_OK; /* a scheme without secret values (plain) hashes its key id alone */
     text_out t = {NULL, 0, (size_t)cipher_key_text_bytes(ctx), 0};
     t.buf = malloc(t.cap);
     if (!t.buf)

@@ -27,7 +27,7 @@ class Public:
 
     path: Path
     scheme: str
-    modulus: int  # every ciphertext value is below it (N for dyer, N² for paillier)
+    modulus: int | None  # every ciphertext value is below it (dyer N, paillier N²); None: no integer
     encrypts: bool  # the scheme hides plaintexts (plain does not)
     sizes: dict[str, int] = field(default_factory=dict)  # the file's public sizes: lambda, rho, rho_prime
 

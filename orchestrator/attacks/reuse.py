@@ -10,11 +10,10 @@ from encdyn.attacks.evidence import Check, Evidence, Seen
 SHOWN = 3  # pairs named in a finding
 
 
-def _pairs(ev: Evidence, bound: int) -> tuple[int, list[tuple[Seen, Seen, int]]]:
-    """(emissions compared, pairs whose values differ by less than `bound` modulo the modulus:
-    (a, b, b − a)). Sorted by value, a pair closer than `bound` is among the neighbours within
-    `bound`, so each emission is compared with few others (n log n, not n²)."""
-    n = ev.public.modulus
+def _pairs(ev: Evidence, n: int, bound: int) -> tuple[int, list[tuple[Seen, Seen, int]]]:
+    """(emissions compared, pairs whose values differ by less than `bound` modulo n: (a, b, b − a)).
+    Sorted by value, a pair closer than `bound` is among the neighbours within `bound`, so each
+    emission is compared with few others (n log n, not n²)."""
     seen = sorted(ev.emissions(), key=lambda s: s.value)
     values = [s.value for s in seen]
     pairs: list[tuple[Seen, Seen, int]] = []
@@ -28,6 +27,10 @@ def _pairs(ev: Evidence, bound: int) -> tuple[int, list[tuple[Seen, Seen, int]]]
     return len(seen), pairs
 
 
+def _count(pairs: list[tuple[Seen, Seen, int]]) -> str:
+    return f"{len(pairs)} pair{'s' if len(pairs) != 1 else ''}"
+
+
 def _shown(pairs: list[tuple[Seen, Seen, int]], with_difference: bool) -> str:
     def one(a: Seen, b: Seen, d: int) -> str:
         return f"{b.where} − {a.where} = {d}" if with_difference else f"{a.where} = {b.where}"
@@ -36,23 +39,35 @@ def _shown(pairs: list[tuple[Seen, Seen, int]], with_difference: bool) -> str:
 
 
 def repeats(ev: Evidence) -> Check:
-    count, pairs = _pairs(ev, 1)
+    first: dict[tuple[int, ...], Seen] = {}
+    pairs: list[tuple[Seen, Seen, int]] = []
+    count = 0
+    for s in ev.emissions():  # whole wire arrays: any scheme's ciphertext, integer or not
+        count += 1
+        if s.wire in first:
+            pairs.append((first[s.wire], s, 0))
+        else:
+            first[s.wire] = s
     check = Check("no ciphertext repeats anywhere (all signals, steps and directions)",
                   f"{count} ciphertexts, one per sample of their producer")
     if pairs:
-        check.finding = (f"{len(pairs)} pairs of equal ciphertexts: {_shown(pairs, False)}: the encryption "
+        check.finding = (f"{_count(pairs)} of equal ciphertexts: {_shown(pairs, False)}: the encryption "
                          "is not fresh, equal plaintexts show as equal")
     return check
 
 
 def noise_reuse(ev: Evidence) -> Check:
-    half = ev.public.modulus.bit_length() // 2
-    count, close = _pairs(ev, 1 << half)
+    n = ev.public.modulus
+    if n is None:  # the scheme's own attacks test its randomness (encdyn.attacks.SCHEME_ATTACKS)
+        return Check("no two ciphertexts differ by little modulo the modulus (noise reuse)",
+                     f"not applicable: {ev.public.scheme} ciphertexts are no integers")
+    half = n.bit_length() // 2
+    count, close = _pairs(ev, n, 1 << half)
     pairs = [p for p in close if p[2] != 0]  # equal ones are the repeats'
     check = Check(f"no two ciphertexts differ by less than 2^{half} modulo the modulus (noise reuse)",
                   f"{count} ciphertexts, all pairs")
     if pairs:
-        check.finding = (f"{len(pairs)} pairs of ciphertexts differ by little: {_shown(pairs, True)}: they "
+        check.finding = (f"{_count(pairs)} of ciphertexts differ by little: {_shown(pairs, True)}: they "
                          "were encrypted with one noise draw, so their difference is their plaintexts' "
                          "difference")
     return check

@@ -51,7 +51,7 @@ def well_formed(ev: Evidence) -> Check:
 
     seen = list(ev.all_seen())
     check = Check("every Integer is part of a well-formed ciphertext of the public key (cipher_unpack)",
-                  f"{len(seen)} ciphertexts in and out, a modulus of {ev.public.modulus.bit_length()} bits")
+                  f"{len(seen)} ciphertexts in and out, of the public file's {ev.public.scheme} key")
     with Context.from_key_file(ev.public.path, want="public", diagnose=False) as ctx:
         for s in seen:
             try:

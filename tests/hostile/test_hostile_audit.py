@@ -46,7 +46,7 @@ def test_a_shared_stream_is_found_by_the_same_attack():
         public = Public(mk.EXAMPLES, "dyer", a.public_export("N"), True)
     ev = Evidence(entering=series, leaving={}, scalars_in=[], parameters={}, refused=0, public=public)
     # one draw per point for both: c_s - c_m = 0.5 / 0.005 = 100 at every point, nothing else close
-    _, pairs = reuse._pairs(ev, 1 << 256)
+    _, pairs = reuse._pairs(ev, public.modulus, 1 << 256)
     assert sorted((a.point, b.point, d) for a, b, d in pairs) == [(k, k, 100) for k in range(20)]
     assert reuse.noise_reuse(ev).finding.startswith("20 pairs of ciphertexts differ by little: ")
     assert limbs.value(series[cs][3]) - limbs.value(series[cx][3]) == 100

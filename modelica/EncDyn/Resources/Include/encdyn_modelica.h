@@ -314,7 +314,8 @@ static inline int encdyn_mo_first_32_bits(const char *hex)
 static inline int encdyn_mo_key_id(void *ctx)
 {
     char buf[CIPHER_KEY_ID_CHARS + 1];
-    int rc = cipher_key_id((const cipher_ctx *)ctx, buf, sizeof buf);
+    const size_t buflen = sizeof buf;
+    int rc = cipher_key_id((const cipher_ctx *)ctx, buf, buflen);
     if (rc != CIPHER_OK) {
         encdyn_mo_fail(ctx, "keyId", rc);
         return 0;
@@ -322,13 +323,18 @@ static inline int encdyn_mo_key_id(void *ctx)
     return encdyn_mo_first_32_bits(buf);
 }
 
-/* The first 32 bits of the secret id (0 without a secret): the secretId output
- * by which the key holders of one system show that their secrets agree. */
+/* The first 32 bits of the secret id: the secretId output by which the key
+ * holders of one system show that their secrets agree, not only their keyId. */
 static inline int encdyn_mo_secret_id(void *ctx)
 {
     char buf[CIPHER_KEY_ID_CHARS + 1];
-    return cipher_secret_id((const cipher_ctx *)ctx, buf, sizeof buf) == CIPHER_OK
-               ? encdyn_mo_first_32_bits(buf) : 0;
+    const size_t buflen = sizeof buf;
+    int rc = cipher_secret_id((const cipher_ctx *)ctx, buf, buflen);
+    if (rc != CIPHER_OK) {
+        encdyn_mo_fail(ctx, "secretId", rc);
+        return 0;
+    }
+    return encdyn_mo_first_32_bits(buf);
 }
 
 /* Statistics are int64_t in C and Integer (int) in Modelica: clamped. */
