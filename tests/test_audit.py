@@ -44,10 +44,10 @@ def variant(repo_root, tmp_path, name: str, edit) -> str:
 
 
 # (ciphertext connections in and out) x (points), N's bits, the lattice's t and nu = rho' - rho;
-# teleop_split's 6 gains cross once, at initialization: no signal of it repeats a constant
-# plaintext, so its kappa (a gcd over such repeats) is not found, N is factored only
+# teleop_split's 6 gains cross once, at initialization, so its kappa comes from a signal whose
+# plaintext stays put for a few samples (the plants at rest before the force starts)
 @pytest.mark.parametrize("name, seen, wire_bits, t, nu",
-                         [("teleop_split", None, 512, 8, None),
+                         [("teleop_split", 10 * 1001 + 6, 512, 8, 31),
                           ("duffing_split", 13 * 2001, 1820, 11, 35)])
 def test_the_dyer_key_falls_on_both_split_examples(repo_root, tmp_path, capsys, name, seen, wire_bits, t,
                                                    nu):
@@ -62,12 +62,8 @@ def test_the_dyer_key_falls_on_both_split_examples(repo_root, tmp_path, capsys, 
     assert found.startswith(f"  FOUND  {LATTICE}: key recovered from {t} ciphertexts in ")
     # the recovered p and kappa equal the key holders' (from their seed); every ciphertext in and
     # out decrypts with them to what the key holders' own key gives
-    if nu is None:
-        assert found.endswith("N = p·q; κ not found (no signal with a constant plaintext), so N is "
-                              "factored only")
-    else:
-        assert found.endswith(f"N = p·q, κ of {nu} bits; p and κ are the key holders'; all {seen} recorded "
-                              "ciphertexts decrypt to what the key holders encrypted")
+    assert found.endswith(f"N = p·q, κ of {nu} bits; p and κ are the key holders'; all {seen} recorded "
+                          "ciphertexts decrypt to what the key holders encrypted")
     assert lines[-1] == "1 finding"
     written = json.loads(report.read_text())
     assert written["findings"] == 1 and written["checks"][-1]["finding"] == found.split(f"{LATTICE}: ")[1]

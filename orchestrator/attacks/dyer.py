@@ -30,7 +30,8 @@ def key_recovery(ev: Evidence) -> Check:
         return check
     found = f"key recovered from {got.ciphertexts} ciphertexts in {got.seconds:.3f} s ({shape}): N = p·q"
     if got.kappa is None:
-        check.finding = f"{found}; κ not found (no signal with a constant plaintext), so N is factored only"
+        check.finding = (f"{found}; κ not found (no window of a signal with one plaintext), so N is "
+                         "factored only")
         return check
     check.finding = f"{found}, κ of {got.kappa.bit_length()} bits; {_verified(ev, got)}"
     return check

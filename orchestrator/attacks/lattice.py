@@ -19,6 +19,7 @@ from dataclasses import dataclass
 # a few ciphertexts more than the Gaussian-heuristic bound close that gap at every size measured
 # (benchmarks/dyer_lattice.py).
 SLACK = 2
+WINDOW = 4  # samples of one signal whose plaintexts are taken to be equal
 SMALL_FACTORS = 1 << 12  # trial division of the gcd, for when few ciphertexts of the signal are seen
 MAX_DIMENSION = 400  # fplll's LLL on larger bases with these entry sizes runs for hours
 
@@ -75,18 +76,21 @@ def centred(x: int, m: int) -> int:
 
 
 def kappa(p: int, signals: Iterable[Sequence[int]], nu: int) -> int | None:
-    """κ from the signals' ciphertext values: the gcd of the differences of c mod p over a signal
-    whose plaintext is constant, which is κ times the gcd of the s differences (1 for a few
-    samples, almost surely). The attacker does not know which signal is constant: a ν-bit gcd
-    tells it."""
+    """κ from the signals' ciphertext values: the gcd of the differences of c mod p over samples
+    whose plaintext is equal, which is κ times the gcd of the s differences (1 for a few samples,
+    almost surely). The attacker does not know where a plaintext stays constant (a gain; a
+    position at rest; the sign of a velocity): it tries each window of WINDOW consecutive samples
+    of each signal, and a ν-bit gcd tells it."""
     for values in signals:
         e = [centred(c, p) for c in values]
-        g = math.gcd(*(x - e[0] for x in e[1:]))
-        for small in range(2, SMALL_FACTORS):  # a common factor of the few s differences
-            while g.bit_length() > nu and g % small == 0:
-                g //= small
-        if g.bit_length() == nu:
-            return g
+        for start in range(max(1, len(e) - WINDOW + 1)):
+            window = e[start:start + WINDOW]
+            g = math.gcd(*(x - window[0] for x in window[1:]))
+            for small in range(2, SMALL_FACTORS if g.bit_length() > nu else 2):
+                while g.bit_length() > nu and g % small == 0:  # a common factor of the s differences
+                    g //= small
+            if g.bit_length() == nu:
+                return g
     return None
 
 
