@@ -14,7 +14,7 @@ import threading
 
 from encdyn import backends, commands
 from encdyn.atomic import WriteError
-from encdyn.errors import PeerError, UserError
+from encdyn.errors import PeerError, UserError, bounded, quoted
 from encdyn.sweep import functions
 
 
@@ -87,7 +87,7 @@ def main(argv: list[str] | None = None) -> int:
         sys.stdout.flush()  # a failing write to stdout (`> /dev/full`) is this command's, not the exit's
         return code
     except UserError as exc:
-        print(f"encdyn {args.command}: error: {exc}", file=sys.stderr)
+        print(f"encdyn {args.command}: error: {bounded(str(exc))}", file=sys.stderr)
         return 2
     except (WriteError, PeerError) as exc:
         print(f"encdyn {args.command}: {exc}", file=sys.stderr)
@@ -102,6 +102,10 @@ def main(argv: list[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141
     except OSError as exc:
+        if exc.errno == errno.ENAMETOOLONG:  # a path given that no system call takes: bad input
+            print(f"encdyn {args.command}: error: {quoted(str(exc.filename))}: {exc.strerror} (expected a "
+                  "path of at most 4096 bytes, each name at most 255)", file=sys.stderr)
+            return 2
         if exc.errno not in _OUTPUT_ERRNOS or exc.filename is not None:  # not a standard stream's
             raise
         print(f"encdyn {args.command}: cannot write its output: {exc.strerror} "

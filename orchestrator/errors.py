@@ -1,5 +1,7 @@
 """The one exception type for user errors: the CLI prints it without a traceback and exits 2."""
 
+import re
+
 
 class UserError(Exception):
     """Bad input from the user. The message names the file, field, variable or parameter
@@ -31,3 +33,12 @@ def cut(text: str, limit: int = QUOTE_LIMIT) -> str:
 class PeerError(Exception):
     """A peer the command needs failed (a serve unreachable, silent or breaking the protocol),
     not the input: the CLI prints it and exits 1, as for the same fault during a run."""
+
+
+_LONG_WORD = re.compile(rf"\S{{{QUOTE_LIMIT + 1},}}")
+
+
+def bounded(message: str) -> str:
+    """A message with every run of more than QUOTE_LIMIT characters without a space (a path of
+    5000 characters, a value pasted whole) cut as `cut` does: what is expected stays readable."""
+    return _LONG_WORD.sub(lambda m: cut(m.group(0)), message)

@@ -761,3 +761,23 @@ case(
     ("s.toml", "osc.x0", "characters)"),
     after=_nothing_in_out,
 )
+
+
+# every command given a path too long for any system call: one line, the path cut (exit 2)
+_LONG_STEM = "/tmp/" + "b" * 5000
+for _label, _argv in (
+    ("ssp-import", ["ssp", "import", _LONG_STEM + ".ssp", "y.json"]),
+    ("ssp-export", ["ssp", "export", _LONG_STEM + ".json", "x.ssp"]),
+    ("sweep", ["sweep", _LONG_STEM + ".toml"]),
+    ("plot", ["plot", _LONG_STEM]),
+    ("run", ["run", _LONG_STEM + ".json"]),
+    ("inspect-graph", ["inspect", _LONG_STEM + ".json"]),
+    ("cipher-info", ["cipher", "info", _LONG_STEM + ".pub"]),
+    ("run-out", None),
+):
+    case(
+        f"{_label}-path-of-5000-characters",
+        (lambda d, a=_argv: a) if _argv else (lambda d: ["run", str(mk.graph(d)), "--out", _LONG_STEM]),
+        2,
+        ("bbbb", "characters)"),
+    )
