@@ -91,12 +91,13 @@ def _fig7_sign_defect(rows: list[Row], series: Callable[[Row], Series | None]) -
 
     ts = PAPER["fig7_encrypted_s"][0]
 
-    def at(defect: bool) -> Row:
-        return next(r for r in rows if "encrypted" in r["graph"] and r["algorithm"] == "jacobi"
-                    and (r.get("controller.seedSignDefect") == "true") == defect
-                    and abs(number(r["controller.Ts"]) - ts) < 1e-12)
+    def at(defect: bool) -> Series | None:
+        r = next((r for r in rows if "encrypted" in r["graph"] and r["algorithm"] == "jacobi"
+                  and (r.get("controller.seedSignDefect") == "true") == defect
+                  and abs(number(r["controller.Ts"]) - ts) < 1e-12), None)
+        return None if r is None else series(r)
 
-    seed, ours = series(at(True)), series(at(False))
+    seed, ours = at(True), at(False)
     if seed is None or ours is None:
         return {}
     diff = np.abs(seed["remote.x"] - ours["remote.x"])
@@ -105,16 +106,21 @@ def _fig7_sign_defect(rows: list[Row], series: Callable[[Row], Series | None]) -
             "max_m": float(diff.max()), "at_s": float(seed["time"][int(np.argmax(diff))])}
 
 
-def lag_steps(lead: np.ndarray, follow: np.ndarray, dt: float, ts: float) -> float:
-    """How many controller steps Ts `follow` lags `lead`: the lag of the largest cross-correlation
-    of the two (means removed), refined between samples by a parabola through its peak."""
-    a, b = lead - lead.mean(), follow - follow.mean()
-    c = np.correlate(b, a, mode="full")
-    k = int(np.argmax(c))
-    shift = 0.0
-    if 0 < k < len(c) - 1 and (den := c[k - 1] - 2 * c[k] + c[k + 1]) != 0:
-        shift = 0.5 * (c[k - 1] - c[k + 1]) / den
-    return float((k - (len(a) - 1) + shift) * dt / ts)
+def lag_steps(lead: np.ndarray, follow: np.ndarray, dt: float, ts: float, most: float = 4.0) -> float:
+    """How many controller steps Ts `follow` lags `lead` (sampled every dt): the shift s, to a
+    hundredth of a sample and within `most` steps either way, that minimizes the mean squared
+    difference of follow(n) and lead(n - s) (linear interpolation) over their common part; NaN
+    when the best shift is at the edge of that window (no minimum inside it)."""
+    n = np.arange(len(lead), dtype=float)
+
+    def misfit(s: float) -> float:
+        shifted = np.interp(n - s, n, lead, left=np.nan, right=np.nan)
+        keep = np.isfinite(shifted)
+        return float(np.mean((follow[keep] - shifted[keep]) ** 2))
+
+    shifts = np.round(np.arange(-most * ts / dt, most * ts / dt + 1e-9, 0.01), 2)
+    i = min(range(len(shifts)), key=lambda k: misfit(shifts[k]))
+    return float("nan") if i in (0, len(shifts) - 1) else round(float(shifts[i] * dt / ts), 2)
 
 
 DELAY_VARIANTS = (("", "teleop_plain", "jacobi"), ("", "teleop_plain", "gauss-seidel"),
@@ -137,9 +143,9 @@ def free_motion() -> tuple[float, float]:
 def _fig7_delays(rows: list[Row], series: Callable[[Row], Series | None]) -> dict[str, Any]:
     """Per loop variant and Ts (plaintext, eqs (8)-(9), passing runs): how many steps of Ts each
     arm's motion lags the monolithic loop's at the same Ts over the free motion (from the start of
-    the force to the monolithic remote arm's wall contact): the lag of the largest
-    cross-correlation of the position increments, so a delay of the loop is measured in the
-    motion rather than counted in the graph."""
+    the force to the monolithic remote arm's wall contact), from the position increments
+    (lag_steps; None where no shift fits within the window), so a delay of the loop is measured
+    in the motion rather than counted in the graph."""
     start, wall = free_motion()
     mono = {r["controller.Ts"]: series(r) for r in rows if _variant(r) == MONOLITHIC}
     out: dict[str, dict[str, list[float]]] = {}
@@ -151,8 +157,9 @@ def _fig7_delays(rows: list[Row], series: Callable[[Row], Series | None]) -> dic
         hit = float(m["time"][int(np.argmax(m["remote.x"] >= wall))])
         keep = (t["time"] >= start) & (t["time"] <= hit)
         dt, ts = float(t["time"][1] - t["time"][0]), number(r["controller.Ts"])
+        lags = [lag_steps(np.diff(m[a][keep]), np.diff(t[a][keep]), dt, ts) for a in ("local.x", "remote.x")]
         out.setdefault("/".join(x for x in v if x), {})[r["controller.Ts"]] = [
-            lag_steps(np.diff(m[a][keep]), np.diff(t[a][keep]), dt, ts) for a in ("local.x", "remote.x")]
+            None if np.isnan(x) else x for x in lags]
     return out
 
 

@@ -170,9 +170,9 @@ def fig7_delay(rows: Rows, results: Path) -> tuple[str, str]:
              for c in graph_json(spec("fig7").graph[0])["connections"]}
     own = sum("local" in link for link in links)
     measured = {k: v for k, v in extras(results, "fig7").get("lag_steps", {}).items() if v}
-    largest = {k: max(abs(x) for lag in v.values() for x in lag) for k, v in measured.items()}
-    shifts = "; ".join(f"{k}: at most {largest[k]:.2f} steps over {len(measured[k])} values of Ts"
-                       for k in sorted(measured))
+    shifts = "; ".join(f"{k}: {_lag_text(measured[k])}" for k in sorted(measured))
+    jacobi = measured.get("teleop_plain/jacobi", {})
+    remote = [lag[1] for lag in jacobi.values() if lag[1] is not None]
     return ("monolithic loop with one sample of delay on the cross path only: " + lags["cross"]
             + "; on each plant's own loop only: " + lags["own"] + "; on both: " + lags["both"]
             + f"; Jacobi and the both-delayed loop differ by at most {gap:.2f} percentage points where both "
@@ -184,18 +184,42 @@ def fig7_delay(rows: Rows, results: Path) -> tuple[str, str]:
             "scipy reference's lag switch delays by one sample only the controller inputs from the other "
             "plant (cross path) or only those from the torque's own plant (own loop): the limits above say "
             "which of the two costs the step size. Both together stand for the Jacobi co-simulation, "
-            "within the gap shown. The delays are not additive: each alone costs less step size than "
-            "the two together, because they act in the same loop. Measured in the motion (the lag of "
-            "the largest cross-correlation of each arm's position increments against the monolithic loop's "
-            "at the same Ts, over the free motion from the start of the force to the wall contact, passing "
-            "runs), "
-            + ("no variant's arms move later by a whole step: the co-simulation's steps of delay are not "
-               "a time shift of the trajectories but a phase lag inside the feedback loop, whose cost is "
-               "the stability margin, i.e. the step-size limits above. So the counted "
-               f"{PAPER['fig7_delay_steps']} steps are a count of connections; what the measurement "
-               "supports is the cost of each delayed path in step size."
-               if largest and max(largest.values()) < 1 else
-               "the arms' motion lags by the steps shown."))
+            f"within the gap shown. {_additive(rows)} Measured in the motion (each arm's "
+            "position increments against the monolithic loop's at the same Ts, over the free motion from "
+            "the start of the force to the wall contact, passing runs: the shift that fits best, within 4 "
+            "steps either way), "
+            + (f"the Jacobi co-simulation's remote arm lags by {min(remote):.2f} to {max(remote):.2f} steps, "
+               "against the two connections (local -> controller -> remote) the count gives that path; "
+               f"the round trip the paper counts as {PAPER['fig7_delay_steps']} steps is a count of "
+               "connections, and the measured lags are what the motion shows of it."
+               if remote else "no shift of the Jacobi arms was found."))
+
+
+def _additive(rows: Rows) -> str:
+    """Whether the step size the two delayed paths cost (the stability limit against the
+    monolithic loop's) adds up: cross alone + own alone against both."""
+    mono = _limit_pair(rows, *MONOLITHIC)[1]
+    cost = {lag: _limit_pair(rows, "run_model_point", f"teleop_lag_{lag}", "jacobi")[1]
+            for lag in ("cross", "own", "both")}
+    if mono is None or any(v is None for v in cost.values()):
+        return ""
+    c = {k: mono - v for k, v in cost.items()}  # type: ignore[operator]
+    adds = abs(c["cross"] + c["own"] - c["both"]) < 1e-9
+    return (f"Against the monolithic loop's stability limit the cross path alone costs {ms(c['cross'])}, "
+            f"the own loops alone {ms(c['own'])}, both {ms(c['both'])}: the costs "
+            + ("add up." if adds else f"do not add up ({ms(c['cross'] + c['own'])} against {ms(c['both'])}), "
+               "as the two delays act in the same loop."))
+
+
+def _lag_text(by_ts: dict[str, list[float | None]]) -> str:
+    """'local a-b, remote c-d steps over n values of Ts' (a range over Ts; misses counted)."""
+    parts = []
+    for i, arm in enumerate(("local", "remote")):
+        got = [lag[i] for lag in by_ts.values() if lag[i] is not None]
+        missed = len(by_ts) - len(got)
+        span = f"{min(got) + 0.0:.2f} to {max(got) + 0.0:.2f}" if got else "none"
+        parts.append(f"{arm} {span}" + (f" (no fit in {missed})" if missed else ""))
+    return f"{', '.join(parts)} steps over {len(by_ts)} values of Ts"
 
 
 def fig7_encrypted(rows: Rows, results: Path) -> tuple[str, str]:
