@@ -168,7 +168,7 @@ STUDY_EXTRAS: dict[str, list[tuple[str, Callable[[list[Row], Callable[[Row], Ser
 
 
 def _kept_columns(study: str, header: list[str]) -> list[str]:
-    metrics = set(spec(study).metrics)
+    metrics = {m.name for m in spec(study).metrics}
     return [c for c in header if c in KEPT or "." in c or c in metrics]
 
 

@@ -116,13 +116,17 @@ def non_monotone(rows: Rows, function: str, graph: str, algorithm: str) -> str:
 def _forced_monotone(rows: Rows, function: str, graph: str, algorithm: str) -> str:
     mine = [r for r in _mine(rows, function, graph, algorithm) if not _diverged(r)]
     errs = [num(r["error_forced_l2_percent"]) for r in mine]
-    rising = all(b >= a for a, b in itertools.pairwise(errs))
+    ts = [ms(num(r["controller.Ts"])) for r in mine]
+    drop = next((i for i in range(1, len(errs)) if errs[i] < errs[i - 1]), None)
+    rising = ("rises monotonically over every Ts" if drop is None else
+              f"rises monotonically from {ts[0]} to {ts[drop - 1]} (then {errs[drop - 1]:.2f} % at "
+              f"{ts[drop - 1]}, {errs[drop]:.2f} % at {ts[drop]})")
     tol = _fig7_terms()[0]
     cross = next((i for i, e in enumerate(errs) if e > tol), None)
     where = ("never crosses the tolerance" if cross is None else
-             f"crosses {tol:g} % between {ms(num(mine[cross - 1]['controller.Ts']))} and "
-             f"{ms(num(mine[cross]['controller.Ts']))}" if cross else "is above it from the first Ts")
-    return f"the forced-phase error {'rises monotonically' if rising else 'is not monotone'} and {where}"
+             f"crosses {tol:g} % between {ts[cross - 1]} and {ts[cross]}" if cross else
+             "is above it from the first Ts")
+    return f"the error {rising} and {where}"
 
 
 MONOLITHIC = ("run_model_point", "teleop_plain", "jacobi")

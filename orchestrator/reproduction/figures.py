@@ -36,7 +36,7 @@ def fig7_forced(data: Path, figures: Path) -> Path | None:
                         label=f"{label}: whole run")
         ax.plot(ts, [num(r["error_forced_l2_percent"]) for r in mine], "--", lw=lw, alpha=0.8,
                 color=line.get_color(), label=f"{label}: t <= {forced_until():g} s")
-        keep = [r for r in mine if abs(num(r["local.x_end"])) < 1]  # diverged runs leave the axis
+        keep = [r for r in mine if num(r["error_l2_percent"]) < 100]  # a diverged run has no rest position
         bx.plot([1000 * num(r["controller.Ts"]) for r in keep], [num(r["local.x_end"]) for r in keep], "-o",
                 ms=3, lw=lw, alpha=0.8, color=line.get_color(), label=label)
         ref = ref if ref is not None or not mine else num(mine[0]["local.x_end_ref"])
