@@ -13,6 +13,7 @@ import numpy as np
 
 from encdyn.reproduction import data, document
 from encdyn.reproduction.data import DATA
+from encdyn.sweep.table import RESULT_COLUMNS
 
 
 def test_document_is_rebuilt_from_the_committed_tables():
@@ -94,9 +95,10 @@ def test_export_keeps_the_claims_columns_and_reduces_the_series(tmp_path):
     # one fig5 run: a results row with columns the claims do not read, and its saved series
     study = tmp_path / "results" / "fig5"
     (study / "series").mkdir(parents=True)
-    (study / "results.csv").write_text(
-        "id,graph,duffing.resolution,pass,failure,reason,error_l2_percent,elapsed_s,max_plaintext_bits\n"
-        "abc,graphs/duffing_encrypted.json,0.005,true,,,0.07,1.5,23\n")
+    cells = {"pass": "true", "error_l2_percent": "0.07", "elapsed_s": "1.5", "max_plaintext_bits": "23"}
+    header = ["id", "graph", "duffing.resolution", *RESULT_COLUMNS]
+    values = ["abc", "graphs/duffing_encrypted.json", "0.005", *(cells.get(c, "") for c in RESULT_COLUMNS)]
+    (study / "results.csv").write_text(",".join(header) + "\n" + ",".join(values) + "\n")
     v = [0.0, 0.3, -0.55, 0.2]
     (study / "series" / "abc.csv").write_text(
         "time,duffing.x,duffing.x:ref,duffing.v,duffing.v:ref\n"

@@ -4,6 +4,7 @@ encoded factor, an output's degree)."""
 
 from __future__ import annotations
 
+import csv
 import json
 import re
 from collections.abc import Callable
@@ -12,8 +13,8 @@ from pathlib import Path
 from typing import Any
 
 from encdyn.bound import bound
+from encdyn.errors import UserError
 from encdyn.reproduction.facts import model, outputs, study_params
-from encdyn.sweep import table
 from encdyn.sweep.predict import factor_value
 from encdyn.sweep.row import Row
 
@@ -54,9 +55,16 @@ def command(study: str) -> str:
 
 
 def study_rows(data: Path, study: str) -> Rows | None:
-    """The rows of a study's data table (docs/data/<study>.csv), None if it has none."""
+    """The rows of a study's data table (docs/data/<study>.csv: the columns the claims read, not a
+    whole results table), None if it has none."""
     path = data / f"{study}.csv"
-    return table.read(path) if path.is_file() else None
+    if not path.is_file():
+        return None
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            return [Row(r) for r in csv.DictReader(f) if None not in r.values()]
+    except (csv.Error, UnicodeDecodeError) as exc:
+        raise UserError(f"{path}: not a data table ({exc})") from None
 
 
 def extras(data: Path, study: str) -> dict[str, Any]:
