@@ -281,15 +281,26 @@ def test_inspect_shows_flags_a_model_description_declares_false(fmus, capsys):
                     "canNotUseMemoryManagementFunctions": False}
 
 
-@pytest.mark.parametrize("version", ["1.0", "3.0"])
-def test_fmi_1_and_3_fmus_stay_refused(fmus, tmp_path, capsys, version):
-    fmu = write_other_version(tmp_path, version)
-    expected = f"'{fmu}' is an FMI {version} FMU (expected FMI 2.0 Co-Simulation)"
+def test_fmi_1_fmus_stay_refused(fmus, tmp_path, capsys):
+    fmu = write_other_version(tmp_path, "1.0")
+    expected = f"'{fmu}' is an FMI 1.0 FMU (expected FMI 2.0 or 3.0 Co-Simulation)"
     assert cli.main(["inspect", str(fmu)]) == 2
     assert expected in capsys.readouterr().err
     g = stair_graph(fmus)
     g["components"]["stair"]["fmu"] = str(fmu)
     with pytest.raises(UserError, match=re.escape(expected)):
+        run_graph(g)
+
+
+def test_an_fmi_3_fmu_is_described_and_its_missing_binary_named(fmus, tmp_path, capsys):
+    """FMI 3.0 Co-Simulation runs (tests/test_fmi3_run.py); a description without a binary is
+    shown by inspect and refused by a run, naming FMI 3.0's platform folder."""
+    fmu = write_other_version(tmp_path, "3.0")
+    assert cli.main(["inspect", str(fmu)]) == 0
+    assert "(FMI 3.0 Co-Simulation)" in capsys.readouterr().out
+    g = stair_graph(fmus)
+    g["components"]["stair"]["fmu"] = str(fmu)
+    with pytest.raises(UserError, match=r"has no binary for this platform \(expected binaries/x86_64-linux/"):
         run_graph(g)
 
 
