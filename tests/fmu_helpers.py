@@ -41,9 +41,10 @@ def leak_run(name: str) -> tuple[str, int, dict[str, object]]:
     return name, int(run.get("cycles", 1000)), dict(run.get("parameters", default))
 
 
-# and the lattice backends, whose ciphertexts are SEAL objects behind the same ABI (N = 4096)
+# and the lattice backends, whose ciphertexts are SEAL objects behind the same ABI (N = 4096; two
+# cycles: the driver reports timings instead of the cycle count for one)
 SEAL_LEAK_RUNS = [
-    ("TeleopControllerEncrypted", 1, {"cipher": scheme, "lambda": 128, "rho": rho, "rhoPrime": 109})
+    ("TeleopControllerEncrypted", 2, {"cipher": scheme, "lambda": 128, "rho": rho, "rhoPrime": 109})
     for scheme, rho in (("seal-bfv", 22), ("seal-ckks", 28))
 ]
 LEAK_RUNS = [leak_run(name) for name in MODELS] + SEAL_LEAK_RUNS
