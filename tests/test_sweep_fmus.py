@@ -200,8 +200,8 @@ def test_no_plot_keeps_the_prediction(built_fmu_dir, tmp_path):
     assert main(["sweep", str(spec), "--out", str(out), "--workers", "1", "--no-plot", "--quiet"]) == 0
     meta = json.loads((out / "sweep.json").read_text())
     # both methods predict all three measured verdicts (test_predictor_on_the_measured_grid)
-    assert meta["prediction"]["eq1"] == {"agreement": 1.0, "points": 3}
-    assert meta["prediction"]["bounds"] == {"agreement": 1.0, "points": 3}
+    assert meta["prediction"]["eq1"] == {"agreement": 1.0, "points": 3, "disagree": []}
+    assert meta["prediction"]["bounds"] == {"agreement": 1.0, "points": 3, "disagree": []}
     assert "figures" not in meta and not (out / "figures").exists()
 
 

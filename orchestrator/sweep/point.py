@@ -63,7 +63,8 @@ def prepared_graph(graph_file: str | Path, stop_time: float | None = None, step:
     ref = graph.get("reference")
     if isinstance(ref, dict) and "graph" in ref:
         ref["graph"] = str((path.parent / ref["graph"]).resolve())
-    tls = graph["experiment"].get("tls")  # the run's certificate files, as the FMUs: absolute
+    exp = graph.get("experiment")  # loading the graph says what is missing
+    tls = exp.get("tls") if isinstance(exp, dict) else None  # the run's certificate files: absolute
     if isinstance(tls, str):
         graph["experiment"]["tls"] = str((path.parent / tls).resolve())
     elif isinstance(tls, dict):
