@@ -229,9 +229,7 @@ def test_the_docs_table_is_the_benchmarks_and_its_sizes_are_the_audits(repo_root
     text = (repo_root / "docs" / "ciphers.md").read_text()
     table = text.split(bench.BEGIN + "\n", 1)[1].split(bench.END, 1)[0].splitlines()[2:]
     rows = [[cell.strip() for cell in line.strip("|").split("|")] for line in table]
-    # every lambda the script measures, in its order (the largest may be left out: it runs for an hour)
-    assert [int(r[0]) for r in rows] == list(bench.LAMBDAS[:len(rows)])
-    assert len(rows) >= len(bench.LAMBDAS) - 1
+    assert [int(r[0]) for r in rows] == list(bench.LAMBDAS)  # every lambda the script measures
     for lam, eta, t, dim, _, recovered, keys, _ in rows:
         d = lattice.Dyer(1, int(lam), bench.RHO, bench.RHO_PRIME)
         need = lattice.ciphertexts_needed(d)
