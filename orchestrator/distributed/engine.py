@@ -40,6 +40,7 @@ from encdyn.distributed.address import parse_address
 from encdyn.distributed.fmusim import OUTPUTS_WITH_STEP, PACE, PACE_IN, STEP_NS
 from encdyn.distributed.links import Fault, Link, LinkFault, LinkStarter
 from encdyn.distributed.placement import Site, sites_of
+from encdyn.distributed.plain import initial_outputs, is_plain
 from encdyn.distributed.processes import Spawned
 from encdyn.distributed.spin import Spinner
 from encdyn.distributed.tls import graph_tls
@@ -85,15 +86,16 @@ def client_tls(graph: Graph, sites: list[Site]) -> ssl.SSLContext | None:
     """The run's TLS context for its serves over TCP (experiment.tls); without one, a serve over
     TCP must be on loopback (an `encdyn serve --insecure-loopback`)."""
     files = graph_tls(graph.data["experiment"], graph.base_dir)
-    if files is not None:
-        return files.context(server=False, where=f"{graph.name}: $.experiment.tls")
     for site in sites:
         if site.at is not None:
             at = parse_address(site.at, f"$.components.{site.members[0]}.at")
-            if at.tcp and not at.here:
+            plain = is_plain(graph.data["components"][site.members[0]])  # mosaik's channel has no TLS
+            if at.tcp and not at.here and (files is None or plain):
                 raise UserError(f"{graph.name}: $.components.{site.members[0]}.at: {at} is reached over TCP "
-                                "without TLS (expected experiment.tls, the folder of `encdyn cert issue`; "
-                                "plain TCP only on loopback)")
+                                "without TLS (expected experiment.tls, the folder of `encdyn cert issue`, "
+                                "and an encdyn serve there; plain TCP only on loopback)")
+    if files is not None:
+        return files.context(server=False, where=f"{graph.name}: $.experiment.tls")
     return None
 
 
@@ -119,8 +121,10 @@ def simulate(graph: Graph, cache: object = None, final_vars: list[VarRef] | None
             at = site.at
             where = (parse_address(at, f"$.components.{site.members[0]}.at") if at is not None
                      else spawned.address(site.name))
+            spec = graph.data["components"][site.members[0]]
             link = Link(site, where, call_timeout(graph), graph.start, graph.step, faults,
-                        tls=tls if where.tcp else None)
+                        tls=tls if where.tcp and not is_plain(spec) else None,
+                        plain={} if is_plain(spec) else None)
             links[site.name] = link
             trace.addresses[site.name], trace.spawned[site.name] = link.address, at is None
             trace.channels[site.name] = link.channel
@@ -211,8 +215,9 @@ class _Run:
         k + 1 once every component has. (A point completes after the ones before it: each site
         answers its steps in order.)"""
         times = self.trace.component_ns
-        for comp, out in outputs.items():  # its doStep time, measured next to the FMU
-            times.setdefault(comp, []).append(out.pop(STEP_NS))
+        for comp, out in outputs.items():  # its doStep time, measured next to the FMU (not a plain one's)
+            if STEP_NS in out:
+                times.setdefault(comp, []).append(out.pop(STEP_NS))
         got = self.pending.setdefault(k, {})
         got.update(outputs)
         if len(got) == len(self.g.components):
@@ -276,16 +281,31 @@ class _Run:
         for site in self.trace.sites:
             inside = [[c.src.comp, c.src.var, c.dst.comp, c.dst.var] for c in self.inside
                       if self.site[c.dst.comp] == site.name]
-            factory = await world.start(LinkStarter(self.links[site.name]), site.name,
+            link = self.links[site.name]
+            if link.plain is not None:  # an ordinary mosaik simulator: its own init and model
+                name = site.members[0]
+                factory = await world.start(LinkStarter(link), site.name)
+                model = g.data["components"][name]["mosaik"]["model"]
+                if model not in factory.models:
+                    raise link.fail("create", f"has no model '{model}' (it has: {', '.join(factory.models)})")
+                entities[name] = (await factory.models[model].create(1, **g.components[name].parameters))[0]
+                link.plain.update(eid=entities[name].eid, reads=self.reads(name))
+                continue
+            factory = await world.start(LinkStarter(link), site.name,
                                         components=[self.spec(name) for name in site.members], links=inside,
                                         algorithm=g.algorithm, start=g.start, stop=g.stop, step=g.step,
                                         **{OUTPUTS_WITH_STEP: True})
             for name in site.members:
                 entities[name] = (await factory.models[name].create(1))[0]
-        for name in g.components:
-            outputs[name] = await self.links[self.site[name]].call("outputs_now", name)
+        plain = {name: initial_outputs(g.data["components"][name]) for name in g.components
+                 if is_plain(g.data["components"][name])}
+        for name in g.components:  # a plain one's: before its first step, as the graph declares them
+            outputs[name] = plain[name] if name in plain else await self.links[self.site[name]].call(
+                "outputs_now", name)
         keys: dict[str, dict[str, int]] = {}
         for name in dependency_order(list(g.components), g.connections):
+            if name in plain:
+                continue
             feed = {c.dst.var: outputs[c.src.comp][c.src.var] for c in g.connections if c.dst.comp == name}
             outputs[name] = await self.links[self.site[name]].call("exit_init", name, feed)
             # one key in a system, checked as the local master checks it
@@ -307,7 +327,7 @@ class _Run:
         # fault or an early end stops every site where the local master stops. A link of the
         # ring is left out where the graph's connections already bind the two sites as tightly
         # (pace_needed; each pace connection is mosaik's work in every step).
-        sites = self.trace.sites
+        sites = [s for s in self.trace.sites if self.links[s.name].plain is None]  # plain ones have no pace
         for src, dst in zip(sites, sites[1:] + sites[:1], strict=True):
             if src is not dst and pace_needed(shifts, src.name, dst.name):
                 world.connect_one(entities[src.members[0]], entities[dst.members[0]], PACE, PACE_IN,
@@ -336,7 +356,8 @@ class _Run:
                 sent, received = setup[name]
                 tr.wire[name] = {"sent": link.sent - sent, "received": link.received - received}
         for link in self.links.values():
-            await link.call("finish", g.stop)
+            if link.plain is None:
+                await link.call("finish", g.stop)
 
 
 def pace_needed(shifts: dict[tuple[str, str], int], src: str, dst: str) -> bool:

@@ -73,6 +73,7 @@ class Link:
     answered: Callable[[int, dict[str, dict[str, Any]]], None] | None = None  # (point, its step's outputs)
     spinner: Spinner | None = None
     tls: ssl.SSLContext | None = None  # over TCP: mutual TLS (encdyn.distributed.tls)
+    plain: dict[str, Any] | None = None  # an ordinary mosaik simulator: its entity "eid", what it "reads"
     here: bool = field(init=False)  # the simulator shares this host's cores
 
     @property
@@ -89,6 +90,8 @@ class Link:
             return "socket pair"
         if not self.at.tcp:
             return "unix socket"
+        if self.plain is not None:
+            return "plain TCP, unauthenticated (an ordinary mosaik simulator)"
         return "mutual TLS 1.3" if self.tls is not None else "plain TCP, unauthenticated"
 
     def now(self) -> float:
@@ -197,6 +200,8 @@ class _TimedProxy(BaseProxy):
             return await self._call(request, method)
         self.link.steps = int(request[1][0])
         self.stepped = None
+        if self.link.plain is not None:
+            return await self._plain_step(request)
         answer = await self._call(request, "fmi2DoStep")
         if not (isinstance(answer, list) and len(answer) == 2 and isinstance(answer[1], dict)):
             raise self.link.fail("fmi2DoStep", f"answered a step without its outputs, {str(answer)[:40]!r} "
@@ -208,6 +213,27 @@ class _TimedProxy(BaseProxy):
                                  "(expected an encdyn serve of this version there)")
         if self.link.answered is not None:
             self.link.answered(self.link.steps, self.stepped)
+        return answer
+
+    async def _plain_step(self, request: Any) -> Any:
+        """An ordinary mosaik simulator's step (mosaik's protocol): the step, which must ask for
+        the next macro step, then get_data of every output the run reads, in place of the outputs
+        an encdyn serve sends with the step."""
+        link, plain, k = self.link, self.link.plain, self.link.steps
+        assert plain is not None
+        answer = await self._call(request, "step")
+        if answer != k + 1:
+            raise link.fail("step", f"asked to step next at {str(answer)[:40]}, not {k + 1} (an ordinary "
+                            "mosaik simulator here steps every macro step: a step size of 1)")
+        data = await self._call(["get_data", [{plain["eid"]: plain["reads"]}], {}], "get_data")
+        values = data.get(plain["eid"]) if isinstance(data, dict) else None
+        reads = plain["reads"]
+        if not (isinstance(values, dict) and all(isinstance(values.get(a), int | float) for a in reads)):
+            raise link.fail("get_data", f"answered {str(data)[:60]!r} (expected a number for each of "
+                            f"{', '.join(plain['reads'])})")
+        self.stepped = {plain["eid"]: values}
+        if link.answered is not None:
+            link.answered(k, {link.site.members[0]: {a: float(values[a]) for a in plain["reads"]}})
         return answer
 
     async def _call(self, request: Any, function: str) -> Any:

@@ -181,7 +181,9 @@ class _Loader:
             where = f"{self.name}: $.components.{name}.fmu"
             if "at" in spec:  # before anything connects to it or starts a simulator
                 parse_address(spec["at"], f"{self.name}: $.components.{name}.at")
-            if "model" in spec:
+            if "mosaik" in spec:
+                path, md = self._plain_simulator(name, spec)
+            elif "model" in spec:
                 path, md = self._served_model(name, spec)
             elif "fmu" in spec:
                 path = (self.base / spec["fmu"]).resolve()
@@ -194,7 +196,7 @@ class _Loader:
                                 '(needsExecutionTool="true": it drives a simulator that must be '
                                 "installed and started beside it), which EncDyn does not provide "
                                 "(expected a standalone FMU, exported with its solver)")
-            if "at" not in spec:  # a serve elsewhere runs it on its own platform
+            if "at" not in spec:  # a serve elsewhere runs it on its own platform (no binary here)
                 check_binary(path, md, where)
             comp = Component(name=name, fmu=path, md=md, parameters={}, ciphertexts=ciphertexts_of(md))
             base = None if "at" in spec else self.base  # a placed component's files are its serve's
@@ -206,6 +208,30 @@ class _Loader:
             comps[name] = comp
         self._once_per_process(comps)
         return comps
+
+    def _plain_simulator(self, name: str, spec: dict[str, Any]) -> tuple[Path, ModelDescription]:
+        """An ordinary mosaik simulator at 'at' (encdyn.distributed.plain): its declared interface."""
+        from encdyn.distributed.plain import plain_description
+
+        where = f"$.components.{name}"
+        if "fmu" in spec or "model" in spec:
+            raise self.fail(where, "'mosaik' with 'fmu' or 'model' (expected one: an ordinary mosaik "
+                            "simulator, an FMU, or a model of an encdyn serve)")
+        if "at" not in spec:
+            raise self.fail(where, "'mosaik' without 'at' (expected the address where the ordinary mosaik "
+                            "simulator listens: python sim.py -r HOST:PORT)")
+        if self.data["experiment"].get("engine") != "mosaik":
+            raise self.fail(f"{where}.mosaik", "an ordinary mosaik simulator runs only on the mosaik engine "
+                            "(expected experiment.engine \"mosaik\" or --engine mosaik)")
+        if "site" in spec:
+            raise self.fail(f"{where}.site", "an ordinary mosaik simulator is a site of its own (expected no "
+                            "'site')")
+        plain = spec["mosaik"]
+        missing = [n for n in plain.get("outputs", []) if n not in plain.get("initial", {})]
+        if missing:
+            raise self.fail(f"{where}.mosaik.initial", f"no value for output '{missing[0]}' (expected each "
+                            "output's value before the first step: mosaik's API has no initialization)")
+        return Path(f"{plain['model']}.mosaik"), plain_description(name, spec)
 
     def _served_model(self, name: str, spec: dict[str, Any]) -> tuple[Path, ModelDescription]:
         """A model of a serve's FMU directory: its description comes from that serve."""

@@ -470,6 +470,30 @@ case("cert-issue-without-a-ca", lambda d: ["cert", "issue", "s", "--ca", str(d)]
      ("encdyn cert issue s: --ca", "no CA there"), after=_absent("s"))
 case("cert-issue-a-name-with-a-slash", lambda d: ["cert", "issue", "../s", "--ca", str(d)], 2,
      ("expected a name for a folder (no '/')",))
+
+
+def _plain(edit_plain: dict, engine: str = "mosaik",
+           at: str | None = "127.0.0.1:1") -> Callable[[Path], list[str]]:
+    """teleop_plain with its controller an ordinary mosaik simulator, edited."""
+    def edit(g: dict) -> None:
+        g["experiment"]["engine"] = engine
+        g["components"]["controller"] = {
+            "mosaik": {"model": "Controller", "inputs": ["xm", "vm", "am", "xs", "vs", "as"],
+                       "outputs": ["tau_m", "tau_s"], "initial": {"tau_m": 0.0, "tau_s": 0.0}, **edit_plain},
+            **({"at": at} if at else {})}
+        g.pop("reference", None)
+    return _graph_edit(edit, "teleop_plain")
+
+
+case("run-plain-mosaik-simulator-without-an-address", _plain({}, at=None), 2,
+     ("$.components.controller", "'mosaik' without 'at'"), after=_absent("out"))
+case("run-plain-mosaik-simulator-on-the-local-engine", _plain({}, engine="local"), 2,
+     ("$.components.controller.mosaik", "runs only on the mosaik engine"), after=_absent("out"))
+case("run-plain-mosaik-simulator-without-initial-outputs", _plain({"initial": {"tau_m": 0.0}}), 2,
+     ("$.components.controller.mosaik.initial", "no value for output 'tau_s'"), after=_absent("out"))
+case("run-plain-mosaik-simulator-off-loopback", _plain({}, at="192.0.2.1:5678"), 2,
+     ("$.components.controller.at: 192.0.2.1:5678 is reached over TCP without TLS",), after=_absent("out"))
+
 case("run-over-tcp-off-loopback-without-tls", _sites({}, {"controller": "192.0.2.1:7001"}), 2,
      ("$.components.controller.at: 192.0.2.1:7001 is reached over TCP without TLS", "experiment.tls"),
      after=_absent("out"))
