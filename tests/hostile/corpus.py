@@ -897,3 +897,16 @@ case("calculated-parameter-wired-to-an-input",
      _binary_split(lambda g: _connect(g, "site_m.cgm", "cloud.cxm")), 2,
      ("$.connections", "'cloud.cxm' is an input", "expected a parameter: from a calculated parameter"),
      after=_absent("out"))
+
+
+# ---- reproduce: the committed tables are data, read as such --------------------------------
+def _reproduce_table_not_csv(d: Path) -> list[str]:
+    """A data table that is no text (not UTF-8): one line naming the file, and no document."""
+    (d / "data").mkdir()
+    (d / "data" / "fig6.csv").write_bytes(b"graph,duffing.lambda,pass\n\xff\xfe,64,true\n")
+    return ["reproduce", "--data", str(d / "data"), "--out", str(d / "doc.md"),
+            "--figures", str(d / "figures")]
+
+
+case("reproduce-data-table-not-csv", _reproduce_table_not_csv, 2, ("fig6.csv", "not a data table"),
+     after=_absent("doc.md"))
