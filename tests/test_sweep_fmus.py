@@ -121,7 +121,11 @@ def test_a_point_loads_its_graph_once_and_records_the_counters(built_fmu_dir, mo
     assert {"duffing.overflowPlaintext", "duffing.overflowNoise"} <= {str(r) for r in g.record}
     assert g.components["duffing"].parameters["rhoPrime"] == 36 and g.stop == 0.5
     loads.clear()
-    row = point.run_point(task)
+    monkeypatch.setattr(point, "_cache", None)  # a worker's cache of its own, closed here: no instance
+    try:                                        # outlives the test (test_master counts them)
+        row = point.run_point(task)
+    finally:
+        point.worker_cache().close()
     assert len(loads) == 1  # the model reference needs no graph of its own
     assert row["pass"] and row["overflow_plaintext"] == 0 and row["overflow_noise"] == 0
 
