@@ -45,19 +45,20 @@ STEP_NS = "_step_ns"
 EXTRA_METHODS = ["outputs_now", "exit_init", "finish"]
 _MODEL_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
 # What each file parameter of EncDyn's FMUs takes (docs/fmu_contract.md): a key file by the kind
-# its own header says (`encdyn-key 1`, then `kind public` or `kind secret`); any other *File
-# parameter takes data, which is never a key file.
+# its own header says (`encdyn-key VERSION`, then `kind public` or `kind secret`); any other
+# *File parameter takes data, which is never a key file.
 FILE_ROLES = {"publicFile": "public", "keyFile": "secret"}
-_KEY_HEADER = "encdyn-key 1\nkind "
+_KEY_HEADER = re.compile(rb"^encdyn-key [0-9]{1,6}\nkind ([a-z]{1,16})\n")
 
 
 def key_kind(path: Path) -> str | None:
-    """'public' or 'secret' for an EncDyn key file (by its first line and kind), else None."""
+    """'public' or 'secret' for an EncDyn key file (by its first two lines), 'unknown' for one of
+    another kind, else None."""
     with path.open("rb") as f:
-        head = f.read(len(_KEY_HEADER) + 8).decode("ascii", "replace")
-    if not head.startswith(_KEY_HEADER):
+        found = _KEY_HEADER.match(f.read(64))
+    if found is None:
         return None
-    kind = head[len(_KEY_HEADER):].split("\n", 1)[0]
+    kind = found.group(1).decode()
     return kind if kind in ("public", "secret") else "unknown"
 
 
