@@ -270,6 +270,21 @@ def variability(v: dict[str, Any], model: dict[str, Any]) -> str:
     return v.get("variability", "continuous" if v["causality"] == "input" else model["outputVariability"])
 
 
+
+def variable_attributes(v: dict[str, Any], model: dict[str, Any]) -> str:
+    """The attributes FMI 2.0's ScalarVariable and FMI 3.0's typed variables share."""
+    q = html.escape
+    attrs = (
+        f'name="{q(v["name"])}" valueReference="{v["vr"]}" causality="{v["causality"]}"'
+        f' variability="{variability(v, model)}"'
+    )
+    if v["causality"] in COMPUTED:
+        attrs += ' initial="calculated"'
+    elif v["causality"] == "parameter":
+        attrs += ' initial="exact"'
+    return attrs + f' description="{q(v["description"])}"'
+
+
 def model_description(model: dict[str, Any]) -> str:
     q = html.escape
     index = {v["name"]: v["vr"] for v in model["variables"]}
@@ -289,15 +304,7 @@ def model_description(model: dict[str, Any]) -> str:
     out += common_elements(model, 2)
     out.append("  <ModelVariables>")
     for v in model["variables"]:
-        attrs = (
-            f'name="{q(v["name"])}" valueReference="{v["vr"]}" causality="{v["causality"]}"'
-            f' variability="{variability(v, model)}"'
-        )
-        if v["causality"] in COMPUTED:
-            attrs += ' initial="calculated"'
-        elif v["causality"] == "parameter":
-            attrs += ' initial="exact"'
-        attrs += f' description="{q(v["description"])}"'
+        attrs = variable_attributes(v, model)
         type_attrs = f' unit="{q(v["unit"])}"' if v.get("unit") else ""
         if v["causality"] not in COMPUTED:
             type_attrs += f' start="{q(fmt_start(v))}"'
@@ -387,15 +394,7 @@ def model_description3(model: dict[str, Any]) -> str:
                ' description="simulation time"/>')
     for v in model["variables"]:
         kind = FMI3_TYPES[v["type"]]
-        attrs = (
-            f'name="{q(v["name"])}" valueReference="{v["vr"]}" causality="{v["causality"]}"'
-            f' variability="{variability(v, model)}"'
-        )
-        if v["causality"] in COMPUTED:
-            attrs += ' initial="calculated"'
-        elif v["causality"] == "parameter":
-            attrs += ' initial="exact"'
-        attrs += f' description="{q(v["description"])}"'
+        attrs = variable_attributes(v, model)
         if v.get("unit"):
             attrs += f' unit="{q(v["unit"])}"'
         if kind == "Binary":

@@ -9,7 +9,6 @@ from pathlib import Path
 from encdyn.annotation import read_annotation
 from encdyn.bound import Bound, bound
 from encdyn.bound_bfv import BfvBound, bfv_bound
-from encdyn.cipher import CipherError
 from encdyn.errors import UserError, quoted
 
 
@@ -105,6 +104,8 @@ def _run(args: argparse.Namespace) -> int:
     if args.scheme == "seal-bfv":
         if args.rho is None or args.rho_prime is None or args.nu is not None:
             raise UserError("--scheme seal-bfv: expected --rho and --rho-prime (and no --nu)")
+        from encdyn.cipher import CipherError  # loads numpy and the library: only when asked
+
         try:
             bb = bfv_bound(args.lam, args.rho, args.rho_prime, degree, terms)
         except CipherError as exc:

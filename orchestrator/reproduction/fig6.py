@@ -23,6 +23,7 @@ from encdyn.reproduction.measure import (
     Rows,
     degree,
     duffing_params,
+    eq1_at_largest,
     eq1_smallest,
     failure_kind,
     largest_factor,
@@ -33,9 +34,8 @@ from encdyn.reproduction.measure import (
 
 
 def fig6_smallest(rows: Rows, results: Path) -> tuple[str, str]:
-    big, value, res, out = largest_factor("fig6", "duffing")
+    big, value, res, out, lam, nu = eq1_at_largest("fig6", "duffing")
     d, n = out["degree"], out["terms"]
-    lam, nu = eq1_smallest(d, n, abs(value) / res)
     bits = max_bits(rows)
     seed_rows = study_rows(results, "fig6_seed")
     why = (f"Rule: {cell_rule('fig6')}. Eq. (1) itself, with this FMU's d = {d}, n = {n} (model.json, output "

@@ -20,9 +20,8 @@ from encdyn.reproduction.measure import (
     Rows,
     controller_params,
     degree,
-    eq1_smallest,
+    eq1_at_largest,
     failure_kind,
-    largest_factor,
     num,
     passed,
     study_rows,
@@ -30,9 +29,8 @@ from encdyn.reproduction.measure import (
 
 
 def fig8_smallest(rows: Rows, results: Path) -> tuple[str, str]:
-    big, value, res, out = largest_factor("fig8", "controller")
+    big, value, res, out, lam, nu = eq1_at_largest("fig8", "controller")
     d, n = out["degree"], out["terms"]
-    lam, nu = eq1_smallest(d, n, abs(value) / res)
     p = controller_params("fig8")[1]
     plam, pnu = PAPER["fig8_smallest"]
     floor = SEED["prime_floor_bits"]

@@ -114,6 +114,12 @@ def largest_factor(study: str, comp: str) -> tuple[str, float, float, dict[str, 
     return big, facts[big], float(p["resolution"]), out
 
 
+def eq1_at_largest(study: str, comp: str) -> tuple[str, float, float, dict[str, Any], int, int]:
+    """largest_factor's four values and the smallest (lambda, nu) eq. (1) admits for that factor."""
+    big, value, res, out = largest_factor(study, comp)
+    return big, value, res, out, *eq1_smallest(out["degree"], out["terms"], abs(value) / res)
+
+
 def degree(study: str, comp: str) -> int:
     return largest_factor(study, comp)[3]["degree"]
 
