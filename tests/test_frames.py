@@ -78,7 +78,7 @@ class Echo(mosaik_api_v3.Simulator):
 def test_a_session_answers_each_request_in_turn_and_pauses_while_its_answers_wait():
     async def session() -> tuple[_Session, FakeTransport, list[str]]:
         said: list[str] = []
-        s = _Session(_Serving(Echo, said.append, once=False))
+        s = _Session(_Serving(Echo, said.append, once=False), "127.0.0.1:5")
         t = FakeTransport()
         s.connection_made(t)  # type: ignore[arg-type]
         stream = b"".join(framed([0, i, ["echo", [10 * i], {}]]) for i in range(3))

@@ -152,7 +152,8 @@ def test_purity_decisions() -> None:
     pure = {n for n in EXTERNAL if FUNCTIONS[n][0] == "pure"}
     wire = {f"EncDyn.Cipher.{p}{f}" for p in ("", "Evaluator.") for f in ("pack", "unpack", "keyId")}
     evaluator = {f"EncDyn.Cipher.Evaluator.{f}" for f in ("add", "sub", "mul", "mulInt", "refusedCalls")}
-    assert pure == wire | evaluator
+    # The secret id, like the key id, is fixed when the key is read.
+    assert pure == wire | evaluator | {"EncDyn.Cipher.secretId"}
 
 
 def test_evaluator_functions_take_only_the_public_context() -> None:
