@@ -336,9 +336,11 @@ def test_an_fmu_error_in_a_remote_simulator_carries_the_fmus_log(examples, tmp_p
     s = json.loads((out / "summary.json").read_text())
     assert s["steps_done"] == 0 and s["distributed"]["stopped"]["function"] == "fmi2DoStep"
     assert len((out / "results.csv").read_text().splitlines()) == 2  # the header and t = 0
-    # the components that did step report their doStep times, as after a local run's fault
+    # the components that did step report their doStep times, as after a local run's fault; which of
+    # the two other processes answered its step before the remote fault arrived is a race (Jacobi)
     steps = s["component_step_us"]
-    assert steps["local"]["median"] > 0 and steps["controller"]["median"] > 0
+    assert steps and set(steps) <= {"local", "controller"}
+    assert all(steps[c]["median"] > 0 for c in steps)
 
 
 def stepping_run(examples: dict[str, Path], tmp: Path,
